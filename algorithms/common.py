@@ -1,0 +1,263 @@
+"""Shared parameters, raster I/O and run-time glue for the SkyShade algorithms.
+
+The parameter names are the ones QGIS's own terrain algorithms use (INPUT,
+BAND, Z_FACTOR, CREATION_OPTIONS, OUTPUT) and are defined here once.
+"""
+import math
+import os
+import time
+
+import numpy as np
+from osgeo import gdal
+from qgis.core import (
+    QgsProcessingAlgorithm,
+    QgsProcessingException,
+    QgsProcessingParameterBand,
+    QgsProcessingParameterNumber,
+    QgsProcessingParameterRasterDestination,
+    QgsProcessingParameterRasterLayer,
+    QgsProcessingParameterString,
+    QgsRasterFileWriter,
+)
+
+from ..core import _numba
+from ..core.errors import NumbaUnavailableError
+from ..core.geometry import GridGeometry
+from . import compat
+
+INPUT = "INPUT"
+BAND = "BAND"
+Z_FACTOR = "Z_FACTOR"
+CREATION_OPTIONS = "CREATION_OPTIONS"
+OUTPUT = "OUTPUT"
+
+OUTPUT_NODATA = -9999.0
+DEFAULT_TILE = 1024
+
+gdal.UseExceptions()
+
+
+def add_dem_parameters(alg):
+    alg.addParameter(QgsProcessingParameterRasterLayer(INPUT, "Elevation layer"))
+    alg.addParameter(QgsProcessingParameterBand(BAND, "Band number", 1, INPUT))
+    z = QgsProcessingParameterNumber(
+        Z_FACTOR, "Z factor (vertical exaggeration)", compat.NUMBER_DOUBLE, 1.0,
+        minValue=0.0)
+    z.setHelp("Multiplies heights before anything else; > 0. The paper used 5 for a mountain range.")
+    alg.addParameter(z)
+
+
+def add_output_parameters(alg, description):
+    opts = QgsProcessingParameterString(CREATION_OPTIONS, "Creation options", defaultValue="",
+                                        optional=True)
+    opts.setMetadata(compat.creation_options_widget())
+    alg.addParameter(compat.set_advanced(opts))
+    alg.addParameter(QgsProcessingParameterRasterDestination(OUTPUT, description))
+
+
+def fail(param, problem, fix):
+    """A QgsProcessingException naming the parameter, the problem and the fix."""
+    return QgsProcessingException(f"{param}: {problem}. {fix}")
+
+
+def require_kernels(name="_horizon_kernels"):
+    """Import the Numba kernels or raise an actionable QgsProcessingException."""
+    try:
+        return _numba.kernels(name)
+    except NumbaUnavailableError as exc:
+        raise QgsProcessingException(str(exc)) from exc
+
+
+def configure_threads(context, feedback):
+    n = compat.context_max_threads(context)
+    if n > 0:
+        _numba.set_threads(n)
+
+
+def check_dem_parameters(alg, parameters, context):
+    """Shared checks for checkParameterValues: (ok, message)."""
+    layer = alg.parameterAsRasterLayer(parameters, INPUT, context)
+    if layer is None or not layer.isValid():
+        return False, f"{INPUT}: the elevation layer could not be opened. Choose a readable raster."
+    band = alg.parameterAsInt(parameters, BAND, context)
+    if band < 1 or band > layer.bandCount():
+        return False, (f"{BAND}: band {band} does not exist; the layer has {layer.bandCount()} "
+                       f"band(s). Choose a band from 1 to {layer.bandCount()}.")
+    zf = alg.parameterAsDouble(parameters, Z_FACTOR, context)
+    if not math.isfinite(zf) or zf <= 0:
+        return False, (f"{Z_FACTOR}: {zf} is not a usable vertical exaggeration. "
+                       "Give a positive number (1 = heights as they are).")
+    return True, ""
+
+
+def check_output_path(alg, parameters, context, name=OUTPUT):
+    """Refuse to overwrite the input with an output."""
+    layer = alg.parameterAsRasterLayer(parameters, INPUT, context)
+    out = alg.parameterAsOutputLayer(parameters, name, context)
+    if layer is not None and out and os.path.exists(out):
+        src = layer.source().split("|")[0]
+        try:
+            if os.path.samefile(src, out):
+                return False, (f"{name}: the output path is the input raster itself. "
+                               "Choose another file name; SkyShade never modifies its input.")
+        except OSError:
+            pass
+    return True, ""
+
+
+class DemSource:
+    """The input DEM band, opened read-only through GDAL, read in windows."""
+
+    def __init__(self, alg, parameters, context, feedback):
+        layer = alg.parameterAsRasterLayer(parameters, INPUT, context)
+        if layer is None:
+            raise fail(INPUT, "no elevation layer", "Choose a raster layer.")
+        self.layer = layer
+        self.band_index = alg.parameterAsInt(parameters, BAND, context)
+        self.z_factor = alg.parameterAsDouble(parameters, Z_FACTOR, context)
+        source = layer.source().split("|")[0]
+        try:
+            self.ds = gdal.Open(source, gdal.GA_ReadOnly)
+        except RuntimeError as exc:
+            raise fail(INPUT, f"GDAL cannot read '{source}' ({exc})",
+                       "Save the layer as a GeoTIFF and try again.") from exc
+        if self.band_index < 1 or self.band_index > self.ds.RasterCount:
+            raise fail(BAND, f"band {self.band_index} does not exist",
+                       f"Choose a band from 1 to {self.ds.RasterCount}.")
+        self.band = self.ds.GetRasterBand(self.band_index)
+        self.nodata = self.band.GetNoDataValue()
+        self.rows = self.ds.RasterYSize
+        self.cols = self.ds.RasterXSize
+        gt = self.ds.GetGeoTransform()
+        if gt[2] != 0 or gt[4] != 0:
+            raise fail(INPUT, "the raster has a rotated or sheared geotransform",
+                       "Warp it to a north-up grid first (Raster > Projections > Warp).")
+        if gt[5] > 0:
+            raise fail(INPUT, "the raster is south-up (positive pixel height)",
+                       "Warp it to a north-up grid first (Raster > Projections > Warp).")
+        self.geotransform = gt
+        self.crs = layer.crs()
+        self.geographic = self.crs.isValid() and self.crs.isGeographic()
+        if not self.crs.isValid():
+            feedback.pushWarning(
+                f"{INPUT}: the layer has no CRS; cell sizes are taken as metres.")
+        if self.geographic:
+            lat_top = gt[3]
+            lat_bottom = gt[3] + gt[5] * self.rows
+            if lat_top > 90.0001 or lat_bottom < -90.0001:
+                raise fail(INPUT, "latitudes beyond +-90 degrees in a geographic raster",
+                           "Check the raster's georeferencing.")
+            self.geometry = GridGeometry.geographic(self.rows, lat_top, gt[1], gt[5])
+            if np.min(self.geometry.dx_rows) < 1e-3 * self.geometry.dy:
+                raise fail(INPUT, "the raster reaches a pole, where east-west cells shrink to 0 m",
+                           "Reproject it to a polar projection (e.g. EPSG:3413 or 3031).")
+        else:
+            self.geometry = GridGeometry.projected(self.rows, gt[1], gt[5])
+
+    def read(self, r0, r1, c0, c1):
+        """Heights x Z_FACTOR as float64, NaN where nodata or not finite."""
+        a = self.band.ReadAsArray(c0, r0, c1 - c0, r1 - r0).astype(np.float64)
+        bad = ~np.isfinite(a)
+        if self.nodata is not None:
+            if math.isnan(self.nodata):
+                pass
+            else:
+                bad |= a == self.nodata
+        a[bad] = np.nan
+        a *= self.z_factor
+        return a
+
+    @property
+    def output_nodata(self):
+        nd = self.nodata
+        if nd is None or not math.isfinite(nd) or abs(nd) > 3e38:
+            return OUTPUT_NODATA
+        return float(np.float32(nd))
+
+
+class OutputRaster:
+    """A float32 raster on the input's grid, written tile by tile through GDAL."""
+
+    def __init__(self, path, src, n_bands, creation_options, context, descriptions=None):
+        ext = os.path.splitext(path)[1].lstrip(".")
+        driver_name = QgsRasterFileWriter.driverForExtension(ext) or "GTiff"
+        driver = gdal.GetDriverByName(driver_name)
+        if driver is None:
+            raise fail(OUTPUT, f"no GDAL driver for '.{ext}'", "Save as .tif.")
+        opts = [o for o in (creation_options or "").split("|") if o.strip()]
+        if driver_name == "GTiff" and not any(o.upper().startswith("COMPRESS") for o in opts):
+            opts += ["COMPRESS=DEFLATE", "PREDICTOR=3"]
+        if driver_name == "GTiff" and not any(o.upper().startswith("TILED") for o in opts):
+            opts += ["TILED=YES"]
+        if driver_name == "GTiff" and n_bands * src.rows * src.cols * 4 > 3.5e9:
+            opts += ["BIGTIFF=IF_SAFER"]
+        directory = os.path.dirname(os.path.abspath(path))
+        if not os.path.isdir(directory) or not os.access(directory, os.W_OK):
+            raise fail(OUTPUT, f"cannot write into '{directory}'",
+                       "Choose a folder you can write to.")
+        try:
+            self.ds = driver.Create(path, src.cols, src.rows, n_bands, gdal.GDT_Float32, opts)
+        except RuntimeError as exc:
+            raise fail(OUTPUT, f"cannot create '{path}' ({exc})",
+                       "Check the path and the creation options.") from exc
+        self.ds.SetGeoTransform(src.geotransform)
+        wkt = src.ds.GetProjection()
+        if wkt:
+            self.ds.SetProjection(wkt)
+        self.nodata = src.output_nodata
+        for i in range(n_bands):
+            b = self.ds.GetRasterBand(i + 1)
+            b.SetNoDataValue(self.nodata)
+            if descriptions:
+                b.SetDescription(descriptions[i])
+        self.path = path
+
+    def write(self, band, array, r0, c0):
+        a = np.asarray(array, dtype=np.float32)
+        a = np.where(np.isfinite(a), a, np.float32(self.nodata)).astype(np.float32)
+        self.ds.GetRasterBand(band).WriteArray(a, c0, r0)
+
+    def close(self):
+        if self.ds is not None:
+            self.ds.FlushCache()
+            self.ds = None
+
+
+class Stopwatch:
+    def __init__(self):
+        self.t0 = time.perf_counter()
+
+    def __str__(self):
+        return f"{time.perf_counter() - self.t0:.2f} s"
+
+
+def announce_compile(feedback, kernel_module):
+    """Say so when the kernels are not yet loaded in this process (first run compiles)."""
+    if not _numba.is_compiled(kernel_module.sweep_lines):
+        feedback.pushInfo("First run in this QGIS session: loading the Numba kernels "
+                          "(compiling them takes up to a minute the very first time; "
+                          "they are cached afterwards).")
+
+
+class SkyShadeAlgorithm(QgsProcessingAlgorithm):
+    """Common base: group, icon, help URL, and flags."""
+
+    def group(self):
+        return "Terrain shading"
+
+    def groupId(self):  # noqa: N802
+        return "terrainshading"
+
+    def icon(self):
+        from ..skyshade_provider import SkyShadeProvider
+        return SkyShadeProvider().icon()
+
+    def helpUrl(self):  # noqa: N802
+        here = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
+        page = os.path.join(here, "help", f"{self.name()}.html")
+        if not os.path.exists(page):
+            page = os.path.join(here, "help", "index.html")
+        return "file://" + page
+
+    def createInstance(self):  # noqa: N802
+        return type(self)()

@@ -1,0 +1,269 @@
+"""skyshade:horizon, the paper's Horizon Technique (section 3.2)."""
+import math
+
+import numpy as np
+from qgis.core import (
+    QgsProcessingException,
+    QgsProcessingParameterBoolean,
+    QgsProcessingParameterEnum,
+    QgsProcessingParameterNumber,
+    QgsProcessingParameterRasterDestination,
+    QgsProcessingParameterRasterLayer,
+)
+
+from ..core import _numba
+from ..core.geometry import DEFAULT_TOLERANCE, automatic_radius, curvature_matters
+from ..core.horizons import SECTOR_CENTRE, horizon_degrees, scene_statistics, sky_radiance
+from ..core.radiance import apply_albedo
+from ..core.tiling import halo_cells, plan_tiles
+from . import common, compat
+from .common import (
+    BAND, CREATION_OPTIONS, INPUT, OUTPUT, DemSource, OutputRaster, SkyShadeAlgorithm,
+    Stopwatch, fail,
+)
+from .styling import style_output, write_qml_sidecar
+
+SECTORS = "SECTORS"
+SECTOR_VALUE = "SECTOR_VALUE"
+RADIUS = "RADIUS"
+ALBEDO = "ALBEDO"
+ALBEDO_RASTER = "ALBEDO_RASTER"
+INTERREFLECTION = "INTERREFLECTION"
+TOLERANCE = "TOLERANCE"
+TILE_SIZE = "TILE_SIZE"
+SKY_VIEW = "SKY_VIEW"
+HORIZONS = "HORIZONS"
+
+SECTOR_VALUES = ["Centre ray (unbiased)", "Mean of 4 sub-rays", "Maximum of 4 sub-rays (paper; biased dark)"]
+DEFAULT_SECTORS = 32
+MAX_SECTORS = 1024
+# float64 working arrays per tile cell (heights, normals, accumulators, their
+# transposed copies and the line buffer): the memory guard below
+BYTES_PER_CELL = 120
+MEMORY_LIMIT = 6e9
+
+
+def read_scene_statistics(src, feedback, block=1024):
+    """Relief and steepest facet of the whole raster, read in row blocks."""
+    lo, hi, steep = math.inf, -math.inf, 0.0
+    for r0 in range(0, src.rows, block):
+        r1 = min(src.rows, r0 + block + 1)  # one row of overlap for facet slopes
+        z = src.read(r0, r1, 0, src.cols)
+        a, b, s = scene_statistics(z, src.geometry.rows(r0, r1))
+        if math.isfinite(a):
+            lo, hi, steep = min(lo, a), max(hi, b), max(steep, s)
+        if feedback.isCanceled():
+            break
+    return lo, hi, steep
+
+
+class HorizonAlgorithm(SkyShadeAlgorithm):
+    def name(self):
+        return "horizon"
+
+    def displayName(self):  # noqa: N802
+        return "Diffuse sky shade (horizon)"
+
+    def shortDescription(self):  # noqa: N802
+        return "Terrain lit by a uniform sky: horizons in N sectors, then the closed-form radiance."
+
+    def tags(self):
+        return ["sky view factor", "diffuse", "illumination", "ambient occlusion", "horizon",
+                "hillshade", "relief", "openness", "lidar", "terrain", "shading"]
+
+    def shortHelpString(self):  # noqa: N802
+        return (
+            "Shades terrain under uniform diffuse sky illumination (Kennelly & Stewart, "
+            "'Terrain rendering using uniform diffuse illumination', Horizon Technique, "
+            "section 3.2): the less visible sky, the darker.\n\n"
+            "At every cell the horizon is found in SECTORS azimuth sectors by an exact "
+            "convex-hull line sweep (time independent of the search radius), then the "
+            "closed-form radiance of the visible sky is summed. Output V is 1 on an open "
+            "horizontal plain and (1 + cos slope)/2 on an open plane.\n\n"
+            "Sectors: 16 is a fast preview, 32 (default) is within 0.002 of a dense "
+            "reference on real terrain, 64+ for masts and towers in lidar.\n"
+            "Search radius (m): 0 = automatic from the scene's relief (terrain farther away "
+            "cannot change V by more than the tolerance); a radius larger than the raster "
+            "searches it all.\n"
+            "Albedo 0..1 scales the output; interreflection uses Stewart & Langer's "
+            "rho V / (1 - rho (1 - V)).\n"
+            "Optional outputs: the sky-view factor (visible sky fraction, 0..1) and the "
+            "horizon angle of each sector (degrees, one band per sector).\n"
+            "Cells beyond the raster edge are unknown and treated as open sky, so a band "
+            "as wide as the radius along the edges may be too bright. Nodata cells stay "
+            "nodata; sweeps bridge them linearly."
+        )
+
+    def initAlgorithm(self, config=None):  # noqa: N802
+        common.add_dem_parameters(self)
+        p = QgsProcessingParameterNumber(SECTORS, "Azimuth sectors", compat.NUMBER_INTEGER,
+                                         DEFAULT_SECTORS, minValue=4, maxValue=MAX_SECTORS)
+        p.setHelp("Number of azimuth sectors (4..1024). 32: error < 0.002 on real DEMs.")
+        self.addParameter(p)
+        self.addParameter(compat.set_advanced(QgsProcessingParameterEnum(
+            SECTOR_VALUE, "Horizon of a sector", SECTOR_VALUES, defaultValue=0)))
+        p = QgsProcessingParameterNumber(RADIUS, "Search radius (m; 0 = automatic)",
+                                         compat.NUMBER_DOUBLE, 0.0, minValue=0.0)
+        self.addParameter(p)
+        self.addParameter(QgsProcessingParameterNumber(
+            ALBEDO, "Albedo (0..1)", compat.NUMBER_DOUBLE, 1.0, minValue=0.0, maxValue=1.0))
+        self.addParameter(QgsProcessingParameterRasterLayer(
+            ALBEDO_RASTER, "Albedo raster (0..1, same grid; overrides the constant)",
+            optional=True))
+        self.addParameter(QgsProcessingParameterBoolean(
+            INTERREFLECTION, "Interreflection (Stewart & Langer)", defaultValue=False))
+        self.addParameter(compat.set_advanced(QgsProcessingParameterNumber(
+            TOLERANCE, "Tolerance of the automatic radius (V units)", compat.NUMBER_DOUBLE,
+            DEFAULT_TOLERANCE, minValue=1e-5, maxValue=0.1)))
+        self.addParameter(compat.set_advanced(QgsProcessingParameterNumber(
+            TILE_SIZE, "Tile size (cells; 0 = whole raster)", compat.NUMBER_INTEGER,
+            common.DEFAULT_TILE, minValue=0)))
+        common.add_output_parameters(self, "Diffuse sky shade")
+        self.addParameter(QgsProcessingParameterRasterDestination(
+            SKY_VIEW, "Sky-view factor", optional=True, createByDefault=False))
+        self.addParameter(QgsProcessingParameterRasterDestination(
+            HORIZONS, "Horizon angles (degrees, one band per sector)", optional=True,
+            createByDefault=False))
+
+    def checkParameterValues(self, parameters, context):  # noqa: N802
+        ok, msg = common.check_dem_parameters(self, parameters, context)
+        if not ok:
+            return ok, msg
+        ns = self.parameterAsInt(parameters, SECTORS, context)
+        if ns < 4 or ns > MAX_SECTORS:
+            return False, (f"{SECTORS}: {ns} sectors is outside 4..{MAX_SECTORS}. "
+                           "Use 32 for general work, 64 or more for lidar with masts.")
+        radius = self.parameterAsDouble(parameters, RADIUS, context)
+        if not math.isfinite(radius) or radius < 0:
+            return False, (f"{RADIUS}: {radius} m is negative. Give 0 for an automatic "
+                           "radius or a distance in metres.")
+        albedo = self.parameterAsDouble(parameters, ALBEDO, context)
+        if not 0 <= albedo <= 1:
+            return False, f"{ALBEDO}: {albedo} is outside 0..1. Give a reflectance from 0 to 1."
+        alb = self.parameterAsRasterLayer(parameters, ALBEDO_RASTER, context)
+        dem = self.parameterAsRasterLayer(parameters, INPUT, context)
+        if alb is not None and dem is not None and (
+                alb.width() != dem.width() or alb.height() != dem.height()
+                or not alb.extent().toRectF() == dem.extent().toRectF()):
+            return False, (f"{ALBEDO_RASTER}: the albedo raster is {alb.width()} x {alb.height()} "
+                           f"cells, the DEM {dem.width()} x {dem.height()}; they must share one "
+                           "grid. Resample it onto the DEM (Raster > Align rasters).")
+        for name in (OUTPUT, SKY_VIEW, HORIZONS):
+            ok, msg = common.check_output_path(self, parameters, context, name)
+            if not ok:
+                return ok, msg
+        return super().checkParameterValues(parameters, context)
+
+    def processAlgorithm(self, parameters, context, feedback):  # noqa: N802
+        clock = Stopwatch()
+        K = common.require_kernels()
+        common.configure_threads(context, feedback)
+        src = DemSource(self, parameters, context, feedback)
+        n_sectors = self.parameterAsInt(parameters, SECTORS, context)
+        sector_value = self.parameterAsEnum(parameters, SECTOR_VALUE, context)
+        radius_param = self.parameterAsDouble(parameters, RADIUS, context)
+        tolerance = self.parameterAsDouble(parameters, TOLERANCE, context)
+        tile_size = self.parameterAsInt(parameters, TILE_SIZE, context)
+        albedo = self.parameterAsDouble(parameters, ALBEDO, context)
+        interreflection = self.parameterAsBoolean(parameters, INTERREFLECTION, context)
+        alb_layer = self.parameterAsRasterLayer(parameters, ALBEDO_RASTER, context)
+        if radius_param < 0 or not math.isfinite(radius_param):
+            raise fail(RADIUS, f"{radius_param} m is negative", "Give 0 (automatic) or metres.")
+
+        common.announce_compile(feedback, K)
+        g = src.geometry
+        extent = math.hypot(src.cols * float(g.dx_rows.max()), src.rows * g.dy)
+        lo, hi, steep = read_scene_statistics(src, feedback)
+        if not math.isfinite(lo):
+            raise fail(INPUT, "the band holds no valid height (all nodata)",
+                       "Choose another band or fix the raster's nodata value.")
+        if radius_param > 0:
+            radius, how = radius_param, "as given"
+        else:
+            radius = automatic_radius(hi - lo, steep, tolerance)
+            how = (f"automatic: relief {hi - lo:.1f} m, steepest facet "
+                   f"{math.degrees(steep):.1f} deg, tolerance {tolerance:g}")
+        unlimited = radius >= extent or radius == 0
+        curvature = curvature_matters(min(radius, extent) if radius > 0 else extent)
+        feedback.pushInfo(
+            f"Search radius: {'whole raster' if unlimited else f'{radius:.0f} m'} "
+            f"({how}); {n_sectors} sectors, {SECTOR_VALUES[sector_value].lower()}; "
+            f"earth curvature {'on' if curvature else 'off'}.")
+
+        if unlimited:
+            tiles = plan_tiles(src.rows, src.cols, 0, 0, 0)
+            sweep_radius = 0.0
+        else:
+            hr, hc = halo_cells(radius, float(g.dx_rows.min()), g.dy)
+            tiles = plan_tiles(src.rows, src.cols, tile_size, hr, hc)
+            sweep_radius = radius
+        biggest = max(t.read_shape[0] * t.read_shape[1] for t in tiles)
+        if biggest * BYTES_PER_CELL > MEMORY_LIMIT:
+            raise fail(RADIUS, f"searching {radius:.0f} m needs tiles of {biggest:,} cells "
+                       f"(~{biggest * BYTES_PER_CELL / 1e9:.0f} GB)",
+                       "Give a smaller search radius in metres, or a larger tolerance.")
+        feedback.pushInfo(f"{len(tiles)} tile(s) of at most {biggest:,} cells (halo included).")
+
+        out_path = self.parameterAsOutputLayer(parameters, OUTPUT, context)
+        sv_path = self.parameterAsOutputLayer(parameters, SKY_VIEW, context)
+        hz_path = self.parameterAsOutputLayer(parameters, HORIZONS, context)
+        options = self.parameterAsString(parameters, CREATION_OPTIONS, context)
+        out = OutputRaster(out_path, src, 1, options, context, ["diffuse sky shade V"])
+        sv_out = OutputRaster(sv_path, src, 1, options, context, ["sky-view factor"]) if sv_path else None
+        hz_out = None
+        if hz_path:
+            az = [(i + 0.5) * 360.0 / n_sectors for i in range(n_sectors)]
+            hz_out = OutputRaster(hz_path, src, n_sectors, options, context,
+                                  [f"horizon at azimuth {a:.2f} deg" for a in az])
+        alb_band = None
+        if alb_layer is not None:
+            from osgeo import gdal
+            alb_ds = gdal.Open(alb_layer.source().split("|")[0])
+            alb_band = alb_ds.GetRasterBand(1)
+
+        total = len(tiles) * n_sectors
+        done = [0]
+
+        def progress(i, n):
+            done[0] += 1
+            feedback.setProgress(100.0 * done[0] / total)
+            return feedback.isCanceled()
+
+        try:
+            for ti, t in enumerate(tiles):
+                z = src.read(t.r0, t.r1, t.c0, t.c1)
+                core = t.core
+                sink = None
+                if hz_out is not None:
+                    def sink(i, H, core=core, t=t):
+                        hz_out.write(i + 1, horizon_degrees(H[core]), t.wr0, t.wc0)
+                V, SVF = sky_radiance(z, g.rows(t.r0, t.r1), n_sectors, sector_value,
+                                      sweep_radius, curvature, (t.r0, t.c0),
+                                      (src.rows, src.cols), sink, progress)
+                V = V[core]
+                if alb_band is not None:
+                    rho = alb_band.ReadAsArray(t.wc0, t.wr0, t.wc1 - t.wc0,
+                                               t.wr1 - t.wr0).astype(np.float64)
+                    rho = np.clip(rho, 0.0, 1.0)
+                else:
+                    rho = albedo
+                out.write(1, apply_albedo(V, rho, interreflection), t.wr0, t.wc0)
+                if sv_out is not None:
+                    sv_out.write(1, SVF[core], t.wr0, t.wc0)
+                if feedback.isCanceled():
+                    break
+        except InterruptedError:
+            pass
+        finally:
+            for o in (out, sv_out, hz_out):
+                if o is not None:
+                    o.close()
+        if feedback.isCanceled():
+            raise QgsProcessingException("Cancelled: the output is incomplete and was not loaded.")
+        write_qml_sidecar(out_path)
+        style_output(context, out_path, "Diffuse sky shade (horizon)")
+        feedback.pushInfo(f"Done in {clock}: {src.cols} x {src.rows} cells, {n_sectors} sectors.")
+        results = {OUTPUT: out_path}
+        results[SKY_VIEW] = sv_path if sv_path else None
+        results[HORIZONS] = hz_path if hz_path else None
+        return results

@@ -1,0 +1,19 @@
+"""Albedo and interreflection (model.md section 2, paper section 2)."""
+import numpy as np
+
+
+def apply_albedo(V, albedo=1.0, interreflection=False):
+    """L_out / L for sky radiance V.
+
+    Direct primary illumination (paper eq. 1): ``rho V``.  With Stewart &
+    Langer's (1997) interreflection, terrain seen from a cell is as bright as
+    the cell itself, which closes to ``rho V / (1 - rho (1 - V))``.
+    ``albedo`` is a constant or an array of V's shape, in [0, 1].
+    """
+    rho = np.asarray(albedo, dtype=np.float64)
+    if not interreflection:
+        return rho * V
+    with np.errstate(divide="ignore", invalid="ignore"):
+        denom = 1.0 - rho * (1.0 - V)
+        out = np.where(denom > 0, rho * V / np.where(denom > 0, denom, 1.0), 1.0)
+    return out
