@@ -18,63 +18,112 @@ from numba import njit, prange
 HALF_PI = 0.5 * math.pi
 
 
+@njit(cache=True, nogil=True, inline="always")
+def _column_height(A, r, c):
+    """Height where a line crosses column c at fractional row r (NaN outside)."""
+    N = A.shape[0]
+    if r < -1e-9 or r > N - 1 + 1e-9:
+        return np.nan
+    r0 = int(math.floor(r + 1e-9))
+    w = r - r0
+    if r0 >= N - 1 or w < 1e-9:
+        return A[min(max(r0, 0), N - 1), c]
+    if r0 < 0:
+        r0 = 0
+    za = A[r0, c]
+    zb = A[r0 + 1, c]
+    if math.isnan(za):
+        return zb
+    if math.isnan(zb):
+        return za
+    return za + w * (zb - za)
+
+
 @njit(cache=True, nogil=True)
-def _line_samples(A, k, phase, s, mj_row, mj_col, mn_row, mn_col, zs, ts, inv_re):
-    """Fill heights (curvature-reduced, model.md 5) and along-line distances of one line."""
+def _line_samples(A, k, phase, s, mj_row, mj_col, mn_row, mn_col, inv_re, pos, ts, zs, col):
+    """Samples of line k: where it crosses every column and every row grid line.
+
+    On grid lines the bilinear surface is linear, so these samples and the
+    straight segments between them carry every corner of the surface the line
+    passes (a wall top between two column crossings is not missed).  Heights
+    are reduced by the earth-curvature drop t^2 / 2R (model.md 5, exact with
+    the constant t_x / R added at query time).  Returns the sample count.
+    """
     N, M = A.shape
     t = 0.0
-    for c in range(M):
+    n = 0
+    # only the columns where the line is inside the grid: 0 <= k + phase + s c <= N - 1
+    c_lo = 0
+    c_hi = M - 1
+    if s > 0.0:
+        c_lo = max(0, int(math.ceil((-k - phase - 1e-9) / s)))
+        c_hi = min(M - 1, int(math.floor((N - 1 - k - phase + 1e-9) / s)))
+    elif k + phase < -1e-9 or k + phase > N - 1 + 1e-9:
+        return 0
+    for c in range(c_lo, c_hi + 1):
         r = k + phase + s * c
         ri = int(math.floor(r + 0.5))
         if ri < 0:
             ri = 0
         elif ri > N - 1:
             ri = N - 1
-        z = np.nan
-        if r >= -1e-9 and r <= N - 1 + 1e-9:
-            r0 = int(math.floor(r + 1e-9))
-            w = r - r0
-            if r0 >= N - 1 or w < 1e-9:
-                r0 = min(max(r0, 0), N - 1)
-                z = A[r0, c]
-            else:
-                if r0 < 0:
-                    r0 = 0
-                za = A[r0, c]
-                zb = A[r0 + 1, c]
-                if math.isnan(za):
-                    z = zb
-                elif math.isnan(zb):
-                    z = za
-                else:
-                    z = za + w * (zb - za)
-        ts[c] = t
-        zs[c] = z - 0.5 * t * t * inv_re
+        z = _column_height(A, r, c)
+        pos[n] = c
+        ts[n] = t
+        zs[n] = z - 0.5 * t * t * inv_re
+        col[n] = c
+        n += 1
         a = mj_row[ri] * mj_col[c]
         b = s * mn_row[ri] * mn_col[c]
-        t += math.sqrt(a * a + b * b)
+        h = math.sqrt(a * a + b * b)
+        if c + 1 <= c_hi and s > 0.0:
+            # the row grid line crossed between columns c and c + 1, if any
+            rn = r + s
+            ri1 = int(math.floor(rn - 1e-9))
+            if ri1 > int(math.floor(r + 1e-9)) and ri1 >= 0 and ri1 <= N - 1:
+                f = (ri1 - r) / s
+                if f > 1e-9 and f < 1.0 - 1e-9:
+                    za = A[ri1, c]
+                    zb = A[ri1, c + 1]
+                    if math.isnan(za):
+                        ze = zb
+                    elif math.isnan(zb):
+                        ze = za
+                    else:
+                        ze = za + f * (zb - za)
+                    te = t + f * h
+                    pos[n] = c + f
+                    ts[n] = te
+                    zs[n] = ze - 0.5 * te * te * inv_re
+                    col[n] = -1
+                    n += 1
+        t += h
+    return n
 
 
 @njit(cache=True, nogil=True)
-def _sweep_one_line(zs, ts, M, W, c0, inv_re, out, hull_t, hull_u):
-    """Horizon tangent at every sample of one line, looking towards +c.
+def _sweep_one_line(n, pos, zs, ts, col, W, c0, inv_re, out, hull_t, hull_u):
+    """Horizon tangent at every column sample of one line, looking towards +c.
 
     Backward pass: upper convex hull of the samples ahead (Dozier et al. 1981);
     the top of the hull after popping is the tangent point.  With a window of
-    W samples the hull is restarted at block boundaries (blocks of W samples,
-    aligned on global columns so that tiles agree) and the remaining part of
-    the window, a prefix of the next block, is answered by a forward hull and
-    a binary-searched tangent.  Earth curvature enters as the constant t_x/R.
+    W columns the hull is restarted at block boundaries (blocks of W columns,
+    aligned on global columns so that tiles agree) and the rest of the window,
+    a prefix of the next block, is answered by a forward hull and a
+    binary-searched tangent.  Earth curvature enters as the constant t_x/R.
     """
+    out[:] = np.nan
     top = 0
-    for c in range(M - 1, -1, -1):
-        if W > 0 and c < M - 1 and (c + 1 + c0) // W != (c + c0) // W:
+    for j in range(n - 1, -1, -1):
+        if W > 0 and j < n - 1 and int(math.floor(pos[j + 1] + c0)) // W != int(math.floor(pos[j] + c0)) // W:
             top = 0
-        ux = zs[c]
+        ux = zs[j]
+        cj = col[j]
         if math.isnan(ux):
-            out[c] = np.nan
+            if cj >= 0:
+                out[cj] = np.nan
             continue
-        tx = ts[c]
+        tx = ts[j]
         while top >= 2:
             t1 = hull_t[top - 1]
             u1 = hull_u[top - 1]
@@ -84,49 +133,54 @@ def _sweep_one_line(zs, ts, M, W, c0, inv_re, out, hull_t, hull_u):
                 top -= 1
             else:
                 break
-        if top >= 1:
-            out[c] = (hull_u[top - 1] - ux) / (hull_t[top - 1] - tx) + tx * inv_re
-        else:
-            out[c] = -np.inf
+        if cj >= 0:
+            if top >= 1:
+                out[cj] = (hull_u[top - 1] - ux) / (hull_t[top - 1] - tx) + tx * inv_re
+            else:
+                out[cj] = -np.inf
         hull_t[top] = tx
         hull_u[top] = ux
         top += 1
     if W <= 0:
         return
-    # forward hull over the prefix of the next block, [next_start, c + W]
-    n = 0
+    # forward hull over the prefix of the next block: pos in [next_start, c + W]
+    m = 0
     block = -1
     j = 0
-    for c in range(M):
-        b = (c + c0) // W
+    for i in range(n):
+        cj = col[i]
+        if cj < 0:
+            continue
+        b = (cj + c0) // W
         if b != block:
             block = b
-            n = 0
-            j = (b + 1) * W - c0
-        jend = min(c + W, M - 1)
-        while j <= jend:
+            m = 0
+            start = (b + 1) * W - c0
+            while j < n and pos[j] < start:
+                j += 1
+        while j < n and pos[j] <= cj + W + 1e-9:
             uj = zs[j]
             if not math.isnan(uj):
                 tj = ts[j]
-                while n >= 2:
-                    ta = hull_t[n - 2]
-                    ua = hull_u[n - 2]
-                    tb = hull_t[n - 1]
-                    ub = hull_u[n - 1]
+                while m >= 2:
+                    ta = hull_t[m - 2]
+                    ua = hull_u[m - 2]
+                    tb = hull_t[m - 1]
+                    ub = hull_u[m - 1]
                     if (ub - ua) * (tj - ta) <= (uj - ua) * (tb - ta):
-                        n -= 1
+                        m -= 1
                     else:
                         break
-                hull_t[n] = tj
-                hull_u[n] = uj
-                n += 1
+                hull_t[m] = tj
+                hull_u[m] = uj
+                m += 1
             j += 1
-        ux = zs[c]
-        if n == 0 or math.isnan(ux):
+        ux = zs[i]
+        if m == 0 or math.isnan(ux):
             continue
-        tx = ts[c]
+        tx = ts[i]
         lo = 0
-        hi = n - 1
+        hi = m - 1
         while lo < hi:
             mid = (lo + hi) // 2
             if (hull_u[mid + 1] - ux) * (hull_t[mid] - tx) > (hull_u[mid] - ux) * (hull_t[mid + 1] - tx):
@@ -134,43 +188,60 @@ def _sweep_one_line(zs, ts, M, W, c0, inv_re, out, hull_t, hull_u):
             else:
                 hi = mid
         g = (hull_u[lo] - ux) / (hull_t[lo] - tx) + tx * inv_re
-        if g > out[c]:
-            out[c] = g
-
-
-@njit(cache=True, parallel=True)
-def sweep_lines(A, phase, s, mj_row, mj_col, mn_row, mn_col, W, c0, inv_re, kmin, Hl, nchunk):
-    """Horizon tangents of every sweep line: Hl[k - kmin, c]."""
-    N, M = A.shape
-    nlines = Hl.shape[0]
-    for ch in prange(nchunk):
-        zs = np.empty(M)
-        ts = np.empty(M)
-        hull_t = np.empty(M)
-        hull_u = np.empty(M)
-        for li in range(ch, nlines, nchunk):
-            k = kmin + li
-            # columns where line k is inside the grid; elsewhere NaN
-            _line_samples(A, k, phase, s, mj_row, mj_col, mn_row, mn_col, zs, ts, inv_re)
-            _sweep_one_line(zs, ts, M, W, c0, inv_re, Hl[li], hull_t, hull_u)
+        if g > out[cj]:
+            out[cj] = g
 
 
 @njit(cache=True, nogil=True, inline="always")
-def _cell_tan(Hl, r, c, phase, s, kmin):
-    """Horizon tangent at cell (r, c): linear between the two bracketing lines."""
-    u = r - phase - s * c
-    k = int(math.floor(u + 1e-9))
-    w = u - k
-    h0 = Hl[k - kmin, c]
+def _between_lines(h0, h1, w):
+    """Horizon tangent of a cell a fraction w of the way from line k to line k+1.
+
+    Positive horizons interpolate harmonically: a horizon edge at height H and
+    lateral distance L has tan = H sin(a) / L, linear in 1/tan, so an edge
+    parallel to the sweep is exact; elsewhere linearly.  A line that has no
+    sample (NaN) or sees nothing ahead (-inf) defers to the other.
+    """
     if w < 1e-9:
         return h0
-    h1 = Hl[k + 1 - kmin, c]
-    # a line that sees no terrain ahead (-inf) or has no sample (NaN) defers to the other
     if math.isnan(h0) or (h0 == -np.inf and not math.isnan(h1)):
         return h1
     if math.isnan(h1) or h1 == -np.inf:
         return h0
+    if h0 > 0.0 and h1 > 0.0:
+        return 1.0 / ((1.0 - w) / h0 + w / h1)
     return h0 + w * (h1 - h0)
+
+
+# atan(y)/y as a polynomial in y^2 on |y| <= tan(pi/8): a Chebyshev fit of
+# ours, max error 3.2e-13 after range reduction; libm's atan is a third of the
+# per-cell cost of the sweep.
+_A0 = 0.9999999999997082
+_A1 = -0.33333333293032497
+_A2 = 0.1999999429871496
+_A3 = -0.14285425581104005
+_A4 = 0.11104060478706608
+_A5 = -0.08997441024614795
+_A6 = 0.06994075356197298
+_A7 = -0.0379753692697251
+_TAN_PI_8 = 0.41421356237309503
+
+
+@njit(cache=True, nogil=True, inline="always")
+def _atan_pos(x):
+    """atan(x) for x >= 0 to 3.2e-13."""
+    base = 0.0
+    if x > 1.0:
+        x = 1.0 / x
+        flip = True
+    else:
+        flip = False
+    if x > _TAN_PI_8:
+        x = (x - 1.0) / (x + 1.0)
+        base = 0.25 * math.pi
+    u = x * x
+    a = x * (_A0 + u * (_A1 + u * (_A2 + u * (_A3 + u * (_A4 + u * (_A5 + u * (_A6 + u * _A7)))))))
+    a += base
+    return HALF_PI - a if flip else a
 
 
 @njit(cache=True, nogil=True, inline="always")
@@ -188,7 +259,7 @@ def _sector_term(h, p, q, sin_phi, cos_phi):
         t = g
     cosd = 1.0 / math.sqrt(1.0 + p * p + q * q)
     c2 = 1.0 / (1.0 + t * t)
-    return cosd * c2 - g * cosd * (HALF_PI - math.atan(t) - t * c2)
+    return cosd * c2 - g * cosd * (HALF_PI - _atan_pos(t) - t * c2)
 
 
 @njit(cache=True, nogil=True, inline="always")
@@ -199,38 +270,64 @@ def _sin_horizon(h):
 
 
 @njit(cache=True, parallel=True)
-def accumulate_radiance(Hl, phase, s, kmin, P, Q, sin_phi, cos_phi, weight, V, SV):
-    """V += weight * sector term; SV += weight * sin(max(Theta, 0)) at valid cells."""
-    N, M = P.shape
-    for r in prange(N):
-        for c in range(M):
-            p = P[r, c]
-            if math.isnan(p):
-                continue
-            h = _cell_tan(Hl, r, c, phase, s, kmin)
-            V[r, c] += weight * _sector_term(h, P[r, c], Q[r, c], sin_phi, cos_phi)
-            SV[r, c] += weight * _sin_horizon(h)
+def sweep(A, phase, s, mj_row, mj_col, mn_row, mn_col, W, c0, inv_re, kmin, nlines,
+          P, Q, sin_phi, cos_phi, weight, V, SV, mode, nchunk):
+    """One azimuth over the whole (oriented) tile.
 
-
-@njit(cache=True, parallel=True)
-def cell_horizons(Hl, phase, s, kmin, valid, mode, out):
-    """Write cell horizons: mode 0 tangent, 1 add angle (radians), 2 max tangent."""
-    N, M = valid.shape
-    for r in prange(N):
-        for c in range(M):
-            if not valid[r, c]:
-                continue
-            h = _cell_tan(Hl, r, c, phase, s, kmin)
-            if mode == 0:
-                out[r, c] = h
-            elif mode == 1:
-                if math.isnan(h) or h == -np.inf:
-                    out[r, c] += -HALF_PI
+    Lines k = kmin .. kmin + nlines - 1 are swept in contiguous runs, one run
+    per chunk; each pair of neighbouring lines then serves the cells between
+    them (one per column), so no per-line buffer outlives two lines.
+    mode 0: V += weight * sector term, SV += weight * sin(max(Theta, 0)).
+    mode 1: V[r, c] = horizon tangent (SV unused).
+    Cells with NaN in P are skipped (nodata).
+    """
+    N, M = A.shape
+    per = (nlines - 1 + nchunk - 1) // nchunk
+    for ch in prange(nchunk):
+        lo = ch * per
+        hi = min(lo + per, nlines - 1)
+        if lo >= hi:
+            continue
+        pos = np.empty(2 * M)
+        ts = np.empty(2 * M)
+        zs = np.empty(2 * M)
+        col = np.empty(2 * M, dtype=np.int64)
+        hull_t = np.empty(2 * M)
+        hull_u = np.empty(2 * M)
+        prev = np.empty(M)
+        cur = np.empty(M)
+        n = _line_samples(A, kmin + lo, phase, s, mj_row, mj_col, mn_row, mn_col, inv_re,
+                          pos, ts, zs, col)
+        _sweep_one_line(n, pos, zs, ts, col, W, c0, inv_re, cur, hull_t, hull_u)
+        for li in range(lo, hi):
+            prev, cur = cur, prev
+            k = kmin + li
+            n = _line_samples(A, k + 1, phase, s, mj_row, mj_col, mn_row, mn_col, inv_re,
+                              pos, ts, zs, col)
+            _sweep_one_line(n, pos, zs, ts, col, W, c0, inv_re, cur, hull_t, hull_u)
+            c_lo = 0
+            c_hi = M - 1
+            if s > 0.0:
+                # cells with 0 <= ceil(k + phase + s c) <= N - 1
+                c_lo = max(0, int(math.floor((-1.0 - k - phase) / s)))
+                c_hi = min(M - 1, int(math.ceil((N - 1 - k - phase) / s)))
+            for c in range(c_lo, c_hi + 1):
+                base = k + phase + s * c
+                r = int(math.ceil(base - 1e-9))
+                if r < 0 or r >= N:
+                    continue
+                p = P[r, c]
+                if math.isnan(p):
+                    continue
+                w = r - base
+                if w < 0.0:
+                    w = 0.0
+                h = _between_lines(prev[c], cur[c], w)
+                if mode == 0:
+                    V[r, c] += weight * _sector_term(h, p, Q[r, c], sin_phi, cos_phi)
+                    SV[r, c] += weight * _sin_horizon(h)
                 else:
-                    out[r, c] += math.atan(h)
-            else:
-                if h > out[r, c] or math.isnan(out[r, c]):
-                    out[r, c] = h
+                    V[r, c] = h
 
 
 @njit(cache=True, parallel=True)
@@ -284,18 +381,6 @@ def horn_gradient(Z, dx_rows, dy, P, Q):
             z9 = _neighbour(Z, r + 1, c + 1, z0)
             P[r, c] = ((z3 + 2.0 * z6 + z9) - (z1 + 2.0 * z4 + z7)) / (8.0 * dx_rows[r])
             Q[r, c] = ((z1 + 2.0 * z2 + z3) - (z7 + 2.0 * z8 + z9)) / (8.0 * dy)
-
-
-@njit(cache=True, parallel=True)
-def tan_to_degrees(H, valid, nodata, out):
-    N, M = H.shape
-    for r in prange(N):
-        for c in range(M):
-            h = H[r, c]
-            if not valid[r, c] or math.isnan(h) or h == -np.inf:
-                out[r, c] = nodata
-            else:
-                out[r, c] = math.degrees(math.atan(h))
 
 
 @njit(cache=True, parallel=True)

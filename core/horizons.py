@@ -113,23 +113,25 @@ class HorizonSweep:
             view = view[::-1, :]
         return view
 
-    def _lines(self, phi):
-        """Sweep every line of azimuth phi: returns (orientation, phase, kmin, Hl)."""
+    def _sweep(self, phi, mode, weight=0.0):
+        """Run the fused sweep kernel for azimuth phi.
+
+        mode 0 adds ``weight`` x the sector radiance to the accumulators;
+        mode 1 returns the horizon tangent raster (original orientation).
+        """
         g = self.geometry
         o = _Orientation(phi, g.dx_ref, g.dy)
         A = np.ascontiguousarray(self._oriented_copy("z", o))
         N, M = A.shape
         GN, GM = self.shape
         r0, c0 = self.origin
-        n0, m0 = self.z.shape
         if o.transpose:
             GN, GM, r0, c0 = GM, GN, c0, r0
         c0o = GM - (c0 + M) if o.flip_c else c0
-        r0o = GN - (r0 + N) if o.flip_r else r0
-        # global lines row = k + s*col  ->  local row = k' + phase + s*col
+        # global lines row = k + s*col  ->  local row = k' + phase + s*col; the
+        # integer part of the offset only renumbers lines
         sc = o.s * c0o
         phase = sc - math.floor(sc)
-        del r0o  # the integer part of the line offset only renumbers lines
         kmin = int(math.floor(-phase - o.s * (M - 1))) - 1
         nlines = N + 1 - kmin
         dx_rows = np.ascontiguousarray(g.dx_rows, dtype=np.float64)
@@ -148,11 +150,18 @@ class HorizonSweep:
         W = 0
         if self.radius > 0:
             W = max(1, int(math.floor(self.radius / h_ref + 1e-9)))
-        Hl = np.empty((nlines, M))
+        P = self._oriented_copy("P", o)
+        Q = self._oriented_copy("Q", o)
+        if mode == 0:
+            V = self._accumulator("V", o)
+            SV = self._accumulator("SV", o)
+        else:
+            V = SV = np.full((N, M), np.nan)
         with KERNEL_LOCK:
-            self.K.sweep_lines(A, phase, o.s, mj_row, mj_col, mn_row, mn_col,
-                               W, c0o, self.inv_re, kmin, Hl, min(nlines, _chunks()))
-        return o, phase, kmin, Hl
+            self.K.sweep(A, phase, o.s, mj_row, mj_col, mn_row, mn_col, W, c0o, self.inv_re,
+                         kmin, nlines, P, Q, math.sin(phi), math.cos(phi), weight, V, SV,
+                         mode, max(1, min(nlines - 1, _chunks())))
+        return None if mode == 0 else self._unorient(V, o)
 
     def _accumulator(self, name, o):
         """Oriented, writable view of a float64 accumulator (zeros at first use)."""
@@ -182,12 +191,7 @@ class HorizonSweep:
 
         -inf where no terrain is known ahead (raster edge), NaN at nodata cells.
         """
-        o, phase, kmin, Hl = self._lines(phi)
-        valid = np.ascontiguousarray(o.view(self.valid))
-        out = np.full(valid.shape, np.nan)
-        with KERNEL_LOCK:
-            self.K.cell_horizons(Hl, phase, o.s, kmin, valid, 0, out)
-        return self._unorient(out, o)
+        return self._sweep(phi, 1)
 
     @staticmethod
     def _unorient(a, o):
@@ -209,14 +213,7 @@ class HorizonSweep:
         anyway (sub-ray modes), else None.
         """
         if sector_value == SECTOR_CENTRE:
-            o, phase, kmin, Hl = self._lines(phi)
-            V = self._accumulator("V", o)
-            SV = self._accumulator("SV", o)
-            P = self._oriented_copy("P", o)
-            Q = self._oriented_copy("Q", o)
-            with KERNEL_LOCK:
-                self.K.accumulate_radiance(Hl, phase, o.s, kmin, P, Q, math.sin(phi),
-                                           math.cos(phi), weight, V, SV)
+            self._sweep(phi, 0, weight)
             return None
         H = self.sector_horizon_tan(phi, n_sectors, sector_value)
         self.add_radiance_from_tan(H, phi, weight)
