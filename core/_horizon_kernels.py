@@ -345,13 +345,32 @@ def radiance_from_tan(H, P, Q, sin_phi, cos_phi, weight, V, SV):
 
 
 @njit(cache=True, nogil=True, inline="always")
-def _neighbour(Z, r, c, z0):
+def _known(Z, r, c):
     N, M = Z.shape
     if r < 0 or r >= N or c < 0 or c >= M:
-        return z0
-    v = Z[r, c]
+        return np.nan
+    return Z[r, c]
+
+
+@njit(cache=True, nogil=True, inline="always")
+def _edge_neighbour(Z, r, c, dr, dc, z0):
+    """N/S/E/W neighbour; if unknown, extrapolated through the cell from the
+    opposite side (planes stay exact at edges), else the centre height."""
+    v = _known(Z, r + dr, c + dc)
     if math.isnan(v):
-        return z0
+        o = _known(Z, r - dr, c - dc)
+        v = z0 if math.isnan(o) else 2.0 * z0 - o
+    return v
+
+
+@njit(cache=True, nogil=True, inline="always")
+def _corner_neighbour(Z, r, c, dr, dc, z0, zr, zc):
+    """Diagonal neighbour; if unknown, from the opposite corner, else the
+    parallelogram of the two edge neighbours zr (dr, 0) and zc (0, dc)."""
+    v = _known(Z, r + dr, c + dc)
+    if math.isnan(v):
+        o = _known(Z, r - dr, c - dc)
+        v = zr + zc - z0 if math.isnan(o) else 2.0 * z0 - o
     return v
 
 
@@ -359,9 +378,9 @@ def _neighbour(Z, r, c, z0):
 def horn_gradient(Z, dx_rows, dy, P, Q):
     """Horn's 3x3 gradient (GDAL hillshade's default): p = dz/deast, q = dz/dnorth.
 
-    Unknown neighbours (NaN, or beyond the array) take the centre height, so
-    edges and nodata borders get one-sided slopes instead of NaN spreading.
-    Cells that are themselves NaN get NaN.
+    Unknown neighbours (nodata, or beyond the array) are extrapolated from the
+    known ones, so a plane stays exact up to the edges and nodata borders,
+    and NaN never spreads.  NaN cells get NaN.
     """
     N, M = Z.shape
     for r in prange(N):
@@ -371,14 +390,14 @@ def horn_gradient(Z, dx_rows, dy, P, Q):
                 P[r, c] = np.nan
                 Q[r, c] = np.nan
                 continue
-            z1 = _neighbour(Z, r - 1, c - 1, z0)
-            z2 = _neighbour(Z, r - 1, c, z0)
-            z3 = _neighbour(Z, r - 1, c + 1, z0)
-            z4 = _neighbour(Z, r, c - 1, z0)
-            z6 = _neighbour(Z, r, c + 1, z0)
-            z7 = _neighbour(Z, r + 1, c - 1, z0)
-            z8 = _neighbour(Z, r + 1, c, z0)
-            z9 = _neighbour(Z, r + 1, c + 1, z0)
+            z2 = _edge_neighbour(Z, r, c, -1, 0, z0)
+            z8 = _edge_neighbour(Z, r, c, 1, 0, z0)
+            z4 = _edge_neighbour(Z, r, c, 0, -1, z0)
+            z6 = _edge_neighbour(Z, r, c, 0, 1, z0)
+            z1 = _corner_neighbour(Z, r, c, -1, -1, z0, z2, z4)
+            z3 = _corner_neighbour(Z, r, c, -1, 1, z0, z2, z6)
+            z7 = _corner_neighbour(Z, r, c, 1, -1, z0, z8, z4)
+            z9 = _corner_neighbour(Z, r, c, 1, 1, z0, z8, z6)
             P[r, c] = ((z3 + 2.0 * z6 + z9) - (z1 + 2.0 * z4 + z7)) / (8.0 * dx_rows[r])
             Q[r, c] = ((z1 + 2.0 * z2 + z3) - (z7 + 2.0 * z8 + z9)) / (8.0 * dy)
 

@@ -1,0 +1,191 @@
+"""Unit tests of the horizon core (no QGIS): exactness of the sweep, windows, tiles."""
+import math
+
+import numpy as np
+import pytest
+
+import _pkg  # noqa: F401  (registers the checkout as package 'skyshade')
+from skyshade.core.geometry import (
+    EARTH_RADIUS, GridGeometry, automatic_radius, curvature_matters, horizon_tolerance_angle)
+from skyshade.core.horizons import (
+    SECTOR_CENTRE, SECTOR_MAX, SECTOR_MEAN, HorizonSweep, sector_azimuths, sky_radiance)
+from skyshade.core.radiance import apply_albedo
+from skyshade.core.tiling import halo_cells, plan_tiles
+
+
+def fractal(n, m, seed=0, relief=1000.0, beta=2.2):
+    rng = np.random.default_rng(seed)
+    k = np.fft.fftfreq(n)[:, None] ** 2 + np.fft.fftfreq(m)[None, :] ** 2
+    k[0, 0] = 1
+    f = rng.normal(size=(n, m)) + 1j * rng.normal(size=(n, m))
+    z = np.real(np.fft.ifft2(f / k ** (beta / 2)))
+    return (z - z.min()) / (z.max() - z.min()) * relief
+
+
+def brute_axis_horizon(z, dx, window, east=True):
+    """max_j (z[c+j]-z[c]) / (j dx) along rows, j = 1..window (-inf if none)."""
+    N, M = z.shape
+    ref = np.full((N, M), -np.inf)
+    for j in range(1, min(window, M - 1) + 1):
+        cand = np.full((N, M), -np.inf)
+        if east:
+            cand[:, :M - j] = (z[:, j:] - z[:, :M - j]) / (j * dx)
+        else:
+            cand[:, j:] = (z[:, :M - j] - z[:, j:]) / (j * dx)
+        ref = np.maximum(ref, cand)
+    return ref
+
+
+def test_open_plain_is_one():
+    z = np.full((40, 50), 123.0)
+    V, SVF = sky_radiance(z, GridGeometry.projected(40, 5, 5), 16)
+    assert np.allclose(V, 1.0, atol=1e-12)
+    assert np.allclose(SVF, 1.0, atol=1e-12)
+
+
+@pytest.mark.parametrize("azimuth", [0.0, 17.0, 45.0, 90.0, 135.0, 200.0, 290.0])
+@pytest.mark.parametrize("cells", [(10.0, 10.0), (10.0, 25.0)])
+def test_tilted_plane_exact_everywhere(azimuth, cells):
+    dx, dy = cells
+    n, m = 41, 53
+    delta = math.radians(35)
+    a = math.radians(azimuth)
+    yy, xx = np.mgrid[0:n, 0:m]
+    z = math.tan(delta) * (xx * dx * math.sin(a) - yy * dy * math.cos(a))
+    V, _ = sky_radiance(z, GridGeometry.projected(n, dx, dy), 32)
+    err = np.abs(V - (1 + math.cos(delta)) / 2).max()
+    assert err < 1e-9, err
+
+
+@pytest.mark.parametrize("radius", [10.0, 55.0, 100.0, 2000.0])
+def test_window_equals_brute_force(radius):
+    rng = np.random.default_rng(1)
+    z = rng.normal(size=(20, 240)).cumsum(1) * 5
+    sweep = HorizonSweep(z, GridGeometry.projected(20, 10, 10), radius=radius)
+    window = int(radius / 10)
+    for east, phi in ((True, math.pi / 2), (False, 3 * math.pi / 2)):
+        h = sweep.horizon_tan(phi)
+        ref = brute_axis_horizon(z, 10.0, window, east)
+        assert np.array_equal(np.isfinite(h), np.isfinite(ref))
+        fin = np.isfinite(ref)
+        assert np.abs(h[fin] - ref[fin]).max() < 1e-12
+
+
+@pytest.mark.parametrize("geographic", [False, True])
+def test_tiled_equals_untiled(geographic):
+    n, m = 150, 190
+    z = fractal(n, m, seed=3)
+    z[40:47, 60:80] = np.nan
+    g = (GridGeometry.geographic(n, 46.0, 0.001, 0.0008) if geographic
+         else GridGeometry.projected(n, 30, 20))
+    radius = 700.0
+    V0, S0 = sky_radiance(z, g, 16, radius=radius, curvature=True)
+    hr, hc = halo_cells(radius, g.dx_rows.min(), g.dy)
+    tiles = plan_tiles(n, m, 48, hr, hc)
+    assert len(tiles) > 4
+    V1 = np.full_like(V0, -1.0)
+    for t in tiles:
+        V, _ = sky_radiance(z[t.r0:t.r1, t.c0:t.c1], g.rows(t.r0, t.r1), 16, radius=radius,
+                            curvature=True, origin=(t.r0, t.c0), shape=(n, m))
+        V1[t.wr0:t.wr1, t.wc0:t.wc1] = V[t.core]
+    both = np.isfinite(V0)
+    assert np.array_equal(both, np.isfinite(V1))
+    assert np.abs(V0[both] - V1[both]).max() < 1e-6
+
+
+def test_nodata_stays_nodata_and_is_bridged():
+    z = np.zeros((30, 60))
+    z[:, 40:] = 50.0  # a wall to the east
+    ref, _ = sky_radiance(z, GridGeometry.projected(30, 1, 1), 32)
+    holed = z.copy()
+    holed[10:20, 30:35] = np.nan  # a hole on flat ground between cell and wall
+    V, _ = sky_radiance(holed, GridGeometry.projected(30, 1, 1), 32)
+    assert np.isnan(V[10:20, 30:35]).all()
+    assert np.isfinite(V[~np.isnan(holed)]).all()
+    # the wall is still seen across the hole: flat ground there is unchanged
+    assert abs(V[15, 25] - ref[15, 25]) < 1e-12
+
+
+def test_rotation_commutes():
+    z = fractal(64, 64, seed=5)
+    g = GridGeometry.projected(64, 10, 10)
+    V, _ = sky_radiance(z, g, 32)
+    Vr, _ = sky_radiance(np.rot90(z).copy(), g, 32)
+    assert np.abs(np.rot90(V) - Vr).max() < 1e-9
+    Vm, _ = sky_radiance(np.fliplr(z).copy(), g, 32)
+    assert np.abs(np.fliplr(V) - Vm).max() < 1e-9
+
+
+def test_sector_value_modes_bias():
+    """The paper's maximum is biased dark; centre and mean agree (model.md 2)."""
+    n = 201
+    z = np.full((n, n), 10.0)
+    z[:, 95:106] = 0.0  # N-S canyon, 11 floor cells, H = 10, W_eff = 12
+    g = GridGeometry.projected(n, 1, 1)
+    exact = 1 / math.sqrt(1 + (2 * 10 / 12) ** 2)
+    out = {}
+    for mode in (SECTOR_CENTRE, SECTOR_MEAN, SECTOR_MAX):
+        V, _ = sky_radiance(z, g, 32, sector_value=mode)
+        out[mode] = V[100, 100]
+    assert abs(out[SECTOR_CENTRE] - exact) < 2e-3
+    assert abs(out[SECTOR_MEAN] - exact) < 2e-3
+    assert out[SECTOR_MAX] < exact - 5e-3  # dark bias of the sector maximum
+
+
+def test_earth_curvature_lowers_a_far_peak():
+    # a 1 km tall wall 20 km away: curvature drops it by d^2/2R = 31.4 m
+    dx = 100.0
+    z = np.zeros((3, 402))
+    z[:, 201:] = 1000.0
+    sweep = HorizonSweep(z, GridGeometry.projected(3, dx, dx), curvature=True)
+    h = sweep.horizon_tan(math.pi / 2)[1, 1]
+    d = 200 * dx
+    expected = (1000.0 - d * d / (2 * EARTH_RADIUS)) / d
+    assert abs(h - expected) < 1e-9
+    flat = HorizonSweep(z, GridGeometry.projected(3, dx, dx)).horizon_tan(math.pi / 2)[1, 1]
+    assert abs(flat - 1000.0 / d) < 1e-12
+
+
+def test_geographic_cell_sizes():
+    g = GridGeometry.geographic(2, 60.5, 1 / 120, 1 / 120)
+    # 2:1 at 60 degrees (model.md 1)
+    assert abs(g.dy / g.dx_rows[0] - 1 / math.cos(math.radians(60.5 - 1 / 240))) < 1e-9
+    assert abs(g.dy - EARTH_RADIUS * math.radians(1 / 120)) < 1e-6
+
+
+def test_automatic_radius_formula():
+    tau = 0.002
+    # flat criterion: sin^2(theta) = tau
+    theta = horizon_tolerance_angle(tau, 0.0)
+    assert abs(math.sin(theta) ** 2 - tau) < 1e-15
+    # slope criterion is stricter on steep terrain
+    assert horizon_tolerance_angle(tau, math.radians(60)) < theta
+    assert abs(automatic_radius(100.0, 0.0, tau) - 100.0 / math.tan(theta)) < 1e-9
+    assert automatic_radius(0.0, 0.3) == 0.0
+    assert not curvature_matters(1000.0) and curvature_matters(5000.0)
+
+
+def test_automatic_radius_keeps_error_within_tolerance():
+    z = fractal(240, 240, seed=9, relief=30.0, beta=3.0)
+    g = GridGeometry.projected(240, 10, 10)
+    from skyshade.core.horizons import scene_statistics
+    lo, hi, steep = scene_statistics(z, g)
+    radius = automatic_radius(hi - lo, steep, 0.002)
+    V0, _ = sky_radiance(z, g, 16)
+    V1, _ = sky_radiance(z, g, 16, radius=radius)
+    assert radius < 1200  # well inside the 2.4 km raster: the window is really used
+    assert np.abs(V0 - V1).max() <= 0.002
+
+
+def test_albedo_and_interreflection():
+    V = np.array([0.2, 0.5, 1.0])
+    assert np.allclose(apply_albedo(V, 0.5), 0.5 * V)
+    rho = 0.6
+    ir = apply_albedo(V, rho, True)
+    assert np.allclose(ir, rho * V / (1 - rho * (1 - V)))
+    assert np.all(ir >= rho * V) and ir[-1] == pytest.approx(rho)
+
+
+def test_sector_azimuths_are_centres():
+    az = np.degrees(sector_azimuths(8))
+    assert np.allclose(az, [22.5, 67.5, 112.5, 157.5, 202.5, 247.5, 292.5, 337.5])
