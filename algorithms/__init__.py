@@ -3,11 +3,7 @@
 
 def all_algorithms():
     from .horizon import HorizonAlgorithm
+    from .multihillshade import MultiHillshadeAlgorithm
+    from .pointshade import PointShadeAlgorithm
 
-    algs = [HorizonAlgorithm()]
-    try:
-        from .multihillshade import MultiHillshadeAlgorithm
-        algs.append(MultiHillshadeAlgorithm())
-    except ImportError:
-        pass
-    return algs
+    return [HorizonAlgorithm(), MultiHillshadeAlgorithm(), PointShadeAlgorithm()]

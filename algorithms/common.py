@@ -3,6 +3,7 @@
 The parameter names are the ones QGIS's own terrain algorithms use (INPUT,
 BAND, Z_FACTOR, CREATION_OPTIONS, OUTPUT) and are defined here once.
 """
+import contextlib
 import math
 import os
 import time
@@ -22,7 +23,9 @@ from qgis.core import (
 
 from ..core import _numba
 from ..core.errors import NumbaUnavailableError
-from ..core.geometry import GridGeometry
+from ..core.geometry import GridGeometry, curvature_matters
+from ..core.horizons import scene_statistics
+from ..core.tiling import halo_cells, plan_tiles
 from . import compat
 
 INPUT = "INPUT"
@@ -30,9 +33,16 @@ BAND = "BAND"
 Z_FACTOR = "Z_FACTOR"
 CREATION_OPTIONS = "CREATION_OPTIONS"
 OUTPUT = "OUTPUT"
+RADIUS = "RADIUS"
+TILE_SIZE = "TILE_SIZE"
+SHADOW_WEIGHT = "SHADOW_WEIGHT"
+SHADOW_AZIMUTH = "SHADOW_AZIMUTH"
+SHADOW_ALTITUDE = "SHADOW_ALTITUDE"
 
 OUTPUT_NODATA = -9999.0
 DEFAULT_TILE = 1024
+# working memory allowed for one tile before RADIUS is refused
+MEMORY_LIMIT = 6e9
 
 gdal.UseExceptions()
 
@@ -53,6 +63,61 @@ def add_output_parameters(alg, description):
     opts.setMetadata(compat.creation_options_widget())
     alg.addParameter(compat.set_advanced(opts))
     alg.addParameter(QgsProcessingParameterRasterDestination(OUTPUT, description))
+
+
+def add_tile_parameter(alg):
+    alg.addParameter(compat.set_advanced(QgsProcessingParameterNumber(
+        TILE_SIZE, "Tile size (cells; 0 = whole raster)", compat.NUMBER_INTEGER,
+        DEFAULT_TILE, minValue=0)))
+
+
+def add_point_shadow_parameters(alg):
+    """The paper's Figure 7(b)/8(b) combination: a diffuse rendering with point shadows."""
+    p = QgsProcessingParameterNumber(
+        SHADOW_WEIGHT, "Point-shadow weight (0 = off; 0.2 = the paper's 4:1)",
+        compat.NUMBER_DOUBLE, 0.0, minValue=0.0, maxValue=1.0)
+    p.setHelp("out = V (1 - w (1 - S)), S = 1 lit, 0 in the point source's cast shadow.")
+    alg.addParameter(p)
+    alg.addParameter(QgsProcessingParameterNumber(
+        SHADOW_AZIMUTH, "Point-shadow azimuth (degrees clockwise from north)",
+        compat.NUMBER_DOUBLE, 315.0, minValue=0.0, maxValue=360.0))
+    alg.addParameter(QgsProcessingParameterNumber(
+        SHADOW_ALTITUDE, "Point-shadow altitude (degrees above the horizon)",
+        compat.NUMBER_DOUBLE, 45.0, minValue=0.0, maxValue=90.0))
+
+
+def point_shadow_problem(alg, parameters, context):
+    """None, or the message for a bad point-shadow parameter."""
+    w = alg.parameterAsDouble(parameters, SHADOW_WEIGHT, context)
+    if not 0.0 <= w <= 1.0:
+        return (f"{SHADOW_WEIGHT}: {w} is outside 0..1. Give 0 (off), 0.2 (the "
+                "paper's 4:1) or another fraction.")
+    alt = alg.parameterAsDouble(parameters, SHADOW_ALTITUDE, context)
+    if w > 0 and not 0.0 < alt <= 90.0:
+        return (f"{SHADOW_ALTITUDE}: {alt} deg casts no usable shadow. Give an "
+                "altitude above 0 and at most 90 degrees (the paper used 45-50).")
+    az = alg.parameterAsDouble(parameters, SHADOW_AZIMUTH, context)
+    if not 0.0 <= az <= 360.0:
+        return f"{SHADOW_AZIMUTH}: {az} is outside 0..360. Give degrees from north."
+    return None
+
+
+def read_point_shadow(alg, parameters, context):
+    """(azimuth, altitude) in radians and the weight; weight 0 means off."""
+    problem = point_shadow_problem(alg, parameters, context)
+    if problem:
+        raise QgsProcessingException(problem)
+    w = alg.parameterAsDouble(parameters, SHADOW_WEIGHT, context)
+    az = math.radians(alg.parameterAsDouble(parameters, SHADOW_AZIMUTH, context) % 360.0)
+    alt = math.radians(alg.parameterAsDouble(parameters, SHADOW_ALTITUDE, context))
+    return az, alt, w
+
+
+def radius_problem(radius):
+    if not math.isfinite(radius) or radius < 0:
+        return (f"{RADIUS}: {radius} m is negative. Give 0 for the automatic "
+                "radius or a distance in metres.")
+    return None
 
 
 def fail(param, problem, fix):
@@ -103,6 +168,61 @@ def check_output_path(alg, parameters, context, name=OUTPUT):
         except OSError:
             pass
     return True, ""
+
+
+def read_scene_statistics(src, feedback, block=1024):
+    """(lowest, highest, steepest facet, has nodata) of the whole raster, in row blocks.
+
+    The steepest facet bounds every line of sight only where the sweeps do
+    not bridge nodata (a cliff behind a gap); with nodata it is taken as 90 deg.
+    """
+    lo, hi, steep, holes = math.inf, -math.inf, 0.0, False
+    for r0 in range(0, src.rows, block):
+        r1 = min(src.rows, r0 + block + 1)  # one row of overlap for facet slopes
+        z = src.read(r0, r1, 0, src.cols)
+        holes = holes or bool(np.isnan(z).any())
+        a, b, s = scene_statistics(z, src.geometry.rows(r0, r1))
+        if math.isfinite(a):
+            lo, hi, steep = min(lo, a), max(hi, b), max(steep, s)
+        if feedback.isCanceled():
+            raise QgsProcessingException("Cancelled.")
+    if not math.isfinite(lo):
+        raise fail(INPUT, "the band holds no valid height (all nodata)",
+                   "Choose another band or fix the raster's nodata value.")
+    return lo, hi, (0.5 * math.pi if holes else steep), holes
+
+
+def plan_run(src, radius, tile_size, bytes_per_cell, feedback, what="search"):
+    """Tiles for a sweep radius (metres, 0 = none needed): (tiles, sweep radius, curvature).
+
+    A radius reaching across the raster means one tile and an unlimited sweep.
+    Refuses, naming RADIUS, a plan whose tiles would not fit in memory.
+    """
+    g = src.geometry
+    extent = math.hypot(src.cols * float(g.dx_rows.max()), src.rows * g.dy)
+    if not radius > 0:
+        # nothing can rise above the cells (flat raster): one cell keeps tiles exact
+        radius = g.min_cell
+    if radius >= extent:
+        tiles = plan_tiles(src.rows, src.cols, 0, 0, 0)
+        radius = 0.0
+    else:
+        hr, hc = halo_cells(radius, float(g.dx_rows.min()), g.dy)
+        tiles = plan_tiles(src.rows, src.cols, tile_size, hr, hc)
+    curvature = curvature_matters(radius if radius > 0 else extent)
+    biggest = max(t.read_shape[0] * t.read_shape[1] for t in tiles)
+    if biggest * bytes_per_cell > MEMORY_LIMIT:
+        shown = f"{radius:.0f} m" if radius > 0 else "the whole raster"
+        raise fail(RADIUS, f"a {what} radius of {shown} needs tiles of {biggest:,} cells "
+                   f"(~{biggest * bytes_per_cell / 1e9:.0f} GB)",
+                   "Give a smaller radius in metres.")
+    feedback.pushInfo(f"{len(tiles)} tile(s) of at most {biggest:,} cells (halo included); "
+                      f"earth curvature {'on' if curvature else 'off'}.")
+    return tiles, radius, curvature
+
+
+def cancelled():
+    return QgsProcessingException("Cancelled: the output is incomplete and was not loaded.")
 
 
 class DemSource:
@@ -223,6 +343,19 @@ class OutputRaster:
             self.ds = None
 
 
+@contextlib.contextmanager
+def bounded_gdal_cache(limit_bytes=256 * 2**20):
+    """Cap GDAL's block cache while tiles stream through (default 5 % of RAM),
+    so that peak memory follows the tile size, not the raster."""
+    old = gdal.GetCacheMax()
+    if old > limit_bytes:
+        gdal.SetCacheMax(limit_bytes)
+    try:
+        yield
+    finally:
+        gdal.SetCacheMax(old)
+
+
 class Stopwatch:
     def __init__(self):
         self.t0 = time.perf_counter()
@@ -233,7 +366,7 @@ class Stopwatch:
 
 def announce_compile(feedback, kernel_module):
     """Say so when the kernels are not yet loaded in this process (first run compiles)."""
-    if not _numba.is_compiled(kernel_module.sweep_lines):
+    if not _numba.is_compiled(kernel_module.sweep):
         feedback.pushInfo("First run in this QGIS session: loading the Numba kernels "
                           "(compiling them takes up to a minute the very first time; "
                           "they are cached afterwards).")

@@ -11,50 +11,39 @@ from qgis.core import (
     QgsProcessingParameterRasterLayer,
 )
 
-from ..core import _numba
-from ..core.geometry import DEFAULT_TOLERANCE, automatic_radius, curvature_matters
-from ..core.horizons import SECTOR_CENTRE, horizon_degrees, scene_statistics, sky_radiance
+from ..core.geometry import DEFAULT_TOLERANCE, automatic_radius
+from ..core.horizons import horizon_degrees, sky_radiance
 from ..core.radiance import apply_albedo
-from ..core.tiling import halo_cells, plan_tiles
+from ..core.shadows import apply_point_shadow, point_lit_mask, shadow_radius
 from . import common, compat
 from .common import (
-    BAND, CREATION_OPTIONS, INPUT, OUTPUT, DemSource, OutputRaster, SkyShadeAlgorithm,
-    Stopwatch, fail,
+    CREATION_OPTIONS, INPUT, OUTPUT, RADIUS, TILE_SIZE, DemSource, OutputRaster,
+    SkyShadeAlgorithm, Stopwatch,
 )
 from .styling import style_output, write_qml_sidecar
 
 SECTORS = "SECTORS"
 SECTOR_VALUE = "SECTOR_VALUE"
-RADIUS = "RADIUS"
 ALBEDO = "ALBEDO"
 ALBEDO_RASTER = "ALBEDO_RASTER"
 INTERREFLECTION = "INTERREFLECTION"
 TOLERANCE = "TOLERANCE"
-TILE_SIZE = "TILE_SIZE"
 SKY_VIEW = "SKY_VIEW"
 HORIZONS = "HORIZONS"
 
 SECTOR_VALUES = ["Centre ray (unbiased)", "Mean of 4 sub-rays", "Maximum of 4 sub-rays (paper; biased dark)"]
 DEFAULT_SECTORS = 32
 MAX_SECTORS = 1024
-# float64 working arrays per tile cell (heights, normals, accumulators, their
-# transposed copies and the line buffer): the memory guard below
+# float64 working arrays per tile cell (heights, normals, accumulators and
+# their transposed copies): the memory guard of common.plan_run
 BYTES_PER_CELL = 120
-MEMORY_LIMIT = 6e9
 
 
-def read_scene_statistics(src, feedback, block=1024):
-    """Relief and steepest facet of the whole raster, read in row blocks."""
-    lo, hi, steep = math.inf, -math.inf, 0.0
-    for r0 in range(0, src.rows, block):
-        r1 = min(src.rows, r0 + block + 1)  # one row of overlap for facet slopes
-        z = src.read(r0, r1, 0, src.cols)
-        a, b, s = scene_statistics(z, src.geometry.rows(r0, r1))
-        if math.isfinite(a):
-            lo, hi, steep = min(lo, a), max(hi, b), max(steep, s)
-        if feedback.isCanceled():
-            break
-    return lo, hi, steep
+def _horizon_writer(raster, tile):
+    """Writes each sector's horizon (degrees) of a tile's core into its band."""
+    def write(i, H):
+        raster.write(i + 1, horizon_degrees(H[tile.core]), tile.wr0, tile.wc0)
+    return write
 
 
 class HorizonAlgorithm(SkyShadeAlgorithm):
@@ -115,9 +104,8 @@ class HorizonAlgorithm(SkyShadeAlgorithm):
         self.addParameter(compat.set_advanced(QgsProcessingParameterNumber(
             TOLERANCE, "Tolerance of the automatic radius (V units)", compat.NUMBER_DOUBLE,
             DEFAULT_TOLERANCE, minValue=1e-5, maxValue=0.1)))
-        self.addParameter(compat.set_advanced(QgsProcessingParameterNumber(
-            TILE_SIZE, "Tile size (cells; 0 = whole raster)", compat.NUMBER_INTEGER,
-            common.DEFAULT_TILE, minValue=0)))
+        common.add_point_shadow_parameters(self)
+        common.add_tile_parameter(self)
         common.add_output_parameters(self, "Diffuse sky shade")
         self.addParameter(QgsProcessingParameterRasterDestination(
             SKY_VIEW, "Sky-view factor", optional=True, createByDefault=False))
@@ -133,10 +121,10 @@ class HorizonAlgorithm(SkyShadeAlgorithm):
         if ns < 4 or ns > MAX_SECTORS:
             return False, (f"{SECTORS}: {ns} sectors is outside 4..{MAX_SECTORS}. "
                            "Use 32 for general work, 64 or more for lidar with masts.")
-        radius = self.parameterAsDouble(parameters, RADIUS, context)
-        if not math.isfinite(radius) or radius < 0:
-            return False, (f"{RADIUS}: {radius} m is negative. Give 0 for an automatic "
-                           "radius or a distance in metres.")
+        problem = (common.radius_problem(self.parameterAsDouble(parameters, RADIUS, context))
+                   or common.point_shadow_problem(self, parameters, context))
+        if problem:
+            return False, problem
         albedo = self.parameterAsDouble(parameters, ALBEDO, context)
         if not 0 <= albedo <= 1:
             return False, f"{ALBEDO}: {albedo} is outside 0..1. Give a reflectance from 0 to 1."
@@ -155,6 +143,10 @@ class HorizonAlgorithm(SkyShadeAlgorithm):
         return super().checkParameterValues(parameters, context)
 
     def processAlgorithm(self, parameters, context, feedback):  # noqa: N802
+        with common.bounded_gdal_cache():
+            return self._process(parameters, context, feedback)
+
+    def _process(self, parameters, context, feedback):
         clock = Stopwatch()
         K = common.require_kernels()
         common.configure_threads(context, feedback)
@@ -167,49 +159,39 @@ class HorizonAlgorithm(SkyShadeAlgorithm):
         albedo = self.parameterAsDouble(parameters, ALBEDO, context)
         interreflection = self.parameterAsBoolean(parameters, INTERREFLECTION, context)
         alb_layer = self.parameterAsRasterLayer(parameters, ALBEDO_RASTER, context)
-        if radius_param < 0 or not math.isfinite(radius_param):
-            raise fail(RADIUS, f"{radius_param} m is negative", "Give 0 (automatic) or metres.")
+        problem = common.radius_problem(radius_param)
+        if problem:
+            raise QgsProcessingException(problem)
+        sh_az, sh_alt, sh_w = common.read_point_shadow(self, parameters, context)
 
         common.announce_compile(feedback, K)
-        g = src.geometry
-        extent = math.hypot(src.cols * float(g.dx_rows.max()), src.rows * g.dy)
-        lo, hi, steep = read_scene_statistics(src, feedback)
-        if not math.isfinite(lo):
-            raise fail(INPUT, "the band holds no valid height (all nodata)",
-                       "Choose another band or fix the raster's nodata value.")
+        lo, hi, steep, holes = common.read_scene_statistics(src, feedback)
         if radius_param > 0:
             radius, how = radius_param, "as given"
         else:
             radius = automatic_radius(hi - lo, steep, tolerance)
             how = (f"automatic: relief {hi - lo:.1f} m, steepest facet "
-                   f"{math.degrees(steep):.1f} deg, tolerance {tolerance:g}")
-        unlimited = radius >= extent or radius == 0
-        curvature = curvature_matters(min(radius, extent) if radius > 0 else extent)
+                   f"{math.degrees(steep):.1f} deg{' (nodata: taken as 90)' if holes else ''}, "
+                   f"tolerance {tolerance:g}")
+        if sh_w > 0:
+            # the point source's shadows are exact only within their own radius
+            radius = max(radius, shadow_radius(hi - lo, sh_alt))
+        tiles, sweep_radius, curvature = common.plan_run(src, radius, tile_size,
+                                                         BYTES_PER_CELL, feedback)
         feedback.pushInfo(
-            f"Search radius: {'whole raster' if unlimited else f'{radius:.0f} m'} "
-            f"({how}); {n_sectors} sectors, {SECTOR_VALUES[sector_value].lower()}; "
-            f"earth curvature {'on' if curvature else 'off'}.")
+            f"Search radius: {f'{sweep_radius:.0f} m' if sweep_radius else 'whole raster'} "
+            f"({how}); {n_sectors} sectors, {SECTOR_VALUES[sector_value].lower()}"
+            + (f"; point shadow at azimuth {math.degrees(sh_az):g} deg, altitude "
+               f"{math.degrees(sh_alt):g} deg, weight {sh_w:g}" if sh_w > 0 else "") + ".")
 
-        if unlimited:
-            tiles = plan_tiles(src.rows, src.cols, 0, 0, 0)
-            sweep_radius = 0.0
-        else:
-            hr, hc = halo_cells(radius, float(g.dx_rows.min()), g.dy)
-            tiles = plan_tiles(src.rows, src.cols, tile_size, hr, hc)
-            sweep_radius = radius
-        biggest = max(t.read_shape[0] * t.read_shape[1] for t in tiles)
-        if biggest * BYTES_PER_CELL > MEMORY_LIMIT:
-            raise fail(RADIUS, f"searching {radius:.0f} m needs tiles of {biggest:,} cells "
-                       f"(~{biggest * BYTES_PER_CELL / 1e9:.0f} GB)",
-                       "Give a smaller search radius in metres, or a larger tolerance.")
-        feedback.pushInfo(f"{len(tiles)} tile(s) of at most {biggest:,} cells (halo included).")
-
+        g = src.geometry
         out_path = self.parameterAsOutputLayer(parameters, OUTPUT, context)
         sv_path = self.parameterAsOutputLayer(parameters, SKY_VIEW, context)
         hz_path = self.parameterAsOutputLayer(parameters, HORIZONS, context)
         options = self.parameterAsString(parameters, CREATION_OPTIONS, context)
         out = OutputRaster(out_path, src, 1, options, context, ["diffuse sky shade V"])
-        sv_out = OutputRaster(sv_path, src, 1, options, context, ["sky-view factor"]) if sv_path else None
+        sv_out = (OutputRaster(sv_path, src, 1, options, context, ["sky-view factor"])
+                  if sv_path else None)
         hz_out = None
         if hz_path:
             az = [(i + 0.5) * 360.0 / n_sectors for i in range(n_sectors)]
@@ -230,24 +212,25 @@ class HorizonAlgorithm(SkyShadeAlgorithm):
             return feedback.isCanceled()
 
         try:
-            for ti, t in enumerate(tiles):
+            for t in tiles:
                 z = src.read(t.r0, t.r1, t.c0, t.c1)
                 core = t.core
-                sink = None
-                if hz_out is not None:
-                    def sink(i, H, core=core, t=t):
-                        hz_out.write(i + 1, horizon_degrees(H[core]), t.wr0, t.wc0)
-                V, SVF = sky_radiance(z, g.rows(t.r0, t.r1), n_sectors, sector_value,
-                                      sweep_radius, curvature, (t.r0, t.c0),
-                                      (src.rows, src.cols), sink, progress)
-                V = V[core]
+                tile_g = g.rows(t.r0, t.r1)
+                sink = None if hz_out is None else _horizon_writer(hz_out, t)
+                V, SVF = sky_radiance(z, tile_g, n_sectors, sector_value, sweep_radius,
+                                      curvature, (t.r0, t.c0), (src.rows, src.cols), sink,
+                                      progress)
                 if alb_band is not None:
-                    rho = alb_band.ReadAsArray(t.wc0, t.wr0, t.wc1 - t.wc0,
-                                               t.wr1 - t.wr0).astype(np.float64)
-                    rho = np.clip(rho, 0.0, 1.0)
+                    rho = np.clip(alb_band.ReadAsArray(t.wc0, t.wr0, t.wc1 - t.wc0,
+                                                       t.wr1 - t.wr0).astype(np.float64), 0, 1)
                 else:
                     rho = albedo
-                out.write(1, apply_albedo(V, rho, interreflection), t.wr0, t.wc0)
+                V = apply_albedo(V[core], rho, interreflection)
+                if sh_w > 0:
+                    lit = point_lit_mask(z, tile_g, sh_az, sh_alt, (t.r0, t.c0),
+                                         (src.rows, src.cols), sweep_radius, curvature)
+                    V = apply_point_shadow(V, lit[core], sh_w)
+                out.write(1, V, t.wr0, t.wc0)
                 if sv_out is not None:
                     sv_out.write(1, SVF[core], t.wr0, t.wc0)
                 if feedback.isCanceled():
@@ -259,11 +242,8 @@ class HorizonAlgorithm(SkyShadeAlgorithm):
                 if o is not None:
                     o.close()
         if feedback.isCanceled():
-            raise QgsProcessingException("Cancelled: the output is incomplete and was not loaded.")
+            raise common.cancelled()
         write_qml_sidecar(out_path)
         style_output(context, out_path, "Diffuse sky shade (horizon)")
         feedback.pushInfo(f"Done in {clock}: {src.cols} x {src.rows} cells, {n_sectors} sectors.")
-        results = {OUTPUT: out_path}
-        results[SKY_VIEW] = sv_path if sv_path else None
-        results[HORIZONS] = hz_path if hz_path else None
-        return results
+        return {OUTPUT: out_path, SKY_VIEW: sv_path or None, HORIZONS: hz_path or None}

@@ -12,7 +12,7 @@ import math
 import numpy as np
 
 from ._numba import KERNEL_LOCK, kernels
-from .geometry import EARTH_RADIUS, GridGeometry
+from .geometry import EARTH_RADIUS
 
 SECTOR_CENTRE, SECTOR_MEAN, SECTOR_MAX = 0, 1, 2
 SUB_RAYS = 4

@@ -1,0 +1,97 @@
+# SkyShade developer targets. Every target installs what it needs (Debian 12 / QGIS 3.22):
+#   make venv    apt packages when missing, then .venv (Numba, pytest, pytest-qgis)
+#   make demo    render data/ DEMs with every skyshade algorithm -> build/demo/
+#   make test    the test suite (pytest + pytest-qgis, offscreen); PYTEST_ARGS="-m 'not slow'"
+#   make bench   end-to-end timings through qgis_process (scripts/bench.py)
+#   make zip     dist/skyshade-<version>.zip for Plugins > Install from ZIP
+#   make deploy  copy the plugin into the default QGIS profile (QGIS_PLUGINS_DIR=...)
+#   make clean   build/, dist/, caches; `make distclean` also removes .venv
+
+SHELL := /bin/bash
+.SHELLFLAGS := -eu -o pipefail -c
+.DEFAULT_GOAL := help
+
+ROOT := $(abspath $(dir $(lastword $(MAKEFILE_LIST))))
+SYS_PYTHON := /usr/bin/python3
+VENV := $(ROOT)/.venv
+VENV_PYTHON := $(VENV)/bin/python
+STAMP := $(VENV)/.skyshade-venv-stamp
+BUILD := $(ROOT)/build
+
+APT_PACKAGES := qgis python3-qgis qgis-providers python3-gdal gdal-bin python3-numpy \
+                python3-venv ca-certificates git
+PIP_PACKAGES := numba==0.68.1 pytest==8.3.5 pytest-qgis==5.0.2
+QGIS_PLUGINS_DIR ?= $(HOME)/.local/share/QGIS/QGIS3/profiles/default/python/plugins
+PYTEST_ARGS ?=
+
+SUDO := $(shell [ "$$(id -u)" = 0 ] || echo sudo)
+export DEBIAN_FRONTEND := noninteractive
+export NUMBA_CACHE_DIR := $(BUILD)/numba-cache
+export QT_QPA_PLATFORM := offscreen
+export PIP_DISABLE_PIP_VERSION_CHECK := 1
+
+# Install the Debian packages named in $(1) that are not installed yet.
+define apt_install
+missing=""; \
+for p in $(1); do \
+  dpkg-query -W -f='$${db:Status-Status}' "$$p" 2>/dev/null | grep -qx installed || missing="$$missing $$p"; \
+done; \
+if [ -n "$$missing" ]; then \
+  echo "Installing Debian packages:$$missing"; \
+  $(SUDO) apt-get update; \
+  $(SUDO) env DEBIAN_FRONTEND=noninteractive apt-get install -y --no-install-recommends $$missing; \
+fi
+endef
+
+.PHONY: help venv demo test test-fast bench zip deploy clean distclean readme-image
+
+help:
+	@sed -n '2,9p' $(ROOT)/Makefile | sed 's/^# \{0,1\}//'
+
+venv: $(STAMP)
+
+$(STAMP): $(ROOT)/Makefile
+	@$(call apt_install,$(APT_PACKAGES))
+	$(SYS_PYTHON) -m venv --system-site-packages $(VENV)
+	@numpy_version=$$($(SYS_PYTHON) -c 'import numpy; print(numpy.__version__)'); \
+	echo "Pinning numpy==$$numpy_version (Debian's; pip must never replace it)"; \
+	$(VENV_PYTHON) -m pip install $(PIP_PACKAGES) "numpy==$$numpy_version"
+	$(VENV_PYTHON) -c 'import numpy, numba, pytest_qgis, sys; \
+	ok = numpy.__file__.startswith("/usr/lib/python3/dist-packages/"); \
+	print("numpy", numpy.__version__, numpy.__file__, "| numba", numba.__version__); \
+	sys.exit(0 if ok else "pip replaced Debian numpy: " + numpy.__file__)'
+	touch $@
+
+demo: $(STAMP)
+	$(VENV_PYTHON) $(ROOT)/scripts/demo.py
+
+test: $(STAMP)
+	cd $(ROOT) && $(VENV_PYTHON) -m pytest $(PYTEST_ARGS)
+
+test-fast: PYTEST_ARGS := -m "not slow"
+test-fast: test
+
+bench: $(STAMP)
+	$(VENV_PYTHON) $(ROOT)/scripts/bench.py
+
+zip:
+	@$(call apt_install,python3 git)
+	$(SYS_PYTHON) $(ROOT)/scripts/build_zip.py --out-dir $(ROOT)/dist
+
+deploy:
+	@$(call apt_install,python3 git)
+	$(SYS_PYTHON) $(ROOT)/scripts/build_zip.py --deploy "$(QGIS_PLUGINS_DIR)"
+
+# The README's picture, from the demo's Big Tujunga rendering.
+readme-image: demo
+	mkdir -p $(ROOT)/help/images
+	cp $(BUILD)/demo/bigtujunga_srtm1_utm11n_30m_horizon.png $(ROOT)/help/images/bigtujunga_horizon.png
+
+clean:
+	rm -rf $(BUILD) $(ROOT)/dist $(ROOT)/.pytest_cache $(ROOT)/.qgis-settings
+	find $(ROOT) -path $(VENV) -prune -o -path $(ROOT)/.git -prune -o \
+	  \( -name __pycache__ -type d -prune -exec rm -rf {} + \) -o \
+	  \( \( -name '*.pyc' -o -name '*.nbi' -o -name '*.nbc' \) -type f -exec rm -f {} + \)
+
+distclean: clean
+	rm -rf $(VENV)

@@ -1,0 +1,249 @@
+"""skyshade:multihillshade, the paper's GIS-based technique (section 3.1)."""
+import math
+
+from qgis.core import (
+    QgsProcessingException,
+    QgsProcessingParameterBoolean,
+    QgsProcessingParameterNumber,
+)
+
+from ..core.shadows import PAPER_SHADOW_WEIGHT, shadow_free_bound, shadow_radius
+from ..core.sky_weights import DEFAULT_SAMPLES, MAX_M, TABLE1_COUNTS, samples_to_m, sky_samples
+from . import common, compat
+from .common import (
+    CREATION_OPTIONS, OUTPUT, RADIUS, TILE_SIZE, DemSource, OutputRaster, SkyShadeAlgorithm,
+    Stopwatch, fail,
+)
+from .sky_sum import Timing, multihillshade_tile
+from .styling import style_output, write_qml_sidecar
+
+SAMPLES = "SAMPLES"
+SHADOWS = "SHADOWS"
+
+MAX_SAMPLES = (MAX_M - 1) ** 2
+# float64/int working arrays per tile cell (sweep: heights, normals and their
+# transposed copies, horizon raster; GDAL's float32 copy and Byte output; the
+# uint16 ring sums; the float64 result): the memory guard below
+BYTES_PER_CELL = 160
+BYTES_PER_RING_CELL = 2
+
+COUNTS_TEXT = ", ".join(str(c) for c in TABLE1_COUNTS)
+
+
+def samples_problem(n):
+    """None when ``n`` is a valid source count, else the (problem, fix) pair."""
+    try:
+        samples_to_m(n)
+        return None
+    except ValueError:
+        return (f"{n} sources cannot be spread evenly over the sky",
+                f"Give (m - 1)^2 sources for an even m >= 4: {COUNTS_TEXT} (the paper's "
+                "Table 1; 121 removes most shadow artifacts, 529 also smooths flats), or "
+                f"9, 169, 289, ... up to {MAX_SAMPLES}")
+
+
+def lowest_shadowed_inclination(samples, shadows, shadow_altitude, shadow_weight):
+    """The lowest source inclination (radians) whose shadows are computed, or None."""
+    lows = []
+    if shadows:
+        lows.append(float(samples.ring_inclinations[0]))
+    if shadow_weight > 0:
+        lows.append(shadow_altitude)
+    return min(lows) if lows else None
+
+
+class MultiHillshadeAlgorithm(SkyShadeAlgorithm):
+    def name(self):
+        return "multihillshade"
+
+    def displayName(self):  # noqa: N802
+        return "Diffuse sky shade (multi-hillshade)"
+
+    def shortDescription(self):  # noqa: N802
+        return ("Terrain lit by a uniform sky: GDAL hillshades with cast shadows from N point "
+                "sources, weighted by sky area and summed.")
+
+    def tags(self):
+        return ["sky view factor", "diffuse", "illumination", "ambient occlusion", "hillshade",
+                "multidirectional", "shadow", "relief", "lidar", "terrain", "shading"]
+
+    def shortHelpString(self):  # noqa: N802
+        return (
+            "Shades terrain under uniform diffuse sky illumination with the GIS-based technique "
+            "of Kennelly & Stewart ('Terrain rendering using uniform diffuse illumination', "
+            "section 3.1): the sky is sampled by point sources every pi/m in azimuth and "
+            "inclination, plus one at the zenith; GDAL's hillshade under each source, times "
+            "its cast shadows, is weighted by the area of sky the source stands for "
+            "(equation 2) and summed.\n\n"
+            "Sources: (m - 1)^2 for an even m; the paper's Table 1 gives 25, 49, 81, 121 "
+            "(15 deg spacing, default), 225 and 529 (7.5 deg). 121 removes most shadow "
+            "artifacts; 529 is needed for smooth flats. Run time grows with the count.\n"
+            "Output V = sum w G / sum w sin(inclination): exactly 1 on an open horizontal "
+            "plain for every count, (1 + cos slope)/2 on an open plane, comparable cell by "
+            "cell with 'Diffuse sky shade (horizon)'.\n"
+            "Cast shadows: off gives the paper's shading without shadowing (every source "
+            "lights every cell facing it).\n\n"
+            "Point shadow (optional, Figures 7(b) and 8(b) of the paper): the paper combines "
+            "'renderings from diffuse illumination and point shadowing using weights of four "
+            "and one'; of the same combination for a hillshade it says 'the values are "
+            "reduced by 20%' in the shadows and 'areas outside of the shadows are "
+            "unaffected'. So: out = (1 - w) V + w V S = V (1 - w (1 - S)), S = 1 in light and "
+            "0 in the cast shadow of the source at the shadow azimuth and altitude. "
+            "Weight 0 (default) is off; 0.2 is the paper's 4 : 1.\n\n"
+            "Known limits of the technique: the zenith source is never shadowed, so the "
+            "floors of canyons deeper than 90 deg - spacing come out too bright, by up to "
+            "2 (1 - cos spacing) cos slope (0.068 at 121 sources, 0.017 at 529); each "
+            "source's shadow edge is a step of about pi/(2N) (banding: about 10 grey levels at "
+            "25 sources, 3 at 121, 1 at 529).\n"
+            "The search for shadows reaches exactly as far as terrain could rise above the "
+            "lowest source (relief / tan(lowest inclination)), so tiles reproduce an untiled "
+            "run. Cells beyond the raster edge are unknown and treated as open sky. Nodata "
+            "cells stay nodata."
+        )
+
+    def initAlgorithm(self, config=None):  # noqa: N802
+        common.add_dem_parameters(self)
+        p = QgsProcessingParameterNumber(SAMPLES, "Number of point sources", compat.NUMBER_INTEGER,
+                                         DEFAULT_SAMPLES, minValue=9, maxValue=MAX_SAMPLES)
+        p.setHelp(f"(m - 1)^2 for an even m: {COUNTS_TEXT} (Table 1). 121 is the paper's "
+                  "15 deg spacing; 529 for smooth flats.")
+        self.addParameter(p)
+        p = QgsProcessingParameterBoolean(SHADOWS, "Cast shadows of every source",
+                                          defaultValue=True)
+        p.setHelp("Off: the shading without shadowing (paper section 2).")
+        self.addParameter(p)
+        common.add_point_shadow_parameters(self)
+        p = QgsProcessingParameterNumber(
+            RADIUS, "Shadow search radius (m; 0 = automatic, exact)", compat.NUMBER_DOUBLE,
+            0.0, minValue=0.0)
+        p.setHelp("0: relief / tan(lowest source), beyond which nothing can cast a shadow. "
+                  "A smaller radius is faster but misses long shadows.")
+        self.addParameter(compat.set_advanced(p))
+        common.add_tile_parameter(self)
+        common.add_output_parameters(self, "Diffuse sky shade (multi-hillshade)")
+
+    def checkParameterValues(self, parameters, context):  # noqa: N802
+        ok, msg = common.check_dem_parameters(self, parameters, context)
+        if not ok:
+            return ok, msg
+        n = self.parameterAsInt(parameters, SAMPLES, context)
+        problem = samples_problem(n)
+        if problem:
+            return False, f"{SAMPLES}: {problem[0]}. {problem[1]}."
+        problem = (common.point_shadow_problem(self, parameters, context)
+                   or common.radius_problem(self.parameterAsDouble(parameters, RADIUS, context)))
+        if problem:
+            return False, problem
+        ok, msg = common.check_output_path(self, parameters, context)
+        if not ok:
+            return ok, msg
+        return super().checkParameterValues(parameters, context)
+
+    def processAlgorithm(self, parameters, context, feedback):  # noqa: N802
+        with common.bounded_gdal_cache():
+            return self._process(parameters, context, feedback)
+
+    def _process(self, parameters, context, feedback):
+        clock = Stopwatch()
+        K = common.require_kernels()
+        common.configure_threads(context, feedback)
+        src = DemSource(self, parameters, context, feedback)
+        n = self.parameterAsInt(parameters, SAMPLES, context)
+        problem = samples_problem(n)
+        if problem:
+            raise fail(SAMPLES, *problem)
+        samples = sky_samples(samples_to_m(n))
+        shadows = self.parameterAsBoolean(parameters, SHADOWS, context)
+        sh_az, sh_alt, sh_w = common.read_point_shadow(self, parameters, context)
+        radius_param = self.parameterAsDouble(parameters, RADIUS, context)
+        tile_size = self.parameterAsInt(parameters, TILE_SIZE, context)
+        problem = common.radius_problem(radius_param)
+        if problem:
+            raise QgsProcessingException(problem)
+
+        common.announce_compile(feedback, K)
+        lo, hi, steep, holes = common.read_scene_statistics(src, feedback)
+        relief = hi - lo
+        deg = [f"{math.degrees(t):g}" for t in samples.ring_inclinations]
+        feedback.pushInfo(
+            f"{samples.count} point sources: {samples.n_azimuths} azimuths every "
+            f"{math.degrees(samples.spacing):g} deg x {samples.n_rings} rings at "
+            f"{', '.join(deg)} deg, plus the zenith (weight {samples.zenith_weight:.4f}); "
+            f"cast shadows {'on' if shadows else 'off'}.")
+        if shadows:
+            bound = shadow_free_bound(steep, holes)
+            free = [d for d, t in zip(deg, samples.ring_inclinations) if t > bound]
+            feedback.pushInfo(
+                f"Steepest facet {math.degrees(steep):.1f} deg: "
+                + (f"rings at {', '.join(free)} deg can never be shadowed (no shadow work)"
+                   if free else "every ring can be shadowed")
+                + " (tiles with nodata check every ring).")
+
+        lowest = lowest_shadowed_inclination(samples, shadows, sh_alt, sh_w)
+        if lowest is not None and not relief > 0:
+            lowest = None
+            feedback.pushInfo("The raster is flat: nothing can cast a shadow.")
+        if lowest is None:
+            radius, how = 0.0, "no shadows to cast"
+        elif radius_param > 0:
+            radius, how = radius_param, "as given"
+        else:
+            radius = shadow_radius(relief, lowest)
+            how = (f"automatic: relief {relief:.1f} m over tan({math.degrees(lowest):g} deg), "
+                   "beyond which nothing can cast a shadow")
+        tiles, sweep_radius, curvature = common.plan_run(
+            src, radius, tile_size, BYTES_PER_CELL + BYTES_PER_RING_CELL * samples.n_rings,
+            feedback, "shadow search")
+        curvature = curvature and lowest is not None
+        if lowest is not None:
+            feedback.pushInfo(
+                f"Shadow search radius: "
+                f"{f'{sweep_radius:.0f} m' if sweep_radius else 'whole raster'} ({how}).")
+        if sh_w > 0:
+            feedback.pushInfo(
+                f"Point shadow: azimuth {math.degrees(sh_az):g} deg, altitude "
+                f"{math.degrees(sh_alt):g} deg, weight {sh_w:g} "
+                f"(out = V (1 - {sh_w:g} (1 - S))"
+                + ("; the paper's 4:1)." if abs(sh_w - PAPER_SHADOW_WEIGHT) < 1e-12 else ")."))
+
+        out_path = self.parameterAsOutputLayer(parameters, OUTPUT, context)
+        options = self.parameterAsString(parameters, CREATION_OPTIONS, context)
+        out = OutputRaster(out_path, src, 1, options, context,
+                           [f"diffuse sky shade V (multi-hillshade, {samples.count} sources)"])
+        total = len(tiles) * samples.count
+        done = [0]
+
+        def progress(i, n_sources):
+            done[0] += 1
+            feedback.setProgress(100.0 * done[0] / total)
+            return feedback.isCanceled()
+
+        timing = Timing()
+        point = (sh_az, sh_alt, sh_w) if sh_w > 0 else None
+        try:
+            for t in tiles:
+                z = src.read(t.r0, t.r1, t.c0, t.c1)
+                V = multihillshade_tile(z, src.geometry.rows(t.r0, t.r1), samples, shadows,
+                                        (t.r0, t.c0),
+                                        (src.rows, src.cols), sweep_radius, curvature, point,
+                                        progress, timing)
+                out.write(1, V[t.core], t.wr0, t.wc0)
+                if feedback.isCanceled():
+                    break
+        except InterruptedError:
+            pass
+        except RuntimeError as exc:  # GDAL
+            raise QgsProcessingException(f"GDAL's hillshade failed: {exc}") from exc
+        finally:
+            out.close()
+        if feedback.isCanceled():
+            raise common.cancelled()
+        feedback.pushInfo(
+            f"{timing.sources} source renderings ({samples.count} sources x {len(tiles)} "
+            f"tile(s)), {timing.sweeps} horizon sweeps, {timing.skipped_masks} shadow masks "
+            f"skipped (rings above the steepest facet). Time {timing.summary()}.")
+        write_qml_sidecar(out_path)
+        style_output(context, out_path, "Diffuse sky shade (multi-hillshade)")
+        feedback.pushInfo(f"Done in {clock}: {src.cols} x {src.rows} cells, "
+                          f"{samples.count} sources.")
+        return {OUTPUT: out_path}

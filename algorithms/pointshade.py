@@ -1,0 +1,169 @@
+"""skyshade:pointshade: a point-source hillshade with cast shadows (paper Figures 7-8 (c,d))."""
+import math
+
+import numpy as np
+from qgis.core import QgsProcessingException, QgsProcessingParameterNumber
+
+from ..core.shadows import PAPER_SHADOW_WEIGHT, shadow_free_bound, shadow_radius
+from . import common, compat
+from .common import (
+    CREATION_OPTIONS, OUTPUT, RADIUS, TILE_SIZE, DemSource, OutputRaster, SkyShadeAlgorithm,
+    Stopwatch, fail,
+)
+from .sky_sum import Timing, pointshade_tile
+from .styling import style_output, write_qml_sidecar
+
+AZIMUTH = "AZIMUTH"
+ALTITUDE = "ALTITUDE"
+SHADOW_DARKENING = "SHADOW_DARKENING"
+
+BYTES_PER_CELL = 120
+
+
+class PointShadeAlgorithm(SkyShadeAlgorithm):
+    def name(self):
+        return "pointshade"
+
+    def displayName(self):  # noqa: N802
+        return "Hillshade with cast shadows"
+
+    def shortDescription(self):  # noqa: N802
+        return ("GDAL's hillshade from one point source, with the cells in its cast shadows "
+                "darkened.")
+
+    def tags(self):
+        return ["hillshade", "shadow", "cast shadow", "point source", "illumination", "relief",
+                "terrain", "shading", "lidar"]
+
+    def shortHelpString(self):  # noqa: N802
+        return (
+            "Point-source illumination of Kennelly & Stewart's Figures 7(c,d) and 8(c,d): "
+            "GDAL's hillshade (Horn's normals) gives cos(gamma), the cosine between the "
+            "surface normal and the source, 0 where the cell faces away; cells in the "
+            "source's cast shadow (the source below the cell's horizon, found by an exact "
+            "horizon sweep) are darkened by a fraction.\n\n"
+            "out = cos(gamma) (1 - d (1 - S)), S = 1 lit, 0 in cast shadow. The paper: "
+            "'In those areas [the shadows], the values are reduced by 20%' (d = 0.2, the "
+            "default) and 'Areas outside of the shadows are unaffected'. d = 0: plain "
+            "hillshade; d = 1: shadows black.\n"
+            "Output float32, 0..1 (1 = lit head-on). Unlike the Byte hillshade the shading is "
+            "decoded, (B - 1)/254, so it can be combined with the diffuse sky shade.\n"
+            "The search for shadows reaches as far as terrain could rise above the source "
+            "(relief / tan(altitude)); cells beyond the raster edge are open sky."
+        )
+
+    def initAlgorithm(self, config=None):  # noqa: N802
+        common.add_dem_parameters(self)
+        self.addParameter(QgsProcessingParameterNumber(
+            AZIMUTH, "Azimuth of the light (degrees clockwise from north)", compat.NUMBER_DOUBLE,
+            315.0, minValue=0.0, maxValue=360.0))
+        self.addParameter(QgsProcessingParameterNumber(
+            ALTITUDE, "Altitude of the light (degrees above the horizon)", compat.NUMBER_DOUBLE,
+            45.0, minValue=0.0, maxValue=90.0))
+        p = QgsProcessingParameterNumber(
+            SHADOW_DARKENING, "Shadow darkening (fraction; the paper's 0.2 = 20 %)",
+            compat.NUMBER_DOUBLE, PAPER_SHADOW_WEIGHT, minValue=0.0, maxValue=1.0)
+        p.setHelp("Cells in cast shadow are multiplied by 1 - this fraction.")
+        self.addParameter(p)
+        self.addParameter(compat.set_advanced(QgsProcessingParameterNumber(
+            RADIUS, "Shadow search radius (m; 0 = automatic, exact)", compat.NUMBER_DOUBLE,
+            0.0, minValue=0.0)))
+        common.add_tile_parameter(self)
+        common.add_output_parameters(self, "Hillshade with cast shadows")
+
+    def checkParameterValues(self, parameters, context):  # noqa: N802
+        ok, msg = common.check_dem_parameters(self, parameters, context)
+        if not ok:
+            return ok, msg
+        az = self.parameterAsDouble(parameters, AZIMUTH, context)
+        if not 0.0 <= az <= 360.0:
+            return False, f"{AZIMUTH}: {az} is outside 0..360. Give degrees clockwise from north."
+        alt = self.parameterAsDouble(parameters, ALTITUDE, context)
+        if not 0.0 < alt <= 90.0:
+            return False, (f"{ALTITUDE}: {alt} deg is not a light above the horizon. Give an "
+                           "altitude above 0 and at most 90 degrees (45 is usual).")
+        d = self.parameterAsDouble(parameters, SHADOW_DARKENING, context)
+        if not 0.0 <= d <= 1.0:
+            return False, (f"{SHADOW_DARKENING}: {d} is outside 0..1. Give the fraction by "
+                           "which shadows are darkened (the paper's 0.2).")
+        problem = common.radius_problem(self.parameterAsDouble(parameters, RADIUS, context))
+        if problem:
+            return False, problem
+        ok, msg = common.check_output_path(self, parameters, context)
+        if not ok:
+            return ok, msg
+        return super().checkParameterValues(parameters, context)
+
+    def processAlgorithm(self, parameters, context, feedback):  # noqa: N802
+        with common.bounded_gdal_cache():
+            return self._process(parameters, context, feedback)
+
+    def _process(self, parameters, context, feedback):
+        clock = Stopwatch()
+        K = common.require_kernels()
+        common.configure_threads(context, feedback)
+        src = DemSource(self, parameters, context, feedback)
+        az_deg = self.parameterAsDouble(parameters, AZIMUTH, context) % 360.0
+        alt_deg = self.parameterAsDouble(parameters, ALTITUDE, context)
+        darkening = self.parameterAsDouble(parameters, SHADOW_DARKENING, context)
+        radius_param = self.parameterAsDouble(parameters, RADIUS, context)
+        tile_size = self.parameterAsInt(parameters, TILE_SIZE, context)
+        if not 0.0 < alt_deg <= 90.0:
+            raise fail(ALTITUDE, f"{alt_deg} deg is not above the horizon",
+                       "Give 0 < altitude <= 90.")
+        if not 0.0 <= darkening <= 1.0:
+            raise fail(SHADOW_DARKENING, f"{darkening} is outside 0..1", "Give e.g. 0.2.")
+        az, alt = math.radians(az_deg), math.radians(alt_deg)
+
+        common.announce_compile(feedback, K)
+        lo, hi, steep, holes = common.read_scene_statistics(src, feedback)
+        relief = hi - lo
+        shadows = darkening > 0 and relief > 0
+        if shadows and alt > shadow_free_bound(steep, holes):
+            feedback.pushInfo(f"The light ({alt_deg:g} deg) is above the steepest facet "
+                              f"({math.degrees(steep):.1f} deg): no cell can be in cast shadow "
+                              "(tiles with nodata are still checked).")
+        radius = 0.0
+        if shadows:
+            radius = radius_param if radius_param > 0 else shadow_radius(relief, alt)
+        tiles, sweep_radius, curvature = common.plan_run(src, radius, tile_size,
+                                                         BYTES_PER_CELL, feedback,
+                                                         "shadow search")
+        curvature = curvature and shadows
+        if shadows:
+            feedback.pushInfo(
+                f"Shadow search radius: "
+                f"{f'{sweep_radius:.0f} m' if sweep_radius else 'whole raster'} "
+                f"({'as given' if radius_param > 0 else 'relief / tan(altitude)'}).")
+
+        out_path = self.parameterAsOutputLayer(parameters, OUTPUT, context)
+        options = self.parameterAsString(parameters, CREATION_OPTIONS, context)
+        out = OutputRaster(out_path, src, 1, options, context,
+                           [f"hillshade az {az_deg:g} alt {alt_deg:g}, shadows x{1 - darkening:g}"])
+        timing = Timing()
+        shaded = 0
+        try:
+            for i, t in enumerate(tiles):
+                z = src.read(t.r0, t.r1, t.c0, t.c1)
+                G, lit = pointshade_tile(z, src.geometry.rows(t.r0, t.r1), az, alt,
+                                         darkening if shadows else 0.0, (t.r0, t.c0),
+                                         (src.rows, src.cols), sweep_radius, curvature, timing)
+                if lit is not None:
+                    shaded += int(np.count_nonzero(~lit[t.core] & np.isfinite(z[t.core])))
+                out.write(1, G[t.core], t.wr0, t.wc0)
+                feedback.setProgress(100.0 * (i + 1) / len(tiles))
+                if feedback.isCanceled():
+                    break
+        except RuntimeError as exc:  # GDAL
+            raise QgsProcessingException(f"GDAL's hillshade failed: {exc}") from exc
+        finally:
+            out.close()
+        if feedback.isCanceled():
+            raise common.cancelled()
+        share = 100.0 * shaded / max(1, src.rows * src.cols)
+        feedback.pushInfo(f"{shaded:,} cells in cast shadow ({share:.1f} %). "
+                          f"Time {timing.summary()}.")
+        write_qml_sidecar(out_path)
+        style_output(context, out_path, "Hillshade with cast shadows")
+        feedback.pushInfo(f"Done in {clock}: {src.cols} x {src.rows} cells.")
+        return {OUTPUT: out_path}

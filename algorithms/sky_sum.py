@@ -1,0 +1,157 @@
+"""The multi-hillshade sum of one tile (model.md 3, paper section 3.1), without QGIS.
+
+``V2 = sum_i w_i G_i vis_i / sum_i w_i sin(theta_i)``: GDAL's hillshade ``G_i``
+under each point source of :mod:`core.sky_weights`, times its cast-shadow
+mask from one horizon sweep per azimuth (:mod:`core.shadows`), weighted by
+equation 2.  Used by ``skyshade:multihillshade``, ``skyshade:pointshade`` and
+``scripts/bench_multihillshade.py``.  Memory: a few tile-sized arrays; the N
+renderings are summed as they are made, never held.
+"""
+import math
+import time
+
+import numpy as np
+
+from ..core.horizons import HorizonSweep, scene_statistics
+from ..core.shadows import apply_point_shadow, can_be_shadowed, lit_mask, shadow_free_bound
+from .gdal_hillshade import TileHillshader
+
+
+class Timing(dict):
+    """Seconds spent per stage, summed over tiles: gdal, shadows, accumulate, other."""
+
+    STAGES = ("gdal", "shadows", "accumulate", "other")
+
+    def __init__(self):
+        super().__init__({k: 0.0 for k in self.STAGES})
+        self.sources = 0
+        self.sweeps = 0
+        self.skipped_masks = 0
+
+    def add(self, stage, t0):
+        t = time.perf_counter()
+        self[stage] += t - t0
+        return t
+
+    def summary(self):
+        total = sum(self.values()) or 1e-12
+        parts = ", ".join(f"{k} {self[k]:.2f} s ({100 * self[k] / total:.0f} %)"
+                          for k in self.STAGES)
+        return f"{total:.2f} s: {parts}"
+
+
+def _tile_bound(z, geometry):
+    """Inclination above which nothing in this tile can be shadowed (see core.shadows)."""
+    valid = np.isfinite(z)
+    _, _, steep = scene_statistics(z, geometry)
+    return shadow_free_bound(steep, not valid.all()), valid
+
+
+def multihillshade_tile(z, geometry, samples, shadows=True, origin=(0, 0), shape=None,
+                        radius=0.0, curvature=False, point_shadow=None, progress=None,
+                        timing=None):
+    """Diffuse sky shade V2 of one tile by the multi-hillshade technique.
+
+    z, geometry, origin, shape, radius, curvature: as for :class:`HorizonSweep`
+    (heights with Z_FACTOR applied, NaN = nodata).  ``samples``: a
+    :class:`core.sky_weights.SkySamples`.  ``shadows``: apply each source's cast
+    shadows (False: the paper's shading without shadowing).  ``point_shadow``:
+    None or ``(azimuth, altitude, weight)`` (radians, radians, 0..1) for
+    :func:`core.shadows.apply_point_shadow`.  ``progress(done, total)`` is called
+    after each source; returning True raises InterruptedError.  ``timing``: a
+    :class:`Timing` to add this tile's seconds to.
+
+    Returns V2 (float64, NaN at nodata): 1 on an open plain for every N.
+    """
+    timing = timing if timing is not None else Timing()
+    t = time.perf_counter()
+    bound, valid = _tile_bound(z, geometry)
+    sweep = HorizonSweep(z, geometry, origin, shape, radius, curvature)
+    hs = TileHillshader(z, geometry, sweep.P, sweep.Q)
+    n_rings = samples.n_rings
+    shadowed = [bool(shadows) and can_be_shadowed(th, bound) for th in samples.ring_inclinations]
+    tan_rings = np.tan(samples.ring_inclinations)
+    rows, cols = z.shape
+    # per ring, the sum over azimuths of the lit sources' (B - 1) = 254 max(0, cos gamma):
+    # integers, so the sum is exact and cheap (2m * 255 < 65536 for m <= 128)
+    sums = [np.zeros((rows, cols), dtype=np.uint16) for _ in range(n_rings)]
+    zenith = np.zeros((rows, cols), dtype=np.uint16)
+    total = samples.count
+    done = 0
+    t = timing.add("other", t)
+    for phi in samples.azimuths:
+        H = None
+        if any(shadowed):
+            H = sweep.horizon_tan(phi)
+            timing.sweeps += 1
+            t = timing.add("shadows", t)
+        az_deg = math.degrees(phi)
+        for k in range(n_rings):
+            B = hs.shade_bytes(az_deg, math.degrees(samples.ring_inclinations[k]))
+            t = timing.add("gdal", t)
+            np.subtract(B, 1, out=B)  # nodata 0 wraps to 255: masked at the end
+            if shadowed[k]:
+                lit = tan_rings[k] > H
+                t = timing.add("shadows", t)
+                np.add(sums[k], B, out=sums[k], where=lit)
+            else:
+                timing.skipped_masks += bool(shadows)
+                np.add(sums[k], B, out=sums[k])
+            t = timing.add("accumulate", t)
+            done += 1
+            timing.sources += 1
+            if progress is not None and progress(done, total):
+                raise InterruptedError("cancelled")
+            t = time.perf_counter()
+    # the zenith source: never shadowed on a height field
+    B = hs.shade_bytes(0.0, 90.0)
+    t = timing.add("gdal", t)
+    np.subtract(B, 1, out=B)
+    np.add(zenith, B, out=zenith)
+    acc = zenith * (samples.zenith_weight / 254.0)
+    for k in range(n_rings):
+        acc += sums[k] * (samples.ring_weights[k] / 254.0)
+    V = acc / samples.plain_response()
+    V[~valid] = np.nan
+    t = timing.add("accumulate", t)
+    done += 1
+    timing.sources += 1
+    if progress is not None and progress(done, total):
+        raise InterruptedError("cancelled")
+    t = time.perf_counter()
+    if point_shadow is not None and point_shadow[2] > 0:
+        az, alt, weight = point_shadow
+        if can_be_shadowed(alt, bound):
+            lit = lit_mask(sweep.horizon_tan(az), alt)
+            timing.sweeps += 1
+            V = apply_point_shadow(V, lit, weight)
+        t = timing.add("shadows", t)
+    return V
+
+
+def pointshade_tile(z, geometry, azimuth, altitude, darkening, origin=(0, 0), shape=None,
+                    radius=0.0, curvature=False, timing=None):
+    """GDAL hillshade (decoded cos gamma) of one tile, cast shadows darkened.
+
+    ``azimuth``, ``altitude`` in radians; ``darkening`` 0..1 is the fraction by
+    which cast-shadowed cells are reduced (:func:`core.shadows.apply_point_shadow`).
+    Returns (shade float64 with NaN at nodata, lit mask or None when no cell
+    of the tile can be shadowed).
+    """
+    timing = timing if timing is not None else Timing()
+    t = time.perf_counter()
+    bound, valid = _tile_bound(z, geometry)
+    sweep = HorizonSweep(z, geometry, origin, shape, radius, curvature)
+    hs = TileHillshader(z, geometry, sweep.P, sweep.Q)
+    t = timing.add("other", t)
+    G = hs.shade(math.degrees(azimuth), math.degrees(altitude))
+    timing.sources += 1
+    t = timing.add("gdal", t)
+    lit = None
+    if darkening > 0 and can_be_shadowed(altitude, bound):
+        lit = lit_mask(sweep.horizon_tan(azimuth), altitude)
+        timing.sweeps += 1
+        G = apply_point_shadow(G, lit, darkening)
+        t = timing.add("shadows", t)
+    G[~valid] = np.nan
+    return G, lit

@@ -1,0 +1,113 @@
+"""`make bench`: end-to-end timings of SkyShade through qgis_process.
+
+The base case times ``skyshade:horizon`` on a 500 x 500 crop of Big Tujunga (SRTM 30 m),
+start-up of qgis_process included, after one warm-up run that compiles (or loads from the
+cache) the Numba kernels. Others extend this file: call :func:`qgis_process_time` for any
+algorithm and parameters.
+"""
+import argparse
+import os
+import re
+import statistics
+import sys
+import time
+
+from osgeo import gdal
+
+sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
+import qgisenv  # noqa: E402
+
+ROOT = qgisenv.ROOT
+BUILD = os.path.join(ROOT, "build", "bench")
+BIG_TUJUNGA = os.path.join(ROOT, "data", "bigtujunga_srtm1_utm11n_30m.tif")
+
+gdal.UseExceptions()
+
+_ENV = None
+
+
+def bench_env():
+    """The qgis_process environment of the checkout (plugin enabled once per process)."""
+    global _ENV
+    if _ENV is None:
+        _ENV = qgisenv.project_env()
+    return _ENV
+
+
+def crop(src=BIG_TUJUNGA, size=500, x0=None, y0=None, out_dir=BUILD):
+    """A size x size GeoTIFF crop of ``src`` (centred unless x0/y0 given); returns its path."""
+    os.makedirs(out_dir, exist_ok=True)
+    ds = gdal.Open(src)
+    w, h = min(size, ds.RasterXSize), min(size, ds.RasterYSize)
+    x0 = (ds.RasterXSize - w) // 2 if x0 is None else x0
+    y0 = (ds.RasterYSize - h) // 2 if y0 is None else y0
+    stem = os.path.splitext(os.path.basename(src))[0]
+    out = os.path.join(out_dir, f"{stem}_{w}x{h}_{x0}_{y0}.tif")
+    if not os.path.exists(out):
+        gdal.Translate(out, ds, srcWin=[x0, y0, w, h])
+    return out
+
+
+def qgis_process_time(alg="skyshade:horizon", input_path=None, params=None, repeats=3,
+                      warmup=1, env=None, band=1, output_name="OUTPUT"):
+    """Wall-clock seconds of ``qgis_process run ALG`` (median of ``repeats`` runs).
+
+    Start-up of qgis_process is included (about 2 s on this machine). ``params`` is a dict of
+    extra ``--NAME=value`` arguments. ``warmup`` runs come first and are not timed (the first
+    one compiles the Numba kernels when the cache is cold). Returns a dict:
+    ``{"median": s, "min": s, "runs": [s, ...], "algorithm_s": [s, ...]}`` where
+    ``algorithm_s`` is the algorithm's own "Done in X s" time when it logs one.
+    Raises RuntimeError when a run fails.
+    """
+    env = env or bench_env()
+    input_path = input_path or crop()
+    out = os.path.join(BUILD, f"{alg.replace(':', '_')}_out.tif")
+    args = ["run", alg, f"--INPUT={input_path}", f"--{output_name}={out}"]
+    if band is not None:
+        args.append(f"--BAND={band}")
+    for k, v in (params or {}).items():
+        args.append(f"--{k}={v}")
+    runs, inner = [], []
+    for i in range(warmup + repeats):
+        t0 = time.perf_counter()
+        proc = qgisenv.run_qgis_process(args, env)
+        dt = time.perf_counter() - t0
+        if proc.returncode != 0:
+            raise RuntimeError(f"{' '.join(args)} exited {proc.returncode}:\n"
+                               f"{proc.stdout[-3000:]}\n{proc.stderr[-3000:]}")
+        if i >= warmup:
+            runs.append(dt)
+            m = re.search(r"Done in ([0-9.]+) s", proc.stdout)
+            if m:
+                inner.append(float(m.group(1)))
+    return {"median": statistics.median(runs), "min": min(runs), "runs": runs,
+            "algorithm_s": inner}
+
+
+def startup_time(env=None, repeats=3):
+    """Seconds qgis_process needs to start and list algorithms (the fixed cost per run)."""
+    env = env or bench_env()
+    runs = []
+    for _ in range(repeats):
+        t0 = time.perf_counter()
+        qgisenv.run_qgis_process(["list"], env, check=True)
+        runs.append(time.perf_counter() - t0)
+    return statistics.median(runs)
+
+
+def main(argv=None):
+    parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    parser.add_argument("--repeats", type=int, default=3)
+    opts = parser.parse_args(argv)
+    print(f"qgis_process start-up (list): {startup_time():.2f} s")
+    src = crop()
+    r = qgis_process_time("skyshade:horizon", src, repeats=opts.repeats)
+    inner = (f", algorithm {statistics.median(r['algorithm_s']):.2f} s"
+             if r["algorithm_s"] else "")
+    print(f"skyshade:horizon 500x500 Big Tujunga (32 sectors, defaults): "
+          f"median {r['median']:.2f} s, min {r['min']:.2f} s{inner}")
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())

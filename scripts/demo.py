@@ -1,0 +1,134 @@
+"""`make demo`: render the sample DEMs with every registered skyshade algorithm.
+
+Every algorithm that ``qgis_process list`` shows under ``skyshade:`` is run on each DEM with
+INPUT, BAND=1 and its main raster output (and no other parameter, so each runs on its defaults);
+the GeoTIFFs and 8-bit PNG previews go to build/demo/ and their paths are printed.
+Exits non-zero if any run fails.
+"""
+import argparse
+import os
+import re
+import sys
+import time
+
+import numpy as np
+from osgeo import gdal
+
+sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
+import qgisenv  # noqa: E402
+
+ROOT = qgisenv.ROOT
+DEMS = ["data/bigtujunga_srtm1_utm11n_30m.tif", "data/delft_ahn3_dsm_1m.tif"]
+
+gdal.UseExceptions()
+gdal.SetConfigOption("GDAL_PAM_ENABLED", "NO")  # no .aux.xml beside the previews
+
+
+def skyshade_algorithms(env):
+    """[(id, display name)] of every registered skyshade algorithm."""
+    out = qgisenv.run_qgis_process(["list"], env, check=True).stdout
+    algs = []
+    for line in out.splitlines():
+        m = re.match(r"^\s+(skyshade:\S+)\s+(.*\S)\s*$", line)
+        if m:
+            algs.append((m.group(1), m.group(2)))
+    return algs
+
+
+def algorithm_arguments(alg_id, env):
+    """{name: argument type} from ``qgis_process help`` (the Arguments section)."""
+    out = qgisenv.run_qgis_process(["help", alg_id], env, check=True).stdout
+    args, section, current = {}, None, None
+    for line in out.splitlines():
+        if line.startswith("----"):
+            continue
+        if line and not line[0].isspace() and not re.match(r"^[A-Z0-9_]+: ", line):
+            section = line.strip()
+            continue
+        if section == "Arguments":
+            m = re.match(r"^([A-Z0-9_]+): ", line)
+            if m:
+                current = m.group(1)
+                args[current] = ""
+            else:
+                t = re.match(r"^\s+Argument type:\s*(\S+)", line)
+                if t and current:
+                    args[current] = t.group(1)
+    return args
+
+
+def main_output(args):
+    if "OUTPUT" in args:
+        return "OUTPUT"
+    dests = [k for k, v in args.items() if v == "rasterDestination"]
+    return dests[0] if dests else None
+
+
+def png_preview(tif, png, lo_pct=1.0, hi_pct=99.0):
+    """8-bit grayscale PNG, stretched between two percentiles; nodata is black."""
+    ds = gdal.Open(tif)
+    band = ds.GetRasterBand(1)
+    a = band.ReadAsArray().astype(np.float64)
+    nd = band.GetNoDataValue()
+    ok = np.isfinite(a) if nd is None else np.isfinite(a) & (a != nd)
+    if not ok.any():
+        raise RuntimeError(f"{tif} holds only nodata")
+    lo, hi = np.percentile(a[ok], [lo_pct, hi_pct])
+    if not hi > lo:
+        hi = lo + 1e-9
+    b = np.zeros(a.shape, np.uint8)
+    b[ok] = np.round(1 + 254 * np.clip((a[ok] - lo) / (hi - lo), 0, 1)).astype(np.uint8)
+    mem = gdal.GetDriverByName("MEM").Create("", a.shape[1], a.shape[0], 1, gdal.GDT_Byte)
+    mem.GetRasterBand(1).WriteArray(b)
+    gdal.GetDriverByName("PNG").CreateCopy(png, mem)
+    return png
+
+
+def main(argv=None):
+    parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    parser.add_argument("--out", default=os.path.join(ROOT, "build", "demo"))
+    parser.add_argument("dems", nargs="*", default=DEMS)
+    opts = parser.parse_args(argv)
+    os.makedirs(opts.out, exist_ok=True)
+    env = qgisenv.project_env()
+    algs = skyshade_algorithms(env)
+    if not algs:
+        print("no skyshade algorithm is registered (is the plugin enabled?)", file=sys.stderr)
+        return 1
+    print("SkyShade algorithms: " + ", ".join(f"{i} ({n})" for i, n in algs))
+    failures, written = [], []
+    for alg_id, _name in algs:
+        args = algorithm_arguments(alg_id, env)
+        out_name = main_output(args)
+        if "INPUT" not in args or out_name is None:
+            failures.append(f"{alg_id}: no INPUT or raster output parameter ({sorted(args)})")
+            continue
+        short = alg_id.split(":", 1)[1]
+        for dem in opts.dems:
+            dem_path = os.path.join(ROOT, dem) if not os.path.isabs(dem) else dem
+            stem = os.path.splitext(os.path.basename(dem_path))[0]
+            tif = os.path.join(opts.out, f"{stem}_{short}.tif")
+            cmd = ["run", alg_id, f"--INPUT={dem_path}", f"--{out_name}={tif}"]
+            if "BAND" in args:
+                cmd.insert(3, "--BAND=1")  # 3.22's qgis_process does not apply the band default
+            t0 = time.perf_counter()
+            proc = qgisenv.run_qgis_process(cmd, env)
+            dt = time.perf_counter() - t0
+            if proc.returncode != 0 or not os.path.exists(tif):
+                failures.append(f"{alg_id} on {dem}: exit {proc.returncode}\n"
+                                f"{proc.stdout[-3000:]}\n{proc.stderr[-3000:]}")
+                continue
+            png = png_preview(tif, os.path.join(opts.out, f"{stem}_{short}.png"))
+            written += [tif, png]
+            print(f"{alg_id:28s} {os.path.basename(dem_path):36s} {dt:6.1f} s")
+    print("\nWritten:")
+    for path in written:
+        print("  " + os.path.relpath(path, os.getcwd()))
+    if failures:
+        print("\nFAILED:\n" + "\n".join(failures), file=sys.stderr)
+        return 1
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())

@@ -1,0 +1,118 @@
+"""Shared fixtures of the SkyShade test suite.
+
+* The repository root is importable as the package ``skyshade`` (tests/_pkg.py), whatever the
+  checkout's folder is called.
+* ``skyshade_provider`` (session): the provider registered through the plugin class
+  (``classFactory(None).initProcessing()``, as qgis_process does), with Processing initialised,
+  so tests can call ``processing.run("skyshade:...", ...)``.
+* ``plugin_dir_env`` (session): an environment for ``qgis_process.bin`` with a
+  QGIS_PLUGINPATH holding a ``skyshade`` symlink to the repository root (under build/, at a
+  fixed path so that Numba's cache is reused), a temporary QGIS_CUSTOM_CONFIG_PATH in which
+  the plugin is enabled, and this interpreter's (the venv's)
+  site-packages on PYTHONPATH (Numba). ``make_qgis_env(dir)`` builds one without enabling.
+* ``run_qgis_process(args, env)``: a plain function (also a fixture of that name) running
+  ``qgis_process.bin ARGS`` without stdin, returning a text CompletedProcess.
+
+pytest-qgis starts the QgsApplication before this file is imported, offscreen when
+QT_QPA_PLATFORM=offscreen is set (``make test`` sets it).
+"""
+import importlib.util
+import os
+import pathlib
+import site
+import sys
+
+import pytest
+
+sys.path.insert(0, str(pathlib.Path(__file__).resolve().parent))
+import _pkg  # noqa: E402  (registers the repository root as package "skyshade")
+
+ROOT = _pkg.ROOT
+DATA = ROOT / "data"
+DELFT = DATA / "delft_ahn3_dsm_1m.tif"
+BIG_TUJUNGA = DATA / "bigtujunga_srtm1_utm11n_30m.tif"
+
+# Compiled kernels go to build/, never beside the sources (set before anything imports numba).
+os.environ.setdefault("NUMBA_CACHE_DIR", str(ROOT / "build" / "numba-cache"))
+
+
+def _load_qgisenv():
+    spec = importlib.util.spec_from_file_location("skyshade_qgisenv",
+                                                  ROOT / "scripts" / "qgisenv.py")
+    mod = importlib.util.module_from_spec(spec)
+    spec.loader.exec_module(mod)
+    return mod
+
+
+qgisenv = _load_qgisenv()
+QGIS_PROCESS = qgisenv.qgis_process_executable
+
+
+def interpreter_site_packages():
+    """The running interpreter's own site-packages (the venv's), not the system's."""
+    if sys.prefix == sys.base_prefix:
+        return []
+    prefix = os.path.realpath(sys.prefix)
+    return [p for p in site.getsitepackages()
+            if os.path.realpath(p).startswith(prefix + os.sep) and os.path.isdir(p)]
+
+
+# Numba's cache is keyed by the kernel file's path, so the plugin link that qgis_process runs
+# through stays at one path across sessions (a new temporary path would recompile, ~20 s).
+STABLE_PLUGINS_DIR = ROOT / "build" / "qgis" / "plugins"  # the one `make demo` uses
+
+
+def make_qgis_env(base_dir, extra_pythonpath=(), plugins_dir=None):
+    """A qgis_process env: a profile in base_dir/config, QGIS_PLUGINPATH = plugins_dir (default
+    base_dir/plugins) holding a ``skyshade`` symlink to ROOT; the plugin is not enabled."""
+    base_dir = pathlib.Path(base_dir)
+    plugins = qgisenv.link_plugin(str(plugins_dir or base_dir / "plugins"), str(ROOT))
+    return qgisenv.qgis_process_env(
+        plugins, str(base_dir / "config"),
+        [*extra_pythonpath, *interpreter_site_packages()],
+        os.environ.get("NUMBA_CACHE_DIR"))
+
+
+def run_qgis_process(args, env, timeout=600):
+    """Run ``qgis_process.bin ARGS`` without stdin; returns CompletedProcess (text)."""
+    return qgisenv.run_qgis_process(list(args), env, timeout=timeout)
+
+
+@pytest.fixture(scope="session")
+def plugin_dir_env(tmp_path_factory):
+    """Env dict for qgis_process.bin with SkyShade enabled in a temporary profile."""
+    env = make_qgis_env(tmp_path_factory.mktemp("qgis_process"), plugins_dir=STABLE_PLUGINS_DIR)
+    proc = run_qgis_process(["plugins", "enable", "skyshade"], env)
+    assert proc.returncode == 0, f"plugins enable skyshade failed:\n{proc.stdout}\n{proc.stderr}"
+    return env
+
+
+@pytest.fixture(name="run_qgis_process", scope="session")
+def run_qgis_process_fixture():
+    return run_qgis_process
+
+
+@pytest.fixture(scope="session")
+def skyshade_provider(qgis_app, qgis_processing):
+    """The 'skyshade' provider, registered as qgis_process does it (classFactory(None))."""
+    from qgis.core import QgsApplication
+
+    import skyshade
+
+    registry = QgsApplication.processingRegistry()
+    assert registry.providerById("skyshade") is None, \
+        "a 'skyshade' provider is already registered (a test did not unload its plugin)"
+    plugin = skyshade.classFactory(None)
+    plugin.initProcessing()
+    provider = registry.providerById("skyshade")
+    assert provider is not None
+    yield provider
+    plugin.unload()
+
+
+def pytest_collection_modifyitems(session, config, items):
+    """Run tests/test_plugin.py first: it registers and unregisters the provider itself, which
+    must happen before the session-wide ``skyshade_provider`` holds the provider id."""
+    first = [i for i in items if i.path.name == "test_plugin.py"]
+    if first:
+        items[:] = first + [i for i in items if i.path.name != "test_plugin.py"]

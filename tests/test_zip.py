@@ -1,0 +1,113 @@
+"""`make zip` / `make deploy`: what ships to the plugin repository, and metadata.txt."""
+import configparser
+import subprocess
+import sys
+import zipfile
+
+import pytest
+
+from conftest import ROOT
+
+FORBIDDEN_PARTS = {"tests", "__pycache__", "build", "data", "dist", "scripts", ".ci", ".git",
+                   ".venv", ".pytest_cache"}
+FORBIDDEN_SUFFIXES = (".pyc", ".pyo", ".nbi", ".nbc", ".aux.xml")
+
+
+def build(*args):
+    proc = subprocess.run([sys.executable, str(ROOT / "scripts" / "build_zip.py"), *args],
+                          capture_output=True, text=True, timeout=120, stdin=subprocess.DEVNULL)
+    assert proc.returncode == 0, proc.stdout + proc.stderr
+    return proc.stdout
+
+
+@pytest.fixture(scope="module")
+def plugin_zip(tmp_path_factory):
+    out = tmp_path_factory.mktemp("dist")
+    build("--out-dir", str(out))
+    zips = list(out.glob("skyshade-*.zip"))
+    assert len(zips) == 1
+    return zips[0]
+
+
+def metadata():
+    cfg = configparser.ConfigParser()
+    cfg.read(ROOT / "metadata.txt", encoding="utf-8")
+    return cfg["general"]
+
+
+def test_zip_name_has_the_version(plugin_zip):
+    assert plugin_zip.name == f"skyshade-{metadata()['version']}.zip"
+
+
+def test_zip_has_one_top_folder_skyshade(plugin_zip):
+    names = zipfile.ZipFile(plugin_zip).namelist()
+    assert {n.split("/")[0] for n in names} == {"skyshade"}
+    for required in ("__init__.py", "metadata.txt", "LICENSE", "icon.png", "icon.svg",
+                     "skyshade_provider.py", "skyshade_plugin.py", "README.md",
+                     "algorithms/__init__.py", "algorithms/horizon.py", "core/__init__.py",
+                     "help/index.html"):
+        assert f"skyshade/{required}" in names, required
+
+
+def test_zip_holds_no_junk(plugin_zip):
+    for name in zipfile.ZipFile(plugin_zip).namelist():
+        parts = name.rstrip("/").split("/")[1:]
+        assert not FORBIDDEN_PARTS.intersection(parts), name
+        assert not name.endswith(FORBIDDEN_SUFFIXES), name
+
+
+def test_zip_is_small_and_valid(plugin_zip):
+    assert plugin_zip.stat().st_size < 25 * 1024 * 1024
+    assert zipfile.ZipFile(plugin_zip).testzip() is None
+
+
+def test_deploy_copies_the_same_file_set(plugin_zip, tmp_path):
+    build("--deploy", str(tmp_path))
+    deployed = sorted(str(p.relative_to(tmp_path)) for p in (tmp_path / "skyshade").rglob("*")
+                      if p.is_file())
+    zipped = sorted(n for n in zipfile.ZipFile(plugin_zip).namelist() if not n.endswith("/"))
+    assert deployed == zipped
+
+
+def test_metadata_is_complete():
+    md = metadata()
+    for key in ("name", "description", "about", "version", "qgisMinimumVersion",
+                "qgisMaximumVersion", "author", "email", "repository", "tracker", "homepage",
+                "category", "tags", "icon", "experimental", "hasProcessingProvider",
+                "changelog"):
+        assert md.get(key, "").strip(), key
+    assert md["name"] == "SkyShade"
+    assert md["qgisMinimumVersion"] == "3.22" and md["qgisMaximumVersion"] == "4.99"
+    assert md["hasProcessingProvider"] == "yes" and md["category"] == "Raster"
+    assert (ROOT / md["icon"]).exists()
+    for url_key in ("repository", "tracker", "homepage"):
+        assert md[url_key].startswith("https://"), url_key
+    about = md["about"]
+    for hint in ("Kennelly", "Stewart", "OSGeo4W", "pip install", "--user", "conda",
+                 "python3-numba"):
+        assert hint in about, hint
+    assert "placeholder" not in about.lower()
+    assert "plugin_dependencies" not in md  # names QGIS plugins only; numba is not one
+
+
+def test_licence_is_gpl2():
+    text = (ROOT / "LICENSE").read_text(encoding="utf-8")
+    assert "GNU GENERAL PUBLIC LICENSE" in text and "Version 2, June 1991" in text
+    assert len(text) > 15000  # the full text, not a notice
+
+
+def test_unzipped_plugin_loads_in_qgis_process(plugin_zip, tmp_path):
+    """What users install: the extracted zip, alone on QGIS_PLUGINPATH, lists every algorithm."""
+    from conftest import run_qgis_process
+    from test_plugin import expected_algorithms
+    import conftest
+
+    plugins = tmp_path / "plugins"
+    zipfile.ZipFile(plugin_zip).extractall(plugins)
+    env = conftest.qgisenv.qgis_process_env(str(plugins), str(tmp_path / "config"),
+                                            conftest.interpreter_site_packages())
+    proc = run_qgis_process(["plugins", "enable", "skyshade"], env)
+    assert proc.returncode == 0, proc.stdout + proc.stderr
+    listed = run_qgis_process(["list"], env).stdout
+    for name in expected_algorithms():
+        assert f"skyshade:{name}" in listed, listed
