@@ -40,14 +40,22 @@ def _column_height(A, r, c):
 
 
 @njit(cache=True, nogil=True)
-def _line_samples(A, k, phase, s, mj_row, mj_col, mn_row, mn_col, inv_re, pos, ts, zs, col):
+def _line_samples(A, k, phase, s, mj_row, mj_col, mn_row, mn_col, inv_re, pos, ts, zs, col,
+                  qu, qd, P, Q, lat_p, lat_q):
     """Samples of line k: where it crosses every column and every row grid line.
 
     On grid lines the bilinear surface is linear, so these samples and the
     straight segments between them carry every corner of the surface the line
-    passes (a wall top between two column crossings is not missed).  Heights
-    are reduced by the earth-curvature drop t^2 / 2R (model.md 5, exact with
-    the constant t_x / R added at query time).  Returns the sample count.
+    passes (a wall top between two column crossings is not missed).  At each
+    column the line passes between two cell centres, the cells at ceil(row)
+    and one row below; their query heights ``qu`` and ``qd`` are their own
+    heights carried along their own (Horn) tangent plane to the line.  On a
+    plane that is the line's height, so planes stay exact; at a one-cell pit
+    or mast it stays the cell's height, where the line's interpolated height
+    would stand on the pit's wall.  ``lat_p`` / ``lat_q`` give the gradient
+    along the oriented rows: lat_p * p + lat_q * q (p, q in the array's P, Q).
+    Heights are reduced by the earth-curvature drop t^2 / 2R (model.md 5,
+    exact with the constant t_x / R added at query time).  Returns the count.
     """
     N, M = A.shape
     t = 0.0
@@ -67,11 +75,24 @@ def _line_samples(A, k, phase, s, mj_row, mj_col, mn_row, mn_col, inv_re, pos, t
             ri = 0
         elif ri > N - 1:
             ri = N - 1
+        drop = 0.5 * t * t * inv_re
         z = _column_height(A, r, c)
         pos[n] = c
         ts[n] = t
-        zs[n] = z - 0.5 * t * t * inv_re
+        zs[n] = z - drop
         col[n] = c
+        r_up = int(math.ceil(r - 1e-9))
+        lat = mn_row[ri] * mn_col[c]  # metres per oriented row here
+        if r_up >= 0 and r_up < N:
+            g = lat_p * P[r_up, c] + lat_q * Q[r_up, c]
+            qu[n] = A[r_up, c] + g * lat * (r - r_up) - drop
+        else:
+            qu[n] = np.nan
+        if r_up >= 1 and r_up <= N:
+            g = lat_p * P[r_up - 1, c] + lat_q * Q[r_up - 1, c]
+            qd[n] = A[r_up - 1, c] + g * lat * (r - r_up + 1) - drop
+        else:
+            qd[n] = np.nan
         n += 1
         a = mj_row[ri] * mj_col[c]
         b = s * mn_row[ri] * mn_col[c]
@@ -101,43 +122,80 @@ def _line_samples(A, k, phase, s, mj_row, mj_col, mn_row, mn_col, inv_re, pos, t
     return n
 
 
+@njit(cache=True, nogil=True, inline="always")
+def _walk_tangent(hull_t, hull_u, top, j, tq, uq):
+    """Index of the hull vertex of steepest slope from (tq, uq), walking from j.
+
+    Seen from a point behind it, slopes to the vertices of an upper convex
+    chain rise and then fall, so a walk uphill from any start ends at the
+    tangent; started at the tangent of a nearby height it takes a step or two.
+    """
+    while j >= 1 and (hull_u[j - 1] - uq) * (hull_t[j] - tq) > (hull_u[j] - uq) * (hull_t[j - 1] - tq):
+        j -= 1
+    while j + 1 < top and (hull_u[j + 1] - uq) * (hull_t[j] - tq) > (hull_u[j] - uq) * (hull_t[j + 1] - tq):
+        j += 1
+    return j
+
+
+@njit(cache=True, nogil=True, inline="always")
+def _bisect_tangent(hull_t, hull_u, m, tq, uq):
+    """Steepest vertex from (tq, uq) of a forward hull 0..m-1 (t increasing): bisection."""
+    lo = 0
+    hi = m - 1
+    while lo < hi:
+        mid = (lo + hi) // 2
+        if (hull_u[mid + 1] - uq) * (hull_t[mid] - tq) > (hull_u[mid] - uq) * (hull_t[mid + 1] - tq):
+            lo = mid + 1
+        else:
+            hi = mid
+    return lo
+
+
 @njit(cache=True, nogil=True)
-def _sweep_one_line(n, pos, zs, ts, col, W, c0, inv_re, out, hull_t, hull_u):
-    """Horizon tangent at every column sample of one line, looking towards +c.
+def _sweep_one_line(n, pos, zs, ts, col, qu, qd, W, c0, inv_re, up, dn, hull_t, hull_u):
+    """Horizon tangents of the two cells beside every column sample, looking towards +c.
 
     Backward pass: upper convex hull of the samples ahead (Dozier et al. 1981);
-    the top of the hull after popping is the tangent point.  With a window of
-    W columns the hull is restarted at block boundaries (blocks of W columns,
-    aligned on global columns so that tiles agree) and the rest of the window,
-    a prefix of the next block, is answered by a forward hull and a
-    binary-searched tangent.  Earth curvature enters as the constant t_x/R.
+    before the sample joins it, the tangents from the two cells' heights are
+    found by a short walk from the sample's own tangent point (where popping
+    stops).  With a window of W columns the hull is restarted at block
+    boundaries (blocks of W columns, aligned on global columns so that tiles
+    agree) and the rest of the window, a prefix of the next block, is answered
+    by a forward hull and bisection.  Earth curvature enters as t_x / R.
+    ``up[c]`` / ``dn[c]``: the cells at ceil(row) and ceil(row) - 1 (NaN: no cell,
+    -inf: nothing ahead).
     """
-    out[:] = np.nan
+    up[:] = np.nan
+    dn[:] = np.nan
     top = 0
     for j in range(n - 1, -1, -1):
         if W > 0 and j < n - 1 and int(math.floor(pos[j + 1] + c0)) // W != int(math.floor(pos[j] + c0)) // W:
             top = 0
         ux = zs[j]
         cj = col[j]
-        if math.isnan(ux):
-            if cj >= 0:
-                out[cj] = np.nan
-            continue
         tx = ts[j]
-        while top >= 2:
-            t1 = hull_t[top - 1]
-            u1 = hull_u[top - 1]
-            t2 = hull_t[top - 2]
-            u2 = hull_u[top - 2]
-            if (u1 - ux) * (t2 - tx) <= (u2 - ux) * (t1 - tx):
-                top -= 1
-            else:
-                break
+        # where popping for this sample would stop: its own tangent
+        jj = top - 1
+        if not math.isnan(ux):
+            while jj >= 1 and (hull_u[jj] - ux) * (hull_t[jj - 1] - tx) <= (hull_u[jj - 1] - ux) * (hull_t[jj] - tx):
+                jj -= 1
         if cj >= 0:
-            if top >= 1:
-                out[cj] = (hull_u[top - 1] - ux) / (hull_t[top - 1] - tx) + tx * inv_re
-            else:
-                out[cj] = -np.inf
+            for side in range(2):
+                uq = qu[j] if side == 0 else qd[j]
+                if math.isnan(uq):
+                    continue
+                if top == 0:
+                    g = -np.inf
+                else:
+                    i = _walk_tangent(hull_t, hull_u, top, max(jj, 0), tx, uq)
+                    g = (hull_u[i] - uq) / (hull_t[i] - tx) + tx * inv_re
+                if side == 0:
+                    up[cj] = g
+                else:
+                    dn[cj] = g
+        if math.isnan(ux):
+            continue
+        top = jj + 1 if top > 0 else 0
         hull_t[top] = tx
         hull_u[top] = ux
         top += 1
@@ -175,21 +233,20 @@ def _sweep_one_line(n, pos, zs, ts, col, W, c0, inv_re, out, hull_t, hull_u):
                 hull_u[m] = uj
                 m += 1
             j += 1
-        ux = zs[i]
-        if m == 0 or math.isnan(ux):
+        if m == 0:
             continue
         tx = ts[i]
-        lo = 0
-        hi = m - 1
-        while lo < hi:
-            mid = (lo + hi) // 2
-            if (hull_u[mid + 1] - ux) * (hull_t[mid] - tx) > (hull_u[mid] - ux) * (hull_t[mid + 1] - tx):
-                lo = mid + 1
-            else:
-                hi = mid
-        g = (hull_u[lo] - ux) / (hull_t[lo] - tx) + tx * inv_re
-        if g > out[cj]:
-            out[cj] = g
+        for side in range(2):
+            uq = qu[i] if side == 0 else qd[i]
+            if math.isnan(uq):
+                continue
+            lo = _bisect_tangent(hull_t, hull_u, m, tx, uq)
+            g = (hull_u[lo] - uq) / (hull_t[lo] - tx) + tx * inv_re
+            if side == 0:
+                if g > up[cj]:
+                    up[cj] = g
+            elif g > dn[cj]:
+                dn[cj] = g
 
 
 @njit(cache=True, nogil=True, inline="always")
@@ -271,12 +328,13 @@ def _sin_horizon(h):
 
 @njit(cache=True, parallel=True)
 def sweep(A, phase, s, mj_row, mj_col, mn_row, mn_col, W, c0, inv_re, kmin, nlines,
-          P, Q, sin_phi, cos_phi, weight, V, SV, mode, nchunk):
+          P, Q, lat_p, lat_q, sin_phi, cos_phi, weight, V, SV, mode, nchunk):
     """One azimuth over the whole (oriented) tile.
 
     Lines k = kmin .. kmin + nlines - 1 are swept in contiguous runs, one run
     per chunk; each pair of neighbouring lines then serves the cells between
-    them (one per column), so no per-line buffer outlives two lines.
+    them (one per column), each cell seen from its own height along both
+    lines, so no per-line buffer outlives two lines.
     mode 0: V += weight * sector term, SV += weight * sin(max(Theta, 0)).
     mode 1: V[r, c] = horizon tangent (SV unused).
     Cells with NaN in P are skipped (nodata).
@@ -291,20 +349,27 @@ def sweep(A, phase, s, mj_row, mj_col, mn_row, mn_col, W, c0, inv_re, kmin, nlin
         pos = np.empty(2 * M)
         ts = np.empty(2 * M)
         zs = np.empty(2 * M)
+        qu = np.empty(2 * M)
+        qd = np.empty(2 * M)
         col = np.empty(2 * M, dtype=np.int64)
         hull_t = np.empty(2 * M)
         hull_u = np.empty(2 * M)
-        prev = np.empty(M)
-        cur = np.empty(M)
+        prev_up = np.empty(M)
+        prev_dn = np.empty(M)
+        cur_up = np.empty(M)
+        cur_dn = np.empty(M)
         n = _line_samples(A, kmin + lo, phase, s, mj_row, mj_col, mn_row, mn_col, inv_re,
-                          pos, ts, zs, col)
-        _sweep_one_line(n, pos, zs, ts, col, W, c0, inv_re, cur, hull_t, hull_u)
+                          pos, ts, zs, col, qu, qd, P, Q, lat_p, lat_q)
+        _sweep_one_line(n, pos, zs, ts, col, qu, qd, W, c0, inv_re, cur_up, cur_dn,
+                        hull_t, hull_u)
         for li in range(lo, hi):
-            prev, cur = cur, prev
+            prev_up, cur_up = cur_up, prev_up
+            prev_dn, cur_dn = cur_dn, prev_dn
             k = kmin + li
             n = _line_samples(A, k + 1, phase, s, mj_row, mj_col, mn_row, mn_col, inv_re,
-                              pos, ts, zs, col)
-            _sweep_one_line(n, pos, zs, ts, col, W, c0, inv_re, cur, hull_t, hull_u)
+                              pos, ts, zs, col, qu, qd, P, Q, lat_p, lat_q)
+            _sweep_one_line(n, pos, zs, ts, col, qu, qd, W, c0, inv_re, cur_up, cur_dn,
+                            hull_t, hull_u)
             c_lo = 0
             c_hi = M - 1
             if s > 0.0:
@@ -322,7 +387,7 @@ def sweep(A, phase, s, mj_row, mj_col, mn_row, mn_col, W, c0, inv_re, kmin, nlin
                 w = r - base
                 if w < 0.0:
                     w = 0.0
-                h = _between_lines(prev[c], cur[c], w)
+                h = _between_lines(prev_up[c], cur_dn[c], w)
                 if mode == 0:
                     V[r, c] += weight * _sector_term(h, p, Q[r, c], sin_phi, cos_phi)
                     SV[r, c] += weight * _sin_horizon(h)

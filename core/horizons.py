@@ -157,10 +157,13 @@ class HorizonSweep:
             SV = self._accumulator("SV", o)
         else:
             V = SV = np.full((N, M), np.nan)
+        # the physical gradient along the oriented rows: south (-q) or east (+p), flipped
+        sign = -1.0 if o.flip_r else 1.0
+        lat_p, lat_q = (sign, 0.0) if o.transpose else (0.0, -sign)
         with KERNEL_LOCK:
             self.K.sweep(A, phase, o.s, mj_row, mj_col, mn_row, mn_col, W, c0o, self.inv_re,
-                         kmin, nlines, P, Q, math.sin(phi), math.cos(phi), weight, V, SV,
-                         mode, max(1, min(nlines - 1, _chunks())))
+                         kmin, nlines, P, Q, lat_p, lat_q, math.sin(phi), math.cos(phi),
+                         weight, V, SV, mode, max(1, min(nlines - 1, _chunks())))
         return None if mode == 0 else self._unorient(V, o)
 
     def _accumulator(self, name, o):
