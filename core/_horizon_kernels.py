@@ -165,8 +165,13 @@ def _sweep_one_line(n, pos, zs, ts, col, qu, qd, W, c0, inv_re, up, dn, hull_t, 
     ``up[c]`` / ``dn[c]``: the cells at ceil(row) and ceil(row) - 1 (NaN: no cell,
     -inf: nothing ahead).
     """
-    up[:] = np.nan
-    dn[:] = np.nan
+    # columns the line does not reach carry no horizon
+    first = col[0] if n > 0 else up.shape[0]
+    last = col[n - 1] if n > 0 else -1
+    up[:first] = np.nan
+    dn[:first] = np.nan
+    up[last + 1:] = np.nan
+    dn[last + 1:] = np.nan
     top = 0
     for j in range(n - 1, -1, -1):
         if W > 0 and j < n - 1 and int(math.floor(pos[j + 1] + c0)) // W != int(math.floor(pos[j] + c0)) // W:
@@ -183,8 +188,8 @@ def _sweep_one_line(n, pos, zs, ts, col, qu, qd, W, c0, inv_re, up, dn, hull_t, 
             for side in range(2):
                 uq = qu[j] if side == 0 else qd[j]
                 if math.isnan(uq):
-                    continue
-                if top == 0:
+                    g = np.nan
+                elif top == 0:
                     g = -np.inf
                 else:
                     i = _walk_tangent(hull_t, hull_u, top, max(jj, 0), tx, uq)
@@ -302,7 +307,7 @@ def _atan_pos(x):
 
 
 @njit(cache=True, nogil=True, inline="always")
-def _sector_term(h, p, q, sin_phi, cos_phi):
+def _sector_term(h, p, q, cosd, sin_phi, cos_phi):
     """One sector of model.md eq. (section 2) from the horizon tangent h.
 
     cos(d) cos^2 T + sin(d)cos(eps) (pi/2 - T - sin T cos T), with
@@ -314,7 +319,6 @@ def _sector_term(h, p, q, sin_phi, cos_phi):
         t = 0.0
     if g > t:
         t = g
-    cosd = 1.0 / math.sqrt(1.0 + p * p + q * q)
     c2 = 1.0 / (1.0 + t * t)
     return cosd * c2 - g * cosd * (HALF_PI - _atan_pos(t) - t * c2)
 
@@ -328,7 +332,7 @@ def _sin_horizon(h):
 
 @njit(cache=True, parallel=True)
 def sweep(A, phase, s, mj_row, mj_col, mn_row, mn_col, W, c0, inv_re, kmin, nlines,
-          P, Q, lat_p, lat_q, sin_phi, cos_phi, weight, V, SV, mode, nchunk):
+          P, Q, C, lat_p, lat_q, sin_phi, cos_phi, weight, V, SV, mode, nchunk):
     """One azimuth over the whole (oriented) tile.
 
     Lines k = kmin .. kmin + nlines - 1 are swept in contiguous runs, one run
@@ -389,14 +393,14 @@ def sweep(A, phase, s, mj_row, mj_col, mn_row, mn_col, W, c0, inv_re, kmin, nlin
                     w = 0.0
                 h = _between_lines(prev_up[c], cur_dn[c], w)
                 if mode == 0:
-                    V[r, c] += weight * _sector_term(h, p, Q[r, c], sin_phi, cos_phi)
+                    V[r, c] += weight * _sector_term(h, p, Q[r, c], C[r, c], sin_phi, cos_phi)
                     SV[r, c] += weight * _sin_horizon(h)
                 else:
                     V[r, c] = h
 
 
 @njit(cache=True, parallel=True)
-def radiance_from_tan(H, P, Q, sin_phi, cos_phi, weight, V, SV):
+def radiance_from_tan(H, P, Q, C, sin_phi, cos_phi, weight, V, SV):
     """Sector radiance from a given horizon-tangent raster (sub-ray modes)."""
     N, M = P.shape
     for r in prange(N):
@@ -405,7 +409,7 @@ def radiance_from_tan(H, P, Q, sin_phi, cos_phi, weight, V, SV):
             if math.isnan(p):
                 continue
             h = H[r, c]
-            V[r, c] += weight * _sector_term(h, p, Q[r, c], sin_phi, cos_phi)
+            V[r, c] += weight * _sector_term(h, p, Q[r, c], C[r, c], sin_phi, cos_phi)
             SV[r, c] += weight * _sin_horizon(h)
 
 

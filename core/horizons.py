@@ -94,6 +94,8 @@ class HorizonSweep:
         with KERNEL_LOCK:
             self.K.horn_gradient(self.z, np.ascontiguousarray(geometry.dx_rows, dtype=np.float64),
                                  float(geometry.dy), self.P, self.Q)
+        # cos(delta) of the Horn normal, once per tile rather than per direction
+        self.C = 1.0 / np.sqrt(1.0 + self.P * self.P + self.Q * self.Q)
         self._oriented = {}
         self._acc = {}
 
@@ -152,6 +154,7 @@ class HorizonSweep:
             W = max(1, int(math.floor(self.radius / h_ref + 1e-9)))
         P = self._oriented_copy("P", o)
         Q = self._oriented_copy("Q", o)
+        C = self._oriented_copy("C", o)
         if mode == 0:
             V = self._accumulator("V", o)
             SV = self._accumulator("SV", o)
@@ -162,7 +165,7 @@ class HorizonSweep:
         lat_p, lat_q = (sign, 0.0) if o.transpose else (0.0, -sign)
         with KERNEL_LOCK:
             self.K.sweep(A, phase, o.s, mj_row, mj_col, mn_row, mn_col, W, c0o, self.inv_re,
-                         kmin, nlines, P, Q, lat_p, lat_q, math.sin(phi), math.cos(phi),
+                         kmin, nlines, P, Q, C, lat_p, lat_q, math.sin(phi), math.cos(phi),
                          weight, V, SV, mode, max(1, min(nlines - 1, _chunks())))
         return None if mode == 0 else self._unorient(V, o)
 
@@ -244,8 +247,8 @@ class HorizonSweep:
         V = self._acc.setdefault(("V", False), np.zeros(self.z.shape))
         SV = self._acc.setdefault(("SV", False), np.zeros(self.z.shape))
         with KERNEL_LOCK:
-            self.K.radiance_from_tan(np.ascontiguousarray(H), self.P, self.Q, math.sin(phi),
-                                     math.cos(phi), weight, V, SV)
+            self.K.radiance_from_tan(np.ascontiguousarray(H), self.P, self.Q, self.C,
+                                     math.sin(phi), math.cos(phi), weight, V, SV)
 
     def radiance(self):
         """Sum of the weighted sector terms (V) and of the weighted sin(horizon) (for SVF)."""
