@@ -20,6 +20,7 @@ from qgis.core import (
     QgsProcessingParameterString,
     QgsRasterFileWriter,
 )
+from qgis.PyQt.QtCore import QUrl
 
 from ..core import _numba
 from ..core.errors import NumbaUnavailableError
@@ -48,12 +49,20 @@ gdal.UseExceptions()
 
 
 def add_dem_parameters(alg):
-    alg.addParameter(QgsProcessingParameterRasterLayer(INPUT, "Elevation layer"))
-    alg.addParameter(QgsProcessingParameterBand(BAND, "Band number", 1, INPUT))
+    p = QgsProcessingParameterRasterLayer(INPUT, "Elevation layer")
+    p.setHelp("A DEM (DTM or lidar DSM), heights in metres, on a north-up grid. Projected "
+              "rasters use their cell size in metres; geographic (degree) rasters get a "
+              "metric cell size per row.")
+    alg.addParameter(p)
+    p = QgsProcessingParameterBand(BAND, "Band number", 1, INPUT)
+    p.setHelp("The band holding the heights (default 1; give --BAND=1 to qgis_process on "
+              "QGIS 3.22).")
+    alg.addParameter(p)
     z = QgsProcessingParameterNumber(
         Z_FACTOR, "Z factor (vertical exaggeration)", compat.NUMBER_DOUBLE, 1.0,
         minValue=0.0)
-    z.setHelp("Multiplies heights before anything else; > 0. The paper used 5 for a mountain range.")
+    z.setHelp("Multiplies heights before anything else; > 0, default 1 (heights as they are). "
+              "The paper used 5 for a mountain range.")
     alg.addParameter(z)
 
 
@@ -61,14 +70,23 @@ def add_output_parameters(alg, description):
     opts = QgsProcessingParameterString(CREATION_OPTIONS, "Creation options", defaultValue="",
                                         optional=True)
     opts.setMetadata(compat.creation_options_widget())
+    opts.setHelp("GDAL creation options separated by |, e.g. COMPRESS=DEFLATE|PREDICTOR=3. "
+                 "Default for GeoTIFF: COMPRESS=DEFLATE|PREDICTOR=3|TILED=YES.")
     alg.addParameter(compat.set_advanced(opts))
-    alg.addParameter(QgsProcessingParameterRasterDestination(OUTPUT, description))
+    out = QgsProcessingParameterRasterDestination(OUTPUT, description)
+    out.setHelp("Float32 raster on the input's grid; nodata where the input is nodata. Loads "
+                "with a grayscale stretch (a .qml beside a GeoTIFF keeps it).")
+    alg.addParameter(out)
 
 
 def add_tile_parameter(alg):
-    alg.addParameter(compat.set_advanced(QgsProcessingParameterNumber(
+    p = QgsProcessingParameterNumber(
         TILE_SIZE, "Tile size (cells; 0 = whole raster)", compat.NUMBER_INTEGER,
-        DEFAULT_TILE, minValue=0)))
+        DEFAULT_TILE, minValue=0)
+    p.setHelp("Rows and columns of a tile, default 1024; each tile is read with a halo as wide "
+              "as the search radius, so tiles reproduce an untiled run. Smaller tiles use less "
+              "memory; 0 processes the raster in one piece.")
+    alg.addParameter(compat.set_advanced(p))
 
 
 def add_point_shadow_parameters(alg):
@@ -76,14 +94,22 @@ def add_point_shadow_parameters(alg):
     p = QgsProcessingParameterNumber(
         SHADOW_WEIGHT, "Point-shadow weight (0 = off; 0.2 = the paper's 4:1)",
         compat.NUMBER_DOUBLE, 0.0, minValue=0.0, maxValue=1.0)
-    p.setHelp("out = V (1 - w (1 - S)), S = 1 lit, 0 in the point source's cast shadow.")
+    p.setHelp("Darkens the point source's cast shadows: out = V (1 - w (1 - S)), S = 1 lit, "
+              "0 in shadow. 0..1, default 0 (off); 0.2 is the paper's 4 : 1 (Figures 7(b), "
+              "8(b)).")
     alg.addParameter(p)
-    alg.addParameter(QgsProcessingParameterNumber(
+    p = QgsProcessingParameterNumber(
         SHADOW_AZIMUTH, "Point-shadow azimuth (degrees clockwise from north)",
-        compat.NUMBER_DOUBLE, 315.0, minValue=0.0, maxValue=360.0))
-    alg.addParameter(QgsProcessingParameterNumber(
+        compat.NUMBER_DOUBLE, 315.0, minValue=0.0, maxValue=360.0)
+    p.setHelp("Direction of the point source, degrees clockwise from north, 0..360, "
+              "default 315 (north-west). Used only when the weight is above 0.")
+    alg.addParameter(p)
+    p = QgsProcessingParameterNumber(
         SHADOW_ALTITUDE, "Point-shadow altitude (degrees above the horizon)",
-        compat.NUMBER_DOUBLE, 45.0, minValue=0.0, maxValue=90.0))
+        compat.NUMBER_DOUBLE, 45.0, minValue=0.0, maxValue=90.0)
+    p.setHelp("Height of the point source above the horizon, degrees, above 0 and at most 90, "
+              "default 45. Lower sources cast longer shadows.")
+    alg.addParameter(p)
 
 
 def point_shadow_problem(alg, parameters, context):
@@ -386,11 +412,13 @@ class SkyShadeAlgorithm(QgsProcessingAlgorithm):
         return SkyShadeProvider().icon()
 
     def helpUrl(self):  # noqa: N802
+        """The algorithm's page in help/ (figures, parameters, units), as a file:// URL."""
         here = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
         page = os.path.join(here, "help", f"{self.name()}.html")
         if not os.path.exists(page):
             page = os.path.join(here, "help", "index.html")
-        return "file://" + page
+        # QUrl builds file:///C:/... on Windows, where "file://" + path would not be a URL
+        return QUrl.fromLocalFile(page).toString()
 
     def createInstance(self):  # noqa: N802
         return type(self)()

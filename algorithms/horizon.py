@@ -20,7 +20,7 @@ from .common import (
     CREATION_OPTIONS, INPUT, OUTPUT, RADIUS, TILE_SIZE, DemSource, OutputRaster,
     SkyShadeAlgorithm, Stopwatch,
 )
-from .styling import style_output, write_qml_sidecar
+from .styling import finish_output
 
 SECTORS = "SECTORS"
 SECTOR_VALUE = "SECTOR_VALUE"
@@ -62,56 +62,93 @@ class HorizonAlgorithm(SkyShadeAlgorithm):
 
     def shortHelpString(self):  # noqa: N802
         return (
-            "Shades terrain under uniform diffuse sky illumination (Kennelly & Stewart, "
-            "'Terrain rendering using uniform diffuse illumination', Horizon Technique, "
-            "section 3.2): the less visible sky, the darker.\n\n"
-            "At every cell the horizon is found in SECTORS azimuth sectors by an exact "
+            "Shades terrain as if lit by a uniform, overcast sky: every cell is as bright as "
+            "the part of the sky it sees. Valleys, gullies, ditches and the foot of cliffs "
+            "darken, ridges and plains stay bright, and there is no light direction to choose. "
+            "This is the Horizon Technique of P. J. Kennelly and A. J. Stewart, 'Terrain "
+            "rendering using uniform diffuse illumination' (section 3.2).\n"
+            "How: the horizon of every cell is found in SECTORS azimuth sectors by an exact "
             "convex-hull line sweep (time independent of the search radius), then the "
-            "closed-form radiance of the visible sky is summed. Output V is 1 on an open "
-            "horizontal plain and (1 + cos slope)/2 on an open plane.\n\n"
-            "Sectors: 16 is a fast preview, 32 (default) is within 0.002 of a dense "
-            "reference on real terrain, 64+ for masts and towers in lidar.\n"
-            "Search radius (m): 0 = automatic from the scene's relief (terrain farther away "
-            "cannot change V by more than the tolerance); a radius larger than the raster "
-            "searches it all.\n"
-            "Albedo 0..1 scales the output; interreflection uses Stewart & Langer's "
-            "rho V / (1 - rho (1 - V)).\n"
-            "Optional outputs: the sky-view factor (visible sky fraction, 0..1) and the "
-            "horizon angle of each sector (degrees, one band per sector).\n"
-            "Cells beyond the raster edge are unknown and treated as open sky, so a band "
-            "as wide as the radius along the edges may be too bright. Nodata cells stay "
-            "nodata; sweeps bridge them linearly."
+            "radiance of the visible sky is summed in closed form. Output V (float32): 1 on an "
+            "open horizontal plain, (1 + cos slope)/2 on an open plane, lower where terrain "
+            "hides the sky. Optional outputs: the sky-view factor (visible fraction of the "
+            "sky, 0..1) and the horizon angle of each sector (degrees, one band per sector).\n"
+            "When to use which: this algorithm is the accurate and fast default, and the only "
+            "one with sky-view factor and horizons. 'Diffuse sky shade (multi-hillshade)' is "
+            "the paper's GIS recipe (a weighted sum of many hillshades with shadows): use it "
+            "to reproduce the paper or to compare; it is slower and bands at low source "
+            "counts. 'Hillshade with cast shadows' is a single sun, to blend with V.\n"
+            "Settings: SECTORS 16 is a preview, 32 (default) is within 0.002 of a dense "
+            "reference on real terrain, 64 or more for masts and towers in lidar. Search "
+            "radius 0 (default) is automatic: terrain farther away cannot change V by more "
+            "than the tolerance. Albedo 0..1 scales V; interreflection uses Stewart & "
+            "Langer's rho V / (1 - rho (1 - V)). A point-shadow weight of 0.2 adds the "
+            "paper's 4 : 1 point shadows (its Figures 7(b) and 8(b)).\n"
+            "Edges and nodata: terrain beyond the raster edge is unknown and taken as open "
+            "sky, so a band as wide as the search radius along the edges may come out too "
+            "bright. Nodata cells stay nodata (transparent on load).\n"
+            "Figures and every parameter with its unit, range and default: the Help button "
+            "(help/horizon.html in the plugin folder)."
         )
 
     def initAlgorithm(self, config=None):  # noqa: N802
         common.add_dem_parameters(self)
         p = QgsProcessingParameterNumber(SECTORS, "Azimuth sectors", compat.NUMBER_INTEGER,
                                          DEFAULT_SECTORS, minValue=4, maxValue=MAX_SECTORS)
-        p.setHelp("Number of azimuth sectors (4..1024). 32: error < 0.002 on real DEMs.")
+        p.setHelp("Number of azimuth sectors, 4..1024, default 32 (within 0.002 of a dense "
+                  "reference on real DEMs); 16 for a preview, 64+ for masts and towers. Time "
+                  "grows in proportion.")
         self.addParameter(p)
-        self.addParameter(compat.set_advanced(QgsProcessingParameterEnum(
-            SECTOR_VALUE, "Horizon of a sector", SECTOR_VALUES, defaultValue=0)))
+        p = QgsProcessingParameterEnum(SECTOR_VALUE, "Horizon of a sector", SECTOR_VALUES,
+                                       defaultValue=0)
+        p.setHelp("0 (default): the horizon of the ray at the sector's centre, unbiased. "
+                  "1: the mean of 4 sub-rays. 2: the maximum of 4 sub-rays, as in the paper "
+                  "(biased dark, by 0.048 at 32 sectors in a canyon as deep as wide). 1 and 2 "
+                  "cost 4 sweeps per sector.")
+        self.addParameter(compat.set_advanced(p))
         p = QgsProcessingParameterNumber(RADIUS, "Search radius (m; 0 = automatic)",
                                          compat.NUMBER_DOUBLE, 0.0, minValue=0.0)
+        p.setHelp("How far to look for the horizon, metres, >= 0, default 0 = automatic from "
+                  "the scene's relief and the tolerance. A radius larger than the raster "
+                  "searches it all; a smaller one is faster but misses distant terrain.")
+        self.addParameter(compat.set_advanced(p))
+        p = QgsProcessingParameterNumber(
+            ALBEDO, "Albedo (0..1)", compat.NUMBER_DOUBLE, 1.0, minValue=0.0, maxValue=1.0)
+        p.setHelp("Reflectance scaling the output, 0..1, default 1.")
         self.addParameter(p)
-        self.addParameter(QgsProcessingParameterNumber(
-            ALBEDO, "Albedo (0..1)", compat.NUMBER_DOUBLE, 1.0, minValue=0.0, maxValue=1.0))
-        self.addParameter(QgsProcessingParameterRasterLayer(
+        p = QgsProcessingParameterRasterLayer(
             ALBEDO_RASTER, "Albedo raster (0..1, same grid; overrides the constant)",
-            optional=True))
-        self.addParameter(QgsProcessingParameterBoolean(
-            INTERREFLECTION, "Interreflection (Stewart & Langer)", defaultValue=False))
-        self.addParameter(compat.set_advanced(QgsProcessingParameterNumber(
+            optional=True)
+        p.setHelp("Optional reflectance per cell, 0..1 (values outside are clipped), on exactly "
+                  "the DEM's grid (Raster > Align rasters). Overrides the constant albedo.")
+        self.addParameter(p)
+        p = QgsProcessingParameterBoolean(
+            INTERREFLECTION, "Interreflection (Stewart and Langer)", defaultValue=False)
+        p.setHelp("Off (default): direct sky light only. On: light reflected by the surrounding "
+                  "terrain too, rho V / (1 - rho (1 - V)); with albedo 1 every cell becomes 1.")
+        self.addParameter(p)
+        p = QgsProcessingParameterNumber(
             TOLERANCE, "Tolerance of the automatic radius (V units)", compat.NUMBER_DOUBLE,
-            DEFAULT_TOLERANCE, minValue=1e-5, maxValue=0.1)))
+            DEFAULT_TOLERANCE, minValue=1e-5, maxValue=0.1)
+        p.setHelp("How much terrain beyond the automatic radius may still change V, "
+                  "0.00001..0.1, default 0.002 (half a grey level of 8 bits). Smaller is a "
+                  "larger radius.")
+        self.addParameter(compat.set_advanced(p))
         common.add_point_shadow_parameters(self)
         common.add_tile_parameter(self)
         common.add_output_parameters(self, "Diffuse sky shade")
-        self.addParameter(QgsProcessingParameterRasterDestination(
-            SKY_VIEW, "Sky-view factor", optional=True, createByDefault=False))
-        self.addParameter(QgsProcessingParameterRasterDestination(
+        p = QgsProcessingParameterRasterDestination(
+            SKY_VIEW, "Sky-view factor", optional=True, createByDefault=False)
+        p.setHelp("Optional: the visible fraction of the sky hemisphere, 0..1 (float32); not "
+                  "created unless a path is given.")
+        self.addParameter(p)
+        p = QgsProcessingParameterRasterDestination(
             HORIZONS, "Horizon angles (degrees, one band per sector)", optional=True,
-            createByDefault=False))
+            createByDefault=False)
+        p.setHelp("Optional: the horizon angle of each sector, degrees above the horizontal "
+                  "(band i: azimuth (i - 1/2) 360 / SECTORS); not created unless a path is "
+                  "given. Large: SECTORS bands.")
+        self.addParameter(p)
 
     def checkParameterValues(self, parameters, context):  # noqa: N802
         ok, msg = common.check_dem_parameters(self, parameters, context)
@@ -243,7 +280,8 @@ class HorizonAlgorithm(SkyShadeAlgorithm):
                     o.close()
         if feedback.isCanceled():
             raise common.cancelled()
-        write_qml_sidecar(out_path)
-        style_output(context, out_path, "Diffuse sky shade (horizon)")
+        finish_output(self, context, out_path, OUTPUT, "Diffuse sky shade (horizon)")
+        finish_output(self, context, sv_path, SKY_VIEW, "Sky-view factor (horizon)")
+        finish_output(self, context, hz_path, HORIZONS, "Horizon angles (horizon)")
         feedback.pushInfo(f"Done in {clock}: {src.cols} x {src.rows} cells, {n_sectors} sectors.")
         return {OUTPUT: out_path, SKY_VIEW: sv_path or None, HORIZONS: hz_path or None}

@@ -15,7 +15,7 @@ from .common import (
     Stopwatch, fail,
 )
 from .sky_sum import Timing, multihillshade_tile
-from .styling import style_output, write_qml_sidecar
+from .styling import finish_output
 
 SAMPLES = "SAMPLES"
 SHADOWS = "SHADOWS"
@@ -69,55 +69,63 @@ class MultiHillshadeAlgorithm(SkyShadeAlgorithm):
 
     def shortHelpString(self):  # noqa: N802
         return (
-            "Shades terrain under uniform diffuse sky illumination with the GIS-based technique "
-            "of Kennelly & Stewart ('Terrain rendering using uniform diffuse illumination', "
-            "section 3.1): the sky is sampled by point sources every pi/m in azimuth and "
-            "inclination, plus one at the zenith; GDAL's hillshade under each source, times "
-            "its cast shadows, is weighted by the area of sky the source stands for "
-            "(equation 2) and summed.\n\n"
+            "Shades terrain as if lit by a uniform, overcast sky, with the GIS-based technique "
+            "of P. J. Kennelly and A. J. Stewart, 'Terrain rendering using uniform diffuse "
+            "illumination' (section 3.1): the sky is sampled by point sources every pi/m in "
+            "azimuth and inclination, plus one at the zenith; GDAL's hillshade under each "
+            "source, times its cast shadows, is weighted by the area of sky the source stands "
+            "for (equation 2) and summed.\n"
+            "Output V (float32) = sum w G / sum w sin(inclination): exactly 1 on an open "
+            "horizontal plain for every count, (1 + cos slope)/2 on an open plane, comparable "
+            "cell by cell with 'Diffuse sky shade (horizon)'.\n"
+            "When to use which: use this one to reproduce the paper's figures or to compare "
+            "with its recipe. 'Diffuse sky shade (horizon)' computes the same V more "
+            "accurately and faster, without banding, and also gives the sky-view factor; "
+            "'Hillshade with cast shadows' is a single sun.\n"
             "Sources: (m - 1)^2 for an even m; the paper's Table 1 gives 25, 49, 81, 121 "
             "(15 deg spacing, default), 225 and 529 (7.5 deg). 121 removes most shadow "
-            "artifacts; 529 is needed for smooth flats. Run time grows with the count.\n"
-            "Output V = sum w G / sum w sin(inclination): exactly 1 on an open horizontal "
-            "plain for every count, (1 + cos slope)/2 on an open plane, comparable cell by "
-            "cell with 'Diffuse sky shade (horizon)'.\n"
-            "Cast shadows: off gives the paper's shading without shadowing (every source "
-            "lights every cell facing it).\n\n"
-            "Point shadow (optional, Figures 7(b) and 8(b) of the paper): the paper combines "
+            "artifacts; 529 is needed for smooth flats. Run time grows with the count. "
+            "Cast shadows off gives the paper's shading without shadowing (every source "
+            "lights every cell facing it).\n"
+            "Point shadow (optional, the paper's Figures 7(b) and 8(b)): the paper combines "
             "'renderings from diffuse illumination and point shadowing using weights of four "
-            "and one'; of the same combination for a hillshade it says 'the values are "
-            "reduced by 20%' in the shadows and 'areas outside of the shadows are "
-            "unaffected'. So: out = (1 - w) V + w V S = V (1 - w (1 - S)), S = 1 in light and "
-            "0 in the cast shadow of the source at the shadow azimuth and altitude. "
-            "Weight 0 (default) is off; 0.2 is the paper's 4 : 1.\n\n"
-            "Known limits of the technique: the zenith source is never shadowed, so the "
-            "floors of canyons deeper than 90 deg - spacing come out too bright, by up to "
-            "2 (1 - cos spacing) cos slope (0.068 at 121 sources, 0.017 at 529); each "
-            "source's shadow edge is a step of about pi/(2N) (banding: about 10 grey levels at "
-            "25 sources, 3 at 121, 1 at 529).\n"
-            "The search for shadows reaches exactly as far as terrain could rise above the "
-            "lowest source (relief / tan(lowest inclination)), so tiles reproduce an untiled "
-            "run. Cells beyond the raster edge are unknown and treated as open sky. Nodata "
-            "cells stay nodata."
+            "and one'; in the shadows 'the values are reduced by 20%' and 'areas outside of "
+            "the shadows are unaffected'. So out = V (1 - w (1 - S)), S = 1 in light and 0 in "
+            "the cast shadow of the source at the shadow azimuth and altitude; weight 0 "
+            "(default) is off, 0.2 is the paper's 4 : 1.\n"
+            "Known limits of the technique: the zenith source is never shadowed, so the floors "
+            "of canyons deeper than 90 deg - spacing come out too bright, by up to "
+            "2 (1 - cos spacing) cos slope (0.068 at 121 sources, 0.017 at 529); each source's "
+            "shadow edge is a step of about pi/(2N) (banding: about 10 grey levels at 25 "
+            "sources, 3 at 121, 1 at 529).\n"
+            "Edges and nodata: the shadow search reaches exactly as far as terrain could rise "
+            "above the lowest source (relief / tan(lowest inclination)), so tiles reproduce "
+            "an untiled run; terrain beyond the raster edge is taken as open sky. Nodata cells "
+            "stay nodata (transparent on load).\n"
+            "Figures and every parameter with its unit, range and default: the Help button "
+            "(help/multihillshade.html in the plugin folder)."
         )
 
     def initAlgorithm(self, config=None):  # noqa: N802
         common.add_dem_parameters(self)
         p = QgsProcessingParameterNumber(SAMPLES, "Number of point sources", compat.NUMBER_INTEGER,
                                          DEFAULT_SAMPLES, minValue=9, maxValue=MAX_SAMPLES)
-        p.setHelp(f"(m - 1)^2 for an even m: {COUNTS_TEXT} (Table 1). 121 is the paper's "
-                  "15 deg spacing; 529 for smooth flats.")
+        p.setHelp(f"(m - 1)^2 for an even m: {COUNTS_TEXT} (Table 1), up to {MAX_SAMPLES}; "
+                  f"default {DEFAULT_SAMPLES}. 121 is the paper's 15 deg spacing; 529 for "
+                  "smooth flats. Time grows with the count.")
         self.addParameter(p)
         p = QgsProcessingParameterBoolean(SHADOWS, "Cast shadows of every source",
                                           defaultValue=True)
-        p.setHelp("Off: the shading without shadowing (paper section 2).")
+        p.setHelp("On (default): each source lights only the cells that see it. Off: the "
+                  "shading without shadowing (paper section 2), faster.")
         self.addParameter(p)
         common.add_point_shadow_parameters(self)
         p = QgsProcessingParameterNumber(
             RADIUS, "Shadow search radius (m; 0 = automatic, exact)", compat.NUMBER_DOUBLE,
             0.0, minValue=0.0)
-        p.setHelp("0: relief / tan(lowest source), beyond which nothing can cast a shadow. "
-                  "A smaller radius is faster but misses long shadows.")
+        p.setHelp("Metres, >= 0, default 0 = automatic: relief / tan(lowest source), beyond "
+                  "which nothing can cast a shadow. A smaller radius is faster but misses "
+                  "long shadows.")
         self.addParameter(compat.set_advanced(p))
         common.add_tile_parameter(self)
         common.add_output_parameters(self, "Diffuse sky shade (multi-hillshade)")
@@ -242,8 +250,7 @@ class MultiHillshadeAlgorithm(SkyShadeAlgorithm):
             f"{timing.sources} source renderings ({samples.count} sources x {len(tiles)} "
             f"tile(s)), {timing.sweeps} horizon sweeps, {timing.skipped_masks} shadow masks "
             f"skipped (rings above the steepest facet). Time {timing.summary()}.")
-        write_qml_sidecar(out_path)
-        style_output(context, out_path, "Diffuse sky shade (multi-hillshade)")
+        finish_output(self, context, out_path, OUTPUT, "Diffuse sky shade (multi-hillshade)")
         feedback.pushInfo(f"Done in {clock}: {src.cols} x {src.rows} cells, "
                           f"{samples.count} sources.")
         return {OUTPUT: out_path}

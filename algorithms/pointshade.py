@@ -11,7 +11,7 @@ from .common import (
     Stopwatch, fail,
 )
 from .sky_sum import Timing, pointshade_tile
-from .styling import style_output, write_qml_sidecar
+from .styling import finish_output
 
 AZIMUTH = "AZIMUTH"
 ALTITUDE = "ALTITUDE"
@@ -37,37 +37,56 @@ class PointShadeAlgorithm(SkyShadeAlgorithm):
 
     def shortHelpString(self):  # noqa: N802
         return (
-            "Point-source illumination of Kennelly & Stewart's Figures 7(c,d) and 8(c,d): "
-            "GDAL's hillshade (Horn's normals) gives cos(gamma), the cosine between the "
-            "surface normal and the source, 0 where the cell faces away; cells in the "
-            "source's cast shadow (the source below the cell's horizon, found by an exact "
-            "horizon sweep) are darkened by a fraction.\n\n"
-            "out = cos(gamma) (1 - d (1 - S)), S = 1 lit, 0 in cast shadow. The paper: "
-            "'In those areas [the shadows], the values are reduced by 20%' (d = 0.2, the "
-            "default) and 'Areas outside of the shadows are unaffected'. d = 0: plain "
-            "hillshade; d = 1: shadows black.\n"
-            "Output float32, 0..1 (1 = lit head-on). Unlike the Byte hillshade the shading is "
-            "decoded, (B - 1)/254, so it can be combined with the diffuse sky shade.\n"
-            "The search for shadows reaches as far as terrain could rise above the source "
-            "(relief / tan(altitude)); cells beyond the raster edge are open sky."
+            "A hillshade from one point source (a sun) with cast shadows: the point-source "
+            "illumination of P. J. Kennelly and A. J. Stewart, 'Terrain rendering using "
+            "uniform diffuse illumination', Figures 7(c,d) and 8(c,d). GDAL's hillshade "
+            "(Horn's normals) gives cos(gamma), the cosine between the surface normal and the "
+            "source, 0 where the cell faces away; cells in the source's cast shadow (the "
+            "source below the cell's horizon, found by an exact horizon sweep) are darkened "
+            "by a fraction.\n"
+            "Output (float32, 0..1, 1 = lit head-on): cos(gamma) (1 - d (1 - S)), S = 1 lit, "
+            "0 in cast shadow. The paper: 'In those areas [the shadows], the values are "
+            "reduced by 20%' (d = 0.2, the default) and 'Areas outside of the shadows are "
+            "unaffected'. d = 0: a plain hillshade; d = 1: shadows black. Unlike GDAL's Byte "
+            "hillshade the shading is decoded, (B - 1)/254, so it blends directly with the "
+            "diffuse sky shade V (see the example model help/relief_composite.model3).\n"
+            "When to use which: a sun gives directional relief and long shadows but leaves "
+            "the side away from it dark and can invert relief; 'Diffuse sky shade (horizon)' "
+            "has no direction and is the accurate default; 'Diffuse sky shade "
+            "(multi-hillshade)' sums many of these hillshades over the sky, as in the paper.\n"
+            "Edges: the search for shadows reaches as far as terrain could rise above the "
+            "source (relief / tan(altitude)); terrain beyond the raster edge is taken as open "
+            "sky. Nodata cells stay nodata (transparent on load).\n"
+            "Figures and every parameter with its unit, range and default: the Help button "
+            "(help/pointshade.html in the plugin folder)."
         )
 
     def initAlgorithm(self, config=None):  # noqa: N802
         common.add_dem_parameters(self)
-        self.addParameter(QgsProcessingParameterNumber(
+        p = QgsProcessingParameterNumber(
             AZIMUTH, "Azimuth of the light (degrees clockwise from north)", compat.NUMBER_DOUBLE,
-            315.0, minValue=0.0, maxValue=360.0))
-        self.addParameter(QgsProcessingParameterNumber(
+            315.0, minValue=0.0, maxValue=360.0)
+        p.setHelp("Direction the light comes from, degrees clockwise from north, 0..360, "
+                  "default 315 (north-west, the cartographic convention).")
+        self.addParameter(p)
+        p = QgsProcessingParameterNumber(
             ALTITUDE, "Altitude of the light (degrees above the horizon)", compat.NUMBER_DOUBLE,
-            45.0, minValue=0.0, maxValue=90.0))
+            45.0, minValue=0.0, maxValue=90.0)
+        p.setHelp("Height of the light above the horizon, degrees, above 0 and at most 90, "
+                  "default 45. Lower lights cast longer shadows (and take longer).")
+        self.addParameter(p)
         p = QgsProcessingParameterNumber(
             SHADOW_DARKENING, "Shadow darkening (fraction; the paper's 0.2 = 20 %)",
             compat.NUMBER_DOUBLE, PAPER_SHADOW_WEIGHT, minValue=0.0, maxValue=1.0)
-        p.setHelp("Cells in cast shadow are multiplied by 1 - this fraction.")
+        p.setHelp("Cells in cast shadow are multiplied by 1 - this fraction; 0..1, default "
+                  "0.2 (the paper's 20 %). 0: no shadows (a plain hillshade), 1: black shadows.")
         self.addParameter(p)
-        self.addParameter(compat.set_advanced(QgsProcessingParameterNumber(
+        p = QgsProcessingParameterNumber(
             RADIUS, "Shadow search radius (m; 0 = automatic, exact)", compat.NUMBER_DOUBLE,
-            0.0, minValue=0.0)))
+            0.0, minValue=0.0)
+        p.setHelp("Metres, >= 0, default 0 = automatic: relief / tan(altitude), beyond which "
+                  "nothing can cast a shadow. A smaller radius is faster but cuts long shadows.")
+        self.addParameter(compat.set_advanced(p))
         common.add_tile_parameter(self)
         common.add_output_parameters(self, "Hillshade with cast shadows")
 
@@ -163,7 +182,6 @@ class PointShadeAlgorithm(SkyShadeAlgorithm):
         share = 100.0 * shaded / max(1, src.rows * src.cols)
         feedback.pushInfo(f"{shaded:,} cells in cast shadow ({share:.1f} %). "
                           f"Time {timing.summary()}.")
-        write_qml_sidecar(out_path)
-        style_output(context, out_path, "Hillshade with cast shadows")
+        finish_output(self, context, out_path, OUTPUT, "Hillshade with cast shadows")
         feedback.pushInfo(f"Done in {clock}: {src.cols} x {src.rows} cells.")
         return {OUTPUT: out_path}

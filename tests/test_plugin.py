@@ -22,6 +22,7 @@ ALGORITHMS = {
     "horizon": ("algorithms/horizon.py", "Diffuse sky shade (horizon)"),
     "multihillshade": ("algorithms/multihillshade.py", "Diffuse sky shade (multi-hillshade)"),
     "pointshade": ("algorithms/pointshade.py", "Hillshade with cast shadows"),
+    "settingsreport": ("algorithms/settingsreport.py", "Sky shade settings report"),
 }
 
 

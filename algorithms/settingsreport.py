@@ -1,0 +1,216 @@
+"""skyshade:settingsreport: what each setting costs and buys on the user's own DEM."""
+import base64
+import html
+import io
+import math
+
+import numpy as np
+from qgis.core import (
+    QgsProcessingOutputNumber,
+    QgsProcessingOutputString,
+    QgsProcessingParameterExtent,
+    QgsProcessingParameterFileDestination,
+    QgsProcessingParameterNumber,
+)
+
+from ..core.geometry import DEFAULT_TOLERANCE
+from ..core.sky_weights import TABLE1_COUNTS
+from . import common, compat
+from .common import INPUT, DemSource, SkyShadeAlgorithm, Stopwatch
+from .settings_eval import (
+    HORIZON_SECTORS, P99_FACTOR, REFERENCE_SECTORS, evaluate, pareto, recommend,
+)
+
+EXTENT = "EXTENT"
+ERROR_TARGET = "ERROR_TARGET"
+SAMPLE_SIZE = "SAMPLE_SIZE"
+OUTPUT_HTML = "OUTPUT_HTML"
+RECOMMENDED = "RECOMMENDED"
+RECOMMENDED_METHOD = "RECOMMENDED_METHOD"
+AUTO_RADIUS = "AUTO_RADIUS"
+
+
+def chart_png(trials, target, full_cells, sample_cells):
+    """Time (scaled to the full raster) against mean error, Pareto front marked; None without matplotlib."""
+    try:
+        import matplotlib
+        matplotlib.use("Agg")
+        import matplotlib.pyplot as plt
+    except Exception:
+        return None
+    scale = full_cells / max(1, sample_cells)
+    fig, ax = plt.subplots(figsize=(6.4, 4.2), dpi=100)
+    for method, marker in (("horizon", "o"), ("multihillshade", "s")):
+        ts = [t for t in trials if t.method == method]
+        ax.plot([t.seconds * scale for t in ts], [max(t.mean_error, 1e-6) for t in ts],
+                marker=marker, label=method)
+        for t in ts:
+            ax.annotate(str(t.setting), (t.seconds * scale, max(t.mean_error, 1e-6)),
+                        fontsize=7, xytext=(3, 3), textcoords="offset points")
+    front = pareto(trials)
+    ax.plot([t.seconds * scale for t in front], [max(t.mean_error, 1e-6) for t in front],
+            color="k", lw=0.8, ls="--", label="Pareto front")
+    ax.axhline(target, color="r", lw=0.8, label=f"target {target:g}")
+    ax.set_xscale("log")
+    ax.set_yscale("log")
+    ax.set_xlabel("estimated time for the whole raster (s)")
+    ax.set_ylabel("mean |V - reference|")
+    ax.legend(fontsize=8)
+    ax.grid(True, which="both", lw=0.3)
+    buf = io.BytesIO()
+    fig.tight_layout()
+    fig.savefig(buf, format="png")
+    plt.close(fig)
+    return base64.b64encode(buf.getvalue()).decode("ascii")
+
+
+def report_html(name, trials, info, best, target, full_cells, png):
+    scale = full_cells / max(1, info["cells"])
+    r0, c0, h, w = info["window"]
+    rows = []
+    front = {id(t) for t in pareto(trials)}
+    for t in trials:
+        mark = " <b>recommended</b>" if t is best else ""
+        rows.append(
+            f"<tr><td>{html.escape(t.label)}{mark}</td><td>{t.seconds:.3f}</td>"
+            f"<td>{t.seconds * scale:.1f}</td><td>{t.mean_error:.4f}</td>"
+            f"<td>{t.p99_error:.4f}</td><td>{'yes' if t.meets(target) else 'no'}</td>"
+            f"<td>{'yes' if id(t) in front else ''}</td></tr>")
+    if best is None:
+        advice = (f"No tried setting meets a mean error of {target:g}; use the horizon "
+                  f"algorithm with 128 sectors or more, or relax the target.")
+    elif best.method == "horizon":
+        advice = (f"Use <b>Diffuse sky shade (horizon)</b> with <b>SECTORS = {best.setting}</b>: "
+                  f"mean error {best.mean_error:.4f}, 99th percentile {best.p99_error:.4f}.")
+    else:
+        advice = (f"Use <b>Diffuse sky shade (multi-hillshade)</b> with <b>SAMPLES = "
+                  f"{best.setting}</b>: mean error {best.mean_error:.4f}, 99th percentile "
+                  f"{best.p99_error:.4f}.")
+    img = f'<p><img src="data:image/png;base64,{png}" alt="time against error"></p>' if png else (
+        "<p>(matplotlib is not available: chart omitted)</p>")
+    radius = info["radius"]
+    return f"""<!DOCTYPE html>
+<html><head><meta charset="utf-8"><title>Sky shade settings report: {html.escape(name)}</title>
+<style>body{{font-family:sans-serif;max-width:52em}} td,th{{padding:2px 8px;text-align:right}}
+td:first-child{{text-align:left}} table{{border-collapse:collapse}} tr:nth-child(even){{background:#eee}}</style>
+</head><body>
+<h1>Sky shade settings report</h1>
+<p>DEM: {html.escape(name)}. Sample: {h} x {w} cells at row {r0}, column {c0} (the window
+whose relief is the upper quartile of all windows), with {info['context_cells']:,} cells of
+context. Relief {info['relief']:.1f} m, steepest facet {info['steepest_deg']:.1f} deg.</p>
+<p>Automatic search radius (model.md 5: terrain farther away cannot change V by more than
+the tolerance): {radius:,.0f} m.</p>
+<h2>Recommendation for a mean error of {target:g} (99th percentile at most {P99_FACTOR * target:g})</h2>
+<p>{advice}</p>
+{img}
+<h2>Every setting tried</h2>
+<p>Errors against the horizon technique at {REFERENCE_SECTORS} sectors
+({info['reference_seconds']:.1f} s on the sample). Times on the sample on this
+machine; the estimate for the whole raster scales them by cell count.</p>
+<table><tr><th>setting</th><th>s (sample)</th><th>s (whole, est.)</th><th>mean |error|</th>
+<th>99th pct</th><th>meets target</th><th>Pareto</th></tr>
+{''.join(rows)}
+</table>
+<p>How to read it: each point is one setting; lower is more accurate, left is faster. The
+recommended setting is the fastest that meets the target. V is 1 on an open plain; half a
+grey level of an 8-bit rendering is 0.002.</p>
+</body></html>
+"""
+
+
+class SettingsReportAlgorithm(SkyShadeAlgorithm):
+    def name(self):
+        return "settingsreport"
+
+    def displayName(self):  # noqa: N802
+        return "Sky shade settings report"
+
+    def shortDescription(self):  # noqa: N802
+        return "Times both methods at several settings on a sample of your DEM and recommends one."
+
+    def tags(self):
+        return ["benchmark", "accuracy", "sectors", "samples", "report", "sky view factor"]
+
+    def shortHelpString(self):  # noqa: N802
+        return (
+            "Model no more than the scene needs: runs the horizon algorithm (8 to 128 sectors) "
+            "and the multi-hillshade algorithm (25 to 529 sources) on a representative "
+            "sample window of the DEM, scores each against a reference computed with far "
+            f"more work ({REFERENCE_SECTORS} sectors), and writes an HTML report "
+            "with the time-against-error chart, the automatic search radius and the fastest "
+            "setting that meets the error target.\n\n"
+            "Error target: mean |V error| (V is 1 on an open plain; 0.002 = half a grey "
+            "level); the 99th percentile may be at most 5 times it.\n"
+            "Extent (optional): where to take the sample from.\n"
+            "Sample size: cells on a side of the sample window (50..1000; bigger is more "
+            "representative and slower)."
+        )
+
+    def initAlgorithm(self, config=None):  # noqa: N802
+        common.add_dem_parameters(self)
+        self.addParameter(QgsProcessingParameterExtent(EXTENT, "Sample from this extent",
+                                                       optional=True))
+        self.addParameter(QgsProcessingParameterNumber(
+            ERROR_TARGET, "Error target (mean |V error|)", compat.NUMBER_DOUBLE, 0.002,
+            minValue=1e-4, maxValue=0.1))
+        self.addParameter(compat.set_advanced(QgsProcessingParameterNumber(
+            SAMPLE_SIZE, "Sample size (cells on a side)", compat.NUMBER_INTEGER, 200,
+            minValue=50, maxValue=1000)))
+        self.addParameter(QgsProcessingParameterFileDestination(
+            OUTPUT_HTML, "Settings report", "HTML files (*.html)"))
+        self.addOutput(QgsProcessingOutputNumber(RECOMMENDED, "Recommended setting"))
+        self.addOutput(QgsProcessingOutputString(RECOMMENDED_METHOD, "Recommended method"))
+        self.addOutput(QgsProcessingOutputNumber(AUTO_RADIUS, "Automatic search radius (m)"))
+
+    def checkParameterValues(self, parameters, context):  # noqa: N802
+        ok, msg = common.check_dem_parameters(self, parameters, context)
+        if not ok:
+            return ok, msg
+        return super().checkParameterValues(parameters, context)
+
+    def processAlgorithm(self, parameters, context, feedback):  # noqa: N802
+        clock = Stopwatch()
+        common.require_kernels()
+        common.configure_threads(context, feedback)
+        src = DemSource(self, parameters, context, feedback)
+        target = self.parameterAsDouble(parameters, ERROR_TARGET, context)
+        size = self.parameterAsInt(parameters, SAMPLE_SIZE, context)
+        r0, r1, c0, c1 = 0, src.rows, 0, src.cols
+        if parameters.get(EXTENT):
+            ext = self.parameterAsExtent(parameters, EXTENT, context, src.crs)
+            gt = src.geotransform
+            c0 = max(0, int(math.floor((ext.xMinimum() - gt[0]) / gt[1])))
+            c1 = min(src.cols, int(math.ceil((ext.xMaximum() - gt[0]) / gt[1])))
+            r0 = max(0, int(math.floor((ext.yMaximum() - gt[3]) / gt[5])))
+            r1 = min(src.rows, int(math.ceil((ext.yMinimum() - gt[3]) / gt[5])))
+            if r1 - r0 < 8 or c1 - c0 < 8:
+                raise common.fail(EXTENT, "the extent covers fewer than 8 x 8 cells of the DEM",
+                                  "Draw a larger extent over the DEM, or leave it empty.")
+        z = src.read(r0, r1, c0, c1)
+        if not np.isfinite(z).any():
+            raise common.fail(INPUT, "no valid height in the chosen area",
+                              "Choose another extent or band.")
+        feedback.pushInfo(f"Timing {len(HORIZON_SECTORS) + len(TABLE1_COUNTS)} settings on a sample of up to "
+                          f"{size} x {size} cells; the reference takes the longest.")
+        try:
+            trials, info = evaluate(z, src.geometry.rows(r0, r1), target, DEFAULT_TOLERANCE, size,
+                                    progress=lambda f: (feedback.setProgress(100 * f),
+                                                        feedback.isCanceled())[1])
+        except InterruptedError:
+            raise common.cancelled()
+        except ValueError as exc:
+            raise common.fail(INPUT, str(exc), "Choose an extent with more valid cells.")
+        best = recommend(trials, target)
+        for t in trials:
+            feedback.pushInfo(f"  {t.label:28s} {t.seconds:7.3f} s  mean {t.mean_error:.4f}  "
+                              f"p99 {t.p99_error:.4f}")
+        full = src.rows * src.cols
+        png = chart_png(trials, target, full, info["cells"])
+        out = self.parameterAsFileOutput(parameters, OUTPUT_HTML, context)
+        with open(out, "w", encoding="utf-8") as f:
+            f.write(report_html(src.layer.name(), trials, info, best, target, full, png))
+        feedback.pushInfo(f"Recommended: {best.label if best else 'none meets the target'}; "
+                          f"automatic radius {info['radius']:.0f} m. Done in {clock}.")
+        return {OUTPUT_HTML: out, RECOMMENDED: best.setting if best else None,
+                RECOMMENDED_METHOD: best.method if best else "",
+                AUTO_RADIUS: info["radius"]}
