@@ -177,10 +177,13 @@ def test_every_algorithm_is_well_formed(loaded):
         instance = alg.createInstance()
         assert isinstance(instance, QgsProcessingAlgorithm) and type(instance) is type(alg)
         params = {p.name(): p for p in alg.parameterDefinitions()}
-        for required in ("INPUT", "BAND", "OUTPUT"):
+        for required in ("INPUT", "BAND"):
             assert required in params, f"{name} lacks {required}"
+        # rasters come out as OUTPUT; a report as OUTPUT_HTML (QGIS's naming for HTML reports)
+        main_output = "OUTPUT_HTML" if name == "settingsreport" else "OUTPUT"
+        assert main_output in params, f"{name} lacks {main_output}"
         assert params["BAND"].parentLayerParameterName() == "INPUT"
         for pname in params:
             assert re.fullmatch(r"[A-Z][A-Z0-9_]*", pname), f"{name}: parameter {pname}"
         outputs = {o.name() for o in alg.outputDefinitions()}
-        assert "OUTPUT" in outputs
+        assert main_output in outputs
