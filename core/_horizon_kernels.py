@@ -97,8 +97,9 @@ def _line_samples(A, k, phase, s, mj_row, mj_col, mn_row, mn_col, inv_re, pos, t
         a = mj_row[ri] * mj_col[c]
         b = s * mn_row[ri] * mn_col[c]
         h = math.sqrt(a * a + b * b)
-        if c + 1 <= c_hi and s > 0.0:
-            # the row grid line crossed between columns c and c + 1, if any
+        if c + 1 <= M - 1 and s > 0.0:
+            # the row grid line crossed between columns c and c + 1, if any (also
+            # the last row, where the line leaves the grid)
             rn = r + s
             ri1 = int(math.floor(rn - 1e-9))
             if ri1 > int(math.floor(r + 1e-9)) and ri1 >= 0 and ri1 <= N - 1:
@@ -258,10 +259,13 @@ def _sweep_one_line(n, pos, zs, ts, col, qu, qd, W, c0, inv_re, up, dn, hull_t, 
 def _between_lines(h0, h1, w):
     """Horizon tangent of a cell a fraction w of the way from line k to line k+1.
 
-    Positive horizons interpolate harmonically: a horizon edge at height H and
-    lateral distance L has tan = H sin(a) / L, linear in 1/tan, so an edge
-    parallel to the sweep is exact; elsewhere linearly.  A line that has no
-    sample (NaN) or sees nothing ahead (-inf) defers to the other.
+    An edge parallel to the sweep at lateral distance L has tan = H sin(a) / L,
+    linear in 1/tan: the harmonic mean is exact there (canyons, streets).  When
+    the two lines see different things (one past the end of a wall), the
+    harmonic mean collapses towards the smaller value, so it is blended into
+    the linear mean as the ratio of the two tangents grows from 1 to 4:
+    continuous, and non-decreasing in both.  A line that has no sample (NaN) or
+    sees nothing ahead (-inf) defers to the other.
     """
     if w < 1e-9:
         return h0
@@ -269,9 +273,14 @@ def _between_lines(h0, h1, w):
         return h1
     if math.isnan(h1) or h1 == -np.inf:
         return h0
+    lin = h0 + w * (h1 - h0)
     if h0 > 0.0 and h1 > 0.0:
-        return 1.0 / ((1.0 - w) / h0 + w / h1)
-    return h0 + w * (h1 - h0)
+        ratio = h1 / h0 if h1 > h0 else h0 / h1
+        if ratio < 4.0:
+            lam = (4.0 - ratio) / 3.0
+            harm = 1.0 / ((1.0 - w) / h0 + w / h1)
+            return lam * harm + (1.0 - lam) * lin
+    return lin
 
 
 # atan(y)/y as a polynomial in y^2 on |y| <= tan(pi/8): a Chebyshev fit of

@@ -14,9 +14,12 @@ code written separately from the same specification (docs/model.md).
   default the maximum is exact: along a ray the bilinear surface is a
   quadratic in each grid square, so the largest slope in each square is found
   analytically (end points and stationary points) -- the limit of a march
-  with steps -> 0.  ``step_cells=0.25`` gives the plain fine-step march
-  instead (it misses vertical-wall corners by up to a quarter cell, 5e-3 in V
-  on a canyon).  Exact pruning: a ray stops once even the raster's highest
+  with steps -> 0.  ``grid_lines_only=True``: the exact maximum over the
+  points where the ray crosses grid lines, straight between them (the
+  surface model.md section 4 adopts; what test_reference_accuracy asserts
+  against).  ``step_cells=0.25`` gives a plain fine-step march instead (it
+  misses vertical-wall corners by up to a quarter cell, 5e-3 in V on a
+  canyon).  Exact pruning: a ray stops once even the raster's highest
   cell could not raise its horizon any more.  On geographic rasters the ray
   is straight in index space with the direction of the start cell's metric
   spacing, and distances use the metric spacing of the rows crossed.
@@ -25,6 +28,8 @@ code written separately from the same specification (docs/model.md).
   edge or a finite radius (SAGA's ``CView_Shed::Get_Angle_Sectoral``).
 
 Horizon tangents are ``-inf`` where nothing is ahead, NaN at nodata cells.
+The kernels are cached by Numba (``cache=True``) under the module name
+``reference``: import this file with tests/ on sys.path, as the tests do.
 """
 import math
 
@@ -110,7 +115,7 @@ def svf_from_horizons(tan_h):
 # ---------------------------------------------------------------------------
 # dense bilinear ray march (the accuracy reference)
 # ---------------------------------------------------------------------------
-@njit(cache=False, nogil=True)
+@njit(cache=True, nogil=True)
 def _bilinear(z, fr, fc):
     """Bilinear height at fractional (row, col); NaN corners are dropped and
     the remaining weights renormalised; NaN if no corner is known."""
@@ -147,7 +152,7 @@ def _bilinear(z, fr, fc):
     return acc / wsum
 
 
-@njit(cache=False, nogil=True)
+@njit(cache=True, nogil=True)
 def _dx_at(dx_rows, fr):
     n = dx_rows.shape[0]
     if n == 1:
@@ -161,7 +166,7 @@ def _dx_at(dx_rows, fr):
     return dx_rows[r0] + w * (dx_rows[r0 + 1] - dx_rows[r0])
 
 
-@njit(cache=False, parallel=True)
+@njit(cache=True, parallel=True)
 def _dense_kernel(z, dx_rows, dy, rows, cols, phis, step, zmax, inv_2re, max_dist, out):
     n, m = z.shape
     ncell = rows.shape[0]
@@ -202,19 +207,22 @@ def _dense_kernel(z, dx_rows, dy, rows, cols, phis, step, zmax, inv_2re, max_dis
         out[ci, ai] = best
 
 
-@njit(cache=False, nogil=True)
-def _slope_max_on_segment(alpha, beta, gamma, t_in, kappa, mu_out, best):
+@njit(cache=True, nogil=True)
+def _slope_max_on_segment(alpha, beta, gamma, t_in, kappa, mu_out, best, grid_only):
     """max over mu in [0, mu_out] of (alpha mu^2 + beta mu + gamma) / (t_in + kappa mu)
-    (gamma already relative to the viewer's height), folded into ``best``."""
-    # end points (at the ray's start, t_in = 0, the limit: the directional derivative)
+    (gamma already relative to the viewer's height), folded into ``best``.  With
+    ``grid_only`` only the end points (the grid-line crossings) count."""
+    t_out = t_in + kappa * mu_out
+    g = ((alpha * mu_out + beta) * mu_out + gamma) / t_out
+    if g > best:
+        best = g
+    if grid_only:
+        return best
+    # the start (at the ray's start, t_in = 0, the limit: the directional derivative)
     if t_in > 0.0:
         g = gamma / t_in
     else:
         g = beta / kappa
-    if g > best:
-        best = g
-    t_out = t_in + kappa * mu_out
-    g = ((alpha * mu_out + beta) * mu_out + gamma) / t_out
     if g > best:
         best = g
     # interior stationary points: alpha kappa mu^2 + 2 alpha t_in mu + (beta t_in - kappa gamma) = 0
@@ -233,8 +241,8 @@ def _slope_max_on_segment(alpha, beta, gamma, t_in, kappa, mu_out, best):
     return best
 
 
-@njit(cache=False, parallel=True)
-def _exact_kernel(z, dx_rows, dy, rows, cols, phis, zmax, inv_2re, max_dist, out):
+@njit(cache=True, parallel=True)
+def _exact_kernel(z, dx_rows, dy, rows, cols, phis, zmax, inv_2re, max_dist, grid_only, out):
     """Exact horizon of the bilinear surface along straight rays (in index space),
     square by square: along a ray the bilinear surface is a quadratic in the ray
     parameter, so the maximum slope on each square is analytic."""
@@ -305,7 +313,7 @@ def _exact_kernel(z, dx_rows, dy, rows, cols, phis, zmax, inv_2re, max_dist, out
             b0 = fc - j0
             if math.isnan(z00) or math.isnan(z01) or math.isnan(z10) or math.isnan(z11):
                 # nodata corner: sample with renormalised weights instead
-                for k in range(1, 9):
+                for k in range(8 if grid_only else 1, 9):
                     mu = mu_out * k / 8.0
                     zs = _bilinear(z, fr + mu * vr, fc + mu * vc)
                     if not math.isnan(zs):
@@ -314,7 +322,8 @@ def _exact_kernel(z, dx_rows, dy, rows, cols, phis, zmax, inv_2re, max_dist, out
                         if g > best:
                             best = g
             else:
-                # z(a, b) = z00 + (z10 - z00) a + (z01 - z00) b + e a b, a = a0 + vr mu, b = b0 + vc mu
+                # z(a, b) = z00 + (z10 - z00) a + (z01 - z00) b + e a b,
+                # with a = a0 + vr mu, b = b0 + vc mu
                 e = z00 - z01 - z10 + z11
                 ga = (z10 - z00) + e * b0
                 gb = (z01 - z00) + e * a0
@@ -326,7 +335,8 @@ def _exact_kernel(z, dx_rows, dy, rows, cols, phis, zmax, inv_2re, max_dist, out
                     alpha -= inv_2re * kappa * kappa
                     beta -= 2.0 * inv_2re * t * kappa
                     gamma -= inv_2re * t * t
-                best = _slope_max_on_segment(alpha, beta, gamma, t, kappa, mu_out, best)
+                best = _slope_max_on_segment(alpha, beta, gamma, t, kappa, mu_out, best,
+                                             grid_only)
             t += kappa * mu_out
             lam += mu_out
             if last:
@@ -335,13 +345,16 @@ def _exact_kernel(z, dx_rows, dy, rows, cols, phis, zmax, inv_2re, max_dist, out
 
 
 def dense_horizons(z, geometry, rows, cols, n_az=720, step_cells=None, radius=0.0,
-                   curvature=False, phis=None):
+                   curvature=False, phis=None, grid_lines_only=False):
     """Horizon tangents at cells (rows[i], cols[i]) for ``n_az`` sector-centre
     azimuths (or the given ``phis``): shape (len(rows), n_az).
 
     ``step_cells=None`` (default): the exact maximum over the bilinear surface
     along each ray (analytic per grid square).  A number: a plain march at that
     step (in cells of the smaller side), bilinear heights at the samples.
+    ``grid_lines_only``: the exact maximum over the points where the ray crosses
+    grid lines (where the bilinear surface is linear), straight between them --
+    the surface model of model.md section 4, along the true ray from the cell.
     """
     z = np.ascontiguousarray(z, dtype=np.float64)
     dx_rows = as_dx_rows(geometry, z.shape[0])
@@ -355,7 +368,8 @@ def dense_horizons(z, geometry, rows, cols, n_az=720, step_cells=None, radius=0.
     inv_2re = 0.5 / EARTH_RADIUS if curvature else 0.0
     out = np.empty((rows.shape[0], phis.shape[0]))
     if step_cells is None:
-        _exact_kernel(z, dx_rows, dy, rows, cols, phis, zmax, inv_2re, float(radius or 0.0), out)
+        _exact_kernel(z, dx_rows, dy, rows, cols, phis, zmax, inv_2re, float(radius or 0.0),
+                      bool(grid_lines_only), out)
     else:
         step = float(step_cells) * min(float(dx_rows.min()), dy)
         _dense_kernel(z, dx_rows, dy, rows, cols, phis, step, zmax, inv_2re,
@@ -366,7 +380,7 @@ def dense_horizons(z, geometry, rows, cols, n_az=720, step_cells=None, radius=0.
 # ---------------------------------------------------------------------------
 # SAGA-style nearest-cell march
 # ---------------------------------------------------------------------------
-@njit(cache=False, parallel=True)
+@njit(cache=True, parallel=True)
 def _saga_kernel(z, dx_rows, dy, rows, cols, phis, max_dist, out):
     n, m = z.shape
     ncell = rows.shape[0]
@@ -441,11 +455,11 @@ def reference_radiance(z, geometry, rows, cols, horizons, phis):
 
 
 def dense_radiance(z, geometry, rows, cols, n_az=720, step_cells=None, radius=0.0,
-                   curvature=False):
+                   curvature=False, grid_lines_only=False):
     """Reference V and SVF at chosen cells (dense bilinear march, ``n_az`` azimuths)."""
     phis = sector_centres(n_az)
     H = dense_horizons(z, geometry, rows, cols, phis=phis, step_cells=step_cells,
-                       radius=radius, curvature=curvature)
+                       radius=radius, curvature=curvature, grid_lines_only=grid_lines_only)
     return reference_radiance(z, geometry, rows, cols, H, phis)
 
 
