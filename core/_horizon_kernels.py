@@ -260,12 +260,13 @@ def _between_lines(h0, h1, w):
     """Horizon tangent of a cell a fraction w of the way from line k to line k+1.
 
     An edge parallel to the sweep at lateral distance L has tan = H sin(a) / L,
-    linear in 1/tan: the harmonic mean is exact there (canyons, streets).  When
-    the two lines see different things (one past the end of a wall), the
-    harmonic mean collapses towards the smaller value, so it is blended into
-    the linear mean as the ratio of the two tangents grows from 1 to 4:
-    continuous, and non-decreasing in both.  A line that has no sample (NaN) or
-    sees nothing ahead (-inf) defers to the other.
+    linear in 1/tan: the harmonic mean is exact there (canyons, streets), the
+    linear mean off by up to 2.4e-3 in V.  Where the lines see different
+    things (one past the end of a wall) the harmonic mean collapses to the
+    smaller value.  The half-and-half blend of the two, the harmonic mean taken
+    over the positive parts only, is continuous and non-decreasing in both
+    tangents (raising terrain never lowers a horizon).  A line that has no
+    sample (NaN) or sees nothing ahead (-inf) defers to the other.
     """
     if w < 1e-9:
         return h0
@@ -274,13 +275,10 @@ def _between_lines(h0, h1, w):
     if math.isnan(h1) or h1 == -np.inf:
         return h0
     lin = h0 + w * (h1 - h0)
+    harm = (1.0 - w) * min(h0, 0.0) + w * min(h1, 0.0)
     if h0 > 0.0 and h1 > 0.0:
-        ratio = h1 / h0 if h1 > h0 else h0 / h1
-        if ratio < 4.0:
-            lam = (4.0 - ratio) / 3.0
-            harm = 1.0 / ((1.0 - w) / h0 + w / h1)
-            return lam * harm + (1.0 - lam) * lin
-    return lin
+        harm += 1.0 / ((1.0 - w) / h0 + w / h1)
+    return 0.5 * (lin + harm)
 
 
 # atan(y)/y as a polynomial in y^2 on |y| <= tan(pi/8): a Chebyshev fit of

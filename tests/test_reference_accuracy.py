@@ -64,17 +64,15 @@ FRACTALS = {
 # measured when written: mean / p99 of |dV| against ref720
 KNOWN_FAILURES = {
     "delft": {
-        "targets": "measured ours 0.0143 / 0.115 (max 0.24), SAGA-style 0.0147 / 0.049: "
+        "targets": "measured ours 0.0108 / 0.096 (max 0.17), SAGA-style 0.0147 / 0.049: "
                    "pits, masts and streets one or two cells wide are narrower than the "
                    "lateral offset of the sweep lines (up to one cell), so the lines beside a "
-                   "cell see walls the cell's own ray passes; the mean is SAGA-style's, the "
-                   "tail is not",
-        "saga": "measured ours 0.0143 / 0.115, SAGA-style 0.0147 / 0.049 (p99 lost)",
+                   "cell see walls the cell's own ray passes",
+        "saga": "measured ours 0.0108 / 0.096, SAGA-style 0.0147 / 0.049 (mean won, p99 lost)",
     },
     "fractal-rough": {
-        "targets": "measured ours 0.0031 / 0.030, SAGA-style 0.0063 / 0.026: as delft, on "
+        "targets": "measured ours 0.0025 / 0.022, SAGA-style 0.0063 / 0.026: as delft, on "
                    "rough terrain (median slope 24 deg)",
-        "saga": "measured ours p99 0.030 vs SAGA-style 0.026 (mean 0.0031 vs 0.0063 won)",
     },
 }
 
