@@ -2,7 +2,9 @@
 #   make venv    apt packages when missing, then .venv (Numba, pytest, pytest-qgis)
 #   make demo    render data/ DEMs with every skyshade algorithm -> build/demo/
 #   make test    the test suite (pytest + pytest-qgis, offscreen); PYTEST_ARGS="-m 'not slow'"
-#   make bench   end-to-end timings through qgis_process (scripts/bench.py)
+#   make bench   timings (qgis_process, core), time-vs-error chart with peers, paper figures -> help/
+#   make screenshots  dialogs and styled outputs from QGIS under Xvfb -> help/images/
+#   make model   regenerate help/relief_composite.model3 (scripts/make_model.py)
 #   make zip     dist/skyshade-<version>.zip for Plugins > Install from ZIP
 #   make deploy  copy the plugin into the default QGIS profile (QGIS_PLUGINS_DIR=...)
 #   make clean   build/, dist/, caches; `make distclean` also removes .venv
@@ -19,7 +21,9 @@ STAMP := $(VENV)/.skyshade-venv-stamp
 BUILD := $(ROOT)/build
 
 APT_PACKAGES := qgis python3-qgis qgis-providers python3-gdal gdal-bin python3-numpy \
-                python3-venv ca-certificates git
+                python3-hypothesis python3-venv ca-certificates git
+# `make screenshots` starts QGIS desktop on a virtual X display
+SCREENSHOT_APT_PACKAGES := xvfb fonts-dejavu-core
 PIP_PACKAGES := numba==0.68.1 pytest==8.3.5 pytest-qgis==5.0.2
 QGIS_PLUGINS_DIR ?= $(HOME)/.local/share/QGIS/QGIS3/profiles/default/python/plugins
 PYTEST_ARGS ?=
@@ -43,10 +47,11 @@ if [ -n "$$missing" ]; then \
 fi
 endef
 
-.PHONY: help venv demo test test-fast bench zip deploy clean distclean readme-image
+.PHONY: help venv demo test test-fast bench zip deploy clean distclean readme-image \
+        screenshots model
 
 help:
-	@sed -n '2,9p' $(ROOT)/Makefile | sed 's/^# \{0,1\}//'
+	@sed -n '2,11p' $(ROOT)/Makefile | sed 's/^# \{0,1\}//'
 
 venv: $(STAMP)
 
@@ -70,6 +75,16 @@ test: $(STAMP)
 
 test-fast: PYTEST_ARGS := -m "not slow"
 test-fast: test
+
+# The toolbox dialog of every algorithm and its styled output, from a real QGIS desktop
+# under Xvfb; Big Tujunga previews when `make demo` has run. Commit the PNGs in help/images/.
+screenshots: $(STAMP)
+	@$(call apt_install,$(SCREENSHOT_APT_PACKAGES))
+	VENV=$(VENV) $(SYS_PYTHON) $(ROOT)/scripts/screenshots.py --out $(ROOT)/help/images
+
+# The example model of the help, written by the QGIS API (tests/test_model.py checks the copy).
+model:
+	$(SYS_PYTHON) $(ROOT)/scripts/make_model.py --out $(ROOT)/help/relief_composite.model3
 
 bench: $(STAMP)
 	$(VENV_PYTHON) $(ROOT)/scripts/bench.py

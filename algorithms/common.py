@@ -178,13 +178,83 @@ def check_dem_parameters(alg, parameters, context):
     if not math.isfinite(zf) or zf <= 0:
         return False, (f"{Z_FACTOR}: {zf} is not a usable vertical exaggeration. "
                        "Give a positive number (1 = heights as they are).")
+    source = layer.source().split("|")[0]
+    try:
+        ds = gdal.Open(source, gdal.GA_ReadOnly)
+    except RuntimeError as exc:
+        return False, (f"{INPUT}: GDAL cannot read '{source}' ({exc}). Save the layer as a "
+                       "GeoTIFF and try again.")
+    crs = layer.crs()
+    problem = grid_problem(raster_geotransform(ds), ds.RasterYSize,
+                           crs.isValid() and crs.isGeographic())
+    ds = None
+    if problem:
+        return False, f"{INPUT}: {problem[0]}. {problem[1]}"
     return True, ""
 
 
+#: QGIS's (and GDAL's pixel) convention for a raster without georeferencing: row 0 on top,
+#: one unit per cell; GDAL itself reports (0, 1, 0, 0, 0, 1), which would read as south-up.
+UNGEOREFERENCED = (0.0, 1.0, 0.0, 0.0, 0.0, -1.0)
+_WARP = "Warp it to a north-up grid first (Raster > Projections > Warp)."
+
+
+def raster_geotransform(ds):
+    """The dataset's geotransform, or :data:`UNGEOREFERENCED` where it has none."""
+    gt = ds.GetGeoTransform(can_return_null=True)
+    return UNGEOREFERENCED if gt is None else tuple(gt)
+
+
+def grid_problem(gt, rows, geographic):
+    """None for a usable north-up grid, else (problem, fix) for a QgsProcessingException.
+
+    Refused: rotation or shear, zero or non-finite cell sizes, east-to-west columns and
+    south-up rows (sweep azimuths and the point sources' directions would be mirrored),
+    geographic rasters beyond +-90 degrees or reaching a pole (east-west cells shrink
+    to 0 m there: dx < 1e-3 dy).
+    """
+    if not all(math.isfinite(v) for v in gt):
+        return "the geotransform holds non-finite numbers", "Check the raster's georeferencing."
+    if gt[2] != 0 or gt[4] != 0:
+        return "the raster has a rotated or sheared geotransform", _WARP
+    if gt[1] == 0 or gt[5] == 0:
+        return "the raster's cell size is 0", "Check the raster's georeferencing."
+    if gt[1] < 0:
+        return "the raster runs east to west (negative pixel width)", _WARP
+    if gt[5] > 0:
+        return "the raster is south-up (positive pixel height)", _WARP
+    if geographic:
+        lat_top = gt[3]
+        lat_bottom = gt[3] + gt[5] * rows
+        if lat_top > 90.0001 or lat_bottom < -90.0001:
+            return ("latitudes beyond +-90 degrees in a geographic raster",
+                    "Check the raster's georeferencing.")
+        g = GridGeometry.geographic(rows, lat_top, gt[1], gt[5])
+        if np.min(g.dx_rows) < 1e-3 * g.dy:
+            return ("the raster reaches a pole, where east-west cells shrink to 0 m",
+                    "Reproject it to a polar projection (e.g. EPSG:3413 or 3031).")
+    return None
+
+
 def check_output_path(alg, parameters, context, name=OUTPUT):
-    """Refuse to overwrite the input with an output."""
+    """Refuse to overwrite the input with an output, and outputs that cannot be written."""
     layer = alg.parameterAsRasterLayer(parameters, INPUT, context)
     out = alg.parameterAsOutputLayer(parameters, name, context)
+    if out and not out.startswith(("memory:", "ogr:", "postgres", "/vsi")):
+        directory = os.path.dirname(os.path.abspath(out))
+        if os.path.isdir(out):
+            return False, (f"{name}: '{out}' is a folder. Give a file name, e.g. "
+                           f"{os.path.join(out, 'skyshade.tif')}.")
+        if not os.path.isdir(directory):
+            what = "is a file, not a folder" if os.path.exists(directory) else "does not exist"
+            return False, (f"{name}: the folder '{directory}' {what}. Create the folder or "
+                           "choose another one.")
+        if not os.access(directory, os.W_OK):
+            return False, (f"{name}: the folder '{directory}' is not writable. Choose a "
+                           "folder you can write to.")
+        if os.path.exists(out) and not os.access(out, os.W_OK):
+            return False, (f"{name}: '{out}' exists and cannot be overwritten. Choose "
+                           "another file name.")
     if layer is not None and out and os.path.exists(out):
         src = layer.source().split("|")[0]
         try:
@@ -247,7 +317,15 @@ def plan_run(src, radius, tile_size, bytes_per_cell, feedback, what="search"):
     return tiles, radius, curvature
 
 
-def cancelled():
+def cancelled(*outputs):
+    """The exception of a cancelled run; deletes the given (partial) OutputRasters first,
+    so that nothing half-written is left at the destination."""
+    for o in outputs:
+        if o is not None:
+            o.discard()
+    if any(o is not None for o in outputs):
+        return QgsProcessingException(
+            "Cancelled: the incomplete output was deleted and nothing was loaded.")
     return QgsProcessingException("Cancelled: the output is incomplete and was not loaded.")
 
 
@@ -274,29 +352,22 @@ class DemSource:
         self.nodata = self.band.GetNoDataValue()
         self.rows = self.ds.RasterYSize
         self.cols = self.ds.RasterXSize
-        gt = self.ds.GetGeoTransform()
-        if gt[2] != 0 or gt[4] != 0:
-            raise fail(INPUT, "the raster has a rotated or sheared geotransform",
-                       "Warp it to a north-up grid first (Raster > Projections > Warp).")
-        if gt[5] > 0:
-            raise fail(INPUT, "the raster is south-up (positive pixel height)",
-                       "Warp it to a north-up grid first (Raster > Projections > Warp).")
+        gt = raster_geotransform(self.ds)
         self.geotransform = gt
         self.crs = layer.crs()
         self.geographic = self.crs.isValid() and self.crs.isGeographic()
-        if not self.crs.isValid():
+        problem = grid_problem(gt, self.rows, self.geographic)
+        if problem:
+            raise fail(INPUT, *problem)
+        if gt == UNGEOREFERENCED and self.ds.GetGeoTransform(can_return_null=True) is None:
+            feedback.pushWarning(
+                f"{INPUT}: the raster has no georeferencing; cells are taken as 1 m squares, "
+                "row 0 north.")
+        elif not self.crs.isValid():
             feedback.pushWarning(
                 f"{INPUT}: the layer has no CRS; cell sizes are taken as metres.")
         if self.geographic:
-            lat_top = gt[3]
-            lat_bottom = gt[3] + gt[5] * self.rows
-            if lat_top > 90.0001 or lat_bottom < -90.0001:
-                raise fail(INPUT, "latitudes beyond +-90 degrees in a geographic raster",
-                           "Check the raster's georeferencing.")
-            self.geometry = GridGeometry.geographic(self.rows, lat_top, gt[1], gt[5])
-            if np.min(self.geometry.dx_rows) < 1e-3 * self.geometry.dy:
-                raise fail(INPUT, "the raster reaches a pole, where east-west cells shrink to 0 m",
-                           "Reproject it to a polar projection (e.g. EPSG:3413 or 3031).")
+            self.geometry = GridGeometry.geographic(self.rows, gt[3], gt[1], gt[5])
         else:
             self.geometry = GridGeometry.projected(self.rows, gt[1], gt[5])
 
@@ -368,6 +439,13 @@ class OutputRaster:
             self.ds.FlushCache()
             self.ds = None
 
+    def discard(self):
+        """Close and delete the file (a cancelled or failed run leaves nothing behind)."""
+        self.close()
+        for path in (self.path, self.path + ".aux.xml"):
+            with contextlib.suppress(OSError):
+                os.remove(path)
+
 
 @contextlib.contextmanager
 def bounded_gdal_cache(limit_bytes=256 * 2**20):
@@ -422,3 +500,53 @@ class SkyShadeAlgorithm(QgsProcessingAlgorithm):
 
     def createInstance(self):  # noqa: N802
         return type(self)()
+
+    def checkParameterValues(self, parameters, context):  # noqa: N802
+        """After each algorithm's own checks: every number and choice within its range,
+        with a message that names the parameter, the value and the range (QGIS's own
+        check only says "Incorrect parameter value for NAME")."""
+        problem = parameter_range_problem(self, parameters, context)
+        if problem:
+            return False, problem
+        return super().checkParameterValues(parameters, context)
+
+
+def _plain(value):
+    return f"{value:g}" if isinstance(value, float) else str(value)
+
+
+def parameter_range_problem(alg, parameters, context):
+    """None, or a message for the first number or enum parameter outside its range."""
+    from qgis.core import QgsProcessingParameterEnum
+
+    for d in alg.parameterDefinitions():
+        name = d.name()
+        value = parameters.get(name)
+        if value is None or not isinstance(value, (int, float, str)) or isinstance(value, bool):
+            continue
+        if isinstance(d, QgsProcessingParameterNumber):
+            try:
+                v = float(value)
+            except ValueError:
+                return f"{name}: '{value}' is not a number. Give a number ({d.description()})."
+            lo, hi = d.minimum(), d.maximum()
+            bounded_lo, bounded_hi = lo > -1e300, hi < 1e300
+            if math.isnan(v) or (bounded_lo and v < lo) or (bounded_hi and v > hi):
+                if bounded_lo and bounded_hi:
+                    rng = f"from {_plain(lo)} to {_plain(hi)}"
+                elif bounded_lo:
+                    rng = f"of at least {_plain(lo)}"
+                else:
+                    rng = f"of at most {_plain(hi)}"
+                return (f"{name}: {_plain(v)} is out of range. Give a value {rng} "
+                        f"({d.description()}).")
+        elif isinstance(d, QgsProcessingParameterEnum) and not d.allowMultiple():
+            try:
+                i = int(value)
+            except ValueError:
+                i = -1
+            if not 0 <= i < len(d.options()):
+                choices = "; ".join(f"{k} = {o}" for k, o in enumerate(d.options()))
+                return (f"{name}: '{value}' is not one of the choices. Give the index of one: "
+                        f"{choices}.")
+    return None

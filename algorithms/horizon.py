@@ -279,7 +279,7 @@ class HorizonAlgorithm(SkyShadeAlgorithm):
                 if o is not None:
                     o.close()
         if feedback.isCanceled():
-            raise common.cancelled()
+            raise common.cancelled(out, sv_out, hz_out)
         finish_output(self, context, out_path, OUTPUT, "Diffuse sky shade (horizon)")
         finish_output(self, context, sv_path, SKY_VIEW, "Sky-view factor (horizon)")
         finish_output(self, context, hz_path, HORIZONS, "Horizon angles (horizon)")

@@ -7,7 +7,7 @@ from qgis.core import (
     QgsProcessingParameterNumber,
 )
 
-from ..core.shadows import PAPER_SHADOW_WEIGHT, shadow_free_bound, shadow_radius
+from ..core.shadows import PAPER_SHADOW_WEIGHT, shadow_radius
 from ..core.sky_weights import DEFAULT_SAMPLES, MAX_M, TABLE1_COUNTS, samples_to_m, sky_samples
 from . import common, compat
 from .common import (
@@ -178,15 +178,6 @@ class MultiHillshadeAlgorithm(SkyShadeAlgorithm):
             f"{math.degrees(samples.spacing):g} deg x {samples.n_rings} rings at "
             f"{', '.join(deg)} deg, plus the zenith (weight {samples.zenith_weight:.4f}); "
             f"cast shadows {'on' if shadows else 'off'}.")
-        if shadows:
-            bound = shadow_free_bound(steep, holes)
-            free = [d for d, t in zip(deg, samples.ring_inclinations) if t > bound]
-            feedback.pushInfo(
-                f"Steepest facet {math.degrees(steep):.1f} deg: "
-                + (f"rings at {', '.join(free)} deg can never be shadowed (no shadow work)"
-                   if free else "every ring can be shadowed")
-                + " (tiles with nodata check every ring).")
-
         lowest = lowest_shadowed_inclination(samples, shadows, sh_alt, sh_w)
         if lowest is not None and not relief > 0:
             lowest = None
@@ -245,11 +236,11 @@ class MultiHillshadeAlgorithm(SkyShadeAlgorithm):
         finally:
             out.close()
         if feedback.isCanceled():
-            raise common.cancelled()
+            raise common.cancelled(out)
         feedback.pushInfo(
             f"{timing.sources} source renderings ({samples.count} sources x {len(tiles)} "
             f"tile(s)), {timing.sweeps} horizon sweeps, {timing.skipped_masks} shadow masks "
-            f"skipped (rings above the steepest facet). Time {timing.summary()}.")
+            f"skipped (rings above every horizon of their azimuth). Time {timing.summary()}.")
         finish_output(self, context, out_path, OUTPUT, "Diffuse sky shade (multi-hillshade)")
         feedback.pushInfo(f"Done in {clock}: {src.cols} x {src.rows} cells, "
                           f"{samples.count} sources.")

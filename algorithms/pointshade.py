@@ -4,7 +4,7 @@ import math
 import numpy as np
 from qgis.core import QgsProcessingException, QgsProcessingParameterNumber
 
-from ..core.shadows import PAPER_SHADOW_WEIGHT, shadow_free_bound, shadow_radius
+from ..core.shadows import PAPER_SHADOW_WEIGHT, shadow_radius
 from . import common, compat
 from .common import (
     CREATION_OPTIONS, OUTPUT, RADIUS, TILE_SIZE, DemSource, OutputRaster, SkyShadeAlgorithm,
@@ -138,10 +138,6 @@ class PointShadeAlgorithm(SkyShadeAlgorithm):
         lo, hi, steep, holes = common.read_scene_statistics(src, feedback)
         relief = hi - lo
         shadows = darkening > 0 and relief > 0
-        if shadows and alt > shadow_free_bound(steep, holes):
-            feedback.pushInfo(f"The light ({alt_deg:g} deg) is above the steepest facet "
-                              f"({math.degrees(steep):.1f} deg): no cell can be in cast shadow "
-                              "(tiles with nodata are still checked).")
         radius = 0.0
         if shadows:
             radius = radius_param if radius_param > 0 else shadow_radius(relief, alt)
@@ -178,7 +174,7 @@ class PointShadeAlgorithm(SkyShadeAlgorithm):
         finally:
             out.close()
         if feedback.isCanceled():
-            raise common.cancelled()
+            raise common.cancelled(out)
         share = 100.0 * shaded / max(1, src.rows * src.cols)
         feedback.pushInfo(f"{shaded:,} cells in cast shadow ({share:.1f} %). "
                           f"Time {timing.summary()}.")

@@ -12,8 +12,8 @@ import time
 
 import numpy as np
 
-from ..core.horizons import HorizonSweep, scene_statistics
-from ..core.shadows import apply_point_shadow, can_be_shadowed, lit_mask, shadow_free_bound
+from ..core.horizons import HorizonSweep
+from ..core.shadows import apply_point_shadow, lit_mask, ring_lit_masks
 from .gdal_hillshade import TileHillshader
 
 
@@ -40,13 +40,6 @@ class Timing(dict):
         return f"{total:.2f} s: {parts}"
 
 
-def _tile_bound(z, geometry):
-    """Inclination above which nothing in this tile can be shadowed (see core.shadows)."""
-    valid = np.isfinite(z)
-    _, _, steep = scene_statistics(z, geometry)
-    return shadow_free_bound(steep, not valid.all()), valid
-
-
 def multihillshade_tile(z, geometry, samples, shadows=True, origin=(0, 0), shape=None,
                         radius=0.0, curvature=False, point_shadow=None, progress=None,
                         timing=None):
@@ -65,12 +58,10 @@ def multihillshade_tile(z, geometry, samples, shadows=True, origin=(0, 0), shape
     """
     timing = timing if timing is not None else Timing()
     t = time.perf_counter()
-    bound, valid = _tile_bound(z, geometry)
+    valid = np.isfinite(z)
     sweep = HorizonSweep(z, geometry, origin, shape, radius, curvature)
     hs = TileHillshader(z, geometry, sweep.P, sweep.Q)
     n_rings = samples.n_rings
-    shadowed = [bool(shadows) and can_be_shadowed(th, bound) for th in samples.ring_inclinations]
-    tan_rings = np.tan(samples.ring_inclinations)
     rows, cols = z.shape
     # per ring, the sum over azimuths of the lit sources' (B - 1) = 254 max(0, cos gamma):
     # integers, so the sum is exact and cheap (2m * 255 < 65536 for m <= 128)
@@ -80,9 +71,10 @@ def multihillshade_tile(z, geometry, samples, shadows=True, origin=(0, 0), shape
     done = 0
     t = timing.add("other", t)
     for phi in samples.azimuths:
-        H = None
-        if any(shadowed):
-            H = sweep.horizon_tan(phi)
+        masks = [None] * n_rings
+        if shadows:
+            # rings above this azimuth's highest horizon get no mask (nothing to shadow)
+            masks = ring_lit_masks(sweep.horizon_tan(phi), samples.ring_inclinations)
             timing.sweeps += 1
             t = timing.add("shadows", t)
         az_deg = math.degrees(phi)
@@ -90,10 +82,8 @@ def multihillshade_tile(z, geometry, samples, shadows=True, origin=(0, 0), shape
             B = hs.shade_bytes(az_deg, math.degrees(samples.ring_inclinations[k]))
             t = timing.add("gdal", t)
             np.subtract(B, 1, out=B)  # nodata 0 wraps to 255: masked at the end
-            if shadowed[k]:
-                lit = tan_rings[k] > H
-                t = timing.add("shadows", t)
-                np.add(sums[k], B, out=sums[k], where=lit)
+            if masks[k] is not None:
+                np.add(sums[k], B, out=sums[k], where=masks[k])
             else:
                 timing.skipped_masks += bool(shadows)
                 np.add(sums[k], B, out=sums[k])
@@ -112,6 +102,9 @@ def multihillshade_tile(z, geometry, samples, shadows=True, origin=(0, 0), shape
     for k in range(n_rings):
         acc += sums[k] * (samples.ring_weights[k] / 254.0)
     V = acc / samples.plain_response()
+    # GDAL's Byte rounding (+-1/508 a source) lifts open flats up to 1 + 0.004; the true
+    # V never exceeds 1, so the clip only removes error (tests/test_properties.py)
+    np.minimum(V, 1.0, out=V)
     V[~valid] = np.nan
     t = timing.add("accumulate", t)
     done += 1
@@ -121,10 +114,9 @@ def multihillshade_tile(z, geometry, samples, shadows=True, origin=(0, 0), shape
     t = time.perf_counter()
     if point_shadow is not None and point_shadow[2] > 0:
         az, alt, weight = point_shadow
-        if can_be_shadowed(alt, bound):
-            lit = lit_mask(sweep.horizon_tan(az), alt)
-            timing.sweeps += 1
-            V = apply_point_shadow(V, lit, weight)
+        lit = lit_mask(sweep.horizon_tan(az), alt)
+        timing.sweeps += 1
+        V = apply_point_shadow(V, lit, weight)
         t = timing.add("shadows", t)
     return V
 
@@ -135,12 +127,11 @@ def pointshade_tile(z, geometry, azimuth, altitude, darkening, origin=(0, 0), sh
 
     ``azimuth``, ``altitude`` in radians; ``darkening`` 0..1 is the fraction by
     which cast-shadowed cells are reduced (:func:`core.shadows.apply_point_shadow`).
-    Returns (shade float64 with NaN at nodata, lit mask or None when no cell
-    of the tile can be shadowed).
+    Returns (shade float64 with NaN at nodata, lit mask or None without shadows).
     """
     timing = timing if timing is not None else Timing()
     t = time.perf_counter()
-    bound, valid = _tile_bound(z, geometry)
+    valid = np.isfinite(z)
     sweep = HorizonSweep(z, geometry, origin, shape, radius, curvature)
     hs = TileHillshader(z, geometry, sweep.P, sweep.Q)
     t = timing.add("other", t)
@@ -148,7 +139,7 @@ def pointshade_tile(z, geometry, azimuth, altitude, darkening, origin=(0, 0), sh
     timing.sources += 1
     t = timing.add("gdal", t)
     lit = None
-    if darkening > 0 and can_be_shadowed(altitude, bound):
+    if darkening > 0:
         lit = lit_mask(sweep.horizon_tan(azimuth), altitude)
         timing.sweeps += 1
         G = apply_point_shadow(G, lit, darkening)

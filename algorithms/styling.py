@@ -25,9 +25,10 @@ from qgis.core import (
     QgsSingleBandGrayRenderer,
 )
 
-# Scoped enum access works on 3.22 (PyQt5) as well as on Qt6 builds, where it is the only form.
-STRETCH = QgsContrastEnhancement.ContrastEnhancementAlgorithm.StretchToMinimumMaximum
-BLACK_TO_WHITE = QgsSingleBandGrayRenderer.Gradient.BlackToWhite
+# Scoped enum access works on 3.22 (PyQt5) as well as on Qt6 builds, where it is the only
+# form; looked up defensively so that a moved enum can never stop the plugin from loading.
+STRETCH = getattr(getattr(QgsContrastEnhancement, "ContrastEnhancementAlgorithm", None),
+                  "StretchToMinimumMaximum", None)
 CUT = (0.02, 0.98)
 
 _keep = []  # sip lifetime: QGIS holds post-processors by raw pointer
@@ -37,10 +38,10 @@ def gray_renderer(layer, band=1, lo=None, hi=None):
     """A black-to-white QgsSingleBandGrayRenderer stretched over the band's 2-98 % cut."""
     provider = layer.dataProvider()
     provider.setUseSourceNoDataValue(band, True)
-    renderer = QgsSingleBandGrayRenderer(provider, band)
-    renderer.setGradient(BLACK_TO_WHITE)
+    renderer = QgsSingleBandGrayRenderer(provider, band)  # black to white by default
     ce = QgsContrastEnhancement(provider.dataType(band))
-    ce.setContrastEnhancementAlgorithm(STRETCH)
+    if STRETCH is not None:
+        ce.setContrastEnhancementAlgorithm(STRETCH)
     if lo is None or hi is None:
         lo, hi = provider.cumulativeCut(band, *CUT)
     if not hi > lo:  # a constant raster (an open plain): any stretch, no division by 0

@@ -7,12 +7,11 @@ gives the shadow masks of every source at that azimuth: all rings of the
 multi-hillshade sky share the same ``2m`` azimuths, so ``2m`` sweeps give all
 ``(m - 1)^2 - 1`` masks.
 
-No line of sight over a height field rises faster than its steepest facet, so
-a source above the steepest facet (of the exaggerated DEM) is never shadowed
-and needs no shadow work at all.  That bound holds for rasters without nodata
-cells only: the sweeps bridge nodata gaps with straight segments, which can
-be steeper than any facet between valid neighbours (a cliff behind a one-cell
-gap: facets 0, horizon 50), so :func:`shadow_free_bound` drops it there.
+A ring above the highest horizon of its azimuth can shadow nothing, so its
+mask is skipped (:func:`ring_lit_masks`).  The steepest facet of the DEM is
+no such bound: the sweeps bridge nodata gaps (a cliff behind a one-cell gap
+has flat facets and a horizon of 50), and each cell looks along lines beside
+it from its own height, which can see over a facet.
 
 Pure NumPy; the sweeps themselves run in the core's Numba kernels.
 """
@@ -21,24 +20,6 @@ import math
 import numpy as np
 
 from .horizons import HorizonSweep
-
-
-def shadow_free_bound(steepest, has_nodata):
-    """Inclination (radians) above which no source can be shadowed.
-
-    ``steepest`` is the steepest facet of the whole (exaggerated) raster
-    (:func:`core.horizons.scene_statistics`); with nodata cells the bound is
-    unknown and ``pi/2`` is returned (only the zenith is then shadow-free).
-    A relative margin of 1e-9 absorbs the sweep's rounding (measured 5e-15).
-    """
-    if has_nodata:
-        return 0.5 * math.pi
-    return math.atan(math.tan(steepest) * (1.0 + 1e-9))
-
-
-def can_be_shadowed(inclination, bound):
-    """True when a source at ``inclination`` (radians) may be shadowed."""
-    return inclination <= bound
 
 
 def shadow_radius(relief, inclination):
@@ -65,16 +46,15 @@ def lit_mask(horizon_tan, inclination):
     return np.tan(inclination) > horizon_tan
 
 
-def ring_lit_masks(horizon_tan, inclinations, bound=0.5 * math.pi):
+def ring_lit_masks(horizon_tan, inclinations):
     """Lit masks of every ring at one azimuth from one horizon raster.
 
-    Returns a list with, per inclination, a bool array (True = lit) or None
-    where the ring lies above ``bound`` and cannot be shadowed (skip it).
+    Returns a list with, per inclination, a bool array (True = lit), or None
+    where the ring stands above every horizon of the raster (nothing to mask).
     """
-    out = []
-    for th in inclinations:
-        out.append(lit_mask(horizon_tan, th) if can_be_shadowed(th, bound) else None)
-    return out
+    finite = horizon_tan[np.isfinite(horizon_tan)]
+    top = float(finite.max()) if finite.size else -math.inf
+    return [lit_mask(horizon_tan, th) if math.tan(th) <= top else None for th in inclinations]
 
 
 def point_lit_mask(z, geometry, azimuth, altitude, origin=(0, 0), shape=None, radius=0.0,

@@ -161,7 +161,8 @@ def test_without_shadows_it_is_the_weighted_sum_of_gdal_hillshades(tmp_path, sou
         for th, w in zip(s.ring_inclinations, s.ring_weights):
             for phi in s.azimuths:
                 acc += w * gdal_hillshade_file(path, math.degrees(phi), math.degrees(th))
-        ref = acc / s.plain_response()
+        # the algorithm clips GDAL's Byte rounding above 1 (no V exceeds an open plain)
+        ref = np.minimum(acc / s.plain_response(), 1.0)
         ok = complete_windows(z)  # GDAL's own rule at edges/nodata differs by design
         d = (V - ref)[ok]
         print(f"\n{source.name} N={n}: max |V - sum of GDAL hillshades| = {np.abs(d).max():.2e}")

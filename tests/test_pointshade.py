@@ -12,7 +12,7 @@ from skyshade.core.geometry import GridGeometry
 from skyshade.core.horizons import HorizonSweep, scene_statistics
 from skyshade.core.shadows import (
     PAPER_SHADOW_WEIGHT, apply_point_shadow, lit_mask, point_lit_mask, ring_lit_masks,
-    shadow_free_bound, shadow_radius)
+    shadow_radius)
 
 provider = pytest.mark.usefixtures("skyshade_provider")
 
@@ -38,33 +38,18 @@ def test_apply_point_shadow_is_the_papers_four_to_one():
 def test_lit_masks_and_bounds():
     H = np.array([-np.inf, 0.0, 0.5, 2.0, np.nan])
     assert lit_mask(H, math.radians(30)).tolist() == [True, True, True, False, False]
-    masks = ring_lit_masks(H, np.radians([10.0, 40.0, 80.0]), bound=math.radians(50))
+    # the highest horizon is tan 2 (63.4 deg): the 80 deg ring has nothing to mask
+    masks = ring_lit_masks(H, np.radians([10.0, 40.0, 80.0]))
     assert masks[2] is None
     assert masks[0].tolist() == [True, True, False, False, False]
-    assert abs(shadow_free_bound(math.radians(30), False) - math.radians(30)) < 1e-9
-    assert shadow_free_bound(math.radians(30), True) == 0.5 * math.pi
+    assert masks[1].tolist() == [True, True, True, False, False]
     assert abs(shadow_radius(100.0, math.radians(45)) - 100.0) < 1e-9
     assert shadow_radius(0.0, 0.1) == 0.0
 
 
-def test_steepest_facet_bounds_every_horizon_without_nodata():
-    """The skip of rings above the steepest facet rests on this (measured ratio 1 + 5e-15)."""
-    rng = np.random.default_rng(3)
-    for trial in range(4):
-        if trial % 2:
-            z = rng.normal(size=(30, 30)) * 5
-        else:
-            z = np.cumsum(rng.normal(size=(30, 30)), 1) * 3
-        g = GridGeometry.projected(30, *[(1, 1), (2, 1), (1, 3), (30, 30)][trial])
-        steep = scene_statistics(z, g)[2]
-        sweep = HorizonSweep(z, g)
-        top = max(np.nanmax(sweep.horizon_tan(phi)) for phi in np.linspace(0, 2 * math.pi, 73)[:-1])
-        assert top <= math.tan(shadow_free_bound(steep, False))
-
-
 def test_nodata_gaps_can_exceed_the_steepest_facet():
     """Sweeps bridge nodata: a cliff behind a one-cell gap has facets 0 but horizon 50,
-    which is why shadow_free_bound drops the bound when a tile holds nodata."""
+    so the steepest facet bounds no horizon (ring masks are skipped by horizon instead)."""
     z = np.zeros((20, 30))
     z[:, 16:] = 100.0
     z[:, 15] = np.nan
@@ -137,7 +122,7 @@ def test_tiles_equal_one_tile_and_gdal_without_shadows(tmp_path):
 
 
 @provider
-def test_light_above_the_steepest_facet_casts_no_shadow(tmp_path):
+def test_light_above_every_horizon_casts_no_shadow(tmp_path):
     yy, xx = np.mgrid[0:20, 0:20]
     z = 0.2 * xx * 10.0 + 0.1 * np.sin(yy) * 10  # gentle: steepest facet well under 60 deg
     path = write_tif(tmp_path / "gentle.tif", z, dx=10.0)

@@ -107,3 +107,70 @@ def test_help_prints_clean_text(plugin_dir_env):
 def test_checkout_name_does_not_matter():
     """The plugin is always loaded through a link named skyshade, whatever the folder."""
     assert (ROOT / "__init__.py").exists()
+
+
+# --- every shading algorithm on the command line (issue 7) ----------------------------------
+SHADERS = [n for n in ("horizon", "multihillshade", "pointshade") if n in expected_algorithms()]
+# a run of each, every output asked for; small settings keep each to a few seconds
+RUNS = {
+    "horizon": ["--SECTORS=8", "--OUTPUT={d}/v.tif", "--SKY_VIEW={d}/svf.tif",
+                "--HORIZONS={d}/hz.tif"],
+    "multihillshade": ["--SAMPLES=25", "--OUTPUT={d}/v.tif"],
+    "pointshade": ["--AZIMUTH=300", "--ALTITUDE=30", "--OUTPUT={d}/s.tif"],
+}
+# a bad value of each, and the parameter the message must name
+BAD = {
+    "horizon": ("--SECTORS=2", "SECTORS"),
+    "multihillshade": ("--SAMPLES=50", "SAMPLES"),
+    "pointshade": ("--ALTITUDE=0", "ALTITUDE"),
+}
+
+
+def outputs_of(name):
+    from qgis.core import QgsApplication
+
+    alg = QgsApplication.processingRegistry().algorithmById(f"skyshade:{name}")
+    return {o.name() for o in alg.outputDefinitions()}
+
+
+@pytest.mark.parametrize("name", SHADERS)
+def test_help_of_every_algorithm_is_clean_text(plugin_dir_env, skyshade_provider, name):
+    proc = run_qgis_process(["help", f"skyshade:{name}"], plugin_dir_env)
+    assert proc.returncode == 0, output_of(proc)
+    description = proc.stdout.split("\nArguments\n")[0]
+    assert not re.search(r"</?[a-zA-Z][^>]*>", description), "HTML tags in qgis_process help"
+    assert "&amp;" not in description and "&lt;" not in description
+    assert "Kennelly" in description
+    from qgis.core import QgsApplication
+
+    alg = QgsApplication.processingRegistry().algorithmById(f"skyshade:{name}")
+    for p in alg.parameterDefinitions():
+        assert re.search(rf"^{p.name()}: ", proc.stdout, re.M), p.name()
+
+
+@pytest.mark.slow
+@pytest.mark.parametrize("name", SHADERS)
+def test_json_run_of_every_algorithm_returns_every_output(plugin_dir_env, skyshade_provider,
+                                                          tmp_path, name):
+    args = [a.format(d=tmp_path) for a in RUNS[name]]
+    proc = run_qgis_process(["--json", "run", f"skyshade:{name}", f"--INPUT={DELFT}",
+                             "--BAND=1", *args], plugin_dir_env)
+    assert proc.returncode == 0, output_of(proc)
+    doc = json.loads(proc.stdout[proc.stdout.index("{"):])
+    results = doc["results"]
+    assert set(results) == outputs_of(name), results
+    for value in results.values():
+        assert value and (tmp_path / value).exists(), results
+
+
+@pytest.mark.parametrize("name", SHADERS)
+def test_bad_parameter_of_every_algorithm_exits_nonzero_naming_it(plugin_dir_env, tmp_path,
+                                                                   name):
+    bad, param = BAD[name]
+    out = tmp_path / "out.tif"
+    proc = run_qgis_process(["run", f"skyshade:{name}", f"--INPUT={DELFT}", "--BAND=1", bad,
+                             f"--OUTPUT={out}"], plugin_dir_env)
+    assert proc.returncode != 0, output_of(proc)
+    assert param in output_of(proc)
+    assert "Traceback" not in output_of(proc)
+    assert not out.exists()
