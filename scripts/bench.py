@@ -95,9 +95,30 @@ def startup_time(env=None, repeats=3):
     return statistics.median(runs)
 
 
+def write_benchmarks(rows, path=os.path.join(ROOT, "help", "benchmarks.md")):
+    """The figures of this run as a Markdown table (README and help quote it)."""
+    import platform
+    lines = ["# SkyShade benchmarks", "",
+             f"Written by `make bench` on {time.strftime('%Y-%m-%d')}, {os.cpu_count()} cores "
+             f"({platform.processor() or platform.machine()}), GDAL {gdal.__version__}.", "",
+             "| what | measured |", "|---|---|"]
+    lines += [f"| {name} | {value} |" for name, value in rows]
+    with open(path, "w", encoding="utf-8") as f:
+        f.write("\n".join(lines) + "\n")
+    print(f"wrote {path}")
+
+
 def main(argv=None):
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--repeats", type=int, default=3)
+    parser.add_argument("--no-tradeoff", action="store_true",
+                        help="skip the time-against-error chart (scripts/tradeoff.py); "
+                             "also SKYSHADE_BENCH_TRADEOFF=0")
+    parser.add_argument("--no-figures", action="store_true",
+                        help="skip the paper's Figures 7, 8, 10 (scripts/paper_figures.py); "
+                             "also SKYSHADE_BENCH_FIGURES=0")
+    parser.add_argument("--no-peers", action="store_true",
+                        help="chart SkyShade only: no RVT, SAGA, GRASS, GDAL (and no installs)")
     opts = parser.parse_args(argv)
     print(f"qgis_process start-up (list): {startup_time():.2f} s")
     src = crop()
@@ -106,6 +127,29 @@ def main(argv=None):
              if r["algorithm_s"] else "")
     print(f"skyshade:horizon 500x500 Big Tujunga (32 sectors, defaults): "
           f"median {r['median']:.2f} s, min {r['min']:.2f} s{inner}")
+    # the horizon issue's figures (core ns per cell and direction, the paper's case, RVT,
+    # peak memory of 10k x 10k) and the multi-hillshade stage shares -> help/benchmarks.md
+    import bench_horizon
+    import bench_multihillshade
+    rows = bench_horizon.main()
+    mh = bench_multihillshade.bench_multihillshade()
+    for n, run in mh["runs"].items():
+        rows.append((f"multi-hillshade, {n} sources, 500 x 500 Big Tujunga",
+                     f"{run['seconds']:.2f} s: GDAL {100 * run['share_gdal']:.0f} %, shadow "
+                     f"sweeps {100 * run['share_shadows']:.0f} %, accumulation "
+                     f"{100 * run['share_accumulate']:.0f} %"))
+        print(f"{rows[-1][0]}  {rows[-1][1]}")
+    write_benchmarks(rows)
+    # wall time against error, ours and the peers -> help/tradeoff.csv, help/images/tradeoff.png,
+    # help/tradeoff.md, README "Accuracy and speed"; then the paper's figures -> help/images/
+    if not opts.no_tradeoff and os.environ.get("SKYSHADE_BENCH_TRADEOFF", "1") != "0":
+        import tradeoff
+        tradeoff.run_tradeoff(tradeoff.HELP, peers=not opts.no_peers)
+    if not opts.no_figures and os.environ.get("SKYSHADE_BENCH_FIGURES", "1") != "0":
+        import paper_figures
+        fig_rows = paper_figures.make_figures(env=bench_env())
+        paper_figures.update_markdown(fig_rows)
+        paper_figures.update_help_html(fig_rows)
     return 0
 
 
