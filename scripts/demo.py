@@ -61,7 +61,9 @@ def main_output(args):
     if "OUTPUT" in args:
         return "OUTPUT"
     dests = [k for k, v in args.items() if v == "rasterDestination"]
-    return dests[0] if dests else None
+    if dests:
+        return dests[0]
+    return "OUTPUT_HTML" if "OUTPUT_HTML" in args else None
 
 
 def png_preview(tif, png, lo_pct=1.0, hi_pct=99.0):
@@ -101,13 +103,15 @@ def main(argv=None):
         args = algorithm_arguments(alg_id, env)
         out_name = main_output(args)
         if "INPUT" not in args or out_name is None:
-            failures.append(f"{alg_id}: no INPUT or raster output parameter ({sorted(args)})")
+            failures.append(f"{alg_id}: no INPUT or raster/HTML output parameter ({sorted(args)})")
             continue
         short = alg_id.split(":", 1)[1]
-        for dem in opts.dems:
+        report = out_name == "OUTPUT_HTML"
+        # a report (the settings report) times many settings: once, on the first DEM
+        for dem in opts.dems[:1] if report else opts.dems:
             dem_path = os.path.join(ROOT, dem) if not os.path.isabs(dem) else dem
             stem = os.path.splitext(os.path.basename(dem_path))[0]
-            tif = os.path.join(opts.out, f"{stem}_{short}.tif")
+            tif = os.path.join(opts.out, f"{stem}_{short}.{'html' if report else 'tif'}")
             cmd = ["run", alg_id, f"--INPUT={dem_path}", f"--{out_name}={tif}"]
             if "BAND" in args:
                 cmd.insert(3, "--BAND=1")  # 3.22's qgis_process does not apply the band default
@@ -118,8 +122,9 @@ def main(argv=None):
                 failures.append(f"{alg_id} on {dem}: exit {proc.returncode}\n"
                                 f"{proc.stdout[-3000:]}\n{proc.stderr[-3000:]}")
                 continue
-            png = png_preview(tif, os.path.join(opts.out, f"{stem}_{short}.png"))
-            written += [tif, png]
+            written.append(tif)
+            if not report:
+                written.append(png_preview(tif, os.path.join(opts.out, f"{stem}_{short}.png")))
             print(f"{alg_id:28s} {os.path.basename(dem_path):36s} {dt:6.1f} s")
     print("\nWritten:")
     for path in written:
