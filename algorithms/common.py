@@ -501,6 +501,18 @@ class SkyShadeAlgorithm(QgsProcessingAlgorithm):
     def createInstance(self):  # noqa: N802
         return type(self)()
 
+    def processAlgorithm(self, parameters, context, feedback):  # noqa: N802
+        """What every SkyShade run does first, then :meth:`process_dem` with the opened DEM."""
+        with bounded_gdal_cache():
+            kernels = require_kernels()
+            configure_threads(context, feedback)
+            announce_compile(feedback, kernels)
+            src = DemSource(self, parameters, context, feedback)
+            return self.process_dem(src, parameters, context, feedback)
+
+    def process_dem(self, src, parameters, context, feedback):
+        raise NotImplementedError
+
     def checkParameterValues(self, parameters, context):  # noqa: N802
         """After each algorithm's own checks: every number and choice within its range,
         with a message that names the parameter, the value and the range (QGIS's own

@@ -17,7 +17,7 @@ from ..core.radiance import apply_albedo
 from ..core.shadows import apply_point_shadow, point_lit_mask, shadow_radius
 from . import common, compat
 from .common import (
-    CREATION_OPTIONS, INPUT, OUTPUT, RADIUS, TILE_SIZE, DemSource, OutputRaster,
+    CREATION_OPTIONS, INPUT, OUTPUT, RADIUS, TILE_SIZE, OutputRaster,
     SkyShadeAlgorithm, Stopwatch,
 )
 from .styling import finish_output
@@ -179,15 +179,8 @@ class HorizonAlgorithm(SkyShadeAlgorithm):
                 return ok, msg
         return super().checkParameterValues(parameters, context)
 
-    def processAlgorithm(self, parameters, context, feedback):  # noqa: N802
-        with common.bounded_gdal_cache():
-            return self._process(parameters, context, feedback)
-
-    def _process(self, parameters, context, feedback):
+    def process_dem(self, src, parameters, context, feedback):
         clock = Stopwatch()
-        K = common.require_kernels()
-        common.configure_threads(context, feedback)
-        src = DemSource(self, parameters, context, feedback)
         n_sectors = self.parameterAsInt(parameters, SECTORS, context)
         sector_value = self.parameterAsEnum(parameters, SECTOR_VALUE, context)
         radius_param = self.parameterAsDouble(parameters, RADIUS, context)
@@ -201,7 +194,6 @@ class HorizonAlgorithm(SkyShadeAlgorithm):
             raise QgsProcessingException(problem)
         sh_az, sh_alt, sh_w = common.read_point_shadow(self, parameters, context)
 
-        common.announce_compile(feedback, K)
         lo, hi, steep, holes = common.read_scene_statistics(src, feedback)
         if radius_param > 0:
             radius, how = radius_param, "as given"

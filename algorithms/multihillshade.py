@@ -11,7 +11,7 @@ from ..core.shadows import PAPER_SHADOW_WEIGHT, shadow_radius
 from ..core.sky_weights import DEFAULT_SAMPLES, MAX_M, TABLE1_COUNTS, samples_to_m, sky_samples
 from . import common, compat
 from .common import (
-    CREATION_OPTIONS, OUTPUT, RADIUS, TILE_SIZE, DemSource, OutputRaster, SkyShadeAlgorithm,
+    CREATION_OPTIONS, OUTPUT, RADIUS, TILE_SIZE, OutputRaster, SkyShadeAlgorithm,
     Stopwatch, fail,
 )
 from .sky_sum import Timing, multihillshade_tile
@@ -147,15 +147,8 @@ class MultiHillshadeAlgorithm(SkyShadeAlgorithm):
             return ok, msg
         return super().checkParameterValues(parameters, context)
 
-    def processAlgorithm(self, parameters, context, feedback):  # noqa: N802
-        with common.bounded_gdal_cache():
-            return self._process(parameters, context, feedback)
-
-    def _process(self, parameters, context, feedback):
+    def process_dem(self, src, parameters, context, feedback):
         clock = Stopwatch()
-        K = common.require_kernels()
-        common.configure_threads(context, feedback)
-        src = DemSource(self, parameters, context, feedback)
         n = self.parameterAsInt(parameters, SAMPLES, context)
         problem = samples_problem(n)
         if problem:
@@ -169,7 +162,6 @@ class MultiHillshadeAlgorithm(SkyShadeAlgorithm):
         if problem:
             raise QgsProcessingException(problem)
 
-        common.announce_compile(feedback, K)
         lo, hi, steep, holes = common.read_scene_statistics(src, feedback)
         relief = hi - lo
         deg = [f"{math.degrees(t):g}" for t in samples.ring_inclinations]

@@ -7,7 +7,7 @@ from qgis.core import QgsProcessingException, QgsProcessingParameterNumber
 from ..core.shadows import PAPER_SHADOW_WEIGHT, shadow_radius
 from . import common, compat
 from .common import (
-    CREATION_OPTIONS, OUTPUT, RADIUS, TILE_SIZE, DemSource, OutputRaster, SkyShadeAlgorithm,
+    CREATION_OPTIONS, OUTPUT, RADIUS, TILE_SIZE, OutputRaster, SkyShadeAlgorithm,
     Stopwatch, fail,
 )
 from .sky_sum import Timing, pointshade_tile
@@ -113,15 +113,8 @@ class PointShadeAlgorithm(SkyShadeAlgorithm):
             return ok, msg
         return super().checkParameterValues(parameters, context)
 
-    def processAlgorithm(self, parameters, context, feedback):  # noqa: N802
-        with common.bounded_gdal_cache():
-            return self._process(parameters, context, feedback)
-
-    def _process(self, parameters, context, feedback):
+    def process_dem(self, src, parameters, context, feedback):
         clock = Stopwatch()
-        K = common.require_kernels()
-        common.configure_threads(context, feedback)
-        src = DemSource(self, parameters, context, feedback)
         az_deg = self.parameterAsDouble(parameters, AZIMUTH, context) % 360.0
         alt_deg = self.parameterAsDouble(parameters, ALTITUDE, context)
         darkening = self.parameterAsDouble(parameters, SHADOW_DARKENING, context)
@@ -134,7 +127,6 @@ class PointShadeAlgorithm(SkyShadeAlgorithm):
             raise fail(SHADOW_DARKENING, f"{darkening} is outside 0..1", "Give e.g. 0.2.")
         az, alt = math.radians(az_deg), math.radians(alt_deg)
 
-        common.announce_compile(feedback, K)
         lo, hi, steep, holes = common.read_scene_statistics(src, feedback)
         relief = hi - lo
         shadows = darkening > 0 and relief > 0

@@ -16,7 +16,7 @@ from qgis.core import (
 from ..core.geometry import DEFAULT_TOLERANCE
 from ..core.sky_weights import TABLE1_COUNTS
 from . import common, compat
-from .common import INPUT, DemSource, SkyShadeAlgorithm, Stopwatch
+from .common import INPUT, SkyShadeAlgorithm, Stopwatch
 from .settings_eval import (
     HORIZON_SECTORS, P99_FACTOR, REFERENCE_SECTORS, evaluate, pareto, recommend,
 )
@@ -168,11 +168,8 @@ class SettingsReportAlgorithm(SkyShadeAlgorithm):
             return ok, msg
         return super().checkParameterValues(parameters, context)
 
-    def processAlgorithm(self, parameters, context, feedback):  # noqa: N802
+    def process_dem(self, src, parameters, context, feedback):
         clock = Stopwatch()
-        common.require_kernels()
-        common.configure_threads(context, feedback)
-        src = DemSource(self, parameters, context, feedback)
         target = self.parameterAsDouble(parameters, ERROR_TARGET, context)
         size = self.parameterAsInt(parameters, SAMPLE_SIZE, context)
         r0, r1, c0, c1 = 0, src.rows, 0, src.cols

@@ -153,11 +153,15 @@ def test_threads_follow_the_real_processing_context(numba_threads):
 
 
 def test_every_algorithm_configures_threads_before_its_kernels():
-    for name in ("horizon", "multihillshade", "pointshade"):
+    # the shared SkyShadeAlgorithm.processAlgorithm does it for every algorithm
+    common = (ROOT / "algorithms" / "common.py").read_text(encoding="utf-8")
+    body = common[common.index("    def processAlgorithm("):]
+    assert body.index("configure_threads(context") < body.index("DemSource(")
+    assert body.index("configure_threads(context") < body.index("self.process_dem(")
+    for name in ("horizon", "multihillshade", "pointshade", "settingsreport"):
         text = (ROOT / "algorithms" / f"{name}.py").read_text(encoding="utf-8")
-        body = text[text.index("def _process("):]
-        assert "common.configure_threads(context" in body, name
-        assert body.index("common.configure_threads(") < body.index("DemSource("), name
+        assert "def processAlgorithm(" not in text, f"{name} bypasses the shared set-up"
+        assert "def process_dem(" in text, name
 
 
 # --------------------------------------------------------------------------------------------
