@@ -33,14 +33,6 @@ def kernels(name):
         return mod
 
 
-def numba_available():
-    try:
-        kernels("_horizon_kernels")
-        return True
-    except NumbaUnavailableError:
-        return False
-
-
 def set_threads(n):
     """Set Numba's thread count (clamped to what Numba allows); no-op if n <= 0."""
     if not n or n <= 0:
