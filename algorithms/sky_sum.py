@@ -40,6 +40,15 @@ class Timing(dict):
         return f"{total:.2f} s: {parts}"
 
 
+def _source_done(done, total, timing, progress):
+    """Count one rendered source; progress(done, total) returning True cancels."""
+    done += 1
+    timing.sources += 1
+    if progress is not None and progress(done, total):
+        raise InterruptedError("cancelled")
+    return done
+
+
 def multihillshade_tile(z, geometry, samples, shadows=True, origin=(0, 0), shape=None,
                         radius=0.0, curvature=False, point_shadow=None, progress=None,
                         timing=None):
@@ -88,10 +97,7 @@ def multihillshade_tile(z, geometry, samples, shadows=True, origin=(0, 0), shape
                 timing.skipped_masks += bool(shadows)
                 np.add(sums[k], B, out=sums[k])
             t = timing.add("accumulate", t)
-            done += 1
-            timing.sources += 1
-            if progress is not None and progress(done, total):
-                raise InterruptedError("cancelled")
+            done = _source_done(done, total, timing, progress)
             t = time.perf_counter()
     # the zenith source: never shadowed on a height field
     B = hs.shade_bytes(0.0, 90.0)
@@ -107,10 +113,7 @@ def multihillshade_tile(z, geometry, samples, shadows=True, origin=(0, 0), shape
     np.minimum(V, 1.0, out=V)
     V[~valid] = np.nan
     t = timing.add("accumulate", t)
-    done += 1
-    timing.sources += 1
-    if progress is not None and progress(done, total):
-        raise InterruptedError("cancelled")
+    _source_done(done, total, timing, progress)
     t = time.perf_counter()
     if point_shadow is not None and point_shadow[2] > 0:
         az, alt, weight = point_shadow

@@ -25,17 +25,9 @@ import bench  # noqa: E402
 import qgisenv  # noqa: E402
 from skyshade.core.geometry import GridGeometry  # noqa: E402
 from skyshade.core.horizons import sky_radiance  # noqa: E402
+from synthetic import spectral_fractal as fractal  # noqa: E402
 
 gdal.UseExceptions()
-
-
-def fractal(n, m, seed=0, relief=1000.0, beta=2.2):
-    rng = np.random.default_rng(seed)
-    k = np.fft.fftfreq(n)[:, None] ** 2 + np.fft.fftfreq(m)[None, :] ** 2
-    k[0, 0] = 1
-    f = rng.normal(size=(n, m)) + 1j * rng.normal(size=(n, m))
-    z = np.real(np.fft.ifft2(f / k ** (beta / 2)))
-    return (z - z.min()) / (z.max() - z.min()) * relief
 
 
 def read(path):

@@ -613,6 +613,17 @@ def spherical_bowl(a_cells=100.0, D=25.0, cell=1.0, margin=8):
 # ---------------------------------------------------------------------------
 # fractal terrain
 # ---------------------------------------------------------------------------
+def spectral_fractal(n, m, seed=0, relief=1000.0, beta=2.2):
+    """Heights only, 0..relief: the rougher spectral fractal of the core tests and
+    ``make bench`` (power ~ |k|^-beta over the full spectrum)."""
+    rng = np.random.default_rng(seed)
+    k = np.fft.fftfreq(n)[:, None] ** 2 + np.fft.fftfreq(m)[None, :] ** 2
+    k[0, 0] = 1
+    f = rng.normal(size=(n, m)) + 1j * rng.normal(size=(n, m))
+    z = np.real(np.fft.ifft2(f / k ** (beta / 2)))
+    return (z - z.min()) / (z.max() - z.min()) * relief
+
+
 def fractal_dem(n=96, m=None, beta=3.2, relief=None, cell=10.0, seed=0):
     """Spectral-synthesis fractal DEM (power spectrum ~ |k|^-beta), deterministic
     for a seed.  Returns (z, geometry).  ``relief`` (metres, peak to trough)

@@ -11,15 +11,7 @@ from skyshade.core.horizons import (
     SECTOR_CENTRE, SECTOR_MAX, SECTOR_MEAN, HorizonSweep, sector_azimuths, sky_radiance)
 from skyshade.core.radiance import apply_albedo
 from skyshade.core.tiling import halo_cells, plan_tiles
-
-
-def fractal(n, m, seed=0, relief=1000.0, beta=2.2):
-    rng = np.random.default_rng(seed)
-    k = np.fft.fftfreq(n)[:, None] ** 2 + np.fft.fftfreq(m)[None, :] ** 2
-    k[0, 0] = 1
-    f = rng.normal(size=(n, m)) + 1j * rng.normal(size=(n, m))
-    z = np.real(np.fft.ifft2(f / k ** (beta / 2)))
-    return (z - z.min()) / (z.max() - z.min()) * relief
+from synthetic import spectral_fractal as fractal
 
 
 def brute_axis_horizon(z, dx, window, east=True):
