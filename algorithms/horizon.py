@@ -12,7 +12,7 @@ from qgis.core import (
 )
 
 from ..core.geometry import DEFAULT_TOLERANCE, automatic_radius
-from ..core.horizons import horizon_degrees, sky_radiance
+from ..core.horizons import DEFAULT_SECTORS, horizon_degrees, sky_radiance
 from ..core.radiance import apply_albedo
 from ..core.shadows import apply_point_shadow, point_lit_mask, shadow_radius
 from . import common, compat
@@ -32,7 +32,6 @@ SKY_VIEW = "SKY_VIEW"
 HORIZONS = "HORIZONS"
 
 SECTOR_VALUES = ["Centre ray (unbiased)", "Mean of 4 sub-rays", "Maximum of 4 sub-rays (paper; biased dark)"]
-DEFAULT_SECTORS = 32
 MAX_SECTORS = 1024
 # float64 working arrays per tile cell (heights, normals, accumulators and
 # their transposed copies): the memory guard of common.plan_run
@@ -78,8 +77,8 @@ class HorizonAlgorithm(SkyShadeAlgorithm):
             "the paper's GIS recipe (a weighted sum of many hillshades with shadows): use it "
             "to reproduce the paper or to compare; it is slower and bands at low source "
             "counts. 'Hillshade with cast shadows' is a single sun, to blend with V.\n"
-            "Settings: SECTORS 16 is a preview, 32 (default) is within 0.002 of a dense "
-            "reference on real terrain, 64 or more for masts and towers in lidar. Search "
+            "Settings: SECTORS 16 is a preview, 32 is within 0.002 of a dense reference on "
+            "natural terrain, 48 (default) also on urban lidar. Search "
             "radius 0 (default) is automatic: terrain farther away cannot change V by more "
             "than the tolerance. Albedo 0..1 scales V; interreflection uses Stewart & "
             "Langer's rho V / (1 - rho (1 - V)). A point-shadow weight of 0.2 adds the "
@@ -95,9 +94,9 @@ class HorizonAlgorithm(SkyShadeAlgorithm):
         common.add_dem_parameters(self)
         p = QgsProcessingParameterNumber(SECTORS, "Azimuth sectors", compat.NUMBER_INTEGER,
                                          DEFAULT_SECTORS, minValue=4, maxValue=MAX_SECTORS)
-        p.setHelp("Number of azimuth sectors, 4..1024, default 32 (within 0.002 of a dense "
-                  "reference on real DEMs); 16 for a preview, 64+ for masts and towers. Time "
-                  "grows in proportion.")
+        p.setHelp("Number of azimuth sectors, 4..1024, default 48 (mean error within 0.002 "
+                  "of a dense reference on mountains and urban lidar alike); 32 is enough "
+                  "for natural terrain, 16 is a preview. Time grows in proportion.")
         self.addParameter(p)
         p = QgsProcessingParameterEnum(SECTOR_VALUE, "Horizon of a sector", SECTOR_VALUES,
                                        defaultValue=0)
@@ -157,7 +156,7 @@ class HorizonAlgorithm(SkyShadeAlgorithm):
         ns = self.parameterAsInt(parameters, SECTORS, context)
         if ns < 4 or ns > MAX_SECTORS:
             return False, (f"{SECTORS}: {ns} sectors is outside 4..{MAX_SECTORS}. "
-                           "Use 32 for general work, 64 or more for lidar with masts.")
+                           f"Use {DEFAULT_SECTORS} for general work, 32 for natural terrain.")
         problem = (common.radius_problem(self.parameterAsDouble(parameters, RADIUS, context))
                    or common.point_shadow_problem(self, parameters, context))
         if problem:

@@ -40,26 +40,28 @@ def _column_height(A, r, c):
 
 
 @njit(cache=True, nogil=True)
-def _line_samples(A, k, phase, s, mj_row, mj_col, mn_row, mn_col, inv_re, pos, ts, zs, col,
-                  qu, qd, P, Q, lat_p, lat_q):
+def _line_samples(A, k, phase, s, h_r, h_c, mn_row, mn_col, inv_re, pos, ts, zs,
+                  tc, qu, qd, G, lat):
     """Samples of line k: where it crosses every column and every row grid line.
 
     On grid lines the bilinear surface is linear, so these samples and the
     straight segments between them carry every corner of the surface the line
     passes (a wall top between two column crossings is not missed).  At each
-    column the line passes between two cell centres, the cells at ceil(row)
-    and one row below; their query heights ``qu`` and ``qd`` are their own
-    heights carried along their own (Horn) tangent plane to the line.  On a
-    plane that is the line's height, so planes stay exact; at a one-cell pit
-    or mast it stays the cell's height, where the line's interpolated height
-    would stand on the pit's wall.  ``lat_p`` / ``lat_q`` give the gradient
-    along the oriented rows: lat_p * p + lat_q * q (p, q in the array's P, Q).
-    Heights are reduced by the earth-curvature drop t^2 / 2R (model.md 5,
-    exact with the constant t_x / R added at query time).  Returns the count.
+    column c the line passes between two cell centres, the cells at ceil(row)
+    and one row below; their query heights ``qu[c]`` and ``qd[c]`` are their
+    own heights carried along their own (Horn) tangent plane to the line, at
+    the line's distance ``tc[c]``.  On a plane that is the line's height, so
+    planes stay exact; at a one-cell pit or mast it stays the cell's height.
+    ``lat * G`` is the gradient along the oriented rows (G is P or Q seen in
+    this orientation, lat = +-1).  Heights are reduced by
+    the earth-curvature drop t^2 / 2R (model.md 5, exact with the constant
+    t_x / R added at query time).  Returns (samples, first column, last column);
+    no samples when first > last.
     """
     N, M = A.shape
     t = 0.0
     n = 0
+    inv_s = 1.0 / s if s > 0.0 else 0.0
     # only the columns where the line is inside the grid: 0 <= k + phase + s c <= N - 1
     c_lo = 0
     c_hi = M - 1
@@ -67,7 +69,7 @@ def _line_samples(A, k, phase, s, mj_row, mj_col, mn_row, mn_col, inv_re, pos, t
         c_lo = max(0, int(math.ceil((-k - phase - 1e-9) / s)))
         c_hi = min(M - 1, int(math.floor((N - 1 - k - phase + 1e-9) / s)))
     elif k + phase < -1e-9 or k + phase > N - 1 + 1e-9:
-        return 0
+        return 0, 1, 0
     for c in range(c_lo, c_hi + 1):
         r = k + phase + s * c
         ri = int(math.floor(r + 0.5))
@@ -80,47 +82,38 @@ def _line_samples(A, k, phase, s, mj_row, mj_col, mn_row, mn_col, inv_re, pos, t
         pos[n] = c
         ts[n] = t
         zs[n] = z - drop
-        col[n] = c
+        tc[c] = t
         r_up = int(math.ceil(r - 1e-9))
-        lat = mn_row[ri] * mn_col[c]  # metres per oriented row here
+        step = lat * mn_row[ri] * mn_col[c]  # metres per oriented row here, signed
         if r_up >= 0 and r_up < N:
-            g = lat_p * P[r_up, c] + lat_q * Q[r_up, c]
-            qu[n] = A[r_up, c] + g * lat * (r - r_up) - drop
+            qu[c] = A[r_up, c] + G[r_up, c] * step * (r - r_up) - drop
         else:
-            qu[n] = np.nan
+            qu[c] = np.nan
         if r_up >= 1 and r_up <= N:
-            g = lat_p * P[r_up - 1, c] + lat_q * Q[r_up - 1, c]
-            qd[n] = A[r_up - 1, c] + g * lat * (r - r_up + 1) - drop
+            qd[c] = A[r_up - 1, c] + G[r_up - 1, c] * step * (r - r_up + 1) - drop
         else:
-            qd[n] = np.nan
+            qd[c] = np.nan
         n += 1
-        a = mj_row[ri] * mj_col[c]
-        b = s * mn_row[ri] * mn_col[c]
-        h = math.sqrt(a * a + b * b)
-        if c + 1 <= M - 1 and s > 0.0:
+        h = h_r[ri] * h_c[c]
+        if c < M - 1 and s > 0.0:
             # the row grid line crossed between columns c and c + 1, if any (also
-            # the last row, where the line leaves the grid)
-            rn = r + s
-            ri1 = int(math.floor(rn - 1e-9))
-            if ri1 > int(math.floor(r + 1e-9)) and ri1 >= 0 and ri1 <= N - 1:
-                f = (ri1 - r) / s
-                if f > 1e-9 and f < 1.0 - 1e-9:
-                    za = A[ri1, c]
-                    zb = A[ri1, c + 1]
-                    if math.isnan(za):
-                        ze = zb
-                    elif math.isnan(zb):
-                        ze = za
-                    else:
-                        ze = za + f * (zb - za)
-                    te = t + f * h
-                    pos[n] = c + f
-                    ts[n] = te
-                    zs[n] = ze - 0.5 * te * te * inv_re
-                    col[n] = -1
-                    n += 1
+            # the last row, where the line leaves the grid); written always and
+            # kept by the count, because where it falls is not predictable
+            ri1 = int(math.floor(r + s - 1e-9))
+            f = (ri1 - r) * inv_s
+            keep = (ri1 > int(math.floor(r + 1e-9))) & (ri1 <= N - 1) & (f > 1e-9) & (f < 1.0 - 1e-9)
+            rr = min(max(ri1, 0), N - 1)
+            za = A[rr, c]
+            zb = A[rr, c + 1]
+            za1 = zb if math.isnan(za) else za
+            zb1 = za if math.isnan(zb) else zb
+            te = t + f * h
+            pos[n] = c + f
+            ts[n] = te
+            zs[n] = za1 + f * (zb1 - za1) - 0.5 * te * te * inv_re
+            n += 1 if keep else 0
         t += h
-    return n
+    return n, c_lo, c_hi
 
 
 @njit(cache=True, nogil=True, inline="always")
@@ -129,7 +122,7 @@ def _walk_tangent(hull_t, hull_u, top, j, tq, uq):
 
     Seen from a point behind it, slopes to the vertices of an upper convex
     chain rise and then fall, so a walk uphill from any start ends at the
-    tangent; started at the tangent of a nearby height it takes a step or two.
+    tangent; started at the tangent of a nearby query it takes a step or two.
     """
     while j >= 1 and (hull_u[j - 1] - uq) * (hull_t[j] - tq) > (hull_u[j] - uq) * (hull_t[j - 1] - tq):
         j -= 1
@@ -153,55 +146,81 @@ def _bisect_tangent(hull_t, hull_u, m, tq, uq):
 
 
 @njit(cache=True, nogil=True)
-def _sweep_one_line(n, pos, zs, ts, col, qu, qd, W, c0, inv_re, up, dn, hull_t, hull_u):
-    """Horizon tangents of the two cells beside every column sample, looking towards +c.
+def _sweep_one_line(n, first, last, pos, zs, ts, tc, qu, qd, near, W, c0, inv_re, up, dn,
+                    hull_t, hull_u):
+    """Far-field horizon tangents of the two cells beside every column of a line.
 
-    Backward pass: upper convex hull of the samples ahead (Dozier et al. 1981);
-    before the sample joins it, the tangents from the two cells' heights are
-    found by a short walk from the sample's own tangent point (where popping
-    stops).  With a window of W columns the hull is restarted at block
-    boundaries (blocks of W columns, aligned on global columns so that tiles
+    The far field of column c is every sample of the line at pos >= c + near
+    (and <= c + W with a window); the near field in front of it is marched
+    along the cell's own ray (``_near_horizon``).  Backward pass: upper convex
+    hull of the samples ahead (Dozier et al. 1981); column c is answered just
+    before the first sample below c + near joins it, by a short walk from the
+    previous answer.  With a window the hull is restarted at block boundaries
+    (blocks of W - near columns, aligned on global columns so that tiles
     agree) and the rest of the window, a prefix of the next block, is answered
     by a forward hull and bisection.  Earth curvature enters as t_x / R.
-    ``up[c]`` / ``dn[c]``: the cells at ceil(row) and ceil(row) - 1 (NaN: no cell,
-    -inf: nothing ahead).
+    ``up[c]`` / ``dn[c]``: the cells at ceil(row) and ceil(row) - 1 (NaN: no
+    cell, -inf: nothing in the far field).
     """
-    # columns the line does not reach carry no horizon
-    first = col[0] if n > 0 else up.shape[0]
-    last = col[n - 1] if n > 0 else -1
-    up[:first] = np.nan
-    dn[:first] = np.nan
+    L = W - near  # far-field length in columns (W > 0 only)
+    # the far field starts at pos >= c + near (near >= 1), pos > c (near = 0)
+    edge = near - 1e-9 if near > 0 else 1e-9
+    M = up.shape[0]
+    up[:max(first, 0)] = np.nan
+    dn[:max(first, 0)] = np.nan
     up[last + 1:] = np.nan
     dn[last + 1:] = np.nan
+    if first > last:
+        return
+    if W > 0 and L < 1:
+        for c in range(first, last + 1):
+            up[c] = -np.inf if not math.isnan(qu[c]) else np.nan
+            dn[c] = -np.inf if not math.isnan(qd[c]) else np.nan
+        return
     top = 0
-    for j in range(n - 1, -1, -1):
-        if W > 0 and j < n - 1 and int(math.floor(pos[j + 1] + c0)) // W != int(math.floor(pos[j] + c0)) // W:
-            top = 0
-        ux = zs[j]
-        cj = col[j]
-        tx = ts[j]
-        # where popping for this sample would stop: its own tangent
-        jj = top - 1
-        if not math.isnan(ux):
-            while jj >= 1 and (hull_u[jj] - ux) * (hull_t[jj - 1] - tx) <= (hull_u[jj - 1] - ux) * (hull_t[jj] - tx):
-                jj -= 1
-        if cj >= 0:
+    block = -1
+    qc = last          # next column to answer
+    iu = 0
+    idn = 0
+    for j in range(n - 1, -2, -1):
+        pj = pos[j] if j >= 0 else -1e300
+        # answer the columns whose far field starts above this sample
+        while qc >= first and pj < qc + edge:
+            tx = tc[qc]
             for side in range(2):
-                uq = qu[j] if side == 0 else qd[j]
+                uq = qu[qc] if side == 0 else qd[qc]
                 if math.isnan(uq):
                     g = np.nan
-                elif top == 0:
+                elif top == 0 or (W > 0 and (qc + near + c0) // L != block):
                     g = -np.inf
                 else:
-                    i = _walk_tangent(hull_t, hull_u, top, max(jj, 0), tx, uq)
+                    i0 = iu if side == 0 else idn
+                    if i0 > top - 1:
+                        i0 = top - 1
+                    i = _walk_tangent(hull_t, hull_u, top, i0, tx, uq)
                     g = (hull_u[i] - uq) / (hull_t[i] - tx) + tx * inv_re
+                    if side == 0:
+                        iu = i
+                    else:
+                        idn = i
                 if side == 0:
-                    up[cj] = g
+                    up[qc] = g
                 else:
-                    dn[cj] = g
+                    dn[qc] = g
+            qc -= 1
+        if j < 0:
+            break
+        ux = zs[j]
         if math.isnan(ux):
             continue
-        top = jj + 1 if top > 0 else 0
+        if W > 0:
+            b = int(math.floor(pj + c0)) // L
+            if b != block:
+                top = 0
+                block = b
+        tx = ts[j]
+        while top >= 2 and (hull_u[top - 1] - ux) * (hull_t[top - 2] - tx) <= (hull_u[top - 2] - ux) * (hull_t[top - 1] - tx):
+            top -= 1
         hull_t[top] = tx
         hull_u[top] = ux
         top += 1
@@ -211,18 +230,15 @@ def _sweep_one_line(n, pos, zs, ts, col, qu, qd, W, c0, inv_re, up, dn, hull_t, 
     m = 0
     block = -1
     j = 0
-    for i in range(n):
-        cj = col[i]
-        if cj < 0:
-            continue
-        b = (cj + c0) // W
+    for c in range(first, last + 1):
+        b = (c + near + c0) // L
         if b != block:
             block = b
             m = 0
-            start = (b + 1) * W - c0
+            start = (b + 1) * L - c0
             while j < n and pos[j] < start:
                 j += 1
-        while j < n and pos[j] <= cj + W + 1e-9:
+        while j < n and pos[j] <= c + W + 1e-9:
             uj = zs[j]
             if not math.isnan(uj):
                 tj = ts[j]
@@ -241,18 +257,64 @@ def _sweep_one_line(n, pos, zs, ts, col, qu, qd, W, c0, inv_re, up, dn, hull_t, 
             j += 1
         if m == 0:
             continue
-        tx = ts[i]
+        tx = tc[c]
         for side in range(2):
-            uq = qu[i] if side == 0 else qd[i]
+            uq = qu[c] if side == 0 else qd[c]
             if math.isnan(uq):
                 continue
             lo = _bisect_tangent(hull_t, hull_u, m, tx, uq)
             g = (hull_u[lo] - uq) / (hull_t[lo] - tx) + tx * inv_re
             if side == 0:
-                if g > up[cj]:
-                    up[cj] = g
-            elif g > dn[cj]:
-                dn[cj] = g
+                if not (g <= up[c]):
+                    up[c] = g
+            elif not (g <= dn[c]):
+                dn[c] = g
+
+
+@njit(cache=True, parallel=True, error_model="numpy")
+def near_field(A, nr0, nc0, nr1, nc1, nw, nf2, nif, h_r, h_c, inv_re, Hn):
+    """Horizon tangent of every cell over its near field: its own ray.
+
+    The ray from a cell centre crosses the grid lines at the same offsets
+    from every cell of the tile (oriented rows step s per column), so the
+    samples are a pattern made once per direction (``horizons.near_pattern``):
+    sample j interpolates, with weight nw[j], between cells (r + nr0, c + nc0)
+    and (r + nr1, c + nc1), nf column steps away (nif = 1 / nf, nf2 = nf^2);
+    the metric column step is h_r[r] * h_c[c].  These are the grid-line
+    crossings a sweep line samples, so this is the exact near horizon of
+    model.md section 4's surface, looped over the columns of a row so that it
+    vectorises.  -inf where nothing is known (the ray leaves the tile).
+    """
+    N, M = A.shape
+    nn = nr0.shape[0]
+    for r in prange(N):
+        out = Hn[r]
+        out[:] = -np.inf
+        zr = A[r]
+        hr = h_r[r]
+        kr = 0.5 * inv_re * hr * hr
+        for j in range(nn):
+            rb = r + nr1[j]
+            if rb > N - 1:
+                break  # later samples lie further down
+            za_row = A[r + nr0[j]]
+            zb_row = A[rb]
+            ca = nc0[j]
+            cb = nc1[j]
+            w = nw[j]
+            f2 = nf2[j] * kr
+            fi = nif[j]
+            for c in range(M - cb):
+                za = za_row[c + ca]
+                zb = zb_row[c + cb]
+                za1 = zb if math.isnan(za) else za
+                zb1 = za if math.isnan(zb) else zb
+                hc = h_c[c]
+                g = (za1 + w * (zb1 - za1) - zr[c] - f2 * hc * hc) * fi
+                if g > out[c]:
+                    out[c] = g
+        for c in range(M):
+            out[c] = out[c] / (hr * h_c[c])
 
 
 @njit(cache=True, nogil=True, inline="always")
@@ -265,19 +327,21 @@ def _between_lines(h0, h1, w):
     things (one past the end of a wall) the harmonic mean collapses to the
     smaller value.  The half-and-half blend of the two, the harmonic mean taken
     over the positive parts only, is continuous and non-decreasing in both
-    tangents (raising terrain never lowers a horizon).  A line that has no
-    sample (NaN) or sees nothing ahead (-inf) defers to the other.
+    tangents (raising terrain never lowers a horizon).  A line that is not
+    there (NaN: outside the tile) defers to the other; one that sees nothing
+    in the far field (-inf: it leaves the tile first) gives -inf, the limit
+    of the blend, so that cutting terrain away never raises a horizon.
     """
-    if w < 1e-9:
-        return h0
-    if math.isnan(h0) or (h0 == -np.inf and not math.isnan(h1)):
+    if math.isnan(h0):
         return h1
-    if math.isnan(h1) or h1 == -np.inf:
+    if math.isnan(h1) or w < 1e-9:
         return h0
+    if h0 == -np.inf or h1 == -np.inf:
+        return -np.inf
     lin = h0 + w * (h1 - h0)
     harm = (1.0 - w) * min(h0, 0.0) + w * min(h1, 0.0)
     if h0 > 0.0 and h1 > 0.0:
-        harm += 1.0 / ((1.0 - w) / h0 + w / h1)
+        harm += h0 * h1 / ((1.0 - w) * h1 + w * h0)
     return 0.5 * (lin + harm)
 
 
@@ -295,60 +359,59 @@ _A7 = -0.0379753692697251
 _TAN_PI_8 = 0.41421356237309503
 
 
-@njit(cache=True, nogil=True, inline="always")
+@njit(cache=True, nogil=True, inline="always", error_model="numpy")
 def _atan_pos(x):
-    """atan(x) for x >= 0 to 3.2e-13."""
-    base = 0.0
-    if x > 1.0:
-        x = 1.0 / x
-        flip = True
-    else:
-        flip = False
-    if x > _TAN_PI_8:
-        x = (x - 1.0) / (x + 1.0)
-        base = 0.25 * math.pi
-    u = x * x
-    a = x * (_A0 + u * (_A1 + u * (_A2 + u * (_A3 + u * (_A4 + u * (_A5 + u * (_A6 + u * _A7)))))))
-    a += base
-    return HALF_PI - a if flip else a
+    """atan(x) for x >= 0 to 3.2e-13, branch-free (selects) so that loops vectorise."""
+    big = x > 1.0
+    y = min(x, 1.0 / x)
+    red = y > _TAN_PI_8
+    y = (y - 1.0) / (y + 1.0) if red else y
+    u = y * y
+    a = y * (_A0 + u * (_A1 + u * (_A2 + u * (_A3 + u * (_A4 + u * (_A5 + u * (_A6 + u * _A7)))))))
+    a = a + 0.25 * math.pi if red else a
+    return HALF_PI - a if big else a
 
 
-@njit(cache=True, nogil=True, inline="always")
-def _sector_term(h, p, q, cosd, sin_phi, cos_phi):
-    """One sector of model.md eq. (section 2) from the horizon tangent h.
+@njit(cache=True, parallel=True, error_model="numpy")
+def radiance_from_tan(H, P, Q, C, sin_phi, cos_phi, weight, V, SV):
+    """Add one sector of model.md eq. (section 2) from its horizon tangents H.
 
     cos(d) cos^2 T + sin(d)cos(eps) (pi/2 - T - sin T cos T), with
-    T = max(Theta, 0, tangent plane), written with tan T only (one atan).
+    T = max(Theta, 0, tangent plane), written with tan T only (one atan);
+    SV gets sin(max(Theta, 0)) for the sky-view factor.  NaN cells (nodata)
+    give NaN; the caller masks them.
     """
-    g = p * sin_phi + q * cos_phi
-    t = h
-    if not (t > 0.0):  # also catches NaN / -inf: nothing above the horizontal
-        t = 0.0
-    if g > t:
-        t = g
-    c2 = 1.0 / (1.0 + t * t)
-    return cosd * c2 - g * cosd * (HALF_PI - _atan_pos(t) - t * c2)
-
-
-@njit(cache=True, nogil=True, inline="always")
-def _sin_horizon(h):
-    if not (h > 0.0):
-        return 0.0
-    return h / math.sqrt(1.0 + h * h)
+    N, M = P.shape
+    for r in prange(N):
+        h_row = H[r]
+        p_row = P[r]
+        q_row = Q[r]
+        c_row = C[r]
+        v_row = V[r]
+        s_row = SV[r]
+        for c in range(M):
+            h = h_row[c]
+            h = h if h > 0.0 else 0.0  # also NaN / -inf: nothing above the horizontal
+            cosd = c_row[c]
+            g = p_row[c] * sin_phi + q_row[c] * cos_phi
+            t = g if g > h else h
+            c2 = 1.0 / (1.0 + t * t)
+            v_row[c] += weight * (cosd * c2 - g * cosd * (HALF_PI - _atan_pos(t) - t * c2))
+            s_row[c] += weight * (h / math.sqrt(1.0 + h * h))
 
 
 @njit(cache=True, parallel=True)
-def sweep(A, phase, s, mj_row, mj_col, mn_row, mn_col, W, c0, inv_re, kmin, nlines,
-          P, Q, C, lat_p, lat_q, sin_phi, cos_phi, weight, V, SV, mode, nchunk):
-    """One azimuth over the whole (oriented) tile.
+def sweep(A, phase, s, h_r, h_c, mn_row, mn_col, W, c0, inv_re, kmin, nlines,
+          G, lat, near, Hn, H, nchunk):
+    """Horizon tangents of one azimuth over the whole (oriented) tile into H.
 
     Lines k = kmin .. kmin + nlines - 1 are swept in contiguous runs, one run
     per chunk; each pair of neighbouring lines then serves the cells between
-    them (one per column), each cell seen from its own height along both
-    lines, so no per-line buffer outlives two lines.
-    mode 0: V += weight * sector term, SV += weight * sin(max(Theta, 0)).
-    mode 1: V[r, c] = horizon tangent (SV unused).
-    Cells with NaN in P are skipped (nodata).
+    them (one per column).  A cell's horizon is the larger of its near field
+    Hn (the first ``near`` columns of its own ray, ``near_field``) and its far
+    field, blended from the two lines, each seen from the cell's own height
+    carried to the line; no per-line buffer outlives two lines.  H: -inf
+    where nothing is known ahead, NaN at nodata cells.
     """
     N, M = A.shape
     per = (nlines - 1 + nchunk - 1) // nchunk
@@ -360,27 +423,27 @@ def sweep(A, phase, s, mj_row, mj_col, mn_row, mn_col, W, c0, inv_re, kmin, nlin
         pos = np.empty(2 * M)
         ts = np.empty(2 * M)
         zs = np.empty(2 * M)
-        qu = np.empty(2 * M)
-        qd = np.empty(2 * M)
-        col = np.empty(2 * M, dtype=np.int64)
+        tc = np.empty(M)
+        qu = np.empty(M)
+        qd = np.empty(M)
         hull_t = np.empty(2 * M)
         hull_u = np.empty(2 * M)
         prev_up = np.empty(M)
         prev_dn = np.empty(M)
         cur_up = np.empty(M)
         cur_dn = np.empty(M)
-        n = _line_samples(A, kmin + lo, phase, s, mj_row, mj_col, mn_row, mn_col, inv_re,
-                          pos, ts, zs, col, qu, qd, P, Q, lat_p, lat_q)
-        _sweep_one_line(n, pos, zs, ts, col, qu, qd, W, c0, inv_re, cur_up, cur_dn,
-                        hull_t, hull_u)
+        n, first, last = _line_samples(A, kmin + lo, phase, s, h_r, h_c, mn_row, mn_col,
+                                       inv_re, pos, ts, zs, tc, qu, qd, G, lat)
+        _sweep_one_line(n, first, last, pos, zs, ts, tc, qu, qd, near, W, c0, inv_re,
+                        cur_up, cur_dn, hull_t, hull_u)
         for li in range(lo, hi):
             prev_up, cur_up = cur_up, prev_up
             prev_dn, cur_dn = cur_dn, prev_dn
             k = kmin + li
-            n = _line_samples(A, k + 1, phase, s, mj_row, mj_col, mn_row, mn_col, inv_re,
-                              pos, ts, zs, col, qu, qd, P, Q, lat_p, lat_q)
-            _sweep_one_line(n, pos, zs, ts, col, qu, qd, W, c0, inv_re, cur_up, cur_dn,
-                            hull_t, hull_u)
+            n, first, last = _line_samples(A, k + 1, phase, s, h_r, h_c, mn_row, mn_col,
+                                           inv_re, pos, ts, zs, tc, qu, qd, G, lat)
+            _sweep_one_line(n, first, last, pos, zs, ts, tc, qu, qd, near, W, c0, inv_re,
+                            cur_up, cur_dn, hull_t, hull_u)
             c_lo = 0
             c_hi = M - 1
             if s > 0.0:
@@ -392,32 +455,15 @@ def sweep(A, phase, s, mj_row, mj_col, mn_row, mn_col, W, c0, inv_re, kmin, nlin
                 r = int(math.ceil(base - 1e-9))
                 if r < 0 or r >= N:
                     continue
-                p = P[r, c]
-                if math.isnan(p):
+                if math.isnan(A[r, c]):
+                    H[r, c] = np.nan
                     continue
                 w = r - base
                 if w < 0.0:
                     w = 0.0
                 h = _between_lines(prev_up[c], cur_dn[c], w)
-                if mode == 0:
-                    V[r, c] += weight * _sector_term(h, p, Q[r, c], C[r, c], sin_phi, cos_phi)
-                    SV[r, c] += weight * _sin_horizon(h)
-                else:
-                    V[r, c] = h
-
-
-@njit(cache=True, parallel=True)
-def radiance_from_tan(H, P, Q, C, sin_phi, cos_phi, weight, V, SV):
-    """Sector radiance from a given horizon-tangent raster (sub-ray modes)."""
-    N, M = P.shape
-    for r in prange(N):
-        for c in range(M):
-            p = P[r, c]
-            if math.isnan(p):
-                continue
-            h = H[r, c]
-            V[r, c] += weight * _sector_term(h, p, Q[r, c], C[r, c], sin_phi, cos_phi)
-            SV[r, c] += weight * _sin_horizon(h)
+                hn = Hn[r, c]
+                H[r, c] = h if h >= hn else hn
 
 
 @njit(cache=True, nogil=True, inline="always")

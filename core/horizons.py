@@ -16,6 +16,16 @@ from .geometry import EARTH_RADIUS
 
 SECTOR_CENTRE, SECTOR_MEAN, SECTOR_MAX = 0, 1, 2
 SUB_RAYS = 4
+# Columns of each cell's own ray marched before the sweep lines take over.
+# Measured against the dense reference at 32 sectors (mean / p99 |dV|), Delft
+# lidar 0, 4, 8, 16: 0.0108/0.096, 0.0026/0.013, 0.0025/0.0095, 0.0023/0.0090
+# (the 32-azimuth quadrature alone: 0.0021/0.0090); each column costs about
+# 1.5 ns per cell and direction.
+NEAR_COLUMNS = 8
+# Sectors by default: the fewest (multiple of 8) that meet mean |dV| <= 0.002
+# and p99 <= 0.01 on all the shipped DEMs; at 32 the azimuth quadrature alone
+# misses the mean on the Delft lidar (0.0021), at 48 ours gives 0.0014/0.0077.
+DEFAULT_SECTORS = 48
 
 
 def sector_azimuths(n_sectors):
@@ -26,6 +36,38 @@ def sector_azimuths(n_sectors):
 def sub_ray_azimuths(phi, n_sectors, n_rays=SUB_RAYS):
     width = 2.0 * math.pi / n_sectors
     return phi + ((np.arange(n_rays) + 0.5) / n_rays - 0.5) * width
+
+
+def near_pattern(s, near, window=0):
+    """Samples of a cell's own ray over its first ``near`` columns (oriented frame).
+
+    For the ray row = r + s * i (0 <= s <= 1) at column c + i: where it crosses
+    each column (between rows r + floor(s i) and the next) and, in between,
+    each row grid line (between columns c + i - 1 and c + i), in order of
+    distance.  With a window of W columns only the samples within it.
+    Returns (nr0, nc0, nr1, nc1, weight, length^2, 1/length) with the length
+    in column steps; see _horizon_kernels._near_horizon.
+    """
+    if window > 0:
+        near = min(near, window)
+    rows = []
+    for i in range(1, near + 1):
+        y0, y1 = s * (i - 1), s * i
+        m = math.floor(y1 - 1e-9)
+        if s > 0 and m > math.floor(y0 + 1e-9):
+            f = (m - y0) / s
+            if 1e-9 < f < 1.0 - 1e-9:
+                rows.append((m, i - 1, m, i, f, i - 1 + f))
+        fl = math.floor(y1 + 1e-9)
+        w = y1 - fl
+        if w < 1e-9:
+            rows.append((fl, i, fl, i, 0.0, float(i)))
+        else:
+            rows.append((fl, i, fl + 1, i, w, float(i)))
+    a = np.array(rows, dtype=np.float64).reshape(-1, 6)
+    ints = [np.ascontiguousarray(a[:, k], dtype=np.int64) for k in range(4)]
+    f = a[:, 5]
+    return (*ints, np.ascontiguousarray(a[:, 4]), f * f, 1.0 / f)
 
 
 def _chunks():
@@ -97,7 +139,10 @@ class HorizonSweep:
         # cos(delta) of the Horn normal, once per tile rather than per direction
         self.C = 1.0 / np.sqrt(1.0 + self.P * self.P + self.Q * self.Q)
         self._oriented = {}
-        self._acc = {}
+        self._scratch = {}
+        # accumulators of the weighted sector terms and sin(horizon), model.md 2
+        self.V = np.zeros((N, M))
+        self.SV = np.zeros((N, M))
 
     # -- orientation bookkeeping --------------------------------------------
     def _oriented_copy(self, name, o):
@@ -115,11 +160,12 @@ class HorizonSweep:
             view = view[::-1, :]
         return view
 
-    def _sweep(self, phi, mode, weight=0.0):
-        """Run the fused sweep kernel for azimuth phi.
+    def _sweep(self, phi):
+        """Horizon tangents of azimuth phi at every cell (original orientation).
 
-        mode 0 adds ``weight`` x the sector radiance to the accumulators;
-        mode 1 returns the horizon tangent raster (original orientation).
+        The near field (each cell's own ray over its first NEAR_COLUMNS
+        columns) and the line sweep run in the oriented frame; H is written
+        through an oriented view of an array in the tile's own orientation.
         """
         g = self.geometry
         o = _Orientation(phi, g.dx_ref, g.dy)
@@ -139,57 +185,38 @@ class HorizonSweep:
         dx_rows = np.ascontiguousarray(g.dx_rows, dtype=np.float64)
         ones_r = np.ones(N)
         ones_c = np.ones(M)
+        # metres of one column step along the ray (h_r[row] * h_c[col]) and of one
+        # oriented row across it (mn_row[row] * mn_col[col])
         if o.transpose:
-            dx = dx_rows[::-1] if o.flip_c else dx_rows
-            mj_row, mj_col = ones_r, np.full(M, g.dy)
-            mn_row, mn_col = ones_r, np.ascontiguousarray(dx)
+            dx = np.ascontiguousarray(dx_rows[::-1] if o.flip_c else dx_rows)
+            mn_row, mn_col = ones_r, dx
             h_ref = math.hypot(g.dy, o.s * g.dx_ref)
+            h_r, h_c = ones_r, np.hypot(g.dy, o.s * dx)
         else:
-            dx = dx_rows[::-1] if o.flip_r else dx_rows
-            mj_row, mj_col = np.ascontiguousarray(dx), ones_c
+            dx = np.ascontiguousarray(dx_rows[::-1] if o.flip_r else dx_rows)
             mn_row, mn_col = ones_r, np.full(M, g.dy)
             h_ref = math.hypot(g.dx_ref, o.s * g.dy)
+            h_r, h_c = np.hypot(dx, o.s * g.dy), ones_c
         W = 0
         if self.radius > 0:
             W = max(1, int(math.floor(self.radius / h_ref + 1e-9)))
-        P = self._oriented_copy("P", o)
-        Q = self._oriented_copy("Q", o)
-        C = self._oriented_copy("C", o)
-        if mode == 0:
-            V = self._accumulator("V", o)
-            SV = self._accumulator("SV", o)
-        else:
-            V = SV = np.full((N, M), np.nan)
-        # the physical gradient along the oriented rows: south (-q) or east (+p), flipped
+        near = min(NEAR_COLUMNS, W) if W > 0 else NEAR_COLUMNS
+        # the physical gradient along the oriented rows: east (+p) or south (-q), flipped
         sign = -1.0 if o.flip_r else 1.0
-        lat_p, lat_q = (sign, 0.0) if o.transpose else (0.0, -sign)
+        if o.transpose:
+            G, lat = self._oriented_copy("P", o), sign
+        else:
+            G, lat = self._oriented_copy("Q", o), -sign
+        Hn = self._scratch.get(o.transpose)
+        if Hn is None:
+            Hn = self._scratch[o.transpose] = np.empty((N, M))
+        H = np.empty(self.z.shape)
         with KERNEL_LOCK:
-            self.K.sweep(A, phase, o.s, mj_row, mj_col, mn_row, mn_col, W, c0o, self.inv_re,
-                         kmin, nlines, P, Q, C, lat_p, lat_q, math.sin(phi), math.cos(phi),
-                         weight, V, SV, mode, max(1, min(nlines - 1, _chunks())))
-        return None if mode == 0 else self._unorient(V, o)
-
-    def _accumulator(self, name, o):
-        """Oriented, writable view of a float64 accumulator (zeros at first use)."""
-        key = (name, o.transpose)
-        a = self._acc.get(key)
-        if a is None:
-            n, m = self.z.shape
-            a = np.zeros((m, n) if o.transpose else (n, m))
-            self._acc[key] = a
-        view = a
-        if o.flip_c:
-            view = view[:, ::-1]
-        if o.flip_r:
-            view = view[::-1, :]
-        return view
-
-    def _total(self, name):
-        out = np.zeros(self.z.shape)
-        for (nm, transposed), a in self._acc.items():
-            if nm == name:
-                out += a.T if transposed else a
-        return out
+            self.K.near_field(A, *near_pattern(o.s, near), h_r, h_c, self.inv_re, Hn)
+            self.K.sweep(A, phase, o.s, h_r, h_c, mn_row, mn_col, W, c0o, self.inv_re,
+                         kmin, nlines, G, lat, near, Hn, o.view(H),
+                         max(1, min(nlines - 1, _chunks())))
+        return H
 
     # -- public -------------------------------------------------------------
     def horizon_tan(self, phi):
@@ -197,17 +224,7 @@ class HorizonSweep:
 
         -inf where no terrain is known ahead (raster edge), NaN at nodata cells.
         """
-        return self._sweep(phi, 1)
-
-    @staticmethod
-    def _unorient(a, o):
-        if o.flip_r:
-            a = a[::-1, :]
-        if o.flip_c:
-            a = a[:, ::-1]
-        if o.transpose:
-            a = a.T
-        return np.ascontiguousarray(a)
+        return self._sweep(phi)
 
     def add_sector(self, phi, weight, sector_value=SECTOR_CENTRE, n_sectors=None):
         """Add ``weight`` x the sector radiance of azimuth phi to V (and SV).
@@ -215,13 +232,12 @@ class HorizonSweep:
         SECTOR_CENTRE: one ray at the sector centre (unbiased, the default);
         SECTOR_MEAN / SECTOR_MAX: the mean or maximum horizon angle of
         SUB_RAYS rays spread across the sector (the paper's two options).
-        Returns the sector's horizon tangent raster only when it was formed
-        anyway (sub-ray modes), else None.
+        Returns the sector's horizon tangent raster.
         """
         if sector_value == SECTOR_CENTRE:
-            self._sweep(phi, 0, weight)
-            return None
-        H = self.sector_horizon_tan(phi, n_sectors, sector_value)
+            H = self.horizon_tan(phi)
+        else:
+            H = self.sector_horizon_tan(phi, n_sectors, sector_value)
         self.add_radiance_from_tan(H, phi, weight)
         return H
 
@@ -244,22 +260,20 @@ class HorizonSweep:
         return acc
 
     def add_radiance_from_tan(self, H, phi, weight):
-        V = self._acc.setdefault(("V", False), np.zeros(self.z.shape))
-        SV = self._acc.setdefault(("SV", False), np.zeros(self.z.shape))
         with KERNEL_LOCK:
             self.K.radiance_from_tan(np.ascontiguousarray(H), self.P, self.Q, self.C,
-                                     math.sin(phi), math.cos(phi), weight, V, SV)
+                                     math.sin(phi), math.cos(phi), weight, self.V, self.SV)
 
     def radiance(self):
         """Sum of the weighted sector terms (V) and of the weighted sin(horizon) (for SVF)."""
-        V = self._total("V")
-        SV = self._total("SV")
+        V = self.V.copy()
+        SV = self.SV.copy()
         V[~self.valid] = np.nan
         SV[~self.valid] = np.nan
         return V, SV
 
 
-def sky_radiance(z, geometry, n_sectors=32, sector_value=SECTOR_CENTRE, radius=0.0,
+def sky_radiance(z, geometry, n_sectors=DEFAULT_SECTORS, sector_value=SECTOR_CENTRE, radius=0.0,
                  curvature=False, origin=(0, 0), shape=None, horizon_sink=None,
                  progress=None):
     """Horizon-technique radiance V and sky-view factor of one tile (model.md 2).
@@ -273,15 +287,9 @@ def sky_radiance(z, geometry, n_sectors=32, sector_value=SECTOR_CENTRE, radius=0
     sweep = HorizonSweep(z, geometry, origin, shape, radius, curvature)
     w = 1.0 / n_sectors
     for i, phi in enumerate(sector_azimuths(n_sectors)):
+        H = sweep.add_sector(phi, w, sector_value, n_sectors)
         if horizon_sink is not None:
-            if sector_value == SECTOR_CENTRE:
-                H = sweep.horizon_tan(phi)
-                sweep.add_radiance_from_tan(H, phi, w)
-            else:
-                H = sweep.add_sector(phi, w, sector_value, n_sectors)
             horizon_sink(i, H)
-        else:
-            sweep.add_sector(phi, w, sector_value, n_sectors)
         if progress is not None and progress(i + 1, n_sectors):
             raise InterruptedError("cancelled")
     V, SV = sweep.radiance()

@@ -23,6 +23,9 @@ import sys
 
 ROOT = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
 MODEL_PATH = os.path.join(ROOT, "help", "relief_composite.model3")
+sys.path.insert(0, os.path.join(ROOT, "tests"))
+import _pkg  # noqa: E402,F401  (the checkout as package "skyshade")
+from skyshade.core.horizons import DEFAULT_SECTORS  # noqa: E402
 
 # Model parameter names (also the qgis_process arguments: --DEM=... --SECTORS=...)
 DEM, SECTORS, AZIMUTH, ALTITUDE, SUN_WEIGHT = "DEM", "SECTORS", "AZIMUTH", "ALTITUDE", "SUN_WEIGHT"
@@ -65,7 +68,7 @@ def build_model():
                      "renderings."),
         "ALG_CREATOR": "SkyShade",
         "DEM": "Elevation raster (heights in metres, band 1).",
-        "SECTORS": "Azimuth sectors of the diffuse sky shade, 4..1024 (default 32).",
+        "SECTORS": f"Azimuth sectors of the diffuse sky shade, 4..1024 (default {DEFAULT_SECTORS}).",
         "AZIMUTH": "Direction of the sun, degrees clockwise from north (default 315).",
         "ALTITUDE": "Height of the sun above the horizon, degrees (default 45).",
         "SUN_WEIGHT": "Share of the hillshade in the blend, 0..1 (default 0.2).",
@@ -76,7 +79,7 @@ def build_model():
         model.parameterComponent(definition.name()).setPosition(QPointF(x, y))
 
     add_input(QgsProcessingParameterRasterLayer(DEM, "Elevation layer"), 120, 60)
-    add_input(QgsProcessingParameterNumber(SECTORS, "Azimuth sectors", integer, 32,
+    add_input(QgsProcessingParameterNumber(SECTORS, "Azimuth sectors", integer, DEFAULT_SECTORS,
                                            minValue=4, maxValue=1024), 120, 140)
     add_input(QgsProcessingParameterNumber(AZIMUTH, "Sun azimuth (degrees from north)", number,
                                            315.0, minValue=0.0, maxValue=360.0), 420, 60)

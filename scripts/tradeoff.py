@@ -52,6 +52,7 @@ from skyshade.algorithms.sky_sum import multihillshade_tile  # noqa: E402
 from skyshade.core.geometry import (  # noqa: E402
     DEFAULT_TOLERANCE, GridGeometry, automatic_radius, curvature_matters)
 from skyshade.core.horizons import (  # noqa: E402
+    DEFAULT_SECTORS,
     SECTOR_CENTRE, SECTOR_MAX, SECTOR_MEAN, scene_statistics, sky_radiance)
 from skyshade.core.shadows import shadow_radius  # noqa: E402
 from skyshade.core.sky_weights import sky_samples_for_count  # noqa: E402
@@ -67,7 +68,6 @@ DELFT = os.path.join(ROOT, "data", "delft_ahn3_dsm_1m.tif")
 N_CELLS = 500
 SEED = 20240605
 N_AZ_REF = 720
-DEFAULT_SECTORS = 32
 RVT_VERSION = "2.2.3"
 APT_PEERS = ("saga", "grass-core", "python3-scipy")
 SECTOR_NAMES = {SECTOR_CENTRE: "centre", SECTOR_MEAN: "mean4", SECTOR_MAX: "max4"}

@@ -49,6 +49,7 @@ sys.path.insert(0, str(pathlib.Path(__file__).resolve().parent))
 import _pkg  # noqa: E402,F401  (registers the repository root as package "skyshade")
 
 from skyshade.core.geometry import GridGeometry  # noqa: E402
+from skyshade.core.horizons import DEFAULT_SECTORS  # noqa: E402
 
 # closest a sector centre comes to an axis at 32 sectors: half a sector
 CENTRE_RAY_ANGLE = math.pi / 32
@@ -181,14 +182,14 @@ def sector_azimuths(n):
     return (np.arange(n) + 0.5) * (2.0 * math.pi / n)
 
 
-def sampled_v(case, row, col, p, q, n_sectors=32):
+def sampled_v(case, row, col, p, q, n_sectors=DEFAULT_SECTORS):
     """The closed form sampled at the core's sector centres: model.md 2 with the
     analytic horizons at the same Ns azimuths (no azimuth-quadrature error)."""
     phi = sector_azimuths(n_sectors)
     return v_from_horizon(case.horizon(row, col, phi), phi, p, q)
 
 
-def sampled_svf(case, row, col, n_sectors=32):
+def sampled_svf(case, row, col, n_sectors=DEFAULT_SECTORS):
     phi = sector_azimuths(n_sectors)
     return svf_from_horizon(case.horizon(row, col, phi))
 

@@ -1,7 +1,7 @@
 """The horizon core against the closed forms of docs/model.md section 6, plus
 symmetry (rotation, mirroring) and search-radius properties.
 
-Default settings throughout (32 sectors, centre rays) unless a test says
+Default settings throughout (DEFAULT_SECTORS = 48 sectors, centre rays) unless a test says
 otherwise.  Tolerances: planes 1e-6, other closed forms 2e-3 (model.md: the
 remaining error of a closed form written for the raster's geometry is about
 1e-4).  A case that fails against the present core is kept, marked
@@ -29,7 +29,7 @@ import reference as ref  # noqa: E402
 import synthetic as S  # noqa: E402
 
 from skyshade.core.geometry import GridGeometry  # noqa: E402
-from skyshade.core.horizons import HorizonSweep, sky_radiance  # noqa: E402
+from skyshade.core.horizons import DEFAULT_SECTORS, HorizonSweep, sky_radiance  # noqa: E402
 
 TOL_PLANE = 1e-6
 TOL = 2e-3
@@ -97,29 +97,16 @@ CONTINUOUS = [n for n in CASES if n not in SAMPLED_ONLY]
 # Failures of the present core, per test, with the numbers measured when the test was
 # written ("ref": the exact bilinear reference at the same 32 azimuths).  Set
 # SKYSHADE_MEASURE=1 to run without these marks and see the current numbers.
-_DIAG = ("measured max|dV| 2.4e-2 (ref 2.2e-2, core - ref 5e-3): a vertical-wall canyon along "
-         "a diagonal is a staircase; neither the core nor the exact bilinear surface has the "
-         "one-cell-ramp width (n+1) c/sqrt(2), so this closed form is ill-posed at this size "
-         "(smooth-canyon-diag is the well-posed diagonal case)")
-_TRENCH = ("measured V 0.655 vs 0.7071 (ref 0.7071 exact): a 1-cell trench is narrower than "
-           "the lateral offset of the sweep lines (up to 1 cell), so the lines beside the cell "
-           "run along the trench walls; seen from the cell's height they raise its horizon")
-_TRENCH3 = ("measured max|dV| 4.9e-3 (V 0.5498 vs 0.5547): a 3-cell trench 3 m deep is about "
-            "as wide as the lateral offset of the sweep lines (up to 1 cell), so each cell "
-            "sees the trench walls along lines displaced across them")
+_DIAG = ("measured max|dV| 2.6e-2 (the exact bilinear reference at 32 azimuths: 2.2e-2): a "
+         "vertical-wall canyon along a diagonal is a staircase; neither the core nor the exact "
+         "bilinear surface has the one-cell-ramp width (n+1) c/sqrt(2), so this closed form "
+         "is ill-posed at this size (smooth-canyon-diag is the well-posed diagonal case)")
 KNOWN_FAILURES = {
-    "V": {"canyon-diag": _DIAG, "canyon-antidiag": _DIAG, "trench-1-cell": _TRENCH,
-          "trench-3-cells": _TRENCH3,
-          "canyon-ns-H2W": "measured max|dV| 2.17e-3 (V 0.23717 vs 0.23935): 1.24e-3 of it is "
-                           "the 32-azimuth quadrature itself (the sampled form passes), the rest "
-                           "the blend of harmonic and linear interpolation between sweep lines"},
-    "V-sampled": {"canyon-diag": _DIAG, "canyon-antidiag": _DIAG, "trench-1-cell": _TRENCH,
-                  "trench-3-cells": _TRENCH3},
-    "SVF": {"canyon-diag": "SVF " + _DIAG, "canyon-antidiag": "SVF " + _DIAG,
-            "trench-1-cell": "measured SVF 0.425 vs 0.499 (ref exact); " + _TRENCH,
-            "trench-3-cells": "SVF 4.5e-3; " + _TRENCH3},
+    "V": {"canyon-diag": _DIAG, "canyon-antidiag": _DIAG},
+    "V-sampled": {"canyon-diag": _DIAG, "canyon-antidiag": _DIAG},
+    "SVF": {"canyon-diag": "SVF 1.5e-2; " + _DIAG, "canyon-antidiag": "SVF 1.5e-2; " + _DIAG},
     "geographic": {
-        (70, 0.25): "measured max|dV| 1.2e-3 (ref 2e-5): sweep lines are straight in index "
+        (70, 0.25): "measured max|dV| 1.1e-3 (ref 2e-5): sweep lines are straight in index "
                     "space with the slope of the central row's dx, so where dx differs (2.2:1 "
                     "over 40-70 N) a line's metric azimuth is not the sector's",
         (62, 1 / 120): "measured max|dV| 1.3e-6 (ref 3e-8): as the 40-70 N case, dx 435-449 m",
@@ -133,7 +120,7 @@ def built(name):
 
 
 @functools.lru_cache(maxsize=None)
-def computed(name, sector_value=SECTOR_CENTRE, n_sectors=32):
+def computed(name, sector_value=SECTOR_CENTRE, n_sectors=DEFAULT_SECTORS):
     case = built(name)
     z, g, _ = case
     V, SVF = sky_radiance(z, g, n_sectors=n_sectors, sector_value=sector_value)
@@ -289,9 +276,10 @@ def test_closed_forms_match_quadrature(name):
                                   "profile-V", "profile-V-ridge-at-edge", "profile-random",
                                   "profile-tilted-floor", "smooth-canyon-ns"])
 def test_reference_reproduces_sampled_closed_forms(name):
-    """The exact bilinear reference (tests/reference.py) at the 32 sector centres
+    """The exact bilinear reference (tests/reference.py) at 32 sector centres
     equals the closed form sampled there, on extrusions along an axis (where the
-    bilinear surface is the extruded profile)."""
+    bilinear surface is the extruded profile).  (At 48 a few rays run within a
+    degree of the axis to the end of the extrusion: 8e-6.)"""
     case = built(name)
     z, g, pts = case
     rows = [p[0] for p in pts]
@@ -301,8 +289,8 @@ def test_reference_reproduces_sampled_closed_forms(name):
     # the smooth canyon's cell-centre samples are a chord of the raised cosine: 3.6e-4
     tol = 5e-4 if name.startswith("smooth") else 1e-7
     for i, (r, c, _) in enumerate(pts):
-        assert abs(V[i] - S.sampled_v(case, r, c, p[r, c], q[r, c])) < tol, (name, r, c)
-        assert abs(SVF[i] - S.sampled_svf(case, r, c)) < tol, (name, r, c)
+        assert abs(V[i] - S.sampled_v(case, r, c, p[r, c], q[r, c], 32)) < tol, (name, r, c)
+        assert abs(SVF[i] - S.sampled_svf(case, r, c, 32)) < tol, (name, r, c)
 
 
 # ---------------------------------------------------------------------------
@@ -356,7 +344,7 @@ def test_radius_on_plane(slope, aspect, radius):
     assert np.abs(err).max() <= TOL_PLANE, _report(f"plane, radius {radius}", "V", err, worst)
     rows = [p[0] for p in pts]
     cols = [p[1] for p in pts]
-    Vr, _ = ref.dense_radiance(z, g, rows, cols, n_az=32, radius=radius)
+    Vr, _ = ref.dense_radiance(z, g, rows, cols, n_az=DEFAULT_SECTORS, radius=radius)
     d = np.abs(V[rows, cols] - Vr)
     assert d.max() <= 1e-9, f"radius {radius}: core vs brute force within radius {d.max():.3e}"
 
@@ -390,7 +378,7 @@ def test_radius_includes_within_and_drops_beyond(radius):
     # the brute-force answer: the wall's corner inside the radius, else the flat plain (0)
     theta = np.where(inside, np.arctan(H / np.where(inside, corner, 1.0)), 0.0)
     expected = S.v_from_horizon(theta, phis, 0.0, 0.0)
-    V, _ = sky_radiance(z, g, radius=radius)
+    V, _ = sky_radiance(z, g, 32, radius=radius)
     assert abs(V[r0, c0] - expected) <= 2e-4, \
         f"radius {radius}: V {V[r0, c0]:.6f}, brute force within radius {expected:.6f}"
     # and exactly: the windowed sweep's horizons equal the unlimited one where the wall

@@ -92,7 +92,10 @@ def test_error_against_sectors(name):
 # measured max error per N; bound asserted 1.5 x
 SAMPLE_ERRORS = {
     "plane": {25: 1.0e-2, 121: 2.5e-3, 529: 8.6e-4},
-    "canyon": {25: 6.6e-2, 121: 8.8e-3, 529: 5.3e-3},
+    # canyon at 25: the source at azimuth 30 deg, 45 deg up lies exactly on the wall top
+    # seen from the floor's centre line (10 m wall, 10 m away along the ray), so lit or
+    # not is decided by +-0.5 deg of horizon error there (0.066 before the near field)
+    "canyon": {25: 9.9e-2, 121: 8.8e-3, 529: 5.3e-3},
 }
 
 

@@ -343,7 +343,7 @@ def test_vertical_wall_closed_form(tmp_path):
     case = S.extruded_profile(np.r_[np.zeros(30), np.full(12, 100.0)], cell=1.0)
     path = tif(tmp_path / "wall.tif", case.z, dx=1.0)
     rows, cols, exp = (np.array(v) for v in zip(*case.points))
-    V, _ = run("horizon", path, tmp_path / "h.tif")
+    V, _ = run("horizon", path, tmp_path / "h.tif", SECTORS=32)
     assert_sane(V, case.z)
     err = np.abs(V[rows, cols] - exp)
     Vm, _ = run("multihillshade", path, tmp_path / "m.tif", SAMPLES=121)
@@ -399,7 +399,7 @@ def test_urban_canyon_deeper_than_the_zenith_cap(tmp_path):
     path = tif(tmp_path / "canyon.tif", case.z, dx=1.0)
     rows, cols, exp = (np.array(v) for v in zip(*case.points))
     floor = np.array([case.z[r, c] == 0.0 for r, c in zip(rows, cols)])
-    V, _ = run("horizon", path, tmp_path / "h.tif")
+    V, _ = run("horizon", path, tmp_path / "h.tif", SECTORS=32)
     assert_sane(V, case.z)
     err = V[rows, cols] - exp
     Vm, _ = run("multihillshade", path, tmp_path / "m.tif", SAMPLES=121)
@@ -536,7 +536,7 @@ def test_z_factor_1e4_runs_in_range(tmp_path, alg):
 def test_sectors_outside_4_to_1024_are_refused(tmp_path, dem, sectors):
     msg = refused("horizon", dem[0], tmp_path / "v.tif", SECTORS=sectors)
     assert f"SECTORS: {sectors} sectors is outside 4..1024" in msg
-    assert "Use 32 for general work" in msg
+    assert "Use 48 for general work" in msg
 
 
 @pytest.mark.parametrize("sectors", [4, 5, 7, 33, 1024])

@@ -12,6 +12,7 @@ from osgeo import gdal
 
 from conftest import DELFT, ROOT, run_qgis_process
 from test_plugin import expected_algorithms
+from skyshade.core.horizons import DEFAULT_SECTORS
 
 gdal.UseExceptions()
 
@@ -165,7 +166,8 @@ def xml_tree(path):
     return canon(ET.parse(str(path)).getroot())
 
 
-def expected_composite(tmp_path, weight=0.2, sectors=32, azimuth=315.0, altitude=45.0):
+def expected_composite(tmp_path, weight=0.2, sectors=DEFAULT_SECTORS, azimuth=315.0,
+                       altitude=45.0):
     import processing
 
     v = processing.run("skyshade:horizon", {"INPUT": str(DELFT), "BAND": 1, "SECTORS": sectors,

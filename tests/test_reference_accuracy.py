@@ -1,12 +1,12 @@
 """Accuracy of the horizon core on real and fractal DEMs against a dense reference.
 
 For a few hundred cells (fixed seed, a margin from the edges), V from
-``sky_radiance`` at default settings (32 sectors, centre rays, whole raster)
+``sky_radiance`` at default settings (48 sectors, centre rays, whole raster)
 is compared with the reference of tests/reference.py, computed for each
 sampled cell along 720 azimuths out to the edge of the same raster, with
 model.md section 2 and the same Horn normals.  Targets: mean |dV| <= 0.002
 and 99th percentile <= 0.01.  Beside it, the same statistics for a
-SAGA-style march (nearest cell, one-cell steps, 32 sectors), which the core
+SAGA-style march (nearest cell, one-cell steps, the same sectors), which the core
 must beat.  ``pytest -s`` prints the table.
 
 The reference's surface.  The targets are asserted against "ref720": the
@@ -18,7 +18,7 @@ of a fine-step bilinear march), which adds the sub-cell twist of each grid
 square, including the first square's slope right at the cell.  On rough
 terrain the two surfaces differ by more than the targets (lidar DSM: mean
 0.017, p99 0.21), so the targets only make sense against one of them.
-"ref32" (the reference at the core's 32 azimuths) separates the azimuth
+"refNs" (the reference at the core's own azimuths) separates the azimuth
 sampling error from the horizon error.
 
 A DEM on which the present core misses a target is kept, marked
@@ -41,7 +41,7 @@ import reference as ref  # noqa: E402
 import synthetic as S  # noqa: E402
 
 from skyshade.core.geometry import GridGeometry  # noqa: E402
-from skyshade.core.horizons import sky_radiance  # noqa: E402
+from skyshade.core.horizons import DEFAULT_SECTORS, sky_radiance  # noqa: E402
 
 DATA = ROOT / "data"
 N_CELLS = 300
@@ -61,20 +61,9 @@ FRACTALS = {
     "fractal-rough": dict(beta=3.6, relief=600.0),
 }
 
-# measured when written: mean / p99 of |dV| against ref720
-KNOWN_FAILURES = {
-    "delft": {
-        "targets": "measured ours 0.0108 / 0.096 (max 0.17), SAGA-style 0.0147 / 0.049: "
-                   "pits, masts and streets one or two cells wide are narrower than the "
-                   "lateral offset of the sweep lines (up to one cell), so the lines beside a "
-                   "cell see walls the cell's own ray passes",
-        "saga": "measured ours 0.0108 / 0.096, SAGA-style 0.0147 / 0.049 (mean won, p99 lost)",
-    },
-    "fractal-rough": {
-        "targets": "measured ours 0.0025 / 0.022, SAGA-style 0.0063 / 0.026: as delft, on "
-                   "rough terrain (median slope 24 deg)",
-    },
-}
+# measured when written: mean / p99 of |dV| against ref720 (none at present; before the
+# near field of each cell's own ray, the Delft lidar gave 0.0108 / 0.096 at 32 sectors)
+KNOWN_FAILURES = {}
 
 
 def load_dem(path):
@@ -132,8 +121,9 @@ def evaluate(name):
     Vr, Sr = ref.dense_radiance(z, g, rows, cols, n_az=720, grid_lines_only=True)
     t2 = time.perf_counter()
     Vb, Sb = ref.dense_radiance(z, g, rows, cols, n_az=720)
-    Vr32, Sr32 = ref.dense_radiance(z, g, rows, cols, n_az=32, grid_lines_only=True)
-    Vs, Ss = ref.saga_radiance(z, g, rows, cols, n_az=32)
+    Vr32, Sr32 = ref.dense_radiance(z, g, rows, cols, n_az=DEFAULT_SECTORS,
+                                    grid_lines_only=True)
+    Vs, Ss = ref.saga_radiance(z, g, rows, cols, n_az=DEFAULT_SECTORS)
     t3 = time.perf_counter()
     Vo, So = V[rows, cols], SVF[rows, cols]
     return dict(
@@ -150,10 +140,11 @@ def table(name, r):
              f"(ours {r['times'][0]:.1f} s whole raster, ref720 {r['times'][1]:.1f} s, "
              f"the rest {r['times'][2]:.1f} s)",
              f"  {'|dV| against ref720':<34}{'mean':>8}{'p99':>8}{'max':>8}{'bias':>9}"]
-    for label, key in (("ours (32 sectors)", "ours"),
-                       ("SAGA-style (32, nearest cell)", "saga"),
-                       ("ours against ref32", "ours_vs_ref32"),
-                       ("ref32 (azimuth sampling only)", "ref32"),
+    ns = DEFAULT_SECTORS
+    for label, key in ((f"ours ({ns} sectors)", "ours"),
+                       (f"SAGA-style ({ns}, nearest cell)", "saga"),
+                       (f"ours against ref{ns}", "ours_vs_ref32"),
+                       (f"ref{ns} (azimuth sampling only)", "ref32"),
                        ("ours against bilinear sup", "ours_bilinear"),
                        ("SAGA-style against bilinear sup", "saga_bilinear"),
                        ("bilinear sup (surface model)", "surfaces"),
