@@ -6,9 +6,13 @@ flipped so that the viewing direction steps +1 column per sample and
 +s rows (0 <= s <= 1).  Sweep line k passes row position ``k + phase + s*c``
 at column c; heights are sampled where the line crosses the column's grid
 line, i.e. linearly between two cell centres, where the bilinear surface is
-exactly linear, so an open plane gives exact horizons.  Horizons are carried
-as tangents (slopes): ``-inf`` means nothing is known ahead (raster edge),
-NaN means the sample itself is unknown (nodata or outside the grid).
+exactly linear, so an open plane gives exact horizons.  Lines are a cell
+apart, so a cell's own ray runs up to a cell beside them: its near field
+(the first NEAR_COLUMNS columns, where a one-cell mast or street would be
+missed) is marched along the ray itself, from the same kind of samples
+(``near_field``), and the lines serve the far field beyond.  Horizons are
+carried as tangents (slopes): ``-inf`` means nothing is known ahead (raster
+edge), NaN means the sample itself is unknown (nodata or outside the grid).
 """
 import math
 
@@ -18,30 +22,35 @@ from numba import njit, prange
 HALF_PI = 0.5 * math.pi
 
 
-@njit(cache=True, nogil=True, inline="always")
-def _column_height(A, r, c):
-    """Height where a line crosses column c at fractional row r (NaN outside)."""
-    N = A.shape[0]
-    if r < -1e-9 or r > N - 1 + 1e-9:
-        return np.nan
-    r0 = int(math.floor(r + 1e-9))
-    w = r - r0
-    if r0 >= N - 1 or w < 1e-9:
-        return A[min(max(r0, 0), N - 1), c]
-    if r0 < 0:
-        r0 = 0
-    za = A[r0, c]
-    zb = A[r0 + 1, c]
-    if math.isnan(za):
-        return zb
-    if math.isnan(zb):
-        return za
-    return za + w * (zb - za)
+@njit(cache=True, nogil=True)
+def _column_table(phase, s, M, fl, wt, xf, xk):
+    """Where every line crosses each column, relative to the line's own number.
+
+    Line k passes row k + u at column c, u = phase + s c, so the integer row
+    below (fl), the weight of the row above (wt, 0 on a cell centre) and the
+    row grid line crossed before column c + 1 (at fraction xf, if xk) are the
+    same for all lines: made once per direction.
+    """
+    for c in range(M):
+        u = phase + s * c
+        f0 = int(math.floor(u + 1e-9))
+        w = u - f0
+        if w < 1e-9:
+            w = 0.0
+        fl[c] = f0
+        wt[c] = w
+        xk[c] = False
+        xf[c] = 0.0
+        if s > 0.0 and c < M - 1 and int(math.floor(u + s - 1e-9)) > f0:
+            f = (f0 + 1 - u) / s
+            if f > 1e-9 and f < 1.0 - 1e-9:
+                xk[c] = True
+                xf[c] = f
 
 
 @njit(cache=True, nogil=True)
-def _line_samples(A, k, phase, s, h_r, h_c, mn_row, mn_col, inv_re, pos, ts, zs,
-                  tc, qu, qd, G, lat):
+def _line_samples(A, k, phase, s, fl, wt, xf, xk, h_r, h_c, mn_row, mn_col, inv_re, pos, ts,
+                  zs, tc, qu, qd, G, lat):
     """Samples of line k: where it crosses every column and every row grid line.
 
     On grid lines the bilinear surface is linear, so these samples and the
@@ -55,13 +64,12 @@ def _line_samples(A, k, phase, s, h_r, h_c, mn_row, mn_col, inv_re, pos, ts, zs,
     ``lat * G`` is the gradient along the oriented rows (G is P or Q seen in
     this orientation, lat = +-1).  Heights are reduced by
     the earth-curvature drop t^2 / 2R (model.md 5, exact with the constant
-    t_x / R added at query time).  Returns (samples, first column, last column);
-    no samples when first > last.
+    t_x / R added at query time).  fl, wt, xf, xk: ``_column_table``.
+    Returns (samples, first column, last column); no samples when first > last.
     """
     N, M = A.shape
     t = 0.0
     n = 0
-    inv_s = 1.0 / s if s > 0.0 else 0.0
     # only the columns where the line is inside the grid: 0 <= k + phase + s c <= N - 1
     c_lo = 0
     c_hi = M - 1
@@ -71,47 +79,48 @@ def _line_samples(A, k, phase, s, h_r, h_c, mn_row, mn_col, inv_re, pos, ts, zs,
     elif k + phase < -1e-9 or k + phase > N - 1 + 1e-9:
         return 0, 1, 0
     for c in range(c_lo, c_hi + 1):
-        r = k + phase + s * c
-        ri = int(math.floor(r + 0.5))
-        if ri < 0:
-            ri = 0
-        elif ri > N - 1:
-            ri = N - 1
+        r0 = k + fl[c]
+        w = wt[c]
+        ri = r0 + 1 if w >= 0.5 else r0
         drop = 0.5 * t * t * inv_re
-        z = _column_height(A, r, c)
+        step = lat * mn_row[ri] * mn_col[c]  # metres per oriented row here, signed
+        za = A[r0, c]
+        if w == 0.0:
+            # on the centre of cell r0: that cell above the line, r0 - 1 below
+            z = za
+            qu[c] = za - drop
+            if r0 >= 1:
+                qd[c] = A[r0 - 1, c] + G[r0 - 1, c] * step - drop
+            else:
+                qd[c] = np.nan
+        else:
+            zb = A[r0 + 1, c]
+            za1 = zb if math.isnan(za) else za
+            zb1 = za if math.isnan(zb) else zb
+            z = za1 + w * (zb1 - za1)
+            qu[c] = zb + G[r0 + 1, c] * step * (w - 1.0) - drop
+            qd[c] = za + G[r0, c] * step * w - drop
         pos[n] = c
         ts[n] = t
         zs[n] = z - drop
         tc[c] = t
-        r_up = int(math.ceil(r - 1e-9))
-        step = lat * mn_row[ri] * mn_col[c]  # metres per oriented row here, signed
-        if r_up >= 0 and r_up < N:
-            qu[c] = A[r_up, c] + G[r_up, c] * step * (r - r_up) - drop
-        else:
-            qu[c] = np.nan
-        if r_up >= 1 and r_up <= N:
-            qd[c] = A[r_up - 1, c] + G[r_up - 1, c] * step * (r - r_up + 1) - drop
-        else:
-            qd[c] = np.nan
         n += 1
         h = h_r[ri] * h_c[c]
-        if c < M - 1 and s > 0.0:
-            # the row grid line crossed between columns c and c + 1, if any (also
-            # the last row, where the line leaves the grid); written always and
-            # kept by the count, because where it falls is not predictable
-            ri1 = int(math.floor(r + s - 1e-9))
-            f = (ri1 - r) * inv_s
-            keep = (ri1 > int(math.floor(r + 1e-9))) & (ri1 <= N - 1) & (f > 1e-9) & (f < 1.0 - 1e-9)
-            rr = min(max(ri1, 0), N - 1)
-            za = A[rr, c]
-            zb = A[rr, c + 1]
-            za1 = zb if math.isnan(za) else za
-            zb1 = za if math.isnan(zb) else zb
-            te = t + f * h
-            pos[n] = c + f
-            ts[n] = te
-            zs[n] = za1 + f * (zb1 - za1) - 0.5 * te * te * inv_re
-            n += 1 if keep else 0
+        if xk[c]:
+            # the row grid line crossed between columns c and c + 1 (also the
+            # last row, where the line leaves the grid)
+            rr = r0 + 1
+            if rr <= N - 1:
+                f = xf[c]
+                za = A[rr, c]
+                zb = A[rr, c + 1]
+                za1 = zb if math.isnan(za) else za
+                zb1 = za if math.isnan(zb) else zb
+                te = t + f * h
+                pos[n] = c + f
+                ts[n] = te
+                zs[n] = za1 + f * (zb1 - za1) - 0.5 * te * te * inv_re
+                n += 1
         t += h
     return n, c_lo, c_hi
 
@@ -415,6 +424,11 @@ def sweep(A, phase, s, h_r, h_c, mn_row, mn_col, W, c0, inv_re, kmin, nlines,
     """
     N, M = A.shape
     per = (nlines - 1 + nchunk - 1) // nchunk
+    fl = np.empty(M, dtype=np.int64)
+    wt = np.empty(M)
+    xf = np.empty(M)
+    xk = np.empty(M, dtype=np.bool_)
+    _column_table(phase, s, M, fl, wt, xf, xk)
     for ch in prange(nchunk):
         lo = ch * per
         hi = min(lo + per, nlines - 1)
@@ -432,16 +446,17 @@ def sweep(A, phase, s, h_r, h_c, mn_row, mn_col, W, c0, inv_re, kmin, nlines,
         prev_dn = np.empty(M)
         cur_up = np.empty(M)
         cur_dn = np.empty(M)
-        n, first, last = _line_samples(A, kmin + lo, phase, s, h_r, h_c, mn_row, mn_col,
-                                       inv_re, pos, ts, zs, tc, qu, qd, G, lat)
+        n, first, last = _line_samples(A, kmin + lo, phase, s, fl, wt, xf, xk, h_r, h_c,
+                                       mn_row, mn_col, inv_re, pos, ts, zs, tc, qu, qd, G, lat)
         _sweep_one_line(n, first, last, pos, zs, ts, tc, qu, qd, near, W, c0, inv_re,
                         cur_up, cur_dn, hull_t, hull_u)
         for li in range(lo, hi):
             prev_up, cur_up = cur_up, prev_up
             prev_dn, cur_dn = cur_dn, prev_dn
             k = kmin + li
-            n, first, last = _line_samples(A, k + 1, phase, s, h_r, h_c, mn_row, mn_col,
-                                           inv_re, pos, ts, zs, tc, qu, qd, G, lat)
+            n, first, last = _line_samples(A, k + 1, phase, s, fl, wt, xf, xk, h_r, h_c,
+                                           mn_row, mn_col, inv_re, pos, ts, zs, tc, qu, qd,
+                                           G, lat)
             _sweep_one_line(n, first, last, pos, zs, ts, tc, qu, qd, near, W, c0, inv_re,
                             cur_up, cur_dn, hull_t, hull_u)
             c_lo = 0
