@@ -125,7 +125,7 @@ def main(argv=None):
     r = qgis_process_time("skyshade:horizon", src, repeats=opts.repeats)
     inner = (f", algorithm {statistics.median(r['algorithm_s']):.2f} s"
              if r["algorithm_s"] else "")
-    print(f"skyshade:horizon 500x500 Big Tujunga (32 sectors, defaults): "
+    print(f"skyshade:horizon 500x500 Big Tujunga (defaults): "
           f"median {r['median']:.2f} s, min {r['min']:.2f} s{inner}")
     # the horizon issue's figures (core ns per cell and direction, the paper's case, RVT,
     # peak memory of 10k x 10k) and the multi-hillshade stage shares -> help/benchmarks.md

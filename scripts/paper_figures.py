@@ -69,7 +69,7 @@ def _panels(fig):
         out = [(f"{n:03d}", "skyshade:multihillshade", dict(base, SAMPLES=n),
                 f"{n} sources", "V") for n in tradeoff.MH_COUNTS]
         out.append(("horizon", "skyshade:horizon", dict(base),
-                    "horizon technique (defaults, 32 sectors)", "V"))
+                    f"horizon technique (defaults, {tradeoff.DEFAULT_SECTORS} sectors)", "V"))
         return out
     shadow = dict(SHADOW_WEIGHT=WEIGHT, SHADOW_AZIMUTH=fig["az"], SHADOW_ALTITUDE=fig["alt"])
     sun = f"azimuth {fig['az']:g}, altitude {fig['alt']:g} deg"
@@ -77,7 +77,8 @@ def _panels(fig):
         diffuse = ("skyshade:multihillshade", dict(base, SAMPLES=121),
                    "diffuse illumination (multi-hillshade, 121 sources)")
     else:
-        diffuse = ("skyshade:horizon", dict(base), "diffuse illumination (horizon, 32 sectors)")
+        diffuse = ("skyshade:horizon", dict(base),
+                   f"diffuse illumination (horizon, {tradeoff.DEFAULT_SECTORS} sectors)")
     point = dict(base, AZIMUTH=fig["az"], ALTITUDE=fig["alt"])
     return [
         ("a_diffuse", diffuse[0], diffuse[1], f"(a) {diffuse[2]}", "V"),
