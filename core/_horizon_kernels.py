@@ -281,7 +281,7 @@ def _sweep_one_line(n, first, last, pos, zs, ts, tc, qu, qd, near, W, c0, inv_re
 
 
 @njit(cache=True, parallel=True, error_model="numpy")
-def near_field(A, nr0, nc0, nr1, nc1, nw, nf2, nif, h_r, h_c, inv_re, Hn):
+def near_field(A, nr0, nc0, nr1, nc1, nw, nf2, nif, h_r, h_c, inv_re, has_nan, Hn):
     """Horizon tangent of every cell over its near field: its own ray.
 
     The ray from a cell centre crosses the grid lines at the same offsets
@@ -291,11 +291,13 @@ def near_field(A, nr0, nc0, nr1, nc1, nw, nf2, nif, h_r, h_c, inv_re, Hn):
     and (r + nr1, c + nc1), nf column steps away (nif = 1 / nf, nf2 = nf^2);
     the metric column step is h_r[r] * h_c[c].  These are the grid-line
     crossings a sweep line samples, so this is the exact near horizon of
-    model.md section 4's surface, looped over the columns of a row so that it
-    vectorises.  -inf where nothing is known (the ray leaves the tile).
+    model.md section 4's surface.  Each sample is one pass over a row of
+    cells, which vectorises (a plain loop where there is no nodata and no
+    earth curvature).  -inf where nothing is known (the ray leaves the tile).
     """
     N, M = A.shape
     nn = nr0.shape[0]
+    plain = not has_nan and inv_re == 0.0
     for r in prange(N):
         out = Hn[r]
         out[:] = -np.inf
@@ -306,22 +308,26 @@ def near_field(A, nr0, nc0, nr1, nc1, nw, nf2, nif, h_r, h_c, inv_re, Hn):
             rb = r + nr1[j]
             if rb > N - 1:
                 break  # later samples lie further down
-            za_row = A[r + nr0[j]]
-            zb_row = A[rb]
-            ca = nc0[j]
-            cb = nc1[j]
+            L = M - nc1[j]
+            za = A[r + nr0[j], nc0[j]:nc0[j] + L]
+            zb = A[rb, nc1[j]:nc1[j] + L]
             w = nw[j]
-            f2 = nf2[j] * kr
             fi = nif[j]
-            for c in range(M - cb):
-                za = za_row[c + ca]
-                zb = zb_row[c + cb]
-                za1 = zb if math.isnan(za) else za
-                zb1 = za if math.isnan(zb) else zb
-                hc = h_c[c]
-                g = (za1 + w * (zb1 - za1) - zr[c] - f2 * hc * hc) * fi
-                if g > out[c]:
-                    out[c] = g
+            if plain:
+                for c in range(L):
+                    g = (za[c] + w * (zb[c] - za[c]) - zr[c]) * fi
+                    out[c] = max(out[c], g)
+            else:
+                f2 = nf2[j] * kr
+                for c in range(L):
+                    a = za[c]
+                    b = zb[c]
+                    a1 = b if math.isnan(a) else a
+                    b1 = a if math.isnan(b) else b
+                    hc = h_c[c]
+                    g = (a1 + w * (b1 - a1) - zr[c] - f2 * hc * hc) * fi
+                    if g > out[c]:
+                        out[c] = g
         for c in range(M):
             out[c] = out[c] / (hr * h_c[c])
 

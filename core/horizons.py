@@ -130,6 +130,7 @@ class HorizonSweep:
         self.radius = float(radius or 0.0)
         self.inv_re = 1.0 / EARTH_RADIUS if curvature else 0.0
         self.valid = ~np.isnan(self.z)
+        self.has_nan = not bool(self.valid.all())
         N, M = self.z.shape
         self.P = np.empty((N, M))
         self.Q = np.empty((N, M))
@@ -212,7 +213,8 @@ class HorizonSweep:
             Hn = self._scratch[o.transpose] = np.empty((N, M))
         H = np.empty(self.z.shape)
         with KERNEL_LOCK:
-            self.K.near_field(A, *near_pattern(o.s, near), h_r, h_c, self.inv_re, Hn)
+            self.K.near_field(A, *near_pattern(o.s, near), h_r, h_c, self.inv_re,
+                              self.has_nan, Hn)
             self.K.sweep(A, phase, o.s, h_r, h_c, mn_row, mn_col, W, c0o, self.inv_re,
                          kmin, nlines, G, lat, near, Hn, o.view(H),
                          max(1, min(nlines - 1, _chunks())))
