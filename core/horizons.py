@@ -38,18 +38,15 @@ def sub_ray_azimuths(phi, n_sectors, n_rays=SUB_RAYS):
     return phi + ((np.arange(n_rays) + 0.5) / n_rays - 0.5) * width
 
 
-def near_pattern(s, near, window=0):
+def near_pattern(s, near):
     """Samples of a cell's own ray over its first ``near`` columns (oriented frame).
 
     For the ray row = r + s * i (0 <= s <= 1) at column c + i: where it crosses
     each column (between rows r + floor(s i) and the next) and, in between,
     each row grid line (between columns c + i - 1 and c + i), in order of
-    distance.  With a window of W columns only the samples within it.
-    Returns (nr0, nc0, nr1, nc1, weight, length^2, 1/length) with the length
-    in column steps; see _horizon_kernels._near_horizon.
+    distance.  Returns (nr0, nc0, nr1, nc1, weight, length^2, 1/length) with
+    the length in column steps; see _horizon_kernels.near_field.
     """
-    if window > 0:
-        near = min(near, window)
     rows = []
     for i in range(1, near + 1):
         y0, y1 = s * (i - 1), s * i
@@ -141,6 +138,7 @@ class HorizonSweep:
         self.C = 1.0 / np.sqrt(1.0 + self.P * self.P + self.Q * self.Q)
         self._oriented = {}
         self._scratch = {}
+        self._heights = (None, None)  # the last orientation's contiguous heights
         # accumulators of the weighted sector terms and sin(horizon), model.md 2
         self.V = np.zeros((N, M))
         self.SV = np.zeros((N, M))
@@ -170,7 +168,9 @@ class HorizonSweep:
         """
         g = self.geometry
         o = _Orientation(phi, g.dx_ref, g.dy)
-        A = np.ascontiguousarray(self._oriented_copy("z", o))
+        if self._heights[0] != o.key:
+            self._heights = (o.key, np.ascontiguousarray(self._oriented_copy("z", o)))
+        A = self._heights[1]
         N, M = A.shape
         GN, GM = self.shape
         r0, c0 = self.origin
@@ -283,16 +283,20 @@ def sky_radiance(z, geometry, n_sectors=DEFAULT_SECTORS, sector_value=SECTOR_CEN
     Returns ``(V, SVF)``: V = 1 on an open plain; SVF = 1 - mean sin(max(Theta, 0)),
     the plain visible-sky fraction.  ``horizon_sink(i, H)`` (optional) receives
     each sector's horizon tangent raster (-inf where nothing is known ahead).
-    ``progress(i, n)`` is called after each sector; if it returns True the
+    ``progress(k, n)`` is called after each sector (k done); if it returns True the
     computation stops with :class:`InterruptedError`.
     """
     sweep = HorizonSweep(z, geometry, origin, shape, radius, curvature)
     w = 1.0 / n_sectors
-    for i, phi in enumerate(sector_azimuths(n_sectors)):
-        H = sweep.add_sector(phi, w, sector_value, n_sectors)
+    phis = sector_azimuths(n_sectors)
+    # sectors of one octant share an orientation, so the oriented heights are made once
+    g = sweep.geometry
+    order = sorted(range(n_sectors), key=lambda i: _Orientation(phis[i], g.dx_ref, g.dy).key)
+    for done, i in enumerate(order):
+        H = sweep.add_sector(phis[i], w, sector_value, n_sectors)
         if horizon_sink is not None:
             horizon_sink(i, H)
-        if progress is not None and progress(i + 1, n_sectors):
+        if progress is not None and progress(done + 1, n_sectors):
             raise InterruptedError("cancelled")
     V, SV = sweep.radiance()
     return V, 1.0 - SV
