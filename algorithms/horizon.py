@@ -12,7 +12,7 @@ from qgis.core import (
 )
 
 from ..core.geometry import DEFAULT_TOLERANCE, automatic_radius
-from ..core.horizons import DEFAULT_SECTORS, horizon_degrees, sky_radiance
+from ..core.horizons import DEFAULT_SECTORS, HorizonSweep, horizon_degrees, sky_radiance
 from ..core.radiance import apply_albedo
 from ..core.shadows import apply_point_shadow, point_lit_mask, shadow_radius
 from . import common, compat
@@ -245,9 +245,10 @@ class HorizonAlgorithm(SkyShadeAlgorithm):
                 core = t.core
                 tile_g = g.rows(t.r0, t.r1)
                 sink = None if hz_out is None else _horizon_writer(hz_out, t)
-                V, SVF = sky_radiance(z, tile_g, n_sectors, sector_value, sweep_radius,
-                                      curvature, (t.r0, t.c0), (src.rows, src.cols), sink,
-                                      progress)
+                sweep = HorizonSweep(z, tile_g, (t.r0, t.c0), (src.rows, src.cols),
+                                     sweep_radius, curvature)
+                V, SVF = sky_radiance(z, tile_g, n_sectors, sector_value, horizon_sink=sink,
+                                      progress=progress, sweep=sweep)
                 if alb_band is not None:
                     rho = np.clip(alb_band.ReadAsArray(t.wc0, t.wr0, t.wc1 - t.wc0,
                                                        t.wr1 - t.wr0).astype(np.float64), 0, 1)
@@ -255,8 +256,7 @@ class HorizonAlgorithm(SkyShadeAlgorithm):
                     rho = albedo
                 V = apply_albedo(V[core], rho, interreflection)
                 if sh_w > 0:
-                    lit = point_lit_mask(z, tile_g, sh_az, sh_alt, (t.r0, t.c0),
-                                         (src.rows, src.cols), sweep_radius, curvature)
+                    lit = point_lit_mask(z, tile_g, sh_az, sh_alt, sweep=sweep)
                     V = apply_point_shadow(V, lit[core], sh_w)
                 out.write(1, V, t.wr0, t.wc0)
                 if sv_out is not None:

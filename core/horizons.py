@@ -277,16 +277,19 @@ class HorizonSweep:
 
 def sky_radiance(z, geometry, n_sectors=DEFAULT_SECTORS, sector_value=SECTOR_CENTRE, radius=0.0,
                  curvature=False, origin=(0, 0), shape=None, horizon_sink=None,
-                 progress=None):
+                 progress=None, sweep=None):
     """Horizon-technique radiance V and sky-view factor of one tile (model.md 2).
 
     Returns ``(V, SVF)``: V = 1 on an open plain; SVF = 1 - mean sin(max(Theta, 0)),
     the plain visible-sky fraction.  ``horizon_sink(i, H)`` (optional) receives
     each sector's horizon tangent raster (-inf where nothing is known ahead).
     ``progress(k, n)`` is called after each sector (k done); if it returns True the
-    computation stops with :class:`InterruptedError`.
+    computation stops with :class:`InterruptedError`.  ``sweep``: a fresh
+    :class:`HorizonSweep` of this tile to use (and keep, e.g. for its point
+    shadows) instead of building one from the arguments before it.
     """
-    sweep = HorizonSweep(z, geometry, origin, shape, radius, curvature)
+    if sweep is None:
+        sweep = HorizonSweep(z, geometry, origin, shape, radius, curvature)
     w = 1.0 / n_sectors
     phis = sector_azimuths(n_sectors)
     # sectors of one octant share an orientation, so the oriented heights are made once
