@@ -140,20 +140,6 @@ def _walk_tangent(hull_t, hull_u, top, j, tq, uq):
     return j
 
 
-@njit(cache=True, nogil=True, inline="always")
-def _bisect_tangent(hull_t, hull_u, m, tq, uq):
-    """Steepest vertex from (tq, uq) of a forward hull 0..m-1 (t increasing): bisection."""
-    lo = 0
-    hi = m - 1
-    while lo < hi:
-        mid = (lo + hi) // 2
-        if (hull_u[mid + 1] - uq) * (hull_t[mid] - tq) > (hull_u[mid] - uq) * (hull_t[mid + 1] - tq):
-            lo = mid + 1
-        else:
-            hi = mid
-    return lo
-
-
 @njit(cache=True, nogil=True)
 def _sweep_one_line(n, first, last, pos, zs, ts, tc, qu, qd, near, W, c0, inv_re, up, dn,
                     hull_t, hull_u):
@@ -167,7 +153,7 @@ def _sweep_one_line(n, first, last, pos, zs, ts, tc, qu, qd, near, W, c0, inv_re
     previous answer.  With a window the hull is restarted at block boundaries
     (blocks of W - near columns, aligned on global columns so that tiles
     agree) and the rest of the window, a prefix of the next block, is answered
-    by a forward hull and bisection.  Earth curvature enters as t_x / R.
+    by a forward hull and a walk.  Earth curvature enters as t_x / R.
     ``up[c]`` / ``dn[c]``: the cells at ceil(row) and ceil(row) - 1 (NaN: no
     cell, -inf: nothing in the far field).
     """
@@ -235,15 +221,20 @@ def _sweep_one_line(n, first, last, pos, zs, ts, tc, qu, qd, near, W, c0, inv_re
         top += 1
     if W <= 0:
         return
-    # forward hull over the prefix of the next block: pos in [next_start, c + W]
+    # forward hull over the prefix of the next block: pos in [next_start, c + W],
+    # answered by a walk from the previous column's tangent
     m = 0
     block = -1
     j = 0
+    fu = 0
+    fd = 0
     for c in range(first, last + 1):
         b = (c + near + c0) // L
         if b != block:
             block = b
             m = 0
+            fu = 0
+            fd = 0
             start = (b + 1) * L - c0
             while j < n and pos[j] < start:
                 j += 1
@@ -271,13 +262,16 @@ def _sweep_one_line(n, first, last, pos, zs, ts, tc, qu, qd, near, W, c0, inv_re
             uq = qu[c] if side == 0 else qd[c]
             if math.isnan(uq):
                 continue
-            lo = _bisect_tangent(hull_t, hull_u, m, tx, uq)
+            lo = _walk_tangent(hull_t, hull_u, m, min(fu if side == 0 else fd, m - 1), tx, uq)
             g = (hull_u[lo] - uq) / (hull_t[lo] - tx) + tx * inv_re
             if side == 0:
+                fu = lo
                 if not (g <= up[c]):
                     up[c] = g
-            elif not (g <= dn[c]):
-                dn[c] = g
+            else:
+                fd = lo
+                if not (g <= dn[c]):
+                    dn[c] = g
 
 
 @njit(cache=True, parallel=True, error_model="numpy")
