@@ -86,20 +86,13 @@ def _line_samples(A, k, phase, s, fl, wt, xf, xk, h_r, h_c, mn_row, mn_col, inv_
         step = lat * mn_row[ri] * mn_col[c]  # metres per oriented row here, signed
         za = A[r0, c]
         if w == 0.0:
-            # on the centre of cell r0: that cell above the line, r0 - 1 below
             z = za
-            qu[c] = za - drop
-            if r0 >= 1:
-                qd[c] = A[r0 - 1, c] + G[r0 - 1, c] * step - drop
-            else:
-                qd[c] = np.nan
         else:
             zb = A[r0 + 1, c]
             za1 = zb if math.isnan(za) else za
             zb1 = za if math.isnan(zb) else zb
             z = za1 + w * (zb1 - za1)
-            qu[c] = zb + G[r0 + 1, c] * step * (w - 1.0) - drop
-            qd[c] = za + G[r0, c] * step * w - drop
+        qu[c], qd[c] = _query_heights(A, G, r0, w, c, step, drop)
         pos[n] = c
         ts[n] = t
         zs[n] = z - drop
@@ -140,10 +133,144 @@ def _walk_tangent(hull_t, hull_u, top, j, tq, uq):
     return j
 
 
+@njit(cache=True, nogil=True, inline="always")
+def _push(hull_t, hull_u, top, tx, ux):
+    """Add (tx, ux) at the near end of an upper convex chain; returns the new top."""
+    while top >= 2 and (hull_u[top - 1] - ux) * (hull_t[top - 2] - tx) <= (hull_u[top - 2] - ux) * (hull_t[top - 1] - tx):
+        top -= 1
+    hull_t[top] = tx
+    hull_u[top] = ux
+    return top + 1
+
+
+@njit(cache=True, nogil=True, inline="always")
+def _query_heights(A, G, r0, w, c, step, drop):
+    """Query heights of the cells above (qu) and below (qd) a line passing row
+    r0 + w at column c (see ``_line_samples``); on a cell centre (w = 0) that
+    cell is above the line and r0 - 1 below."""
+    za = A[r0, c]
+    if w == 0.0:
+        qu = za - drop
+        qd = A[r0 - 1, c] + G[r0 - 1, c] * step - drop if r0 >= 1 else np.nan
+    else:
+        qu = A[r0 + 1, c] + G[r0 + 1, c] * step * (w - 1.0) - drop
+        qd = za + G[r0, c] * step * w - drop
+    return qu, qd
+
+
+@njit(cache=True, nogil=True)
+def _sweep_line_unlimited(A, k, phase, s, fl, wt, xf, xk, h_r, h_c, mn_row, mn_col, inv_re,
+                          G, lat, near, up, dn, hull_t, hull_u):
+    """``_line_samples`` and ``_sweep_one_line`` in one backward pass, for an
+    unlimited radius and near >= 1.
+
+    The line is generated from its far end, each sample joining the hull as
+    it is made; distances run negative from there (only differences and the
+    t_x / R term enter, so the origin is free).  Column c is answered after
+    column c + near has joined, from query heights made at that moment by a
+    second cursor ``near`` columns behind.
+    """
+    N, M = A.shape
+    c_lo = 0
+    c_hi = M - 1
+    if s > 0.0:
+        c_lo = max(0, int(math.ceil((-k - phase - 1e-9) / s)))
+        c_hi = min(M - 1, int(math.floor((N - 1 - k - phase + 1e-9) / s)))
+    elif k + phase < -1e-9 or k + phase > N - 1 + 1e-9:
+        c_lo = 1
+        c_hi = 0
+    up[:max(c_lo, 0)] = np.nan
+    dn[:max(c_lo, 0)] = np.nan
+    up[c_hi + 1:] = np.nan
+    dn[c_hi + 1:] = np.nan
+    if c_lo > c_hi:
+        return
+    # the last `near` columns see nothing in their far field
+    cq = c_hi
+    tq = 0.0
+    while cq >= c_lo and cq > c_hi - near:
+        r0 = k + fl[cq]
+        w = wt[cq]
+        qu, qd = _query_heights(A, G, r0, w, cq, 0.0, 0.0)
+        up[cq] = np.nan if math.isnan(qu) else -np.inf
+        dn[cq] = np.nan if math.isnan(qd) else -np.inf
+        cq -= 1
+        if cq >= c_lo:
+            w = wt[cq]
+            ri = k + fl[cq] + (1 if w >= 0.5 else 0)
+            tq -= h_r[ri] * h_c[cq]
+    top = 0
+    iu = 0
+    idn = 0
+    t = 0.0
+    for c in range(c_hi, c_lo - 1, -1):
+        r0 = k + fl[c]
+        w = wt[c]
+        ri = r0 + 1 if w >= 0.5 else r0
+        if xk[c] and r0 + 1 <= N - 1:
+            # the row grid line crossed between columns c and c + 1
+            f = xf[c]
+            za = A[r0 + 1, c]
+            zb = A[r0 + 1, c + 1]
+            za1 = zb if math.isnan(za) else za
+            zb1 = za if math.isnan(zb) else zb
+            te = t + f * h_r[ri] * h_c[c]
+            ze = za1 + f * (zb1 - za1)
+            if not math.isnan(ze):
+                top = _push(hull_t, hull_u, top, te, ze - 0.5 * te * te * inv_re)
+        za = A[r0, c]
+        if w == 0.0:
+            z = za
+        else:
+            zb = A[r0 + 1, c]
+            za1 = zb if math.isnan(za) else za
+            zb1 = za if math.isnan(zb) else zb
+            z = za1 + w * (zb1 - za1)
+        if not math.isnan(z):
+            top = _push(hull_t, hull_u, top, t, z - 0.5 * t * t * inv_re)
+        if cq >= c_lo and cq == c - near:
+            r0q = k + fl[cq]
+            wq = wt[cq]
+            riq = r0q + 1 if wq >= 0.5 else r0q
+            qu, qd = _query_heights(A, G, r0q, wq, cq, lat * mn_row[riq] * mn_col[cq],
+                                    0.5 * tq * tq * inv_re)
+            for side in range(2):
+                uq = qu if side == 0 else qd
+                if math.isnan(uq):
+                    g = np.nan
+                elif top == 0:
+                    g = -np.inf
+                else:
+                    i0 = iu if side == 0 else idn
+                    if i0 > top - 1:
+                        i0 = top - 1
+                    i = _walk_tangent(hull_t, hull_u, top, i0, tq, uq)
+                    g = (hull_u[i] - uq) / (hull_t[i] - tq) + tq * inv_re
+                    if side == 0:
+                        iu = i
+                    else:
+                        idn = i
+                if side == 0:
+                    up[cq] = g
+                else:
+                    dn[cq] = g
+            cq -= 1
+            if cq >= c_lo:
+                wq = wt[cq]
+                riq = k + fl[cq] + (1 if wq >= 0.5 else 0)
+                tq -= h_r[riq] * h_c[cq]
+        if c > c_lo:
+            w1 = wt[c - 1]
+            ri1 = k + fl[c - 1] + (1 if w1 >= 0.5 else 0)
+            t -= h_r[ri1] * h_c[c - 1]
+
+
 @njit(cache=True, nogil=True)
 def _sweep_one_line(n, first, last, pos, zs, ts, tc, qu, qd, near, W, c0, inv_re, up, dn,
                     hull_t, hull_u):
-    """Far-field horizon tangents of the two cells beside every column of a line.
+    """Far-field horizon tangents of the two cells beside every column of a line
+    from its samples (``_line_samples``): the general case, used with a finite
+    radius (the unlimited one is ``_sweep_line_unlimited``, in one pass).
 
     The far field of column c is every sample of the line at pos >= c + near
     (and <= c + W with a window); the near field in front of it is marched
@@ -213,12 +340,7 @@ def _sweep_one_line(n, first, last, pos, zs, ts, tc, qu, qd, near, W, c0, inv_re
             if b != block:
                 top = 0
                 block = b
-        tx = ts[j]
-        while top >= 2 and (hull_u[top - 1] - ux) * (hull_t[top - 2] - tx) <= (hull_u[top - 2] - ux) * (hull_t[top - 1] - tx):
-            top -= 1
-        hull_t[top] = tx
-        hull_u[top] = ux
-        top += 1
+        top = _push(hull_t, hull_u, top, ts[j], ux)
     if W <= 0:
         return
     # forward hull over the prefix of the next block: pos in [next_start, c + W],
@@ -429,6 +551,7 @@ def sweep(A, phase, s, h_r, h_c, mn_row, mn_col, W, c0, inv_re, kmin, nlines,
     xf = np.empty(M)
     xk = np.empty(M, dtype=np.bool_)
     _column_table(phase, s, M, fl, wt, xf, xk)
+    fused = W <= 0 and near >= 1
     for ch in prange(nchunk):
         lo = ch * per
         hi = min(lo + per, nlines - 1)
@@ -446,19 +569,29 @@ def sweep(A, phase, s, h_r, h_c, mn_row, mn_col, W, c0, inv_re, kmin, nlines,
         prev_dn = np.empty(M)
         cur_up = np.empty(M)
         cur_dn = np.empty(M)
-        n, first, last = _line_samples(A, kmin + lo, phase, s, fl, wt, xf, xk, h_r, h_c,
-                                       mn_row, mn_col, inv_re, pos, ts, zs, tc, qu, qd, G, lat)
-        _sweep_one_line(n, first, last, pos, zs, ts, tc, qu, qd, near, W, c0, inv_re,
-                        cur_up, cur_dn, hull_t, hull_u)
-        for li in range(lo, hi):
-            prev_up, cur_up = cur_up, prev_up
-            prev_dn, cur_dn = cur_dn, prev_dn
-            k = kmin + li
-            n, first, last = _line_samples(A, k + 1, phase, s, fl, wt, xf, xk, h_r, h_c,
+        if fused:
+            _sweep_line_unlimited(A, kmin + lo, phase, s, fl, wt, xf, xk, h_r, h_c, mn_row,
+                                  mn_col, inv_re, G, lat, near, cur_up, cur_dn, hull_t, hull_u)
+        else:
+            n, first, last = _line_samples(A, kmin + lo, phase, s, fl, wt, xf, xk, h_r, h_c,
                                            mn_row, mn_col, inv_re, pos, ts, zs, tc, qu, qd,
                                            G, lat)
             _sweep_one_line(n, first, last, pos, zs, ts, tc, qu, qd, near, W, c0, inv_re,
                             cur_up, cur_dn, hull_t, hull_u)
+        for li in range(lo, hi):
+            prev_up, cur_up = cur_up, prev_up
+            prev_dn, cur_dn = cur_dn, prev_dn
+            k = kmin + li
+            if fused:
+                _sweep_line_unlimited(A, k + 1, phase, s, fl, wt, xf, xk, h_r, h_c, mn_row,
+                                      mn_col, inv_re, G, lat, near, cur_up, cur_dn, hull_t,
+                                      hull_u)
+            else:
+                n, first, last = _line_samples(A, k + 1, phase, s, fl, wt, xf, xk, h_r, h_c,
+                                               mn_row, mn_col, inv_re, pos, ts, zs, tc, qu, qd,
+                                               G, lat)
+                _sweep_one_line(n, first, last, pos, zs, ts, tc, qu, qd, near, W, c0, inv_re,
+                                cur_up, cur_dn, hull_t, hull_u)
             c_lo = 0
             c_hi = M - 1
             if s > 0.0:
