@@ -20,7 +20,7 @@ SUB_RAYS = 4
 # Measured against the dense reference at 32 sectors (mean / p99 |dV|), Delft
 # lidar 0, 4, 8, 16: 0.0108/0.096, 0.0026/0.013, 0.0025/0.0095, 0.0023/0.0090
 # (the 32-azimuth quadrature alone: 0.0021/0.0090); each column costs about
-# 1.5 ns per cell and direction.
+# 0.4 ns per cell and direction (vectorised), and the far field starts there.
 NEAR_COLUMNS = 8
 # Sectors by default: the fewest (multiple of 8) that meet mean |dV| <= 0.002
 # and p99 <= 0.01 on all the shipped DEMs; at 32 the azimuth quadrature alone
