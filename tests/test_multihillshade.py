@@ -5,8 +5,8 @@ Figures measured here (QGIS 3.22, GDAL 3.6.2), asserted with margin below:
 * open 30 deg plane: error ~ 1/N (N * error 0.2 .. 0.6, as the exact sum in test_sky_weights);
 * shadows off: the weighted sum of GDAL's own hillshades of the file, to rounding;
 * shadows on, 529 sources vs skyshade:horizon at 64 sectors: rms 0.0033 on a 300 x 300 crop of
-  Big Tujunga (asserted < 0.01; 0.0101 at 121 sources), rms 0.0109 on Delft lidar (asserted
-  < 0.02; 0.0097 against 256 sectors: the rest is steep wall cells and the zenith blind spot);
+  Big Tujunga (asserted < 0.01; 0.0101 at 121 sources), rms 0.0054 on Delft lidar (asserted
+  < 0.02; 0.0109 before the horizon core marched each cell's near field on its own ray);
 * Colorado in degrees, 121 sources vs horizon at 32 sectors: rms 0.0047 (asserted < 0.01);
 * deep pit (horizon 87 deg all round): only the zenith lights the floor, too bright by
   0.254 / 0.065 / 0.015 at 25 / 121 / 529 sources, under the bound 2 (1 - cos e) cos delta;
