@@ -203,7 +203,7 @@ def test_shadowed_529_matches_horizon_technique_delft_lidar(tmp_path):
     V = run("multihillshade", tmp_path / "mh529.tif", INPUT=str(DELFT), SAMPLES=529)
     err = rms(V - Vh)
     print(f"\nDelft lidar: rms(multihillshade 529 - horizon 64) = {err:.4f}")
-    assert err < 0.02  # measured 0.0109
+    assert err < 0.02  # measured 0.0054
     assert np.array_equal(np.isnan(V), np.isnan(Vh))
 
 
