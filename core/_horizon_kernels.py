@@ -70,14 +70,7 @@ def _line_samples(A, k, phase, s, fl, wt, xf, xk, h_r, h_c, mn_row, mn_col, inv_
     N, M = A.shape
     t = 0.0
     n = 0
-    # only the columns where the line is inside the grid: 0 <= k + phase + s c <= N - 1
-    c_lo = 0
-    c_hi = M - 1
-    if s > 0.0:
-        c_lo = max(0, int(math.ceil((-k - phase - 1e-9) / s)))
-        c_hi = min(M - 1, int(math.floor((N - 1 - k - phase + 1e-9) / s)))
-    elif k + phase < -1e-9 or k + phase > N - 1 + 1e-9:
-        return 0, 1, 0
+    c_lo, c_hi = _line_columns(k, phase, s, N, M)
     for c in range(c_lo, c_hi + 1):
         r0 = k + fl[c]
         w = wt[c]
@@ -134,6 +127,31 @@ def _walk_tangent(hull_t, hull_u, top, j, tq, uq):
 
 
 @njit(cache=True, nogil=True, inline="always")
+def _far_tangent(hull_t, hull_u, top, i0, tq, uq, inv_re):
+    """Horizon tangent from (tq, uq) over the hull 0..top-1 and the vertex it
+    touches, walking from i0: NaN when there is no query cell, -inf when the
+    hull is empty (nothing in the far field).  Earth curvature enters as t_x / R."""
+    if math.isnan(uq):
+        return np.nan, i0
+    if top == 0:
+        return -np.inf, i0
+    i = _walk_tangent(hull_t, hull_u, top, min(i0, top - 1), tq, uq)
+    return (hull_u[i] - uq) / (hull_t[i] - tq) + tq * inv_re, i
+
+
+@njit(cache=True, nogil=True, inline="always")
+def _line_columns(k, phase, s, N, M):
+    """First and last column where line k is inside the grid
+    (0 <= k + phase + s c <= N - 1); first > last where it never is."""
+    if s > 0.0:
+        return (max(0, int(math.ceil((-k - phase - 1e-9) / s))),
+                min(M - 1, int(math.floor((N - 1 - k - phase + 1e-9) / s))))
+    if k + phase < -1e-9 or k + phase > N - 1 + 1e-9:
+        return 1, 0
+    return 0, M - 1
+
+
+@njit(cache=True, nogil=True, inline="always")
 def _push(hull_t, hull_u, top, tx, ux):
     """Add (tx, ux) at the near end of an upper convex chain; returns the new top."""
     while top >= 2 and (hull_u[top - 1] - ux) * (hull_t[top - 2] - tx) <= (hull_u[top - 2] - ux) * (hull_t[top - 1] - tx):
@@ -171,14 +189,7 @@ def _sweep_line_unlimited(A, k, phase, s, fl, wt, xf, xk, h_r, h_c, mn_row, mn_c
     second cursor ``near`` columns behind.
     """
     N, M = A.shape
-    c_lo = 0
-    c_hi = M - 1
-    if s > 0.0:
-        c_lo = max(0, int(math.ceil((-k - phase - 1e-9) / s)))
-        c_hi = min(M - 1, int(math.floor((N - 1 - k - phase + 1e-9) / s)))
-    elif k + phase < -1e-9 or k + phase > N - 1 + 1e-9:
-        c_lo = 1
-        c_hi = 0
+    c_lo, c_hi = _line_columns(k, phase, s, N, M)
     up[:max(c_lo, 0)] = np.nan
     dn[:max(c_lo, 0)] = np.nan
     up[c_hi + 1:] = np.nan
@@ -234,26 +245,8 @@ def _sweep_line_unlimited(A, k, phase, s, fl, wt, xf, xk, h_r, h_c, mn_row, mn_c
             riq = r0q + 1 if wq >= 0.5 else r0q
             qu, qd = _query_heights(A, G, r0q, wq, cq, lat * mn_row[riq] * mn_col[cq],
                                     0.5 * tq * tq * inv_re)
-            for side in range(2):
-                uq = qu if side == 0 else qd
-                if math.isnan(uq):
-                    g = np.nan
-                elif top == 0:
-                    g = -np.inf
-                else:
-                    i0 = iu if side == 0 else idn
-                    if i0 > top - 1:
-                        i0 = top - 1
-                    i = _walk_tangent(hull_t, hull_u, top, i0, tq, uq)
-                    g = (hull_u[i] - uq) / (hull_t[i] - tq) + tq * inv_re
-                    if side == 0:
-                        iu = i
-                    else:
-                        idn = i
-                if side == 0:
-                    up[cq] = g
-                else:
-                    dn[cq] = g
+            up[cq], iu = _far_tangent(hull_t, hull_u, top, iu, tq, qu, inv_re)
+            dn[cq], idn = _far_tangent(hull_t, hull_u, top, idn, tq, qd, inv_re)
             cq -= 1
             if cq >= c_lo:
                 wq = wt[cq]
@@ -309,26 +302,11 @@ def _sweep_one_line(n, first, last, pos, zs, ts, tc, qu, qd, near, W, c0, inv_re
         # answer the columns whose far field starts above this sample
         while qc >= first and pj < qc + edge:
             tx = tc[qc]
-            for side in range(2):
-                uq = qu[qc] if side == 0 else qd[qc]
-                if math.isnan(uq):
-                    g = np.nan
-                elif top == 0 or (W > 0 and (qc + near + c0) // L != block):
-                    g = -np.inf
-                else:
-                    i0 = iu if side == 0 else idn
-                    if i0 > top - 1:
-                        i0 = top - 1
-                    i = _walk_tangent(hull_t, hull_u, top, i0, tx, uq)
-                    g = (hull_u[i] - uq) / (hull_t[i] - tx) + tx * inv_re
-                    if side == 0:
-                        iu = i
-                    else:
-                        idn = i
-                if side == 0:
-                    up[qc] = g
-                else:
-                    dn[qc] = g
+            # with a window, only this block's samples count; none yet when the
+            # far field starts in a lower block
+            avail = 0 if W > 0 and (qc + near + c0) // L != block else top
+            up[qc], iu = _far_tangent(hull_t, hull_u, avail, iu, tx, qu[qc], inv_re)
+            dn[qc], idn = _far_tangent(hull_t, hull_u, avail, idn, tx, qd[qc], inv_re)
             qc -= 1
         if j < 0:
             break

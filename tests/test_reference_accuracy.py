@@ -121,15 +121,15 @@ def evaluate(name):
     Vr, Sr = ref.dense_radiance(z, g, rows, cols, n_az=720, grid_lines_only=True)
     t2 = time.perf_counter()
     Vb, Sb = ref.dense_radiance(z, g, rows, cols, n_az=720)
-    Vr32, Sr32 = ref.dense_radiance(z, g, rows, cols, n_az=DEFAULT_SECTORS,
+    Vrn, Srn = ref.dense_radiance(z, g, rows, cols, n_az=DEFAULT_SECTORS,
                                     grid_lines_only=True)
     Vs, Ss = ref.saga_radiance(z, g, rows, cols, n_az=DEFAULT_SECTORS)
     t3 = time.perf_counter()
     Vo, So = V[rows, cols], SVF[rows, cols]
     return dict(
         shape=z.shape, cells=len(rows),
-        ours=stats(Vo, Vr), saga=stats(Vs, Vr), ours_vs_ref32=stats(Vo, Vr32),
-        ref32=stats(Vr32, Vr), ours_bilinear=stats(Vo, Vb), saga_bilinear=stats(Vs, Vb),
+        ours=stats(Vo, Vr), saga=stats(Vs, Vr), ours_vs_refns=stats(Vo, Vrn),
+        refns=stats(Vrn, Vr), ours_bilinear=stats(Vo, Vb), saga_bilinear=stats(Vs, Vb),
         surfaces=stats(Vb, Vr), ours_svf=stats(So, Sr), saga_svf=stats(Ss, Sr),
         times=(t1 - t0, t2 - t1, t3 - t2),
     )
@@ -143,8 +143,8 @@ def table(name, r):
     ns = DEFAULT_SECTORS
     for label, key in ((f"ours ({ns} sectors)", "ours"),
                        (f"SAGA-style ({ns}, nearest cell)", "saga"),
-                       (f"ours against ref{ns}", "ours_vs_ref32"),
-                       (f"ref{ns} (azimuth sampling only)", "ref32"),
+                       (f"ours against ref{ns}", "ours_vs_refns"),
+                       (f"ref{ns} (azimuth sampling only)", "refns"),
                        ("ours against bilinear sup", "ours_bilinear"),
                        ("SAGA-style against bilinear sup", "saga_bilinear"),
                        ("bilinear sup (surface model)", "surfaces"),
