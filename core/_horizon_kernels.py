@@ -10,7 +10,8 @@ exactly linear, so an open plane gives exact horizons.  Lines are a cell
 apart, so a cell's own ray runs up to a cell beside them: its near field
 (the first NEAR_COLUMNS columns, where a one-cell mast or street would be
 missed) is marched along the ray itself, from the same kind of samples
-(``near_field``), and the lines serve the far field beyond.  Horizons are
+(``near_field``, in the tile's own frame), and the lines serve the far
+field beyond.  Horizons are
 carried as tangents (slopes): ``-inf`` means nothing is known ahead (raster
 edge), NaN means the sample itself is unknown (nodata or outside the grid).
 """
@@ -375,42 +376,49 @@ def _sweep_one_line(n, first, last, pos, zs, ts, tc, qu, qd, near, W, c0, inv_re
 
 
 @njit(cache=True, parallel=True, error_model="numpy")
-def near_field(A, nr0, nc0, nr1, nc1, nw, nf2, nif, h_r, h_c, inv_re, has_nan, Hn):
-    """Horizon tangent of every cell over its near field: its own ray.
+def near_field(Z, nr0, nc0, nr1, nc1, nw, nf2, nif, step, inv_re, has_nan, H):
+    """Raise every cell's horizon tangent H to that of its near field: its own ray.
 
     The ray from a cell centre crosses the grid lines at the same offsets
-    from every cell of the tile (oriented rows step s per column), so the
-    samples are a pattern made once per direction (``horizons.near_pattern``):
+    from every cell of the tile, so the samples are a pattern made once per
+    direction (``horizons.near_pattern``, offsets in the tile's own frame):
     sample j interpolates, with weight nw[j], between cells (r + nr0, c + nc0)
-    and (r + nr1, c + nc1), nf column steps away (nif = 1 / nf, nf2 = nf^2);
-    the metric column step is h_r[r] * h_c[c].  These are the grid-line
+    and (r + nr1, c + nc1), nf column steps of the sweep away (nif = 1 / nf,
+    nf2 = nf^2); one such step is ``step[r]`` metres.  These are the grid-line
     crossings a sweep line samples, so this is the exact near horizon of
     model.md section 4's surface.  Each sample is one pass over a row of
     cells, which vectorises (a plain loop where there is no nodata and no
-    earth curvature).  -inf where nothing is known (the ray leaves the tile).
+    earth curvature).  Samples off the tile are skipped; NaN cells stay NaN.
+    Run after ``sweep``, in place, so that the sweep never reads it back.
     """
-    N, M = A.shape
+    N, M = Z.shape
     nn = nr0.shape[0]
     plain = not has_nan and inv_re == 0.0
     for r in prange(N):
-        out = Hn[r]
-        out[:] = -np.inf
-        zr = A[r]
-        hr = h_r[r]
-        kr = 0.5 * inv_re * hr * hr
+        zr = Z[r]
+        out = H[r]
+        kr = 0.5 * inv_re * step[r] * step[r]
         for j in range(nn):
+            ra = r + nr0[j]
             rb = r + nr1[j]
-            if rb > N - 1:
-                break  # later samples lie further down
-            L = M - nc1[j]
-            za = A[r + nr0[j], nc0[j]:nc0[j] + L]
-            zb = A[rb, nc1[j]:nc1[j] + L]
+            if ra < 0 or rb < 0 or ra > N - 1 or rb > N - 1:
+                continue
+            a0 = nc0[j]
+            b0 = nc1[j]
+            c0 = max(0, -a0, -b0)
+            L = min(M, M - a0, M - b0) - c0
+            if L <= 0:
+                continue
+            za = Z[ra, c0 + a0:c0 + a0 + L]
+            zb = Z[rb, c0 + b0:c0 + b0 + L]
+            zo = zr[c0:c0 + L]
+            oo = out[c0:c0 + L]
             w = nw[j]
-            fi = nif[j]
+            fi = nif[j] / step[r]
             if plain:
                 for c in range(L):
-                    g = (za[c] + w * (zb[c] - za[c]) - zr[c]) * fi
-                    out[c] = max(out[c], g)
+                    g = (za[c] + w * (zb[c] - za[c]) - zo[c]) * fi
+                    oo[c] = max(oo[c], g)
             else:
                 f2 = nf2[j] * kr
                 for c in range(L):
@@ -418,12 +426,9 @@ def near_field(A, nr0, nc0, nr1, nc1, nw, nf2, nif, h_r, h_c, inv_re, has_nan, H
                     b = zb[c]
                     a1 = b if math.isnan(a) else a
                     b1 = a if math.isnan(b) else b
-                    hc = h_c[c]
-                    g = (a1 + w * (b1 - a1) - zr[c] - f2 * hc * hc) * fi
-                    if g > out[c]:
-                        out[c] = g
-        for c in range(M):
-            out[c] = out[c] / (hr * h_c[c])
+                    g = (a1 + w * (b1 - a1) - zo[c] - f2) * fi
+                    if g > oo[c]:
+                        oo[c] = g
 
 
 @njit(cache=True, nogil=True, inline="always")
@@ -511,16 +516,16 @@ def radiance_from_tan(H, P, Q, C, sin_phi, cos_phi, weight, V, SV):
 
 @njit(cache=True, parallel=True)
 def sweep(A, phase, s, h_r, h_c, mn_row, mn_col, W, c0, inv_re, kmin, nlines,
-          G, lat, near, Hn, H, nchunk):
+          G, lat, near, H, nchunk):
     """Horizon tangents of one azimuth over the whole (oriented) tile into H.
 
     Lines k = kmin .. kmin + nlines - 1 are swept in contiguous runs, one run
     per chunk; each pair of neighbouring lines then serves the cells between
-    them (one per column).  A cell's horizon is the larger of its near field
-    Hn (the first ``near`` columns of its own ray, ``near_field``) and its far
-    field, blended from the two lines, each seen from the cell's own height
-    carried to the line; no per-line buffer outlives two lines.  H: -inf
-    where nothing is known ahead, NaN at nodata cells.
+    them (one per column) with their far field (beyond the first ``near``
+    columns), blended from the two lines, each seen from the cell's own
+    height carried to the line; no per-line buffer outlives two lines.  The
+    near field is added afterwards (``near_field``).  H: -inf where nothing
+    is known ahead, NaN at nodata cells.
     """
     N, M = A.shape
     per = (nlines - 1 + nchunk - 1) // nchunk
@@ -588,8 +593,7 @@ def sweep(A, phase, s, h_r, h_c, mn_row, mn_col, W, c0, inv_re, kmin, nlines,
                 if w < 0.0:
                     w = 0.0
                 h = _between_lines(prev_up[c], cur_dn[c], w)
-                hn = Hn[r, c]
-                H[r, c] = h if h >= hn else hn
+                H[r, c] = -np.inf if math.isnan(h) else h
 
 
 @njit(cache=True, nogil=True, inline="always")

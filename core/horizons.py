@@ -45,7 +45,8 @@ def near_pattern(s, near):
     each column (between rows r + floor(s i) and the next) and, in between,
     each row grid line (between columns c + i - 1 and c + i), in order of
     distance.  Returns (nr0, nc0, nr1, nc1, weight, length^2, 1/length) with
-    the length in column steps; see _horizon_kernels.near_field.
+    the length in column steps; see _horizon_kernels.near_field, which takes
+    the offsets in the tile's own frame (``_Orientation.offsets``).
     """
     rows = []
     for i in range(1, near + 1):
@@ -96,6 +97,14 @@ class _Orientation:
         self.s = 1.0 if abs(s - 1.0) < 1e-12 else s
         self.key = (self.transpose, self.flip_c, self.flip_r)
 
+    def offsets(self, dr, dc):
+        """Oriented (row, column) offsets seen in the tile's own frame."""
+        if self.flip_r:
+            dr = -dr
+        if self.flip_c:
+            dc = -dc
+        return (dc, dr) if self.transpose else (dr, dc)
+
     def view(self, a):
         """The array seen in this orientation (a view, no copy)."""
         if self.transpose:
@@ -137,7 +146,6 @@ class HorizonSweep:
         # cos(delta) of the Horn normal, once per tile rather than per direction
         self.C = 1.0 / np.sqrt(1.0 + self.P * self.P + self.Q * self.Q)
         self._oriented = {}
-        self._scratch = {}
         self._heights = (None, None)  # the last orientation's contiguous heights
         # accumulators of the weighted sector terms and sin(horizon), model.md 2
         self.V = np.zeros((N, M))
@@ -162,9 +170,10 @@ class HorizonSweep:
     def _sweep(self, phi):
         """Horizon tangents of azimuth phi at every cell (original orientation).
 
-        The near field (each cell's own ray over its first NEAR_COLUMNS
-        columns) and the line sweep run in the oriented frame; H is written
-        through an oriented view of an array in the tile's own orientation.
+        The line sweep runs in the oriented frame and writes the far field
+        through an oriented view of H, an array in the tile's own orientation;
+        the near field (each cell's own ray over its first NEAR_COLUMNS
+        columns) then raises H in place, in that orientation.
         """
         g = self.geometry
         o = _Orientation(phi, g.dx_ref, g.dy)
@@ -186,18 +195,20 @@ class HorizonSweep:
         dx_rows = np.ascontiguousarray(g.dx_rows, dtype=np.float64)
         ones_r = np.ones(N)
         ones_c = np.ones(M)
-        # metres of one column step along the ray (h_r[row] * h_c[col]) and of one
-        # oriented row across it (mn_row[row] * mn_col[col])
+        # metres of one column step of the sweep, per row of the tile (the
+        # near field's frame), then along the ray in the oriented frame
+        # (h_r[row] * h_c[col]), and of one oriented row across it
+        # (mn_row[row] * mn_col[col])
         if o.transpose:
-            dx = np.ascontiguousarray(dx_rows[::-1] if o.flip_c else dx_rows)
-            mn_row, mn_col = ones_r, dx
+            step = np.hypot(g.dy, o.s * dx_rows)
+            mn_row, mn_col = ones_r, np.ascontiguousarray(dx_rows[::-1] if o.flip_c else dx_rows)
             h_ref = math.hypot(g.dy, o.s * g.dx_ref)
-            h_r, h_c = ones_r, np.hypot(g.dy, o.s * dx)
+            h_r, h_c = ones_r, np.ascontiguousarray(step[::-1] if o.flip_c else step)
         else:
-            dx = np.ascontiguousarray(dx_rows[::-1] if o.flip_r else dx_rows)
+            step = np.hypot(dx_rows, o.s * g.dy)
             mn_row, mn_col = ones_r, np.full(M, g.dy)
             h_ref = math.hypot(g.dx_ref, o.s * g.dy)
-            h_r, h_c = np.hypot(dx, o.s * g.dy), ones_c
+            h_r, h_c = np.ascontiguousarray(step[::-1] if o.flip_r else step), ones_c
         W = 0
         if self.radius > 0:
             W = max(1, int(math.floor(self.radius / h_ref + 1e-9)))
@@ -208,16 +219,16 @@ class HorizonSweep:
             G, lat = self._oriented_copy("P", o), sign
         else:
             G, lat = self._oriented_copy("Q", o), -sign
-        Hn = self._scratch.get(o.transpose)
-        if Hn is None:
-            Hn = self._scratch[o.transpose] = np.empty((N, M))
+        nr0, nc0, nr1, nc1, nw, nf2, nif = near_pattern(o.s, near)
+        nr0, nc0 = o.offsets(nr0, nc0)
+        nr1, nc1 = o.offsets(nr1, nc1)
         H = np.empty(self.z.shape)
         with KERNEL_LOCK:
-            self.K.near_field(A, *near_pattern(o.s, near), h_r, h_c, self.inv_re,
-                              self.has_nan, Hn)
             self.K.sweep(A, phase, o.s, h_r, h_c, mn_row, mn_col, W, c0o, self.inv_re,
-                         kmin, nlines, G, lat, near, Hn, o.view(H),
+                         kmin, nlines, G, lat, near, o.view(H),
                          max(1, min(nlines - 1, _chunks())))
+            self.K.near_field(self.z, nr0, nc0, nr1, nc1, nw, nf2, nif, step, self.inv_re,
+                              self.has_nan, H)
         return H
 
     # -- public -------------------------------------------------------------
