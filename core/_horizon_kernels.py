@@ -24,13 +24,15 @@ HALF_PI = 0.5 * math.pi
 
 
 @njit(cache=True, nogil=True)
-def _column_table(phase, s, M, fl, wt, xf, xk):
+def _column_table(phase, s, M, fl, wt, xf, xk, cr, cw):
     """Where every line crosses each column, relative to the line's own number.
 
     Line k passes row k + u at column c, u = phase + s c, so the integer row
     below (fl), the weight of the row above (wt, 0 on a cell centre) and the
     row grid line crossed before column c + 1 (at fraction xf, if xk) are the
-    same for all lines: made once per direction.
+    same for all lines: made once per direction.  So is the cell served by
+    lines k and k + 1 at column c: row k + cr[c], a fraction cw[c] of the way
+    from line k (the cell at ceil(k + u)).
     """
     for c in range(M):
         u = phase + s * c
@@ -40,6 +42,8 @@ def _column_table(phase, s, M, fl, wt, xf, xk):
             w = 0.0
         fl[c] = f0
         wt[c] = w
+        cr[c] = f0 + 1 if w > 0.0 else f0
+        cw[c] = 1.0 - w if w > 0.0 else 0.0
         xk[c] = False
         xf[c] = 0.0
         if s > 0.0 and c < M - 1 and int(math.floor(u + s - 1e-9)) > f0:
@@ -177,24 +181,50 @@ def _query_heights(A, G, r0, w, c, step, drop):
     return qu, qd
 
 
+@njit(cache=True, nogil=True, inline="always")
+def _put_cell(H, r, c, h0, h1, zc, w):
+    """The far field of the cell (r, c) a fraction w of the way from the line
+    with tangent h0 to the next one (h1): ``_between_lines``, -inf where
+    neither line knows anything, NaN at nodata (zc NaN: the cell's height or
+    its query height).  No cell where r < 0."""
+    if r < 0:
+        return
+    if math.isnan(zc):
+        H[r, c] = np.nan
+        return
+    h = _between_lines(h0, h1, w)
+    H[r, c] = -np.inf if math.isnan(h) else h
+
+
 @njit(cache=True, nogil=True)
 def _sweep_line_unlimited(A, k, phase, s, fl, wt, xf, xk, h_r, h_c, mn_row, mn_col, inv_re,
-                          G, lat, near, up, dn, hull_t, hull_u):
+                          G, lat, near, up, prev_up, cr, cw, cells, H, hull_t, hull_u):
     """``_line_samples`` and ``_sweep_one_line`` in one backward pass, for an
-    unlimited radius and near >= 1.
+    unlimited radius and near >= 1, and (if ``cells``) the cells between this
+    line and the previous one (whose tangents are ``prev_up``).
 
     The line is generated from its far end, each sample joining the hull as
     it is made; distances run negative from there (only differences and the
     t_x / R term enter, so the origin is free).  Column c is answered after
     column c + near has joined, from query heights made at that moment by a
-    second cursor ``near`` columns behind.
+    second cursor ``near`` columns behind: the cell above the line into
+    ``up`` (for the next line), the cell below straight into H.
     """
     N, M = A.shape
     c_lo, c_hi = _line_columns(k, phase, s, N, M)
-    up[:max(c_lo, 0)] = np.nan
-    dn[:max(c_lo, 0)] = np.nan
-    up[c_hi + 1:] = np.nan
-    dn[c_hi + 1:] = np.nan
+    if c_lo > c_hi:
+        up[:] = np.nan
+    else:
+        up[:c_lo] = np.nan
+        up[c_hi + 1:] = np.nan
+    if cells:
+        # cells that only the previous line serves: this one has left the grid
+        # past the last row there
+        p_lo, p_hi = _line_columns(k - 1, phase, s, N, M)
+        for c in range(max(p_lo, c_hi + 1 if c_lo <= c_hi else p_lo), p_hi + 1):
+            r = k - 1 + cr[c]
+            if r < N:
+                _put_cell(H, r, c, prev_up[c], np.nan, A[r, c], cw[c])
     if c_lo > c_hi:
         return
     # the last `near` columns see nothing in their far field
@@ -205,7 +235,8 @@ def _sweep_line_unlimited(A, k, phase, s, fl, wt, xf, xk, h_r, h_c, mn_row, mn_c
         w = wt[cq]
         qu, qd = _query_heights(A, G, r0, w, cq, 0.0, 0.0)
         up[cq] = np.nan if math.isnan(qu) else -np.inf
-        dn[cq] = np.nan if math.isnan(qd) else -np.inf
+        if cells:
+            _put_cell(H, k - 1 + cr[cq], cq, prev_up[cq], -np.inf, qd, cw[cq])
         cq -= 1
         if cq >= c_lo:
             w = wt[cq]
@@ -247,7 +278,9 @@ def _sweep_line_unlimited(A, k, phase, s, fl, wt, xf, xk, h_r, h_c, mn_row, mn_c
             qu, qd = _query_heights(A, G, r0q, wq, cq, lat * mn_row[riq] * mn_col[cq],
                                     0.5 * tq * tq * inv_re)
             up[cq], iu = _far_tangent(hull_t, hull_u, top, iu, tq, qu, inv_re)
-            dn[cq], idn = _far_tangent(hull_t, hull_u, top, idn, tq, qd, inv_re)
+            if cells:
+                hd, idn = _far_tangent(hull_t, hull_u, top, idn, tq, qd, inv_re)
+                _put_cell(H, k - 1 + cr[cq], cq, prev_up[cq], hd, qd, cw[cq])
             cq -= 1
             if cq >= c_lo:
                 wq = wt[cq]
@@ -533,12 +566,28 @@ def sweep(A, phase, s, h_r, h_c, mn_row, mn_col, W, c0, inv_re, kmin, nlines,
     wt = np.empty(M)
     xf = np.empty(M)
     xk = np.empty(M, dtype=np.bool_)
-    _column_table(phase, s, M, fl, wt, xf, xk)
-    fused = W <= 0 and near >= 1
+    cr = np.empty(M, dtype=np.int64)
+    cw = np.empty(M)
+    _column_table(phase, s, M, fl, wt, xf, xk, cr, cw)
+    # one pass per line; a single oriented row has cells beside no line,
+    # which only the general path's cell loop visits
+    fused = W <= 0 and near >= 1 and N >= 2
     for ch in prange(nchunk):
         lo = ch * per
         hi = min(lo + per, nlines - 1)
         if lo >= hi:
+            continue
+        hull_t = np.empty(2 * M)
+        hull_u = np.empty(2 * M)
+        prev_up = np.empty(M)
+        cur_up = np.empty(M)
+        if fused:
+            # the run's first line only feeds the cells above it
+            for li in range(lo, hi + 1):
+                prev_up, cur_up = cur_up, prev_up
+                _sweep_line_unlimited(A, kmin + li, phase, s, fl, wt, xf, xk, h_r, h_c, mn_row,
+                                      mn_col, inv_re, G, lat, near, cur_up, prev_up, cr, cw,
+                                      li > lo, H, hull_t, hull_u)
             continue
         pos = np.empty(2 * M)
         ts = np.empty(2 * M)
@@ -546,54 +595,30 @@ def sweep(A, phase, s, h_r, h_c, mn_row, mn_col, W, c0, inv_re, kmin, nlines,
         tc = np.empty(M)
         qu = np.empty(M)
         qd = np.empty(M)
-        hull_t = np.empty(2 * M)
-        hull_u = np.empty(2 * M)
-        prev_up = np.empty(M)
         prev_dn = np.empty(M)
-        cur_up = np.empty(M)
         cur_dn = np.empty(M)
-        if fused:
-            _sweep_line_unlimited(A, kmin + lo, phase, s, fl, wt, xf, xk, h_r, h_c, mn_row,
-                                  mn_col, inv_re, G, lat, near, cur_up, cur_dn, hull_t, hull_u)
-        else:
-            n, first, last = _line_samples(A, kmin + lo, phase, s, fl, wt, xf, xk, h_r, h_c,
+        for li in range(lo, hi + 1):
+            prev_up, cur_up = cur_up, prev_up
+            prev_dn, cur_dn = cur_dn, prev_dn
+            k = kmin + li
+            n, first, last = _line_samples(A, k, phase, s, fl, wt, xf, xk, h_r, h_c,
                                            mn_row, mn_col, inv_re, pos, ts, zs, tc, qu, qd,
                                            G, lat)
             _sweep_one_line(n, first, last, pos, zs, ts, tc, qu, qd, near, W, c0, inv_re,
                             cur_up, cur_dn, hull_t, hull_u)
-        for li in range(lo, hi):
-            prev_up, cur_up = cur_up, prev_up
-            prev_dn, cur_dn = cur_dn, prev_dn
-            k = kmin + li
-            if fused:
-                _sweep_line_unlimited(A, k + 1, phase, s, fl, wt, xf, xk, h_r, h_c, mn_row,
-                                      mn_col, inv_re, G, lat, near, cur_up, cur_dn, hull_t,
-                                      hull_u)
-            else:
-                n, first, last = _line_samples(A, k + 1, phase, s, fl, wt, xf, xk, h_r, h_c,
-                                               mn_row, mn_col, inv_re, pos, ts, zs, tc, qu, qd,
-                                               G, lat)
-                _sweep_one_line(n, first, last, pos, zs, ts, tc, qu, qd, near, W, c0, inv_re,
-                                cur_up, cur_dn, hull_t, hull_u)
+            if li == lo:
+                continue
+            # the cells between lines k - 1 and k
             c_lo = 0
             c_hi = M - 1
             if s > 0.0:
-                # cells with 0 <= ceil(k + phase + s c) <= N - 1
-                c_lo = max(0, int(math.floor((-1.0 - k - phase) / s)))
-                c_hi = min(M - 1, int(math.ceil((N - 1 - k - phase) / s)))
+                # cells with 0 <= ceil(k - 1 + phase + s c) <= N - 1
+                c_lo = max(0, int(math.floor((-k - phase) / s)))
+                c_hi = min(M - 1, int(math.ceil((N - k - phase) / s)))
             for c in range(c_lo, c_hi + 1):
-                base = k + phase + s * c
-                r = int(math.ceil(base - 1e-9))
-                if r < 0 or r >= N:
-                    continue
-                if math.isnan(A[r, c]):
-                    H[r, c] = np.nan
-                    continue
-                w = r - base
-                if w < 0.0:
-                    w = 0.0
-                h = _between_lines(prev_up[c], cur_dn[c], w)
-                H[r, c] = -np.inf if math.isnan(h) else h
+                r = k - 1 + cr[c]
+                if 0 <= r < N:
+                    _put_cell(H, r, c, prev_up[c], cur_dn[c], A[r, c], cw[c])
 
 
 @njit(cache=True, nogil=True, inline="always")
