@@ -63,6 +63,30 @@ def test_window_equals_brute_force(radius):
         assert np.abs(h[fin] - ref[fin]).max() < 1e-12
 
 
+@pytest.mark.parametrize("shape", [(1, 37), (37, 1), (2, 37), (3, 50), (50, 3), (23, 31)])
+def test_one_pass_sweep_equals_general_path(shape):
+    """The unlimited radius's one-pass sweep (cells written as each line is
+    made) against the general two-pass path with a window wider than the
+    raster: the same samples, so the same horizons, on every cell, including
+    rasters a row or a column thin, nodata, and axis and diagonal directions."""
+    rng = np.random.default_rng(sum(shape))
+    z = rng.normal(size=shape).cumsum(0).cumsum(1) * 3.0
+    if min(shape) > 3:
+        z[rng.random(shape) < 0.1] = np.nan
+    for g in (GridGeometry.projected(shape[0], 10.0, 7.0),
+              GridGeometry.geographic(shape[0], 61.0, 0.001, 0.0008)):
+        one = HorizonSweep(z, g)
+        general = HorizonSweep(z, g, radius=1e7)
+        for phi in [0.0, math.pi / 4, math.pi / 2, 1.25 * math.pi] + list(rng.uniform(0, 2 * math.pi, 8)):
+            a = one.horizon_tan(phi)
+            b = general.horizon_tan(phi)
+            assert np.array_equal(np.isnan(a), np.isnan(b)), phi
+            assert np.array_equal(np.isneginf(a), np.isneginf(b)), phi
+            assert not np.isposinf(a).any()
+            fin = np.isfinite(b)
+            assert np.abs(a[fin] - b[fin]).max(initial=0.0) <= 1e-9 * (1.0 + np.abs(b[fin]).max(initial=0.0)), phi
+
+
 @pytest.mark.parametrize("geographic", [False, True])
 def test_tiled_equals_untiled(geographic):
     n, m = 150, 190
