@@ -582,7 +582,8 @@ def sweep(A, phase, s, h_r, h_c, mn_row, mn_col, W, c0, inv_re, kmin, nlines,
         prev_up = np.empty(M)
         cur_up = np.empty(M)
         if fused:
-            # the run's first line only feeds the cells above it
+            # the run's first line only feeds the next line's cells (the run
+            # before this one writes the cells below it)
             for li in range(lo, hi + 1):
                 prev_up, cur_up = cur_up, prev_up
                 _sweep_line_unlimited(A, kmin + li, phase, s, fl, wt, xf, xk, h_r, h_c, mn_row,
