@@ -53,6 +53,16 @@ def _column_table(phase, s, M, fl, wt, xf, xk, cr, cw):
                 xf[c] = f
 
 
+@njit(cache=True, nogil=True, inline="always")
+def _grid_line_height(za, zb, w):
+    """Height a fraction w of the way from za to zb along a grid line, where the
+    bilinear surface is linear; an unknown end (NaN) takes the other's height,
+    so a line bridges a one-cell hole.  NaN only if both are unknown."""
+    za1 = zb if math.isnan(za) else za
+    zb1 = za if math.isnan(zb) else zb
+    return za1 + w * (zb1 - za1)
+
+
 @njit(cache=True, nogil=True)
 def _line_samples(A, k, phase, s, fl, wt, xf, xk, h_r, h_c, mn_row, mn_col, inv_re, pos, ts,
                   zs, tc, qu, qd, G, lat):
@@ -86,10 +96,7 @@ def _line_samples(A, k, phase, s, fl, wt, xf, xk, h_r, h_c, mn_row, mn_col, inv_
         if w == 0.0:
             z = za
         else:
-            zb = A[r0 + 1, c]
-            za1 = zb if math.isnan(za) else za
-            zb1 = za if math.isnan(zb) else zb
-            z = za1 + w * (zb1 - za1)
+            z = _grid_line_height(za, A[r0 + 1, c], w)
         qu[c], qd[c] = _query_heights(A, G, r0, w, c, step, drop)
         pos[n] = c
         ts[n] = t
@@ -103,14 +110,10 @@ def _line_samples(A, k, phase, s, fl, wt, xf, xk, h_r, h_c, mn_row, mn_col, inv_
             rr = r0 + 1
             if rr <= N - 1:
                 f = xf[c]
-                za = A[rr, c]
-                zb = A[rr, c + 1]
-                za1 = zb if math.isnan(za) else za
-                zb1 = za if math.isnan(zb) else zb
                 te = t + f * h
                 pos[n] = c + f
                 ts[n] = te
-                zs[n] = za1 + f * (zb1 - za1) - 0.5 * te * te * inv_re
+                zs[n] = _grid_line_height(A[rr, c], A[rr, c + 1], f) - 0.5 * te * te * inv_re
                 n += 1
         t += h
     return n, c_lo, c_hi
@@ -196,6 +199,13 @@ def _put_cell(H, r, c, h0, h1, zc, w):
     H[r, c] = -np.inf if math.isnan(h) else h
 
 
+@njit(cache=True, nogil=True, inline="always")
+def _column_step(k, c, fl, wt, h_r, h_c):
+    """Metres along line k from column c to the next: the step of the row
+    nearer the line there (h_r[row] * h_c[col], see ``sweep``)."""
+    return h_r[k + fl[c] + (1 if wt[c] >= 0.5 else 0)] * h_c[c]
+
+
 @njit(cache=True, nogil=True)
 def _sweep_line_unlimited(A, k, phase, s, fl, wt, xf, xk, h_r, h_c, mn_row, mn_col, inv_re,
                           G, lat, near, up, prev_up, cr, cw, cells, H, hull_t, hull_u):
@@ -239,9 +249,7 @@ def _sweep_line_unlimited(A, k, phase, s, fl, wt, xf, xk, h_r, h_c, mn_row, mn_c
             _put_cell(H, k - 1 + cr[cq], cq, prev_up[cq], -np.inf, qd, cw[cq])
         cq -= 1
         if cq >= c_lo:
-            w = wt[cq]
-            ri = k + fl[cq] + (1 if w >= 0.5 else 0)
-            tq -= h_r[ri] * h_c[cq]
+            tq -= _column_step(k, cq, fl, wt, h_r, h_c)
     top = 0
     iu = 0
     idn = 0
@@ -253,22 +261,15 @@ def _sweep_line_unlimited(A, k, phase, s, fl, wt, xf, xk, h_r, h_c, mn_row, mn_c
         if xk[c] and r0 + 1 <= N - 1:
             # the row grid line crossed between columns c and c + 1
             f = xf[c]
-            za = A[r0 + 1, c]
-            zb = A[r0 + 1, c + 1]
-            za1 = zb if math.isnan(za) else za
-            zb1 = za if math.isnan(zb) else zb
             te = t + f * h_r[ri] * h_c[c]
-            ze = za1 + f * (zb1 - za1)
+            ze = _grid_line_height(A[r0 + 1, c], A[r0 + 1, c + 1], f)
             if not math.isnan(ze):
                 top = _push(hull_t, hull_u, top, te, ze - 0.5 * te * te * inv_re)
         za = A[r0, c]
         if w == 0.0:
             z = za
         else:
-            zb = A[r0 + 1, c]
-            za1 = zb if math.isnan(za) else za
-            zb1 = za if math.isnan(zb) else zb
-            z = za1 + w * (zb1 - za1)
+            z = _grid_line_height(za, A[r0 + 1, c], w)
         if not math.isnan(z):
             top = _push(hull_t, hull_u, top, t, z - 0.5 * t * t * inv_re)
         if cq >= c_lo and cq == c - near:
@@ -283,13 +284,9 @@ def _sweep_line_unlimited(A, k, phase, s, fl, wt, xf, xk, h_r, h_c, mn_row, mn_c
                 _put_cell(H, k - 1 + cr[cq], cq, prev_up[cq], hd, qd, cw[cq])
             cq -= 1
             if cq >= c_lo:
-                wq = wt[cq]
-                riq = k + fl[cq] + (1 if wq >= 0.5 else 0)
-                tq -= h_r[riq] * h_c[cq]
+                tq -= _column_step(k, cq, fl, wt, h_r, h_c)
         if c > c_lo:
-            w1 = wt[c - 1]
-            ri1 = k + fl[c - 1] + (1 if w1 >= 0.5 else 0)
-            t -= h_r[ri1] * h_c[c - 1]
+            t -= _column_step(k, c - 1, fl, wt, h_r, h_c)
 
 
 @njit(cache=True, nogil=True)
@@ -455,11 +452,7 @@ def near_field(Z, nr0, nc0, nr1, nc1, nw, nf2, nif, step, inv_re, has_nan, H):
             else:
                 f2 = nf2[j] * kr
                 for c in range(L):
-                    a = za[c]
-                    b = zb[c]
-                    a1 = b if math.isnan(a) else a
-                    b1 = a if math.isnan(b) else b
-                    g = (a1 + w * (b1 - a1) - zo[c] - f2) * fi
+                    g = (_grid_line_height(za[c], zb[c], w) - zo[c] - f2) * fi
                     if g > oo[c]:
                         oo[c] = g
 
