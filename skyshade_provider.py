@@ -34,6 +34,13 @@ class SkyShadeProvider(QgsProcessingProvider):
     def versionInfo(self):  # noqa: N802
         return plugin_version()
 
+    def supportedOutputRasterLayerExtensions(self):  # noqa: N802
+        """Only formats the algorithms can write tile by tile (no .vrt, no CreateCopy-only
+        formats such as .png): the dialog's list, and what an output may end with."""
+        from .algorithms.common import writable_raster_extensions
+
+        return writable_raster_extensions()
+
     def loadAlgorithms(self):  # noqa: N802
         from .algorithms import all_algorithms
 

@@ -6,6 +6,10 @@ BAND, Z_FACTOR, CREATION_OPTIONS, OUTPUT) and are defined here once.
 import contextlib
 import math
 import os
+import secrets
+import signal
+import sys
+import threading
 import time
 
 import numpy as np
@@ -40,7 +44,15 @@ SHADOW_WEIGHT = "SHADOW_WEIGHT"
 SHADOW_AZIMUTH = "SHADOW_AZIMUTH"
 SHADOW_ALTITUDE = "SHADOW_ALTITUDE"
 
+#: nodata of every output: no output value can take it (V, sky-view factor and shading lie in
+#: [0, 1], horizons in [-90, 90] degrees), whatever the input's nodata was
 OUTPUT_NODATA = -9999.0
+#: Z_FACTOR and heights beyond these overflow the squares of the slope arithmetic (1e155^2)
+MAX_Z_FACTOR = 1e6
+MAX_HEIGHT = 1e12
+#: TILE_SIZE is raised to at least this, and to twice the halo, so that halos read at most
+#: (1 + 2 halo / tile)^2 <= 4 times the tile (TILE_SIZE 7 with a 32-cell halo read 100 times)
+MIN_TILE = 16
 DEFAULT_TILE = 1024
 # working memory allowed for one tile before RADIUS is refused
 MEMORY_LIMIT = 6e9
@@ -140,9 +152,24 @@ def read_point_shadow(alg, parameters, context):
 
 
 def radius_problem(radius):
-    if not math.isfinite(radius) or radius < 0:
+    if not math.isfinite(radius):
+        return (f"{RADIUS}: {radius} m is not a finite distance. Give 0 for the automatic "
+                "radius or a distance in metres (one larger than the raster searches it all).")
+    if radius < 0:
         return (f"{RADIUS}: {radius} m is negative. Give 0 for the automatic "
                 "radius or a distance in metres.")
+    return None
+
+
+def z_factor_problem(zf):
+    """None, or the message for an unusable Z_FACTOR (not positive, not finite, too large)."""
+    if not math.isfinite(zf) or zf <= 0:
+        return (f"{Z_FACTOR}: {zf} is not a usable vertical exaggeration. "
+                "Give a positive number (1 = heights as they are).")
+    if zf > MAX_Z_FACTOR:
+        return (f"{Z_FACTOR}: {zf:g} exaggerates heights beyond what can be computed (the "
+                f"slopes' squares overflow). Give at most {MAX_Z_FACTOR:g} (1 = heights as "
+                "they are; the paper used 5).")
     return None
 
 
@@ -175,9 +202,9 @@ def check_dem_parameters(alg, parameters, context):
         return False, (f"{BAND}: band {band} does not exist; the layer has {layer.bandCount()} "
                        f"band(s). Choose a band from 1 to {layer.bandCount()}.")
     zf = alg.parameterAsDouble(parameters, Z_FACTOR, context)
-    if not math.isfinite(zf) or zf <= 0:
-        return False, (f"{Z_FACTOR}: {zf} is not a usable vertical exaggeration. "
-                       "Give a positive number (1 = heights as they are).")
+    problem = z_factor_problem(zf)
+    if problem:
+        return False, problem
     source = layer.source().split("|")[0]
     try:
         ds = gdal.Open(source, gdal.GA_ReadOnly)
@@ -236,33 +263,157 @@ def grid_problem(gt, rows, geographic):
     return None
 
 
-def check_output_path(alg, parameters, context, name=OUTPUT):
-    """Refuse to overwrite the input with an output, and outputs that cannot be written."""
-    layer = alg.parameterAsRasterLayer(parameters, INPUT, context)
-    out = alg.parameterAsOutputLayer(parameters, name, context)
-    if out and not out.startswith(("memory:", "ogr:", "postgres", "/vsi")):
-        directory = os.path.dirname(os.path.abspath(out))
-        if os.path.isdir(out):
-            return False, (f"{name}: '{out}' is a folder. Give a file name, e.g. "
-                           f"{os.path.join(out, 'skyshade.tif')}.")
-        if not os.path.isdir(directory):
-            what = "is a file, not a folder" if os.path.exists(directory) else "does not exist"
-            return False, (f"{name}: the folder '{directory}' {what}. Create the folder or "
-                           "choose another one.")
-        if not os.access(directory, os.W_OK):
-            return False, (f"{name}: the folder '{directory}' is not writable. Choose a "
-                           "folder you can write to.")
-        if os.path.exists(out) and not os.access(out, os.W_OK):
-            return False, (f"{name}: '{out}' exists and cannot be overwritten. Choose "
-                           "another file name.")
-    if layer is not None and out and os.path.exists(out):
+def _norm(path):
+    return os.path.normcase(os.path.realpath(os.path.abspath(path)))
+
+
+def written_paths(path):
+    """Every file a run writes for one output path: the file, its .qml style, its .aux.xml."""
+    return [path, os.path.splitext(path)[0] + ".qml", path + ".aux.xml"]
+
+
+def _destination_path(alg, parameters, context, definition):
+    from qgis.core import QgsProcessingParameterFileDestination
+
+    name = definition.name()
+    if parameters.get(name) in (None, ""):
+        return None  # not asked for, or a fresh temporary file: nothing to collide with
+    if isinstance(definition, QgsProcessingParameterFileDestination):
+        out = alg.parameterAsFileOutput(parameters, name, context)
+    else:
+        out = alg.parameterAsOutputLayer(parameters, name, context)
+    if not out or out.startswith(("memory:", "ogr:", "postgres", "/vsi", "TEMPORARY_OUTPUT")):
+        return None
+    return out
+
+
+def _read_paths(alg, parameters, context):
+    """(parameter name, file) for every raster the run reads, with GDAL's file list."""
+    from qgis.core import QgsProcessingParameterRasterLayer
+
+    found = []
+    for d in alg.parameterDefinitions():
+        if not isinstance(d, QgsProcessingParameterRasterLayer) or not parameters.get(d.name()):
+            continue
+        layer = alg.parameterAsRasterLayer(parameters, d.name(), context)
+        if layer is None:
+            continue
         src = layer.source().split("|")[0]
-        try:
-            if os.path.samefile(src, out):
-                return False, (f"{name}: the output path is the input raster itself. "
-                               "Choose another file name; SkyShade never modifies its input.")
-        except OSError:
+        files = [src]
+        with contextlib.suppress(RuntimeError, AttributeError):
+            files += gdal.Open(src, gdal.GA_ReadOnly).GetFileList() or []
+        found += [(d.name(), f) for f in files]
+    return found
+
+
+def _same_file(a, b):
+    if _norm(a) == _norm(b):
+        return True
+    try:
+        return os.path.samefile(a, b)
+    except OSError:
+        return False
+
+
+def writable_raster_extensions():
+    """Extensions of the raster formats a run can write: GDAL drivers that create a Float32
+    raster band by band (CreateCopy-only formats such as PNG, and VRT, whose Create keeps no
+    pixels, are left out)."""
+    exts = []
+    for ext in QgsRasterFileWriter.supportedFormatExtensions():
+        if _writable_driver(ext) is not None and ext not in exts:
+            exts.append(ext)
+    return exts or ["tif"]
+
+
+def _writable_driver(ext):
+    name = QgsRasterFileWriter.driverForExtension(ext) if ext else "GTiff"
+    if not name or name in ("VRT", "MEM"):
+        return None
+    driver = gdal.GetDriverByName(name)
+    if driver is None:
+        return None
+    md = driver.GetMetadata() or {}
+    if md.get("DCAP_CREATE") != "YES" or "Float32" not in md.get(
+            "DMD_CREATIONDATATYPES", "").split():
+        return None
+    return driver
+
+
+def _can_create_in(directory):
+    """Whether a file can be created in ``directory`` (tried: os.access says yes to root on
+    a read-only folder, and to every folder of /proc)."""
+    if not os.access(directory, os.W_OK):
+        return False
+    probe = temporary_path(os.path.join(directory, "probe"))
+    try:
+        with open(probe, "w"):
             pass
+    except OSError:
+        return False
+    with contextlib.suppress(OSError):
+        os.remove(probe)
+    return True
+
+
+def check_output_path(alg, parameters, context, name=OUTPUT):
+    """(ok, message) for one destination parameter, checked before anything is computed.
+
+    Refused: a folder that is missing, not writable or not a folder; a file that cannot be
+    overwritten; a format that cannot be written; and any file the output writes (the
+    raster, its .qml, its .aux.xml) that is a file the run reads (INPUT, ALBEDO_RASTER) or
+    a file another output of the same run writes.
+    """
+    from qgis.core import QgsProcessingParameterRasterDestination
+
+    definition = alg.parameterDefinition(name)
+    out = _destination_path(alg, parameters, context, definition) if definition else None
+    if not out:
+        return True, ""
+    directory = os.path.dirname(os.path.abspath(out))
+    if os.path.isdir(out):
+        return False, (f"{name}: '{out}' is a folder. Give a file name, e.g. "
+                       f"{os.path.join(out, 'skyshade.tif')}.")
+    if not os.path.isdir(directory):
+        what = "is a file, not a folder" if os.path.exists(directory) else "does not exist"
+        return False, (f"{name}: the folder '{directory}' {what}. Create the folder or "
+                       "choose another one.")
+    if not _can_create_in(directory):
+        return False, (f"{name}: the folder '{directory}' is not writable. Choose a "
+                       "folder you can write to.")
+    if os.path.exists(out) and not os.access(out, os.W_OK):
+        return False, (f"{name}: '{out}' exists and cannot be overwritten. Choose "
+                       "another file name.")
+    raster = isinstance(definition, QgsProcessingParameterRasterDestination)
+    ext = os.path.splitext(out)[1].lstrip(".").lower()
+    if raster and _writable_driver(ext) is None:
+        return False, (f"{name}: SkyShade cannot write '.{ext}' rasters tile by tile. Save as "
+                       f".tif (GeoTIFF) or another of: "
+                       f"{', '.join('.' + e for e in writable_raster_extensions())}.")
+    mine = written_paths(out) if raster else [out]
+    for param, read in _read_paths(alg, parameters, context):
+        for w in mine:
+            if _same_file(w, read):
+                what = ("the output path is the input raster itself" if w == out else
+                        f"writing '{os.path.basename(w)}' would overwrite '{read}'")
+                return False, (f"{name}: {what}, which the run reads as {param}. Choose "
+                               "another file name; SkyShade never modifies its input.")
+    for d in alg.destinationParameterDefinitions():
+        if d.name() == name:
+            continue
+        other = _destination_path(alg, parameters, context, d)
+        if not other:
+            continue
+        theirs = (written_paths(other)
+                  if isinstance(d, QgsProcessingParameterRasterDestination) else [other])
+        for w in mine:
+            for t in theirs:
+                if _norm(w) == _norm(t):
+                    what = ("the same file" if w == out and t == other else
+                            f"the same style or statistics file '{os.path.basename(w)}'")
+                    return False, (f"{name} and {d.name()} would both write {what}. Give "
+                                   "each output its own file name (not differing only in "
+                                   ".tif/.tiff).")
     return True, ""
 
 
@@ -285,6 +436,11 @@ def read_scene_statistics(src, feedback, block=1024):
     if not math.isfinite(lo):
         raise fail(INPUT, "the band holds no valid height (all nodata)",
                    "Choose another band or fix the raster's nodata value.")
+    if max(abs(lo), abs(hi)) > MAX_HEIGHT:
+        raise fail(Z_FACTOR, f"heights x {Z_FACTOR} reach {max(abs(lo), abs(hi)):.3g} m, beyond "
+                   f"what the slope arithmetic can square ({MAX_HEIGHT:g} m)",
+                   "Give a smaller Z factor, or check the band's scale and nodata value.")
+    src.lowest = lo
     return lo, hi, (0.5 * math.pi if holes else steep), holes
 
 
@@ -304,6 +460,14 @@ def plan_run(src, radius, tile_size, bytes_per_cell, feedback, what="search"):
         radius = 0.0
     else:
         hr, hc = halo_cells(radius, float(g.dx_rows.min()), g.dy)
+        smallest = max(MIN_TILE, 2 * max(hr, hc))
+        if 0 < tile_size < smallest:
+            feedback.pushInfo(
+                f"{TILE_SIZE} {tile_size} raised to {smallest} cells: with a halo of "
+                f"{max(hr, hc)} cells on each side, smaller tiles would read up to "
+                f"{((tile_size + 2 * max(hr, hc)) / tile_size) ** 2:.0f} times the cells "
+                "they compute; from this size on at most 4 times.")
+            tile_size = smallest
         tiles = plan_tiles(src.rows, src.cols, tile_size, hr, hc)
     curvature = curvature_matters(radius if radius > 0 else extent)
     biggest = max(t.read_shape[0] * t.read_shape[1] for t in tiles)
@@ -339,6 +503,9 @@ class DemSource:
         self.layer = layer
         self.band_index = alg.parameterAsInt(parameters, BAND, context)
         self.z_factor = alg.parameterAsDouble(parameters, Z_FACTOR, context)
+        problem = z_factor_problem(self.z_factor)
+        if problem:
+            raise QgsProcessingException(problem)
         source = layer.source().split("|")[0]
         try:
             self.ds = gdal.Open(source, gdal.GA_ReadOnly)
@@ -350,6 +517,17 @@ class DemSource:
                        f"Choose a band from 1 to {self.ds.RasterCount}.")
         self.band = self.ds.GetRasterBand(self.band_index)
         self.nodata = self.band.GetNoDataValue()
+        # GDAL's scale and offset (QGIS shows scaled values: decimetres as metres)
+        self.scale = self.band.GetScale()
+        self.offset = self.band.GetOffset()
+        self.scale = 1.0 if self.scale in (None, 0) else float(self.scale)
+        self.offset = 0.0 if self.offset is None else float(self.offset)
+        self.source = source
+        self.feedback = feedback
+        self.lowest = None
+        if (self.scale, self.offset) != (1.0, 0.0):
+            feedback.pushInfo(f"{INPUT}: band {self.band_index} holds scaled values: heights "
+                              f"= {self.scale:g} x value + {self.offset:g}.")
         self.rows = self.ds.RasterYSize
         self.cols = self.ds.RasterXSize
         gt = raster_geotransform(self.ds)
@@ -372,36 +550,165 @@ class DemSource:
             self.geometry = GridGeometry.projected(self.rows, gt[1], gt[5])
 
     def read(self, r0, r1, c0, c1):
-        """Heights x Z_FACTOR as float64, NaN where nodata or not finite."""
-        a = self.band.ReadAsArray(c0, r0, c1 - c0, r1 - r0).astype(np.float64)
+        """Heights (scale x value + offset) x Z_FACTOR as float64, NaN where nodata or not
+        finite. A block GDAL cannot read (a truncated or damaged file) is a clear error."""
+        try:
+            raw = self.band.ReadAsArray(c0, r0, c1 - c0, r1 - r0)
+        except RuntimeError as exc:
+            raise fail(INPUT, f"GDAL cannot read rows {r0}-{r1 - 1} of '{self.source}' "
+                       f"({exc}); the file is truncated or damaged",
+                       "Restore the file or export the layer again (Raster > Conversion > "
+                       "Translate), then run again.") from exc
+        if raw is None:
+            raise fail(INPUT, f"GDAL returned no data for rows {r0}-{r1 - 1} of "
+                       f"'{self.source}'", "Restore the file or export the layer again.")
+        a = raw.astype(np.float64)
         bad = ~np.isfinite(a)
-        if self.nodata is not None:
-            if math.isnan(self.nodata):
-                pass
-            else:
-                bad |= a == self.nodata
+        if self.nodata is not None and not math.isnan(self.nodata):
+            # the nodata value is a raw value: compared before scaling
+            bad |= a == self.nodata
+        if (self.scale, self.offset) != (1.0, 0.0):
+            a *= self.scale
+            a += self.offset
         a[bad] = np.nan
         a *= self.z_factor
         return a
 
     @property
     def output_nodata(self):
-        nd = self.nodata
-        if nd is None or not math.isfinite(nd) or abs(nd) > 3e38:
-            return OUTPUT_NODATA
-        return float(np.float32(nd))
+        """Never the input's nodata: a DEM's nodata 0 or 1 is a valid horizon, shade or V."""
+        return OUTPUT_NODATA
+
+
+TEMP_MARK = ".skyshade-tmp-"
+
+
+def temporary_path(path, tag=""):
+    """A name beside ``path`` for writing it: hidden, marked with this process's id (so that
+    a later run can tell a killed run's leftover from a live one), same extension."""
+    directory, base = os.path.split(os.path.abspath(path))
+    stem, ext = os.path.splitext(base)
+    return os.path.join(directory, f".{stem}{TEMP_MARK}{os.getpid()}-{secrets.token_hex(4)}"
+                                   f"{tag}{ext}")
+
+
+def remove_stale_temporaries(path):
+    """Delete the temporary files a killed run (SIGKILL, power cut) left beside ``path``:
+    those whose process no longer exists. A live run's files are left alone."""
+    directory, base = os.path.split(os.path.abspath(path))
+    prefix = "." + os.path.splitext(base)[0] + TEMP_MARK
+    with contextlib.suppress(OSError):
+        for name in os.listdir(directory):
+            if not name.startswith(prefix):
+                continue
+            try:
+                pid = int(name[len(prefix):].split("-")[0])
+            except ValueError:
+                continue
+            if pid == os.getpid() or _process_alive(pid):
+                continue
+            with contextlib.suppress(OSError):
+                os.remove(os.path.join(directory, name))
+
+
+def _process_alive(pid):
+    if os.name != "posix":
+        return True  # no cheap check: leave it (the name never collides with a new run's)
+    try:
+        os.kill(pid, 0)
+    except ProcessLookupError:
+        return False
+    except OSError:
+        return True
+    return True
+
+
+class _Unfinished:
+    """The temporary files of outputs being written, and a SIGTERM handler that deletes them.
+
+    SIGTERM (a batch system's or a user's kill) would end the process at once and leave the
+    temporary file; the handler removes them, then lets the signal do what it did before.
+    SIGKILL cannot be caught: its leftover is removed by the next run writing there
+    (:func:`remove_stale_temporaries`). Handlers can only be set from the main thread
+    (qgis_process, scripts); QGIS's desktop runs algorithms in worker threads, where a
+    SIGTERM ends QGIS itself."""
+
+    def __init__(self):
+        self.lock = threading.Lock()
+        self.outputs = set()
+        self.previous = None
+        self.installed = False
+
+    def add(self, output):
+        with self.lock:
+            self.outputs.add(output)
+            if not self.installed and threading.current_thread() is threading.main_thread():
+                with contextlib.suppress(ValueError, OSError, AttributeError):
+                    self.previous = signal.signal(signal.SIGTERM, self._on_sigterm)
+                    self.installed = True
+
+    def remove(self, output):
+        with self.lock:
+            self.outputs.discard(output)
+            if not self.outputs and self.installed and \
+                    threading.current_thread() is threading.main_thread():
+                with contextlib.suppress(ValueError, OSError, TypeError):
+                    signal.signal(signal.SIGTERM, self.previous or signal.SIG_DFL)
+                self.installed = False
+
+    def discard_all(self, owner):
+        for o in list(self.outputs):
+            if o.owner is owner:
+                with contextlib.suppress(Exception):
+                    o.discard()
+
+    def _on_sigterm(self, signum, frame):
+        for o in list(self.outputs):
+            for f in o.temporary_files():
+                with contextlib.suppress(OSError):
+                    os.remove(f)
+        previous = self.previous
+        self.installed = False
+        if callable(previous):
+            previous(signum, frame)
+            return
+        signal.signal(signal.SIGTERM, previous if previous is not None else signal.SIG_DFL)
+        os.kill(os.getpid(), signal.SIGTERM)
+
+
+UNFINISHED = _Unfinished()
+
+
+@contextlib.contextmanager
+def _gdal_errors_quiet():
+    """Closing a dataset whose flush failed raises again in its destructor ("Exception
+    ignored"): close it with GDAL's exceptions and messages off."""
+    gdal.PushErrorHandler("CPLQuietErrorHandler")
+    gdal.DontUseExceptions()
+    try:
+        yield
+    finally:
+        gdal.UseExceptions()
+        gdal.PopErrorHandler()
 
 
 class OutputRaster:
-    """A float32 raster on the input's grid, written tile by tile through GDAL."""
+    """A float32 raster on the input's grid, written tile by tile through GDAL.
+
+    Written under a temporary name beside the destination and renamed onto it only when the
+    run succeeds (GDAL's own practice for safe writes), so that the destination holds either
+    the previous file or a complete new one; a failed or cancelled run deletes the temporary
+    file. Nodata is :data:`OUTPUT_NODATA`, which no output value can take.
+    """
 
     def __init__(self, path, src, n_bands, creation_options, context, descriptions=None):
         ext = os.path.splitext(path)[1].lstrip(".")
-        driver_name = QgsRasterFileWriter.driverForExtension(ext) or "GTiff"
-        driver = gdal.GetDriverByName(driver_name)
+        driver = _writable_driver(ext.lower())
         if driver is None:
-            raise fail(OUTPUT, f"no GDAL driver for '.{ext}'", "Save as .tif.")
-        opts = [o for o in (creation_options or "").split("|") if o.strip()]
+            raise fail(OUTPUT, f"SkyShade cannot write '.{ext}' rasters tile by tile",
+                       "Save as .tif (GeoTIFF).")
+        driver_name = driver.ShortName
+        opts = [o.strip() for o in (creation_options or "").split("|") if o.strip()]
         if driver_name == "GTiff" and not any(o.upper().startswith("COMPRESS") for o in opts):
             opts += ["COMPRESS=DEFLATE", "PREDICTOR=3"]
         if driver_name == "GTiff" and not any(o.upper().startswith("TILED") for o in opts):
@@ -412,39 +719,185 @@ class OutputRaster:
         if not os.path.isdir(directory) or not os.access(directory, os.W_OK):
             raise fail(OUTPUT, f"cannot write into '{directory}'",
                        "Choose a folder you can write to.")
-        try:
-            self.ds = driver.Create(path, src.cols, src.rows, n_bands, gdal.GDT_Float32, opts)
-        except RuntimeError as exc:
-            raise fail(OUTPUT, f"cannot create '{path}' ({exc})",
-                       "Check the path and the creation options.") from exc
-        self.ds.SetGeoTransform(src.geotransform)
-        wkt = src.ds.GetProjection()
-        if wkt:
-            self.ds.SetProjection(wkt)
-        self.nodata = src.output_nodata
-        for i in range(n_bands):
-            b = self.ds.GetRasterBand(i + 1)
-            b.SetNoDataValue(self.nodata)
-            if descriptions:
-                b.SetDescription(descriptions[i])
         self.path = path
+        self.driver = driver
+        self.nodata = src.output_nodata
+        self.feedback = getattr(src, "feedback", None)
+        self.owner = src
+        self.ds = None
+        self.done = False
+        remove_stale_temporaries(path)
+        self._probe(driver, opts, src, n_bands)
+        self.tmp_path = temporary_path(path)
+        UNFINISHED.add(self)
+        try:
+            self.ds = driver.Create(self.tmp_path, src.cols, src.rows, n_bands,
+                                    gdal.GDT_Float32, opts)
+            self.ds.SetGeoTransform(src.geotransform)
+            wkt = src.ds.GetProjection()
+            if wkt:
+                self.ds.SetProjection(wkt)
+            for i in range(n_bands):
+                b = self.ds.GetRasterBand(i + 1)
+                b.SetNoDataValue(self.nodata)
+                if descriptions:
+                    b.SetDescription(descriptions[i])
+        except RuntimeError as exc:
+            self.discard()
+            raise fail(OUTPUT, f"cannot create '{path}' ({exc})",
+                       "Check the path, the free space and the creation options.") from exc
+
+    def _probe(self, driver, opts, src, n_bands):
+        """Write and read back a small raster with the same driver and options first, so that
+        options GDAL accepts at creation but fails on when writing (COMPRESS=JPEG on
+        Float32; a 7-pixel block) are refused before anything is computed."""
+        probe = temporary_path(self.path, "-probe")
+        rows, cols = min(src.rows, 64), min(src.cols, 64)
+        ds = None
+        try:
+            ds = driver.Create(probe, cols, rows, min(n_bands, 2), gdal.GDT_Float32, opts)
+            for i in range(ds.RasterCount):
+                b = ds.GetRasterBand(i + 1)
+                b.SetNoDataValue(self.nodata)
+                b.WriteArray(np.full((rows, cols), 0.5, np.float32))
+            ds.FlushCache()
+            ds = None
+            back = gdal.Open(probe)
+            ok = back is not None and np.allclose(back.GetRasterBand(1).ReadAsArray(), 0.5)
+            back = None
+            if not ok:
+                raise RuntimeError("the values written do not read back")
+        except RuntimeError as exc:
+            if ds is not None:
+                with _gdal_errors_quiet():
+                    ds = None
+            raise fail(CREATION_OPTIONS, f"GDAL's {driver.ShortName} driver cannot write a "
+                       f"Float32 raster with '{'|'.join(opts)}' ({exc})",
+                       "Remove or correct the option (block sizes must be multiples of 16; "
+                       "JPEG holds only 8/12-bit bands: use COMPRESS=DEFLATE or LZW). "
+                       "Nothing was written.") from exc
+        finally:
+            with _gdal_errors_quiet():
+                driver.Delete(probe)
+            for f in (probe, probe + ".aux.xml"):
+                with contextlib.suppress(OSError):
+                    os.remove(f)
 
     def write(self, band, array, r0, c0):
         a = np.asarray(array, dtype=np.float32)
         a = np.where(np.isfinite(a), a, np.float32(self.nodata)).astype(np.float32)
         self.ds.GetRasterBand(band).WriteArray(a, c0, r0)
 
+    def temporary_files(self):
+        return [self.tmp_path, self.tmp_path + ".aux.xml"]
+
     def close(self):
-        if self.ds is not None:
-            self.ds.FlushCache()
-            self.ds = None
+        """Finish the file: renamed onto the destination, unless the run is failing (an
+        exception on its way) or was cancelled, in which case the temporary file goes."""
+        if self.done:
+            return
+        failing = sys.exc_info()[0] is not None
+        cancelled = self.feedback is not None and self.feedback.isCanceled()
+        if failing or cancelled:
+            self.discard()
+        else:
+            self.commit()
+
+    def commit(self):
+        if self.done:
+            return
+        try:
+            ds, self.ds = self.ds, None
+            if ds is not None:
+                ds.FlushCache()
+                ds = None
+            self._rename()
+        except RuntimeError as exc:
+            self.discard()
+            raise fail(OUTPUT, f"GDAL could not finish '{self.path}' ({exc})",
+                       "Check the free space and the creation options.") from exc
+        self.done = True
+        UNFINISHED.remove(self)
+
+    def _rename(self):
+        stale = self.path + ".aux.xml"  # the previous file's statistics
+        with contextlib.suppress(OSError):
+            os.remove(stale)
+        if self.driver.ShortName in ("GTiff", "COG"):
+            os.replace(self.tmp_path, self.path)  # atomic
+        else:
+            if os.path.exists(self.path):
+                with _gdal_errors_quiet():
+                    self.driver.Delete(self.path)
+            self.driver.Rename(self.path, self.tmp_path)
+        if os.path.exists(self.tmp_path + ".aux.xml"):
+            os.replace(self.tmp_path + ".aux.xml", stale)
 
     def discard(self):
-        """Close and delete the file (a cancelled or failed run leaves nothing behind)."""
-        self.close()
-        for path in (self.path, self.path + ".aux.xml"):
+        """Close and delete the temporary file; the destination keeps what it held."""
+        if self.done:
+            return
+        ds, self.ds = self.ds, None
+        if ds is not None:
+            suppress_flush(ds)
+            with _gdal_errors_quiet():
+                ds = None
+        with _gdal_errors_quiet():
+            self.driver.Delete(self.tmp_path)
+        for f in self.temporary_files():
             with contextlib.suppress(OSError):
-                os.remove(path)
+                os.remove(f)
+        self.done = True
+        UNFINISHED.remove(self)
+
+
+def write_text_safely(path, text):
+    """Write a text file under a temporary name beside ``path``, then rename it onto
+    ``path``: the destination holds the previous file or the whole new one."""
+    tmp = temporary_path(path)
+    try:
+        with open(tmp, "w", encoding="utf-8") as f:
+            f.write(text)
+        os.replace(tmp, path)
+    except OSError as exc:
+        with contextlib.suppress(OSError):
+            os.remove(tmp)
+        raise QgsProcessingException(f"Cannot write '{path}' ({exc}). Choose a folder you "
+                                     "can write to.") from exc
+
+
+def suppress_flush(ds):
+    """Tell GDAL not to write a dataset's cached blocks when it is closed (it is about to be
+    deleted): GDALDataset::MarkSuppressOnClose, which GTiff honours by skipping its flush.
+    Cancelling an 8..1024-band HORIZONS output would otherwise compress every band first
+    (0.8 s for 64 bands of 400 x 400). Not in GDAL 3.6's Python API: called through ctypes
+    where the library exports it; without it the flush happens, which is only slower."""
+    global _suppress
+    if _suppress is None:
+        _suppress = False
+        with contextlib.suppress(Exception):
+            import ctypes
+            import ctypes.util
+
+            lib = ctypes.CDLL(_gdal_library())
+            fn = getattr(lib, "GDALDatasetMarkSuppressOnClose", None)
+            if fn is None:
+                fn = getattr(lib, "_ZN11GDALDataset19MarkSuppressOnCloseEv")
+            fn.argtypes = [ctypes.c_void_p]
+            fn.restype = None
+            _suppress = fn
+    if _suppress:
+        with contextlib.suppress(Exception):
+            _suppress(int(ds.this))
+
+
+_suppress = None
+
+
+def _gdal_library():
+    import osgeo._gdal as g
+
+    return g.__file__
 
 
 @contextlib.contextmanager
@@ -508,7 +961,12 @@ class SkyShadeAlgorithm(QgsProcessingAlgorithm):
             configure_threads(context, feedback)
             announce_compile(feedback, kernels)
             src = DemSource(self, parameters, context, feedback)
-            return self.process_dem(src, parameters, context, feedback)
+            try:
+                return self.process_dem(src, parameters, context, feedback)
+            except BaseException:
+                # outputs the failing run had not closed: their temporary files go
+                UNFINISHED.discard_all(owner=src)
+                raise
 
     def process_dem(self, src, parameters, context, feedback):
         raise NotImplementedError

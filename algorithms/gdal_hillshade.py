@@ -11,9 +11,10 @@ change is caught): the Byte output is ``round(1 + 254 cos(gamma))`` where
 nodata.  :data:`DECODE` maps it back to ``max(0, cos gamma)``, i.e.
 ``(B - 1) / 254``, NaN at 0.  The rounding leaves +-1/508 per source.
 
-Heights: the tile is shifted by its lowest height before the float32 copy
-(GDAL's 3x3 kernels read float32; shading only depends on differences), so
-high terrain keeps its centimetres.
+Heights: the tile is shifted by the raster's lowest height (``offset``; the
+tile's own where none is given) before the float32 copy (GDAL's 3x3 kernels
+read float32; shading only depends on differences), so high terrain keeps its
+centimetres and a cell's copy is the same in every tile (tiles exact).
 
 Edges and nodata: where a cell's 3x3 window is incomplete (raster edge, next
 to nodata) GDAL's ``computeEdges`` substitutes the centre height for the
@@ -81,12 +82,16 @@ class TileHillshader:
     geometry : the tile's GridGeometry (``dx_rows`` are the tile's rows)
     """
 
-    def __init__(self, z, geometry, P=None, Q=None, band_tolerance=DEFAULT_BAND_TOLERANCE):
+    def __init__(self, z, geometry, P=None, Q=None, band_tolerance=DEFAULT_BAND_TOLERANCE,
+                 offset=None):
         z = np.asarray(z, dtype=np.float64)
         self.shape = z.shape
         finite = np.isfinite(z)
         self.valid = finite
-        offset = float(np.min(z[finite])) if finite.any() else 0.0
+        # ``offset``: the raster's lowest height, the same for every tile, so that the float32
+        # copy (and so every Byte) of a cell does not depend on the tile it is read in
+        if offset is None:
+            offset = float(np.min(z[finite])) if finite.any() else 0.0
         rows, cols = z.shape
         padded = np.full((rows + 2, cols + 2), np.nan, dtype=np.float32)
         padded[1:-1, 1:-1] = np.where(finite, z - offset, np.nan)

@@ -38,6 +38,80 @@ MAX_SECTORS = 1024
 BYTES_PER_CELL = 120
 
 
+_ALIGN = "Resample it onto the DEM (Raster > Align rasters)."
+
+
+def albedo_raster_problem(alb, dem):
+    """None, or the message for an albedo raster not on the DEM's grid (size, CRS, origin,
+    cell size): a per-cell reflectance applies only cell for cell."""
+    if alb is None or dem is None:
+        return None
+    if not alb.isValid():
+        return (f"{ALBEDO_RASTER}: the albedo raster could not be opened. Choose a readable "
+                "raster.")
+    if alb.crs().isValid() and dem.crs().isValid() and alb.crs() != dem.crs():
+        return (f"{ALBEDO_RASTER}: the albedo raster is in {alb.crs().authid() or 'another CRS'}"
+                f", the DEM in {dem.crs().authid() or 'another CRS'}; the same numbers in "
+                f"another CRS are another place. Reproject it onto the DEM's grid "
+                "(Raster > Align rasters).")
+    if alb.width() != dem.width() or alb.height() != dem.height():
+        return (f"{ALBEDO_RASTER}: the albedo raster is {alb.width()} x {alb.height()} cells, "
+                f"the DEM {dem.width()} x {dem.height()}; they must share one grid. {_ALIGN}")
+    a, d = alb.extent(), dem.extent()
+    if a.toRectF() == d.toRectF():
+        return None
+    cx = dem.rasterUnitsPerPixelX() or 1.0
+    cy = dem.rasterUnitsPerPixelY() or 1.0
+    ax, ay = alb.rasterUnitsPerPixelX(), alb.rasterUnitsPerPixelY()
+    if not (math.isclose(ax, cx, rel_tol=1e-9) and math.isclose(ay, cy, rel_tol=1e-9)):
+        return (f"{ALBEDO_RASTER}: the albedo raster's cells are {ax:g} x {ay:g}, the DEM's "
+                f"{cx:g} x {cy:g} (same number of cells, another extent); they must share one "
+                f"grid. {_ALIGN}")
+    sx = (a.xMinimum() - d.xMinimum()) / cx
+    sy = (a.yMaximum() - d.yMaximum()) / cy
+    return (f"{ALBEDO_RASTER}: the albedo raster has the DEM's {dem.width()} x {dem.height()} "
+            f"cells but is shifted by {sx:g} cell(s) east and {sy:g} cell(s) north "
+            f"(the same numbers in another place); a reflectance applies only cell for cell. "
+            f"{_ALIGN}")
+
+
+class AlbedoRaster:
+    """Band 1 of ALBEDO_RASTER, read on the DEM's windows: clipped to 0..1, NaN (so that V
+    is nodata there) where the band is nodata or not finite. A -9999 block is missing
+    reflectance, never black."""
+
+    def __init__(self, layer):
+        from osgeo import gdal
+
+        source = layer.source().split("|")[0]
+        try:
+            self.ds = gdal.Open(source, gdal.GA_ReadOnly)
+        except RuntimeError as exc:
+            raise common.fail(ALBEDO_RASTER, f"GDAL cannot read '{source}' ({exc})",
+                              "Save it as a GeoTIFF and try again.") from exc
+        self.band = self.ds.GetRasterBand(1)
+        self.nodata = self.band.GetNoDataValue()
+        self.scale = self.band.GetScale() or 1.0
+        self.offset = self.band.GetOffset() or 0.0
+        self.source = source
+
+    def read(self, r0, r1, c0, c1):
+        try:
+            raw = self.band.ReadAsArray(c0, r0, c1 - c0, r1 - r0)
+        except RuntimeError as exc:
+            raise common.fail(ALBEDO_RASTER, f"GDAL cannot read '{self.source}' ({exc}); the "
+                              "file is truncated or damaged",
+                              "Restore it or export it again.") from exc
+        a = raw.astype(np.float64)
+        bad = ~np.isfinite(a)
+        if self.nodata is not None and not math.isnan(self.nodata):
+            bad |= a == self.nodata
+        a = a * self.scale + self.offset
+        a = np.clip(a, 0.0, 1.0)
+        a[bad] = np.nan
+        return a
+
+
 def _horizon_writer(raster, tile):
     """Writes each sector's horizon (degrees) of a tile's core into its band."""
     def write(i, H):
@@ -164,14 +238,11 @@ class HorizonAlgorithm(SkyShadeAlgorithm):
         albedo = self.parameterAsDouble(parameters, ALBEDO, context)
         if not 0 <= albedo <= 1:
             return False, f"{ALBEDO}: {albedo} is outside 0..1. Give a reflectance from 0 to 1."
-        alb = self.parameterAsRasterLayer(parameters, ALBEDO_RASTER, context)
-        dem = self.parameterAsRasterLayer(parameters, INPUT, context)
-        if alb is not None and dem is not None and (
-                alb.width() != dem.width() or alb.height() != dem.height()
-                or not alb.extent().toRectF() == dem.extent().toRectF()):
-            return False, (f"{ALBEDO_RASTER}: the albedo raster is {alb.width()} x {alb.height()} "
-                           f"cells, the DEM {dem.width()} x {dem.height()}; they must share one "
-                           "grid. Resample it onto the DEM (Raster > Align rasters).")
+        problem = albedo_raster_problem(self.parameterAsRasterLayer(parameters, ALBEDO_RASTER,
+                                                                    context),
+                                        self.parameterAsRasterLayer(parameters, INPUT, context))
+        if problem:
+            return False, problem
         for name in (OUTPUT, SKY_VIEW, HORIZONS):
             ok, msg = common.check_output_path(self, parameters, context, name)
             if not ok:
@@ -225,11 +296,7 @@ class HorizonAlgorithm(SkyShadeAlgorithm):
             az = [(i + 0.5) * 360.0 / n_sectors for i in range(n_sectors)]
             hz_out = OutputRaster(hz_path, src, n_sectors, options, context,
                                   [f"horizon at azimuth {a:.2f} deg" for a in az])
-        alb_band = None
-        if alb_layer is not None:
-            from osgeo import gdal
-            alb_ds = gdal.Open(alb_layer.source().split("|")[0])
-            alb_band = alb_ds.GetRasterBand(1)
+        alb_band = AlbedoRaster(alb_layer) if alb_layer is not None else None
 
         total = len(tiles) * n_sectors
         done = [0]
@@ -250,8 +317,7 @@ class HorizonAlgorithm(SkyShadeAlgorithm):
                 V, SVF = sky_radiance(z, tile_g, n_sectors, sector_value, horizon_sink=sink,
                                       progress=progress, sweep=sweep)
                 if alb_band is not None:
-                    rho = np.clip(alb_band.ReadAsArray(t.wc0, t.wr0, t.wc1 - t.wc0,
-                                                       t.wr1 - t.wr0).astype(np.float64), 0, 1)
+                    rho = alb_band.read(t.wr0, t.wr1, t.wc0, t.wc1)
                 else:
                     rho = albedo
                 V = apply_albedo(V[core], rho, interreflection)

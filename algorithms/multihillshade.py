@@ -217,7 +217,7 @@ class MultiHillshadeAlgorithm(SkyShadeAlgorithm):
                 V = multihillshade_tile(z, src.geometry.rows(t.r0, t.r1), samples, shadows,
                                         (t.r0, t.c0),
                                         (src.rows, src.cols), sweep_radius, curvature, point,
-                                        progress, timing)
+                                        progress, timing, height_offset=src.lowest)
                 out.write(1, V[t.core], t.wr0, t.wc0)
                 if feedback.isCanceled():
                     break

@@ -154,7 +154,8 @@ class PointShadeAlgorithm(SkyShadeAlgorithm):
                 z = src.read(t.r0, t.r1, t.c0, t.c1)
                 G, lit = pointshade_tile(z, src.geometry.rows(t.r0, t.r1), az, alt,
                                          darkening if shadows else 0.0, (t.r0, t.c0),
-                                         (src.rows, src.cols), sweep_radius, curvature, timing)
+                                         (src.rows, src.cols), sweep_radius, curvature, timing,
+                                         height_offset=src.lowest)
                 if lit is not None:
                     shaded += int(np.count_nonzero(~lit[t.core] & np.isfinite(z[t.core])))
                 out.write(1, G[t.core], t.wr0, t.wc0)

@@ -166,6 +166,10 @@ class SettingsReportAlgorithm(SkyShadeAlgorithm):
         ok, msg = common.check_dem_parameters(self, parameters, context)
         if not ok:
             return ok, msg
+        # the folder and the DEM itself, before the evaluation's seconds of work
+        ok, msg = common.check_output_path(self, parameters, context, OUTPUT_HTML)
+        if not ok:
+            return ok, msg
         return super().checkParameterValues(parameters, context)
 
     def process_dem(self, src, parameters, context, feedback):
@@ -204,8 +208,8 @@ class SettingsReportAlgorithm(SkyShadeAlgorithm):
         full = src.rows * src.cols
         png = chart_png(trials, target, full, info["cells"])
         out = self.parameterAsFileOutput(parameters, OUTPUT_HTML, context)
-        with open(out, "w", encoding="utf-8") as f:
-            f.write(report_html(src.layer.name(), trials, info, best, target, full, png))
+        common.write_text_safely(
+            out, report_html(src.layer.name(), trials, info, best, target, full, png))
         feedback.pushInfo(f"Recommended: {best.label if best else 'none meets the target'}; "
                           f"automatic radius {info['radius']:.0f} m. Done in {clock}.")
         return {OUTPUT_HTML: out, RECOMMENDED: best.setting if best else None,

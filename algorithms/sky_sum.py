@@ -51,7 +51,7 @@ def _source_done(done, total, timing, progress):
 
 def multihillshade_tile(z, geometry, samples, shadows=True, origin=(0, 0), shape=None,
                         radius=0.0, curvature=False, point_shadow=None, progress=None,
-                        timing=None):
+                        timing=None, height_offset=None):
     """Diffuse sky shade V2 of one tile by the multi-hillshade technique.
 
     z, geometry, origin, shape, radius, curvature: as for :class:`HorizonSweep`
@@ -61,7 +61,8 @@ def multihillshade_tile(z, geometry, samples, shadows=True, origin=(0, 0), shape
     None or ``(azimuth, altitude, weight)`` (radians, radians, 0..1) for
     :func:`core.shadows.apply_point_shadow`.  ``progress(done, total)`` is called
     after each source; returning True raises InterruptedError.  ``timing``: a
-    :class:`Timing` to add this tile's seconds to.
+    :class:`Timing` to add this tile's seconds to.  ``height_offset``: the raster's
+    lowest height, subtracted before GDAL's float32 copy (tiles then equal one tile).
 
     Returns V2 (float64, NaN at nodata): 1 on an open plain for every N.
     """
@@ -69,7 +70,7 @@ def multihillshade_tile(z, geometry, samples, shadows=True, origin=(0, 0), shape
     t = time.perf_counter()
     valid = np.isfinite(z)
     sweep = HorizonSweep(z, geometry, origin, shape, radius, curvature)
-    hs = TileHillshader(z, geometry, sweep.P, sweep.Q)
+    hs = TileHillshader(z, geometry, sweep.P, sweep.Q, offset=height_offset)
     n_rings = samples.n_rings
     rows, cols = z.shape
     # per ring, the sum over azimuths of the lit sources' (B - 1) = 254 max(0, cos gamma):
@@ -125,18 +126,19 @@ def multihillshade_tile(z, geometry, samples, shadows=True, origin=(0, 0), shape
 
 
 def pointshade_tile(z, geometry, azimuth, altitude, darkening, origin=(0, 0), shape=None,
-                    radius=0.0, curvature=False, timing=None):
+                    radius=0.0, curvature=False, timing=None, height_offset=None):
     """GDAL hillshade (decoded cos gamma) of one tile, cast shadows darkened.
 
     ``azimuth``, ``altitude`` in radians; ``darkening`` 0..1 is the fraction by
     which cast-shadowed cells are reduced (:func:`core.shadows.apply_point_shadow`).
+    ``height_offset``: as for :func:`multihillshade_tile`.
     Returns (shade float64 with NaN at nodata, lit mask or None without shadows).
     """
     timing = timing if timing is not None else Timing()
     t = time.perf_counter()
     valid = np.isfinite(z)
     sweep = HorizonSweep(z, geometry, origin, shape, radius, curvature)
-    hs = TileHillshader(z, geometry, sweep.P, sweep.Q)
+    hs = TileHillshader(z, geometry, sweep.P, sweep.Q, offset=height_offset)
     t = timing.add("other", t)
     G = hs.shade(math.degrees(azimuth), math.degrees(altitude))
     timing.sources += 1
