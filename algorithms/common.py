@@ -583,13 +583,18 @@ class DemSource:
 TEMP_MARK = ".skyshade-tmp-"
 
 
-def temporary_path(path, tag=""):
-    """A name beside ``path`` for writing it: hidden, marked with this process's id (so that
-    a later run can tell a killed run's leftover from a live one), same extension."""
+def temporary_prefix(path, token):
+    """The start of every temporary name for ``path``: hidden, marked with this process's id
+    (so that a later run can tell a killed run's leftover from a live one) and a token."""
     directory, base = os.path.split(os.path.abspath(path))
-    stem, ext = os.path.splitext(base)
-    return os.path.join(directory, f".{stem}{TEMP_MARK}{os.getpid()}-{secrets.token_hex(4)}"
-                                   f"{tag}{ext}")
+    return os.path.join(directory, f".{os.path.splitext(base)[0]}{TEMP_MARK}{os.getpid()}-"
+                                   f"{token}")
+
+
+def temporary_path(path, tag="", token=None):
+    """A name beside ``path`` for writing it, with the same extension."""
+    token = token or secrets.token_hex(4)
+    return temporary_prefix(path, token) + tag + os.path.splitext(path)[1]
 
 
 def remove_stale_temporaries(path):
@@ -727,9 +732,14 @@ class OutputRaster:
         self.ds = None
         self.done = False
         remove_stale_temporaries(path)
-        self._probe(driver, opts, src, n_bands)
-        self.tmp_path = temporary_path(path)
-        UNFINISHED.add(self)
+        self.token = secrets.token_hex(4)
+        self.tmp_path = temporary_path(path, token=self.token)
+        UNFINISHED.add(self)  # from here on a SIGTERM deletes this process's files
+        try:
+            self._probe(driver, opts, src, n_bands)
+        except QgsProcessingException:
+            self.discard()
+            raise
         try:
             self.ds = driver.Create(self.tmp_path, src.cols, src.rows, n_bands,
                                     gdal.GDT_Float32, opts)
@@ -751,37 +761,44 @@ class OutputRaster:
         """Write and read back a small raster with the same driver and options first, so that
         options GDAL accepts at creation but fails on when writing (COMPRESS=JPEG on
         Float32; a 7-pixel block) are refused before anything is computed."""
-        probe = temporary_path(self.path, "-probe")
+        probe = temporary_path(self.path, "-probe", self.token)
         rows, cols = min(src.rows, 64), min(src.cols, 64)
-        ds = None
-        try:
+        problem = None
+        # GDAL's exceptions off: a Create that fails half-way would otherwise raise again
+        # from the half-made dataset's destructor ("Exception ignored in delete_Dataset")
+        with _gdal_errors_quiet():
+            gdal.ErrorReset()
             ds = driver.Create(probe, cols, rows, min(n_bands, 2), gdal.GDT_Float32, opts)
-            for i in range(ds.RasterCount):
-                b = ds.GetRasterBand(i + 1)
-                b.SetNoDataValue(self.nodata)
-                b.WriteArray(np.full((rows, cols), 0.5, np.float32))
-            ds.FlushCache()
+            if ds is None or gdal.GetLastErrorType() >= gdal.CE_Failure:
+                problem = gdal.GetLastErrorMsg() or "the driver refused to create it"
+            else:
+                for i in range(ds.RasterCount):
+                    ds.GetRasterBand(i + 1).SetNoDataValue(self.nodata)
+                    ds.GetRasterBand(i + 1).WriteArray(np.full((rows, cols), 0.5, np.float32))
+                ds.FlushCache()
+                if gdal.GetLastErrorType() >= gdal.CE_Failure:
+                    problem = gdal.GetLastErrorMsg()
             ds = None
-            back = gdal.Open(probe)
-            ok = back is not None and np.allclose(back.GetRasterBand(1).ReadAsArray(), 0.5)
-            back = None
-            if not ok:
-                raise RuntimeError("the values written do not read back")
-        except RuntimeError as exc:
-            if ds is not None:
-                with _gdal_errors_quiet():
-                    ds = None
+            if problem is None:
+                if gdal.GetLastErrorType() >= gdal.CE_Failure:
+                    problem = gdal.GetLastErrorMsg()
+                else:
+                    back = gdal.Open(probe)
+                    a = None if back is None else back.GetRasterBand(1).ReadAsArray()
+                    back = None
+                    if a is None or not np.allclose(a, 0.5):
+                        problem = "the values written do not read back"
+            with contextlib.suppress(Exception):
+                driver.Delete(probe)
+        for f in (probe, probe + ".aux.xml"):
+            with contextlib.suppress(OSError):
+                os.remove(f)
+        if problem is not None:
             raise fail(CREATION_OPTIONS, f"GDAL's {driver.ShortName} driver cannot write a "
-                       f"Float32 raster with '{'|'.join(opts)}' ({exc})",
+                       f"Float32 raster with '{'|'.join(opts)}' ({problem})",
                        "Remove or correct the option (block sizes must be multiples of 16; "
                        "JPEG holds only 8/12-bit bands: use COMPRESS=DEFLATE or LZW). "
-                       "Nothing was written.") from exc
-        finally:
-            with _gdal_errors_quiet():
-                driver.Delete(probe)
-            for f in (probe, probe + ".aux.xml"):
-                with contextlib.suppress(OSError):
-                    os.remove(f)
+                       "Nothing was written.")
 
     def write(self, band, array, r0, c0):
         a = np.asarray(array, dtype=np.float32)
@@ -789,7 +806,14 @@ class OutputRaster:
         self.ds.GetRasterBand(band).WriteArray(a, c0, r0)
 
     def temporary_files(self):
-        return [self.tmp_path, self.tmp_path + ".aux.xml"]
+        """This process's temporary files for the destination (the probe's included)."""
+        prefix = temporary_prefix(self.path, self.token)
+        directory, start = os.path.split(prefix)
+        try:
+            return [os.path.join(directory, n) for n in os.listdir(directory)
+                    if n.startswith(start)]
+        except OSError:
+            return [self.tmp_path]
 
     def close(self):
         """Finish the file: renamed onto the destination, unless the run is failing (an
@@ -842,8 +866,9 @@ class OutputRaster:
             suppress_flush(ds)
             with _gdal_errors_quiet():
                 ds = None
-        with _gdal_errors_quiet():
-            self.driver.Delete(self.tmp_path)
+        if os.path.exists(self.tmp_path):
+            with _gdal_errors_quiet():
+                self.driver.Delete(self.tmp_path)
         for f in self.temporary_files():
             with contextlib.suppress(OSError):
                 os.remove(f)
@@ -963,9 +988,15 @@ class SkyShadeAlgorithm(QgsProcessingAlgorithm):
             src = DemSource(self, parameters, context, feedback)
             try:
                 return self.process_dem(src, parameters, context, feedback)
-            except BaseException:
+            except BaseException as exc:
                 # outputs the failing run had not closed: their temporary files go
                 UNFINISHED.discard_all(owner=src)
+                folder = _numba.damaged_cache(exc) if isinstance(exc, Exception) else None
+                if folder is not None:
+                    raise QgsProcessingException(
+                        f"Numba's cache of the compiled SkyShade kernels is damaged ({exc!r}). "
+                        f"Delete the folder '{folder}' (or the files in it) and run again: the "
+                        "kernels are then compiled afresh (about a minute, once).") from exc
                 raise
 
     def process_dem(self, src, parameters, context, feedback):

@@ -48,3 +48,24 @@ def is_compiled(func):
         return bool(func.signatures)
     except AttributeError:
         return True
+
+
+def damaged_cache(exc):
+    """The folder of Numba's on-disk cache when ``exc`` was raised while loading a cached
+    kernel (a truncated or corrupted .nbi/.nbc file: an unpickling error), else None."""
+    import os
+
+    tb = exc.__traceback__
+    found = None
+    while tb is not None:
+        frame = tb.tb_frame
+        if frame.f_code.co_filename.replace("\\", "/").endswith("numba/core/caching.py"):
+            owner = frame.f_locals.get("self")
+            found = getattr(owner, "_cache_path", None) or found or ""
+        tb = tb.tb_next
+    if found is None:
+        return None
+    if not found:
+        import numba
+        found = numba.config.CACHE_DIR or os.path.join(os.path.dirname(__file__), "__pycache__")
+    return found
