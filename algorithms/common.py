@@ -86,8 +86,10 @@ def add_output_parameters(alg, description):
                  "Default for GeoTIFF: COMPRESS=DEFLATE|PREDICTOR=3|TILED=YES.")
     alg.addParameter(compat.set_advanced(opts))
     out = QgsProcessingParameterRasterDestination(OUTPUT, description)
-    out.setHelp("Float32 raster on the input's grid; nodata where the input is nodata. Loads "
-                "with a grayscale stretch (a .qml beside a GeoTIFF keeps it).")
+    out.setHelp("Float32 raster on the input's grid; nodata (-9999) where the input is nodata. "
+                "Written under a temporary name and renamed when the run succeeds, so a failed "
+                "run leaves the previous file. Loads with a grayscale stretch (a .qml beside a "
+                "GeoTIFF keeps it).")
     alg.addParameter(out)
 
 
@@ -97,7 +99,8 @@ def add_tile_parameter(alg):
         DEFAULT_TILE, minValue=0)
     p.setHelp("Rows and columns of a tile, default 1024; each tile is read with a halo as wide "
               "as the search radius, so tiles reproduce an untiled run. Smaller tiles use less "
-              "memory; 0 processes the raster in one piece.")
+              "memory (sizes below twice the halo, or 16, are raised to that, said in the "
+              "log); 0 processes the raster in one piece.")
     alg.addParameter(compat.set_advanced(p))
 
 
