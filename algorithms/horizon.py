@@ -192,8 +192,9 @@ class HorizonAlgorithm(SkyShadeAlgorithm):
         p = QgsProcessingParameterRasterLayer(
             ALBEDO_RASTER, "Albedo raster (0..1, same grid; overrides the constant)",
             optional=True)
-        p.setHelp("Optional reflectance per cell, 0..1 (values outside are clipped), on exactly "
-                  "the DEM's grid (Raster > Align rasters). Overrides the constant albedo.")
+        p.setHelp("Optional reflectance per cell, 0..1 (values outside are clipped; nodata and "
+                  "NaN cells give nodata), on exactly the DEM's grid and CRS (Raster > Align "
+                  "rasters). Overrides the constant albedo.")
         self.addParameter(p)
         p = QgsProcessingParameterBoolean(
             INTERREFLECTION, "Interreflection (Stewart and Langer)", defaultValue=False)
