@@ -1,12 +1,12 @@
 """Independent reference implementations for the SkyShade tests.
 
 Nothing here imports ``skyshade.core``: the point is to check the core against
-code written separately from the same specification (docs/model.md).
+code written separately from the same specification (help/method.html).
 
 * :func:`horn_gradient` -- Horn's 3x3 p = dz/deast, q = dz/dnorth, unknown
-  neighbours (NaN or beyond the raster) take the centre height (model.md 1).
-* :func:`radiance_from_horizons` / :func:`svf_from_horizons` -- model.md
-  section 2 (horizon technique) from per-azimuth horizon tangents.
+  neighbours (NaN or beyond the raster) take the centre height (method.html §1).
+* :func:`radiance_from_horizons` / :func:`svf_from_horizons` -- method.html
+  §2 (horizon technique) from per-azimuth horizon tangents.
 * :func:`dense_horizons` -- the accuracy reference: for chosen cells and
   many azimuths (default 720 sector centres), the horizon of the *bilinear*
   surface through the cell centres along a straight ray out to the raster
@@ -16,7 +16,7 @@ code written separately from the same specification (docs/model.md).
   analytically (end points and stationary points) -- the limit of a march
   with steps -> 0.  ``grid_lines_only=True``: the exact maximum over the
   points where the ray crosses grid lines, straight between them (the
-  surface model.md section 4 adopts; what test_reference_accuracy asserts
+  surface method.html §3 adopts; what test_reference_accuracy asserts
   against).  ``step_cells=0.25`` gives a plain fine-step march instead (it
   misses vertical-wall corners by up to a quarter cell, 5e-3 in V on a
   canyon).  Exact pruning: a ray stops once even the raster's highest
@@ -36,7 +36,7 @@ import math
 import numpy as np
 from numba import njit, prange
 
-EARTH_RADIUS = 6371008.8  # metres, IUGG mean (same constant as model.md's geometry)
+EARTH_RADIUS = 6371008.8  # metres, IUGG mean (same constant as method.html §1)
 HALF_PI = 0.5 * math.pi
 
 
@@ -84,7 +84,7 @@ def horn_gradient(z, dx_rows, dy):
 
 
 def radiance_from_horizons(tan_h, p, q, phis):
-    """V per model.md section 2 from horizon tangents ``tan_h[..., n_az]``.
+    """V per method.html §2 from horizon tangents ``tan_h[..., n_az]``.
 
     ``p``, ``q`` broadcast against ``tan_h[..., 0]``; the azimuths ``phis``
     are taken as equal-weight quadrature nodes (mean over the last axis).
@@ -354,7 +354,7 @@ def dense_horizons(z, geometry, rows, cols, n_az=720, step_cells=None, radius=0.
     step (in cells of the smaller side), bilinear heights at the samples.
     ``grid_lines_only``: the exact maximum over the points where the ray crosses
     grid lines (where the bilinear surface is linear), straight between them --
-    the surface model of model.md section 4, along the true ray from the cell.
+    the surface model of method.html §3, along the true ray from the cell.
     """
     z = np.ascontiguousarray(z, dtype=np.float64)
     dx_rows = as_dx_rows(geometry, z.shape[0])
@@ -446,7 +446,7 @@ def saga_horizons(z, geometry, rows, cols, n_az=32, radius=0.0, phis=None):
 
 
 def reference_radiance(z, geometry, rows, cols, horizons, phis):
-    """V and SVF at the chosen cells from given horizons (model.md 2, Horn normals)."""
+    """V and SVF at the chosen cells from given horizons (method.html §2, Horn normals)."""
     p, q = horn_gradient(z, as_dx_rows(geometry, np.shape(z)[0]), geometry.dy)
     rows = np.asarray(rows)
     cols = np.asarray(cols)

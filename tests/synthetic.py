@@ -1,4 +1,4 @@
-"""Synthetic rasters with closed-form answers (docs/model.md section 6).
+"""Synthetic rasters with closed-form answers (help/method.html §9).
 
 Every builder returns a :class:`Case`.  It unpacks as ``z, geometry, points``
 with ``points`` a list of ``(row, col, expected_V)`` on cell centres, 2 or
@@ -24,7 +24,7 @@ must give the same answer at every one of them.
 Conventions: row 0 north, x east = col * dx, y north = -row * dy, heights in
 metres (float64), azimuth clockwise from north.  The raster's surface is the
 bilinear one through the cell centres, so a vertical jump is a one-cell ramp;
-each closed form is written for the raster's geometry (model.md 6): a trench
+each closed form is written for the raster's geometry (method.html §9): a trench
 of n floor cells between walls has the effective width (n + 1) * c (the
 wall's top corner is the first wall cell's centre).
 
@@ -160,7 +160,7 @@ def svf_profile(theta_plus, theta_minus):
 
 
 def v_from_horizon(theta, phi, p, q):
-    """model.md section 2 averaged over the azimuths ``phi`` (equal weights) for the
+    """method.html §2 averaged over the azimuths ``phi`` (equal weights) for the
     terrain horizons ``theta`` (radians) and the normal (p, q)."""
     theta = np.asarray(theta, dtype=np.float64)
     g = p * np.sin(phi) + q * np.cos(phi)
@@ -183,7 +183,7 @@ def sector_azimuths(n):
 
 
 def sampled_v(case, row, col, p, q, n_sectors=DEFAULT_SECTORS):
-    """The closed form sampled at the core's sector centres: model.md 2 with the
+    """The closed form sampled at the core's sector centres: method.html §2 with the
     analytic horizons at the same Ns azimuths (no azimuth-quadrature error)."""
     phi = sector_azimuths(n_sectors)
     return v_from_horizon(case.horizon(row, col, phi), phi, p, q)
@@ -406,7 +406,7 @@ def _linear_points(f, margin=2):
 
 def extruded_profile(profile, cell=1.0, orientation="ns", margin=2, min_ray_angle=CENTRE_RAY_ANGLE):
     """A 2-D profile (heights at successive cell centres across the axis, linear
-    between them) extruded along the axis (model.md 6.6).  Test points: every
+    between them) extruded along the axis (method.html §9.6).  Test points: every
     profile index where the profile is linear over +-margin cells; expected
     values from the 2-D formula with the exact horizons of the piecewise-linear
     profile (the maximum slope to its vertices).  On the diagonals the raster's
@@ -420,12 +420,12 @@ def extruded_profile(profile, cell=1.0, orientation="ns", margin=2, min_ray_angl
 
 def canyon(H=10.0, n_floor=9, cell=1.0, orientation="ns", plateau=6, offsets=None,
            min_ray_angle=CENTRE_RAY_ANGLE, margin=2):
-    """Infinite symmetric canyon (model.md 6.2): ``n_floor`` floor cells (odd) at 0
+    """Infinite symmetric canyon (method.html §9.2): ``n_floor`` floor cells (odd) at 0
     between vertical walls of height H (one-cell ramps on the raster),
     ``plateau`` wall-top cells each side.  Effective width W = (n_floor + 1) *
     spacing (spacing = cell, or cell/sqrt(2) across a diagonal).  Test points on
     the floor ``margin`` or more cells from the last floor cell (default 2, the
-    model.md rule), expected V from Oke's form, plus on the wall tops (V = 1)
+    method.html §9 rule), expected V from Oke's form, plus on the wall tops (V = 1)
     2+ cells from the top edge and from the raster edge."""
     assert n_floor % 2 == 1
     m = n_floor // 2
@@ -439,7 +439,7 @@ def canyon(H=10.0, n_floor=9, cell=1.0, orientation="ns", plateau=6, offsets=Non
         list(range(prof.size - plateau + 2, prof.size - 2))
     case = _profile_case(prof, orientation, cell, idx, min_ray_angle,
                          info=dict(kind="canyon", H=H, W=W, n_floor=n_floor))
-    # the model.md closed forms (Oke), which must agree with the generic 2-D formula
+    # the closed forms of method.html §9 (Oke), which must agree with the generic 2-D formula
     pts, svf = [], []
     for (r, c, v2d), (_, _, s2d), i in zip(case.points, case.svf, case.info["index_of_point"]):
         if plateau <= i < plateau + n_floor:
@@ -516,7 +516,7 @@ def smooth_canyon(H=12.0, floor_half=4.0, wall=16.0, plateau=6, cell=1.0, orient
 # pit and bowl
 # ---------------------------------------------------------------------------
 def cylindrical_pit(R_cells=60.5, D=15.0, cell=1.0, margin=8, r_max_frac=0.5):
-    """Cylindrical pit (model.md 6.3): cells whose centre lies within R_cells of
+    """Cylindrical pit (method.html §9.3): cells whose centre lies within R_cells of
     the axis (a cell centre) are at -D, the rest at 0.  The wall is a one-cell
     ramp from the last floor cell to the first rim cell; as for the canyon
     (membership threshold halfway, rim corner one cell beyond the floor) the
@@ -566,7 +566,7 @@ def cylindrical_pit(R_cells=60.5, D=15.0, cell=1.0, margin=8, r_max_frac=0.5):
 
 
 def spherical_bowl(a_cells=100.0, D=25.0, cell=1.0, margin=8):
-    """Spherical-cap bowl (model.md 6.4), rim radius a = a_cells * cell, depth D,
+    """Spherical-cap bowl (method.html §9.4), rim radius a = a_cells * cell, depth D,
     set in a plain at 0; heights at cell centres exact.  Every bowl point,
     tilted or not, has V = a^2/(a^2 + D^2).  Points at several radii up to
     a - 3 cells (the axis, along rows, columns and diagonals).  The rim is a

@@ -1,8 +1,8 @@
-"""The horizon core against the closed forms of docs/model.md section 6, plus
+"""The horizon core against the closed forms of help/method.html §9, plus
 symmetry (rotation, mirroring) and search-radius properties.
 
 Default settings throughout (DEFAULT_SECTORS = 48 sectors, centre rays) unless a test says
-otherwise.  Tolerances: planes 1e-6, other closed forms 2e-3 (model.md: the
+otherwise.  Tolerances: planes 1e-6, other closed forms 2e-3 (method.html §9: the
 remaining error of a closed form written for the raster's geometry is about
 1e-4).  A case that fails against the present core is kept, marked
 ``xfail(strict=True)`` with the error measured when it was written (see
@@ -209,7 +209,7 @@ def test_closed_form(name):
 
 @pytest.mark.parametrize("name", _params(CASES, "V-sampled"))
 def test_closed_form_sampled(name):
-    """V against the closed form sampled at the 32 sector centres (model.md 2 with
+    """V against the closed form sampled at the 32 sector centres (method.html §2 with
     the analytic horizons at the core's azimuths and Horn's normals): the error of
     the horizons alone, without the 32-point azimuth quadrature's."""
     case = built(name)
@@ -234,7 +234,7 @@ def test_closed_form_svf(name):
 
 
 def test_canyon_sector_mean_mode():
-    """Mean of 4 sub-rays per sector (unbiased by model.md); the canyon is made long
+    """Mean of 4 sub-rays per sector (unbiased, method.html §2); the canyon is made long
     enough for the sub-rays nearest the axis."""
     case = S.canyon(min_ray_angle=S.SUBRAY_ANGLE)
     z, g, pts = case
@@ -244,7 +244,7 @@ def test_canyon_sector_mean_mode():
 
 
 def test_canyon_sector_max_mode_is_dark():
-    """The maximum of the sub-rays is biased dark (model.md 2: -0.048 at Ns = 32 for a
+    """The maximum of the sub-rays is biased dark (method.html §2: -0.048 at Ns = 32 for a
     sector's true maximum on H/W = 1; 4 sub-rays catch less of it)."""
     case = S.canyon(min_ray_angle=S.SUBRAY_ANGLE)
     z, g, pts = case
@@ -260,7 +260,7 @@ def test_canyon_sector_max_mode_is_dark():
 # ---------------------------------------------------------------------------
 @pytest.mark.parametrize("name", list(CASES))
 def test_closed_forms_match_quadrature(name):
-    """Each closed form equals fine quadrature of model.md section 2 over its analytic
+    """Each closed form equals fine quadrature of method.html §2 over its analytic
     horizon (20000 azimuths), with the analytic normal of the facet at the point."""
     case = built(name)
     z, g, pts = case

@@ -21,14 +21,14 @@ multi-hillshade, error against SAMPLES (shadows on)
     plane 30 deg  0.010    6.7e-3   2.5e-3   8.6e-4    (~0.3 / N^0.8 ... 0.45 / N)
     canyon H/W=1  0.066    0.067    8.8e-3   5.3e-3    (not monotone: shadow edges)
     pit D/R=1/4   0.058    0.090    0.029    0.010
-  Not monotone in N near shadow edges (model.md 3): a ring's shadow edge crossing a test
+  Not monotone in N near shadow edges (method.html §7): a ring's shadow edge crossing a test
   point moves the sum by a whole source weight.
 
 the edge band
     Terrain beyond the raster edge is unknown and taken as open sky.  With a search radius
     r, a cell farther than r from every edge is exactly what it would be in a larger raster
     (same r); within r it may be too bright.  With the automatic radius R (tolerance 0.002,
-    model.md 5) the band where a crop differs from the whole raster by more than 0.002 is
+    method.html §5) the band where a crop differs from the whole raster by more than 0.002 is
     measured narrower than R: see test_edge_band_*.
 """
 
@@ -162,7 +162,7 @@ def test_edge_band_with_an_explicit_radius_is_exactly_the_radius(relief):
 
 @pytest.mark.parametrize("relief, seed", [(100.0, 11), (400.0, 12)])
 def test_edge_band_with_the_automatic_radius(relief, seed):
-    """The automatic radius follows the steepest facet (model.md 5: a slope facing a raised
+    """The automatic radius follows the steepest facet (method.html §5: a slope facing a raised
     horizon is the sensitive case), so on steep terrain it exceeds a small raster: here
     25 km / 124 km on a 2 km fractal, and a crop differs from the whole raster by more
     than 0.002 as far as 50 cells (its centre) from its edge.  The band is the radius or

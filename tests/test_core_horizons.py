@@ -133,7 +133,7 @@ def test_rotation_commutes():
 
 
 def test_sector_value_modes_bias():
-    """The paper's maximum is biased dark; centre and mean agree (model.md 2)."""
+    """The paper's maximum is biased dark; centre and mean agree (method.html §2)."""
     n = 201
     z = np.full((n, n), 10.0)
     z[:, 95:106] = 0.0  # N-S canyon, 11 floor cells, H = 10, W_eff = 12
@@ -164,7 +164,7 @@ def test_earth_curvature_lowers_a_far_peak():
 
 def test_geographic_cell_sizes():
     g = GridGeometry.geographic(2, 60.5, 1 / 120, 1 / 120)
-    # 2:1 at 60 degrees (model.md 1)
+    # 2:1 at 60 degrees (method.html §1)
     assert abs(g.dy / g.dx_rows[0] - 1 / math.cos(math.radians(60.5 - 1 / 240))) < 1e-9
     assert abs(g.dy - EARTH_RADIUS * math.radians(1 / 120)) < 1e-6
 

@@ -334,7 +334,7 @@ def test_lidar_noise_darkens(tmp_path, sigma, lo, hi):
 
 def test_vertical_wall_closed_form(tmp_path):
     """A 100 m wall on 1 m cells (a one-cell ramp of 89.4 deg).  The horizon technique at
-    32 sectors: 8.8e-3 below the 2-D closed form (model.md 6.6) at the foot of the wall,
+    32 sectors: 8.8e-3 below the 2-D closed form (method.html §9.6) at the foot of the wall,
     1e-4 thirty cells away: that is the 32-point azimuth quadrature of a horizon that rises
     to 89 deg over a narrow range of azimuths (the exact horizons at the same 32 azimuths
     give the same, tests/reference.py; it falls as Ns^-2, test_convergence.py).
@@ -364,7 +364,7 @@ def test_vertical_wall_closed_form(tmp_path):
 
 
 def test_one_cell_mast_breaks_into_spokes():
-    """model.md 5: a one-cell mast is seen from every cell only near it; farther out the
+    """method.html §5: a one-cell mast is seen from every cell only near it; farther out the
     Ns sector rays pass beside it and it shows as Ns spokes ("stars").  Measured: seen
     from every cell out to FULL[Ns] cells, of the order of 0.5 / tan(pi / Ns) (2.5, 5.1
     and 10.2 cells at 16, 32, 64 sectors); at 4 x that distance only a fraction of the
@@ -394,7 +394,7 @@ def test_urban_canyon_deeper_than_the_zenith_cap(tmp_path):
     which all but 6e-4 is the 32-azimuth quadrature (exact horizons at the same azimuths:
     4.5e-3 to 6.9e-3).  Multi-hillshade cannot shadow its zenith source, so at 121
     sources (cap above 75 deg) the floor comes out 0.037 to 0.052 too bright, within the
-    bound 2 (1 - cos 15 deg) = 0.068 (model.md 3)."""
+    bound 2 (1 - cos 15 deg) = 0.068 (method.html §7)."""
     case = S.canyon(H=40.0, n_floor=9, cell=1.0)
     path = tif(tmp_path / "canyon.tif", case.z, dx=1.0)
     rows, cols, exp = (np.array(v) for v in zip(*case.points))

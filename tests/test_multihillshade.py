@@ -1,4 +1,4 @@
-"""skyshade:multihillshade, the paper's GIS-based technique (section 3.1, model.md 3).
+"""skyshade:multihillshade, the paper's GIS-based technique (section 3.1, method.html §7).
 
 Figures measured here (QGIS 3.22, GDAL 3.6.2), asserted with margin below:
 * open plain: 1 within GDAL's Byte quantisation for every Table 1 count;

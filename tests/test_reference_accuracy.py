@@ -4,14 +4,14 @@ For a few hundred cells (fixed seed, a margin from the edges), V from
 ``sky_radiance`` at default settings (48 sectors, centre rays, whole raster)
 is compared with the reference of tests/reference.py, computed for each
 sampled cell along 720 azimuths out to the edge of the same raster, with
-model.md section 2 and the same Horn normals.  Targets: mean |dV| <= 0.002
+method.html §2 and the same Horn normals.  Targets: mean |dV| <= 0.002
 and 99th percentile <= 0.01.  Beside it, the same statistics for a
 SAGA-style march (nearest cell, one-cell steps, the same sectors), which the core
 must beat.  ``pytest -s`` prints the table.
 
 The reference's surface.  The targets are asserted against "ref720": the
 exact horizon, along the true ray from the cell's own centre, of the surface
-model.md section 4 adopts -- heights where the ray crosses grid lines (where
+method.html §3 adopts -- heights where the ray crosses grid lines (where
 the bilinear surface is linear), straight between them.  The table also
 gives "bilinear sup": the supremum over the full bilinear surface (the limit
 of a fine-step bilinear march), which adds the sub-cell twist of each grid

@@ -1,4 +1,4 @@
-"""The sky sample layout of model.md section 3 (paper section 3.1, equation 2, Table 1). No QGIS."""
+"""The sky sample layout of method.html §7 (paper section 3.1, equation 2, Table 1). No QGIS."""
 import math
 
 import numpy as np
@@ -101,7 +101,7 @@ def _v2_open_plane(samples, delta, aspect):
 
 
 def test_open_plane_converges_as_one_over_n():
-    """V2 -> (1 + cos delta)/2 with error ~ 1/N (model.md 3): N * error stays 0.2 .. 0.6.
+    """V2 -> (1 + cos delta)/2 with error ~ 1/N (method.html §7): N * error stays 0.2 .. 0.6.
 
     Measured (max over 68 aspects):
         N     10deg    30deg    45deg    60deg
