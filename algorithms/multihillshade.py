@@ -7,6 +7,7 @@ from qgis.core import (
     QgsProcessingParameterNumber,
 )
 
+from ..core.multihillshade import Timing, multihillshade_tile
 from ..core.shadows import PAPER_SHADOW_WEIGHT, shadow_radius
 from ..core.sky_weights import DEFAULT_SAMPLES, MAX_M, TABLE1_COUNTS, samples_to_m, sky_samples
 from . import common, compat
@@ -14,7 +15,6 @@ from .common import (
     CREATION_OPTIONS, OUTPUT, RADIUS, TILE_SIZE, OutputRaster, SkyShadeAlgorithm,
     Stopwatch, fail,
 )
-from .sky_sum import Timing, multihillshade_tile
 from .styling import finish_output
 
 SAMPLES = "SAMPLES"

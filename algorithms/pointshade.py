@@ -4,13 +4,13 @@ import math
 import numpy as np
 from qgis.core import QgsProcessingException, QgsProcessingParameterNumber
 
+from ..core.multihillshade import Timing, pointshade_tile
 from ..core.shadows import PAPER_SHADOW_WEIGHT, shadow_radius
 from . import common, compat
 from .common import (
     CREATION_OPTIONS, OUTPUT, RADIUS, TILE_SIZE, OutputRaster, SkyShadeAlgorithm,
     Stopwatch, fail,
 )
-from .sky_sum import Timing, pointshade_tile
 from .styling import finish_output
 
 AZIMUTH = "AZIMUTH"

@@ -14,12 +14,12 @@ from qgis.core import (
 )
 
 from ..core.geometry import DEFAULT_TOLERANCE
+from ..core.settings_eval import (
+    HORIZON_SECTORS, P99_FACTOR, REFERENCE_SECTORS, evaluate, pareto, recommend,
+)
 from ..core.sky_weights import TABLE1_COUNTS
 from . import common, compat
 from .common import INPUT, SkyShadeAlgorithm, Stopwatch
-from .settings_eval import (
-    HORIZON_SECTORS, P99_FACTOR, REFERENCE_SECTORS, evaluate, pareto, recommend,
-)
 
 EXTENT = "EXTENT"
 ERROR_TARGET = "ERROR_TARGET"

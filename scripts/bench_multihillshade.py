@@ -20,7 +20,7 @@ HERE = os.path.dirname(os.path.abspath(__file__))
 ROOT = os.path.dirname(HERE)
 sys.path.insert(0, os.path.join(ROOT, "tests"))
 import _pkg  # noqa: E402,F401  (the checkout as package 'skyshade')
-from skyshade.algorithms.sky_sum import Timing, multihillshade_tile  # noqa: E402
+from skyshade.core.multihillshade import Timing, multihillshade_tile  # noqa: E402
 from skyshade.core.geometry import GridGeometry  # noqa: E402
 from skyshade.core.horizons import sky_radiance  # noqa: E402
 from skyshade.core.sky_weights import sky_samples_for_count  # noqa: E402

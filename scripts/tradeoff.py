@@ -6,7 +6,7 @@ One run (:func:`run_tradeoff`) times and scores, on the same two rasters:
   the Numba kernels are compiled) over SECTORS 4..256, the three SECTOR_VALUE choices and a few
   fixed RADIUS values, with the plugin's default planning (automatic radius, earth curvature
   when the plugin would model it);
-* ``skyshade:multihillshade`` through its tile loop (:func:`algorithms.sky_sum.multihillshade_tile`)
+* ``skyshade:multihillshade`` through its tile loop (:func:`core.multihillshade.multihillshade_tile`)
   over SAMPLES 25..529, with and without cast shadows;
 * the peers: RVT's sky-view factor (PyPI ``rvt-py``, in-process), SAGA's *Sky View Factor*
   (``saga_cmd ta_lighting 3``), GRASS ``r.horizon`` (inside a GRASS session, sky-view factor
@@ -48,7 +48,7 @@ import _pkg  # noqa: E402,F401  (the checkout as package 'skyshade')
 import bench  # noqa: E402
 import reference as ref  # noqa: E402
 
-from skyshade.algorithms.sky_sum import multihillshade_tile  # noqa: E402
+from skyshade.core.multihillshade import multihillshade_tile  # noqa: E402
 from skyshade.core.geometry import (  # noqa: E402
     DEFAULT_TOLERANCE, GridGeometry, automatic_radius, curvature_matters)
 from skyshade.core.horizons import (  # noqa: E402

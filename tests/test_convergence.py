@@ -36,7 +36,7 @@ import numpy as np
 import pytest
 
 import synthetic as S
-from skyshade.algorithms.sky_sum import multihillshade_tile
+from skyshade.core.multihillshade import multihillshade_tile
 from skyshade.core.geometry import automatic_radius
 from skyshade.core.horizons import scene_statistics, sky_radiance
 from skyshade.core.sky_weights import sky_samples_for_count

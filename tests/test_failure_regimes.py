@@ -36,7 +36,7 @@ from qgis.core import QgsProcessingException, QgsProcessingFeedback
 import reference as ref
 import synthetic as S
 from mh_helpers import read
-from skyshade.algorithms.gdal_hillshade import QUANTUM
+from skyshade.core.gdal_hillshade import QUANTUM
 from skyshade.core.geometry import GridGeometry
 from skyshade.core.horizons import sky_radiance
 from skyshade.core.sky_weights import sky_samples_for_count

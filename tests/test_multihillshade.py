@@ -22,7 +22,7 @@ from qgis.core import QgsProcessingException, QgsProcessingFeedback
 from mh_helpers import (
     BIG_TUJUNGA, COLORADO, DELFT, complete_windows, crop, gdal_hillshade_file, read, rms, run,
     write_tif)
-from skyshade.algorithms.gdal_hillshade import (
+from skyshade.core.gdal_hillshade import (
     DECODE, QUANTUM, TileHillshader, encode_expected, measure_encoding)
 from skyshade.core.geometry import GridGeometry
 from skyshade.core.horizons import HorizonSweep

@@ -7,7 +7,7 @@ from qgis.core import QgsProcessingException
 
 from mh_helpers import (
     BIG_TUJUNGA, complete_windows, crop, gdal_hillshade_file, read, run, write_tif)
-from skyshade.algorithms.gdal_hillshade import DECODE, QUANTUM, encode_expected
+from skyshade.core.gdal_hillshade import DECODE, QUANTUM, encode_expected
 from skyshade.core.geometry import GridGeometry
 from skyshade.core.horizons import HorizonSweep, scene_statistics
 from skyshade.core.shadows import (

@@ -18,8 +18,8 @@ import pytest
 from hypothesis import HealthCheck, given, settings
 from hypothesis import strategies as st
 
-from skyshade.algorithms.gdal_hillshade import QUANTUM
-from skyshade.algorithms.sky_sum import multihillshade_tile, pointshade_tile
+from skyshade.core.gdal_hillshade import QUANTUM
+from skyshade.core.multihillshade import multihillshade_tile, pointshade_tile
 from skyshade.core.geometry import GridGeometry
 from skyshade.core.horizons import SECTOR_CENTRE, SECTOR_MAX, SECTOR_MEAN, sky_radiance
 from skyshade.core.sky_weights import sky_samples_for_count
@@ -93,7 +93,7 @@ def test_horizon_within_0_1(dem, sectors, mode):
 @given(dems(max_side=10), st.sampled_from([9, 25]), st.booleans())
 def test_multihillshade_within_0_1(dem, samples, shadows):
     """Clipped to 1: GDAL's Byte rounding alone lifted open flats to 1 + 0.0039 at 25
-    sources (reported; sky_sum now clips, which only removes error: V never exceeds 1)."""
+    sources (reported; core.multihillshade now clips, which only removes error: V never exceeds 1)."""
     z, g = dem
     V = multihillshade_tile(z, g, sky_samples_for_count(samples), shadows)
     _sane(V, z)

@@ -7,7 +7,7 @@ from osgeo import gdal
 
 from conftest import BIG_TUJUNGA, run_qgis_process
 from reference import dense_radiance
-from skyshade.algorithms.settings_eval import Trial, pareto, recommend, representative_window
+from skyshade.core.settings_eval import Trial, pareto, recommend, representative_window
 from skyshade.core.geometry import GridGeometry
 from skyshade.core.horizons import sky_radiance
 
@@ -54,7 +54,7 @@ def test_report_from_qgis_process_meets_its_target(plugin_dir_env, tmp_path):
     if results["RECOMMENDED_METHOD"] == "horizon":
         V, _ = sky_radiance(z, g, setting)
     else:
-        from skyshade.algorithms.sky_sum import multihillshade_tile
+        from skyshade.core.multihillshade import multihillshade_tile
         from skyshade.core.sky_weights import sky_samples_for_count
         V = multihillshade_tile(z, g, sky_samples_for_count(setting), True)
     rng = np.random.default_rng(2)

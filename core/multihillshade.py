@@ -1,4 +1,4 @@
-"""The multi-hillshade sum of one tile (model.md 3, paper section 3.1), without QGIS.
+"""The multi-hillshade sum of one tile (method.html section 7, paper section 3.1), without QGIS.
 
 ``V2 = sum_i w_i G_i vis_i / sum_i w_i sin(theta_i)``: GDAL's hillshade ``G_i``
 under each point source of :mod:`core.sky_weights`, times its cast-shadow
@@ -12,9 +12,9 @@ import time
 
 import numpy as np
 
-from ..core.horizons import HorizonSweep
-from ..core.shadows import apply_point_shadow, lit_mask, ring_lit_masks
 from .gdal_hillshade import TileHillshader
+from .horizons import HorizonSweep
+from .shadows import apply_point_shadow, lit_mask, ring_lit_masks
 
 
 class Timing(dict):

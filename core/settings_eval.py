@@ -14,10 +14,10 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from ..core.geometry import automatic_radius
-from ..core.horizons import SECTOR_CENTRE, scene_statistics, sky_radiance
-from ..core.sky_weights import TABLE1_COUNTS, sky_samples_for_count
-from .sky_sum import multihillshade_tile
+from .geometry import automatic_radius
+from .horizons import SECTOR_CENTRE, scene_statistics, sky_radiance
+from .multihillshade import multihillshade_tile
+from .sky_weights import TABLE1_COUNTS, sky_samples_for_count
 
 REFERENCE_SECTORS = 1024
 HORIZON_SECTORS = (8, 12, 16, 24, 32, 48, 64, 96, 128)

@@ -1,6 +1,6 @@
 """GDAL's hillshade (the ``gdaldem`` code), run in-process on one tile.
 
-The multi-hillshade technique (model.md 3, paper 3.1) renders the terrain
+The multi-hillshade technique (method.html section 7, paper 3.1) renders the terrain
 under each point source with the GIS's own hillshade.  Here that is
 ``gdal.DEMProcessing(..., 'hillshade')`` on an in-memory (MEM) copy of the
 tile, with Horn's gradient (the same normals as the core's ``horn_gradient``).
@@ -106,7 +106,6 @@ class TileHillshader:
             band.SetNoDataValue(float("nan"))
             band.WriteArray(block)
             self.bands.append((r0, r1, ds))
-        self.calls = 0
         # cells with an incomplete 3x3 window: shaded from the core's normals
         self._fix = None
         if P is not None and Q is not None:
@@ -120,11 +119,6 @@ class TileHillshader:
                 p = np.asarray(P, dtype=np.float64)[idx]
                 q = np.asarray(Q, dtype=np.float64)[idx]
                 self._fix = (idx, p, q, 1.0 / np.sqrt(1.0 + p * p + q * q))
-
-    @property
-    def fixed_cells(self):
-        """How many cells take the core's normals (incomplete 3x3 windows)."""
-        return 0 if self._fix is None else len(self._fix[0][0])
 
     def shade_bytes(self, azimuth_deg, altitude_deg):
         """GDAL's Byte hillshade of the tile (shape of z): 1 + 254 cos(gamma), 0 = nodata."""
@@ -141,7 +135,6 @@ class TileHillshader:
             b = res.GetRasterBand(1).ReadAsArray()
             out[r0:r1] = b[1:-1, 1:-1]
             res = None
-            self.calls += 1
         if self._fix is not None:
             idx, p, q, inv = self._fix
             phi = math.radians(azimuth_deg)
