@@ -112,38 +112,34 @@ def add_point_shadow_parameters(alg):
     alg.addParameter(p)
 
 
-def point_shadow_problem(alg, parameters, context):
-    """None, or the message for a bad point-shadow parameter."""
-    w = alg.parameterAsDouble(parameters, SHADOW_WEIGHT, context)
-    if not 0.0 <= w <= 1.0:
-        return (f"{SHADOW_WEIGHT}: {w} is outside 0..1. Give 0 (off), 0.2 (the "
-                "paper's 4:1) or another fraction.")
-    alt = alg.parameterAsDouble(parameters, SHADOW_ALTITUDE, context)
-    if w > 0 and not 0.0 < alt <= 90.0:
-        return (f"{SHADOW_ALTITUDE}: {alt} deg casts no usable shadow. Give an "
-                "altitude above 0 and at most 90 degrees (the paper used 45-50).")
-    az = alg.parameterAsDouble(parameters, SHADOW_AZIMUTH, context)
-    if not 0.0 <= az <= 360.0:
-        return f"{SHADOW_AZIMUTH}: {az} is outside 0..360. Give degrees from north."
-    return None
+def require(ok, param, problem, fix):
+    """A parameter rule: raise :func:`fail` (naming ``param``) unless ``ok``."""
+    if not ok:
+        raise fail(param, problem, fix)
 
 
 def read_point_shadow(alg, parameters, context):
-    """(azimuth, altitude) in radians and the weight; weight 0 means off."""
-    problem = point_shadow_problem(alg, parameters, context)
-    if problem:
-        raise QgsProcessingException(problem)
+    """(azimuth, altitude) in radians and the weight; weight 0 means off.
+
+    The one rule of SHADOW_WEIGHT, SHADOW_ALTITUDE and SHADOW_AZIMUTH."""
     w = alg.parameterAsDouble(parameters, SHADOW_WEIGHT, context)
-    az = math.radians(alg.parameterAsDouble(parameters, SHADOW_AZIMUTH, context) % 360.0)
-    alt = math.radians(alg.parameterAsDouble(parameters, SHADOW_ALTITUDE, context))
-    return az, alt, w
+    require(0.0 <= w <= 1.0, SHADOW_WEIGHT, f"{w} is outside 0..1",
+            "Give 0 (off), 0.2 (the paper's 4:1) or another fraction.")
+    alt = alg.parameterAsDouble(parameters, SHADOW_ALTITUDE, context)
+    require(not w > 0 or 0.0 < alt <= 90.0, SHADOW_ALTITUDE, f"{alt} deg casts no usable shadow",
+            "Give an altitude above 0 and at most 90 degrees (the paper used 45-50).")
+    az = alg.parameterAsDouble(parameters, SHADOW_AZIMUTH, context)
+    require(0.0 <= az <= 360.0, SHADOW_AZIMUTH, f"{az} is outside 0..360",
+            "Give degrees from north.")
+    return math.radians(az % 360.0), math.radians(alt), w
 
 
-def radius_problem(radius):
-    if not math.isfinite(radius) or radius < 0:
-        return (f"{RADIUS}: {radius} m is negative. Give 0 for the automatic "
-                "radius or a distance in metres.")
-    return None
+def read_radius(alg, parameters, context):
+    """RADIUS in metres (0 = automatic): its one rule."""
+    radius = alg.parameterAsDouble(parameters, RADIUS, context)
+    require(math.isfinite(radius) and radius >= 0, RADIUS, f"{radius} m is negative",
+            "Give 0 for the automatic radius or a distance in metres.")
+    return radius
 
 
 def fail(param, problem, fix):
@@ -513,10 +509,28 @@ class SkyShadeAlgorithm(QgsProcessingAlgorithm):
     def process_dem(self, src, parameters, context, feedback):
         raise NotImplementedError
 
+    def read_settings(self, parameters, context):
+        """The run's parameters, each checked by its one rule (a QgsProcessingException
+        naming it); :meth:`checkParameterValues` calls it too, so a bad value is refused
+        before the run starts and the run reads what was checked."""
+        return None
+
     def checkParameterValues(self, parameters, context):  # noqa: N802
-        """After each algorithm's own checks: every number and choice within its range,
-        with a message that names the parameter, the value and the range (QGIS's own
-        check only says "Incorrect parameter value for NAME")."""
+        """The DEM, :meth:`read_settings`, the output paths, then every number and choice
+        within its range, with a message that names the parameter, the value and the range
+        (QGIS's own check only says "Incorrect parameter value for NAME")."""
+        ok, msg = check_dem_parameters(self, parameters, context)
+        if not ok:
+            return ok, msg
+        try:
+            self.read_settings(parameters, context)
+        except QgsProcessingException as exc:
+            return False, str(exc)
+        for d in self.destinationParameterDefinitions():
+            if isinstance(d, QgsProcessingParameterRasterDestination):
+                ok, msg = check_output_path(self, parameters, context, d.name())
+                if not ok:
+                    return ok, msg
         problem = parameter_range_problem(self, parameters, context)
         if problem:
             return False, problem

@@ -1,9 +1,10 @@
 """skyshade:horizon, the paper's Horizon Technique (section 3.2)."""
 import math
+from types import SimpleNamespace
 
 import numpy as np
+from osgeo import gdal
 from qgis.core import (
-    QgsProcessingException,
     QgsProcessingParameterBoolean,
     QgsProcessingParameterEnum,
     QgsProcessingParameterNumber,
@@ -16,11 +17,8 @@ from ..core.horizons import DEFAULT_SECTORS, HorizonSweep, horizon_degrees, sky_
 from ..core.radiance import apply_albedo
 from ..core.shadows import apply_point_shadow, point_lit_mask, shadow_radius
 from . import common, compat
-from .common import (
-    CREATION_OPTIONS, INPUT, OUTPUT, RADIUS, TILE_SIZE, OutputRaster,
-    SkyShadeAlgorithm, Stopwatch,
-)
-from .styling import finish_output
+from .common import INPUT, OUTPUT, RADIUS, TILE_SIZE, require
+from .tiled import RasterOutput, TiledRasterAlgorithm, TilePlan
 
 SECTORS = "SECTORS"
 SECTOR_VALUE = "SECTOR_VALUE"
@@ -38,14 +36,7 @@ MAX_SECTORS = 1024
 BYTES_PER_CELL = 120
 
 
-def _horizon_writer(raster, tile):
-    """Writes each sector's horizon (degrees) of a tile's core into its band."""
-    def write(i, H):
-        raster.write(i + 1, horizon_degrees(H[tile.core]), tile.wr0, tile.wc0)
-    return write
-
-
-class HorizonAlgorithm(SkyShadeAlgorithm):
+class HorizonAlgorithm(TiledRasterAlgorithm):
     def name(self):
         return "horizon"
 
@@ -149,130 +140,85 @@ class HorizonAlgorithm(SkyShadeAlgorithm):
                   "given. Large: SECTORS bands.")
         self.addParameter(p)
 
-    def checkParameterValues(self, parameters, context):  # noqa: N802
-        ok, msg = common.check_dem_parameters(self, parameters, context)
-        if not ok:
-            return ok, msg
-        ns = self.parameterAsInt(parameters, SECTORS, context)
-        if ns < 4 or ns > MAX_SECTORS:
-            return False, (f"{SECTORS}: {ns} sectors is outside 4..{MAX_SECTORS}. "
-                           f"Use {DEFAULT_SECTORS} for general work, 32 for natural terrain.")
-        problem = (common.radius_problem(self.parameterAsDouble(parameters, RADIUS, context))
-                   or common.point_shadow_problem(self, parameters, context))
-        if problem:
-            return False, problem
+    def read_settings(self, parameters, context):
+        n_sectors = self.parameterAsInt(parameters, SECTORS, context)
+        require(4 <= n_sectors <= MAX_SECTORS, SECTORS,
+                f"{n_sectors} sectors is outside 4..{MAX_SECTORS}",
+                f"Use {DEFAULT_SECTORS} for general work, 32 for natural terrain.")
+        radius = common.read_radius(self, parameters, context)
+        shadow = common.read_point_shadow(self, parameters, context)
         albedo = self.parameterAsDouble(parameters, ALBEDO, context)
-        if not 0 <= albedo <= 1:
-            return False, f"{ALBEDO}: {albedo} is outside 0..1. Give a reflectance from 0 to 1."
+        require(0 <= albedo <= 1, ALBEDO, f"{albedo} is outside 0..1",
+                "Give a reflectance from 0 to 1.")
         alb = self.parameterAsRasterLayer(parameters, ALBEDO_RASTER, context)
         dem = self.parameterAsRasterLayer(parameters, INPUT, context)
-        if alb is not None and dem is not None and (
-                alb.width() != dem.width() or alb.height() != dem.height()
-                or not alb.extent().toRectF() == dem.extent().toRectF()):
-            return False, (f"{ALBEDO_RASTER}: the albedo raster is {alb.width()} x {alb.height()} "
-                           f"cells, the DEM {dem.width()} x {dem.height()}; they must share one "
-                           "grid. Resample it onto the DEM (Raster > Align rasters).")
-        for name in (OUTPUT, SKY_VIEW, HORIZONS):
-            ok, msg = common.check_output_path(self, parameters, context, name)
-            if not ok:
-                return ok, msg
-        return super().checkParameterValues(parameters, context)
+        if alb is not None and dem is not None:
+            require(alb.width() == dem.width() and alb.height() == dem.height()
+                    and alb.extent().toRectF() == dem.extent().toRectF(), ALBEDO_RASTER,
+                    f"the albedo raster is {alb.width()} x {alb.height()} cells, the DEM "
+                    f"{dem.width()} x {dem.height()}; they must share one grid",
+                    "Resample it onto the DEM (Raster > Align rasters).")
+        return SimpleNamespace(
+            n_sectors=n_sectors, radius=radius, shadow=shadow, albedo=albedo, albedo_layer=alb,
+            sector_value=self.parameterAsEnum(parameters, SECTOR_VALUE, context),
+            tolerance=self.parameterAsDouble(parameters, TOLERANCE, context),
+            tile_size=self.parameterAsInt(parameters, TILE_SIZE, context),
+            interreflection=self.parameterAsBoolean(parameters, INTERREFLECTION, context))
 
-    def process_dem(self, src, parameters, context, feedback):
-        clock = Stopwatch()
-        n_sectors = self.parameterAsInt(parameters, SECTORS, context)
-        sector_value = self.parameterAsEnum(parameters, SECTOR_VALUE, context)
-        radius_param = self.parameterAsDouble(parameters, RADIUS, context)
-        tolerance = self.parameterAsDouble(parameters, TOLERANCE, context)
-        tile_size = self.parameterAsInt(parameters, TILE_SIZE, context)
-        albedo = self.parameterAsDouble(parameters, ALBEDO, context)
-        interreflection = self.parameterAsBoolean(parameters, INTERREFLECTION, context)
-        alb_layer = self.parameterAsRasterLayer(parameters, ALBEDO_RASTER, context)
-        problem = common.radius_problem(radius_param)
-        if problem:
-            raise QgsProcessingException(problem)
-        sh_az, sh_alt, sh_w = common.read_point_shadow(self, parameters, context)
-
+    def plan(self, src, s, feedback):
+        n_sectors = s.n_sectors
+        sh_az, sh_alt, sh_w = s.shadow
         lo, hi, steep, holes = common.read_scene_statistics(src, feedback)
-        if radius_param > 0:
-            radius, how = radius_param, "as given"
+        if s.radius > 0:
+            radius, how = s.radius, "as given"
         else:
-            radius = automatic_radius(hi - lo, steep, tolerance)
+            radius = automatic_radius(hi - lo, steep, s.tolerance)
             how = (f"automatic: relief {hi - lo:.1f} m, steepest facet "
                    f"{math.degrees(steep):.1f} deg{' (nodata: taken as 90)' if holes else ''}, "
-                   f"tolerance {tolerance:g}")
+                   f"tolerance {s.tolerance:g}")
         if sh_w > 0:
             # the point source's shadows are exact only within their own radius
             radius = max(radius, shadow_radius(hi - lo, sh_alt))
-        tiles, sweep_radius, curvature = common.plan_run(src, radius, tile_size,
+        tiles, sweep_radius, curvature = common.plan_run(src, radius, s.tile_size,
                                                          BYTES_PER_CELL, feedback)
         feedback.pushInfo(
             f"Search radius: {f'{sweep_radius:.0f} m' if sweep_radius else 'whole raster'} "
-            f"({how}); {n_sectors} sectors, {SECTOR_VALUES[sector_value].lower()}"
+            f"({how}); {n_sectors} sectors, {SECTOR_VALUES[s.sector_value].lower()}"
             + (f"; point shadow at azimuth {math.degrees(sh_az):g} deg, altitude "
                f"{math.degrees(sh_alt):g} deg, weight {sh_w:g}" if sh_w > 0 else "") + ".")
-
+        alb_ds = None
+        if s.albedo_layer is not None:
+            alb_ds = gdal.Open(s.albedo_layer.source().split("|")[0])
         g = src.geometry
-        out_path = self.parameterAsOutputLayer(parameters, OUTPUT, context)
-        sv_path = self.parameterAsOutputLayer(parameters, SKY_VIEW, context)
-        hz_path = self.parameterAsOutputLayer(parameters, HORIZONS, context)
-        options = self.parameterAsString(parameters, CREATION_OPTIONS, context)
-        out = OutputRaster(out_path, src, 1, options, context, ["diffuse sky shade V"])
-        sv_out = (OutputRaster(sv_path, src, 1, options, context, ["sky-view factor"])
-                  if sv_path else None)
-        hz_out = None
-        if hz_path:
-            az = [(i + 0.5) * 360.0 / n_sectors for i in range(n_sectors)]
-            hz_out = OutputRaster(hz_path, src, n_sectors, options, context,
-                                  [f"horizon at azimuth {a:.2f} deg" for a in az])
-        alb_band = None
-        if alb_layer is not None:
-            from osgeo import gdal
-            alb_ds = gdal.Open(alb_layer.source().split("|")[0])
-            alb_band = alb_ds.GetRasterBand(1)
 
-        total = len(tiles) * n_sectors
-        done = [0]
+        def compute(t, z, progress, out):
+            core = t.core
+            tile_g = g.rows(t.r0, t.r1)
+            sink = None
+            if HORIZONS in out:
+                def sink(i, H):
+                    out.write(HORIZONS, horizon_degrees(H[core]), band=i + 1)
+            sweep = HorizonSweep(z, tile_g, (t.r0, t.c0), (src.rows, src.cols),
+                                 sweep_radius, curvature)
+            V, SVF = sky_radiance(z, tile_g, n_sectors, s.sector_value, horizon_sink=sink,
+                                  progress=progress, sweep=sweep)
+            if alb_ds is not None:
+                rho = np.clip(alb_ds.GetRasterBand(1).ReadAsArray(
+                    t.wc0, t.wr0, t.wc1 - t.wc0, t.wr1 - t.wr0).astype(np.float64), 0, 1)
+            else:
+                rho = s.albedo
+            V = apply_albedo(V[core], rho, s.interreflection)
+            if sh_w > 0:
+                lit = point_lit_mask(z, tile_g, sh_az, sh_alt, sweep=sweep)
+                V = apply_point_shadow(V, lit[core], sh_w)
+            out.write(OUTPUT, V)
+            if SKY_VIEW in out:
+                out.write(SKY_VIEW, SVF[core])
 
-        def progress(i, n):
-            done[0] += 1
-            feedback.setProgress(100.0 * done[0] / total)
-            return feedback.isCanceled()
-
-        try:
-            for t in tiles:
-                z = src.read(t.r0, t.r1, t.c0, t.c1)
-                core = t.core
-                tile_g = g.rows(t.r0, t.r1)
-                sink = None if hz_out is None else _horizon_writer(hz_out, t)
-                sweep = HorizonSweep(z, tile_g, (t.r0, t.c0), (src.rows, src.cols),
-                                     sweep_radius, curvature)
-                V, SVF = sky_radiance(z, tile_g, n_sectors, sector_value, horizon_sink=sink,
-                                      progress=progress, sweep=sweep)
-                if alb_band is not None:
-                    rho = np.clip(alb_band.ReadAsArray(t.wc0, t.wr0, t.wc1 - t.wc0,
-                                                       t.wr1 - t.wr0).astype(np.float64), 0, 1)
-                else:
-                    rho = albedo
-                V = apply_albedo(V[core], rho, interreflection)
-                if sh_w > 0:
-                    lit = point_lit_mask(z, tile_g, sh_az, sh_alt, sweep=sweep)
-                    V = apply_point_shadow(V, lit[core], sh_w)
-                out.write(1, V, t.wr0, t.wc0)
-                if sv_out is not None:
-                    sv_out.write(1, SVF[core], t.wr0, t.wc0)
-                if feedback.isCanceled():
-                    break
-        except InterruptedError:
-            pass
-        finally:
-            for o in (out, sv_out, hz_out):
-                if o is not None:
-                    o.close()
-        if feedback.isCanceled():
-            raise common.cancelled(out, sv_out, hz_out)
-        finish_output(self, context, out_path, OUTPUT, "Diffuse sky shade (horizon)")
-        finish_output(self, context, sv_path, SKY_VIEW, "Sky-view factor (horizon)")
-        finish_output(self, context, hz_path, HORIZONS, "Horizon angles (horizon)")
-        feedback.pushInfo(f"Done in {clock}: {src.cols} x {src.rows} cells, {n_sectors} sectors.")
-        return {OUTPUT: out_path, SKY_VIEW: sv_path or None, HORIZONS: hz_path or None}
+        azimuths = [(i + 0.5) * 360.0 / n_sectors for i in range(n_sectors)]
+        outputs = [
+            RasterOutput(OUTPUT, "Diffuse sky shade (horizon)", ["diffuse sky shade V"]),
+            RasterOutput(SKY_VIEW, "Sky-view factor (horizon)", ["sky-view factor"], True),
+            RasterOutput(HORIZONS, "Horizon angles (horizon)",
+                         [f"horizon at azimuth {a:.2f} deg" for a in azimuths], True)]
+        return TilePlan(tiles, outputs, compute, steps=n_sectors, done=f", {n_sectors} sectors")

@@ -1,8 +1,8 @@
 """skyshade:multihillshade, the paper's GIS-based technique (section 3.1)."""
 import math
+from types import SimpleNamespace
 
 from qgis.core import (
-    QgsProcessingException,
     QgsProcessingParameterBoolean,
     QgsProcessingParameterNumber,
 )
@@ -11,11 +11,8 @@ from ..core.multihillshade import Timing, multihillshade_tile
 from ..core.shadows import PAPER_SHADOW_WEIGHT, shadow_radius
 from ..core.sky_weights import DEFAULT_SAMPLES, MAX_M, TABLE1_COUNTS, samples_to_m, sky_samples
 from . import common, compat
-from .common import (
-    CREATION_OPTIONS, OUTPUT, RADIUS, TILE_SIZE, OutputRaster, SkyShadeAlgorithm,
-    Stopwatch, fail,
-)
-from .styling import finish_output
+from .common import OUTPUT, RADIUS, TILE_SIZE, fail
+from .tiled import RasterOutput, TiledRasterAlgorithm, TilePlan, gdal_hillshade_errors
 
 SAMPLES = "SAMPLES"
 SHADOWS = "SHADOWS"
@@ -30,16 +27,15 @@ BYTES_PER_RING_CELL = 2
 COUNTS_TEXT = ", ".join(str(c) for c in TABLE1_COUNTS)
 
 
-def samples_problem(n):
-    """None when ``n`` is a valid source count, else the (problem, fix) pair."""
+def read_samples(n):
+    """The :class:`SkySamples` of ``n`` point sources: the one rule of SAMPLES."""
     try:
-        samples_to_m(n)
-        return None
+        return sky_samples(samples_to_m(n))
     except ValueError:
-        return (f"{n} sources cannot be spread evenly over the sky",
-                f"Give (m - 1)^2 sources for an even m >= 4: {COUNTS_TEXT} (the paper's "
-                "Table 1; 121 removes most shadow artifacts, 529 also smooths flats), or "
-                f"9, 169, 289, ... up to {MAX_SAMPLES}")
+        raise fail(SAMPLES, f"{n} sources cannot be spread evenly over the sky",
+                   f"Give (m - 1)^2 sources for an even m >= 4: {COUNTS_TEXT} (the paper's "
+                   "Table 1; 121 removes most shadow artifacts, 529 also smooths flats), or "
+                   f"9, 169, 289, ... up to {MAX_SAMPLES}.") from None
 
 
 def lowest_shadowed_inclination(samples, shadows, shadow_altitude, shadow_weight):
@@ -52,7 +48,7 @@ def lowest_shadowed_inclination(samples, shadows, shadow_altitude, shadow_weight
     return min(lows) if lows else None
 
 
-class MultiHillshadeAlgorithm(SkyShadeAlgorithm):
+class MultiHillshadeAlgorithm(TiledRasterAlgorithm):
     def name(self):
         return "multihillshade"
 
@@ -130,38 +126,18 @@ class MultiHillshadeAlgorithm(SkyShadeAlgorithm):
         common.add_tile_parameter(self)
         common.add_output_parameters(self, "Diffuse sky shade (multi-hillshade)")
 
-    def checkParameterValues(self, parameters, context):  # noqa: N802
-        ok, msg = common.check_dem_parameters(self, parameters, context)
-        if not ok:
-            return ok, msg
-        n = self.parameterAsInt(parameters, SAMPLES, context)
-        problem = samples_problem(n)
-        if problem:
-            return False, f"{SAMPLES}: {problem[0]}. {problem[1]}."
-        problem = (common.point_shadow_problem(self, parameters, context)
-                   or common.radius_problem(self.parameterAsDouble(parameters, RADIUS, context)))
-        if problem:
-            return False, problem
-        ok, msg = common.check_output_path(self, parameters, context)
-        if not ok:
-            return ok, msg
-        return super().checkParameterValues(parameters, context)
+    def read_settings(self, parameters, context):
+        samples = read_samples(self.parameterAsInt(parameters, SAMPLES, context))
+        shadow = common.read_point_shadow(self, parameters, context)
+        return SimpleNamespace(
+            samples=samples, shadow=shadow,
+            radius=common.read_radius(self, parameters, context),
+            shadows=self.parameterAsBoolean(parameters, SHADOWS, context),
+            tile_size=self.parameterAsInt(parameters, TILE_SIZE, context))
 
-    def process_dem(self, src, parameters, context, feedback):
-        clock = Stopwatch()
-        n = self.parameterAsInt(parameters, SAMPLES, context)
-        problem = samples_problem(n)
-        if problem:
-            raise fail(SAMPLES, *problem)
-        samples = sky_samples(samples_to_m(n))
-        shadows = self.parameterAsBoolean(parameters, SHADOWS, context)
-        sh_az, sh_alt, sh_w = common.read_point_shadow(self, parameters, context)
-        radius_param = self.parameterAsDouble(parameters, RADIUS, context)
-        tile_size = self.parameterAsInt(parameters, TILE_SIZE, context)
-        problem = common.radius_problem(radius_param)
-        if problem:
-            raise QgsProcessingException(problem)
-
+    def plan(self, src, s, feedback):
+        samples = s.samples
+        sh_az, sh_alt, sh_w = s.shadow
         lo, hi, steep, holes = common.read_scene_statistics(src, feedback)
         relief = hi - lo
         deg = [f"{math.degrees(t):g}" for t in samples.ring_inclinations]
@@ -169,21 +145,21 @@ class MultiHillshadeAlgorithm(SkyShadeAlgorithm):
             f"{samples.count} point sources: {samples.n_azimuths} azimuths every "
             f"{math.degrees(samples.spacing):g} deg x {samples.n_rings} rings at "
             f"{', '.join(deg)} deg, plus the zenith (weight {samples.zenith_weight:.4f}); "
-            f"cast shadows {'on' if shadows else 'off'}.")
-        lowest = lowest_shadowed_inclination(samples, shadows, sh_alt, sh_w)
+            f"cast shadows {'on' if s.shadows else 'off'}.")
+        lowest = lowest_shadowed_inclination(samples, s.shadows, sh_alt, sh_w)
         if lowest is not None and not relief > 0:
             lowest = None
             feedback.pushInfo("The raster is flat: nothing can cast a shadow.")
         if lowest is None:
             radius, how = 0.0, "no shadows to cast"
-        elif radius_param > 0:
-            radius, how = radius_param, "as given"
+        elif s.radius > 0:
+            radius, how = s.radius, "as given"
         else:
             radius = shadow_radius(relief, lowest)
             how = (f"automatic: relief {relief:.1f} m over tan({math.degrees(lowest):g} deg), "
                    "beyond which nothing can cast a shadow")
         tiles, sweep_radius, curvature = common.plan_run(
-            src, radius, tile_size, BYTES_PER_CELL + BYTES_PER_RING_CELL * samples.n_rings,
+            src, radius, s.tile_size, BYTES_PER_CELL + BYTES_PER_RING_CELL * samples.n_rings,
             feedback, "shadow search")
         curvature = curvature and lowest is not None
         if lowest is not None:
@@ -196,44 +172,23 @@ class MultiHillshadeAlgorithm(SkyShadeAlgorithm):
                 f"{math.degrees(sh_alt):g} deg, weight {sh_w:g} "
                 f"(out = V (1 - {sh_w:g} (1 - S))"
                 + ("; the paper's 4:1)." if abs(sh_w - PAPER_SHADOW_WEIGHT) < 1e-12 else ")."))
-
-        out_path = self.parameterAsOutputLayer(parameters, OUTPUT, context)
-        options = self.parameterAsString(parameters, CREATION_OPTIONS, context)
-        out = OutputRaster(out_path, src, 1, options, context,
-                           [f"diffuse sky shade V (multi-hillshade, {samples.count} sources)"])
-        total = len(tiles) * samples.count
-        done = [0]
-
-        def progress(i, n_sources):
-            done[0] += 1
-            feedback.setProgress(100.0 * done[0] / total)
-            return feedback.isCanceled()
-
         timing = Timing()
         point = (sh_az, sh_alt, sh_w) if sh_w > 0 else None
-        try:
-            for t in tiles:
-                z = src.read(t.r0, t.r1, t.c0, t.c1)
-                V = multihillshade_tile(z, src.geometry.rows(t.r0, t.r1), samples, shadows,
-                                        (t.r0, t.c0),
-                                        (src.rows, src.cols), sweep_radius, curvature, point,
-                                        progress, timing)
-                out.write(1, V[t.core], t.wr0, t.wc0)
-                if feedback.isCanceled():
-                    break
-        except InterruptedError:
-            pass
-        except RuntimeError as exc:  # GDAL
-            raise QgsProcessingException(f"GDAL's hillshade failed: {exc}") from exc
-        finally:
-            out.close()
-        if feedback.isCanceled():
-            raise common.cancelled(out)
-        feedback.pushInfo(
-            f"{timing.sources} source renderings ({samples.count} sources x {len(tiles)} "
-            f"tile(s)), {timing.sweeps} horizon sweeps, {timing.skipped_masks} shadow masks "
-            f"skipped (rings above every horizon of their azimuth). Time {timing.summary()}.")
-        finish_output(self, context, out_path, OUTPUT, "Diffuse sky shade (multi-hillshade)")
-        feedback.pushInfo(f"Done in {clock}: {src.cols} x {src.rows} cells, "
-                          f"{samples.count} sources.")
-        return {OUTPUT: out_path}
+
+        def compute(t, z, progress, out):
+            with gdal_hillshade_errors():
+                V = multihillshade_tile(z, src.geometry.rows(t.r0, t.r1), samples, s.shadows,
+                                        (t.r0, t.c0), (src.rows, src.cols), sweep_radius,
+                                        curvature, point, progress, timing)
+            out.write(OUTPUT, V[t.core])
+
+        def summary():
+            return (f"{timing.sources} source renderings ({samples.count} sources x "
+                    f"{len(tiles)} tile(s)), {timing.sweeps} horizon sweeps, "
+                    f"{timing.skipped_masks} shadow masks skipped (rings above every horizon "
+                    f"of their azimuth). Time {timing.summary()}.")
+
+        outputs = [RasterOutput(OUTPUT, "Diffuse sky shade (multi-hillshade)",
+                                [f"diffuse sky shade V (multi-hillshade, {samples.count} sources)"])]
+        return TilePlan(tiles, outputs, compute, steps=samples.count, summary=summary,
+                        done=f", {samples.count} sources")

@@ -1,17 +1,15 @@
 """skyshade:pointshade: a point-source hillshade with cast shadows (paper Figures 7-8 (c,d))."""
 import math
+from types import SimpleNamespace
 
 import numpy as np
-from qgis.core import QgsProcessingException, QgsProcessingParameterNumber
+from qgis.core import QgsProcessingParameterNumber
 
 from ..core.multihillshade import Timing, pointshade_tile
 from ..core.shadows import PAPER_SHADOW_WEIGHT, shadow_radius
 from . import common, compat
-from .common import (
-    CREATION_OPTIONS, OUTPUT, RADIUS, TILE_SIZE, OutputRaster, SkyShadeAlgorithm,
-    Stopwatch, fail,
-)
-from .styling import finish_output
+from .common import OUTPUT, RADIUS, TILE_SIZE, require
+from .tiled import RasterOutput, TiledRasterAlgorithm, TilePlan, gdal_hillshade_errors
 
 AZIMUTH = "AZIMUTH"
 ALTITUDE = "ALTITUDE"
@@ -20,7 +18,7 @@ SHADOW_DARKENING = "SHADOW_DARKENING"
 BYTES_PER_CELL = 120
 
 
-class PointShadeAlgorithm(SkyShadeAlgorithm):
+class PointShadeAlgorithm(TiledRasterAlgorithm):
     def name(self):
         return "pointshade"
 
@@ -90,50 +88,30 @@ class PointShadeAlgorithm(SkyShadeAlgorithm):
         common.add_tile_parameter(self)
         common.add_output_parameters(self, "Hillshade with cast shadows")
 
-    def checkParameterValues(self, parameters, context):  # noqa: N802
-        ok, msg = common.check_dem_parameters(self, parameters, context)
-        if not ok:
-            return ok, msg
+    def read_settings(self, parameters, context):
         az = self.parameterAsDouble(parameters, AZIMUTH, context)
-        if not 0.0 <= az <= 360.0:
-            return False, f"{AZIMUTH}: {az} is outside 0..360. Give degrees clockwise from north."
+        require(0.0 <= az <= 360.0, AZIMUTH, f"{az} is outside 0..360",
+                "Give degrees clockwise from north.")
         alt = self.parameterAsDouble(parameters, ALTITUDE, context)
-        if not 0.0 < alt <= 90.0:
-            return False, (f"{ALTITUDE}: {alt} deg is not a light above the horizon. Give an "
-                           "altitude above 0 and at most 90 degrees (45 is usual).")
+        require(0.0 < alt <= 90.0, ALTITUDE, f"{alt} deg is not a light above the horizon",
+                "Give an altitude above 0 and at most 90 degrees (45 is usual).")
         d = self.parameterAsDouble(parameters, SHADOW_DARKENING, context)
-        if not 0.0 <= d <= 1.0:
-            return False, (f"{SHADOW_DARKENING}: {d} is outside 0..1. Give the fraction by "
-                           "which shadows are darkened (the paper's 0.2).")
-        problem = common.radius_problem(self.parameterAsDouble(parameters, RADIUS, context))
-        if problem:
-            return False, problem
-        ok, msg = common.check_output_path(self, parameters, context)
-        if not ok:
-            return ok, msg
-        return super().checkParameterValues(parameters, context)
+        require(0.0 <= d <= 1.0, SHADOW_DARKENING, f"{d} is outside 0..1",
+                "Give the fraction by which shadows are darkened (the paper's 0.2).")
+        return SimpleNamespace(
+            azimuth_deg=az % 360.0, altitude_deg=alt, darkening=d,
+            radius=common.read_radius(self, parameters, context),
+            tile_size=self.parameterAsInt(parameters, TILE_SIZE, context))
 
-    def process_dem(self, src, parameters, context, feedback):
-        clock = Stopwatch()
-        az_deg = self.parameterAsDouble(parameters, AZIMUTH, context) % 360.0
-        alt_deg = self.parameterAsDouble(parameters, ALTITUDE, context)
-        darkening = self.parameterAsDouble(parameters, SHADOW_DARKENING, context)
-        radius_param = self.parameterAsDouble(parameters, RADIUS, context)
-        tile_size = self.parameterAsInt(parameters, TILE_SIZE, context)
-        if not 0.0 < alt_deg <= 90.0:
-            raise fail(ALTITUDE, f"{alt_deg} deg is not above the horizon",
-                       "Give 0 < altitude <= 90.")
-        if not 0.0 <= darkening <= 1.0:
-            raise fail(SHADOW_DARKENING, f"{darkening} is outside 0..1", "Give e.g. 0.2.")
-        az, alt = math.radians(az_deg), math.radians(alt_deg)
-
+    def plan(self, src, s, feedback):
+        az, alt = math.radians(s.azimuth_deg), math.radians(s.altitude_deg)
         lo, hi, steep, holes = common.read_scene_statistics(src, feedback)
         relief = hi - lo
-        shadows = darkening > 0 and relief > 0
+        shadows = s.darkening > 0 and relief > 0
         radius = 0.0
         if shadows:
-            radius = radius_param if radius_param > 0 else shadow_radius(relief, alt)
-        tiles, sweep_radius, curvature = common.plan_run(src, radius, tile_size,
+            radius = s.radius if s.radius > 0 else shadow_radius(relief, alt)
+        tiles, sweep_radius, curvature = common.plan_run(src, radius, s.tile_size,
                                                          BYTES_PER_CELL, feedback,
                                                          "shadow search")
         curvature = curvature and shadows
@@ -141,35 +119,25 @@ class PointShadeAlgorithm(SkyShadeAlgorithm):
             feedback.pushInfo(
                 f"Shadow search radius: "
                 f"{f'{sweep_radius:.0f} m' if sweep_radius else 'whole raster'} "
-                f"({'as given' if radius_param > 0 else 'relief / tan(altitude)'}).")
-
-        out_path = self.parameterAsOutputLayer(parameters, OUTPUT, context)
-        options = self.parameterAsString(parameters, CREATION_OPTIONS, context)
-        out = OutputRaster(out_path, src, 1, options, context,
-                           [f"hillshade az {az_deg:g} alt {alt_deg:g}, shadows x{1 - darkening:g}"])
+                f"({'as given' if s.radius > 0 else 'relief / tan(altitude)'}).")
         timing = Timing()
-        shaded = 0
-        try:
-            for i, t in enumerate(tiles):
-                z = src.read(t.r0, t.r1, t.c0, t.c1)
+        shaded = [0]
+
+        def compute(t, z, progress, out):
+            with gdal_hillshade_errors():
                 G, lit = pointshade_tile(z, src.geometry.rows(t.r0, t.r1), az, alt,
-                                         darkening if shadows else 0.0, (t.r0, t.c0),
+                                         s.darkening if shadows else 0.0, (t.r0, t.c0),
                                          (src.rows, src.cols), sweep_radius, curvature, timing)
-                if lit is not None:
-                    shaded += int(np.count_nonzero(~lit[t.core] & np.isfinite(z[t.core])))
-                out.write(1, G[t.core], t.wr0, t.wc0)
-                feedback.setProgress(100.0 * (i + 1) / len(tiles))
-                if feedback.isCanceled():
-                    break
-        except RuntimeError as exc:  # GDAL
-            raise QgsProcessingException(f"GDAL's hillshade failed: {exc}") from exc
-        finally:
-            out.close()
-        if feedback.isCanceled():
-            raise common.cancelled(out)
-        share = 100.0 * shaded / max(1, src.rows * src.cols)
-        feedback.pushInfo(f"{shaded:,} cells in cast shadow ({share:.1f} %). "
-                          f"Time {timing.summary()}.")
-        finish_output(self, context, out_path, OUTPUT, "Hillshade with cast shadows")
-        feedback.pushInfo(f"Done in {clock}: {src.cols} x {src.rows} cells.")
-        return {OUTPUT: out_path}
+            if lit is not None:
+                shaded[0] += int(np.count_nonzero(~lit[t.core] & np.isfinite(z[t.core])))
+            out.write(OUTPUT, G[t.core])
+
+        def summary():
+            share = 100.0 * shaded[0] / max(1, src.rows * src.cols)
+            return (f"{shaded[0]:,} cells in cast shadow ({share:.1f} %). "
+                    f"Time {timing.summary()}.")
+
+        outputs = [RasterOutput(OUTPUT, "Hillshade with cast shadows", [
+            f"hillshade az {s.azimuth_deg:g} alt {s.altitude_deg:g}, "
+            f"shadows x{1 - s.darkening:g}"])]
+        return TilePlan(tiles, outputs, compute, summary=summary)

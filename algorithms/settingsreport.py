@@ -162,12 +162,6 @@ class SettingsReportAlgorithm(SkyShadeAlgorithm):
         self.addOutput(QgsProcessingOutputString(RECOMMENDED_METHOD, "Recommended method"))
         self.addOutput(QgsProcessingOutputNumber(AUTO_RADIUS, "Automatic search radius (m)"))
 
-    def checkParameterValues(self, parameters, context):  # noqa: N802
-        ok, msg = common.check_dem_parameters(self, parameters, context)
-        if not ok:
-            return ok, msg
-        return super().checkParameterValues(parameters, context)
-
     def process_dem(self, src, parameters, context, feedback):
         clock = Stopwatch()
         target = self.parameterAsDouble(parameters, ERROR_TARGET, context)

@@ -158,10 +158,13 @@ def test_every_algorithm_configures_threads_before_its_kernels():
     body = common[common.index("    def processAlgorithm("):]
     assert body.index("configure_threads(context") < body.index("DemSource(")
     assert body.index("configure_threads(context") < body.index("self.process_dem(")
+    tiled = (ROOT / "algorithms" / "tiled.py").read_text(encoding="utf-8")
+    assert "def process_dem(" in tiled and "def processAlgorithm(" not in tiled
     for name in ("horizon", "multihillshade", "pointshade", "settingsreport"):
         text = (ROOT / "algorithms" / f"{name}.py").read_text(encoding="utf-8")
         assert "def processAlgorithm(" not in text, f"{name} bypasses the shared set-up"
-        assert "def process_dem(" in text, name
+        # the raster algorithms run through the shared tile loop of algorithms/tiled.py
+        assert ("def process_dem(" in text) != ("(TiledRasterAlgorithm):" in text), name
 
 
 # --------------------------------------------------------------------------------------------

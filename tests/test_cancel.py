@@ -121,3 +121,28 @@ def test_a_run_never_modifies_its_input(tmp_path, alg):
     assert _digest(path) == before
     assert set(os.listdir(folder)) == listing
     assert (aux.read_bytes() if aux.exists() else None) == aux_before
+
+
+def test_a_failing_tile_leaves_no_output(tmp_path, big_dem, monkeypatch):
+    """GDAL's hillshade failing on the second tile: the message names it, and the tiles
+    written before are deleted with the file (algorithms/tiled.py), nothing half-written."""
+    import processing
+
+    from skyshade.algorithms import pointshade
+
+    real, calls = pointshade.pointshade_tile, []
+
+    def failing(*args, **kwargs):
+        calls.append(1)
+        if len(calls) == 2:
+            raise RuntimeError("simulated GDAL failure")
+        return real(*args, **kwargs)
+
+    monkeypatch.setattr(pointshade, "pointshade_tile", failing)
+    out = tmp_path / "v.tif"
+    with pytest.raises(QgsProcessingException) as exc:
+        processing.run("skyshade:pointshade", {"INPUT": big_dem, "BAND": 1, "OUTPUT": str(out),
+                                               "TILE_SIZE": 128, "RADIUS": 100.0})
+    assert "GDAL's hillshade failed: simulated GDAL failure" in str(exc.value)
+    assert len(calls) == 2
+    assert not out.exists() and not (tmp_path / "v.qml").exists()
