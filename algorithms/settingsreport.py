@@ -98,8 +98,8 @@ td:first-child{{text-align:left}} table{{border-collapse:collapse}} tr:nth-child
 <p>DEM: {html.escape(name)}. Sample: {h} x {w} cells at row {r0}, column {c0} (the window
 whose relief is the upper quartile of all windows), with {info['context_cells']:,} cells of
 context. Relief {info['relief']:.1f} m, steepest facet {info['steepest_deg']:.1f} deg.</p>
-<p>Automatic search radius (model.md 5: terrain farther away cannot change V by more than
-the tolerance): {radius:,.0f} m.</p>
+<p>Automatic search radius (the plugin's help/method.html section 5: terrain farther away
+cannot change V by more than the tolerance): {radius:,.0f} m.</p>
 <h2>Recommendation for a mean error of {target:g} (99th percentile at most {P99_FACTOR * target:g})</h2>
 <p>{advice}</p>
 {img}
