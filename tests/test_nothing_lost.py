@@ -378,7 +378,7 @@ def test_tiny_tile_size_is_clamped_and_said(tmp_path):
     assert np.array_equal(read(tmp_path / "a.tif"), read(tmp_path / "b.tif"), equal_nan=True)
 
 
-@pytest.mark.parametrize("alg,extra", [("multihillshade", {"SAMPLES": 25}),
+@pytest.mark.parametrize("alg,extra", [("multihillshade", {"SAMPLES": 49}),
                                        ("pointshade", {"AZIMUTH": 45.0, "ALTITUDE": 20.0})])
 def test_tiled_hillshades_are_exact(tmp_path, alg, extra):
     """Main: Delft, RADIUS 40, TILE_SIZE 40 vs 0 differed by up to 3.15e-3."""
