@@ -419,3 +419,17 @@ def test_cancel_with_horizons_is_prompt(tmp_path):
     lag = time.perf_counter() - fb.cancelled_at
     assert lag < 0.5, lag
     assert leftovers(tmp_path, {"dem.tif"}) == []
+
+
+@pytest.mark.parametrize("ext", ["img", "sdat"])
+def test_other_formats_renamed_whole(tmp_path, dem, ext):
+    """Formats of several files (SAGA: .sdat, .sgrd, .prj) are renamed by GDAL's driver, the
+    previous file's set replaced; nothing temporary is left."""
+    out = tmp_path / f"v.{ext}"
+    run("pointshade", dem, out)
+    first = read(out)
+    run("pointshade", dem, out, AZIMUTH=90.0)
+    second = read(out)
+    assert np.isfinite(first).sum() == np.isfinite(second).sum() > 1000
+    assert not np.array_equal(first, second, equal_nan=True)
+    assert [n for n in os.listdir(tmp_path) if ".skyshade-tmp-" in n] == []
