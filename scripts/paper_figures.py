@@ -98,7 +98,7 @@ class FigureReference:
         z, g = tradeoff.load(fig["dem"])
         z = z * fig.get("z", 1.0)
         self.rows, self.cols = tradeoff.sample_cells(z, N_CELLS, margin=3, seed=SEED)
-        kw = tradeoff._grid_lines_kw()
+        kw = tradeoff.grid_lines_kw()
         phis = ref.sector_centres(tradeoff.N_AZ_REF)
         H = ref.dense_horizons(z, g, self.rows, self.cols, phis=phis, **kw)
         self.V, _ = ref.reference_radiance(z, g, self.rows, self.cols, H, phis)
@@ -133,7 +133,7 @@ class FigureReference:
 
 
 def read_raster(path):
-    return tradeoff._read(path)
+    return tradeoff.read_band(path)
 
 
 def stretch(a, lo_hi=None):
