@@ -1,4 +1,10 @@
-"""The SkyShade Processing algorithms."""
+"""The SkyShade Processing algorithms: the QGIS glue around ``core/``.
+
+Parameters, messages, GDAL block I/O and feedback live here, the computing in ``core/``:
+``common`` (shared parameters, the DEM source, the output raster, checks), ``tiled`` (the
+tile loop of the raster algorithms), one module per algorithm, ``styling`` (how outputs
+load) and ``compat`` (QGIS 3.22 to 4).
+"""
 
 
 def all_algorithms():
