@@ -43,11 +43,10 @@ from tradeoff_compare import (  # noqa: F401  (tests/test_tradeoff.py)
 from tradeoff_pages import (  # noqa: F401  (tests/test_tradeoff.py, paper_figures)
     FIG_BEGIN, FIG_END, dedupe_status, existing_figures_section, md_table_html, notes_for_chart,
     readme_block, set_html_block, table_md, update_help_html, update_readme, write_markdown)
-from tradeoff_peers import (  # noqa: F401  (read_band: paper_figures)
-    ensure_peers, gdal_rows, grass_rows, read_band, rvt_rows, saga_rows)
+from tradeoff_peers import ensure_peers, gdal_rows, grass_rows, rvt_rows, saga_rows
 from tradeoff_scoring import (  # noqa: F401  (paper_figures)
     DELFT, DEMS, HELP, META_JSON, MH_COUNTS, N_AZ_REF, ROOT, WORK, Reference, grid_lines_kw,
-    load, read_csv, sample_cells, write_csv)
+    load, read_band, read_csv, sample_cells, write_csv)
 from tradeoff_skyshade import DEFAULT_SECTORS, horizon_rows, multihillshade_rows  # noqa: F401
 
 

@@ -14,7 +14,7 @@ import time
 import numpy as np
 from osgeo import gdal
 
-from tradeoff_scoring import raster_extent, timed
+from tradeoff_scoring import raster_extent, read_band, timed
 
 
 RVT_VERSION = "2.2.3"
@@ -153,16 +153,6 @@ def saga_rows(dem, path, z, g, R, log, work):
                               "against the same quantity of the reference (not charted)"))
         log(f"  SAGA {settings}: {dt:.2f} s raw, {t:.2f} s net, V mae {rows[-2]['mae']:.4f}")
     return rows, f"SAGA {ver}: ran (start-up+I/O {startup:.2f} s subtracted)"
-
-
-def read_band(path, band=1):
-    ds = gdal.Open(path)
-    b = ds.GetRasterBand(band)
-    a = b.ReadAsArray().astype(np.float64)
-    nd = b.GetNoDataValue()
-    if nd is not None:
-        a[a == nd] = np.nan
-    return a
 
 
 def grass_rows(dem, path, z, g, R, log, work):

@@ -97,15 +97,21 @@ def write_csv(rows, path):
             w.writerow({k: (f"{v:.6g}" if isinstance(v, float) else v) for k, v in r.items()})
 
 
-def load(path):
-    """Heights (float64, nodata -> NaN), GridGeometry, cell size (projected rasters only)."""
+def read_band(path, band=1):
+    """A raster band as float64, nodata -> NaN."""
     ds = gdal.Open(path)
-    band = ds.GetRasterBand(1)
-    z = band.ReadAsArray().astype(np.float64)
-    nd = band.GetNoDataValue()
+    b = ds.GetRasterBand(band)
+    a = b.ReadAsArray().astype(np.float64)
+    nd = b.GetNoDataValue()
     if nd is not None:
-        z[z == nd] = np.nan
-    gt = ds.GetGeoTransform()
+        a[a == nd] = np.nan
+    return a
+
+
+def load(path):
+    """Heights (float64, nodata -> NaN) and the GridGeometry (projected rasters only)."""
+    z = read_band(path)
+    gt = gdal.Open(path).GetGeoTransform()
     return np.ascontiguousarray(z), GridGeometry.projected(z.shape[0], gt[1], gt[5])
 
 
