@@ -1,0 +1,658 @@
+"""Sky models and their sector tables: the radiance of a non-uniform sky (method.html section 2).
+
+The paper's equation 1 lights a point by every direction of the sky it sees,
+``V = (1/pi) int_S L(omega) cos(gamma) d omega``, and its section 2.1 describes
+the skies: a sun as a ``cos^n`` spot (n from 10 to 400), several spots as a
+sum, coloured sources as a red-green-blue tuple; section 2.2 takes the uniform
+sky.  This module defines those skies and turns each into *sector tables* that
+make the horizon technique's sector sum (paper section 3.2.2) exact for any
+radiance ``L(theta, phi)``.
+
+Sector tables
+-------------
+With inclination ``theta``, azimuth ``phi`` (clockwise from north), Horn's
+``p = dz/deast``, ``q = dz/dnorth``, ``cos d = 1/sqrt(1 + p^2 + q^2)``, the
+direction's ``cos(gamma) = cos d (sin theta - g(phi) cos theta)`` with the
+tangent plane's slope ``g(phi) = p sin phi + q cos phi``.  Over sector i
+(centre ``phi_i = (i + 1/2) 2 pi / Ns``, width ``D = 2 pi / Ns``) the horizon
+is one angle, clamped as for the uniform sky, ``T_i = max(Theta_i, 0, atan g(phi_i))``,
+and equation 1 becomes the sector sum ``V = (1/Ns) sum_i term_i`` with::
+
+    term_i = cos d * ( A_i(T_i) - p * Bs_i(T_i) - q * Bc_i(T_i) )
+    A_i(T)  = (2/D) int_sector int_T^{pi/2} L sin(theta) cos(theta)    dtheta dphi
+    Bs_i(T) = (2/D) int_sector int_T^{pi/2} L sin(phi)   cos^2(theta)  dtheta dphi
+    Bc_i(T) = (2/D) int_sector int_T^{pi/2} L cos(phi)   cos^2(theta)  dtheta dphi
+
+(``2/D = Ns/pi`` carries equation 1's ``1/pi`` and the sector weight 1/Ns.)
+``L`` is normalised per band so that an open horizontal plain gives exactly 1
+(``(1/Ns) sum_i A_i(0) = 1``).  For the uniform sky ``A = cos^2 T`` and
+``Bs, Bc = sinc(D/2) (sin phi_i, cos phi_i) (pi/2 - T - sin T cos T)``: the
+code's closed form (method section 2) is the same with ``sinc -> 1``, i.e. the
+slope ``g`` taken at the sector centre.
+
+Why a sin/cos pair and not the sector centre's ``g(phi_i)``: a narrow spot
+(n = 400 is about 3 degrees wide) sits anywhere inside its sector, and
+``g(phi) = g(phi_i) cos(phi - phi_i) + g'(phi_i) sin(phi - phi_i)``; the
+centre's g misses the second part, up to ``sin d * D/2`` relative (4 % at 48
+sectors on a 30 degree slope), while the pair makes the slope term exact for
+every aspect.  Only the clamp ``atan g(phi_i)`` stays at the sector centre,
+as for the uniform sky.
+
+Table layout and grid (what the radiance kernel reads)
+-----------------------------------------------------
+:func:`sector_tables` returns :class:`SectorTables` whose ``values`` is a
+C-contiguous float64 array ``(Ns, bands, n + 1, 3)``: for sector i, band b,
+node k (``T_k = k * step``, ``step = (pi/2) / n``, uniform in the horizon
+angle) the triple ``(A, Bs, Bc)``.  One sector's tables, ``values[i]``, are
+``bands * (n + 1) * 24`` bytes (48 sectors: 6 KB per band at n = 256, 98 KB
+at n = 4096), and the sweep needs one sector at a time.  The kernel, per cell
+and sector (``t`` as the uniform kernel has it)::
+
+    h = max(H, 0)  (NaN/-inf: 0)   g = p sin phi_i + q cos phi_i   t = max(h, g)
+    x = atan(t) * inv_step;  k = min(int(x), n - 1);  f = x - k
+    (A, Bs, Bc) = (1 - f) values[i, b, k] + f values[i, b, k + 1]
+    V[b] += (1/Ns) * cos d * (A - p Bs - q Bc)
+
+:func:`sky_radiance_from_horizons` is that loop in NumPy, the reference the
+kernel must reproduce.  The grid is uniform in T rather than in tan T (which is
+unbounded) because the tables are smooth in T (``cos^2 T``); the number of
+intervals is chosen per sky so that linear interpolation changes V by less
+than ``tol`` (1e-5) anywhere: 256 for the uniform and overcast skies, more for
+narrow spots (4096 for n = 400).  The error is measured, not assumed: the
+tables are computed on the grid twice as fine, and every midpoint is checked
+(``SectorTables.interp_error``, a bound on |dV| summed over sectors).
+
+The multi-hillshade technique (method section 7) weights its point sources by
+the same sky with :func:`source_weights`.
+
+Pure NumPy: no QGIS, GDAL or Numba import.
+"""
+import math
+from dataclasses import dataclass, field
+
+import numpy as np
+
+HALF_PI = 0.5 * math.pi
+#: Largest cos^n exponent accepted: n = 10000 is a spot 0.6 degrees wide.
+MAX_EXPONENT = 10000.0
+#: Default bound on the interpolation error in V of a sky's tables.
+DEFAULT_TOL = 1e-5
+MIN_ANGLES = 256
+MAX_ANGLES = 32768
+_GL_THETA = 4
+_GL_PHI = 6
+
+SPEC_HELP = ("a sky is 'uniform', 'overcast', or spots 'spot:AZIMUTH,ALTITUDE,N,WEIGHT' "
+             "(degrees; cos^N falloff; WEIGHT the share of an open plain's light), several "
+             "joined by ';', each optionally coloured with ',rgb=R/G/B', e.g. "
+             "'overcast:0.3;spot:315,45,50,1,rgb=1/0.9/0.7'")
+
+
+# --------------------------------------------------------------------------- sky components
+
+@dataclass(frozen=True)
+class Component:
+    """One term of a sky: ``kind`` 'uniform', 'overcast' or 'spot'.
+
+    ``weight`` is the share of the light an open horizontal plain receives from
+    it (not the paper's peak radiance L_max: a cos^400 spot of L_max 1 would
+    light a plain 200 times less than the uniform sky); ``rgb`` (or None)
+    multiplies the weight per band.  Spot: ``azimuth`` (clockwise from north)
+    and ``altitude`` in radians, ``exponent`` n.
+    """
+
+    kind: str
+    weight: float = 1.0
+    rgb: tuple = None
+    azimuth: float = 0.0
+    altitude: float = HALF_PI
+    exponent: float = 1.0
+
+    def radiance(self, theta, phi):
+        """Relative radiance (not normalised) at inclination theta, azimuth phi (radians)."""
+        theta = np.asarray(theta, dtype=np.float64)
+        if self.kind == "uniform":
+            return np.ones(np.broadcast(theta, phi).shape)
+        if self.kind == "overcast":
+            # CIE standard overcast sky (Moon and Spencer 1942): L/L_zenith = (1 + 2 sin h)/3
+            return np.broadcast_to((1.0 + 2.0 * np.sin(theta)) / 3.0,
+                                   np.broadcast(theta, phi).shape).copy()
+        cg = (np.sin(theta) * math.sin(self.altitude)
+              + np.cos(theta) * math.cos(self.altitude) * np.cos(np.asarray(phi) - self.azimuth))
+        return _pow_pos(cg, self.exponent)
+
+    @property
+    def azimuthal(self):
+        """True when the radiance varies with azimuth."""
+        return self.kind == "spot"
+
+    @property
+    def width(self):
+        """Angular scale (radians) over which the radiance changes: what the quadrature resolves."""
+        if self.kind == "spot":
+            return 1.0 / math.sqrt(self.exponent + 1.0)
+        return 1.0
+
+    def plain_response(self):
+        """``(1/pi) int_hemisphere L sin(theta) d omega``: what this radiance gives an open plain.
+
+        Uniform 1, overcast 7/9; a spot by a 1-D integral about its centre: at
+        angle c from the centre and position angle psi, ``sin theta =
+        sin h cos c + cos h sin c cos psi``, whose positive part integrates over
+        psi in closed form.
+        """
+        if self.kind == "uniform":
+            return 1.0
+        if self.kind == "overcast":
+            return 7.0 / 9.0
+        n = self.exponent
+        # cos^n c is negligible beyond c_max; resolve its width 1/sqrt(n) finely
+        c_max = min(HALF_PI, math.acos(math.exp(math.log(1e-18) / n)) if n > 0 else HALF_PI)
+        c, w = _composite(0.0, c_max, max(64, int(40 * c_max / self.width)), 8)
+        a = math.sin(self.altitude) * np.cos(c)
+        b = math.cos(self.altitude) * np.sin(c)
+        with np.errstate(divide="ignore", invalid="ignore"):
+            psi0 = np.arccos(np.clip(-a / np.where(b > 0, b, 1.0), -1.0, 1.0))
+        F = np.where(a >= b, 2.0 * math.pi * a,
+                     np.where(a <= -b, 0.0, 2.0 * (a * psi0 + b * np.sin(psi0))))
+        return float(np.sum(w * np.cos(c) ** n * np.sin(c) * F) / math.pi)
+
+    def spec(self):
+        if self.kind == "spot":
+            s = (f"spot:{math.degrees(self.azimuth):g},{math.degrees(self.altitude):g},"
+                 f"{self.exponent:g},{self.weight:g}")
+        else:
+            s = f"{self.kind}:{self.weight:g}"
+        if self.rgb is not None:
+            s += ",rgb=" + "/".join(f"{v:g}" for v in self.rgb)
+        return s
+
+
+def _pow_pos(x, n):
+    """``max(x, 0)^n``: the spot is dark beyond 90 degrees from its centre (paper section 2.1)."""
+    x = np.maximum(x, 0.0)
+    if float(n).is_integer():
+        return x ** int(n)
+    return np.power(x, n)
+
+
+@dataclass(frozen=True)
+class Sky:
+    """A sky: a sum of components, 1 band (grey) or 3 (red, green, blue).
+
+    Each band is normalised on its own so that an open horizontal plain is 1:
+    ``L_b = sum_c (w_cb / sum_c' w_c'b) L_c / P_c`` with P_c the component's
+    :meth:`Component.plain_response` and ``w_cb = weight * rgb[b]``.  A sky
+    with one coloured source alone is therefore white; colour shows between
+    sources of different colours.
+    """
+
+    components: tuple
+    _responses: tuple = field(default=None, compare=False, repr=False)
+
+    def __post_init__(self):
+        if not self.components:
+            raise ValueError("a sky needs at least one component; " + SPEC_HELP)
+        w = self.weights()
+        if np.any(w.sum(axis=0) <= 0):
+            raise ValueError("every band needs a positive total weight (all weights or rgb "
+                             "values of a band are 0); " + SPEC_HELP)
+        object.__setattr__(self, "_responses",
+                           tuple(c.plain_response() for c in self.components))
+
+    @property
+    def bands(self):
+        return 3 if any(c.rgb is not None for c in self.components) else 1
+
+    @property
+    def is_uniform(self):
+        """True for the uniform sky (any mix of uniform components): the closed form applies."""
+        return all(c.kind == "uniform" for c in self.components)
+
+    def weights(self):
+        """``(components, bands)`` array of weight * rgb (grey components: the same in every band)."""
+        nb = 3 if any(c.rgb is not None for c in self.components) else 1
+        rows = []
+        for c in self.components:
+            rgb = c.rgb if c.rgb is not None else (1.0,) * nb
+            rows.append([c.weight * v for v in rgb][:nb])
+        return np.array(rows, dtype=np.float64)
+
+    def mix(self):
+        """``(components, bands)`` factors f_cb with ``L_b = sum_c f_cb L_c``: see the class."""
+        w = self.weights()
+        return (w / w.sum(axis=0)) / np.array(self._responses)[:, None]
+
+    def radiance(self, theta, phi):
+        """Normalised radiance per band, shape ``(bands,) + broadcast(theta, phi).shape``."""
+        shape = np.broadcast(theta, phi).shape
+        out = np.zeros((self.bands,) + shape)
+        for c, fc in zip(self.components, self.mix()):
+            out += fc.reshape((-1,) + (1,) * len(shape)) * c.radiance(theta, phi)[None]
+        return out
+
+    def spec(self):
+        """The canonical text spec (parse_sky(sky.spec()) == sky)."""
+        return ";".join(c.spec() for c in self.components)
+
+
+def uniform(weight=1.0, rgb=None):
+    """The uniform sky of the paper's section 2.2 (L constant)."""
+    return Sky((_uniform_c(weight, rgb),))
+
+
+def cie_overcast(weight=1.0, rgb=None):
+    """The CIE standard overcast sky: radiance ``(1 + 2 sin(elevation))/3`` of the zenith's."""
+    return Sky((_overcast_c(weight, rgb),))
+
+
+def spots(items, base=None, base_weight=0.0):
+    """Several cos^n spots (paper section 2.1), optionally over a uniform or overcast base.
+
+    ``items``: iterables ``(azimuth_deg, altitude_deg, n, weight)`` or
+    ``(azimuth_deg, altitude_deg, n, weight, (r, g, b))``.  ``base``: None,
+    'uniform' or 'overcast', with ``base_weight`` (its share, like a spot's
+    weight).
+    """
+    comps = []
+    if base is not None:
+        if base not in ("uniform", "overcast"):
+            raise ValueError(f"base must be None, 'uniform' or 'overcast', not {base!r}")
+        comps.append((_uniform_c if base == "uniform" else _overcast_c)(base_weight, None))
+    for it in items:
+        it = tuple(it)
+        if len(it) not in (4, 5):
+            raise ValueError(f"a spot is (azimuth, altitude, n, weight[, (r, g, b)]), not {it!r}")
+        comps.append(_spot_c(*it))
+    return Sky(tuple(comps))
+
+
+def _check_weight(w, what):
+    w = float(w)
+    if not math.isfinite(w) or w < 0:
+        raise ValueError(f"{what}: the weight must be a finite number >= 0, not {w!r}")
+    return w
+
+
+def _check_rgb(rgb, what):
+    if rgb is None:
+        return None
+    rgb = tuple(float(v) for v in rgb)
+    if len(rgb) != 3 or not all(math.isfinite(v) and v >= 0 for v in rgb):
+        raise ValueError(f"{what}: rgb must be three finite numbers >= 0 (R/G/B), not {rgb!r}")
+    return rgb
+
+
+def _uniform_c(weight, rgb):
+    return Component("uniform", _check_weight(weight, "uniform"), _check_rgb(rgb, "uniform"))
+
+
+def _overcast_c(weight, rgb):
+    return Component("overcast", _check_weight(weight, "overcast"), _check_rgb(rgb, "overcast"))
+
+
+def _spot_c(azimuth_deg, altitude_deg, n, weight=1.0, rgb=None):
+    what = f"spot {azimuth_deg!r},{altitude_deg!r},{n!r}"
+    az, alt, n = float(azimuth_deg), float(altitude_deg), float(n)
+    if not math.isfinite(az):
+        raise ValueError(f"{what}: the azimuth must be a finite number of degrees")
+    if not (math.isfinite(alt) and 0.0 <= alt <= 90.0):
+        raise ValueError(f"{what}: the altitude must be from 0 to 90 degrees, not {alt:g}")
+    if not (math.isfinite(n) and 1.0 <= n <= MAX_EXPONENT):
+        raise ValueError(f"{what}: the exponent N must be from 1 to {MAX_EXPONENT:g} "
+                         f"(the paper uses 10 to 400), not {n:g}")
+    return Component("spot", _check_weight(weight, what), _check_rgb(rgb, what),
+                     math.radians(az % 360.0), math.radians(alt), n)
+
+
+def parse_sky(spec):
+    """A :class:`Sky` from its text form (a QGIS string parameter); ValueError says how to fix it.
+
+    Grammar (case and spaces ignored): components joined by ``;``, each one of
+    ``uniform[:WEIGHT]``, ``overcast[:WEIGHT]`` (also ``cie``),
+    ``spot:AZIMUTH,ALTITUDE,N[,WEIGHT]`` (degrees; WEIGHT default 1), any of
+    them followed by ``,rgb=R/G/B``.  Examples: ``uniform``, ``overcast``,
+    ``spot:315,45,50,1;spot:135,30,20,0.5``,
+    ``overcast:0.2;spot:315,45,50,1,rgb=1/0.9/0.7;spot:135,30,20,0.5,rgb=0.6/0.7/1``.
+    """
+    if not isinstance(spec, str) or not spec.strip():
+        raise ValueError("the sky is empty; " + SPEC_HELP)
+    comps = []
+    items = [s.strip() for s in spec.strip().strip(";").split(";")]
+    for pos, item in enumerate(items, 1):
+        where = f"sky item {pos} ({item!r})"
+        if not item:
+            raise ValueError(f"{where}: empty item (two ';' in a row); " + SPEC_HELP)
+        kind, _, rest = item.partition(":")
+        kind = kind.strip().lower()
+        args = [a.strip() for a in rest.split(",")] if rest.strip() else []
+        rgb = None
+        nums = []
+        for a in args:
+            if a.lower().startswith("rgb"):
+                key, eq, val = a.partition("=")
+                parts = val.split("/")
+                if not eq or len(parts) != 3:
+                    raise ValueError(f"{where}: write the colour as rgb=R/G/B, e.g. rgb=1/0.9/0.7")
+                try:
+                    rgb = tuple(float(v) for v in parts)
+                except ValueError:
+                    raise ValueError(f"{where}: rgb=R/G/B needs three numbers, not {val!r}") from None
+            elif rgb is not None:
+                raise ValueError(f"{where}: rgb=R/G/B must come last")
+            else:
+                try:
+                    nums.append(float(a))
+                except ValueError:
+                    raise ValueError(f"{where}: {a!r} is not a number; " + SPEC_HELP) from None
+        try:
+            if kind == "uniform":
+                if len(nums) > 1:
+                    raise ValueError(f"{where}: uniform takes at most a weight (uniform:WEIGHT)")
+                comps.append(_uniform_c(nums[0] if nums else 1.0, rgb))
+            elif kind in ("overcast", "cie", "cie_overcast"):
+                if len(nums) > 1:
+                    raise ValueError(f"{where}: overcast takes at most a weight (overcast:WEIGHT)")
+                comps.append(_overcast_c(nums[0] if nums else 1.0, rgb))
+            elif kind == "spot":
+                if len(nums) not in (3, 4):
+                    raise ValueError(f"{where}: a spot needs AZIMUTH,ALTITUDE,N[,WEIGHT], e.g. "
+                                     f"spot:315,45,50,1 (got {len(nums)} numbers)")
+                comps.append(_spot_c(*nums, rgb=rgb))
+            else:
+                raise ValueError(f"{where}: unknown kind {kind!r}; " + SPEC_HELP)
+        except ValueError as e:
+            msg = str(e)
+            raise ValueError(msg if msg.startswith("sky item") else f"{where}: {msg}") from None
+    if any(c.rgb is not None for c in comps):
+        comps = [c if c.rgb is not None else Component(c.kind, c.weight, (1.0, 1.0, 1.0),
+                                                       c.azimuth, c.altitude, c.exponent)
+                 for c in comps]
+    return Sky(tuple(comps))
+
+
+# --------------------------------------------------------------------------- quadrature
+
+def _gauss(npt):
+    x, w = np.polynomial.legendre.leggauss(npt)
+    return 0.5 * (x + 1.0), 0.5 * w
+
+
+def _composite(lo, hi, nsub, npt):
+    """Composite Gauss-Legendre nodes and weights on [lo, hi]."""
+    x, w = _gauss(npt)
+    edges = np.linspace(lo, hi, int(nsub) + 1)
+    h = np.diff(edges)[:, None]
+    return (edges[:-1, None] + h * x).ravel(), (h * w).ravel()
+
+
+def _raw_tables(comp, n_sectors, n_angles, refine=1):
+    """Unnormalised ``(Ns, n + 1, 3)`` tables (A, Bs, Bc) of one component (module docstring).
+
+    The theta integral runs over each grid interval [T_k, T_k+1] by Gauss-Legendre
+    (sub-divided to resolve the component's width), accumulated from the zenith
+    down, so every node is the integral from T_k to pi/2; the phi integral over
+    each sector likewise.  ``refine`` multiplies both subdivisions (convergence checks).
+    """
+    D = 2.0 * math.pi / n_sectors
+    step = HALF_PI / n_angles
+    width = comp.width
+    sub_t = max(1, math.ceil(refine * 4.0 * step / width))
+    xt, wt = _gauss(_GL_THETA)
+    edges = np.arange(n_angles + 1) * step
+    loc = (np.arange(sub_t)[:, None] + xt[None, :]).ravel() / sub_t       # in [0, 1)
+    theta = edges[:-1, None] + step * loc[None, :]                        # (n, S)
+    wth = np.tile(np.repeat(wt[None, :], sub_t, 0).ravel() / sub_t, (n_angles, 1)) * step
+    st, ct = np.sin(theta), np.cos(theta)
+    f_a = wth * st * ct
+    f_b = wth * ct * ct
+    out = np.zeros((n_sectors, n_angles + 1, 3))
+    if comp.azimuthal:
+        sub_p = max(1, math.ceil(refine * 4.0 * D / width))
+    else:
+        sub_p = 1
+    for i in range(n_sectors):
+        lo = i * D
+        ph, wp = _composite(lo, lo + D, sub_p, _GL_PHI)
+        W = np.stack([wp, wp * np.sin(ph), wp * np.cos(ph)], axis=1)      # (nphi, 3)
+        if comp.azimuthal:
+            if comp.kind == "spot" and _spot_negligible(comp, lo, lo + D):
+                continue
+            L = comp.radiance(theta.reshape(-1, 1), ph[None, :])            # (n*S, nphi)
+            M = (L @ W).reshape(n_angles, -1, 3)
+        else:
+            M = comp.radiance(theta, 0.0)[..., None] * W.sum(axis=0)       # (n, S, 3)
+        I = np.stack([(M[..., 0] * f_a).sum(1), (M[..., 1] * f_b).sum(1),
+                      (M[..., 2] * f_b).sum(1)], axis=1)                 # per interval
+        out[i, :-1] = np.cumsum(I[::-1], axis=0)[::-1]
+    return out * (2.0 / D)
+
+
+def _spot_negligible(comp, lo, hi):
+    """True when the spot's cos^n is below 1e-18 everywhere over the sector's azimuths."""
+    c_min = math.exp(math.log(1e-18) / comp.exponent)
+    # largest cos(gamma) over the sector: the azimuth nearest the spot, then the best elevation
+    d = abs((comp.azimuth - 0.5 * (lo + hi) + math.pi) % (2 * math.pi) - math.pi) - 0.5 * (hi - lo)
+    dphi = max(d, 0.0)
+    # max over theta of sin t sin h + cos t cos h cos dphi = sqrt(sin^2 h + cos^2 h cos^2 dphi)
+    # when cos dphi > 0, else max at the zenith (theta = pi/2): sin h
+    h = comp.altitude
+    if math.cos(dphi) > 0:
+        best = math.sqrt(math.sin(h) ** 2 + (math.cos(h) * math.cos(dphi)) ** 2)
+    else:
+        best = math.sin(h)
+    return best < c_min
+
+
+@dataclass(frozen=True)
+class SectorTables:
+    """The tables of one sky at ``n_sectors`` sectors: see the module docstring for the layout.
+
+    ``values``: ``(Ns, bands, n + 1, 3)`` float64, C-contiguous, (A, Bs, Bc) at
+    ``T_k = k * step``; ``inv_step = n / (pi/2)``; ``azimuths``: the sector
+    centres; ``interp_error``: measured bound on |dV| from linear interpolation.
+    """
+
+    values: np.ndarray
+    n_sectors: int
+    n_angles: int
+    azimuths: np.ndarray
+    interp_error: float
+    spec: str
+
+    @property
+    def bands(self):
+        return self.values.shape[1]
+
+    @property
+    def step(self):
+        return HALF_PI / self.n_angles
+
+    @property
+    def inv_step(self):
+        return self.n_angles / HALF_PI
+
+    @property
+    def nodes(self):
+        return np.arange(self.n_angles + 1) * self.step
+
+    def sector(self, i):
+        """``(bands, n + 1, 3)`` C-contiguous view of sector i: what one kernel call reads."""
+        return self.values[i]
+
+    @property
+    def bytes_per_sector(self):
+        return self.values[0].nbytes
+
+
+def _combined(sky, n_sectors, n_angles, refine=1):
+    """Normalised ``(Ns, bands, n + 1, 3)`` tables, the plain exactly 1 per band."""
+    mix = sky.mix()
+    out = np.zeros((n_sectors, sky.bands, n_angles + 1, 3))
+    for comp, f in zip(sky.components, mix):
+        raw = _raw_tables(comp, n_sectors, n_angles, refine)
+        out += f[None, :, None, None] * raw[:, None]
+    # the plain's V is (1/Ns) sum_i A_i(0); the components' P_c make it 1 to the
+    # quadrature's accuracy (about 1e-12), rescaled so that it is 1 to rounding
+    plain = out[:, :, 0, 0].mean(axis=0)
+    return out / plain[None, :, None, None]
+
+
+def interpolation_error(fine):
+    """Bound on |dV| of linear interpolation on the grid of every other node of ``fine``.
+
+    ``fine``: ``(Ns, bands, 2n + 1, 3)``.  At each midpoint the error vector e
+    of (A, Bs, Bc) changes a sector term by at most ``|e|`` (Cauchy-Schwarz
+    with ``cos d (1, -p, -q)``, a vector of length 1), so V by at most ``(1/Ns) sum_i max_k |e_ik|`` (every sector at its worst).
+    """
+    coarse = fine[:, :, ::2]
+    mid = 0.5 * (coarse[:, :, :-1] + coarse[:, :, 1:])
+    e = np.sqrt(((mid - fine[:, :, 1::2]) ** 2).sum(axis=-1))          # (Ns, bands, n)
+    return float(e.max(axis=2).mean(axis=0).max())
+
+
+def sector_tables(sky, n_sectors, n_angles=None, tol=DEFAULT_TOL):
+    """The sector tables of ``sky`` (a :class:`Sky` or a spec string) for ``n_sectors``.
+
+    ``n_angles`` intervals of the horizon angle over [0, pi/2]; None picks the
+    smallest power of two from 256 whose measured interpolation error in V is
+    below ``tol`` (ValueError if even 32768 is not enough).  The returned
+    tables hold that error in ``interp_error``.
+    """
+    if isinstance(sky, str):
+        sky = parse_sky(sky)
+    n_sectors = int(n_sectors)
+    if n_sectors < 1:
+        raise ValueError(f"n_sectors must be >= 1, not {n_sectors}")
+    if n_angles is not None:
+        n = int(n_angles)
+        if n < 2:
+            raise ValueError(f"n_angles must be >= 2, not {n}")
+        fine = _combined(sky, n_sectors, 2 * n)
+        err = interpolation_error(fine)
+    else:
+        n = MIN_ANGLES
+        while True:
+            fine = _combined(sky, n_sectors, 2 * n)
+            err = interpolation_error(fine)
+            if err <= tol:
+                break
+            # the error falls as step^2; aim there, then check again
+            grow = 2 ** max(1, math.ceil(math.log2(math.sqrt(err / tol) * 1.05)))
+            if n >= MAX_ANGLES:
+                raise ValueError(f"the sky {sky.spec()!r} needs more than {MAX_ANGLES} horizon "
+                                 f"angles for an interpolation error below {tol:g} "
+                                 f"(reached {err:.2g}); lower its exponents N")
+            n = min(n * grow, MAX_ANGLES)
+    values = np.ascontiguousarray(fine[:, :, ::2])
+    az = (np.arange(n_sectors) + 0.5) * (2.0 * math.pi / n_sectors)
+    return SectorTables(values, n_sectors, n, az, err, sky.spec())
+
+
+def uniform_closed_form(T, n_sectors):
+    """The uniform sky's exact tables at angles T: (A, Bs/sin phi_i, Bc/cos phi_i) factors.
+
+    ``A = cos^2 T``; ``Bs_i = s sin(phi_i) B``, ``Bc_i = s cos(phi_i) B`` with
+    ``B = pi/2 - T - sin T cos T`` and ``s = sinc(D/2)`` (the sector's mean of
+    ``cos(phi - phi_i)``).  Returns ``(A, s * B)``.
+    """
+    T = np.asarray(T, dtype=np.float64)
+    half = math.pi / n_sectors
+    s = math.sin(half) / half
+    return np.cos(T) ** 2, s * (HALF_PI - T - np.sin(T) * np.cos(T))
+
+
+# --------------------------------------------------------------------------- reference evaluation
+
+def sector_term(h, P, Q, tables, i):
+    """One sector's term ``cos d (A - p Bs - q Bc)`` per band, shape ``(bands,) + h.shape``.
+
+    ``h``: horizon tangents of sector i (-inf: nothing ahead, NaN: nodata ->
+    NaN).  Exactly the kernel's arithmetic (module docstring), vectorised.
+    """
+    h = np.asarray(h, dtype=np.float64)
+    P = np.asarray(P, dtype=np.float64)
+    Q = np.asarray(Q, dtype=np.float64)
+    phi = tables.azimuths[i]
+    nan = np.isnan(h) | np.isnan(P) | np.isnan(Q)
+    hp = np.where(h > 0.0, h, 0.0)
+    Pz = np.where(nan, 0.0, P)
+    Qz = np.where(nan, 0.0, Q)
+    g = Pz * math.sin(phi) + Qz * math.cos(phi)
+    t = np.maximum(hp, g)
+    x = np.arctan(t) * tables.inv_step
+    k = np.minimum(x.astype(np.int64), tables.n_angles - 1)
+    f = (x - k)[None, ..., None]
+    tab = tables.values[i]                                     # (bands, n + 1, 3)
+    v = tab[:, k] * (1.0 - f) + tab[:, k + 1] * f              # (bands, ..., 3)
+    cosd = 1.0 / np.sqrt(1.0 + Pz * Pz + Qz * Qz)
+    term = cosd * (v[..., 0] - Pz * v[..., 1] - Qz * v[..., 2])
+    return np.where(nan, np.nan, term)
+
+
+def sky_radiance_from_horizons(H, P, Q, sectors, tables):
+    """V per band, ``(bands, rows, cols)``, from sector horizon tangents (NumPy reference).
+
+    ``H``: ``(len(sectors), rows, cols)`` horizon tangents, ``H[k]`` that of
+    sector ``sectors[k]`` (None: ``range(Ns)``); -inf = nothing ahead, NaN =
+    nodata (V NaN).  ``P, Q``: Horn's dz/deast, dz/dnorth.  Sectors left out
+    simply add nothing (each adds 1/Ns of its term), as in the kernel's
+    accumulation.  ``tables``: :class:`SectorTables` (or a Sky/spec, tabulated
+    here at Ns = len(H)).
+    """
+    H = np.asarray(H, dtype=np.float64)
+    if not isinstance(tables, SectorTables):
+        tables = sector_tables(tables, H.shape[0])
+    if sectors is None:
+        sectors = range(tables.n_sectors)
+    sectors = list(sectors)
+    if len(sectors) != H.shape[0]:
+        raise ValueError(f"H holds {H.shape[0]} sectors but {len(sectors)} sector indices given")
+    V = np.zeros((tables.bands,) + H.shape[1:])
+    w = 1.0 / tables.n_sectors
+    for k, i in enumerate(sectors):
+        V += w * sector_term(H[k], P, Q, tables, int(i))
+    return V
+
+
+# --------------------------------------------------------------------------- multi-hillshade
+
+def source_weights(sky, samples):
+    """Sky-weighted weights of the multi-hillshade sources (method section 7), ``(bands, N)``.
+
+    ``samples``: a :class:`~.sky_weights.SkySamples`; its ``sources()`` rows
+    (azimuth, inclination, weight), the zenith last.  Each source stands for a
+    patch of sky (a ring source: ``a`` wide in azimuth and ``e`` high about
+    itself; the zenith source: the cap above ``pi/2 - e``), and its weight
+    becomes ``w_j * (mean of the sky's normalised L over the patch, by solid
+    angle)``: the paper's equation 2 with ``L`` inside the patch integral.  The
+    uniform sky gives the unchanged ``w_j``.  Normalise as today:
+    ``V2_b = sum_j W_bj G_j vis_j / sum_j W_bj sin(theta_j)`` (1 on open flat
+    ground per band).
+    """
+    if isinstance(sky, str):
+        sky = parse_sky(sky)
+    src = samples.sources()
+    a = e = samples.spacing
+    mix = sky.mix()
+    out = np.zeros((sky.bands, len(src)))
+    widths = min(c.width for c in sky.components)
+    # patch quadrature fine enough for the narrowest spot
+    nsub = max(2, math.ceil(4.0 * e / widths))
+    for comp, f in zip(sky.components, mix):
+        if comp.kind == "uniform":
+            out += f[:, None] * src[:, 2][None, :]
+            continue
+        mean = np.empty(len(src))
+        for j, (az, th, w) in enumerate(src):
+            if j == len(src) - 1:
+                t, wt = _composite(HALF_PI - e, HALF_PI, nsub, 6)
+                p, wp = _composite(0.0, 2.0 * math.pi, max(8, 4 * nsub), 6)
+            else:
+                t, wt = _composite(th - 0.5 * e, th + 0.5 * e, nsub, 6)
+                p, wp = _composite(az - 0.5 * a, az + 0.5 * a, nsub, 6)
+            dw = (wt * np.cos(t))[:, None] * wp[None, :]
+            L = comp.radiance(t[:, None], p[None, :])
+            mean[j] = (L * dw).sum() / dw.sum()
+        out += f[:, None] * (src[:, 2] * mean)[None, :]
+    return out
