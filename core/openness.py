@@ -1,0 +1,83 @@
+"""Topographic openness from sector horizons (Yokoyama, Shirasawa and Pike 2002).
+
+Openness is the angle from the zenith down to the horizon, averaged over the
+directions: in degrees, for horizon elevation angles ``beta_i`` (each the
+largest elevation angle of the terrain within the search radius along
+direction i, negative where the terrain only falls away)::
+
+    positive openness  = (1/Ns) sum_i (90 - beta_i)
+    negative openness  = (1/Ns) sum_i (90 - beta'_i),   beta' of the inverted surface -z
+
+``beta'_i = -delta_i`` with ``delta_i`` the lowest elevation angle of the real
+surface within the radius (negative below the horizontal), so negative
+openness is Yokoyama's ``mean(90 + delta_i)``: the same function of the
+horizons of ``-z``, which the caller sweeps (the same
+HorizonSweep on ``-z``, same radius and sectors).  Unlike the sky-view factor
+(method.html section 2), nothing is clamped at 0: a ridge crest, whose
+horizons lie below the horizontal, is more than 90 degrees open; an open plane
+of any slope is exactly 90 (its horizons ``atan(G cos(phi - a))`` average to
+0); a pit's floor on its axis ``90 - atan(D/R)``.
+
+Horizons come as the sweep gives them (method section 1): tangents
+``H (Ns, rows, cols)``, ``-inf`` where nothing is known ahead, NaN at nodata.
+``-inf`` means that no terrain lies ahead within the radius, which on the
+sweep's grid happens only where the raster (or the tile's halo) ends: the
+first sample along every direction is at most one cell away.  Such a
+direction has no horizon, so by default (``unknown="exclude"``) it is left out
+of the mean and the cell's openness is the mean over its known directions
+(NaN if it has none); ``unknown="horizontal"`` counts it as a flat
+continuation (beta = 0, 90 degrees), as the radiance does (``max(H, 0)``).
+RVT (rvt-py's ``sky_view_factor(compute_opns=True)``, in the version read)
+starts each direction's maximum at a tangent of -1000 (beta = -89.94 degrees),
+so a direction with no sample would count as nearly 90 + 90 degrees open; it
+never happens there because the raster is framed by a border of zeros, which
+cells near the edge see as terrain at height 0.  Neither convention is copied:
+near the raster edge the result here is the mean of what is known, so it
+differs from RVT's in a band one radius wide (compare away from the edges).
+
+Pure NumPy: no QGIS, GDAL or Numba import.
+"""
+import numpy as np
+
+UNKNOWN_MODES = ("exclude", "horizontal")
+
+
+def openness(H, unknown="exclude"):
+    """Openness in degrees, ``(rows, cols)``, from horizon tangents ``H (Ns, rows, cols)``.
+
+    ``mean_i (90 - degrees(atan H_i))`` over the sectors; NaN where any sector is
+    NaN (nodata).  ``unknown``: what a ``-inf`` direction (nothing ahead) counts
+    as, see the module docstring.
+    """
+    if unknown not in UNKNOWN_MODES:
+        raise ValueError(f"unknown must be one of {UNKNOWN_MODES}, not {unknown!r}")
+    H = np.asarray(H, dtype=np.float64)
+    if H.ndim < 1 or H.shape[0] < 1:
+        raise ValueError("H needs at least one sector along its first axis")
+    nodata = np.isnan(H).any(axis=0)
+    known = np.isfinite(H) | (H == np.inf)        # +inf: a vertical wall, beta = 90
+    with np.errstate(invalid="ignore"):
+        beta = np.degrees(np.arctan(np.where(known, H, 0.0)))
+    if unknown == "horizontal":
+        out = 90.0 - beta.mean(axis=0)
+    else:
+        n = known.sum(axis=0)
+        with np.errstate(invalid="ignore", divide="ignore"):
+            out = 90.0 - np.where(known, beta, 0.0).sum(axis=0) / n
+        out = np.where(n > 0, out, np.nan)
+    return np.where(nodata, np.nan, out)
+
+
+def positive_openness(H, unknown="exclude"):
+    """Positive openness (degrees) from the horizons of the surface z itself."""
+    return openness(H, unknown)
+
+
+def negative_openness(H_inverted, unknown="exclude"):
+    """Negative openness (degrees) from the horizons of the inverted surface ``-z``.
+
+    The same formula: ``90 - beta'`` with ``beta'`` the horizon of ``-z``, i.e.
+    ``90 +`` the lowest elevation angle of z (negative below the horizontal).
+    Pass the sweep of ``-z``.
+    """
+    return openness(H_inverted, unknown)

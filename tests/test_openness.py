@@ -1,0 +1,146 @@
+"""Topographic openness from sector horizons (core/openness.py; Yokoyama et al. 2002). No QGIS.
+
+Horizons here come from closed forms or from an independent ray march over an analytic height
+function (``ray_horizon``: the largest and the smallest elevation tangent of samples every
+``step`` out to the radius), never from the code under test.
+"""
+import math
+
+import numpy as np
+import pytest
+
+import _pkg  # noqa: F401  (registers the checkout as package 'skyshade')
+from skyshade.core.openness import negative_openness, openness, positive_openness
+
+
+def centres(ns):
+    return (np.arange(ns) + 0.5) * (2.0 * math.pi / ns)
+
+
+def ray_horizon(zfun, x0, y0, phis, radius, step, lowest=False):
+    """Horizon tangents (or, with lowest, the lowest elevation tangents) along each azimuth."""
+    s = np.arange(1, int(radius / step) + 1) * step
+    x = x0 + np.sin(phis)[:, None] * s[None, :]
+    y = y0 + np.cos(phis)[:, None] * s[None, :]
+    t = (zfun(x, y) - zfun(np.array(x0), np.array(y0))) / s[None, :]
+    return (t.min(axis=1) if lowest else t.max(axis=1))[:, None, None]
+
+
+def test_flat_plain_is_90():
+    H = np.zeros((48, 3, 4))
+    assert np.array_equal(positive_openness(H), np.full((3, 4), 90.0))
+    assert np.array_equal(negative_openness(H), np.full((3, 4), 90.0))
+
+
+@pytest.mark.parametrize("slope, aspect", [(10, 0), (30, 37), (60, 200)])
+def test_tilted_plane_is_90_both_ways(slope, aspect):
+    """Along phi the plane's horizon is atan(G cos(phi - a)); opposite sectors cancel."""
+    G = math.tan(math.radians(slope))
+    a = math.radians(aspect)
+    phi = centres(48)
+    H = (G * np.cos(phi - a))[:, None, None]
+    assert abs(positive_openness(H)[0, 0] - 90.0) < 1e-12
+    # from a ray march of the plane and of the inverted plane
+    z = lambda x, y: G * (x * math.sin(a) + y * math.cos(a))          # noqa: E731
+    Hp = ray_horizon(z, 0.0, 0.0, phi, 50.0, 1.0)
+    Hn = ray_horizon(lambda x, y: -z(x, y), 0.0, 0.0, phi, 50.0, 1.0)
+    assert abs(positive_openness(Hp)[0, 0] - 90.0) < 1e-9
+    assert abs(negative_openness(Hn)[0, 0] - 90.0) < 1e-9
+    # not the sky-view convention: the downhill half is not clamped to the horizontal
+    assert np.degrees(np.arctan(H.min())) < -0.99 * slope
+
+
+def test_pit_axis_closed_form():
+    D, R = 3.0, 2.0
+    H = np.full((32, 1, 1), D / R)
+    assert abs(positive_openness(H)[0, 0] - (90.0 - math.degrees(math.atan(D / R)))) < 1e-12
+    # its negative openness: the inverted pit is a mesa whose flat top runs out to R
+    z = lambda x, y: np.where(np.hypot(x, y) < R, -D, 0.0)              # noqa: E731
+    Hn = ray_horizon(lambda x, y: -z(x, y), 0.0, 0.0, centres(32), 20.0, 0.01)
+    assert abs(negative_openness(Hn)[0, 0] - 90.0) < 1e-12
+    Hp = ray_horizon(z, 0.0, 0.0, centres(32), 20.0, 0.001)
+    assert abs(positive_openness(Hp)[0, 0] - (90.0 - math.degrees(math.atan(D / R)))) < 0.05
+
+
+def mean_atan_abs_sin(k, n=200001):
+    """(1/2pi) int_0^2pi atan(k |sin phi|) dphi by the midpoint rule (a smooth periodic integrand)."""
+    phi = (np.arange(n) + 0.5) * (0.5 * math.pi / n)
+    return float(np.degrees(np.arctan(k * np.sin(phi))).mean())
+
+
+@pytest.mark.parametrize("depth, width", [(1.0, 1.0), (3.0, 1.0), (0.5, 2.0)])
+def test_canyon_floor(depth, width):
+    """Midpoint of an infinite canyon: 90 - mean atan(2H/W |sin phi|), the integral at 720 sectors."""
+    k = 2.0 * depth / width
+    phi = centres(720)
+    H = (k * np.abs(np.sin(phi)))[:, None, None]
+    expect = 90.0 - mean_atan_abs_sin(k)
+    assert abs(positive_openness(H)[0, 0] - expect) < 2e-3       # the kinks at sin = 0
+    # a ray march over the canyon (walls as steep ramps of 1e-4 W) agrees
+    z = lambda x, y: depth * np.clip((np.abs(x) - width / 2) / (1e-4 * width), 0.0, 1.0)  # noqa
+    # 48 sectors: the wall nearest the axis is 7.7 W away, inside the 10 W radius
+    Hr = ray_horizon(z, 0.0, 0.0, centres(48), 10.0 * width, 1e-4 * width)
+    Hc = (k * np.abs(np.sin(centres(48))))[:, None, None]
+    assert abs(positive_openness(Hr)[0, 0] - positive_openness(Hc)[0, 0]) < 0.05
+    # the inverted canyon is a ridge of flat top: nothing rises above the cell's level
+    Hn = ray_horizon(lambda x, y: -z(x, y), 0.0, 0.0, centres(48), 10.0 * width, 1e-4 * width)
+    assert abs(negative_openness(Hn)[0, 0] - 90.0) < 1e-12
+
+
+@pytest.mark.parametrize("x0", [0.0, 0.3, 1.1])
+def test_negative_openness_is_the_lowest_angle_definition(x0):
+    """Negative openness from the sweep of -z equals Yokoyama's mean(90 + lowest angle of z)."""
+    z = lambda x, y: 2.0 * np.exp(-(x / 1.5) ** 2) * np.cos(0.3 * y)   # noqa: E731  a bump
+    phi = centres(64)
+    Hn = ray_horizon(lambda x, y: -z(x, y), x0, 0.2, phi, 12.0, 0.01)
+    low = ray_horizon(z, x0, 0.2, phi, 12.0, 0.01, lowest=True)
+    direct = 90.0 + np.degrees(np.arctan(low)).mean()
+    assert abs(negative_openness(Hn)[0, 0] - direct) < 1e-9
+    # the bump's crest is more than 90 open above, less below; away from it the slope dominates
+    if x0 == 0.0:
+        assert positive_openness(ray_horizon(z, x0, 0.2, phi, 12.0, 0.01))[0, 0] > 90.0
+        assert negative_openness(Hn)[0, 0] < 90.0
+
+
+@pytest.mark.parametrize("x0", [0.0, 0.7])
+def test_symmetry_z_to_minus_z(x0):
+    """A profile and its mirror image -z swap positive and negative openness.
+
+    Each side by its own definition: positive openness from the highest angles (the sweep's
+    horizons), negative openness of the mirror image from its lowest angles (90 + mean delta).
+    """
+    z = lambda x, y: np.abs(x) ** 1.5 - 0.2 * x * x                      # noqa: E731
+    mz = lambda x, y: -z(x, y)                                          # noqa: E731
+    phi = centres(48)
+    pos_valley = positive_openness(ray_horizon(z, x0, 0.0, phi, 5.0, 0.005))[0, 0]
+    pos_ridge = positive_openness(ray_horizon(mz, x0, 0.0, phi, 5.0, 0.005))[0, 0]
+    neg_by_lowest = lambda f: 90.0 + np.degrees(np.arctan(                # noqa: E731
+        ray_horizon(f, x0, 0.0, phi, 5.0, 0.005, lowest=True))).mean()
+    assert abs(pos_valley - neg_by_lowest(mz)) < 1e-12
+    assert abs(pos_ridge - neg_by_lowest(z)) < 1e-12
+    assert pos_valley < 90.0 < pos_ridge
+    if x0 == 0.0:
+        # positive + negative = 180 only where each ray's highest and lowest angles coincide
+        # (planes, straight V's); a curved profile breaks it
+        assert abs(pos_valley + neg_by_lowest(z) - 180.0) > 0.1
+
+
+def test_minus_inf_and_nan():
+    H = np.zeros((4, 2, 3))
+    H[:2, 0, 0] = -np.inf          # half the directions run off the raster
+    H[:, 0, 1] = -np.inf           # all of them
+    H[:, 0, 2] = 1.0               # 45 deg everywhere
+    H[0, 0, 2] = -np.inf
+    H[1, 1, 0] = np.nan            # nodata
+    H[:, 1, 1] = -1.0
+    H[:, 1, 2] = np.inf            # a vertical wall
+    ex = openness(H)
+    hz = openness(H, unknown="horizontal")
+    assert ex[0, 0] == 90.0 and hz[0, 0] == 90.0
+    assert np.isnan(ex[0, 1]) and hz[0, 1] == 90.0
+    assert ex[0, 2] == 45.0 and abs(hz[0, 2] - (90.0 - 3 * 45.0 / 4)) < 1e-12
+    assert np.isnan(ex[1, 0]) and np.isnan(hz[1, 0])
+    assert ex[1, 1] == 135.0
+    assert ex[1, 2] == 0.0
+    with pytest.raises(ValueError, match="unknown must be one of"):
+        openness(H, unknown="zero")
