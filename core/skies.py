@@ -42,25 +42,32 @@ Table layout and grid (what the radiance kernel reads)
 -----------------------------------------------------
 :func:`sector_tables` returns :class:`SectorTables` whose ``values`` is a
 C-contiguous float64 array ``(Ns, bands, n + 1, 3)``: for sector i, band b,
-node k (``T_k = k * step``, ``step = (pi/2) / n``, uniform in the horizon
-angle) the triple ``(A, Bs, Bc)``.  One sector's tables, ``values[i]``, are
-``bands * (n + 1) * 24`` bytes (48 sectors: 6 KB per band at n = 256, 98 KB
-at n = 4096), and the sweep needs one sector at a time.  The kernel, per cell
-and sector (``t`` as the uniform kernel has it)::
+node k the triple ``(A, Bs, Bc)`` at the horizon angle ``T_k`` with
+``u_k = tan T_k / (1 + tan T_k) = k / n``: a grid uniform in
+``u = t / (1 + t)``, which maps the tangent ``t`` in [0, inf] onto [0, 1]
+(``T_k = atan2(k, n - k)``, the last node the zenith).  One sector's tables,
+``values[i]``, are ``bands * (n + 1) * 24`` bytes (12 KB per band at n = 512,
+98 KB at n = 4096), and the sweep needs one sector at a time (48 sectors of a
+n = 400 spot: 4.7 MB per band in all).  The kernel, per cell and sector
+(``t`` as the uniform kernel has it; no arctangent needed)::
 
     h = max(H, 0)  (NaN/-inf: 0)   g = p sin phi_i + q cos phi_i   t = max(h, g)
-    x = atan(t) * inv_step;  k = min(int(x), n - 1);  f = x - k
+    x = (1 - 1/(1 + t)) * n;  k = min(int(x), n - 1);  f = x - k
     (A, Bs, Bc) = (1 - f) values[i, b, k] + f values[i, b, k + 1]
     V[b] += (1/Ns) * cos d * (A - p Bs - q Bc)
 
+(``1 - 1/(1 + t)`` rather than ``t/(1 + t)`` so that t = +inf gives 1.)
 :func:`sky_radiance_from_horizons` is that loop in NumPy, the reference the
-kernel must reproduce.  The grid is uniform in T rather than in tan T (which is
-unbounded) because the tables are smooth in T (``cos^2 T``); the number of
-intervals is chosen per sky so that linear interpolation changes V by less
-than ``tol`` (1e-5) anywhere: 256 for the uniform and overcast skies, more for
-narrow spots (4096 for n = 400).  The error is measured, not assumed: the
-tables are computed on the grid twice as fine, and every midpoint is checked
-(``SectorTables.interp_error``, a bound on |dV| summed over sectors).
+kernel must reproduce.  The number of intervals is chosen per sky so that
+linear interpolation changes V by less than ``tol`` (1e-5) anywhere, and the
+error is measured, not assumed: the tables are computed on the grid twice as
+fine and every midpoint is checked (``SectorTables.interp_error``, a bound on
+|dV| with every sector at its worst).  Intervals needed for 1e-5 (16 sectors),
+grid in u / grid uniform in T: uniform 512 / 256, overcast 512 / 512, spot
+n = 50 at 45 deg 1024 / 1024, n = 400 at 45 deg 4096 / 4096, at 10 deg 4096 /
+8192, at 75 deg 2048 / 2048.  So the u grid costs no more memory for the
+skies that need tables (uniform keeps its closed form) and saves the kernel
+an arctangent per cell and sector.
 
 The multi-hillshade technique (method section 7) weights its point sources by
 the same sky with :func:`source_weights`.
@@ -386,29 +393,40 @@ def _composite(lo, hi, nsub, npt):
     return (edges[:-1, None] + h * x).ravel(), (h * w).ravel()
 
 
-def _raw_tables(comp, n_sectors, n_angles, refine=1):
+def _raw_tables(comp, n_sectors, n_angles, refine=1, edges=None):
     """Unnormalised ``(Ns, n + 1, 3)`` tables (A, Bs, Bc) of one component (module docstring).
 
     The theta integral runs over each grid interval [T_k, T_k+1] by Gauss-Legendre
     (sub-divided to resolve the component's width), accumulated from the zenith
     down, so every node is the integral from T_k to pi/2; the phi integral over
-    each sector likewise.  ``refine`` multiplies both subdivisions (convergence checks).
+    each sector likewise.  ``refine`` multiplies both subdivisions (convergence
+    checks); ``edges`` (increasing, 0 to pi/2) replaces the uniform grid.
     """
     D = 2.0 * math.pi / n_sectors
-    step = HALF_PI / n_angles
+    if edges is None:
+        edges = np.arange(n_angles + 1) * (HALF_PI / n_angles)
+    edges = np.asarray(edges, dtype=np.float64)
+    steps = np.diff(edges)
+    n = len(steps)
     width = comp.width
-    sub_t = max(1, math.ceil(refine * 4.0 * step / width))
+    sub_t = max(1, math.ceil(refine * 4.0 * steps.max() / width))
     xt, wt = _gauss(_GL_THETA)
-    edges = np.arange(n_angles + 1) * step
     loc = (np.arange(sub_t)[:, None] + xt[None, :]).ravel() / sub_t       # in [0, 1)
-    theta = edges[:-1, None] + step * loc[None, :]                        # (n, S)
-    wth = np.tile(np.repeat(wt[None, :], sub_t, 0).ravel() / sub_t, (n_angles, 1)) * step
+    wloc = np.tile(wt, sub_t) / sub_t
+    theta = edges[:-1, None] + steps[:, None] * loc[None, :]              # (n, S)
+    wth = steps[:, None] * wloc[None, :]
     st, ct = np.sin(theta), np.cos(theta)
     f_a = wth * st * ct
     f_b = wth * ct * ct
-    out = np.zeros((n_sectors, n_angles + 1, 3))
+    out = np.zeros((n_sectors, n + 1, 3))
+    keep = slice(None)
     if comp.azimuthal:
         sub_p = max(1, math.ceil(refine * 4.0 * D / width))
+        if comp.kind == "spot":
+            # the spot is negligible more than g_max from its centre in elevation alone
+            g_max = math.acos(_spot_floor(comp))
+            keep = np.nonzero((edges[1:] >= comp.altitude - g_max)
+                              & (edges[:-1] <= comp.altitude + g_max))[0]
     else:
         sub_p = 1
     for i in range(n_sectors):
@@ -418,8 +436,10 @@ def _raw_tables(comp, n_sectors, n_angles, refine=1):
         if comp.azimuthal:
             if comp.kind == "spot" and _spot_negligible(comp, lo, lo + D):
                 continue
-            L = comp.radiance(theta.reshape(-1, 1), ph[None, :])            # (n*S, nphi)
-            M = (L @ W).reshape(n_angles, -1, 3)
+            M = np.zeros(theta.shape + (3,))
+            th = theta[keep]
+            L = comp.radiance(th.reshape(-1, 1), ph[None, :])               # (rows*S, nphi)
+            M[keep] = (L @ W).reshape(th.shape + (3,))
         else:
             M = comp.radiance(theta, 0.0)[..., None] * W.sum(axis=0)       # (n, S, 3)
         I = np.stack([(M[..., 0] * f_a).sum(1), (M[..., 1] * f_b).sum(1),
@@ -428,9 +448,14 @@ def _raw_tables(comp, n_sectors, n_angles, refine=1):
     return out * (2.0 / D)
 
 
+def _spot_floor(comp):
+    """cos(gamma) below which the spot's cos^n is under 1e-18 (negligible beside 1)."""
+    return math.exp(math.log(1e-18) / comp.exponent)
+
+
 def _spot_negligible(comp, lo, hi):
     """True when the spot's cos^n is below 1e-18 everywhere over the sector's azimuths."""
-    c_min = math.exp(math.log(1e-18) / comp.exponent)
+    c_min = _spot_floor(comp)
     # largest cos(gamma) over the sector: the azimuth nearest the spot, then the best elevation
     d = abs((comp.azimuth - 0.5 * (lo + hi) + math.pi) % (2 * math.pi) - math.pi) - 0.5 * (hi - lo)
     dphi = max(d, 0.0)
@@ -449,8 +474,9 @@ class SectorTables:
     """The tables of one sky at ``n_sectors`` sectors: see the module docstring for the layout.
 
     ``values``: ``(Ns, bands, n + 1, 3)`` float64, C-contiguous, (A, Bs, Bc) at
-    ``T_k = k * step``; ``inv_step = n / (pi/2)``; ``azimuths``: the sector
-    centres; ``interp_error``: measured bound on |dV| from linear interpolation.
+    the nodes ``u_k = k / n`` of ``u = tan T / (1 + tan T)`` (``nodes``: the
+    angles T_k); ``azimuths``: the sector centres; ``interp_error``: measured
+    bound on |dV| from linear interpolation.
     """
 
     values: np.ndarray
@@ -465,16 +491,9 @@ class SectorTables:
         return self.values.shape[1]
 
     @property
-    def step(self):
-        return HALF_PI / self.n_angles
-
-    @property
-    def inv_step(self):
-        return self.n_angles / HALF_PI
-
-    @property
     def nodes(self):
-        return np.arange(self.n_angles + 1) * self.step
+        """The horizon angles T_k (radians) of the nodes."""
+        return grid_angles(self.n_angles)
 
     def sector(self, i):
         """``(bands, n + 1, 3)`` C-contiguous view of sector i: what one kernel call reads."""
@@ -485,12 +504,18 @@ class SectorTables:
         return self.values[0].nbytes
 
 
-def _combined(sky, n_sectors, n_angles, refine=1):
-    """Normalised ``(Ns, bands, n + 1, 3)`` tables, the plain exactly 1 per band."""
+def grid_angles(n):
+    """The n + 1 node angles ``T_k = atan2(k, n - k)``: uniform in ``u = tan T / (1 + tan T)``."""
+    k = np.arange(n + 1, dtype=np.float64)
+    return np.arctan2(k, n - k)
+
+
+def _combined(sky, n_sectors, edges, refine=1):
+    """Normalised ``(Ns, bands, len(edges), 3)`` tables at angles ``edges``, the plain 1 per band."""
     mix = sky.mix()
-    out = np.zeros((n_sectors, sky.bands, n_angles + 1, 3))
+    out = np.zeros((n_sectors, sky.bands, len(edges), 3))
     for comp, f in zip(sky.components, mix):
-        raw = _raw_tables(comp, n_sectors, n_angles, refine)
+        raw = _raw_tables(comp, n_sectors, None, refine, edges)
         out += f[None, :, None, None] * raw[:, None]
     # the plain's V is (1/Ns) sum_i A_i(0); the components' P_c make it 1 to the
     # quadrature's accuracy (about 1e-12), rescaled so that it is 1 to rounding
@@ -503,7 +528,8 @@ def interpolation_error(fine):
 
     ``fine``: ``(Ns, bands, 2n + 1, 3)``.  At each midpoint the error vector e
     of (A, Bs, Bc) changes a sector term by at most ``|e|`` (Cauchy-Schwarz
-    with ``cos d (1, -p, -q)``, a vector of length 1), so V by at most ``(1/Ns) sum_i max_k |e_ik|`` (every sector at its worst).
+    with ``cos d (1, -p, -q)``, a vector of length 1), so V by at most
+    ``(1/Ns) sum_i max_k |e_ik|`` (every sector at its worst).
     """
     coarse = fine[:, :, ::2]
     mid = 0.5 * (coarse[:, :, :-1] + coarse[:, :, 1:])
@@ -514,8 +540,8 @@ def interpolation_error(fine):
 def sector_tables(sky, n_sectors, n_angles=None, tol=DEFAULT_TOL):
     """The sector tables of ``sky`` (a :class:`Sky` or a spec string) for ``n_sectors``.
 
-    ``n_angles`` intervals of the horizon angle over [0, pi/2]; None picks the
-    smallest power of two from 256 whose measured interpolation error in V is
+    ``n_angles`` intervals of ``u = tan T / (1 + tan T)`` over [0, 1]; None picks
+    the smallest power of two from 256 whose measured interpolation error in V is
     below ``tol`` (ValueError if even 32768 is not enough).  The returned
     tables hold that error in ``interp_error``.
     """
@@ -528,16 +554,16 @@ def sector_tables(sky, n_sectors, n_angles=None, tol=DEFAULT_TOL):
         n = int(n_angles)
         if n < 2:
             raise ValueError(f"n_angles must be >= 2, not {n}")
-        fine = _combined(sky, n_sectors, 2 * n)
+        fine = _combined(sky, n_sectors, grid_angles(2 * n))
         err = interpolation_error(fine)
     else:
         n = MIN_ANGLES
         while True:
-            fine = _combined(sky, n_sectors, 2 * n)
+            fine = _combined(sky, n_sectors, grid_angles(2 * n))
             err = interpolation_error(fine)
             if err <= tol:
                 break
-            # the error falls as step^2; aim there, then check again
+            # the error falls as the square of the spacing; aim there, then check again
             grow = 2 ** max(1, math.ceil(math.log2(math.sqrt(err / tol) * 1.05)))
             if n >= MAX_ANGLES:
                 raise ValueError(f"the sky {sky.spec()!r} needs more than {MAX_ANGLES} horizon "
@@ -580,7 +606,7 @@ def sector_term(h, P, Q, tables, i):
     Qz = np.where(nan, 0.0, Q)
     g = Pz * math.sin(phi) + Qz * math.cos(phi)
     t = np.maximum(hp, g)
-    x = np.arctan(t) * tables.inv_step
+    x = (1.0 - 1.0 / (1.0 + t)) * tables.n_angles
     k = np.minimum(x.astype(np.int64), tables.n_angles - 1)
     f = (x - k)[None, ..., None]
     tab = tables.values[i]                                     # (bands, n + 1, 3)

@@ -185,7 +185,7 @@ def test_interpolation_error_in_v_below_tolerance(spec):
 def test_grid_grows_with_the_spot_exponent():
     n = [tables(s, 16).n_angles for s in ("uniform", "spot:315,45,10,1", "spot:315,45,50,1",
                                          "spot:315,45,400,1")]
-    assert n == sorted(n) and n[0] == 256 and n[-1] >= 2048
+    assert n == sorted(n) and n[0] <= 512 and n[-1] >= 2048
 
 
 # --------------------------------------------------------------------------- against equation 1
@@ -349,7 +349,8 @@ def test_reference_nan_and_minus_inf():
 def test_reference_interpolates_linearly_at_nodes():
     tb = tables("overcast", 4, 16)
     k = 5
-    H = np.full((4, 1, 1), math.tan(k * tb.step))
+    H = np.full((4, 1, 1), math.tan(tb.nodes[k]))
+    assert abs(tb.nodes[k] - math.atan2(k, 16 - k)) < 1e-15        # u = t/(1 + t) = k/n
     V = S.sky_radiance_from_horizons(H, np.zeros((1, 1)), np.zeros((1, 1)), None, tb)[0, 0, 0]
     assert abs(V - tb.values[:, 0, k, 0].mean()) < 1e-14
 
