@@ -85,6 +85,8 @@ MAX_EXPONENT = 10000.0
 #: Default bound on the interpolation error in V of a sky's tables.
 DEFAULT_TOL = 1e-5
 MIN_ANGLES = 256
+#: Spots narrower than this many source spacings are split between sources (source_weights).
+SPLIT_BELOW = 0.45
 MAX_ANGLES = 32768
 _GL_THETA = 4
 _GL_PHI = 6
@@ -647,38 +649,108 @@ def source_weights(sky, samples):
     """Sky-weighted weights of the multi-hillshade sources (method section 7), ``(bands, N)``.
 
     ``samples``: a :class:`~.sky_weights.SkySamples`; its ``sources()`` rows
-    (azimuth, inclination, weight), the zenith last.  Each source stands for a
-    patch of sky (a ring source: ``a`` wide in azimuth and ``e`` high about
-    itself; the zenith source: the cap above ``pi/2 - e``), and its weight
-    becomes ``w_j * (mean of the sky's normalised L over the patch, by solid
-    angle)``: the paper's equation 2 with ``L`` inside the patch integral.  The
-    uniform sky gives the unchanged ``w_j``.  Normalise as today:
+    (azimuth, inclination, weight), the zenith last.  Normalise as today:
     ``V2_b = sum_j W_bj G_j vis_j / sum_j W_bj sin(theta_j)`` (1 on open flat
-    ground per band).
+    ground per band).  Each component of the sky is spread over the sources as
+    suits its shape:
+
+    * uniform: the paper's equation 2 weights ``w_j`` unchanged;
+    * overcast: ``w_j`` times the mean of L over the patch the source stands
+      for (a ring source: ``a`` wide and ``e`` high about itself; the zenith:
+      the cap above ``pi/2 - e``), by solid angle;
+    * a spot as wide as 0.45 spacings or more (width ``1/sqrt(n + 1)``): like
+      the overcast sky, the patch means;
+    * a narrower spot: its light ``L d omega`` split between the (up to) four
+      sources around each direction by bilinear weights in azimuth and
+      inclination (below the lowest ring all to it, above the highest ring
+      shared with the zenith source).  Whole on the source of its patch, up to
+      half a spacing away, an n = 400 spot off the grid misses the horizon
+      technique by up to 5.5e-2 at 121 sources on open 20 to 45 degree slopes;
+      split, it keeps its mean direction to second order (4.2e-3).  Measured
+      (max |dV| vs the tables on four open slopes, spots off the grid), patch /
+      split: width/spacing 1.15: 3.8e-3 / 6.5e-3; 0.53: 3.4e-3 / 7.4e-3; 0.38:
+      1.3e-2 / 5.8e-3; 0.19: 5.5e-2 / 4.2e-3; hence the switch at 0.45.
     """
     if isinstance(sky, str):
         sky = parse_sky(sky)
     src = samples.sources()
-    a = e = samples.spacing
-    mix = sky.mix()
     out = np.zeros((sky.bands, len(src)))
-    widths = min(c.width for c in sky.components)
-    # patch quadrature fine enough for the narrowest spot
-    nsub = max(2, math.ceil(4.0 * e / widths))
-    for comp, f in zip(sky.components, mix):
+    for comp, f in zip(sky.components, sky.mix()):
         if comp.kind == "uniform":
-            out += f[:, None] * src[:, 2][None, :]
-            continue
-        mean = np.empty(len(src))
-        for j, (az, th, w) in enumerate(src):
-            if j == len(src) - 1:
-                t, wt = _composite(HALF_PI - e, HALF_PI, nsub, 6)
-                p, wp = _composite(0.0, 2.0 * math.pi, max(8, 4 * nsub), 6)
-            else:
-                t, wt = _composite(th - 0.5 * e, th + 0.5 * e, nsub, 6)
-                p, wp = _composite(az - 0.5 * a, az + 0.5 * a, nsub, 6)
-            dw = (wt * np.cos(t))[:, None] * wp[None, :]
-            L = comp.radiance(t[:, None], p[None, :])
-            mean[j] = (L * dw).sum() / dw.sum()
-        out += f[:, None] * (src[:, 2] * mean)[None, :]
+            w = src[:, 2]
+        elif comp.kind == "spot" and comp.width < SPLIT_BELOW * samples.spacing:
+            w = _split_spot(comp, samples)
+        else:
+            w = src[:, 2] * _patch_means(comp, samples)
+        out += f[:, None] * w[None, :]
     return out
+
+
+def _patch_means(comp, samples):
+    """Mean radiance of ``comp`` over each source's patch, by solid angle."""
+    src = samples.sources()
+    a = e = samples.spacing
+    nsub = max(2, math.ceil(4.0 * e / comp.width))
+    mean = np.empty(len(src))
+    for j, (az, th, _w) in enumerate(src):
+        if j == len(src) - 1:
+            t, wt = _composite(HALF_PI - e, HALF_PI, nsub, 6)
+            p, wp = _composite(0.0, 2.0 * math.pi, max(8, 4 * nsub), 6)
+        else:
+            t, wt = _composite(th - 0.5 * e, th + 0.5 * e, nsub, 6)
+            p, wp = _composite(az - 0.5 * a, az + 0.5 * a, nsub, 6)
+        dw = (wt * np.cos(t))[:, None] * wp[None, :]
+        mean[j] = (comp.radiance(t[:, None], p[None, :]) * dw).sum() / dw.sum()
+    return mean
+
+
+def _split_spot(comp, samples):
+    """A spot's ``int L d omega / 2 pi`` shared bilinearly between the sources around it.
+
+    The quadrature cells are the source grid's own (its rings and azimuths as
+    cell edges, so every hat function is linear inside a cell), each
+    subdivided to resolve the spot.
+    """
+    rings = samples.ring_inclinations
+    K = len(rings)
+    naz = samples.n_azimuths
+    a = samples.spacing
+    nsub = max(1, math.ceil(2.0 * a / comp.width))
+    t_edges = np.concatenate([[0.0], rings, [HALF_PI]])
+    t, wt = [], []
+    for lo, hi in zip(t_edges[:-1], t_edges[1:]):
+        x, w = _composite(lo, hi, nsub, 4)
+        t.append(x)
+        wt.append(w)
+    t, wt = np.concatenate(t), np.concatenate(wt)
+    p, wp = _composite(0.0, 2.0 * math.pi, naz * nsub, 4)
+    mass = comp.radiance(t[:, None], p[None, :]) * (wt * np.cos(t))[:, None] * wp[None, :]
+    # inclination: rings r (0-based) and the zenith (r = K)
+    r = np.clip(np.searchsorted(rings, t, side="right") - 1, 0, K)   # ring at or below
+    upper = np.concatenate([rings, [HALF_PI]])
+    lower = np.concatenate([rings, [HALF_PI]])
+    with np.errstate(invalid="ignore", divide="ignore"):
+        ft = np.where(t <= rings[0], 0.0,
+                      (t - lower[np.minimum(r, K - 1)])
+                      / (upper[np.minimum(r, K - 1) + 1] - lower[np.minimum(r, K - 1)]))
+    ft = np.clip(ft, 0.0, 1.0)
+    r = np.minimum(r, K - 1)
+    # azimuth: sources j a, periodic
+    xa = p / a
+    j = np.floor(xa).astype(np.int64) % naz
+    fa = xa - np.floor(xa)
+    out = np.zeros(K * naz + 1)
+    zen = K * naz
+    m_lo = mass * (1.0 - ft)[:, None]                 # to ring r
+    m_hi = mass * ft[:, None]                         # to ring r + 1 (or the zenith)
+    R = np.broadcast_to(r[:, None], mass.shape)
+    J = np.broadcast_to(j[None, :], mass.shape)
+    FA = np.broadcast_to(fa[None, :], mass.shape)
+    top = np.broadcast_to((r == K - 1)[:, None], mass.shape)
+    np.add.at(out, (R * naz + J).ravel(), (m_lo * (1.0 - FA)).ravel())
+    np.add.at(out, (R * naz + (J + 1) % naz).ravel(), (m_lo * FA).ravel())
+    hi_idx = np.where(top, zen, (R + 1) * naz + J)
+    hi_idx2 = np.where(top, zen, (R + 1) * naz + (J + 1) % naz)
+    np.add.at(out, hi_idx.ravel(), (m_hi * (1.0 - FA)).ravel())
+    np.add.at(out, hi_idx2.ravel(), (m_hi * FA).ravel())
+    return out / (2.0 * math.pi)

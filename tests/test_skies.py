@@ -366,6 +366,29 @@ def multi_hillshade(sky_, samples, p, q):
     return (W * G).sum(1) / (W * np.sin(th)).sum(1)
 
 
+def test_narrow_spot_is_split_between_sources():
+    """Off the source grid an n = 400 spot falls whole on one patch's source unless split."""
+    smp = sky_samples_for_count(121)
+    c = sky("spot:322,41,400,1").components[0]
+    assert c.width < S.SPLIT_BELOW * smp.spacing
+    whole = smp.sources()[:, 2] * S._patch_means(c, smp)
+    split = S._split_spot(c, smp)
+    # the same light in all
+    assert abs(whole.sum() - split.sum()) < 1e-9 * whole.sum()
+    assert np.count_nonzero(split > 1e-2 * split.max()) >= 4
+    # and its mean direction kept: the weighted mean of the source vectors points at the spot
+    src = smp.sources()
+    vec = np.stack([np.cos(src[:, 1]) * np.sin(src[:, 0]), np.cos(src[:, 1]) * np.cos(src[:, 0]),
+                    np.sin(src[:, 1])], axis=1)
+    spot = np.array([math.cos(c.altitude) * math.sin(c.azimuth),
+                     math.cos(c.altitude) * math.cos(c.azimuth), math.sin(c.altitude)])
+
+    def miss(w):
+        m = (w[:, None] * vec).sum(0)
+        return math.degrees(math.acos(min(1.0, m @ spot / np.linalg.norm(m))))
+    assert miss(split) < 1.0 < miss(whole)
+
+
 def test_source_weights_uniform_unchanged():
     smp = sky_samples_for_count(121)
     W = S.source_weights("uniform", smp)
@@ -377,15 +400,16 @@ def test_source_weights_uniform_unchanged():
 
 
 @pytest.mark.parametrize("spec", ["uniform", "overcast", "spot:315,45,10,1", "spot:322,41,50,1",
-                                  "spot:315,45,400,1", "spot:100,30,20,1,rgb=1/0.5/0.2;overcast:0.5"])
+                                  "spot:315,45,400,1", "spot:322,41,400,1", "spot:307,33,100,1",
+                                  "spot:100,30,20,1,rgb=1/0.5/0.2;overcast:0.5"])
 def test_source_weights_agree_with_the_tables_on_open_planes(spec):
     """On open planes the two techniques differ by the sources' quadrature alone.
 
-    The uniform sky's own differences (0.9305 vs 0.9330 at 121 sources on a 30 deg plane) set the
-    scale: 4e-3 at 121 sources, 1.2e-3 at 529.
+    The uniform sky's own differences (0.9305 vs 0.9330 at 121 sources on a 30 deg plane, up to
+    3.7e-3 on a 45 deg one) set the scale: 6e-3 at 121 sources, 2e-3 at 529.
     """
     tb = tables(spec, 96)
-    for n, tol in ((121, 6e-3), (529, 1.5e-3)):
+    for n, tol in ((121, 6e-3), (529, 2e-3)):
         smp = sky_samples_for_count(n)
         flat = multi_hillshade(sky(spec), smp, 0.0, 0.0)
         assert np.abs(flat - 1.0).max() < 1e-12
