@@ -28,7 +28,8 @@ and equation 1 becomes the sector sum ``V = (1/Ns) sum_i term_i`` with::
 (``(1/Ns) sum_i A_i(0) = 1``).  For the uniform sky ``A = cos^2 T`` and
 ``Bs, Bc = sinc(D/2) (sin phi_i, cos phi_i) (pi/2 - T - sin T cos T)``: the
 code's closed form (method section 2) is the same with ``sinc -> 1``, i.e. the
-slope ``g`` taken at the sector centre.
+slope ``g`` taken at the sector centre (``sector_tables(..., slope="centre")``
+gives exactly that; see there for which is more accurate where).
 
 Why a sin/cos pair and not the sector centre's ``g(phi_i)``: a narrow spot
 (n = 400 is about 3 degrees wide) sits anywhere inside its sector, and
@@ -85,6 +86,7 @@ MAX_EXPONENT = 10000.0
 #: Default bound on the interpolation error in V of a sky's tables.
 DEFAULT_TOL = 1e-5
 MIN_ANGLES = 256
+SLOPE_EXACT, SLOPE_CENTRE = "exact", "centre"
 #: Spots narrower than this many source spacings are split between sources (source_weights).
 SPLIT_BELOW = 0.45
 MAX_ANGLES = 32768
@@ -539,16 +541,31 @@ def interpolation_error(fine):
     return float(e.max(axis=2).mean(axis=0).max())
 
 
-def sector_tables(sky, n_sectors, n_angles=None, tol=DEFAULT_TOL):
+def sector_tables(sky, n_sectors, n_angles=None, tol=DEFAULT_TOL, slope=SLOPE_EXACT):
     """The sector tables of ``sky`` (a :class:`Sky` or a spec string) for ``n_sectors``.
 
     ``n_angles`` intervals of ``u = tan T / (1 + tan T)`` over [0, 1]; None picks
     the smallest power of two from 256 whose measured interpolation error in V is
     below ``tol`` (ValueError if even 32768 is not enough).  The returned
     tables hold that error in ``interp_error``.
+
+    ``slope``: ``"exact"`` (the default) integrates ``g(phi)`` over the sector
+    (module docstring); ``"centre"`` divides Bs and Bc by ``sinc(D/2)``, so
+    that a sky constant in azimuth gets the sector-centre slope of the closed
+    form (method section 2) exactly: the uniform sky's tables are then
+    ``cos^2 T`` and ``(sin phi_i, cos phi_i)(pi/2 - T - sin T cos T)``.  Which
+    is better: on an open plane the closed form is exact to 1e-11 (the midpoint
+    rule over a smooth periodic integrand), and "exact" tables of the uniform
+    sky miss it by 9e-5 (30 degrees) and 2.7e-4 (60 degrees) at 48 sectors, by
+    8e-4 and 2.4e-3 at 16 (the clamp stays at the sector centre while g is
+    integrated); a spot clear of the terminator is exact with "exact" and
+    off by ``1/sinc(D/2) - 1`` of its slope term with "centre" (7e-4 at 48
+    sectors, 6.5e-3 at 16).
     """
     if isinstance(sky, str):
         sky = parse_sky(sky)
+    if slope not in (SLOPE_EXACT, SLOPE_CENTRE):
+        raise ValueError(f"slope must be {SLOPE_EXACT!r} or {SLOPE_CENTRE!r}, not {slope!r}")
     n_sectors = int(n_sectors)
     if n_sectors < 1:
         raise ValueError(f"n_sectors must be >= 1, not {n_sectors}")
@@ -573,6 +590,9 @@ def sector_tables(sky, n_sectors, n_angles=None, tol=DEFAULT_TOL):
                                  f"(reached {err:.2g}); lower its exponents N")
             n = min(n * grow, MAX_ANGLES)
     values = np.ascontiguousarray(fine[:, :, ::2])
+    if slope == SLOPE_CENTRE:
+        half = math.pi / n_sectors
+        values[..., 1:] *= half / math.sin(half)
     az = (np.arange(n_sectors) + 0.5) * (2.0 * math.pi / n_sectors)
     return SectorTables(values, n_sectors, n, az, err, sky.spec())
 

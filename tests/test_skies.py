@@ -131,6 +131,33 @@ def test_uniform_tables_are_the_closed_form(ns):
     assert abs(sB[0] / (math.sin(math.pi / ns) / (math.pi / ns)) - HP) < 1e-15
 
 
+@pytest.mark.parametrize("ns", [8, 48])
+def test_centre_slope_tables_are_the_code_closed_form(ns):
+    """slope="centre": the uniform tables are method section 2's cos^2 T and pi/2 - T - sin T cos T."""
+    tb = S.sector_tables("uniform", ns, slope="centre")
+    T = tb.nodes
+    B = HP - T - np.sin(T) * np.cos(T)
+    v = tb.values[:, 0]
+    assert np.abs(v[..., 0] - np.cos(T) ** 2).max() < 1e-9
+    assert np.abs(v[..., 1] - np.sin(tb.azimuths)[:, None] * B).max() < 1e-9
+    assert np.abs(v[..., 2] - np.cos(tb.azimuths)[:, None] * B).max() < 1e-9
+    # and V is the closed form's on random cells, to the interpolation error
+    rng = np.random.default_rng(3)
+    P, Q = rng.normal(0, 0.5, (2, 30, 30))
+    H = np.tan(rng.uniform(-0.3, 1.4, (ns, 30, 30)))
+    phi = tb.azimuths[:, None, None]
+    g = P * np.sin(phi) + Q * np.cos(phi)
+    t = np.maximum(np.maximum(H, 0.0), g)
+    c2 = 1.0 / (1.0 + t * t)
+    cd = 1.0 / np.sqrt(1.0 + P * P + Q * Q)
+    closed = (cd * c2 - g * cd * (HP - np.arctan(t) - t * c2)).mean(axis=0)
+    got = S.sky_radiance_from_horizons(H, P, Q, None, tb)[0]
+    assert np.abs(got - closed).max() < tb.interp_error + 1e-12
+    assert np.abs(got - closed).max() > 0          # interpolated, not the closed form itself
+    with pytest.raises(ValueError, match="slope must be"):
+        S.sector_tables("uniform", ns, slope="middle")
+
+
 @pytest.mark.parametrize("spec", SKIES + ["uniform:2,rgb=1/0.5/0.1", "overcast:1,rgb=0.1/1/1"])
 def test_open_plain_is_one_in_every_band(spec):
     tb = tables(spec, 24)
