@@ -414,7 +414,8 @@ def _raw_tables(comp, n_sectors, n_angles, refine=1, edges=None):
     n = len(steps)
     width = comp.width
     sub_t = max(1, math.ceil(refine * 4.0 * steps.max() / width))
-    xt, wt = _gauss(_GL_THETA)
+    # intervals far narrower than the radiance's width need few Gauss points
+    xt, wt = _gauss(_GL_THETA if refine * steps.max() > width / 64 else 2)
     loc = (np.arange(sub_t)[:, None] + xt[None, :]).ravel() / sub_t       # in [0, 1)
     wloc = np.tile(wt, sub_t) / sub_t
     theta = edges[:-1, None] + steps[:, None] * loc[None, :]              # (n, S)
@@ -425,7 +426,7 @@ def _raw_tables(comp, n_sectors, n_angles, refine=1, edges=None):
     out = np.zeros((n_sectors, n + 1, 3))
     keep = slice(None)
     if comp.azimuthal:
-        sub_p = max(1, math.ceil(refine * 4.0 * D / width))
+        sub_p = max(1, math.ceil(refine * 3.0 * D / width))
         if comp.kind == "spot":
             # the spot is negligible more than g_max from its centre in elevation alone
             g_max = math.acos(_spot_floor(comp))

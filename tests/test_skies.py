@@ -59,8 +59,13 @@ def open_sky(phi):
     return np.full_like(phi, -np.inf)
 
 
-def brute_v(sky_, p, q, horizon, **kw):
-    return brute(sky_, p, q, horizon, **kw) / brute(sky_, 0.0, 0.0, open_sky, **kw)
+@functools.lru_cache(maxsize=None)
+def brute_plain(sky_, n_phi=2048):
+    return brute(sky_, 0.0, 0.0, open_sky, n_phi=n_phi)
+
+
+def brute_v(sky_, p, q, horizon, n_phi=2048):
+    return brute(sky_, p, q, horizon, n_phi=n_phi) / brute_plain(sky_, n_phi)
 
 
 def table_v(tb, p, q, horizon):
@@ -174,8 +179,10 @@ def test_open_plain_is_one_in_every_band(spec):
 def test_quadrature_converged(spec):
     """Doubling every subdivision changes nothing, and the 2-D tables meet the 1-D plain response."""
     comp = sky(spec).components[0]
-    raw = S._raw_tables(comp, 16, 512)
-    raw2 = S._raw_tables(comp, 16, 512, refine=2)
+    for n in (512, 4096):
+        raw = S._raw_tables(comp, 16, n)
+        raw2 = S._raw_tables(comp, 16, n, refine=2)
+        assert np.abs(raw - raw2).max() < 1e-9 * np.abs(raw).max()
     assert np.abs(raw - raw2).max() < 1e-9 * np.abs(raw).max()
     assert abs(raw[:, 0, 0].mean() - comp.plain_response()) < 1e-9 * comp.plain_response()
 
