@@ -31,13 +31,14 @@ code's closed form (method section 2) is the same with ``sinc -> 1``, i.e. the
 slope ``g`` taken at the sector centre (``sector_tables(..., slope="centre")``
 gives exactly that; see there for which is more accurate where).
 
-Why a sin/cos pair and not the sector centre's ``g(phi_i)``: a narrow spot
-(n = 400 is about 3 degrees wide) sits anywhere inside its sector, and
+Why a sin/cos pair and not the sector centre's ``g(phi_i)``: a spot narrower
+than a sector (n = 400 is about 3 degrees wide) sits anywhere inside it, and
 ``g(phi) = g(phi_i) cos(phi - phi_i) + g'(phi_i) sin(phi - phi_i)``; the
-centre's g misses the second part, up to ``sin d * D/2`` relative (4 % at 48
-sectors on a 30 degree slope), while the pair makes the slope term exact for
-every aspect.  Only the clamp ``atan g(phi_i)`` stays at the sector centre,
-as for the uniform sky.
+centre's g misses the second part, up to ``tan d * D/2`` of the slope term.
+Measured on a 30 degree slope lit across (the spot at altitude 40 deg): n = 400
+at 16 sectors 4.1e-2, at 48 sectors 2e-4; n = 2000 at 48 sectors 9.2e-3.  The
+pair makes the slope term exact for every aspect.  Only the clamp
+``atan g(phi_i)`` stays at the sector centre, as for the uniform sky.
 
 Table layout and grid (what the radiance kernel reads)
 -----------------------------------------------------
@@ -217,7 +218,11 @@ class Sky:
 
     @property
     def is_uniform(self):
-        """True for the uniform sky (any mix of uniform components): the closed form applies."""
+        """True for the uniform sky (any mix of uniform components): the closed form applies.
+
+        Coloured uniform components still give identical bands (each band is
+        normalised to the plain), so one band of the closed form serves all.
+        """
         return all(c.kind == "uniform" for c in self.components)
 
     def weights(self):
@@ -594,6 +599,7 @@ def sector_tables(sky, n_sectors, n_angles=None, tol=DEFAULT_TOL, slope=SLOPE_EX
     if slope == SLOPE_CENTRE:
         half = math.pi / n_sectors
         values[..., 1:] *= half / math.sin(half)
+        err *= half / math.sin(half)            # the bound grows with the B parts at most
     az = (np.arange(n_sectors) + 0.5) * (2.0 * math.pi / n_sectors)
     return SectorTables(values, n_sectors, n, az, err, sky.spec())
 
