@@ -714,21 +714,22 @@ def source_weights(sky, samples):
 
 
 def _patch_means(comp, samples):
-    """Mean radiance of ``comp`` over each source's patch, by solid angle."""
-    src = samples.sources()
+    """Mean radiance of ``comp`` over each source's patch, by solid angle (sources() order)."""
     a = e = samples.spacing
     nsub = max(2, math.ceil(4.0 * e / comp.width))
-    mean = np.empty(len(src))
-    for j, (az, th, _w) in enumerate(src):
-        if j == len(src) - 1:
-            t, wt = _composite(HALF_PI - e, HALF_PI, nsub, 6)
-            p, wp = _composite(0.0, 2.0 * math.pi, max(8, 4 * nsub), 6)
-        else:
-            t, wt = _composite(th - 0.5 * e, th + 0.5 * e, nsub, 6)
-            p, wp = _composite(az - 0.5 * a, az + 0.5 * a, nsub, 6)
-        dw = (wt * np.cos(t))[:, None] * wp[None, :]
-        mean[j] = (comp.radiance(t[:, None], p[None, :]) * dw).sum() / dw.sum()
-    return mean
+    u, wu = _composite(-0.5, 0.5, nsub, 6)                 # one patch, in spacings
+    means = []
+    for th in samples.ring_inclinations:
+        t, wt = th + e * u, e * wu
+        p = (samples.azimuths[:, None] + a * u[None, :]).ravel()
+        L = comp.radiance(t[:, None], p[None, :]).reshape(len(t), samples.n_azimuths, -1)
+        dw = (wt * np.cos(t))[:, None, None] * wu[None, None, :]
+        means.append((L * dw).sum(axis=(0, 2)) / dw.sum())
+    t, wt = _composite(HALF_PI - e, HALF_PI, nsub, 6)
+    p, wp = _composite(0.0, 2.0 * math.pi, max(8, 4 * nsub), 6)
+    dw = (wt * np.cos(t))[:, None] * wp[None, :]
+    means.append([(comp.radiance(t[:, None], p[None, :]) * dw).sum() / dw.sum()])
+    return np.concatenate(means)
 
 
 def _split_spot(comp, samples):
