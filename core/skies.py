@@ -652,11 +652,13 @@ def sky_radiance_from_horizons(H, P, Q, sectors, tables):
     sector ``sectors[k]`` (None: ``range(Ns)``); -inf = nothing ahead, NaN =
     nodata (V NaN).  ``P, Q``: Horn's dz/deast, dz/dnorth.  Sectors left out
     simply add nothing (each adds 1/Ns of its term), as in the kernel's
-    accumulation.  ``tables``: :class:`SectorTables` (or a Sky/spec, tabulated
-    here at Ns = len(H)).
+    accumulation.  ``tables``: :class:`SectorTables` (or, with ``sectors`` None,
+    a Sky or spec, tabulated here at Ns = len(H)).
     """
     H = np.asarray(H, dtype=np.float64)
     if not isinstance(tables, SectorTables):
+        if sectors is not None:
+            raise ValueError("with a subset of sectors, pass the SectorTables of all of them")
         tables = sector_tables(tables, H.shape[0])
     if sectors is None:
         sectors = range(tables.n_sectors)

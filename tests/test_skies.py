@@ -378,6 +378,11 @@ def test_reference_nan_and_minus_inf():
     assert abs(part - (tb.values[1, 0, 0, 0] + tb.values[5, 0, 0, 0]) / 8) < 1e-15
     with pytest.raises(ValueError, match="sector indices"):
         S.sky_radiance_from_horizons(H, P, Q, [0, 1], tb)
+    with pytest.raises(ValueError, match="SectorTables of all"):
+        S.sky_radiance_from_horizons(H[[1, 5]], P, Q, [1, 5], "overcast")
+    # a spec is tabulated on the spot
+    assert np.array_equal(S.sky_radiance_from_horizons(H, P, Q, None, "spot:315,45,50,1"), V[None],
+                          equal_nan=True)
 
 
 def test_reference_interpolates_linearly_at_nodes():
