@@ -226,7 +226,7 @@ class Sky:
         return all(c.kind == "uniform" for c in self.components)
 
     def weights(self):
-        """``(components, bands)`` array of weight * rgb (grey components: the same in every band)."""
+        """``(components, bands)`` array of weight * rgb (grey components: alike in every band)."""
         nb = 3 if any(c.rgb is not None for c in self.components) else 1
         rows = []
         for c in self.components:
@@ -353,7 +353,8 @@ def parse_sky(spec):
                 try:
                     rgb = tuple(float(v) for v in parts)
                 except ValueError:
-                    raise ValueError(f"{where}: rgb=R/G/B needs three numbers, not {val!r}") from None
+                    raise ValueError(f"{where}: rgb=R/G/B needs three numbers, "
+                                     f"not {val!r}") from None
             elif rgb is not None:
                 raise ValueError(f"{where}: rgb=R/G/B must come last")
             else:
@@ -521,7 +522,7 @@ def grid_angles(n):
 
 
 def _combined(sky, n_sectors, edges, refine=1):
-    """Normalised ``(Ns, bands, len(edges), 3)`` tables at angles ``edges``, the plain 1 per band."""
+    """Normalised ``(Ns, bands, len(edges), 3)`` tables at angles ``edges``; plain = 1 per band."""
     mix = sky.mix()
     out = np.zeros((n_sectors, sky.bands, len(edges), 3))
     for comp, f in zip(sky.components, mix):

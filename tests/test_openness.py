@@ -63,14 +63,14 @@ def test_pit_axis_closed_form():
 
 
 def mean_atan_abs_sin(k, n=200001):
-    """(1/2pi) int_0^2pi atan(k |sin phi|) dphi by the midpoint rule (a smooth periodic integrand)."""
+    """(1/2pi) int_0^2pi atan(k |sin phi|) dphi, in degrees, by the midpoint rule."""
     phi = (np.arange(n) + 0.5) * (0.5 * math.pi / n)
     return float(np.degrees(np.arctan(k * np.sin(phi))).mean())
 
 
 @pytest.mark.parametrize("depth, width", [(1.0, 1.0), (3.0, 1.0), (0.5, 2.0)])
 def test_canyon_floor(depth, width):
-    """Midpoint of an infinite canyon: 90 - mean atan(2H/W |sin phi|), the integral at 720 sectors."""
+    """Midpoint of an infinite canyon: 90 - mean atan(2H/W |sin phi|), the integral; 720 sectors."""
     k = 2.0 * depth / width
     phi = centres(720)
     H = (k * np.abs(np.sin(phi)))[:, None, None]

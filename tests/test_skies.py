@@ -1,4 +1,4 @@
-"""Sky models and their sector tables (core/skies.py; method.html section 2, paper sections 2.1, 2.2, 3.2.2).
+"""Sky models and their sector tables (core/skies.py; method.html section 2; paper 2.1, 2.2, 3.2.2).
 
 The reference here is independent of the tables: equation 1 integrated by brute force over the
 visible hemisphere, ``V = (1/pi) int L max(0, cos gamma) cos theta dtheta dphi`` for theta above
@@ -138,7 +138,7 @@ def test_uniform_tables_are_the_closed_form(ns):
 
 @pytest.mark.parametrize("ns", [8, 48])
 def test_centre_slope_tables_are_the_code_closed_form(ns):
-    """slope="centre": the uniform tables are method section 2's cos^2 T and pi/2 - T - sin T cos T."""
+    """slope="centre": uniform tables = method section 2's cos^2 T and pi/2 - T - sin T cos T."""
     tb = S.sector_tables("uniform", ns, slope="centre")
     T = tb.nodes
     B = HP - T - np.sin(T) * np.cos(T)
@@ -177,7 +177,7 @@ def test_open_plain_is_one_in_every_band(spec):
 @pytest.mark.parametrize("spec", ["overcast", "spot:315,45,400,1", "spot:100,80,400,1",
                                   "spot:315,5,400,1", "spot:20,60,10,1"])
 def test_quadrature_converged(spec):
-    """Doubling every subdivision changes nothing, and the 2-D tables meet the 1-D plain response."""
+    """Doubling every subdivision changes nothing; the 2-D tables meet the 1-D plain response."""
     comp = sky(spec).components[0]
     for n in (512, 4096):
         raw = S._raw_tables(comp, 16, n)
@@ -195,7 +195,7 @@ def test_spot_plain_response_closed_form_at_the_zenith():
 
 
 @pytest.mark.parametrize("spec", ["uniform", "overcast", "spot:315,45,50,1", "spot:315,45,400,1",
-                                  "spot:100,30,400,1;spot:200,70,50,0.5,rgb=0.2/0.5/1;overcast:0.3"])
+                                  SKIES[-1]])
 def test_interpolation_error_in_v_below_tolerance(spec):
     """Linear interpolation on the chosen grid vs tables 4x finer, on random cells and horizons."""
     ns = 8
@@ -394,7 +394,7 @@ def test_reference_interpolates_linearly_at_nodes():
     assert abs(V - tb.values[:, 0, k, 0].mean()) < 1e-14
 
 
-# --------------------------------------------------------------------------- multi-hillshade weights
+# ------------------------------------------------------------------------ multi-hillshade weights
 
 def multi_hillshade(sky_, samples, p, q):
     W = S.source_weights(sky_, samples)
@@ -461,7 +461,8 @@ def test_source_weights_agree_with_the_tables_on_open_planes(spec):
 # --------------------------------------------------------------------------- the text spec
 
 def test_parse_round_trip_and_forms():
-    for spec in SKIES + ["cie", "uniform:0.5;spot:10,20,30", " Spot : 315 , 45 , 50 , 1 , RGB=1/0.9/0.7 "]:
+    for spec in SKIES + ["cie", "uniform:0.5;spot:10,20,30",
+                         " Spot : 315 , 45 , 50 , 1 , RGB=1/0.9/0.7 "]:
         s = S.parse_sky(spec)
         assert S.parse_sky(s.spec()) == s
     s = S.parse_sky("spot:315,45,50,1;spot:135,30,20,0.5")
