@@ -71,6 +71,24 @@ n = 50 at 45 deg 1024 / 1024, n = 400 at 45 deg 4096 / 4096, at 10 deg 4096 /
 skies that need tables (uniform keeps its closed form) and saves the kernel
 an arctangent per cell and sector.
 
+Unequal sectors, for narrow spots
+---------------------------------
+``sector_tables(sky, bounds)`` accepts the ``Ns + 1`` azimuth bounds of
+unequal sectors; each is then swept at its centre (``azimuths``) and weighted
+by its width (``weights[i] = D_i / 2 pi`` replaces 1/Ns; ``(2/D_i)`` inside
+its tables).  A spot narrower than a sector is shadowed by the horizon in its
+own direction, while an equal sector sees it through its centre's horizon, up
+to half a sector away: measured at 300 cells of the shipped Delft lidar DSM
+against the 720-azimuth exact ray march (tests/reference.py, same tables at
+720 sectors), |dV| mean / p99 / max at 48 equal sectors: uniform 0.0012 /
+0.0061 / 0.012, overcast 0.0009 / 0.0039 / 0.009, spot n = 50 at 45 deg
+0.0021 / 0.026 / 0.057, n = 400 at 41 deg 0.0045 / 0.10 / 0.29, n = 400 at
+20 deg 0.022 / 0.34 / 0.78; with :func:`refined_sector_bounds` (62 to 64
+sectors) the spots give 0.0005 / 0.0059 / 0.017, 0.0004 / 0.0075 / 0.021 and
+0.0031 / 0.041 / 0.21.  On Big Tujunga (SRTM 30 m) 48 equal sectors already
+keep every sky within p99 0.0007 except the low n = 400 spot (0.026; refined
+0.0016).
+
 The multi-hillshade technique (method section 7) weights its point sources by
 the same sky with :func:`source_weights`.
 
@@ -410,9 +428,12 @@ def _raw_tables(comp, n_sectors, n_angles, refine=1, edges=None):
     (sub-divided to resolve the component's width), accumulated from the zenith
     down, so every node is the integral from T_k to pi/2; the phi integral over
     each sector likewise.  ``refine`` multiplies both subdivisions (convergence
-    checks); ``edges`` (increasing, 0 to pi/2) replaces the uniform grid.
+    checks); ``edges`` (increasing, 0 to pi/2) replaces the uniform grid of
+    angles.  ``n_sectors``: a count (equal sectors from azimuth 0) or the
+    ``Ns + 1`` azimuth bounds of the sectors.
     """
-    D = 2.0 * math.pi / n_sectors
+    bounds = _sector_bounds(n_sectors)
+    n_sectors = len(bounds) - 1
     if edges is None:
         edges = np.arange(n_angles + 1) * (HALF_PI / n_angles)
     edges = np.asarray(edges, dtype=np.float64)
@@ -432,20 +453,19 @@ def _raw_tables(comp, n_sectors, n_angles, refine=1, edges=None):
     out = np.zeros((n_sectors, n + 1, 3))
     keep = slice(None)
     if comp.azimuthal:
-        sub_p = max(1, math.ceil(refine * 3.0 * D / width))
         if comp.kind == "spot":
             # the spot is negligible more than g_max from its centre in elevation alone
             g_max = math.acos(_spot_floor(comp))
             keep = np.nonzero((edges[1:] >= comp.altitude - g_max)
                               & (edges[:-1] <= comp.altitude + g_max))[0]
-    else:
-        sub_p = 1
     for i in range(n_sectors):
-        lo = i * D
-        ph, wp = _composite(lo, lo + D, sub_p, _GL_PHI)
+        lo, hi = bounds[i], bounds[i + 1]
+        D = hi - lo
+        sub_p = max(1, math.ceil(refine * 3.0 * D / width)) if comp.azimuthal else 1
+        ph, wp = _composite(lo, hi, sub_p, _GL_PHI)
         W = np.stack([wp, wp * np.sin(ph), wp * np.cos(ph)], axis=1)      # (nphi, 3)
         if comp.azimuthal:
-            if comp.kind == "spot" and _spot_negligible(comp, lo, lo + D):
+            if comp.kind == "spot" and _spot_negligible(comp, lo, hi):
                 continue
             M = np.zeros(theta.shape + (3,))
             th = theta[keep]
@@ -455,8 +475,23 @@ def _raw_tables(comp, n_sectors, n_angles, refine=1, edges=None):
             M = comp.radiance(theta, 0.0)[..., None] * W.sum(axis=0)       # (n, S, 3)
         I = np.stack([(M[..., 0] * f_a).sum(1), (M[..., 1] * f_b).sum(1),
                       (M[..., 2] * f_b).sum(1)], axis=1)                 # per interval
-        out[i, :-1] = np.cumsum(I[::-1], axis=0)[::-1]
-    return out * (2.0 / D)
+        out[i, :-1] = np.cumsum(I[::-1], axis=0)[::-1] * (2.0 / D)
+    return out
+
+
+def _sector_bounds(sectors):
+    """Azimuth bounds (Ns + 1, increasing, spanning 2 pi) from a count or from the bounds."""
+    if np.ndim(sectors) == 0:
+        n = int(sectors)
+        if n < 1:
+            raise ValueError(f"n_sectors must be >= 1, not {n}")
+        return np.arange(n + 1) * (2.0 * math.pi / n)
+    b = np.asarray(sectors, dtype=np.float64)
+    if b.ndim != 1 or len(b) < 2 or not np.all(np.diff(b) > 0) \
+            or abs(b[-1] - b[0] - 2.0 * math.pi) > 1e-9:
+        raise ValueError("sector bounds must be increasing azimuths (radians) spanning exactly "
+                         "2 pi, e.g. refined_sector_bounds(sky, 48)")
+    return b
 
 
 def _spot_floor(comp):
@@ -486,8 +521,10 @@ class SectorTables:
 
     ``values``: ``(Ns, bands, n + 1, 3)`` float64, C-contiguous, (A, Bs, Bc) at
     the nodes ``u_k = k / n`` of ``u = tan T / (1 + tan T)`` (``nodes``: the
-    angles T_k); ``azimuths``: the sector centres; ``interp_error``: measured
-    bound on |dV| from linear interpolation.
+    angles T_k); ``azimuths``: the sector centres (where to sweep);
+    ``weights``: each sector's weight in the sum, its width / 2 pi (1/Ns for
+    equal sectors); ``bounds``: the Ns + 1 azimuth bounds; ``interp_error``:
+    measured bound on |dV| from linear interpolation.
     """
 
     values: np.ndarray
@@ -496,6 +533,8 @@ class SectorTables:
     azimuths: np.ndarray
     interp_error: float
     spec: str
+    weights: np.ndarray = None
+    bounds: np.ndarray = None
 
     @property
     def bands(self):
@@ -521,35 +560,43 @@ def grid_angles(n):
     return np.arctan2(k, n - k)
 
 
-def _combined(sky, n_sectors, edges, refine=1):
+def _combined(sky, bounds, edges, refine=1):
     """Normalised ``(Ns, bands, len(edges), 3)`` tables at angles ``edges``; plain = 1 per band."""
     mix = sky.mix()
-    out = np.zeros((n_sectors, sky.bands, len(edges), 3))
+    out = np.zeros((len(bounds) - 1, sky.bands, len(edges), 3))
     for comp, f in zip(sky.components, mix):
-        raw = _raw_tables(comp, n_sectors, None, refine, edges)
+        raw = _raw_tables(comp, bounds, None, refine, edges)
         out += f[None, :, None, None] * raw[:, None]
-    # the plain's V is (1/Ns) sum_i A_i(0); the components' P_c make it 1 to the
+    # the plain's V is sum_i w_i A_i(0); the components' P_c make it 1 to the
     # quadrature's accuracy (about 1e-12), rescaled so that it is 1 to rounding
-    plain = out[:, :, 0, 0].mean(axis=0)
+    w = np.diff(bounds) / (2.0 * math.pi)
+    plain = np.tensordot(w, out[:, :, 0, 0], axes=1)
     return out / plain[None, :, None, None]
 
 
-def interpolation_error(fine):
+def interpolation_error(fine, weights=None):
     """Bound on |dV| of linear interpolation on the grid of every other node of ``fine``.
 
     ``fine``: ``(Ns, bands, 2n + 1, 3)``.  At each midpoint the error vector e
     of (A, Bs, Bc) changes a sector term by at most ``|e|`` (Cauchy-Schwarz
     with ``cos d (1, -p, -q)``, a vector of length 1), so V by at most
-    ``(1/Ns) sum_i max_k |e_ik|`` (every sector at its worst).
+    ``sum_i w_i max_k |e_ik|`` (every sector at its worst; ``weights`` w_i,
+    default 1/Ns).
     """
     coarse = fine[:, :, ::2]
     mid = 0.5 * (coarse[:, :, :-1] + coarse[:, :, 1:])
     e = np.sqrt(((mid - fine[:, :, 1::2]) ** 2).sum(axis=-1))          # (Ns, bands, n)
-    return float(e.max(axis=2).mean(axis=0).max())
+    if weights is None:
+        weights = np.full(fine.shape[0], 1.0 / fine.shape[0])
+    return float(np.tensordot(weights, e.max(axis=2), axes=1).max())
 
 
 def sector_tables(sky, n_sectors, n_angles=None, tol=DEFAULT_TOL, slope=SLOPE_EXACT):
     """The sector tables of ``sky`` (a :class:`Sky` or a spec string) for ``n_sectors``.
+
+    ``n_sectors``: a count (equal sectors centred on ``(i + 1/2) 2 pi / Ns``,
+    as the sweep uses) or the ``Ns + 1`` increasing azimuth bounds (radians)
+    of unequal sectors spanning 2 pi, e.g. :func:`refined_sector_bounds`.
 
     ``n_angles`` intervals of ``u = tan T / (1 + tan T)`` over [0, 1]; None picks
     the smallest power of two from 256 whose measured interpolation error in V is
@@ -573,20 +620,19 @@ def sector_tables(sky, n_sectors, n_angles=None, tol=DEFAULT_TOL, slope=SLOPE_EX
         sky = parse_sky(sky)
     if slope not in (SLOPE_EXACT, SLOPE_CENTRE):
         raise ValueError(f"slope must be {SLOPE_EXACT!r} or {SLOPE_CENTRE!r}, not {slope!r}")
-    n_sectors = int(n_sectors)
-    if n_sectors < 1:
-        raise ValueError(f"n_sectors must be >= 1, not {n_sectors}")
+    bounds = _sector_bounds(n_sectors)
+    weights = np.diff(bounds) / (2.0 * math.pi)
     if n_angles is not None:
         n = int(n_angles)
         if n < 2:
             raise ValueError(f"n_angles must be >= 2, not {n}")
-        fine = _combined(sky, n_sectors, grid_angles(2 * n))
-        err = interpolation_error(fine)
+        fine = _combined(sky, bounds, grid_angles(2 * n))
+        err = interpolation_error(fine, weights)
     else:
         n = MIN_ANGLES
         while True:
-            fine = _combined(sky, n_sectors, grid_angles(2 * n))
-            err = interpolation_error(fine)
+            fine = _combined(sky, bounds, grid_angles(2 * n))
+            err = interpolation_error(fine, weights)
             if err <= tol:
                 break
             # the error falls as the square of the spacing; aim there, then check again
@@ -598,11 +644,49 @@ def sector_tables(sky, n_sectors, n_angles=None, tol=DEFAULT_TOL, slope=SLOPE_EX
             n = min(n * grow, MAX_ANGLES)
     values = np.ascontiguousarray(fine[:, :, ::2])
     if slope == SLOPE_CENTRE:
-        half = math.pi / n_sectors
-        values[..., 1:] *= half / math.sin(half)
-        err *= half / math.sin(half)            # the bound grows with the B parts at most
-    az = (np.arange(n_sectors) + 0.5) * (2.0 * math.pi / n_sectors)
-    return SectorTables(values, n_sectors, n, az, err, sky.spec())
+        half = 0.5 * np.diff(bounds)
+        values[..., 1:] *= (half / np.sin(half))[:, None, None, None]
+        err *= float((half / np.sin(half)).max())   # the bound grows with the B parts at most
+    az = 0.5 * (bounds[:-1] + bounds[1:])
+    return SectorTables(values, len(az), n, az, err, sky.spec(), weights, bounds)
+
+
+def refined_sector_bounds(sky, n_sectors, per_width=2.0):
+    """Bounds of ``n_sectors`` equal sectors with those across a narrow spot subdivided.
+
+    A spot narrower than a sector is shadowed by the horizon in its own
+    direction, but an equal sector sees it through the horizon of its centre,
+    up to half a sector away: on a lidar DSM a cos^400 spot then misses the
+    720-azimuth exact result by p99 0.10 at 48 sectors.  Every equal sector
+    that meets the spot's azimuth range (within 4 widths of its centre) is cut
+    into equal parts no wider than ``1/per_width`` of the spot's azimuthal
+    width ``1/(sqrt(n + 1) cos(altitude))``.  Spots reaching within 4 widths of
+    the zenith light from every azimuth and are left as they are.  The caller
+    sweeps each sector's centre (``SectorTables.azimuths``) and weights it by
+    ``SectorTables.weights``.
+    """
+    if isinstance(sky, str):
+        sky = parse_sky(sky)
+    base = _sector_bounds(n_sectors)
+    parts = np.ones(len(base) - 1, dtype=np.int64)
+    for c in sky.components:
+        if c.kind != "spot":
+            continue
+        reach = 4.0 * c.width
+        if c.altitude + reach >= HALF_PI:
+            continue
+        half = math.asin(min(1.0, math.sin(reach) / math.cos(c.altitude)))
+        target = c.width / math.cos(c.altitude) / per_width
+        for i, (lo, hi) in enumerate(zip(base[:-1], base[1:])):
+            # angular distance from the spot's azimuth to the sector, on the circle
+            mid = 0.5 * (lo + hi)
+            d = abs((c.azimuth - mid + math.pi) % (2.0 * math.pi) - math.pi) - 0.5 * (hi - lo)
+            if d <= half:
+                parts[i] = max(parts[i], math.ceil((hi - lo) / target))
+    out = [base[0]]
+    for (lo, hi), m in zip(zip(base[:-1], base[1:]), parts):
+        out.extend(lo + (hi - lo) * np.arange(1, m + 1) / m)
+    return np.array(out)
 
 
 def uniform_closed_form(T, n_sectors):
@@ -652,8 +736,8 @@ def sky_radiance_from_horizons(H, P, Q, sectors, tables):
     ``H``: ``(len(sectors), rows, cols)`` horizon tangents, ``H[k]`` that of
     sector ``sectors[k]`` (None: ``range(Ns)``); -inf = nothing ahead, NaN =
     nodata (V NaN).  ``P, Q``: Horn's dz/deast, dz/dnorth.  Sectors left out
-    simply add nothing (each adds 1/Ns of its term), as in the kernel's
-    accumulation.  ``tables``: :class:`SectorTables` (or, with ``sectors`` None,
+    simply add nothing (each adds ``weights[i]`` of its term, 1/Ns for equal
+    sectors), as in the kernel's accumulation.  ``tables``: :class:`SectorTables` (or, with ``sectors`` None,
     a Sky or spec, tabulated here at Ns = len(H)).
     """
     H = np.asarray(H, dtype=np.float64)
@@ -667,9 +751,8 @@ def sky_radiance_from_horizons(H, P, Q, sectors, tables):
     if len(sectors) != H.shape[0]:
         raise ValueError(f"H holds {H.shape[0]} sectors but {len(sectors)} sector indices given")
     V = np.zeros((tables.bands,) + H.shape[1:])
-    w = 1.0 / tables.n_sectors
     for k, i in enumerate(sectors):
-        V += w * sector_term(H[k], P, Q, tables, int(i))
+        V += tables.weights[int(i)] * sector_term(H[k], P, Q, tables, int(i))
     return V
 
 

@@ -280,6 +280,49 @@ def test_slope_term_needs_the_sin_cos_pair():
     assert abs(acc - v_ref) > 2e-2
 
 
+def test_unequal_sectors():
+    """Bounds instead of a count: equal bounds give the same tables; weights are the widths."""
+    b = np.arange(25) * (2 * math.pi / 24)
+    t1, t2 = tables("spot:315,45,50,1", 24), S.sector_tables("spot:315,45,50,1", b)
+    assert np.abs(t1.values - t2.values).max() < 1e-14 and t1.n_angles == t2.n_angles
+    assert np.allclose(t2.weights, 1 / 24) and np.allclose(t2.azimuths, t1.azimuths)
+    with pytest.raises(ValueError, match="spanning exactly"):
+        S.sector_tables("overcast", b[:-1])
+    with pytest.raises(ValueError, match="increasing"):
+        S.sector_tables("overcast", b[::-1])
+    # smooth skies are not refined; a narrow spot's sectors are, and only near it
+    assert np.array_equal(S.refined_sector_bounds("overcast;spot:0,85,400,1", 48),
+                          S._sector_bounds(48))
+    rb = S.refined_sector_bounds("spot:315,45,400,1", 48)
+    w = np.diff(rb)
+    assert len(rb) - 1 > 48 and abs(rb[-1] - 2 * math.pi) < 1e-12
+    D = 2 * math.pi / 48
+    mid = 0.5 * (rb[1:] + rb[:-1])
+    dist = np.abs((mid - math.radians(315) + math.pi) % (2 * math.pi) - math.pi)
+    split = w < 0.99 * D
+    sigma_az = 1 / math.sqrt(401) / math.cos(math.radians(45))
+    assert split.sum() >= 8 and w[split].max() <= sigma_az / 2 + 1e-12
+    assert dist[split].max() < math.asin(math.sin(4 / math.sqrt(401)) / math.cos(math.radians(45))) + D
+    assert np.allclose(w[~split], D) and dist[~split].min() > 0.2
+
+
+@pytest.mark.parametrize("spec", ["spot:315,45,400,1", "spot:322,41,50,1"])
+@pytest.mark.parametrize("scene", ["canyon axis", "canyon off-centre, axis 30", "slope inside a pit"])
+def test_refined_sectors_follow_a_narrow_spot(spec, scene):
+    """Where the horizon varies across a sector, finer sectors at the spot cut the error."""
+    p, q, h = SCENES[scene]
+    ref = brute_v(sky(spec), p, q, h)
+    tb = S.sector_tables(spec, S.refined_sector_bounds(spec, 48))
+    H = np.tan(h(tb.azimuths))[:, None, None]
+    v = S.sky_radiance_from_horizons(H, np.array([[p]]), np.array([[q]]), None, tb)[:, 0, 0]
+    plain = S.sky_radiance_from_horizons(np.full((tb.n_sectors, 1, 1), -np.inf), np.zeros((1, 1)),
+                                         np.zeros((1, 1)), None, tb)
+    assert abs(plain[0, 0, 0] - 1.0) < 1e-12
+    err = np.abs(v - ref).max()
+    err48 = np.abs(table_v(tables(spec, 48), p, q, h) - ref).max()
+    assert err < 8e-4 and (err < err48 / 3 or err48 < 1e-5), (err, err48)
+
+
 # --------------------------------------------------------------------------- the skies themselves
 
 @pytest.mark.parametrize("depth", [0.25, 1.0, 3.0])
