@@ -42,42 +42,50 @@ import numpy as np
 UNKNOWN_MODES = ("exclude", "horizontal")
 
 
-def openness(H, unknown="exclude"):
+def openness(H, unknown="exclude", weights=None):
     """Openness in degrees, ``(rows, cols)``, from horizon tangents ``H (Ns, rows, cols)``.
 
     ``mean_i (90 - degrees(atan H_i))`` over the sectors; NaN where any sector is
     NaN (nodata).  ``unknown``: what a ``-inf`` direction (nothing ahead) counts
-    as, see the module docstring.
+    as, see the module docstring.  ``weights``: per-sector weights for unequal
+    sectors (``SectorTables.weights``; None: equal).
     """
     if unknown not in UNKNOWN_MODES:
         raise ValueError(f"unknown must be one of {UNKNOWN_MODES}, not {unknown!r}")
     H = np.asarray(H, dtype=np.float64)
     if H.ndim < 1 or H.shape[0] < 1:
         raise ValueError("H needs at least one sector along its first axis")
+    if weights is None:
+        w = np.ones(H.shape[0])
+    else:
+        w = np.asarray(weights, dtype=np.float64)
+        if w.shape != (H.shape[0],) or not np.all(w > 0):
+            raise ValueError(f"weights must be {H.shape[0]} positive numbers, one per sector")
+    w = w.reshape((-1,) + (1,) * (H.ndim - 1))
     nodata = np.isnan(H).any(axis=0)
     known = np.isfinite(H) | (H == np.inf)        # +inf: a vertical wall, beta = 90
     with np.errstate(invalid="ignore"):
         beta = np.degrees(np.arctan(np.where(known, H, 0.0)))
     if unknown == "horizontal":
-        out = 90.0 - beta.mean(axis=0)
+        out = 90.0 - (w * beta).sum(axis=0) / w.sum()
     else:
-        n = known.sum(axis=0)
+        n = (w * known).sum(axis=0)
         with np.errstate(invalid="ignore", divide="ignore"):
-            out = 90.0 - np.where(known, beta, 0.0).sum(axis=0) / n
+            out = 90.0 - (w * np.where(known, beta, 0.0)).sum(axis=0) / n
         out = np.where(n > 0, out, np.nan)
     return np.where(nodata, np.nan, out)
 
 
-def positive_openness(H, unknown="exclude"):
+def positive_openness(H, unknown="exclude", weights=None):
     """Positive openness (degrees) from the horizons of the surface z itself."""
-    return openness(H, unknown)
+    return openness(H, unknown, weights)
 
 
-def negative_openness(H_inverted, unknown="exclude"):
+def negative_openness(H_inverted, unknown="exclude", weights=None):
     """Negative openness (degrees) from the horizons of the inverted surface ``-z``.
 
     The same formula: ``90 - beta'`` with ``beta'`` the horizon of ``-z``, i.e.
     ``90 +`` the lowest elevation angle of z (negative below the horizontal).
     Pass the sweep of ``-z``.
     """
-    return openness(H_inverted, unknown)
+    return openness(H_inverted, unknown, weights)

@@ -56,7 +56,7 @@ n = 400 spot: 4.7 MB per band in all).  The kernel, per cell and sector
     h = max(H, 0)  (NaN/-inf: 0)   g = p sin phi_i + q cos phi_i   t = max(h, g)
     x = (1 - 1/(1 + t)) * n;  k = min(int(x), n - 1);  f = x - k
     (A, Bs, Bc) = (1 - f) values[i, b, k] + f values[i, b, k + 1]
-    V[b] += (1/Ns) * cos d * (A - p Bs - q Bc)
+    V[b] += weights[i] * cos d * (A - p Bs - q Bc)        (weights[i] = 1/Ns when equal)
 
 (``1 - 1/(1 + t)`` rather than ``t/(1 + t)`` so that t = +inf gives 1.)
 :func:`sky_radiance_from_horizons` is that loop in NumPy, the reference the

@@ -144,3 +144,17 @@ def test_minus_inf_and_nan():
     assert ex[1, 2] == 0.0
     with pytest.raises(ValueError, match="unknown must be one of"):
         openness(H, unknown="zero")
+
+
+def test_unequal_sector_weights():
+    """Unequal sectors (a sky's refined sectors) weigh each direction by its width."""
+    H = np.array([1.0, 0.0, 0.0, -1.0])[:, None, None]        # 45, 0, 0, -45 degrees
+    assert openness(H)[0, 0] == 90.0
+    w = np.array([0.5, 0.25, 0.125, 0.125])
+    assert abs(openness(H, weights=w)[0, 0] - (90.0 - (0.5 * 45 - 0.125 * 45))) < 1e-12
+    H2 = H.copy()
+    H2[0] = -np.inf
+    assert abs(openness(H2, weights=w)[0, 0] - (90.0 + 0.125 * 45 / 0.5)) < 1e-12
+    assert abs(openness(H2, "horizontal", w)[0, 0] - (90.0 + 0.125 * 45)) < 1e-12
+    with pytest.raises(ValueError, match="one per sector"):
+        openness(H, weights=w[:3])
