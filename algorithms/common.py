@@ -54,9 +54,10 @@ def add_dem_parameters(alg):
               "rasters use their cell size in metres; geographic (degree) rasters get a "
               "metric cell size per row.")
     alg.addParameter(p)
-    p = QgsProcessingParameterBand(BAND, "Band number", 1, INPUT)
-    p.setHelp("The band holding the heights (default 1; give --BAND=1 to qgis_process on "
-              "QGIS 3.22).")
+    # Optional, so that an omitted BAND means its default everywhere: QGIS 3.22 refuses a
+    # mandatory parameter left out of qgis_process or processing.run even when it has one.
+    p = QgsProcessingParameterBand(BAND, "Band number", 1, INPUT, optional=True)
+    p.setHelp("The band holding the heights, default 1.")
     alg.addParameter(p)
     z = QgsProcessingParameterNumber(
         Z_FACTOR, "Z factor (vertical exaggeration)", compat.NUMBER_DOUBLE, 1.0,
@@ -67,7 +68,8 @@ def add_dem_parameters(alg):
 
 
 def add_output_parameters(alg, description):
-    opts = QgsProcessingParameterString(CREATION_OPTIONS, "Creation options", defaultValue="",
+    # no default rather than "": QGIS 3.40 reads a saved "" default back as none
+    opts = QgsProcessingParameterString(CREATION_OPTIONS, "Creation options", defaultValue=None,
                                         optional=True)
     opts.setMetadata(compat.creation_options_widget())
     opts.setHelp("GDAL creation options separated by |, e.g. COMPRESS=DEFLATE|PREDICTOR=3. "

@@ -46,6 +46,9 @@ DECODE = np.concatenate([[np.nan], np.maximum((np.arange(1, 256) - 1.0) / 254.0,
 #: Largest decoding error of one source (the rounding of 1 + 254 cos gamma).
 QUANTUM = 0.5 / 254.0
 DEFAULT_BAND_TOLERANCE = 0.005
+#: GDAL 3.10 and later refuse a light at altitude 0 ("Argument(s) are not valid with any
+#: processing mode"); a millionth of a degree changes cos(gamma) by < 2e-8, far below QUANTUM.
+MIN_ALTITUDE = 1e-6
 
 
 def encode_expected(cos_gamma):
@@ -131,7 +134,8 @@ class TileHillshader:
         rows, cols = self.shape
         out = np.empty((rows, cols), dtype=np.uint8)
         opts = gdal.DEMProcessingOptions(
-            format="MEM", azimuth=float(azimuth_deg), altitude=float(altitude_deg),
+            format="MEM", azimuth=float(azimuth_deg),
+            altitude=max(float(altitude_deg), MIN_ALTITUDE),
             zFactor=1.0,  # heights already carry Z_FACTOR
             computeEdges=True, alg="Horn")
         for r0, r1, ds in self.bands:

@@ -1,4 +1,5 @@
-"""Outputs load as a grayscale stretch that suits V, named after the algorithm, nodata transparent.
+"""Outputs load as a grayscale stretch fixed per kind of output, named after the algorithm,
+nodata transparent.
 
 Two mechanisms, as QGIS offers them:
 
@@ -9,14 +10,31 @@ Two mechanisms, as QGIS offers them:
 * a ``.qml`` sidecar beside a GeoTIFF, which QGIS reads whenever the raster is opened later
   (drag and drop, another project, qgis_process followed by the desktop).
 
-The stretch: black to white between the 2 % and 98 % cumulative cut of the band (V is 1 on open
-ground and drops in hollows, so a min-max stretch would spend most greys on a few cells), cells
-that are nodata stay transparent (QGIS's raster renderers draw nothing where the provider's
-nodata applies; the renderer keeps using the source nodata), bilinear resampling when zoomed out
-so that shaded relief does not shimmer.
+The stretch is fixed, the same in every run, so that the tiles of a mosaic and two runs over one
+area print alike (a per-output percentile cut would map Luxembourg's V of 0.995 to black):
+
+* V (horizon and multi-hillshade) and the sky-view factor: black at 0.5, white at 1. V = 1 on an
+  open plain and (1 + cos slope) / 2 on an open plane, so 0.5 is a vertical wall under open sky;
+  only the floors of deep canyons fall below it (method §1, §2);
+* the hillshade with cast shadows: black at 0 (in shadow or facing away), white at 1 (lit
+  head-on);
+* horizon angles: white at 0 degrees (a level horizon), black at 45 degrees, so that a high
+  horizon reads dark as it does in V; negative angles (ridges) are white.
+
+No statistics are computed, so no histogram ``.aux.xml`` is written beside the output. Cells that
+are nodata stay transparent (QGIS's raster renderers draw nothing where the provider's nodata
+applies; the renderer keeps using the source nodata), bilinear resampling when zoomed out so that
+shaded relief does not shimmer.
+
+A sidecar is never written where it would restyle someone else's raster or replace a user's
+style: QGIS finds a raster's style as ``<name without extension>.qml``, so ``mydem.tiff`` written
+beside ``mydem.tif`` would share ``mydem.qml`` with the input; there, and wherever a ``.qml`` that
+SkyShade did not write exists, the sidecar is skipped (the layer is still styled on load).
 """
 import os
+import uuid
 
+from osgeo import gdal
 from qgis.core import (
     QgsBilinearRasterResampler,
     QgsContrastEnhancement,
@@ -29,51 +47,72 @@ from qgis.core import (
 # form; looked up defensively so that a moved enum can never stop the plugin from loading.
 STRETCH = getattr(getattr(QgsContrastEnhancement, "ContrastEnhancementAlgorithm", None),
                   "StretchToMinimumMaximum", None)
-CUT = (0.02, 0.98)
+_GRADIENT = getattr(QgsSingleBandGrayRenderer, "Gradient", QgsSingleBandGrayRenderer)
+BLACK_TO_WHITE = getattr(_GRADIENT, "BlackToWhite", None)
+WHITE_TO_BLACK = getattr(_GRADIENT, "WhiteToBlack", None)
+
+#: (value drawn at the first colour, value at the second, gradient) per kind of output
+V_STRETCH = (0.5, 1.0, "black-to-white")
+SHADE_STRETCH = (0.0, 1.0, "black-to-white")
+HORIZON_STRETCH = (0.0, 45.0, "white-to-black")
+#: output parameter name -> stretch; OUTPUT of skyshade:pointshade is the hillshade
+STRETCHES = {"OUTPUT": V_STRETCH, "SKY_VIEW": V_STRETCH, "HORIZONS": HORIZON_STRETCH}
+ALGORITHM_STRETCHES = {("pointshade", "OUTPUT"): SHADE_STRETCH}
+
+#: the custom property that marks a .qml as SkyShade's (so that it may be replaced)
+MARK = "skyshade/style"
+#: files beside a raster that belong to it rather than being another raster of the same name
+_OWN_SIDECARS = {".qml", ".tfw", ".tifw", ".wld", ".prj", ".ovr", ".msk", ".aux", ".xml"}
 
 _keep = []  # sip lifetime: QGIS holds post-processors by raw pointer
 
 
-def gray_renderer(layer, band=1, lo=None, hi=None):
-    """A black-to-white QgsSingleBandGrayRenderer stretched over the band's 2-98 % cut."""
+def stretch_for(alg_name, param_name):
+    return ALGORITHM_STRETCHES.get((alg_name, param_name), STRETCHES.get(param_name, V_STRETCH))
+
+
+def gray_renderer(layer, band=1, stretch=V_STRETCH):
+    """A QgsSingleBandGrayRenderer with the fixed ``stretch`` (lo, hi, gradient)."""
+    lo, hi, gradient = stretch
     provider = layer.dataProvider()
     provider.setUseSourceNoDataValue(band, True)
-    renderer = QgsSingleBandGrayRenderer(provider, band)  # black to white by default
+    renderer = QgsSingleBandGrayRenderer(provider, band)
+    wanted = WHITE_TO_BLACK if gradient == "white-to-black" else BLACK_TO_WHITE
+    if wanted is not None:
+        renderer.setGradient(wanted)
     ce = QgsContrastEnhancement(provider.dataType(band))
     if STRETCH is not None:
         ce.setContrastEnhancementAlgorithm(STRETCH)
-    if lo is None or hi is None:
-        lo, hi = provider.cumulativeCut(band, *CUT)
-    if not hi > lo:  # a constant raster (an open plain): any stretch, no division by 0
-        hi = lo + 1e-6
     ce.setMinimumValue(lo)
     ce.setMaximumValue(hi)
     renderer.setContrastEnhancement(ce)
     return renderer
 
 
-def apply_style(layer, band=1):
+def apply_style(layer, band=1, stretch=V_STRETCH):
     """Style a loaded raster layer as SkyShade outputs are styled."""
-    layer.setRenderer(gray_renderer(layer, band))
+    layer.setRenderer(gray_renderer(layer, band, stretch))
     resample = layer.resampleFilter()
     if resample is not None:
         resample.setZoomedOutResampler(QgsBilinearRasterResampler())
         resample.setMaxOversampling(2.0)
+    layer.setCustomProperty(MARK, "fixed stretch %g..%g %s" % stretch)
 
 
 class GrayPostProcessor(QgsProcessingLayerPostProcessorInterface):
-    def __init__(self, band=1):
+    def __init__(self, band=1, stretch=V_STRETCH):
         super().__init__()
         self.band = band
+        self.stretch = stretch
 
     def postProcessLayer(self, layer, context, feedback):  # noqa: N802
         if not isinstance(layer, QgsRasterLayer) or not layer.isValid():
             return
-        apply_style(layer, self.band)
+        apply_style(layer, self.band, self.stretch)
         layer.triggerRepaint()
 
 
-def style_output(context, dest_id, name, default_name=None, band=1):
+def style_output(context, dest_id, name, default_name=None, band=1, stretch=V_STRETCH):
     """When QGIS will load the output: name it ``name`` and attach the grayscale post-processor.
 
     The name replaces only QGIS's default (the output parameter's description,
@@ -84,27 +123,82 @@ def style_output(context, dest_id, name, default_name=None, band=1):
     details = context.layerToLoadOnCompletionDetails(dest_id)
     if name and (not details.name or details.name == default_name or default_name is None):
         details.name = name
-    pp = GrayPostProcessor(band)
+    pp = GrayPostProcessor(band, stretch)
     _keep.append(pp)
     details.setPostProcessor(pp)
     return pp
 
 
-def write_qml_sidecar(path, name="V", band=1):
-    """A .qml beside the raster so that it opens styled later (cheap: one statistics pass)."""
-    layer = QgsRasterLayer(path, name, "gdal")
-    if not layer.isValid():
+def sidecar_path(path):
+    """Where QGIS looks for the default style of ``path``: the name without its extension."""
+    return os.path.splitext(path)[0] + ".qml"
+
+
+def sidecar_conflict(path):
+    """None, or why a sidecar .qml beside ``path`` must not be written."""
+    qml = sidecar_path(path)
+    folder, base = os.path.split(os.path.splitext(path)[0])
+    try:
+        names = os.listdir(folder or ".")
+    except OSError:
+        return "the folder cannot be listed"
+    for other in names:
+        stem, ext = os.path.splitext(other)
+        if stem == base and other != os.path.basename(path) and ext.lower() not in _OWN_SIDECARS:
+            return f"{other} beside it would share {os.path.basename(qml)}"
+    if os.path.exists(qml):
+        try:
+            with open(qml, encoding="utf-8", errors="replace") as f:
+                if MARK not in f.read():
+                    return f"{os.path.basename(qml)} is not SkyShade's (a style of yours)"
+        except OSError:
+            return f"{os.path.basename(qml)} cannot be read"
+    return None
+
+
+def write_qml_sidecar(path, name="V", stretch=V_STRETCH):
+    """A .qml beside the raster so that it opens styled later, or None where it must not be.
+
+    The style is made on a one-cell raster in memory: opening the output itself would make
+    QGIS compute its statistics (and GDAL store them in an .aux.xml), which a fixed stretch
+    does not need.
+    """
+    if sidecar_conflict(path):
         return None
-    apply_style(layer, band)
-    qml = os.path.splitext(path)[0] + ".qml"
-    message, ok = layer.saveNamedStyle(qml)
-    return qml if ok else None
+    try:
+        ds = gdal.Open(path)
+        data_type = ds.GetRasterBand(1).DataType
+        ds = None
+    except RuntimeError:
+        return None
+    template = f"/vsimem/skyshade_style_{uuid.uuid4().hex}.tif"
+    mem = gdal.GetDriverByName("GTiff").Create(template, 1, 1, 1, data_type)
+    mem.GetRasterBand(1).SetNoDataValue(-9999.0)
+    mem.GetRasterBand(1).Fill(1.0)  # a valid cell, so that QGIS's own look at it finds one
+    mem = None
+    try:
+        layer = QgsRasterLayer(template, name, "gdal")
+        if not layer.isValid():
+            return None
+        apply_style(layer, 1, stretch)
+        qml = sidecar_path(path)
+        message, ok = layer.saveNamedStyle(qml)
+        del layer
+        return qml if ok else None
+    finally:
+        gdal.Unlink(template)
+        try:
+            gdal.Unlink(template + ".aux.xml")
+        except RuntimeError:
+            pass
 
 
 def finish_output(alg, context, path, param_name, name):
     """Sidecar .qml plus styling on load for one raster output of ``alg`` (None: not created)."""
     if not path:
         return
-    write_qml_sidecar(path, name)
+    stretch = stretch_for(alg.name(), param_name)
+    write_qml_sidecar(path, name, stretch=stretch)
     definition = alg.parameterDefinition(param_name)
-    style_output(context, path, name, definition.description() if definition else None)
+    style_output(context, path, name, definition.description() if definition else None,
+                 stretch=stretch)

@@ -4,8 +4,8 @@
 
 The model (group "SkyShade examples", name "Relief composite"):
 
-    DEM ──> skyshade:horizon (SECTORS) ─────────────┐
-     └───> skyshade:pointshade (AZIMUTH, ALTITUDE) ─┴─> gdal:rastercalculator
+    DEM ──> skyshade:horizon (SECTORS) ─────────────────────┐
+     └───> skyshade:pointshade (SUN_AZIMUTH, SUN_ALTITUDE) ─┴─> gdal:rastercalculator
                                                       (1 - W) * A + W * B  ->  Relief composite
 
 a diffuse sky shade blended with a hillshade with cast shadows, W = SUN_WEIGHT (default 0.2,
@@ -15,7 +15,14 @@ raster calculator names layers by their layer names, which a model cannot know);
 an expression over the model's SUN_WEIGHT. Output: the composite (float32, nodata -9999).
 
 The model is written by the QGIS API (rather than by hand) so that the file is what the model
-designer itself would save; open it in the designer to see or change it.
+designer itself would save; open it in the designer to see or change it. Every parameter of
+the SkyShade children is set (the algorithm's default where the model has no input for it):
+the designer marks a child whose mandatory parameter has no value as invalid, defaults or not.
+The model's inputs are named so that they sort with DEM first, since QGIS 3.22's run dialog
+lists a model's inputs by name. Write it with QGIS 3.22 (`make model` on Debian 12): the file
+then has no "internal_version", which every later QGIS reads as the old naming, so the output
+is ``blend:COMPOSITE`` on every version (a model written by 3.40 names it after its
+description).
 """
 import argparse
 import os
@@ -28,7 +35,8 @@ import _pkg  # noqa: E402,F401  (the checkout as package "skyshade")
 from skyshade.core.horizons import DEFAULT_SECTORS  # noqa: E402
 
 # Model parameter names (also the qgis_process arguments: --DEM=... --SECTORS=...)
-DEM, SECTORS, AZIMUTH, ALTITUDE, SUN_WEIGHT = "DEM", "SECTORS", "AZIMUTH", "ALTITUDE", "SUN_WEIGHT"
+DEM, SECTORS, SUN_AZIMUTH, SUN_ALTITUDE, SUN_WEIGHT = (
+    "DEM", "SECTORS", "SUN_AZIMUTH", "SUN_ALTITUDE", "SUN_WEIGHT")
 # The model's output; QGIS names its destination parameter "<child id>:<output name>". (One
 # output only: on 3.22 a model output is a mandatory argument of qgis_process whatever its
 # "mandatory" flag says, so intermediate outputs stay intermediate.)
@@ -69,8 +77,8 @@ def build_model():
         "ALG_CREATOR": "SkyShade",
         "DEM": "Elevation raster (heights in metres, band 1).",
         "SECTORS": f"Azimuth sectors of the diffuse sky shade, 4..1024 (default {DEFAULT_SECTORS}).",
-        "AZIMUTH": "Direction of the sun, degrees clockwise from north (default 315).",
-        "ALTITUDE": "Height of the sun above the horizon, degrees (default 45).",
+        "SUN_AZIMUTH": "Direction of the sun, degrees clockwise from north (default 315).",
+        "SUN_ALTITUDE": "Height of the sun above the horizon, degrees (default 45).",
         "SUN_WEIGHT": "Share of the hillshade in the blend, 0..1 (default 0.2).",
     })
 
@@ -81,9 +89,9 @@ def build_model():
     add_input(QgsProcessingParameterRasterLayer(DEM, "Elevation layer"), 120, 60)
     add_input(QgsProcessingParameterNumber(SECTORS, "Azimuth sectors", integer, DEFAULT_SECTORS,
                                            minValue=4, maxValue=1024), 120, 140)
-    add_input(QgsProcessingParameterNumber(AZIMUTH, "Sun azimuth (degrees from north)", number,
+    add_input(QgsProcessingParameterNumber(SUN_AZIMUTH, "Sun azimuth (degrees from north)", number,
                                            315.0, minValue=0.0, maxValue=360.0), 420, 60)
-    add_input(QgsProcessingParameterNumber(ALTITUDE, "Sun altitude (degrees)", number, 45.0,
+    add_input(QgsProcessingParameterNumber(SUN_ALTITUDE, "Sun altitude (degrees)", number, 45.0,
                                            minValue=0.0, maxValue=90.0), 420, 140)
     add_input(QgsProcessingParameterNumber(SUN_WEIGHT, "Sun weight in the blend (0..1)",
                                            number, DEFAULT_WEIGHT, minValue=0.0, maxValue=1.0),
@@ -95,6 +103,8 @@ def build_model():
         c.setDescription(description)
         for name, source in sources.items():
             c.addParameterSources(name, [source])
+        if alg_id.startswith("skyshade:"):
+            set_every_parameter(c, alg_id, sources)
         model_outputs = {}
         for child_output, (output_name, output_description) in outputs:
             out = QgsProcessingModelOutput(output_name, output_description)
@@ -115,8 +125,8 @@ def build_model():
     child("skyshade:pointshade", "sun", "Hillshade with cast shadows", {
         "INPUT": Source.fromModelParameter(DEM),
         "BAND": Source.fromStaticValue(1),
-        "AZIMUTH": Source.fromModelParameter(AZIMUTH),
-        "ALTITUDE": Source.fromModelParameter(ALTITUDE),
+        "AZIMUTH": Source.fromModelParameter(SUN_AZIMUTH),
+        "ALTITUDE": Source.fromModelParameter(SUN_ALTITUDE),
     }, 520, 260)
     child("gdal:rastercalculator", "blend", "Blend (1 - w) A + w B", {
         "INPUT_A": Source.fromChildOutput("diffuse", "OUTPUT"),
@@ -133,6 +143,25 @@ def build_model():
     }, 360, 420, [("OUTPUT", (COMPOSITE, "Relief composite"))])
     model.updateDestinationParameters()
     return model
+
+
+def set_every_parameter(child, alg_id, sources):
+    """Give each parameter of ``alg_id`` that the model leaves unset its default, as a static
+    value (the designer's "Parameter ... is mandatory" otherwise); destinations stay outputs."""
+    from qgis.core import (
+        QgsApplication,
+        QgsProcessingDestinationParameter,
+        QgsProcessingModelChildParameterSource as Source,
+    )
+
+    alg = QgsApplication.processingRegistry().algorithmById(alg_id)
+    if alg is None:
+        raise RuntimeError(f"{alg_id} is not registered: the SkyShade provider must be loaded")
+    for p in alg.parameterDefinitions():
+        if isinstance(p, QgsProcessingDestinationParameter) or p.name() in sources:
+            continue
+        if p.defaultValue() is not None:
+            child.addParameterSources(p.name(), [Source.fromStaticValue(p.defaultValue())])
 
 
 def register_providers():

@@ -24,11 +24,19 @@ def gui(qgis_iface, skyshade_provider):
     """pytest-qgis's iface lacks browserModel(), which QGIS 3.22's ParametersPanel calls."""
     from qgis.gui import QgsBrowserGuiModel
 
+    from qgis.core import QgsLayerTreeModel, QgsProject
+    from qgis.gui import QgsLayerTreeView
+
     model = QgsBrowserGuiModel()
-    original = qgis_iface.browserModel
+    original = qgis_iface.browserModel, qgis_iface.layerTreeView
     qgis_iface.browserModel = lambda: model
+    # and a real layer tree view: QGIS 3.44's result loading hands it to C++
+    view = QgsLayerTreeView()
+    tree = QgsLayerTreeModel(QgsProject.instance().layerTreeRoot())
+    view.setModel(tree)
+    qgis_iface.layerTreeView = lambda: view
     yield qgis_iface
-    qgis_iface.browserModel = original
+    qgis_iface.browserModel, qgis_iface.layerTreeView = original
 
 
 @pytest.fixture(scope="module")
@@ -249,7 +257,7 @@ def test_index_links_every_page():
 # Styled output
 # --------------------------------------------------------------------------------------------
 @pytest.fixture(scope="module")
-def loaded_outputs(skyshade_provider, tmp_path_factory):
+def loaded_outputs(gui, tmp_path_factory):
     """Each shading algorithm run with load-on-completion, as the dialog runs it."""
     import processing
     from qgis.core import QgsProject

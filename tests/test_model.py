@@ -1,7 +1,8 @@
 """Model builder parity: every parameter and output of every SkyShade algorithm works as a model
 input and output (through a saved and reloaded .model3), and the example model
-help/relief_composite.model3 loads, is what scripts/make_model.py builds, and runs from Python
-and from ``qgis_process run help/relief_composite.model3``.
+help/relief_composite.model3 loads, is what scripts/make_model.py builds, validates as the model
+designer validates it (no red child, no message), lists DEM first, and runs from Python, through
+the designer's checks and from ``qgis_process run help/relief_composite.model3``.
 """
 import importlib.util
 import json
@@ -103,22 +104,26 @@ def test_every_parameter_and_output_works_in_a_model(skyshade_provider, tmp_path
         if p.type() == "number":
             assert (q.minimum(), q.maximum(), q.dataType()) == \
                 (p.minimum(), p.maximum(), p.dataType()), p.name()
+    from skyshade.algorithms.compat import model_output_parameter
+
     outputs = [o.name() for o in alg.outputDefinitions()]
+    # "alg:OUTPUT" on 3.22, named after the output's description on 3.40+
+    dest = {o: model_output_parameter(model, "alg", o) for o in outputs}
     destinations = {d.name() for d in model.destinationParameterDefinitions()}
-    assert destinations == {f"alg:{o}" for o in outputs}
+    assert destinations == set(dest.values()) and len(destinations) == len(outputs)
 
     # every input given a value (its default, explicitly), every output a file
     params = {p.name(): p.defaultValue() for p in inputs if p.defaultValue() is not None}
     params.update({"INPUT": str(DELFT), "BAND": 1, **FAST.get(name, {})})
-    params.update({f"alg:{o}": str(tmp_path / f"{o}.tif") for o in outputs})
+    inputs_only = dict(params)
+    params.update({dest[o]: str(tmp_path / f"{o}.tif") for o in outputs})
     results = processing.run(model, params)
     for o in outputs:
-        assert results[f"alg:{o}"] == str(tmp_path / f"{o}.tif"), o
+        assert results[dest[o]] == str(tmp_path / f"{o}.tif"), o
         assert (tmp_path / f"{o}.tif").exists(), o
 
     # the model computes what the algorithm computes on its own
-    alone = processing.run(f"skyshade:{name}", {**{k: v for k, v in params.items()
-                                                  if ":" not in k},
+    alone = processing.run(f"skyshade:{name}", {**inputs_only,
                                                 "OUTPUT": str(tmp_path / "alone.tif")})
     a, _ = read(tmp_path / "OUTPUT.tif")
     b, _ = read(alone["OUTPUT"])
@@ -128,7 +133,7 @@ def test_every_parameter_and_output_works_in_a_model(skyshade_provider, tmp_path
 # --------------------------------------------------------------------------------------------
 # The example model
 # --------------------------------------------------------------------------------------------
-EXPECTED_INPUTS = {"DEM", "SECTORS", "AZIMUTH", "ALTITUDE", "SUN_WEIGHT"}
+EXPECTED_INPUTS = {"DEM", "SECTORS", "SUN_AZIMUTH", "SUN_ALTITUDE", "SUN_WEIGHT"}
 
 
 def test_example_model_loads(skyshade_provider):
@@ -157,13 +162,95 @@ def test_example_model_is_what_make_model_builds(skyshade_provider, tmp_path):
 
 
 def xml_tree(path):
+    """The model file as a comparable tree, without what only the writer's QGIS version
+    decides: the keys 3.26+ add (compat.MODEL_WRITER_KEYS), and the name of a model output's
+    destination parameter ("blend:COMPOSITE" from 3.22, after the output's description from
+    3.40 on), which is read from its child and output instead."""
     import xml.etree.ElementTree as ET
+
+    from skyshade.algorithms.compat import MODEL_WRITER_KEYS
+
+    root = ET.parse(str(path)).getroot()
+    top = root.find("Option")
+    for key in MODEL_WRITER_KEYS:
+        for e in top.findall(f"Option[@name='{key}']"):
+            top.remove(e)
+    defs = top.find("Option[@name='parameterDefinitions']")
+    for d in list(defs) if defs is not None else []:
+        meta = d.find("Option[@name='metadata']")
+        if meta is None:
+            continue
+        child = meta.find("Option[@name='_modelChildId']")
+        output = meta.find("Option[@name='_modelChildOutputName']")
+        if child is not None and output is not None:
+            name = f"{child.get('value')}:{output.get('value')}"
+            d.set("name", name)
+            d.find("Option[@name='name']").set("value", name)
+        for e in meta.findall("Option"):
+            if e.get("name", "").startswith("_modelChild"):
+                meta.remove(e)
+        if not len(meta):
+            meta.attrib.pop("type", None)
 
     def canon(e):
         return (e.tag, tuple(sorted(e.attrib.items())), (e.text or "").strip(),
-                tuple(canon(c) for c in e))
+                tuple(sorted(canon(c) for c in e)))
 
-    return canon(ET.parse(str(path)).getroot())
+    return canon(root)
+
+
+def test_example_model_validates_as_the_designer_does(skyshade_provider):
+    """No red child, no "Parameter ... is mandatory": what Run in the designer checks first."""
+    from skyshade.algorithms import compat
+
+    model = load_model()
+    ok, issues = compat.validate_model(model)
+    assert ok and issues == [], issues
+    for child_id in model.childAlgorithms():
+        ok, issues = compat.validate_child(model, child_id)
+        assert ok and issues == [], (child_id, issues)
+
+
+def test_validation_catches_a_child_parameter_left_unset(skyshade_provider):
+    """The check above can fail: a child parameter without a value is reported by name."""
+    from skyshade.algorithms import compat
+
+    from qgis.core import QgsProcessingModelAlgorithm
+
+    saved = load_model().toVariant()
+    del saved["children"]["diffuse"]["params"]["Z_FACTOR"]
+    model = QgsProcessingModelAlgorithm()
+    assert model.loadVariant(saved)
+    ok, issues = compat.validate_child(model, "diffuse")
+    assert not ok and any("Z_FACTOR" in i for i in issues), issues
+    ok, issues = compat.validate_model(model)
+    assert not ok and any("Z_FACTOR" in i for i in issues), issues
+
+
+def test_example_model_lists_the_dem_first(skyshade_provider):
+    """The run dialog shows the inputs in this order (by name on 3.22)."""
+    model = load_model()  # held: the definitions belong to it
+    names = [p.name() for p in model.parameterDefinitions()]
+    assert names[0] == "DEM", names
+
+
+def test_example_model_runs_as_the_designer_runs_it(skyshade_provider, tmp_path):
+    """Only the DEM given, as in the run dialog with its defaults: the parameter check the
+    dialog makes, then the algorithm run the dialog's task makes (QgsProcessingAlgorithm.run)."""
+    from qgis.core import QgsProcessingContext, QgsProcessingFeedback, QgsProject
+
+    model = load_model()
+    out = tmp_path / "composite.tif"
+    params = {"DEM": str(DELFT), "blend:COMPOSITE": str(out)}
+    context = QgsProcessingContext()
+    context.setProject(QgsProject.instance())
+    feedback = QgsProcessingFeedback()
+    ok, message = model.checkParameterValues(params, context)
+    assert ok, message
+    results, ok = model.run(params, context, feedback)
+    assert ok, feedback.textLog() if hasattr(feedback, "textLog") else "model run failed"
+    assert results["blend:COMPOSITE"] == str(out)
+    check_composite(out, expected_composite(tmp_path))
 
 
 def expected_composite(tmp_path, weight=0.2, sectors=DEFAULT_SECTORS, azimuth=315.0,

@@ -9,6 +9,9 @@ from skyshade.core.sky_weights import (
     TABLE1_COUNTS, TABLE1_M, TABLE1_SPACING_DEG, count_for_m, ring_weight, samples_to_m,
     sky_samples, sky_samples_for_count, valid_counts, zenith_weight)
 
+# NumPy 2.0 renamed trapz to trapezoid (2.4 removed trapz); NumPy 1.24 (QGIS 3.22) has only trapz
+_trapezoid = getattr(np, "trapezoid", None) or getattr(np, "trapz")
+
 
 @pytest.mark.parametrize("m, n", list(zip(TABLE1_M, TABLE1_COUNTS)))
 def test_table1_counts_and_weights(m, n):
@@ -60,7 +63,7 @@ def test_equation_2_is_the_patch_area():
     a = e = math.pi / 10
     for theta in (0.1, 0.5, 1.2):
         t = np.linspace(theta - e / 2, theta + e / 2, 20001)
-        area = a * np.trapz(np.cos(t), t)
+        area = a * _trapezoid(np.cos(t), t)
         assert abs(ring_weight(theta, a, e) - area / (2 * math.pi)) < 1e-12
     assert abs(zenith_weight(e) - (1 - math.cos(e))) < 1e-15
 
