@@ -2,6 +2,7 @@
 #   make venv    apt packages when missing, then .venv (Numba, pytest, pytest-qgis)
 #   make demo    render data/ DEMs with every skyshade algorithm -> build/demo/
 #   make test    the test suite (pytest + pytest-qgis, offscreen); PYTEST_ARGS="-m 'not slow'"
+#   make test-matrix  the suite on QGIS 3.22 (host), 3.40 and 3.44 (Debian roots) -> README table
 #   make bench   timings (qgis_process, core), time-vs-error chart with peers, paper figures -> help/
 #   make screenshots  dialogs and styled outputs from QGIS under Xvfb -> help/images/
 #   make model   regenerate help/relief_composite.model3 (scripts/make_model.py)
@@ -27,6 +28,11 @@ SCREENSHOT_APT_PACKAGES := xvfb fonts-dejavu-core
 PIP_PACKAGES := numba==0.68.1 pytest==8.3.5 pytest-qgis==5.0.2
 QGIS_PLUGINS_DIR ?= $(HOME)/.local/share/QGIS/QGIS3/profiles/default/python/plugins
 PYTEST_ARGS ?=
+export PYTEST_ARGS
+# Debian code names of the matrix's root filesystems (build/roots/<name>, made by debootstrap):
+# trixie = Debian 13 (QGIS 3.40 LTR), forky = testing (QGIS 3.44)
+MATRIX_SUITES ?= trixie forky
+MATRIX_FLAGS ?= --readme
 
 SUDO := $(shell [ "$$(id -u)" = 0 ] || echo sudo)
 export DEBIAN_FRONTEND := noninteractive
@@ -47,11 +53,11 @@ if [ -n "$$missing" ]; then \
 fi
 endef
 
-.PHONY: help venv demo test test-fast bench zip deploy clean distclean readme-image \
-        screenshots model
+.PHONY: help venv demo test test-fast test-matrix bench zip deploy clean distclean \
+        readme-image screenshots model
 
 help:
-	@sed -n '2,11p' $(ROOT)/Makefile | sed 's/^# \{0,1\}//'
+	@sed -n '2,12p' $(ROOT)/Makefile | sed 's/^# \{0,1\}//'
 
 venv: $(STAMP)
 
@@ -75,6 +81,14 @@ test: $(STAMP)
 
 test-fast: PYTEST_ARGS := -m "not slow"
 test-fast: test
+
+# The suite on the host's QGIS and in a Debian root per MATRIX_SUITES (built inside build/roots
+# on first use; needs root or sudo for debootstrap, mount and chroot), then the versions table
+# (stdout, build/matrix/table.md and, with MATRIX_FLAGS=--readme, the README). Fails when any
+# version's suite fails. PYTEST_ARGS applies to every run.
+test-matrix: $(STAMP)
+	$(SYS_PYTHON) $(ROOT)/scripts/test_matrix.py --host-python $(VENV_PYTHON) \
+	  --suites $(MATRIX_SUITES) $(MATRIX_FLAGS)
 
 # The toolbox dialog of every algorithm and its styled output, from a real QGIS desktop
 # under Xvfb; Big Tujunga previews when `make demo` has run. Commit the PNGs in help/images/.
@@ -103,7 +117,11 @@ readme-image: demo
 	cp $(BUILD)/demo/bigtujunga_srtm1_utm11n_30m_horizon.png $(ROOT)/help/images/bigtujunga_horizon.png
 
 clean:
-	rm -rf $(BUILD) $(ROOT)/dist $(ROOT)/.pytest_cache $(ROOT)/.qgis-settings
+	@if [ -d $(BUILD)/roots ]; then for r in $(BUILD)/roots/*/; do \
+	  $(SUDO) bash $(ROOT)/scripts/matrix.sh umount "$$(basename "$$r")"; done; fi
+	@if grep -q " $(BUILD)/roots/" /proc/mounts; then \
+	  echo "still mounted under $(BUILD)/roots: not removing build/" >&2; exit 1; fi
+	$(SUDO) rm -rf --one-file-system $(BUILD) $(ROOT)/dist $(ROOT)/.pytest_cache $(ROOT)/.qgis-settings
 	find $(ROOT) -path $(VENV) -prune -o -path $(ROOT)/.git -prune -o \
 	  \( -name __pycache__ -type d -prune -exec rm -rf {} + \) -o \
 	  \( \( -name '*.pyc' -o -name '*.nbi' -o -name '*.nbc' \) -type f -exec rm -f {} + \)

@@ -77,7 +77,8 @@ def add_output_parameters(alg, description):
     alg.addParameter(compat.set_advanced(opts))
     out = QgsProcessingParameterRasterDestination(OUTPUT, description)
     out.setHelp("Float32 raster on the input's grid; nodata where the input is nodata. Loads "
-                "with a grayscale stretch (a .qml beside a GeoTIFF keeps it).")
+                "with a fixed grayscale stretch, the same in every run (V: black 0.5 to white "
+                "1; a .qml beside a GeoTIFF keeps it).")
     alg.addParameter(out)
 
 
@@ -92,26 +93,28 @@ def add_tile_parameter(alg):
 
 
 def add_point_shadow_parameters(alg):
-    """The paper's Figure 7(b)/8(b) combination: a diffuse rendering with point shadows."""
+    """The paper's Figure 7(b)/8(b) combination: a diffuse rendering with point shadows.
+
+    Off by default, so the three knobs sit in the dialog's Advanced section."""
     p = QgsProcessingParameterNumber(
         SHADOW_WEIGHT, "Point-shadow weight (0 = off; 0.2 = the paper's 4:1)",
         compat.NUMBER_DOUBLE, 0.0, minValue=0.0, maxValue=1.0)
     p.setHelp("Darkens the point source's cast shadows: out = V (1 - w (1 - S)), S = 1 lit, "
               "0 in shadow. 0..1, default 0 (off); 0.2 is the paper's 4 : 1 (Figures 7(b), "
               "8(b)).")
-    alg.addParameter(p)
+    alg.addParameter(compat.set_advanced(p))
     p = QgsProcessingParameterNumber(
         SHADOW_AZIMUTH, "Point-shadow azimuth (degrees clockwise from north)",
         compat.NUMBER_DOUBLE, 315.0, minValue=0.0, maxValue=360.0)
     p.setHelp("Direction of the point source, degrees clockwise from north, 0..360, "
               "default 315 (north-west). Used only when the weight is above 0.")
-    alg.addParameter(p)
+    alg.addParameter(compat.set_advanced(p))
     p = QgsProcessingParameterNumber(
         SHADOW_ALTITUDE, "Point-shadow altitude (degrees above the horizon)",
         compat.NUMBER_DOUBLE, 45.0, minValue=0.0, maxValue=90.0)
     p.setHelp("Height of the point source above the horizon, degrees, above 0 and at most 90, "
               "default 45. Lower sources cast longer shadows.")
-    alg.addParameter(p)
+    alg.addParameter(compat.set_advanced(p))
 
 
 def point_shadow_problem(alg, parameters, context):

@@ -57,7 +57,7 @@ class HorizonAlgorithm(SkyShadeAlgorithm):
 
     def tags(self):
         return ["sky view factor", "diffuse", "illumination", "ambient occlusion", "horizon",
-                "hillshade", "relief", "openness", "lidar", "terrain", "shading"]
+                "hillshade", "relief", "lidar", "terrain", "shading"]
 
     def shortHelpString(self):  # noqa: N802
         return (

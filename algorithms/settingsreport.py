@@ -148,16 +148,29 @@ class SettingsReportAlgorithm(SkyShadeAlgorithm):
 
     def initAlgorithm(self, config=None):  # noqa: N802
         common.add_dem_parameters(self)
-        self.addParameter(QgsProcessingParameterExtent(EXTENT, "Sample from this extent",
-                                                       optional=True))
-        self.addParameter(QgsProcessingParameterNumber(
+        p = QgsProcessingParameterExtent(EXTENT, "Sample from this extent", optional=True)
+        p.setHelp("Optional: the part of the DEM to take the sample window from (at least 8 x 8 "
+                  "cells of it); empty = the whole DEM. Choose terrain typical of what you "
+                  "will shade: the recommendation holds for terrain like the sample's.")
+        self.addParameter(p)
+        p = QgsProcessingParameterNumber(
             ERROR_TARGET, "Error target (mean |V error|)", compat.NUMBER_DOUBLE, 0.002,
-            minValue=1e-4, maxValue=0.1))
-        self.addParameter(compat.set_advanced(QgsProcessingParameterNumber(
+            minValue=1e-4, maxValue=0.1)
+        p.setHelp("The largest mean |V error| against the reference that a recommended "
+                  "setting may have, 0.0001..0.1, default 0.002 (half a grey level of 8 bits; "
+                  "V is 1 on an open plain); its 99th percentile may be at most 5 times it.")
+        self.addParameter(p)
+        p = QgsProcessingParameterNumber(
             SAMPLE_SIZE, "Sample size (cells on a side)", compat.NUMBER_INTEGER, 200,
-            minValue=50, maxValue=1000)))
-        self.addParameter(QgsProcessingParameterFileDestination(
-            OUTPUT_HTML, "Settings report", "HTML files (*.html)"))
+            minValue=50, maxValue=1000)
+        p.setHelp("Cells on a side of the sample window, 50..1000, default 200. Bigger is "
+                  "more representative and slower (the reference run takes the longest).")
+        self.addParameter(compat.set_advanced(p))
+        p = QgsProcessingParameterFileDestination(
+            OUTPUT_HTML, "Settings report", "HTML files (*.html)")
+        p.setHelp("The HTML report: the time-against-error chart of every setting tried, "
+                  "the automatic search radius and the recommended method and setting.")
+        self.addParameter(p)
         self.addOutput(QgsProcessingOutputNumber(RECOMMENDED, "Recommended setting"))
         self.addOutput(QgsProcessingOutputString(RECOMMENDED_METHOD, "Recommended method"))
         self.addOutput(QgsProcessingOutputNumber(AUTO_RADIUS, "Automatic search radius (m)"))

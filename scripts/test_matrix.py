@@ -147,7 +147,8 @@ def main(argv=None):
     parser.add_argument("--host-python", default=os.path.join(ROOT, ".venv", "bin", "python"))
     parser.add_argument("--no-host", action="store_true", help="skip the host's QGIS")
     parser.add_argument("--suites", nargs="*", default=["trixie", "forky"])
-    parser.add_argument("--pytest-args", default="", help="e.g. \"-m 'not slow'\"")
+    parser.add_argument("--pytest-args", default=os.environ.get("PYTEST_ARGS", ""),
+                        help="e.g. \"-m 'not slow'\" (default: $PYTEST_ARGS)")
     parser.add_argument("--readme", action="store_true", help="write the table into README.md")
     args = parser.parse_args(argv)
     os.makedirs(OUT, exist_ok=True)
