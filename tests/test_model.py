@@ -171,7 +171,8 @@ def xml_tree(path):
     from skyshade.algorithms.compat import MODEL_WRITER_KEYS
 
     root = ET.parse(str(path)).getroot()
-    top = root.find("Option")
+    # the model's map is the document's root element (<Option type="Map">)
+    top = root if root.find("Option[@name='model_name']") is not None else root.find("Option")
     for key in MODEL_WRITER_KEYS:
         for e in top.findall(f"Option[@name='{key}']"):
             top.remove(e)
@@ -218,13 +219,13 @@ def test_validation_catches_a_child_parameter_left_unset(skyshade_provider):
     from qgis.core import QgsProcessingModelAlgorithm
 
     saved = load_model().toVariant()
-    del saved["children"]["diffuse"]["params"]["Z_FACTOR"]
+    del saved["children"]["diffuse"]["params"]["INPUT"]  # no default: refused on every version
     model = QgsProcessingModelAlgorithm()
     assert model.loadVariant(saved)
     ok, issues = compat.validate_child(model, "diffuse")
-    assert not ok and any("Z_FACTOR" in i for i in issues), issues
+    assert not ok and any("INPUT" in i for i in issues), issues
     ok, issues = compat.validate_model(model)
-    assert not ok and any("Z_FACTOR" in i for i in issues), issues
+    assert not ok and any("INPUT" in i for i in issues), issues
 
 
 def test_example_model_lists_the_dem_first(skyshade_provider):
