@@ -166,7 +166,11 @@ def test_without_shadows_it_is_the_weighted_sum_of_gdal_hillshades(tmp_path, sou
         ok = complete_windows(z)  # GDAL's own rule at edges/nodata differs by design
         d = (V - ref)[ok]
         print(f"\n{source.name} N={n}: max |V - sum of GDAL hillshades| = {np.abs(d).max():.2e}")
-        assert np.abs(d).max() < 2e-4  # float32 rounding flips a rare byte
+        # float32 rounding flips a rare byte (GDAL 3.13: one cell of the zenith source, the
+        # heaviest): each flip moves V by at most one byte of its source's weight
+        one_byte = max(s.zenith_weight, max(s.ring_weights)) / 254.0 / s.plain_response()
+        assert np.abs(d).max() <= one_byte * 1.01
+        assert np.count_nonzero(np.abs(d) > 1e-6) <= max(3, d.size // 200)  # rare: <= 0.5 %
         assert np.all(np.isnan(V[~np.isfinite(z)]))
 
 
