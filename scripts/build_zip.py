@@ -2,19 +2,32 @@
 
 The zip holds one top folder ``skyshade/`` (the installed plugin's name, whatever this
 checkout's folder is called). Only an explicit list of top-level entries ships, and of those
-only files git tracks or would track (``git ls-files --cached --others --exclude-standard``),
-so caches, build output and ignored junk never ship; ``--tracked-only`` leaves out untracked
-files too (use it for releases). Without git, the folders are walked and the same exclusions
-applied. Only the standard library is used.
+only files git tracks (``git ls-files --cached``), so a stray note or picture, caches, build
+output and ignored junk never ship (``--with-untracked`` adds untracked files git does not
+ignore, to try a change before committing it). Without git, the folders are walked and the
+same exclusions applied.
+
+Of help/, only what the help pages show ships: the HTML pages and the files they embed or link
+(images, the example model, the benchmark table), followed from page to page. A Markdown page
+they link (help/tradeoff.md, written by `make bench`) ships rendered as HTML (tradeoff.html;
+the links to it rewritten) with the images it embeds; what it only links and no page shows
+(the paper's single panels) points to the repository instead of shipping. Only the standard
+library is used.
 """
 import argparse
 import configparser
 import fnmatch
+import html
 import os
+import posixpath
+import re
 import shutil
 import subprocess
 import sys
 import zipfile
+
+sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
+import md_to_html  # noqa: E402  (scripts/md_to_html.py)
 
 ROOT = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
 PLUGIN_NAME = "skyshade"
@@ -72,31 +85,129 @@ def _walk_files(root):
     return sorted(found)
 
 
-def plugin_files(root=ROOT, tracked_only=False):
-    """Relative paths (with '/') of the files that make up the installed plugin."""
+def _candidates(root, tracked_only):
     files = None
     if os.path.isdir(os.path.join(root, ".git")) or os.path.isfile(os.path.join(root, ".git")):
         files = _git_files(root, tracked_only)
     if files is None:
         files = _walk_files(root)
-    files = [f for f in files if _included(f) and not _excluded(f)
-             and os.path.isfile(os.path.join(root, f))]
-    missing = [r for r in REQUIRED if r not in files]
+    return [f for f in files if _included(f) and not _excluded(f)
+            and os.path.isfile(os.path.join(root, f))]
+
+
+_REF = re.compile(r'(?:src|href)\s*=\s*"([^"]+)"')
+_MD_IMG = re.compile(r"!\[[^\]]*\]\(([^)\s]+)\)")
+_MD_LINK = re.compile(r"(?<!!)\[[^\]]+\]\(([^)\s]+)\)")
+
+
+def _local(ref):
+    """The in-package target of a link (no fragment), or None for a URL or an anchor."""
+    ref = ref.split("#")[0].split("?")[0]
+    if not ref or re.match(r"^[a-z][a-z0-9+.-]*:", ref, re.I) or ref.startswith("/"):
+        return None
+    return ref
+
+
+def _rendered_name(rel):
+    return rel[:-3] + ".html"
+
+
+def repository_url(root=ROOT):
+    cfg = configparser.ConfigParser()
+    cfg.read(os.path.join(root, "metadata.txt"), encoding="utf-8")
+    return cfg.get("general", "repository", fallback="").rstrip("/")
+
+
+def help_contents(root, candidates):
+    """{path in the plugin: bytes} for help/: the pages and what they show (module doc)."""
+    available = {f for f in candidates if f.startswith("help/")}
+    pages = sorted(f for f in available if f.endswith(".html"))
+    shipped, markdown, queue = set(pages), set(), list(pages)
+    while queue:
+        rel = queue.pop()
+        base = posixpath.dirname(rel)
+        with open(os.path.join(root, rel), encoding="utf-8") as f:
+            text = f.read()
+        if rel.endswith(".md"):  # a rendered page ships what it shows and the pages it links
+            refs = _MD_IMG.findall(text) + _REF.findall(text) + [
+                r for r in _MD_LINK.findall(text) if r.split("#")[0].endswith((".md", ".html"))]
+        else:
+            refs = _REF.findall(text)
+        for ref in refs:
+            target = _local(html.unescape(ref))
+            if target is None:
+                continue
+            path = posixpath.normpath(posixpath.join(base, target))
+            if path in available and path not in shipped and path not in markdown:
+                (markdown if path.endswith(".md") else shipped).add(path)
+                if path.endswith((".md", ".html")):
+                    queue.append(path)
+    repo = repository_url(root)
+
+    def relink(base):
+        def url(ref):
+            target = _local(ref)
+            if target is None:
+                return ref
+            path = posixpath.normpath(posixpath.join(base, target))
+            if path in markdown:
+                return ref.replace(posixpath.basename(path),
+                                   posixpath.basename(_rendered_name(path)), 1)
+            if path in shipped or not repo:
+                return ref
+            return f"{repo}/blob/main/{path}"  # linked only, shown nowhere: not shipped
+        return url
+
+    def relink_html(text, base):
+        url = relink(base)
+        return _REF.sub(lambda m: m.group(0).replace(
+            m.group(1), html.escape(url(html.unescape(m.group(1))))), text)
+
+    out = {}
+    for rel in sorted(shipped):
+        with open(os.path.join(root, rel), "rb") as f:
+            data = f.read()
+        if rel.endswith(".html"):
+            data = relink_html(data.decode("utf-8"), posixpath.dirname(rel)).encode("utf-8")
+        out[rel] = data
+    for rel in sorted(markdown):
+        base = posixpath.dirname(rel)
+        with open(os.path.join(root, rel), encoding="utf-8") as f:
+            page = md_to_html.render(f.read(), url=relink(base),
+                                     raw_html=lambda block, b=base: relink_html(block, b))
+        out[_rendered_name(rel)] = page.encode("utf-8")
+    return out
+
+
+def plugin_contents(root=ROOT, tracked_only=True):
+    """{relative path with '/': bytes, or the source file's path} of the installed plugin."""
+    candidates = _candidates(root, tracked_only)
+    contents = {f: os.path.join(root, f) for f in candidates if not f.startswith("help/")}
+    contents.update(help_contents(root, candidates))
+    missing = [r for r in REQUIRED if r not in contents]
     if missing:
         raise SystemExit(f"the plugin lacks {', '.join(missing)} (or they are not tracked)")
-    return files
+    return dict(sorted(contents.items()))
 
 
-def build_zip(out_dir=os.path.join(ROOT, "dist"), root=ROOT, tracked_only=False):
+def plugin_files(root=ROOT, tracked_only=True):
+    """Relative paths (with '/') of the files that make up the installed plugin."""
+    return list(plugin_contents(root, tracked_only))
+
+
+def build_zip(out_dir=os.path.join(ROOT, "dist"), root=ROOT, tracked_only=True):
     """Write out_dir/skyshade-<version>.zip; return its path."""
-    files = plugin_files(root, tracked_only)
+    contents = plugin_contents(root, tracked_only)
     os.makedirs(out_dir, exist_ok=True)
     path = os.path.join(out_dir, f"{PLUGIN_NAME}-{version(root)}.zip")
     tmp = path + ".part"
     with zipfile.ZipFile(tmp, "w", zipfile.ZIP_DEFLATED, compresslevel=9) as zf:
         zf.writestr(zipfile.ZipInfo(f"{PLUGIN_NAME}/"), "")
-        for rel in files:
-            zf.write(os.path.join(root, rel), f"{PLUGIN_NAME}/{rel}")
+        for rel, data in contents.items():
+            if isinstance(data, bytes):
+                zf.writestr(f"{PLUGIN_NAME}/{rel}", data)
+            else:
+                zf.write(data, f"{PLUGIN_NAME}/{rel}")
     os.replace(tmp, path)
     size = os.path.getsize(path)
     if size > MAX_BYTES:
@@ -106,9 +217,9 @@ def build_zip(out_dir=os.path.join(ROOT, "dist"), root=ROOT, tracked_only=False)
     return path
 
 
-def deploy(plugins_dir, root=ROOT, tracked_only=False):
+def deploy(plugins_dir, root=ROOT, tracked_only=True):
     """Copy the plugin's files into plugins_dir/skyshade (replacing what is there)."""
-    files = plugin_files(root, tracked_only)
+    contents = plugin_contents(root, tracked_only)
     target = os.path.join(plugins_dir, PLUGIN_NAME)
     if os.path.islink(target):
         os.unlink(target)
@@ -116,10 +227,14 @@ def deploy(plugins_dir, root=ROOT, tracked_only=False):
         if os.path.realpath(target) == os.path.realpath(root):
             raise SystemExit(f"{target} is this checkout; not replacing it")
         shutil.rmtree(target)
-    for rel in files:
+    for rel, data in contents.items():
         dst = os.path.join(target, rel)
         os.makedirs(os.path.dirname(dst), exist_ok=True)
-        shutil.copy2(os.path.join(root, rel), dst)
+        if isinstance(data, bytes):
+            with open(dst, "wb") as f:
+                f.write(data)
+        else:
+            shutil.copy2(data, dst)
     return target
 
 
@@ -129,9 +244,12 @@ def main(argv=None):
     parser.add_argument("--deploy", metavar="PLUGINS_DIR",
                         help="copy into PLUGINS_DIR/skyshade instead of zipping")
     parser.add_argument("--tracked-only", action="store_true",
-                        help="ship only files git tracks (releases)")
+                        help="ship only files git tracks (the default; kept for old calls)")
+    parser.add_argument("--with-untracked", action="store_true",
+                        help="also untracked files git does not ignore (to try a change)")
     parser.add_argument("--list", action="store_true", help="print the file set and exit")
     opts = parser.parse_args(argv)
+    opts.tracked_only = not opts.with_untracked
     if opts.list:
         print("\n".join(plugin_files(ROOT, opts.tracked_only)))
     elif opts.deploy:

@@ -111,3 +111,73 @@ def test_unzipped_plugin_loads_in_qgis_process(plugin_zip, tmp_path):
     listed = run_qgis_process(["list"], env).stdout
     for name in expected_algorithms():
         assert f"skyshade:{name}" in listed, listed
+
+
+# --------------------------------------------------------------------------------------------
+# Tracked files only; of help/, only what the help pages show; the trade-off page as HTML
+# --------------------------------------------------------------------------------------------
+def load_build_zip():
+    import importlib.util
+
+    spec = importlib.util.spec_from_file_location("skyshade_build_zip",
+                                                  ROOT / "scripts" / "build_zip.py")
+    mod = importlib.util.module_from_spec(spec)
+    spec.loader.exec_module(mod)
+    return mod
+
+
+def test_untracked_files_do_not_ship(tmp_path):
+    """A stray note and picture beside the committed plugin (a clone of it) stay out."""
+    clone = tmp_path / "clone"
+    subprocess.run(["git", "clone", "-q", "--no-hardlinks", str(ROOT), str(clone)], check=True,
+                   capture_output=True)
+    (clone / "help" / "note.txt").write_text("a stray note")
+    (clone / "help" / "images" / "stray.png").write_bytes(b"\x89PNG not really")
+    with open(clone / "help" / "index.html", "a", encoding="utf-8") as f:
+        f.write('<img src="images/stray.png">')  # even where a page would show it
+    mod = load_build_zip()
+    files = mod.plugin_files(str(clone))
+    assert "help/note.txt" not in files and "help/images/stray.png" not in files
+    assert "help/index.html" in files
+    assert "help/images/stray.png" in mod.plugin_files(str(clone), tracked_only=False)
+
+
+def shipped_help(plugin_zip):
+    zf = zipfile.ZipFile(plugin_zip)
+    return zf, {n[len("skyshade/"):] for n in zf.namelist()
+                if n.startswith("skyshade/help/") and not n.endswith("/")}
+
+
+def test_help_ships_only_what_its_pages_show(plugin_zip):
+    import html
+    import posixpath
+    import re
+
+    zf, files = shipped_help(plugin_zip)
+    pages = {f for f in files if f.endswith(".html")}
+    assert {"help/index.html", "help/horizon.html", "help/tradeoff.html"} <= pages
+    assert not any(f.endswith(".md") for f in files), sorted(files)
+    referenced = set()
+    for page in pages:
+        text = zf.read(f"skyshade/{page}").decode("utf-8")
+        for ref in re.findall(r'(?:src|href)\s*=\s*"([^"]+)"', text):
+            ref = html.unescape(ref).split("#")[0]
+            if not ref or re.match(r"^[a-z][a-z0-9+.-]*:", ref):
+                continue
+            target = posixpath.normpath(posixpath.join(posixpath.dirname(page), ref))
+            assert target in files, f"{page} links {ref}, which is not in the zip"
+            referenced.add(target)
+    unshown = files - pages - referenced
+    assert not unshown, f"shipped but shown by no help page: {sorted(unshown)}"
+    # the paper's single panels are linked from the trade-off page only: not shipped
+    assert "help/images/fig7_a_diffuse.png" not in files
+
+
+def test_tradeoff_page_is_rendered_html(plugin_zip):
+    zf, files = shipped_help(plugin_zip)
+    text = zf.read("skyshade/help/tradeoff.html").decode("utf-8")
+    assert text.startswith("<!DOCTYPE html>")
+    assert "<table>" in text and '<img src="images/tradeoff.png"' in text
+    assert "<h1>" in text and "](" not in text and "\n| " not in text  # no raw Markdown left
+    assert 'href="tradeoff.html"' in zf.read("skyshade/help/horizon.html").decode("utf-8")
+    assert 'href="tradeoff.md"' not in zf.read("skyshade/help/horizon.html").decode("utf-8")
