@@ -113,6 +113,9 @@ class MultiHillshadeAlgorithm(SkyShadeAlgorithm):
         p.setHelp(f"(m - 1)^2 for an even m: {COUNTS_TEXT} (Table 1), up to {MAX_SAMPLES}; "
                   f"default {DEFAULT_SAMPLES}. 121 is the paper's 15 deg spacing; 529 for "
                   "smooth flats. Time grows with the count.")
+        # the dialogs offer the valid counts as a choice; the value stays the count
+        p.setMetadata({"widget_wrapper": {
+            "class": f"{__package__}.samples_widget.SamplesWidgetWrapper"}})
         self.addParameter(p)
         p = QgsProcessingParameterBoolean(SHADOWS, "Cast shadows of every source",
                                           defaultValue=True)

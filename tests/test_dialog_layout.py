@@ -4,6 +4,7 @@ an output that does not exist ("openness")."""
 import pytest
 
 from conftest import ROOT
+from test_dialogs import gui  # noqa: F401  (the fixture)
 from test_plugin import expected_algorithms
 
 POINT_SHADOW = ("SHADOW_WEIGHT", "SHADOW_AZIMUTH", "SHADOW_ALTITUDE")
@@ -41,3 +42,45 @@ def test_no_openness_tag(skyshade_provider):
     tags = [line for line in (ROOT / "metadata.txt").read_text().splitlines()
             if line.startswith("tags=")]
     assert tags and "openness" not in tags[0].lower()
+
+
+def test_samples_is_a_choice_of_valid_counts_and_stays_a_count(gui):
+    """The toolbox dialog offers the valid counts; what it hands the algorithm is the count
+    itself, so qgis_process --SAMPLES=121, processing.run and saved models are unchanged."""
+    from processing.gui.AlgorithmDialog import AlgorithmDialog
+    from qgis.core import QgsApplication, QgsProcessingParameterNumber
+    from qgis.PyQt.QtWidgets import QComboBox
+
+    from skyshade.core.sky_weights import valid_counts
+
+    alg = QgsApplication.processingRegistry().createAlgorithmById("skyshade:multihillshade")
+    assert isinstance(alg.parameterDefinition("SAMPLES"), QgsProcessingParameterNumber)
+    dialog = AlgorithmDialog(alg)
+    try:
+        wrapper = dialog.mainWidget().wrappers["SAMPLES"]
+        combo = wrapper.widget
+        assert isinstance(combo, QComboBox)
+        counts = [combo.itemData(i) for i in range(combo.count())]
+        assert counts == valid_counts() and 100 not in counts and 9 in counts
+        assert wrapper.value() == 121
+        wrapper.setValue(529)
+        assert wrapper.value() == 529 and "529" in combo.currentText()
+        wrapper.setValue("25")  # as a batch file or a string setting gives it
+        assert wrapper.value() == 25
+    finally:
+        dialog.deleteLater()
+
+
+def test_samples_in_the_model_designer_keeps_qgis_widget(gui):
+    """The designer's widget can take SAMPLES from a model input, as for any number."""
+    from processing.modeler.ModelerParametersDialog import ModelerParametersDialog
+    from qgis.core import QgsApplication, QgsProcessingModelAlgorithm
+    from qgis.gui import QgsProcessingModelerParameterWidget
+
+    alg = QgsApplication.processingRegistry().createAlgorithmById("skyshade:multihillshade")
+    dialog = ModelerParametersDialog(alg, QgsProcessingModelAlgorithm("m", "g"))
+    try:
+        assert isinstance(dialog.widget.widget.wrappers["SAMPLES"],
+                          QgsProcessingModelerParameterWidget)
+    finally:
+        dialog.deleteLater()

@@ -120,7 +120,13 @@ def test_dialog_widgets_show_ranges_defaults_and_advanced(gui, name):
             assert "&" not in p.description(), \
                 f"{p.name()}: '&' in a label becomes a keyboard mnemonic"
             assert p.help().strip(), f"{name}.{p.name()}: no help text (units, range, default)"
-            if p.type() == "number":
+            if p.name() == "SAMPLES":  # a choice of the valid counts; the value is the count
+                from skyshade.core.sky_weights import valid_counts
+
+                assert isinstance(w, QComboBox), type(w)
+                assert [w.itemData(i) for i in range(w.count())] == valid_counts()
+                assert w.currentData() == p.defaultValue()
+            elif p.type() == "number":
                 assert isinstance(w, (QgsSpinBox, QgsDoubleSpinBox)), (p.name(), type(w))
                 assert w.value() == pytest.approx(p.defaultValue()), p.name()
                 if p.minimum() > -1e300:
