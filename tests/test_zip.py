@@ -128,14 +128,27 @@ def load_build_zip():
 
 def test_untracked_files_do_not_ship(tmp_path):
     """A stray note and picture beside the committed plugin (a clone of it) stay out."""
+    import shutil
+
+    mod = load_build_zip()
+    # a git repository of the plugin's files (not a clone: a worktree's .git may point
+    # outside what a chroot sees)
     clone = tmp_path / "clone"
-    subprocess.run(["git", "clone", "-q", "--no-hardlinks", str(ROOT), str(clone)], check=True,
-                   capture_output=True)
+    for entry in mod.INCLUDE:
+        src = ROOT / entry.rstrip("/")
+        if src.is_dir():
+            shutil.copytree(src, clone / entry.rstrip("/"),
+                            ignore=shutil.ignore_patterns("__pycache__", "*.pyc", "*.aux.xml"))
+        elif src.exists():
+            clone.mkdir(exist_ok=True)
+            shutil.copy2(src, clone / entry)
+    git = ["git", "-C", str(clone), "-c", "user.name=t", "-c", "user.email=t@example.org"]
+    for cmd in (["init", "-q"], ["add", "-A"], ["commit", "-q", "-m", "plugin"]):
+        subprocess.run(git + cmd, check=True, capture_output=True)
     (clone / "help" / "note.txt").write_text("a stray note")
     (clone / "help" / "images" / "stray.png").write_bytes(b"\x89PNG not really")
     with open(clone / "help" / "index.html", "a", encoding="utf-8") as f:
         f.write('<img src="images/stray.png">')  # even where a page would show it
-    mod = load_build_zip()
     files = mod.plugin_files(str(clone))
     assert "help/note.txt" not in files and "help/images/stray.png" not in files
     assert "help/index.html" in files
