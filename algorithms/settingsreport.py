@@ -14,12 +14,12 @@ from qgis.core import (
 )
 
 from ..core.geometry import DEFAULT_TOLERANCE
+from ..core.settings_eval import (
+    HORIZON_SECTORS, P99_FACTOR, REFERENCE_SECTORS, evaluate, pareto, recommend,
+)
 from ..core.sky_weights import TABLE1_COUNTS
 from . import common, compat
 from .common import INPUT, SkyShadeAlgorithm, Stopwatch
-from .settings_eval import (
-    HORIZON_SECTORS, P99_FACTOR, REFERENCE_SECTORS, evaluate, pareto, recommend,
-)
 
 EXTENT = "EXTENT"
 ERROR_TARGET = "ERROR_TARGET"
@@ -98,8 +98,8 @@ td:first-child{{text-align:left}} table{{border-collapse:collapse}} tr:nth-child
 <p>DEM: {html.escape(name)}. Sample: {h} x {w} cells at row {r0}, column {c0} (the window
 whose relief is the upper quartile of all windows), with {info['context_cells']:,} cells of
 context. Relief {info['relief']:.1f} m, steepest facet {info['steepest_deg']:.1f} deg.</p>
-<p>Automatic search radius (model.md 5: terrain farther away cannot change V by more than
-the tolerance): {radius:,.0f} m.</p>
+<p>Automatic search radius (the plugin's help/method.html section 5: terrain farther away
+cannot change V by more than the tolerance): {radius:,.0f} m.</p>
 <h2>Recommendation for a mean error of {target:g} (99th percentile at most {P99_FACTOR * target:g})</h2>
 <p>{advice}</p>
 {img}
@@ -174,12 +174,6 @@ class SettingsReportAlgorithm(SkyShadeAlgorithm):
         self.addOutput(QgsProcessingOutputNumber(RECOMMENDED, "Recommended setting"))
         self.addOutput(QgsProcessingOutputString(RECOMMENDED_METHOD, "Recommended method"))
         self.addOutput(QgsProcessingOutputNumber(AUTO_RADIUS, "Automatic search radius (m)"))
-
-    def checkParameterValues(self, parameters, context):  # noqa: N802
-        ok, msg = common.check_dem_parameters(self, parameters, context)
-        if not ok:
-            return ok, msg
-        return super().checkParameterValues(parameters, context)
 
     def process_dem(self, src, parameters, context, feedback):
         clock = Stopwatch()

@@ -1,4 +1,4 @@
-"""skyshade:multihillshade, the paper's GIS-based technique (section 3.1, model.md 3).
+"""skyshade:multihillshade, the paper's GIS-based technique (section 3.1, method.html §7).
 
 Figures measured here (QGIS 3.22, GDAL 3.6.2), asserted with margin below:
 * open plain: 1 within GDAL's Byte quantisation for every Table 1 count;
@@ -22,7 +22,7 @@ from qgis.core import QgsProcessingException, QgsProcessingFeedback
 from mh_helpers import (
     BIG_TUJUNGA, COLORADO, DELFT, complete_windows, crop, gdal_hillshade_file, read, rms, run,
     write_tif)
-from skyshade.algorithms.gdal_hillshade import (
+from skyshade.core.gdal_hillshade import (
     DECODE, QUANTUM, TileHillshader, encode_expected, measure_encoding)
 from skyshade.core.geometry import GridGeometry
 from skyshade.core.horizons import HorizonSweep
