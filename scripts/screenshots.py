@@ -9,7 +9,9 @@ The script runs in two roles:
   display; waits for the report that the QGIS side writes, and checks it;
 * inside QGIS (``--code``; recognised by the SKYSHADE_SCREENSHOTS environment variable): opens
   each algorithm's dialog for real (``processing.createAlgorithmDialog``, with the Delft DSM
-  loaded as its input), grabs it to ``help/images/dialog_<name>.png``; then runs each shading
+  loaded as its input), grabs it to ``help/images/dialog_<name>.png``; opens the example model
+  help/relief_composite.model3 in the model designer, validates it as the designer does and
+  grabs it to ``help/images/model_designer.png``; then runs each shading
   algorithm through ``processing.runAndLoadResults`` (the dialog's own loading path, so the
   layer post-processor styles the layer), renders the map canvas to
   ``help/images/figure_<name>_delft.png`` and records each loaded layer's name and renderer in
@@ -103,6 +105,33 @@ def _inside_qgis():
             dialog.close()
             dialog.deleteLater()
             wait(300)
+
+        # the example model in the model designer: validated as the designer validates it
+        # (a child with a mandatory parameter unset would be drawn red)
+        from processing.modeler.ModelerDialog import ModelerDialog
+        from qgis.core import QgsProcessingModelAlgorithm
+        from qgis.PyQt.QtWidgets import QAction
+
+        model = QgsProcessingModelAlgorithm()
+        if not model.fromFile(os.path.join(root, "help", "relief_composite.model3")):
+            raise RuntimeError("cannot read help/relief_composite.model3")
+        valid, issues = model.validate() if hasattr(model, "validate") else (True, [])
+        designer = (ModelerDialog.create(model) if hasattr(ModelerDialog, "create")
+                    else ModelerDialog(model))
+        designer.resize(1300, 820)
+        designer.show()
+        designer.raise_()
+        wait(800)
+        zoom = designer.findChild(QAction, "mActionZoomToItems")
+        if zoom is not None:
+            zoom.trigger()
+        wait(1200)
+        path = os.path.join(out_dir, "model_designer.png")
+        report["model"] = {"png": path if designer.grab().save(path) else None,
+                           "valid": bool(valid), "issues": list(issues)}
+        designer.hide()  # not close(): a close may ask whether to save
+        designer.deleteLater()
+        wait(300)
 
         canvas = iface.mapCanvas()
         canvas.setCanvasColor(QColor("white"))
@@ -270,6 +299,10 @@ def launch(args):
               f"stretch {d.get('stretch')}) -> {d.get('png')}")
         if d.get("renderer") != "singlebandgray":
             problems.append(f"{alg_id}: output not styled grayscale ({d.get('renderer')})")
+    model = report.get("model") or {}
+    print(f"example model: valid {model.get('valid')} {model.get('issues')} -> {model.get('png')}")
+    if not model.get("png") or not model.get("valid") or model.get("issues"):
+        problems.append(f"the example model in the designer: {model}")
     for path in scale_demo_previews(root, out_dir):
         print(f"demo preview -> {path}")
     if problems:

@@ -57,16 +57,24 @@ def test_samples_is_a_choice_of_valid_counts_and_stays_a_count(gui):
     assert isinstance(alg.parameterDefinition("SAMPLES"), QgsProcessingParameterNumber)
     dialog = AlgorithmDialog(alg)
     try:
+        from qgis.core import QgsProcessingContext
+
         wrapper = dialog.mainWidget().wrappers["SAMPLES"]
-        combo = wrapper.widget
+        combo = wrapper.wrappedWidget()
         assert isinstance(combo, QComboBox)
         counts = [combo.itemData(i) for i in range(combo.count())]
         assert counts == valid_counts() and 100 not in counts and 9 in counts
-        assert wrapper.value() == 121
-        wrapper.setValue(529)
-        assert wrapper.value() == 529 and "529" in combo.currentText()
-        wrapper.setValue("25")  # as a batch file or a string setting gives it
-        assert wrapper.value() == 25
+        assert wrapper.parameterValue() == 121
+        context = QgsProcessingContext()
+        wrapper.setParameterValue(529, context)
+        assert wrapper.parameterValue() == 529 and "529" in combo.currentText()
+        wrapper.setParameterValue("25", context)  # as a batch file or a string setting gives it
+        assert wrapper.parameterValue() == 25
+        # what the dialog hands the algorithm: the count itself
+        from conftest import DELFT
+
+        dialog.mainWidget().wrappers["INPUT"].setParameterValue(str(DELFT), context)
+        assert dialog.mainWidget().createProcessingParameters()["SAMPLES"] == 25
     finally:
         dialog.deleteLater()
 
