@@ -67,9 +67,10 @@ def add_dem_parameters(alg):
               "rasters use their cell size in metres; geographic (degree) rasters get a "
               "metric cell size per row.")
     alg.addParameter(p)
-    p = QgsProcessingParameterBand(BAND, "Band number", 1, INPUT)
-    p.setHelp("The band holding the heights (default 1; give --BAND=1 to qgis_process on "
-              "QGIS 3.22).")
+    # Optional, so that an omitted BAND means its default everywhere: QGIS 3.22 refuses a
+    # mandatory parameter left out of qgis_process or processing.run even when it has one.
+    p = QgsProcessingParameterBand(BAND, "Band number", 1, INPUT, optional=True)
+    p.setHelp("The band holding the heights, default 1.")
     alg.addParameter(p)
     z = QgsProcessingParameterNumber(
         Z_FACTOR, "Z factor (vertical exaggeration)", compat.NUMBER_DOUBLE, 1.0,
@@ -80,7 +81,8 @@ def add_dem_parameters(alg):
 
 
 def add_output_parameters(alg, description):
-    opts = QgsProcessingParameterString(CREATION_OPTIONS, "Creation options", defaultValue="",
+    # no default rather than "": QGIS 3.40 reads a saved "" default back as none
+    opts = QgsProcessingParameterString(CREATION_OPTIONS, "Creation options", defaultValue=None,
                                         optional=True)
     opts.setMetadata(compat.creation_options_widget())
     opts.setHelp("GDAL creation options separated by |, e.g. COMPRESS=DEFLATE|PREDICTOR=3. "
@@ -89,8 +91,8 @@ def add_output_parameters(alg, description):
     out = QgsProcessingParameterRasterDestination(OUTPUT, description)
     out.setHelp("Float32 raster on the input's grid; nodata (-9999) where the input is nodata. "
                 "Written under a temporary name and renamed when the run succeeds, so a failed "
-                "run leaves the previous file. Loads with a grayscale stretch (a .qml beside a "
-                "GeoTIFF keeps it).")
+                "run leaves the previous file. Loads with a fixed grayscale stretch, the same in "
+                "every run (V: black 0.5 to white 1; a .qml beside a GeoTIFF keeps it).")
     alg.addParameter(out)
 
 
@@ -106,26 +108,28 @@ def add_tile_parameter(alg):
 
 
 def add_point_shadow_parameters(alg):
-    """The paper's Figure 7(b)/8(b) combination: a diffuse rendering with point shadows."""
+    """The paper's Figure 7(b)/8(b) combination: a diffuse rendering with point shadows.
+
+    Off by default, so the three knobs sit in the dialog's Advanced section."""
     p = QgsProcessingParameterNumber(
         SHADOW_WEIGHT, "Point-shadow weight (0 = off; 0.2 = the paper's 4:1)",
         compat.NUMBER_DOUBLE, 0.0, minValue=0.0, maxValue=1.0)
     p.setHelp("Darkens the point source's cast shadows: out = V (1 - w (1 - S)), S = 1 lit, "
               "0 in shadow. 0..1, default 0 (off); 0.2 is the paper's 4 : 1 (Figures 7(b), "
               "8(b)).")
-    alg.addParameter(p)
+    alg.addParameter(compat.set_advanced(p))
     p = QgsProcessingParameterNumber(
         SHADOW_AZIMUTH, "Point-shadow azimuth (degrees clockwise from north)",
         compat.NUMBER_DOUBLE, 315.0, minValue=0.0, maxValue=360.0)
     p.setHelp("Direction of the point source, degrees clockwise from north, 0..360, "
               "default 315 (north-west). Used only when the weight is above 0.")
-    alg.addParameter(p)
+    alg.addParameter(compat.set_advanced(p))
     p = QgsProcessingParameterNumber(
         SHADOW_ALTITUDE, "Point-shadow altitude (degrees above the horizon)",
         compat.NUMBER_DOUBLE, 45.0, minValue=0.0, maxValue=90.0)
     p.setHelp("Height of the point source above the horizon, degrees, above 0 and at most 90, "
               "default 45. Lower sources cast longer shadows.")
-    alg.addParameter(p)
+    alg.addParameter(compat.set_advanced(p))
 
 
 def require(ok, param, problem, fix):

@@ -24,11 +24,19 @@ def gui(qgis_iface, skyshade_provider):
     """pytest-qgis's iface lacks browserModel(), which QGIS 3.22's ParametersPanel calls."""
     from qgis.gui import QgsBrowserGuiModel
 
+    from qgis.core import QgsLayerTreeModel, QgsProject
+    from qgis.gui import QgsLayerTreeView
+
     model = QgsBrowserGuiModel()
-    original = qgis_iface.browserModel
+    original = qgis_iface.browserModel, qgis_iface.layerTreeView
     qgis_iface.browserModel = lambda: model
+    # and a real layer tree view: QGIS 3.44's result loading hands it to C++
+    view = QgsLayerTreeView()
+    tree = QgsLayerTreeModel(QgsProject.instance().layerTreeRoot())
+    view.setModel(tree)
+    qgis_iface.layerTreeView = lambda: view
     yield qgis_iface
-    qgis_iface.browserModel = original
+    qgis_iface.browserModel, qgis_iface.layerTreeView = original
 
 
 @pytest.fixture(scope="module")
@@ -112,7 +120,13 @@ def test_dialog_widgets_show_ranges_defaults_and_advanced(gui, name):
             assert "&" not in p.description(), \
                 f"{p.name()}: '&' in a label becomes a keyboard mnemonic"
             assert p.help().strip(), f"{name}.{p.name()}: no help text (units, range, default)"
-            if p.type() == "number":
+            if p.name() == "SAMPLES":  # a choice of the valid counts; the value is the count
+                from skyshade.core.sky_weights import valid_counts
+
+                assert isinstance(w, QComboBox), type(w)
+                assert [w.itemData(i) for i in range(w.count())] == valid_counts()
+                assert w.currentData() == p.defaultValue()
+            elif p.type() == "number":
                 assert isinstance(w, (QgsSpinBox, QgsDoubleSpinBox)), (p.name(), type(w))
                 assert w.value() == pytest.approx(p.defaultValue()), p.name()
                 if p.minimum() > -1e300:
@@ -249,7 +263,7 @@ def test_index_links_every_page():
 # Styled output
 # --------------------------------------------------------------------------------------------
 @pytest.fixture(scope="module")
-def loaded_outputs(skyshade_provider, tmp_path_factory):
+def loaded_outputs(gui, tmp_path_factory):
     """Each shading algorithm run with load-on-completion, as the dialog runs it."""
     import processing
     from qgis.core import QgsProject
