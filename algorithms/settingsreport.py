@@ -15,7 +15,7 @@ from qgis.core import (
 
 from ..core.geometry import DEFAULT_TOLERANCE
 from ..core.settings_eval import (
-    HORIZON_SECTORS, P99_FACTOR, REFERENCE_SECTORS, evaluate, pareto, recommend,
+    HORIZON_SECTORS, P99_FACTOR, evaluate, pareto, recommend,
 )
 from ..core.sky_weights import TABLE1_COUNTS
 from . import common, compat
@@ -104,8 +104,11 @@ cannot change V by more than the tolerance): {radius:,.0f} m.</p>
 <p>{advice}</p>
 {img}
 <h2>Every setting tried</h2>
-<p>Errors against the horizon technique at {REFERENCE_SECTORS} sectors
-({info['reference_seconds']:.1f} s on the sample). Times on the sample on this
+<p>Errors on {info['scored_cells']:,} cells of the sample (a fixed random subset) against
+their exact V: each cell's own rays marched exactly over the grid-line surface the plugin models
+(help/method.html section 3) at {info['reference_azimuths']} azimuths, with the same normals and
+sky integral (section 2), so an error is the setting's whole error, the horizon technique's own
+bias included ({info['reference_seconds']:.1f} s on the sample). Times on the sample on this
 machine; the estimate for the whole raster scales them by cell count.</p>
 <table><tr><th>setting</th><th>s (sample)</th><th>s (whole, est.)</th><th>mean |error|</th>
 <th>99th pct</th><th>meets target</th><th>Pareto</th></tr>
@@ -135,8 +138,8 @@ class SettingsReportAlgorithm(SkyShadeAlgorithm):
         return (
             "Model no more than the scene needs: runs the horizon algorithm (8 to 128 sectors) "
             "and the multi-hillshade algorithm (25 to 529 sources) on a representative "
-            "sample window of the DEM, scores each against a reference computed with far "
-            f"more work ({REFERENCE_SECTORS} sectors), and writes an HTML report "
+            "sample window of the DEM, scores each against the exact V of a few hundred "
+            "of its cells (an exact ray march per cell), and writes an HTML report "
             "with the time-against-error chart, the automatic search radius and the fastest "
             "setting that meets the error target.\n\n"
             "Error target: mean |V error| (V is 1 on an open plain; 0.002 = half a grey "

@@ -1,12 +1,15 @@
 """Time against error of both methods on a sample of the user's DEM (no QGIS import).
 
 "Model no more than a scene needs": each candidate setting is timed on a
-sample window of the DEM and scored against a reference computed on the
-same window with far more work than any candidate (the horizon technique at
-REFERENCE_SECTORS sectors: the radiance averaged over that many rays; averaging
-horizon *angles* over sub-rays instead would bias it, the formula being
-nonlinear in the angle).  The recommendation
-is the fastest setting whose mean and 99th-percentile errors meet the target.
+sample window of the DEM and scored against the exact V of SCORED_CELLS
+cells of that window (core/exact_horizons.py: each cell's own rays marched
+exactly over the grid-line surface of method.html section 3, at
+EXACT_AZIMUTHS azimuths, with the sweep's normals and sector term of
+method §2).  The horizon technique's own limit at many sectors would not do:
+it shares the sweep's bias (lines a cell apart, method §4.5), and on the
+Delft lidar it passed 32 sectors for a 0.002 target that 32 sectors miss.
+The recommendation is the fastest setting whose mean and 99th-percentile
+errors on those cells meet the target.
 """
 import math
 import time
@@ -14,12 +17,17 @@ from dataclasses import dataclass
 
 import numpy as np
 
+from .exact_horizons import EXACT_AZIMUTHS, exact_radiance
 from .geometry import automatic_radius
 from .horizons import SECTOR_CENTRE, scene_statistics, sky_radiance
 from .multihillshade import multihillshade_tile
 from .sky_weights import TABLE1_COUNTS, sky_samples_for_count
 
-REFERENCE_SECTORS = 1024
+# Cells of the sample window scored against the exact V (a fixed-seed random
+# subset): the 99th percentile is then the 5th worst, and the exact march costs
+# about as much as the slowest candidate on a 200 x 200 sample.
+SCORED_CELLS = 500
+SEED = 20261215
 HORIZON_SECTORS = (8, 12, 16, 24, 32, 48, 64, 96, 128)
 # the 99th percentile may reach this multiple of the mean-error target
 P99_FACTOR = 5.0
@@ -66,17 +74,31 @@ def representative_window(z, size):
     return r0, c0, h, w
 
 
-def _errors(V, ref, mask):
-    d = np.abs(V - ref)[mask]
+def scored_cells(mask, n=SCORED_CELLS, seed=SEED):
+    """(rows, cols) of up to ``n`` cells where ``mask`` is True: a fixed-seed random
+    subset (every such cell when there are fewer), in raster order."""
+    idx = np.flatnonzero(mask)
+    if idx.size > n:
+        idx = np.sort(np.random.default_rng(seed).choice(idx, n, replace=False))
+    return np.unravel_index(idx, mask.shape)
+
+
+def _errors(V, ref, cells):
+    d = np.abs(V[cells] - ref)
     return float(d.mean()), float(np.percentile(d, 99))
 
 
 def evaluate(z, geometry, target, tolerance=0.002, sample_size=200, margin=None,
-             sources=TABLE1_COUNTS, sectors=HORIZON_SECTORS, progress=None):
+             sources=TABLE1_COUNTS, sectors=HORIZON_SECTORS, progress=None,
+             cells=SCORED_CELLS, azimuths=EXACT_AZIMUTHS):
     """Trials of both methods on a representative window of ``z`` (heights x Z_FACTOR, NaN nodata).
 
-    Returns (trials, info): ``info`` holds the window, the automatic radius and
-    the reference's cost.  ``progress(fraction)`` may return True to cancel.
+    Every candidate runs on the window with its context; its V is scored on
+    ``cells`` valid cells of the window against their exact V at ``azimuths``
+    azimuths (the same raster, radius and edges).  Returns (trials, info):
+    ``info`` holds the window, the automatic radius, the scored cells (rows
+    and columns of ``z``) and the reference's cost.  ``progress(fraction)``
+    may return True to cancel.
     """
     lo, hi, steep = scene_statistics(z, geometry)
     radius = automatic_radius(hi - lo, steep, tolerance)
@@ -92,6 +114,7 @@ def evaluate(z, geometry, target, tolerance=0.002, sample_size=200, margin=None,
     inner = (slice(r0 - R0, r0 - R0 + h), slice(c0 - C0, c0 - C0 + w))
     mask = np.zeros(zc.shape, bool)
     mask[inner] = np.isfinite(zc[inner])
+    scored = scored_cells(mask, cells)
 
     steps = 1 + len(sectors) + len(sources)
     done = [0]
@@ -101,9 +124,12 @@ def evaluate(z, geometry, target, tolerance=0.002, sample_size=200, margin=None,
         if progress is not None and progress(done[0] / steps):
             raise InterruptedError("cancelled")
 
-    sky_radiance(zc[:8, :8], gc.rows(0, min(8, zc.shape[0])), 4)  # compile outside the timings
+    # compile outside the timings
+    k = min(8, zc.shape[0])
+    sky_radiance(zc[:k, :8], gc.rows(0, k), 4)
+    exact_radiance(zc[:k, :8], gc.rows(0, k), [0], [0], 4)
     t0 = time.perf_counter()
-    ref, _ = sky_radiance(zc, gc, REFERENCE_SECTORS, SECTOR_CENTRE)
+    ref, _ = exact_radiance(zc, gc, *scored, azimuths)
     ref_seconds = time.perf_counter() - t0
     tick()
     trials = []
@@ -111,18 +137,19 @@ def evaluate(z, geometry, target, tolerance=0.002, sample_size=200, margin=None,
         t0 = time.perf_counter()
         V, _ = sky_radiance(zc, gc, n, SECTOR_CENTRE)
         dt = time.perf_counter() - t0
-        trials.append(Trial("horizon", n, dt, *_errors(V, ref, mask)))
+        trials.append(Trial("horizon", n, dt, *_errors(V, ref, scored)))
         tick()
     for n in sources:
         t0 = time.perf_counter()
         V = multihillshade_tile(zc, gc, sky_samples_for_count(n), True)
         dt = time.perf_counter() - t0
-        trials.append(Trial("multihillshade", n, dt, *_errors(V, ref, mask)))
+        trials.append(Trial("multihillshade", n, dt, *_errors(V, ref, scored)))
         tick()
     info = {"window": (r0, c0, h, w), "context": (R0, R1, C0, C1), "radius": radius,
             "relief": hi - lo, "steepest_deg": math.degrees(steep),
             "reference_seconds": ref_seconds, "cells": int(mask.sum()),
-            "context_cells": int(zc.size)}
+            "context_cells": int(zc.size), "scored_cells": int(scored[0].size),
+            "scored": (scored[0] + R0, scored[1] + C0), "reference_azimuths": int(azimuths)}
     return trials, info
 
 

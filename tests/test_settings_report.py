@@ -1,15 +1,25 @@
-"""skyshade:settingsreport from qgis_process, and its recommendation checked against the dense reference."""
+"""skyshade:settingsreport from qgis_process, and its recommendation checked against the dense reference.
+
+The report scores its candidates against the core's own exact ray march
+(core/exact_horizons.py); the checks here use tests/reference.py instead,
+written separately, on cells the report did not score.
+"""
 import json
 
 import numpy as np
 import pytest
 from osgeo import gdal
 
-from conftest import BIG_TUJUNGA, run_qgis_process
+from conftest import BIG_TUJUNGA, DATA, run_qgis_process
 from reference import dense_radiance
-from skyshade.core.settings_eval import Trial, pareto, recommend, representative_window
+from test_reference_accuracy import load_dem
+from skyshade.core.settings_eval import (
+    P99_FACTOR, Trial, evaluate, pareto, recommend, representative_window,
+)
 from skyshade.core.geometry import GridGeometry
 from skyshade.core.horizons import sky_radiance
+from skyshade.core.multihillshade import multihillshade_tile
+from skyshade.core.sky_weights import sky_samples_for_count
 
 gdal.UseExceptions()
 
@@ -65,3 +75,55 @@ def test_report_from_qgis_process_meets_its_target(plugin_dir_env, tmp_path):
     print(f"recommended {results['RECOMMENDED_METHOD']} {setting}: mean {err.mean():.4f}, "
           f"p99 {np.percentile(err, 99):.4f} against the dense reference")
     assert err.mean() <= target, err.mean()
+
+
+SHIPPED_DEMS = sorted(p.name for p in DATA.glob("*.tif"))
+CROP = 200  # cells a side: the report's default SAMPLE_SIZE, so its sample is the whole crop
+TARGET = 0.002
+
+
+def checked_cells(z, n=500, seed=7):
+    """Up to n valid cells whose 3 x 3 neighbourhood is valid and inside the raster,
+    where the reference's Horn normals and the core's agree (method.html section 6)."""
+    ok = np.isfinite(z)
+    inner = np.zeros_like(ok)
+    inner[1:-1, 1:-1] = True
+    for dr in (-1, 0, 1):
+        for dc in (-1, 0, 1):
+            inner[1:-1, 1:-1] &= ok[1 + dr:z.shape[0] - 1 + dr, 1 + dc:z.shape[1] - 1 + dc]
+    idx = np.flatnonzero(inner)
+    idx = np.sort(np.random.default_rng(seed).choice(idx, min(n, idx.size), replace=False))
+    return np.unravel_index(idx, z.shape)
+
+
+def run_setting(trial, z, g):
+    if trial.method == "horizon":
+        return sky_radiance(z, g, trial.setting)[0]
+    return multihillshade_tile(z, g, sky_samples_for_count(trial.setting), True)
+
+
+@pytest.mark.slow
+@pytest.mark.parametrize("dem", SHIPPED_DEMS)
+def test_recommendation_meets_its_target_against_the_exact_march(dem):
+    """On a rugged crop of every shipped DEM, the setting the report recommends for a
+    mean error of 0.002 meets it (mean and p99) against tests/reference.py's exact
+    march over the grid-line surface at 720 azimuths, on cells it did not score."""
+    z, g = load_dem(DATA / dem)
+    r0, c0, h, w = representative_window(z, CROP)
+    z = np.ascontiguousarray(z[r0:r0 + h, c0:c0 + w])
+    g = g.rows(r0, r0 + h)
+    trials, info = evaluate(z, g, TARGET, sample_size=CROP)
+    assert info["window"] == (0, 0, h, w) and info["context"] == (0, h, 0, w)
+    best = recommend(trials, TARGET)
+    assert best is not None, [(t.label, t.mean_error, t.p99_error) for t in trials]
+    scored = set(zip(*info["scored"]))
+    rows, cols = checked_cells(z)
+    fresh = np.array([(r, c) not in scored for r, c in zip(rows, cols)])
+    rows, cols = rows[fresh], cols[fresh]
+    ref, _ = dense_radiance(z, g, rows, cols, n_az=720, grid_lines_only=True)
+    err = np.abs(run_setting(best, z, g)[rows, cols] - ref)
+    mean, p99 = err.mean(), np.percentile(err, 99)
+    print(f"{dem}: recommended {best.label} (report: {best.mean_error:.4f} / {best.p99_error:.4f}); "
+          f"on {rows.size} other cells against tests/reference.py: {mean:.4f} / {p99:.4f}")
+    assert rows.size >= 100
+    assert mean <= TARGET and p99 <= P99_FACTOR * TARGET, (best.label, mean, p99)
