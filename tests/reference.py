@@ -1,7 +1,10 @@
 """Independent reference implementations for the SkyShade tests.
 
 Nothing here imports ``skyshade.core``: the point is to check the core against
-code written separately from the same specification (help/method.html).
+code written separately from the same specification (help/method.html).  The
+plugin has its own exact march too (core/exact_horizons.py, the settings
+report's truth); this one stays separate so that no test takes the core's code
+as its truth, and tests/test_exact_horizons.py checks that the two agree.
 
 * :func:`horn_gradient` -- Horn's 3x3 p = dz/deast, q = dz/dnorth, unknown
   neighbours (NaN or beyond the raster) take the centre height (method.html §1).
