@@ -54,27 +54,26 @@ def test_report_from_qgis_process_meets_its_target(plugin_dir_env, tmp_path):
     results = json.loads(proc.stdout[proc.stdout.index("{"):])["results"]
     text = html.read_text()
     assert "Recommendation" in text and "data:image/png;base64," in text
+    assert "marched exactly over the grid-line surface" in text and "720 azimuths" in text
     assert results["RECOMMENDED_METHOD"] in ("horizon", "multihillshade")
     assert results["AUTO_RADIUS"] > 0
     setting = int(results["RECOMMENDED"])
-    # check the recommendation on the crop against the dense bilinear reference
+    # check the recommendation on the crop against the exact march over the grid-line surface
     ds = gdal.Open(crop)
     z = ds.ReadAsArray().astype(np.float64)
     g = GridGeometry.projected(z.shape[0], 30.0, 30.0)
     if results["RECOMMENDED_METHOD"] == "horizon":
         V, _ = sky_radiance(z, g, setting)
     else:
-        from skyshade.core.multihillshade import multihillshade_tile
-        from skyshade.core.sky_weights import sky_samples_for_count
         V = multihillshade_tile(z, g, sky_samples_for_count(setting), True)
     rng = np.random.default_rng(2)
     rows = rng.integers(3, 117, 150)
     cols = rng.integers(3, 117, 150)
-    ref, _ = dense_radiance(z, g, rows, cols, n_az=360)
+    ref, _ = dense_radiance(z, g, rows, cols, n_az=720, grid_lines_only=True)
     err = np.abs(V[rows, cols] - ref)
     print(f"recommended {results['RECOMMENDED_METHOD']} {setting}: mean {err.mean():.4f}, "
           f"p99 {np.percentile(err, 99):.4f} against the dense reference")
-    assert err.mean() <= target, err.mean()
+    assert err.mean() <= target and np.percentile(err, 99) <= P99_FACTOR * target, err.mean()
 
 
 SHIPPED_DEMS = sorted(p.name for p in DATA.glob("*.tif"))
