@@ -15,7 +15,7 @@ from qgis.core import (
 
 from ..core.geometry import DEFAULT_TOLERANCE
 from ..core.settings_eval import (
-    HORIZON_SECTORS, P99_FACTOR, evaluate, pareto, recommend,
+    HORIZON_SECTORS, P99_FACTOR, SCORED_CELLS, evaluate, pareto, recommend,
 )
 from ..core.sky_weights import TABLE1_COUNTS
 from . import common, compat
@@ -185,7 +185,8 @@ class SettingsReportAlgorithm(SkyShadeAlgorithm):
             raise common.fail(INPUT, "no valid height in the chosen area",
                               "Choose another extent or band.")
         feedback.pushInfo(f"Timing {len(HORIZON_SECTORS) + len(TABLE1_COUNTS)} settings on a sample of up to "
-                          f"{size} x {size} cells; the reference takes the longest.")
+                          f"{size} x {size} cells, scored against an exact ray march on up "
+                          f"to {SCORED_CELLS} of them.")
         try:
             trials, info = evaluate(z, src.geometry.rows(r0, r1), target, DEFAULT_TOLERANCE, size,
                                     progress=lambda f: (feedback.setProgress(100 * f),
