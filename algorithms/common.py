@@ -51,9 +51,13 @@ OUTPUT_NODATA = -9999.0
 #: Z_FACTOR and heights beyond these overflow the squares of the slope arithmetic (1e155^2)
 MAX_Z_FACTOR = 1e6
 MAX_HEIGHT = 1e12
-#: TILE_SIZE is raised to at least this, and to twice the halo, so that halos read at most
-#: (1 + 2 halo / tile)^2 <= 4 times the tile (TILE_SIZE 7 with a 32-cell halo read 100 times)
+#: TILE_SIZE is raised to at least MIN_TILE, to 4 halos (a tile then reads at most
+#: (1 + 2 halo / tile)^2 = 2.25 times the cells it computes; TILE_SIZE 7 with a 32-cell halo
+#: read 103 times) and to a size giving at most MAX_TILES tiles (each tile costs a fixed
+#: setup per sector or source: TILE_SIZE 1 on 1,000 x 1,000 cells, clamped to 4 halos only,
+#: still took 183 s instead of 3 s), never beyond what MEMORY_LIMIT allows
 MIN_TILE = 16
+MAX_TILES = 64
 DEFAULT_TILE = 1024
 # working memory allowed for one tile before RADIUS is refused
 MEMORY_LIMIT = 6e9
@@ -100,8 +104,8 @@ def add_tile_parameter(alg):
         DEFAULT_TILE, minValue=0)
     p.setHelp("Rows and columns of a tile, default 1024; each tile is read with a halo as wide "
               "as the search radius, so tiles reproduce an untiled run. Smaller tiles use less "
-              "memory (sizes below twice the halo, or 16, are raised to that, said in the "
-              "log); 0 processes the raster in one piece.")
+              "memory (sizes below 4 halos, 16 cells, or a 64th of the raster are raised, "
+              "said in the log); 0 processes the raster in one piece.")
     alg.addParameter(compat.set_advanced(p))
 
 
@@ -458,13 +462,19 @@ def plan_run(src, radius, tile_size, bytes_per_cell, feedback, what="search"):
         radius = 0.0
     else:
         hr, hc = halo_cells(radius, float(g.dx_rows.min()), g.dy)
-        smallest = max(MIN_TILE, 2 * max(hr, hc))
+        halo = max(hr, hc)
+        smallest = max(MIN_TILE, 4 * halo,
+                       int(math.ceil(math.sqrt(src.rows * src.cols / MAX_TILES))))
+        fits = int(math.sqrt(MEMORY_LIMIT / bytes_per_cell)) - 2 * halo
+        smallest = min(smallest, max(tile_size, fits))
         if 0 < tile_size < smallest:
             feedback.pushInfo(
-                f"{TILE_SIZE} {tile_size} raised to {smallest} cells: with a halo of "
-                f"{max(hr, hc)} cells on each side, smaller tiles would read up to "
-                f"{((tile_size + 2 * max(hr, hc)) / tile_size) ** 2:.0f} times the cells "
-                "they compute; from this size on at most 4 times.")
+                f"{TILE_SIZE} {tile_size} raised to {smallest} cells: with a halo of {halo} "
+                f"cells on each side, {tile_size}-cell tiles would read up to "
+                f"{((tile_size + 2 * halo) / tile_size) ** 2:.0f} times the cells they "
+                f"compute (from this size on at most {(1 + 2 * halo / smallest) ** 2:.2f} "
+                f"times), and a run is kept to about {MAX_TILES} tiles (each has a fixed "
+                "cost per sector or source).")
             tile_size = smallest
         tiles = plan_tiles(src.rows, src.cols, tile_size, hr, hc)
     curvature = curvature_matters(radius if radius > 0 else extent)
