@@ -6,6 +6,7 @@
 #   make bench   timings (qgis_process, core), time-vs-error chart with peers, paper figures -> help/
 #   make screenshots  dialogs and styled outputs from QGIS under Xvfb -> help/images/
 #   make model   regenerate help/relief_composite.model3 (scripts/make_model.py)
+#   make translations  i18n/skyshade_<locale>.ts from the tr() strings, .qm by lrelease (LOCALES=de)
 #   make zip     dist/skyshade-<version>.zip for Plugins > Install from ZIP
 #   make deploy  copy the plugin into the default QGIS profile (QGIS_PLUGINS_DIR=...)
 #   make clean   build/, dist/, caches; `make distclean` also removes .venv
@@ -54,10 +55,10 @@ fi
 endef
 
 .PHONY: help venv demo test test-fast test-matrix bench zip deploy clean distclean \
-        readme-image screenshots model
+        readme-image screenshots model translations
 
 help:
-	@sed -n '2,12p' $(ROOT)/Makefile | sed 's/^# \{0,1\}//'
+	@sed -n '2,13p' $(ROOT)/Makefile | sed 's/^# \{0,1\}//'
 
 venv: $(STAMP)
 
@@ -102,6 +103,9 @@ model:
 
 bench: $(STAMP)
 	$(VENV_PYTHON) $(ROOT)/scripts/bench.py
+
+translations:
+	$(SYS_PYTHON) $(ROOT)/scripts/update_translations.py $(LOCALES)
 
 zip:
 	@$(call apt_install,python3 git)

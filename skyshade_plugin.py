@@ -1,5 +1,34 @@
-"""The QGIS plugin object: registers the SkyShade Processing provider."""
+"""The plugin object: installs the translation of the user's locale and registers the
+SkyShade Processing provider."""
+import os
+
 from qgis.core import QgsApplication
+from qgis.PyQt.QtCore import QCoreApplication, QLocale, QSettings, QTranslator
+
+I18N_DIR = os.path.join(os.path.dirname(os.path.abspath(__file__)), "i18n")
+
+
+def user_locale():
+    """QGIS's user locale ('locale/userLocale', e.g. "de" or "pt_BR"), else the system's."""
+    value = QSettings().value("locale/userLocale", "")
+    return str(value) if value else QLocale.system().name()
+
+
+def load_translator(locale=None, folder=I18N_DIR):
+    """Install i18n/skyshade_<locale>.qm (or the language's, "pt" for "pt_BR") where it exists
+    and an application does; return the QTranslator, or None."""
+    app = QCoreApplication.instance()
+    locale = user_locale() if locale is None else locale
+    if app is None or not locale:
+        return None
+    for name in dict.fromkeys((locale, locale.split("_")[0][:2])):
+        path = os.path.join(folder, f"skyshade_{name}.qm")
+        if os.path.isfile(path):
+            translator = QTranslator()
+            if translator.load(path):
+                QCoreApplication.installTranslator(translator)
+                return translator
+    return None
 
 
 class SkyShadePlugin:
@@ -7,6 +36,8 @@ class SkyShadePlugin:
         # Kept for QGIS's sake; qgis_process passes None and nothing here uses it.
         self.iface = iface
         self.provider = None
+        # before any algorithm is created: names, labels and help are translated at creation
+        self.translator = load_translator()
 
     def initProcessing(self):  # noqa: N802
         if self.provider is not None:
@@ -23,3 +54,6 @@ class SkyShadePlugin:
         if self.provider is not None:
             QgsApplication.processingRegistry().removeProvider(self.provider)
             self.provider = None
+        if self.translator is not None:
+            QCoreApplication.removeTranslator(self.translator)
+            self.translator = None

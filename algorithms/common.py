@@ -33,6 +33,7 @@ from ..core.geometry import GridGeometry, curvature_matters
 from ..core.horizons import scene_statistics
 from ..core.tiling import halo_cells, plan_tiles
 from . import compat
+from .i18n import CONTEXT, tr, tr_noop
 
 INPUT = "INPUT"
 BAND = "BAND"
@@ -66,48 +67,48 @@ gdal.UseExceptions()
 
 
 def add_dem_parameters(alg):
-    p = QgsProcessingParameterRasterLayer(INPUT, "Elevation layer")
-    p.setHelp("A DEM (DTM or lidar DSM), heights in metres, on a north-up grid. Projected "
+    p = QgsProcessingParameterRasterLayer(INPUT, tr("Elevation layer"))
+    p.setHelp(tr("A DEM (DTM or lidar DSM), heights in metres, on a north-up grid. Projected "
               "rasters use their cell size in metres; geographic (degree) rasters get a "
-              "metric cell size per row.")
+              "metric cell size per row."))
     alg.addParameter(p)
     # Optional, so that an omitted BAND means its default everywhere: QGIS 3.22 refuses a
     # mandatory parameter left out of qgis_process or processing.run even when it has one.
-    p = QgsProcessingParameterBand(BAND, "Band number", 1, INPUT, optional=True)
-    p.setHelp("The band holding the heights, default 1.")
+    p = QgsProcessingParameterBand(BAND, tr("Band number"), 1, INPUT, optional=True)
+    p.setHelp(tr("The band holding the heights, default 1."))
     alg.addParameter(p)
     z = QgsProcessingParameterNumber(
-        Z_FACTOR, "Z factor (vertical exaggeration)", compat.NUMBER_DOUBLE, 1.0,
+        Z_FACTOR, tr("Z factor (vertical exaggeration)"), compat.NUMBER_DOUBLE, 1.0,
         minValue=0.0)
-    z.setHelp("Multiplies heights before anything else; > 0, default 1 (heights as they are). "
-              "The paper used 5 for a mountain range.")
+    z.setHelp(tr("Multiplies heights before anything else; > 0, default 1 (heights as they are). "
+              "The paper used 5 for a mountain range."))
     alg.addParameter(z)
 
 
 def add_output_parameters(alg, description):
     # no default rather than "": QGIS 3.40 reads a saved "" default back as none
-    opts = QgsProcessingParameterString(CREATION_OPTIONS, "Creation options", defaultValue=None,
+    opts = QgsProcessingParameterString(CREATION_OPTIONS, tr("Creation options"), defaultValue=None,
                                         optional=True)
     opts.setMetadata(compat.creation_options_widget())
-    opts.setHelp("GDAL creation options separated by |, e.g. COMPRESS=DEFLATE|PREDICTOR=3. "
-                 "Default for GeoTIFF: COMPRESS=DEFLATE|PREDICTOR=3|TILED=YES.")
+    opts.setHelp(tr("GDAL creation options separated by |, e.g. COMPRESS=DEFLATE|PREDICTOR=3. "
+                 "Default for GeoTIFF: COMPRESS=DEFLATE|PREDICTOR=3|TILED=YES."))
     alg.addParameter(compat.set_advanced(opts))
     out = QgsProcessingParameterRasterDestination(OUTPUT, description)
-    out.setHelp("Float32 raster on the input's grid; nodata (-9999) where the input is nodata. "
+    out.setHelp(tr("Float32 raster on the input's grid; nodata (-9999) where the input is nodata. "
                 "Written under a temporary name and renamed when the run succeeds, so a failed "
                 "run leaves the previous file. Loads with a fixed grayscale stretch, the same in "
-                "every run (V: black 0.5 to white 1; a .qml beside a GeoTIFF keeps it).")
+                "every run (V: black 0.5 to white 1; a .qml beside a GeoTIFF keeps it)."))
     alg.addParameter(out)
 
 
 def add_tile_parameter(alg):
     p = QgsProcessingParameterNumber(
-        TILE_SIZE, "Tile size (cells; 0 = whole raster)", compat.NUMBER_INTEGER,
+        TILE_SIZE, tr("Tile size (cells; 0 = whole raster)"), compat.NUMBER_INTEGER,
         DEFAULT_TILE, minValue=0)
-    p.setHelp("Rows and columns of a tile, default 1024; each tile is read with a halo as wide "
+    p.setHelp(tr("Rows and columns of a tile, default 1024; each tile is read with a halo as wide "
               "as the search radius, so tiles reproduce an untiled run. Smaller tiles use less "
               "memory (sizes below 4 halos, 16 cells, or a 64th of the raster are raised, "
-              "said in the log); 0 processes the raster in one piece.")
+              "said in the log); 0 processes the raster in one piece."))
     alg.addParameter(compat.set_advanced(p))
 
 
@@ -116,23 +117,23 @@ def add_point_shadow_parameters(alg):
 
     Off by default, so the three knobs sit in the dialog's Advanced section."""
     p = QgsProcessingParameterNumber(
-        SHADOW_WEIGHT, "Point-shadow weight (0 = off; 0.2 = the paper's 4:1)",
+        SHADOW_WEIGHT, tr("Point-shadow weight (0 = off; 0.2 = the paper's 4:1)"),
         compat.NUMBER_DOUBLE, 0.0, minValue=0.0, maxValue=1.0)
-    p.setHelp("Darkens the point source's cast shadows: out = V (1 - w (1 - S)), S = 1 lit, "
+    p.setHelp(tr("Darkens the point source's cast shadows: out = V (1 - w (1 - S)), S = 1 lit, "
               "0 in shadow. 0..1, default 0 (off); 0.2 is the paper's 4 : 1 (Figures 7(b), "
-              "8(b)).")
+              "8(b))."))
     alg.addParameter(compat.set_advanced(p))
     p = QgsProcessingParameterNumber(
-        SHADOW_AZIMUTH, "Point-shadow azimuth (degrees clockwise from north)",
+        SHADOW_AZIMUTH, tr("Point-shadow azimuth (degrees clockwise from north)"),
         compat.NUMBER_DOUBLE, 315.0, minValue=0.0, maxValue=360.0)
-    p.setHelp("Direction of the point source, degrees clockwise from north, 0..360, "
-              "default 315 (north-west). Used only when the weight is above 0.")
+    p.setHelp(tr("Direction of the point source, degrees clockwise from north, 0..360, "
+              "default 315 (north-west). Used only when the weight is above 0."))
     alg.addParameter(compat.set_advanced(p))
     p = QgsProcessingParameterNumber(
-        SHADOW_ALTITUDE, "Point-shadow altitude (degrees above the horizon)",
+        SHADOW_ALTITUDE, tr("Point-shadow altitude (degrees above the horizon)"),
         compat.NUMBER_DOUBLE, 45.0, minValue=0.0, maxValue=90.0)
-    p.setHelp("Height of the point source above the horizon, degrees, above 0 and at most 90, "
-              "default 45. Lower sources cast longer shadows.")
+    p.setHelp(tr("Height of the point source above the horizon, degrees, above 0 and at most 90, "
+              "default 45. Lower sources cast longer shadows."))
     alg.addParameter(compat.set_advanced(p))
 
 
@@ -147,43 +148,43 @@ def read_point_shadow(alg, parameters, context):
 
     The one rule of SHADOW_WEIGHT, SHADOW_ALTITUDE and SHADOW_AZIMUTH."""
     w = alg.parameterAsDouble(parameters, SHADOW_WEIGHT, context)
-    require(0.0 <= w <= 1.0, SHADOW_WEIGHT, f"{w} is outside 0..1",
-            "Give 0 (off), 0.2 (the paper's 4:1) or another fraction.")
+    require(0.0 <= w <= 1.0, SHADOW_WEIGHT, tr("{w} is outside 0..1").format(w=w),
+            tr("Give 0 (off), 0.2 (the paper's 4:1) or another fraction."))
     alt = alg.parameterAsDouble(parameters, SHADOW_ALTITUDE, context)
-    require(not w > 0 or 0.0 < alt <= 90.0, SHADOW_ALTITUDE, f"{alt} deg casts no usable shadow",
-            "Give an altitude above 0 and at most 90 degrees (the paper used 45-50).")
+    require(not w > 0 or 0.0 < alt <= 90.0, SHADOW_ALTITUDE, tr("{alt} deg casts no usable shadow").format(alt=alt),
+            tr("Give an altitude above 0 and at most 90 degrees (the paper used 45-50)."))
     az = alg.parameterAsDouble(parameters, SHADOW_AZIMUTH, context)
-    require(0.0 <= az <= 360.0, SHADOW_AZIMUTH, f"{az} is outside 0..360",
-            "Give degrees from north.")
+    require(0.0 <= az <= 360.0, SHADOW_AZIMUTH, tr("{az} is outside 0..360").format(az=az),
+            tr("Give degrees from north."))
     return math.radians(az % 360.0), math.radians(alt), w
 
 
 def read_radius(alg, parameters, context):
     """RADIUS in metres (0 = automatic): its one rule."""
     radius = alg.parameterAsDouble(parameters, RADIUS, context)
-    require(math.isfinite(radius), RADIUS, f"{radius} m is not a finite distance",
-            "Give 0 for the automatic radius or a distance in metres (one larger than the "
-            "raster searches it all).")
-    require(radius >= 0, RADIUS, f"{radius} m is negative",
-            "Give 0 for the automatic radius or a distance in metres.")
+    require(math.isfinite(radius), RADIUS, tr("{radius} m is not a finite distance").format(radius=radius),
+            tr("Give 0 for the automatic radius or a distance in metres (one larger than the "
+            "raster searches it all)."))
+    require(radius >= 0, RADIUS, tr("{radius} m is negative").format(radius=radius),
+            tr("Give 0 for the automatic radius or a distance in metres."))
     return radius
 
 
 def z_factor_problem(zf):
     """None, or the message for an unusable Z_FACTOR (not positive, not finite, too large)."""
     if not math.isfinite(zf) or zf <= 0:
-        return (f"{Z_FACTOR}: {zf} is not a usable vertical exaggeration. "
-                "Give a positive number (1 = heights as they are).")
+        return (tr("{Z_FACTOR}: {zf} is not a usable vertical exaggeration. "
+                "Give a positive number (1 = heights as they are).").format(Z_FACTOR=Z_FACTOR, zf=zf))
     if zf > MAX_Z_FACTOR:
-        return (f"{Z_FACTOR}: {zf:g} exaggerates heights beyond what can be computed (the "
-                f"slopes' squares overflow). Give at most {MAX_Z_FACTOR:g} (1 = heights as "
-                "they are; the paper used 5).")
+        return (tr("{Z_FACTOR}: {zf:g} exaggerates heights beyond what can be computed (the "
+                "slopes' squares overflow). Give at most {MAX_Z_FACTOR:g} (1 = heights as "
+                "they are; the paper used 5).").format(Z_FACTOR=Z_FACTOR, zf=zf, MAX_Z_FACTOR=MAX_Z_FACTOR))
     return None
 
 
 def fail(param, problem, fix):
     """A QgsProcessingException naming the parameter, the problem and the fix."""
-    return QgsProcessingException(f"{param}: {problem}. {fix}")
+    return QgsProcessingException(tr("{param}: {problem}. {fix}").format(param=param, problem=problem, fix=fix))
 
 
 def require_kernels(name="_horizon_kernels"):
@@ -204,11 +205,11 @@ def check_dem_parameters(alg, parameters, context):
     """Shared checks for checkParameterValues: (ok, message)."""
     layer = alg.parameterAsRasterLayer(parameters, INPUT, context)
     if layer is None or not layer.isValid():
-        return False, f"{INPUT}: the elevation layer could not be opened. Choose a readable raster."
+        return False, tr("{INPUT}: the elevation layer could not be opened. Choose a readable raster.").format(INPUT=INPUT)
     band = alg.parameterAsInt(parameters, BAND, context)
     if band < 1 or band > layer.bandCount():
-        return False, (f"{BAND}: band {band} does not exist; the layer has {layer.bandCount()} "
-                       f"band(s). Choose a band from 1 to {layer.bandCount()}.")
+        return False, (tr("{BAND}: band {band} does not exist; the layer has {band_count} "
+                       "band(s). Choose a band from 1 to {band_count}.").format(BAND=BAND, band=band, band_count=layer.bandCount()))
     zf = alg.parameterAsDouble(parameters, Z_FACTOR, context)
     problem = z_factor_problem(zf)
     if problem:
@@ -217,21 +218,21 @@ def check_dem_parameters(alg, parameters, context):
     try:
         ds = gdal.Open(source, gdal.GA_ReadOnly)
     except RuntimeError as exc:
-        return False, (f"{INPUT}: GDAL cannot read '{source}' ({exc}). Save the layer as a "
-                       "GeoTIFF and try again.")
+        return False, (tr("{INPUT}: GDAL cannot read '{source}' ({exc}). Save the layer as a "
+                       "GeoTIFF and try again.").format(INPUT=INPUT, source=source, exc=exc))
     crs = layer.crs()
     problem = grid_problem(raster_geotransform(ds), ds.RasterYSize,
                            crs.isValid() and crs.isGeographic())
     ds = None
     if problem:
-        return False, f"{INPUT}: {problem[0]}. {problem[1]}"
+        return False, tr("{INPUT}: {problem}. {fix}").format(INPUT=INPUT, problem=problem[0], fix=problem[1])
     return True, ""
 
 
 #: QGIS's (and GDAL's pixel) convention for a raster without georeferencing: row 0 on top,
 #: one unit per cell; GDAL itself reports (0, 1, 0, 0, 0, 1), which would read as south-up.
 UNGEOREFERENCED = (0.0, 1.0, 0.0, 0.0, 0.0, -1.0)
-_WARP = "Warp it to a north-up grid first (Raster > Projections > Warp)."
+_WARP = tr_noop("Warp it to a north-up grid first (Raster > Projections > Warp).")
 
 
 def raster_geotransform(ds):
@@ -249,25 +250,25 @@ def grid_problem(gt, rows, geographic):
     to 0 m there: dx < 1e-3 dy).
     """
     if not all(math.isfinite(v) for v in gt):
-        return "the geotransform holds non-finite numbers", "Check the raster's georeferencing."
+        return tr("the geotransform holds non-finite numbers"), tr("Check the raster's georeferencing.")
     if gt[2] != 0 or gt[4] != 0:
-        return "the raster has a rotated or sheared geotransform", _WARP
+        return tr("the raster has a rotated or sheared geotransform"), tr(_WARP)
     if gt[1] == 0 or gt[5] == 0:
-        return "the raster's cell size is 0", "Check the raster's georeferencing."
+        return tr("the raster's cell size is 0"), tr("Check the raster's georeferencing.")
     if gt[1] < 0:
-        return "the raster runs east to west (negative pixel width)", _WARP
+        return tr("the raster runs east to west (negative pixel width)"), tr(_WARP)
     if gt[5] > 0:
-        return "the raster is south-up (positive pixel height)", _WARP
+        return tr("the raster is south-up (positive pixel height)"), tr(_WARP)
     if geographic:
         lat_top = gt[3]
         lat_bottom = gt[3] + gt[5] * rows
         if lat_top > 90.0001 or lat_bottom < -90.0001:
-            return ("latitudes beyond +-90 degrees in a geographic raster",
-                    "Check the raster's georeferencing.")
+            return (tr("latitudes beyond +-90 degrees in a geographic raster"),
+                    tr("Check the raster's georeferencing."))
         g = GridGeometry.geographic(rows, lat_top, gt[1], gt[5])
         if np.min(g.dx_rows) < 1e-3 * g.dy:
-            return ("the raster reaches a pole, where east-west cells shrink to 0 m",
-                    "Reproject it to a polar projection (e.g. EPSG:3413 or 3031).")
+            return (tr("the raster reaches a pole, where east-west cells shrink to 0 m"),
+                    tr("Reproject it to a polar projection (e.g. EPSG:3413 or 3031)."))
     return None
 
 
@@ -378,32 +379,32 @@ def check_output_path(alg, parameters, context, name=OUTPUT):
         return True, ""
     directory = os.path.dirname(os.path.abspath(out))
     if os.path.isdir(out):
-        return False, (f"{name}: '{out}' is a folder. Give a file name, e.g. "
-                       f"{os.path.join(out, 'skyshade.tif')}.")
+        return False, (tr("{name}: '{out}' is a folder. Give a file name, e.g. "
+                       "{example}.").format(name=name, out=out, example=os.path.join(out, 'skyshade.tif')))
     if not os.path.isdir(directory):
-        what = "is a file, not a folder" if os.path.exists(directory) else "does not exist"
-        return False, (f"{name}: the folder '{directory}' {what}. Create the folder or "
-                       "choose another one.")
+        what = tr("is a file, not a folder") if os.path.exists(directory) else tr("does not exist")
+        return False, (tr("{name}: the folder '{directory}' {what}. Create the folder or "
+                       "choose another one.").format(name=name, directory=directory, what=what))
     if not _can_create_in(directory):
-        return False, (f"{name}: the folder '{directory}' is not writable. Choose a "
-                       "folder you can write to.")
+        return False, (tr("{name}: the folder '{directory}' is not writable. Choose a "
+                       "folder you can write to.").format(name=name, directory=directory))
     if os.path.exists(out) and not os.access(out, os.W_OK):
-        return False, (f"{name}: '{out}' exists and cannot be overwritten. Choose "
-                       "another file name.")
+        return False, (tr("{name}: '{out}' exists and cannot be overwritten. Choose "
+                       "another file name.").format(name=name, out=out))
     raster = isinstance(definition, QgsProcessingParameterRasterDestination)
     ext = os.path.splitext(out)[1].lstrip(".").lower()
     if raster and _writable_driver(ext) is None:
-        return False, (f"{name}: SkyShade cannot write '.{ext}' rasters tile by tile. Save as "
-                       f".tif (GeoTIFF) or another of: "
-                       f"{', '.join('.' + e for e in writable_raster_extensions())}.")
+        return False, (tr("{name}: SkyShade cannot write '.{ext}' rasters tile by tile. Save as "
+                       ".tif (GeoTIFF) or another of: "
+                       "{extensions}.").format(name=name, ext=ext, extensions=', '.join('.' + e for e in writable_raster_extensions())))
     mine = written_paths(out) if raster else [out]
     for param, read in _read_paths(alg, parameters, context):
         for w in mine:
             if _same_file(w, read):
-                what = ("the output path is the input raster itself" if w == out else
-                        f"writing '{os.path.basename(w)}' would overwrite '{read}'")
-                return False, (f"{name}: {what}, which the run reads as {param}. Choose "
-                               "another file name; SkyShade never modifies its input.")
+                what = (tr("the output path is the input raster itself") if w == out else
+                        tr("writing '{file}' would overwrite '{read}'").format(file=os.path.basename(w), read=read))
+                return False, (tr("{name}: {what}, which the run reads as {param}. Choose "
+                               "another file name; SkyShade never modifies its input.").format(name=name, what=what, param=param))
     for d in alg.destinationParameterDefinitions():
         if d.name() == name:
             continue
@@ -415,11 +416,11 @@ def check_output_path(alg, parameters, context, name=OUTPUT):
         for w in mine:
             for t in theirs:
                 if _norm(w) == _norm(t):
-                    what = ("the same file" if w == out and t == other else
-                            f"the same style or statistics file '{os.path.basename(w)}'")
-                    return False, (f"{name} and {d.name()} would both write {what}. Give "
+                    what = (tr("the same file") if w == out and t == other else
+                            tr("the same style or statistics file '{file}'").format(file=os.path.basename(w)))
+                    return False, (tr("{name} and {other} would both write {what}. Give "
                                    "each output its own file name (not differing only in "
-                                   ".tif/.tiff).")
+                                   ".tif/.tiff).").format(name=name, other=d.name(), what=what))
     return True, ""
 
 
@@ -438,19 +439,19 @@ def read_scene_statistics(src, feedback, block=1024):
         if math.isfinite(a):
             lo, hi, steep = min(lo, a), max(hi, b), max(steep, s)
         if feedback.isCanceled():
-            raise QgsProcessingException("Cancelled.")
+            raise QgsProcessingException(tr("Cancelled."))
     if not math.isfinite(lo):
-        raise fail(INPUT, "the band holds no valid height (all nodata)",
-                   "Choose another band or fix the raster's nodata value.")
+        raise fail(INPUT, tr("the band holds no valid height (all nodata)"),
+                   tr("Choose another band or fix the raster's nodata value."))
     if max(abs(lo), abs(hi)) > MAX_HEIGHT:
-        raise fail(Z_FACTOR, f"heights x {Z_FACTOR} reach {max(abs(lo), abs(hi)):.3g} m, beyond "
-                   f"what the slope arithmetic can square ({MAX_HEIGHT:g} m)",
-                   "Give a smaller Z factor, or check the band's scale and nodata value.")
+        raise fail(Z_FACTOR, tr("heights x {Z_FACTOR} reach {height:.3g} m, beyond "
+                   "what the slope arithmetic can square ({MAX_HEIGHT:g} m)").format(Z_FACTOR=Z_FACTOR, height=max(abs(lo), abs(hi)), MAX_HEIGHT=MAX_HEIGHT),
+                   tr("Give a smaller Z factor, or check the band's scale and nodata value."))
     src.lowest = lo
     return lo, hi, (0.5 * math.pi if holes else steep), holes
 
 
-def plan_run(src, radius, tile_size, bytes_per_cell, feedback, what="search"):
+def plan_run(src, radius, tile_size, bytes_per_cell, feedback, what=tr_noop("search")):
     """Tiles for a sweep radius (metres, 0 = none needed): (tiles, sweep radius, curvature).
 
     A radius reaching across the raster means one tile and an unlimited sweep.
@@ -473,23 +474,23 @@ def plan_run(src, radius, tile_size, bytes_per_cell, feedback, what="search"):
         smallest = min(smallest, max(tile_size, fits))
         if 0 < tile_size < smallest:
             feedback.pushInfo(
-                f"{TILE_SIZE} {tile_size} raised to {smallest} cells: with a halo of {halo} "
-                f"cells on each side, {tile_size}-cell tiles would read up to "
-                f"{((tile_size + 2 * halo) / tile_size) ** 2:.0f} times the cells they "
-                f"compute (from this size on at most {(1 + 2 * halo / smallest) ** 2:.2f} "
-                f"times), and a run is kept to about {MAX_TILES} tiles (each has a fixed "
-                "cost per sector or source).")
+                tr("{TILE_SIZE} {tile_size} raised to {smallest} cells: with a halo of {halo} "
+                "cells on each side, {tile_size}-cell tiles would read up to "
+                "{ratio:.0f} times the cells they "
+                "compute (from this size on at most {max_ratio:.2f} "
+                "times), and a run is kept to about {MAX_TILES} tiles (each has a fixed "
+                "cost per sector or source).").format(TILE_SIZE=TILE_SIZE, tile_size=tile_size, smallest=smallest, halo=halo, ratio=((tile_size + 2 * halo) / tile_size) ** 2, max_ratio=(1 + 2 * halo / smallest) ** 2, MAX_TILES=MAX_TILES))
             tile_size = smallest
         tiles = plan_tiles(src.rows, src.cols, tile_size, hr, hc)
     curvature = curvature_matters(radius if radius > 0 else extent)
     biggest = max(t.read_shape[0] * t.read_shape[1] for t in tiles)
     if biggest * bytes_per_cell > MEMORY_LIMIT:
-        shown = f"{radius:.0f} m" if radius > 0 else "the whole raster"
-        raise fail(RADIUS, f"a {what} radius of {shown} needs tiles of {biggest:,} cells "
-                   f"(~{biggest * bytes_per_cell / 1e9:.0f} GB)",
-                   "Give a smaller radius in metres.")
-    feedback.pushInfo(f"{len(tiles)} tile(s) of at most {biggest:,} cells (halo included); "
-                      f"earth curvature {'on' if curvature else 'off'}.")
+        shown = tr("{radius:.0f} m").format(radius=radius) if radius > 0 else tr("the whole raster")
+        raise fail(RADIUS, tr("a {what} radius of {shown} needs tiles of {biggest:,} cells "
+                   "(~{gigabytes:.0f} GB)").format(what=tr(what), shown=shown, biggest=biggest, gigabytes=biggest * bytes_per_cell / 1e9),
+                   tr("Give a smaller radius in metres."))
+    feedback.pushInfo(tr("{n_tiles} tile(s) of at most {biggest:,} cells (halo included); "
+                      "earth curvature {curvature}.").format(n_tiles=len(tiles), biggest=biggest, curvature=tr("on") if curvature else tr("off")))
     return tiles, radius, curvature
 
 
@@ -501,8 +502,8 @@ def cancelled(*outputs):
             o.discard()
     if any(o is not None for o in outputs):
         return QgsProcessingException(
-            "Cancelled: the incomplete output was deleted and nothing was loaded.")
-    return QgsProcessingException("Cancelled: the output is incomplete and was not loaded.")
+            tr("Cancelled: the incomplete output was deleted and nothing was loaded."))
+    return QgsProcessingException(tr("Cancelled: the output is incomplete and was not loaded."))
 
 
 class DemSource:
@@ -511,7 +512,7 @@ class DemSource:
     def __init__(self, alg, parameters, context, feedback):
         layer = alg.parameterAsRasterLayer(parameters, INPUT, context)
         if layer is None:
-            raise fail(INPUT, "no elevation layer", "Choose a raster layer.")
+            raise fail(INPUT, tr("no elevation layer"), tr("Choose a raster layer."))
         self.layer = layer
         self.band_index = alg.parameterAsInt(parameters, BAND, context)
         self.z_factor = alg.parameterAsDouble(parameters, Z_FACTOR, context)
@@ -522,11 +523,11 @@ class DemSource:
         try:
             self.ds = gdal.Open(source, gdal.GA_ReadOnly)
         except RuntimeError as exc:
-            raise fail(INPUT, f"GDAL cannot read '{source}' ({exc})",
-                       "Save the layer as a GeoTIFF and try again.") from exc
+            raise fail(INPUT, tr("GDAL cannot read '{source}' ({exc})").format(source=source, exc=exc),
+                       tr("Save the layer as a GeoTIFF and try again.")) from exc
         if self.band_index < 1 or self.band_index > self.ds.RasterCount:
-            raise fail(BAND, f"band {self.band_index} does not exist",
-                       f"Choose a band from 1 to {self.ds.RasterCount}.")
+            raise fail(BAND, tr("band {band} does not exist").format(band=self.band_index),
+                       tr("Choose a band from 1 to {band_count}.").format(band_count=self.ds.RasterCount))
         self.band = self.ds.GetRasterBand(self.band_index)
         self.nodata = self.band.GetNoDataValue()
         # GDAL's scale and offset (QGIS shows scaled values: decimetres as metres)
@@ -538,8 +539,8 @@ class DemSource:
         self.feedback = feedback
         self.lowest = None
         if (self.scale, self.offset) != (1.0, 0.0):
-            feedback.pushInfo(f"{INPUT}: band {self.band_index} holds scaled values: heights "
-                              f"= {self.scale:g} x value + {self.offset:g}.")
+            feedback.pushInfo(tr("{INPUT}: band {band} holds scaled values: heights "
+                              "= {scale:g} x value + {offset:g}.").format(INPUT=INPUT, band=self.band_index, scale=self.scale, offset=self.offset))
         self.rows = self.ds.RasterYSize
         self.cols = self.ds.RasterXSize
         gt = raster_geotransform(self.ds)
@@ -551,11 +552,11 @@ class DemSource:
             raise fail(INPUT, *problem)
         if gt == UNGEOREFERENCED and self.ds.GetGeoTransform(can_return_null=True) is None:
             feedback.pushWarning(
-                f"{INPUT}: the raster has no georeferencing; cells are taken as 1 m squares, "
-                "row 0 north.")
+                tr("{INPUT}: the raster has no georeferencing; cells are taken as 1 m squares, "
+                "row 0 north.").format(INPUT=INPUT))
         elif not self.crs.isValid():
             feedback.pushWarning(
-                f"{INPUT}: the layer has no CRS; cell sizes are taken as metres.")
+                tr("{INPUT}: the layer has no CRS; cell sizes are taken as metres.").format(INPUT=INPUT))
         if self.geographic:
             self.geometry = GridGeometry.geographic(self.rows, gt[3], gt[1], gt[5])
         else:
@@ -567,13 +568,13 @@ class DemSource:
         try:
             raw = self.band.ReadAsArray(c0, r0, c1 - c0, r1 - r0)
         except RuntimeError as exc:
-            raise fail(INPUT, f"GDAL cannot read rows {r0}-{r1 - 1} of '{self.source}' "
-                       f"({exc}); the file is truncated or damaged",
-                       "Restore the file or export the layer again (Raster > Conversion > "
-                       "Translate), then run again.") from exc
+            raise fail(INPUT, tr("GDAL cannot read rows {r0}-{last_row} of '{source}' "
+                       "({exc}); the file is truncated or damaged").format(r0=r0, last_row=r1 - 1, source=self.source, exc=exc),
+                       tr("Restore the file or export the layer again (Raster > Conversion > "
+                       "Translate), then run again.")) from exc
         if raw is None:
-            raise fail(INPUT, f"GDAL returned no data for rows {r0}-{r1 - 1} of "
-                       f"'{self.source}'", "Restore the file or export the layer again.")
+            raise fail(INPUT, tr("GDAL returned no data for rows {r0}-{last_row} of "
+                       "'{source}'").format(r0=r0, last_row=r1 - 1, source=self.source), tr("Restore the file or export the layer again."))
         a = raw.astype(np.float64)
         bad = ~np.isfinite(a)
         if self.nodata is not None and not math.isnan(self.nodata):
@@ -722,8 +723,8 @@ class OutputRaster:
         ext = os.path.splitext(path)[1].lstrip(".")
         driver = _writable_driver(ext.lower())
         if driver is None:
-            raise fail(OUTPUT, f"SkyShade cannot write '.{ext}' rasters tile by tile",
-                       "Save as .tif (GeoTIFF).")
+            raise fail(OUTPUT, tr("SkyShade cannot write '.{ext}' rasters tile by tile").format(ext=ext),
+                       tr("Save as .tif (GeoTIFF)."))
         driver_name = driver.ShortName
         opts = [o.strip() for o in (creation_options or "").split("|") if o.strip()]
         if driver_name == "GTiff" and not any(o.upper().startswith("COMPRESS") for o in opts):
@@ -734,8 +735,8 @@ class OutputRaster:
             opts += ["BIGTIFF=IF_SAFER"]
         directory = os.path.dirname(os.path.abspath(path))
         if not os.path.isdir(directory) or not os.access(directory, os.W_OK):
-            raise fail(OUTPUT, f"cannot write into '{directory}'",
-                       "Choose a folder you can write to.")
+            raise fail(OUTPUT, tr("cannot write into '{directory}'").format(directory=directory),
+                       tr("Choose a folder you can write to."))
         self.path = path
         self.driver = driver
         self.nodata = src.output_nodata
@@ -766,8 +767,8 @@ class OutputRaster:
                     b.SetDescription(descriptions[i])
         except RuntimeError as exc:
             self.discard()
-            raise fail(OUTPUT, f"cannot create '{path}' ({exc})",
-                       "Check the path, the free space and the creation options.") from exc
+            raise fail(OUTPUT, tr("cannot create '{path}' ({exc})").format(path=path, exc=exc),
+                       tr("Check the path, the free space and the creation options.")) from exc
 
     def _probe(self, driver, opts, src, n_bands):
         """Write and read back a small raster with the same driver and options first, so that
@@ -799,18 +800,18 @@ class OutputRaster:
                     a = None if back is None else back.GetRasterBand(1).ReadAsArray()
                     back = None
                     if a is None or not np.allclose(a, 0.5):
-                        problem = "the values written do not read back"
+                        problem = tr("the values written do not read back")
             with contextlib.suppress(Exception):
                 driver.Delete(probe)
         for f in (probe, probe + ".aux.xml"):
             with contextlib.suppress(OSError):
                 os.remove(f)
         if problem is not None:
-            raise fail(CREATION_OPTIONS, f"GDAL's {driver.ShortName} driver cannot write a "
-                       f"Float32 raster with '{'|'.join(opts)}' ({problem})",
-                       "Remove or correct the option (block sizes must be multiples of 16; "
+            raise fail(CREATION_OPTIONS, tr("GDAL's {driver} driver cannot write a "
+                       "Float32 raster with '{options}' ({problem})").format(driver=driver.ShortName, options='|'.join(opts), problem=problem),
+                       tr("Remove or correct the option (block sizes must be multiples of 16; "
                        "JPEG holds only 8/12-bit bands: use COMPRESS=DEFLATE or LZW). "
-                       "Nothing was written.")
+                       "Nothing was written."))
 
     def write(self, band, array, r0, c0):
         a = np.asarray(array, dtype=np.float32)
@@ -850,8 +851,8 @@ class OutputRaster:
             self._rename()
         except RuntimeError as exc:
             self.discard()
-            raise fail(OUTPUT, f"GDAL could not finish '{self.path}' ({exc})",
-                       "Check the free space and the creation options.") from exc
+            raise fail(OUTPUT, tr("GDAL could not finish '{path}' ({exc})").format(path=self.path, exc=exc),
+                       tr("Check the free space and the creation options.")) from exc
         self.done = True
         UNFINISHED.remove(self)
 
@@ -899,8 +900,8 @@ def write_text_safely(path, text):
     except OSError as exc:
         with contextlib.suppress(OSError):
             os.remove(tmp)
-        raise QgsProcessingException(f"Cannot write '{path}' ({exc}). Choose a folder you "
-                                     "can write to.") from exc
+        raise QgsProcessingException(tr("Cannot write '{path}' ({exc}). Choose a folder you "
+                                     "can write to.").format(path=path, exc=exc)) from exc
 
 
 def suppress_flush(ds):
@@ -961,16 +962,22 @@ class Stopwatch:
 def announce_compile(feedback, kernel_module):
     """Say so when the kernels are not yet loaded in this process (first run compiles)."""
     if not _numba.is_compiled(kernel_module.sweep):
-        feedback.pushInfo("First run in this QGIS session: loading the Numba kernels "
+        feedback.pushInfo(tr("First run in this QGIS session: loading the Numba kernels "
                           "(compiling them takes up to a minute the very first time; "
-                          "they are cached afterwards).")
+                          "they are cached afterwards)."))
 
 
 class SkyShadeAlgorithm(QgsProcessingAlgorithm):
     """Common base: group, icon, help URL, and flags."""
 
+    def tr(self, string, context=""):
+        """``string`` translated, as QGIS's own Python algorithms do it (``self.tr``); the
+        context defaults to the plugin's one (:data:`i18n.CONTEXT`), so a string keeps its
+        translation whichever subclass or helper calls it."""
+        return tr(string, context or CONTEXT)
+
     def group(self):
-        return "Terrain shading"
+        return self.tr("Terrain shading")
 
     def groupId(self):  # noqa: N802
         return "terrainshading"
@@ -1006,9 +1013,9 @@ class SkyShadeAlgorithm(QgsProcessingAlgorithm):
                 folder = _numba.damaged_cache(exc) if isinstance(exc, Exception) else None
                 if folder is not None:
                     raise QgsProcessingException(
-                        f"Numba's cache of the compiled SkyShade kernels is damaged ({exc!r}). "
-                        f"Delete the folder '{folder}' (or the files in it) and run again: the "
-                        "kernels are then compiled afresh (about a minute, once).") from exc
+                        tr("Numba's cache of the compiled SkyShade kernels is damaged ({exc!r}). "
+                        "Delete the folder '{folder}' (or the files in it) and run again: the "
+                        "kernels are then compiled afresh (about a minute, once).").format(exc=exc, folder=folder)) from exc
                 raise
 
     def process_dem(self, src, parameters, context, feedback):

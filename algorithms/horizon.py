@@ -18,6 +18,7 @@ from ..core.horizons import DEFAULT_SECTORS, HorizonSweep, horizon_degrees, sky_
 from ..core.radiance import apply_albedo
 from ..core.shadows import apply_point_shadow, point_lit_mask, shadow_radius
 from . import common, compat
+from .i18n import tr, tr_noop
 from .common import INPUT, OUTPUT, RADIUS, TILE_SIZE, require
 from .tiled import RasterOutput, TiledRasterAlgorithm, TilePlan
 
@@ -30,14 +31,15 @@ TOLERANCE = "TOLERANCE"
 SKY_VIEW = "SKY_VIEW"
 HORIZONS = "HORIZONS"
 
-SECTOR_VALUES = ["Centre ray (unbiased)", "Mean of 4 sub-rays", "Maximum of 4 sub-rays (paper; biased dark)"]
+SECTOR_VALUES = [tr_noop("Centre ray (unbiased)"), tr_noop("Mean of 4 sub-rays"),
+                 tr_noop("Maximum of 4 sub-rays (paper; biased dark)")]
 MAX_SECTORS = 1024
 # float64 working arrays per tile cell (heights, normals, accumulators and
 # their transposed copies): the memory guard of common.plan_run
 BYTES_PER_CELL = 120
 
 
-_ALIGN = "Resample it onto the DEM (Raster > Align rasters)."
+_ALIGN = tr_noop("Resample it onto the DEM (Raster > Align rasters).")
 
 
 def albedo_raster_problem(alb, dem):
@@ -46,16 +48,16 @@ def albedo_raster_problem(alb, dem):
     if alb is None or dem is None:
         return None
     if not alb.isValid():
-        return (f"{ALBEDO_RASTER}: the albedo raster could not be opened. Choose a readable "
-                "raster.")
+        return (tr("{ALBEDO_RASTER}: the albedo raster could not be opened. Choose a readable "
+                "raster.").format(ALBEDO_RASTER=ALBEDO_RASTER))
     if alb.crs().isValid() and dem.crs().isValid() and alb.crs() != dem.crs():
-        return (f"{ALBEDO_RASTER}: the albedo raster is in {alb.crs().authid() or 'another CRS'}"
-                f", the DEM in {dem.crs().authid() or 'another CRS'}; the same numbers in "
-                f"another CRS are another place. Reproject it onto the DEM's grid "
-                "(Raster > Align rasters).")
+        return (tr("{ALBEDO_RASTER}: the albedo raster is in {albedo_crs}"
+                ", the DEM in {dem_crs}; the same numbers in "
+                "another CRS are another place. Reproject it onto the DEM's grid "
+                "(Raster > Align rasters).").format(ALBEDO_RASTER=ALBEDO_RASTER, albedo_crs=alb.crs().authid() or tr("another CRS"), dem_crs=dem.crs().authid() or tr("another CRS")))
     if alb.width() != dem.width() or alb.height() != dem.height():
-        return (f"{ALBEDO_RASTER}: the albedo raster is {alb.width()} x {alb.height()} cells, "
-                f"the DEM {dem.width()} x {dem.height()}; they must share one grid. {_ALIGN}")
+        return (tr("{ALBEDO_RASTER}: the albedo raster is {alb_width} x {alb_height} cells, "
+                "the DEM {dem_width} x {dem_height}; they must share one grid. {ALIGN}").format(ALBEDO_RASTER=ALBEDO_RASTER, alb_width=alb.width(), alb_height=alb.height(), dem_width=dem.width(), dem_height=dem.height(), ALIGN=tr(_ALIGN)))
     a, d = alb.extent(), dem.extent()
     if a.toRectF() == d.toRectF():
         return None
@@ -63,15 +65,15 @@ def albedo_raster_problem(alb, dem):
     cy = dem.rasterUnitsPerPixelY() or 1.0
     ax, ay = alb.rasterUnitsPerPixelX(), alb.rasterUnitsPerPixelY()
     if not (math.isclose(ax, cx, rel_tol=1e-9) and math.isclose(ay, cy, rel_tol=1e-9)):
-        return (f"{ALBEDO_RASTER}: the albedo raster's cells are {ax:g} x {ay:g}, the DEM's "
-                f"{cx:g} x {cy:g} (same number of cells, another extent); they must share one "
-                f"grid. {_ALIGN}")
+        return (tr("{ALBEDO_RASTER}: the albedo raster's cells are {ax:g} x {ay:g}, the DEM's "
+                "{cx:g} x {cy:g} (same number of cells, another extent); they must share one "
+                "grid. {ALIGN}").format(ALBEDO_RASTER=ALBEDO_RASTER, ax=ax, ay=ay, cx=cx, cy=cy, ALIGN=tr(_ALIGN)))
     sx = (a.xMinimum() - d.xMinimum()) / cx
     sy = (a.yMaximum() - d.yMaximum()) / cy
-    return (f"{ALBEDO_RASTER}: the albedo raster has the DEM's {dem.width()} x {dem.height()} "
-            f"cells but is shifted by {sx:g} cell(s) east and {sy:g} cell(s) north "
-            f"(the same numbers in another place); a reflectance applies only cell for cell. "
-            f"{_ALIGN}")
+    return (tr("{ALBEDO_RASTER}: the albedo raster has the DEM's {dem_width} x {dem_height} "
+            "cells but is shifted by {sx:g} cell(s) east and {sy:g} cell(s) north "
+            "(the same numbers in another place); a reflectance applies only cell for cell. "
+            "{ALIGN}").format(ALBEDO_RASTER=ALBEDO_RASTER, dem_width=dem.width(), dem_height=dem.height(), sx=sx, sy=sy, ALIGN=tr(_ALIGN)))
 
 
 class AlbedoRaster:
@@ -84,8 +86,8 @@ class AlbedoRaster:
         try:
             self.ds = gdal.Open(source, gdal.GA_ReadOnly)
         except RuntimeError as exc:
-            raise common.fail(ALBEDO_RASTER, f"GDAL cannot read '{source}' ({exc})",
-                              "Save it as a GeoTIFF and try again.") from exc
+            raise common.fail(ALBEDO_RASTER, tr("GDAL cannot read '{source}' ({exc})").format(source=source, exc=exc),
+                              tr("Save it as a GeoTIFF and try again.")) from exc
         self.band = self.ds.GetRasterBand(1)
         self.nodata = self.band.GetNoDataValue()
         self.scale = self.band.GetScale() or 1.0
@@ -96,9 +98,9 @@ class AlbedoRaster:
         try:
             raw = self.band.ReadAsArray(c0, r0, c1 - c0, r1 - r0)
         except RuntimeError as exc:
-            raise common.fail(ALBEDO_RASTER, f"GDAL cannot read '{self.source}' ({exc}); the "
-                              "file is truncated or damaged",
-                              "Restore it or export it again.") from exc
+            raise common.fail(ALBEDO_RASTER, tr("GDAL cannot read '{source}' ({exc}); the "
+                              "file is truncated or damaged").format(source=self.source, exc=exc),
+                              tr("Restore it or export it again.")) from exc
         a = raw.astype(np.float64)
         bad = ~np.isfinite(a)
         if self.nodata is not None and not math.isnan(self.nodata):
@@ -114,10 +116,10 @@ class HorizonAlgorithm(TiledRasterAlgorithm):
         return "horizon"
 
     def displayName(self):  # noqa: N802
-        return "Diffuse sky shade (horizon)"
+        return tr("Diffuse sky shade (horizon)")
 
     def shortDescription(self):  # noqa: N802
-        return "Terrain lit by a uniform sky: horizons in N sectors, then the closed-form radiance."
+        return tr("Terrain lit by a uniform sky: horizons in N sectors, then the closed-form radiance.")
 
     def tags(self):
         return ["sky view factor", "diffuse", "illumination", "ambient occlusion", "horizon",
@@ -125,7 +127,7 @@ class HorizonAlgorithm(TiledRasterAlgorithm):
 
     def shortHelpString(self):  # noqa: N802
         return (
-            "Shades terrain as if lit by a uniform, overcast sky: every cell is as bright as "
+            tr("Shades terrain as if lit by a uniform, overcast sky: every cell is as bright as "
             "the part of the sky it sees. Valleys, gullies, ditches and the foot of cliffs "
             "darken, ridges and plains stay bright, and there is no light direction to choose. "
             "This is the Horizon Technique of P. J. Kennelly and A. J. Stewart, 'Terrain "
@@ -151,79 +153,80 @@ class HorizonAlgorithm(TiledRasterAlgorithm):
             "sky, so a band as wide as the search radius along the edges may come out too "
             "bright. Nodata cells stay nodata (transparent on load).\n"
             "Figures and every parameter with its unit, range and default: the Help button "
-            "(help/horizon.html in the plugin folder)."
+            "(help/horizon.html in the plugin folder).")
         )
 
     def initAlgorithm(self, config=None):  # noqa: N802
         common.add_dem_parameters(self)
-        p = QgsProcessingParameterNumber(SECTORS, "Azimuth sectors", compat.NUMBER_INTEGER,
+        p = QgsProcessingParameterNumber(SECTORS, tr("Azimuth sectors"), compat.NUMBER_INTEGER,
                                          DEFAULT_SECTORS, minValue=4, maxValue=MAX_SECTORS)
-        p.setHelp("Number of azimuth sectors, 4..1024, default 48 (mean error within 0.002 "
+        p.setHelp(tr("Number of azimuth sectors, 4..1024, default 48 (mean error within 0.002 "
                   "of a dense reference on mountains and urban lidar alike); 32 is enough "
-                  "for natural terrain, 16 is a preview. Time grows in proportion.")
+                  "for natural terrain, 16 is a preview. Time grows in proportion."))
         self.addParameter(p)
-        p = QgsProcessingParameterEnum(SECTOR_VALUE, "Horizon of a sector", SECTOR_VALUES,
+        p = QgsProcessingParameterEnum(SECTOR_VALUE, tr("Horizon of a sector"),
+                                       [tr(v) for v in SECTOR_VALUES],
                                        defaultValue=0)
-        p.setHelp("0 (default): the horizon of the ray at the sector's centre, unbiased. "
+        p.setHelp(tr("0 (default): the horizon of the ray at the sector's centre, unbiased. "
                   "1: the mean of 4 sub-rays. 2: the maximum of 4 sub-rays, as in the paper "
                   "(biased dark, by 0.048 at 32 sectors in a canyon as deep as wide). 1 and 2 "
-                  "cost 4 sweeps per sector.")
+                  "cost 4 sweeps per sector."))
         self.addParameter(compat.set_advanced(p))
-        p = QgsProcessingParameterNumber(RADIUS, "Search radius (m; 0 = automatic)",
+        p = QgsProcessingParameterNumber(RADIUS, tr("Search radius (m; 0 = automatic)"),
                                          compat.NUMBER_DOUBLE, 0.0, minValue=0.0)
-        p.setHelp("How far to look for the horizon, metres, >= 0, default 0 = automatic from "
+        p.setHelp(tr("How far to look for the horizon, metres, >= 0, default 0 = automatic from "
                   "the scene's relief and the tolerance. A radius larger than the raster "
-                  "searches it all; a smaller one is faster but misses distant terrain.")
+                  "searches it all; a smaller one is faster but misses distant terrain."))
         self.addParameter(compat.set_advanced(p))
         p = QgsProcessingParameterNumber(
-            ALBEDO, "Albedo (0..1)", compat.NUMBER_DOUBLE, 1.0, minValue=0.0, maxValue=1.0)
-        p.setHelp("Reflectance scaling the output, 0..1, default 1.")
+            ALBEDO, tr("Albedo (0..1)"), compat.NUMBER_DOUBLE, 1.0, minValue=0.0, maxValue=1.0)
+        p.setHelp(tr("Reflectance scaling the output, 0..1, default 1."))
         self.addParameter(p)
         p = QgsProcessingParameterRasterLayer(
-            ALBEDO_RASTER, "Albedo raster (0..1, same grid; overrides the constant)",
+            ALBEDO_RASTER, tr("Albedo raster (0..1, same grid; overrides the constant)"),
             optional=True)
-        p.setHelp("Optional reflectance per cell, 0..1 (values outside are clipped; nodata and "
+        p.setHelp(tr("Optional reflectance per cell, 0..1 (values outside are clipped; nodata and "
                   "NaN cells give nodata), on exactly the DEM's grid and CRS (Raster > Align "
-                  "rasters). Overrides the constant albedo.")
+                  "rasters). Overrides the constant albedo."))
         self.addParameter(p)
         p = QgsProcessingParameterBoolean(
-            INTERREFLECTION, "Interreflection (Stewart and Langer)", defaultValue=False)
-        p.setHelp("Off (default): direct sky light only. On: light reflected by the surrounding "
-                  "terrain too, rho V / (1 - rho (1 - V)); with albedo 1 every cell becomes 1.")
+            INTERREFLECTION, tr("Interreflection (Stewart and Langer)"), defaultValue=False)
+        p.setHelp(tr("Off (default): direct sky light only. On: light reflected by the surrounding "
+                  "terrain too, rho V / (1 - rho (1 - V)); with albedo 1 every cell becomes 1."))
         self.addParameter(p)
         p = QgsProcessingParameterNumber(
-            TOLERANCE, "Tolerance of the automatic radius (V units)", compat.NUMBER_DOUBLE,
+            TOLERANCE, tr("Tolerance of the automatic radius (V units)"), compat.NUMBER_DOUBLE,
             DEFAULT_TOLERANCE, minValue=1e-5, maxValue=0.1)
-        p.setHelp("How much terrain beyond the automatic radius may still change V, "
+        p.setHelp(tr("How much terrain beyond the automatic radius may still change V, "
                   "0.00001..0.1, default 0.002 (half a grey level of 8 bits). Smaller is a "
-                  "larger radius.")
+                  "larger radius."))
         self.addParameter(compat.set_advanced(p))
         common.add_point_shadow_parameters(self)
         common.add_tile_parameter(self)
-        common.add_output_parameters(self, "Diffuse sky shade")
+        common.add_output_parameters(self, tr("Diffuse sky shade"))
         p = QgsProcessingParameterRasterDestination(
-            SKY_VIEW, "Sky-view factor", optional=True, createByDefault=False)
-        p.setHelp("Optional: the visible fraction of the sky hemisphere, 0..1 (float32); not "
-                  "created unless a path is given.")
+            SKY_VIEW, tr("Sky-view factor"), optional=True, createByDefault=False)
+        p.setHelp(tr("Optional: the visible fraction of the sky hemisphere, 0..1 (float32); not "
+                  "created unless a path is given."))
         self.addParameter(p)
         p = QgsProcessingParameterRasterDestination(
-            HORIZONS, "Horizon angles (degrees, one band per sector)", optional=True,
+            HORIZONS, tr("Horizon angles (degrees, one band per sector)"), optional=True,
             createByDefault=False)
-        p.setHelp("Optional: the horizon angle of each sector, degrees above the horizontal "
+        p.setHelp(tr("Optional: the horizon angle of each sector, degrees above the horizontal "
                   "(band i: azimuth (i - 1/2) 360 / SECTORS); not created unless a path is "
-                  "given. Large: SECTORS bands.")
+                  "given. Large: SECTORS bands."))
         self.addParameter(p)
 
     def read_settings(self, parameters, context):
         n_sectors = self.parameterAsInt(parameters, SECTORS, context)
         require(4 <= n_sectors <= MAX_SECTORS, SECTORS,
-                f"{n_sectors} sectors is outside 4..{MAX_SECTORS}",
-                f"Use {DEFAULT_SECTORS} for general work, 32 for natural terrain.")
+                tr("{n_sectors} sectors is outside 4..{MAX_SECTORS}").format(n_sectors=n_sectors, MAX_SECTORS=MAX_SECTORS),
+                tr("Use {DEFAULT_SECTORS} for general work, 32 for natural terrain.").format(DEFAULT_SECTORS=DEFAULT_SECTORS))
         radius = common.read_radius(self, parameters, context)
         shadow = common.read_point_shadow(self, parameters, context)
         albedo = self.parameterAsDouble(parameters, ALBEDO, context)
-        require(0 <= albedo <= 1, ALBEDO, f"{albedo} is outside 0..1",
-                "Give a reflectance from 0 to 1.")
+        require(0 <= albedo <= 1, ALBEDO, tr("{albedo} is outside 0..1").format(albedo=albedo),
+                tr("Give a reflectance from 0 to 1."))
         alb = self.parameterAsRasterLayer(parameters, ALBEDO_RASTER, context)
         problem = albedo_raster_problem(alb, self.parameterAsRasterLayer(parameters, INPUT,
                                                                           context))
@@ -241,22 +244,25 @@ class HorizonAlgorithm(TiledRasterAlgorithm):
         sh_az, sh_alt, sh_w = s.shadow
         lo, hi, steep, holes = common.read_scene_statistics(src, feedback)
         if s.radius > 0:
-            radius, how = s.radius, "as given"
+            radius, how = s.radius, tr("as given")
         else:
             radius = automatic_radius(hi - lo, steep, s.tolerance)
-            how = (f"automatic: relief {hi - lo:.1f} m, steepest facet "
-                   f"{math.degrees(steep):.1f} deg{' (nodata: taken as 90)' if holes else ''}, "
-                   f"tolerance {s.tolerance:g}")
+            how = (tr("automatic: relief {relief:.1f} m, steepest facet "
+                   "{steepest:.1f} deg{nodata}, "
+                   "tolerance {tolerance:g}").format(relief=hi - lo, steepest=math.degrees(steep), nodata=tr(" (nodata: taken as 90)") if holes else "", tolerance=s.tolerance))
         if sh_w > 0:
             # the point source's shadows are exact only within their own radius
             radius = max(radius, shadow_radius(hi - lo, sh_alt))
         tiles, sweep_radius, curvature = common.plan_run(src, radius, s.tile_size,
                                                          BYTES_PER_CELL, feedback)
         feedback.pushInfo(
-            f"Search radius: {f'{sweep_radius:.0f} m' if sweep_radius else 'whole raster'} "
-            f"({how}); {n_sectors} sectors, {SECTOR_VALUES[s.sector_value].lower()}"
-            + (f"; point shadow at azimuth {math.degrees(sh_az):g} deg, altitude "
-               f"{math.degrees(sh_alt):g} deg, weight {sh_w:g}" if sh_w > 0 else "") + ".")
+            (tr("Search radius: {radius} ({how}); {n_sectors} sectors, {sector_value}; point "
+                "shadow at azimuth {azimuth:g} deg, altitude {altitude:g} deg, weight {weight:g}.")
+             if sh_w > 0 else
+             tr("Search radius: {radius} ({how}); {n_sectors} sectors, {sector_value}."))
+            .format(radius=tr("{radius:.0f} m").format(radius=sweep_radius) if sweep_radius else tr("whole raster"), how=how, n_sectors=n_sectors,
+                    sector_value=tr(SECTOR_VALUES[s.sector_value]).lower(),
+                    azimuth=math.degrees(sh_az), altitude=math.degrees(sh_alt), weight=sh_w))
         alb_raster = AlbedoRaster(s.albedo_layer) if s.albedo_layer is not None else None
         g = src.geometry
 
@@ -285,8 +291,8 @@ class HorizonAlgorithm(TiledRasterAlgorithm):
 
         azimuths = [(i + 0.5) * 360.0 / n_sectors for i in range(n_sectors)]
         outputs = [
-            RasterOutput(OUTPUT, "Diffuse sky shade (horizon)", ["diffuse sky shade V"]),
-            RasterOutput(SKY_VIEW, "Sky-view factor (horizon)", ["sky-view factor"], True),
-            RasterOutput(HORIZONS, "Horizon angles (horizon)",
+            RasterOutput(OUTPUT, tr("Diffuse sky shade (horizon)"), ["diffuse sky shade V"]),
+            RasterOutput(SKY_VIEW, tr("Sky-view factor (horizon)"), ["sky-view factor"], True),
+            RasterOutput(HORIZONS, tr("Horizon angles (horizon)"),
                          [f"horizon at azimuth {a:.2f} deg" for a in azimuths], True)]
-        return TilePlan(tiles, outputs, compute, steps=n_sectors, done=f", {n_sectors} sectors")
+        return TilePlan(tiles, outputs, compute, steps=n_sectors, done=tr(", {n_sectors} sectors").format(n_sectors=n_sectors))

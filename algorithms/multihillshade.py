@@ -11,6 +11,7 @@ from ..core.multihillshade import Timing, multihillshade_tile
 from ..core.shadows import PAPER_SHADOW_WEIGHT, shadow_radius
 from ..core.sky_weights import DEFAULT_SAMPLES, MAX_M, TABLE1_COUNTS, samples_to_m, sky_samples
 from . import common, compat
+from .i18n import tr, tr_noop
 from .common import OUTPUT, RADIUS, TILE_SIZE, fail
 from .tiled import RasterOutput, TiledRasterAlgorithm, TilePlan, gdal_hillshade_errors
 
@@ -32,10 +33,10 @@ def read_samples(n):
     try:
         return sky_samples(samples_to_m(n))
     except ValueError:
-        raise fail(SAMPLES, f"{n} sources cannot be spread evenly over the sky",
-                   f"Give (m - 1)^2 sources for an even m >= 4: {COUNTS_TEXT} (the paper's "
+        raise fail(SAMPLES, tr("{n} sources cannot be spread evenly over the sky").format(n=n),
+                   tr("Give (m - 1)^2 sources for an even m >= 4: {COUNTS_TEXT} (the paper's "
                    "Table 1; 121 removes most shadow artifacts, 529 also smooths flats), or "
-                   f"9, 169, 289, ... up to {MAX_SAMPLES}.") from None
+                   "9, 169, 289, ... up to {MAX_SAMPLES}.").format(COUNTS_TEXT=COUNTS_TEXT, MAX_SAMPLES=MAX_SAMPLES)) from None
 
 
 def lowest_shadowed_inclination(samples, shadows, shadow_altitude, shadow_weight):
@@ -53,11 +54,11 @@ class MultiHillshadeAlgorithm(TiledRasterAlgorithm):
         return "multihillshade"
 
     def displayName(self):  # noqa: N802
-        return "Diffuse sky shade (multi-hillshade)"
+        return tr("Diffuse sky shade (multi-hillshade)")
 
     def shortDescription(self):  # noqa: N802
-        return ("Terrain lit by a uniform sky: GDAL hillshades with cast shadows from N point "
-                "sources, weighted by sky area and summed.")
+        return (tr("Terrain lit by a uniform sky: GDAL hillshades with cast shadows from N point "
+                "sources, weighted by sky area and summed."))
 
     def tags(self):
         return ["sky view factor", "diffuse", "illumination", "ambient occlusion", "hillshade",
@@ -65,7 +66,7 @@ class MultiHillshadeAlgorithm(TiledRasterAlgorithm):
 
     def shortHelpString(self):  # noqa: N802
         return (
-            "Shades terrain as if lit by a uniform, overcast sky, with the GIS-based technique "
+            tr("Shades terrain as if lit by a uniform, overcast sky, with the GIS-based technique "
             "of P. J. Kennelly and A. J. Stewart, 'Terrain rendering using uniform diffuse "
             "illumination' (section 3.1): the sky is sampled by point sources every pi/m in "
             "azimuth and inclination, plus one at the zenith; GDAL's hillshade under each "
@@ -99,35 +100,35 @@ class MultiHillshadeAlgorithm(TiledRasterAlgorithm):
             "an untiled run; terrain beyond the raster edge is taken as open sky. Nodata cells "
             "stay nodata (transparent on load).\n"
             "Figures and every parameter with its unit, range and default: the Help button "
-            "(help/multihillshade.html in the plugin folder)."
+            "(help/multihillshade.html in the plugin folder).")
         )
 
     def initAlgorithm(self, config=None):  # noqa: N802
         common.add_dem_parameters(self)
-        p = QgsProcessingParameterNumber(SAMPLES, "Number of point sources", compat.NUMBER_INTEGER,
+        p = QgsProcessingParameterNumber(SAMPLES, tr("Number of point sources"), compat.NUMBER_INTEGER,
                                          DEFAULT_SAMPLES, minValue=9, maxValue=MAX_SAMPLES)
-        p.setHelp(f"(m - 1)^2 for an even m: {COUNTS_TEXT} (Table 1), up to {MAX_SAMPLES}; "
-                  f"default {DEFAULT_SAMPLES}. 121 is the paper's 15 deg spacing; 529 for "
-                  "smooth flats. Time grows with the count.")
+        p.setHelp(tr("(m - 1)^2 for an even m: {COUNTS_TEXT} (Table 1), up to {MAX_SAMPLES}; "
+                  "default {DEFAULT_SAMPLES}. 121 is the paper's 15 deg spacing; 529 for "
+                  "smooth flats. Time grows with the count.").format(COUNTS_TEXT=COUNTS_TEXT, MAX_SAMPLES=MAX_SAMPLES, DEFAULT_SAMPLES=DEFAULT_SAMPLES))
         # the dialogs offer the valid counts as a choice; the value stays the count
         p.setMetadata({"widget_wrapper": {
             "class": f"{__package__}.samples_widget.SamplesWidgetWrapper"}})
         self.addParameter(p)
-        p = QgsProcessingParameterBoolean(SHADOWS, "Cast shadows of every source",
+        p = QgsProcessingParameterBoolean(SHADOWS, tr("Cast shadows of every source"),
                                           defaultValue=True)
-        p.setHelp("On (default): each source lights only the cells that see it. Off: the "
-                  "shading without shadowing (paper section 2), faster.")
+        p.setHelp(tr("On (default): each source lights only the cells that see it. Off: the "
+                  "shading without shadowing (paper section 2), faster."))
         self.addParameter(p)
         common.add_point_shadow_parameters(self)
         p = QgsProcessingParameterNumber(
-            RADIUS, "Shadow search radius (m; 0 = automatic, exact)", compat.NUMBER_DOUBLE,
+            RADIUS, tr("Shadow search radius (m; 0 = automatic, exact)"), compat.NUMBER_DOUBLE,
             0.0, minValue=0.0)
-        p.setHelp("Metres, >= 0, default 0 = automatic: relief / tan(lowest source), beyond "
+        p.setHelp(tr("Metres, >= 0, default 0 = automatic: relief / tan(lowest source), beyond "
                   "which nothing can cast a shadow. A smaller radius is faster but misses "
-                  "long shadows.")
+                  "long shadows."))
         self.addParameter(compat.set_advanced(p))
         common.add_tile_parameter(self)
-        common.add_output_parameters(self, "Diffuse sky shade (multi-hillshade)")
+        common.add_output_parameters(self, tr("Diffuse sky shade (multi-hillshade)"))
 
     def read_settings(self, parameters, context):
         samples = read_samples(self.parameterAsInt(parameters, SAMPLES, context))
@@ -145,36 +146,38 @@ class MultiHillshadeAlgorithm(TiledRasterAlgorithm):
         relief = hi - lo
         deg = [f"{math.degrees(t):g}" for t in samples.ring_inclinations]
         feedback.pushInfo(
-            f"{samples.count} point sources: {samples.n_azimuths} azimuths every "
-            f"{math.degrees(samples.spacing):g} deg x {samples.n_rings} rings at "
-            f"{', '.join(deg)} deg, plus the zenith (weight {samples.zenith_weight:.4f}); "
-            f"cast shadows {'on' if s.shadows else 'off'}.")
+            tr("{count} point sources: {n_azimuths} azimuths every "
+            "{spacing:g} deg x {n_rings} rings at "
+            "{inclinations} deg, plus the zenith (weight {zenith_weight:.4f}); "
+            "cast shadows {shadows}.").format(count=samples.count, n_azimuths=samples.n_azimuths, spacing=math.degrees(samples.spacing), n_rings=samples.n_rings, inclinations=', '.join(deg), zenith_weight=samples.zenith_weight, shadows=tr("on") if s.shadows else tr("off")))
         lowest = lowest_shadowed_inclination(samples, s.shadows, sh_alt, sh_w)
         if lowest is not None and not relief > 0:
             lowest = None
-            feedback.pushInfo("The raster is flat: nothing can cast a shadow.")
+            feedback.pushInfo(tr("The raster is flat: nothing can cast a shadow."))
         if lowest is None:
-            radius, how = 0.0, "no shadows to cast"
+            radius, how = 0.0, tr("no shadows to cast")
         elif s.radius > 0:
-            radius, how = s.radius, "as given"
+            radius, how = s.radius, tr("as given")
         else:
             radius = shadow_radius(relief, lowest)
-            how = (f"automatic: relief {relief:.1f} m over tan({math.degrees(lowest):g} deg), "
-                   "beyond which nothing can cast a shadow")
+            how = (tr("automatic: relief {relief:.1f} m over tan({lowest:g} deg), "
+                   "beyond which nothing can cast a shadow").format(relief=relief, lowest=math.degrees(lowest)))
         tiles, sweep_radius, curvature = common.plan_run(
             src, radius, s.tile_size, BYTES_PER_CELL + BYTES_PER_RING_CELL * samples.n_rings,
-            feedback, "shadow search")
+            feedback, tr_noop("shadow search"))
         curvature = curvature and lowest is not None
         if lowest is not None:
             feedback.pushInfo(
-                f"Shadow search radius: "
-                f"{f'{sweep_radius:.0f} m' if sweep_radius else 'whole raster'} ({how}).")
+                tr("Shadow search radius: "
+                "{radius} ({how}).").format(radius=tr("{radius:.0f} m").format(radius=sweep_radius) if sweep_radius else tr("whole raster"), how=how))
         if sh_w > 0:
             feedback.pushInfo(
-                f"Point shadow: azimuth {math.degrees(sh_az):g} deg, altitude "
-                f"{math.degrees(sh_alt):g} deg, weight {sh_w:g} "
-                f"(out = V (1 - {sh_w:g} (1 - S))"
-                + ("; the paper's 4:1)." if abs(sh_w - PAPER_SHADOW_WEIGHT) < 1e-12 else ")."))
+                (tr("Point shadow: azimuth {azimuth:g} deg, altitude {altitude:g} deg, weight "
+                    "{weight:g} (out = V (1 - {weight:g} (1 - S)); the paper's 4:1).")
+                 if abs(sh_w - PAPER_SHADOW_WEIGHT) < 1e-12 else
+                 tr("Point shadow: azimuth {azimuth:g} deg, altitude {altitude:g} deg, weight "
+                    "{weight:g} (out = V (1 - {weight:g} (1 - S))).")
+                 ).format(azimuth=math.degrees(sh_az), altitude=math.degrees(sh_alt), weight=sh_w))
         timing = Timing()
         point = (sh_az, sh_alt, sh_w) if sh_w > 0 else None
 
@@ -187,12 +190,12 @@ class MultiHillshadeAlgorithm(TiledRasterAlgorithm):
             out.write(OUTPUT, V[t.core])
 
         def summary():
-            return (f"{timing.sources} source renderings ({samples.count} sources x "
-                    f"{len(tiles)} tile(s)), {timing.sweeps} horizon sweeps, "
-                    f"{timing.skipped_masks} shadow masks skipped (rings above every horizon "
-                    f"of their azimuth). Time {timing.summary()}.")
+            return (tr("{renderings} source renderings ({count} sources x "
+                    "{n_tiles} tile(s)), {sweeps} horizon sweeps, "
+                    "{skipped} shadow masks skipped (rings above every horizon "
+                    "of their azimuth). Time {times}.").format(renderings=timing.sources, count=samples.count, n_tiles=len(tiles), sweeps=timing.sweeps, skipped=timing.skipped_masks, times=timing.summary()))
 
-        outputs = [RasterOutput(OUTPUT, "Diffuse sky shade (multi-hillshade)",
+        outputs = [RasterOutput(OUTPUT, tr("Diffuse sky shade (multi-hillshade)"),
                                 [f"diffuse sky shade V (multi-hillshade, {samples.count} sources)"])]
         return TilePlan(tiles, outputs, compute, steps=samples.count, summary=summary,
-                        done=f", {samples.count} sources")
+                        done=tr(", {count} sources").format(count=samples.count))

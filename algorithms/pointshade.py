@@ -8,6 +8,7 @@ from qgis.core import QgsProcessingParameterNumber
 from ..core.multihillshade import Timing, pointshade_tile
 from ..core.shadows import PAPER_SHADOW_WEIGHT, shadow_radius
 from . import common, compat
+from .i18n import tr, tr_noop
 from .common import OUTPUT, RADIUS, TILE_SIZE, require
 from .tiled import RasterOutput, TiledRasterAlgorithm, TilePlan, gdal_hillshade_errors
 
@@ -23,11 +24,11 @@ class PointShadeAlgorithm(TiledRasterAlgorithm):
         return "pointshade"
 
     def displayName(self):  # noqa: N802
-        return "Hillshade with cast shadows"
+        return tr("Hillshade with cast shadows")
 
     def shortDescription(self):  # noqa: N802
-        return ("GDAL's hillshade from one point source, with the cells in its cast shadows "
-                "darkened.")
+        return (tr("GDAL's hillshade from one point source, with the cells in its cast shadows "
+                "darkened."))
 
     def tags(self):
         return ["hillshade", "shadow", "cast shadow", "point source", "illumination", "relief",
@@ -35,7 +36,7 @@ class PointShadeAlgorithm(TiledRasterAlgorithm):
 
     def shortHelpString(self):  # noqa: N802
         return (
-            "A hillshade from one point source (a sun) with cast shadows: the point-source "
+            tr("A hillshade from one point source (a sun) with cast shadows: the point-source "
             "illumination of P. J. Kennelly and A. J. Stewart, 'Terrain rendering using "
             "uniform diffuse illumination', Figures 7(c,d) and 8(c,d). GDAL's hillshade "
             "(Horn's normals) gives cos(gamma), the cosine between the surface normal and the "
@@ -56,48 +57,48 @@ class PointShadeAlgorithm(TiledRasterAlgorithm):
             "source (relief / tan(altitude)); terrain beyond the raster edge is taken as open "
             "sky. Nodata cells stay nodata (transparent on load).\n"
             "Figures and every parameter with its unit, range and default: the Help button "
-            "(help/pointshade.html in the plugin folder)."
+            "(help/pointshade.html in the plugin folder).")
         )
 
     def initAlgorithm(self, config=None):  # noqa: N802
         common.add_dem_parameters(self)
         p = QgsProcessingParameterNumber(
-            AZIMUTH, "Azimuth of the light (degrees clockwise from north)", compat.NUMBER_DOUBLE,
+            AZIMUTH, tr("Azimuth of the light (degrees clockwise from north)"), compat.NUMBER_DOUBLE,
             315.0, minValue=0.0, maxValue=360.0)
-        p.setHelp("Direction the light comes from, degrees clockwise from north, 0..360, "
-                  "default 315 (north-west, the cartographic convention).")
+        p.setHelp(tr("Direction the light comes from, degrees clockwise from north, 0..360, "
+                  "default 315 (north-west, the cartographic convention)."))
         self.addParameter(p)
         p = QgsProcessingParameterNumber(
-            ALTITUDE, "Altitude of the light (degrees above the horizon)", compat.NUMBER_DOUBLE,
+            ALTITUDE, tr("Altitude of the light (degrees above the horizon)"), compat.NUMBER_DOUBLE,
             45.0, minValue=0.0, maxValue=90.0)
-        p.setHelp("Height of the light above the horizon, degrees, above 0 and at most 90, "
-                  "default 45. Lower lights cast longer shadows (and take longer).")
+        p.setHelp(tr("Height of the light above the horizon, degrees, above 0 and at most 90, "
+                  "default 45. Lower lights cast longer shadows (and take longer)."))
         self.addParameter(p)
         p = QgsProcessingParameterNumber(
-            SHADOW_DARKENING, "Shadow darkening (fraction; the paper's 0.2 = 20 %)",
+            SHADOW_DARKENING, tr("Shadow darkening (fraction; the paper's 0.2 = 20 %)"),
             compat.NUMBER_DOUBLE, PAPER_SHADOW_WEIGHT, minValue=0.0, maxValue=1.0)
-        p.setHelp("Cells in cast shadow are multiplied by 1 - this fraction; 0..1, default "
-                  "0.2 (the paper's 20 %). 0: no shadows (a plain hillshade), 1: black shadows.")
+        p.setHelp(tr("Cells in cast shadow are multiplied by 1 - this fraction; 0..1, default "
+                  "0.2 (the paper's 20 %). 0: no shadows (a plain hillshade), 1: black shadows."))
         self.addParameter(p)
         p = QgsProcessingParameterNumber(
-            RADIUS, "Shadow search radius (m; 0 = automatic, exact)", compat.NUMBER_DOUBLE,
+            RADIUS, tr("Shadow search radius (m; 0 = automatic, exact)"), compat.NUMBER_DOUBLE,
             0.0, minValue=0.0)
-        p.setHelp("Metres, >= 0, default 0 = automatic: relief / tan(altitude), beyond which "
-                  "nothing can cast a shadow. A smaller radius is faster but cuts long shadows.")
+        p.setHelp(tr("Metres, >= 0, default 0 = automatic: relief / tan(altitude), beyond which "
+                  "nothing can cast a shadow. A smaller radius is faster but cuts long shadows."))
         self.addParameter(compat.set_advanced(p))
         common.add_tile_parameter(self)
-        common.add_output_parameters(self, "Hillshade with cast shadows")
+        common.add_output_parameters(self, tr("Hillshade with cast shadows"))
 
     def read_settings(self, parameters, context):
         az = self.parameterAsDouble(parameters, AZIMUTH, context)
-        require(0.0 <= az <= 360.0, AZIMUTH, f"{az} is outside 0..360",
-                "Give degrees clockwise from north.")
+        require(0.0 <= az <= 360.0, AZIMUTH, tr("{az} is outside 0..360").format(az=az),
+                tr("Give degrees clockwise from north."))
         alt = self.parameterAsDouble(parameters, ALTITUDE, context)
-        require(0.0 < alt <= 90.0, ALTITUDE, f"{alt} deg is not a light above the horizon",
-                "Give an altitude above 0 and at most 90 degrees (45 is usual).")
+        require(0.0 < alt <= 90.0, ALTITUDE, tr("{alt} deg is not a light above the horizon").format(alt=alt),
+                tr("Give an altitude above 0 and at most 90 degrees (45 is usual)."))
         d = self.parameterAsDouble(parameters, SHADOW_DARKENING, context)
-        require(0.0 <= d <= 1.0, SHADOW_DARKENING, f"{d} is outside 0..1",
-                "Give the fraction by which shadows are darkened (the paper's 0.2).")
+        require(0.0 <= d <= 1.0, SHADOW_DARKENING, tr("{d} is outside 0..1").format(d=d),
+                tr("Give the fraction by which shadows are darkened (the paper's 0.2)."))
         return SimpleNamespace(
             azimuth_deg=az % 360.0, altitude_deg=alt, darkening=d,
             radius=common.read_radius(self, parameters, context),
@@ -113,13 +114,13 @@ class PointShadeAlgorithm(TiledRasterAlgorithm):
             radius = s.radius if s.radius > 0 else shadow_radius(relief, alt)
         tiles, sweep_radius, curvature = common.plan_run(src, radius, s.tile_size,
                                                          BYTES_PER_CELL, feedback,
-                                                         "shadow search")
+                                                         tr_noop("shadow search"))
         curvature = curvature and shadows
         if shadows:
             feedback.pushInfo(
-                f"Shadow search radius: "
-                f"{f'{sweep_radius:.0f} m' if sweep_radius else 'whole raster'} "
-                f"({'as given' if s.radius > 0 else 'relief / tan(altitude)'}).")
+                tr("Shadow search radius: "
+                "{radius} "
+                "({how}).").format(radius=tr("{radius:.0f} m").format(radius=sweep_radius) if sweep_radius else tr("whole raster"), how=tr("as given") if s.radius > 0 else tr("relief / tan(altitude)")))
         timing = Timing()
         shaded = [0]
 
@@ -135,10 +136,10 @@ class PointShadeAlgorithm(TiledRasterAlgorithm):
 
         def summary():
             share = 100.0 * shaded[0] / max(1, src.rows * src.cols)
-            return (f"{shaded[0]:,} cells in cast shadow ({share:.1f} %). "
-                    f"Time {timing.summary()}.")
+            return (tr("{shaded:,} cells in cast shadow ({share:.1f} %). "
+                    "Time {times}.").format(shaded=shaded[0], share=share, times=timing.summary()))
 
-        outputs = [RasterOutput(OUTPUT, "Hillshade with cast shadows", [
+        outputs = [RasterOutput(OUTPUT, tr("Hillshade with cast shadows"), [
             f"hillshade az {s.azimuth_deg:g} alt {s.altitude_deg:g}, "
             f"shadows x{1 - s.darkening:g}"])]
         return TilePlan(tiles, outputs, compute, summary=summary)

@@ -15,16 +15,30 @@ from qgis.gui import QgsAbstractProcessingParameterWidgetWrapper, QgsGui, QgsPro
 from qgis.PyQt.QtWidgets import QComboBox
 
 from ..core.sky_weights import TABLE1_COUNTS, TABLE1_SPACING_DEG, valid_counts
+from .i18n import tr
 
-NOTES = dict(zip(TABLE1_COUNTS, (f"Table 1, {s} deg spacing" for s in TABLE1_SPACING_DEG)))
-NOTES[121] = "Table 1, 15 deg spacing, the paper's choice (default)"
+#: the Table 1 spacing (degrees) of each count that has one
+SPACING = dict(zip(TABLE1_COUNTS, TABLE1_SPACING_DEG))
+#: the paper's own choice, labelled as such
+PAPER_CHOICE = 121
 
 _TYPES = getattr(QgsProcessingGui, "WidgetType", QgsProcessingGui)  # scoped on newer builds
 _DIALOG_TYPES = {"AlgorithmDialog": _TYPES.Standard, "BatchAlgorithmDialog": _TYPES.Batch}
 
 
+def note(n):
+    """What the dialog says about count ``n`` beside it (its Table 1 row), or None."""
+    if n == PAPER_CHOICE and n in SPACING:
+        return tr("Table 1, {spacing:g} deg spacing, the paper's choice (default)").format(
+            spacing=SPACING[n])
+    if n in SPACING:
+        return tr("Table 1, {spacing} deg spacing").format(spacing=SPACING[n])
+    return None
+
+
 def label(n):
-    return f"{n} ({NOTES[n]})" if n in NOTES else str(n)
+    text = note(n)
+    return tr("{count} ({note})").format(count=n, note=text) if text else str(n)
 
 
 class SamplesWidgetWrapper(QgsAbstractProcessingParameterWidgetWrapper):

@@ -19,6 +19,7 @@ from ..core.settings_eval import (
 )
 from ..core.sky_weights import TABLE1_COUNTS
 from . import common, compat
+from .i18n import tr
 from .common import INPUT, SkyShadeAlgorithm, Stopwatch
 
 EXTENT = "EXTENT"
@@ -77,15 +78,15 @@ def report_html(name, trials, info, best, target, full_cells, png):
             f"<td>{t.p99_error:.4f}</td><td>{'yes' if t.meets(target) else 'no'}</td>"
             f"<td>{'yes' if id(t) in front else ''}</td></tr>")
     if best is None:
-        advice = (f"No tried setting meets a mean error of {target:g}; use the horizon "
-                  f"algorithm with 128 sectors or more, or relax the target.")
+        advice = (tr("No tried setting meets a mean error of {target:g}; use the horizon "
+                  "algorithm with 128 sectors or more, or relax the target.").format(target=target))
     elif best.method == "horizon":
-        advice = (f"Use <b>Diffuse sky shade (horizon)</b> with <b>SECTORS = {best.setting}</b>: "
-                  f"mean error {best.mean_error:.4f}, 99th percentile {best.p99_error:.4f}.")
+        advice = (tr("Use <b>Diffuse sky shade (horizon)</b> with <b>SECTORS = {best_setting}</b>: "
+                  "mean error {best_mean_error:.4f}, 99th percentile {best_p99_error:.4f}.").format(best_setting=best.setting, best_mean_error=best.mean_error, best_p99_error=best.p99_error))
     else:
-        advice = (f"Use <b>Diffuse sky shade (multi-hillshade)</b> with <b>SAMPLES = "
-                  f"{best.setting}</b>: mean error {best.mean_error:.4f}, 99th percentile "
-                  f"{best.p99_error:.4f}.")
+        advice = (tr("Use <b>Diffuse sky shade (multi-hillshade)</b> with <b>SAMPLES = "
+                  "{best_setting}</b>: mean error {best_mean_error:.4f}, 99th percentile "
+                  "{best_p99_error:.4f}.").format(best_setting=best.setting, best_mean_error=best.mean_error, best_p99_error=best.p99_error))
     img = f'<p><img src="data:image/png;base64,{png}" alt="time against error"></p>' if png else (
         "<p>(matplotlib is not available: chart omitted)</p>")
     radius = info["radius"]
@@ -126,17 +127,17 @@ class SettingsReportAlgorithm(SkyShadeAlgorithm):
         return "settingsreport"
 
     def displayName(self):  # noqa: N802
-        return "Sky shade settings report"
+        return tr("Sky shade settings report")
 
     def shortDescription(self):  # noqa: N802
-        return "Times both methods at several settings on a sample of your DEM and recommends one."
+        return tr("Times both methods at several settings on a sample of your DEM and recommends one.")
 
     def tags(self):
         return ["benchmark", "accuracy", "sectors", "samples", "report", "sky view factor"]
 
     def shortHelpString(self):  # noqa: N802
         return (
-            "Model no more than the scene needs: runs the horizon algorithm (8 to 128 sectors) "
+            tr("Model no more than the scene needs: runs the horizon algorithm (8 to 128 sectors) "
             "and the multi-hillshade algorithm (25 to 529 sources) on a representative "
             "sample window of the DEM, scores each against the exact V of a few hundred "
             "of its cells (an exact ray march per cell), and writes an HTML report "
@@ -146,37 +147,37 @@ class SettingsReportAlgorithm(SkyShadeAlgorithm):
             "level); the 99th percentile may be at most 5 times it.\n"
             "Extent (optional): where to take the sample from.\n"
             "Sample size: cells on a side of the sample window (50..1000; bigger is more "
-            "representative and slower)."
+            "representative and slower).")
         )
 
     def initAlgorithm(self, config=None):  # noqa: N802
         common.add_dem_parameters(self)
-        p = QgsProcessingParameterExtent(EXTENT, "Sample from this extent", optional=True)
-        p.setHelp("Optional: the part of the DEM to take the sample window from (at least 8 x 8 "
+        p = QgsProcessingParameterExtent(EXTENT, tr("Sample from this extent"), optional=True)
+        p.setHelp(tr("Optional: the part of the DEM to take the sample window from (at least 8 x 8 "
                   "cells of it); empty = the whole DEM. Choose terrain typical of what you "
-                  "will shade: the recommendation holds for terrain like the sample's.")
+                  "will shade: the recommendation holds for terrain like the sample's."))
         self.addParameter(p)
         p = QgsProcessingParameterNumber(
-            ERROR_TARGET, "Error target (mean |V error|)", compat.NUMBER_DOUBLE, 0.002,
+            ERROR_TARGET, tr("Error target (mean |V error|)"), compat.NUMBER_DOUBLE, 0.002,
             minValue=1e-4, maxValue=0.1)
-        p.setHelp("The largest mean |V error| against the reference that a recommended "
+        p.setHelp(tr("The largest mean |V error| against the reference that a recommended "
                   "setting may have, 0.0001..0.1, default 0.002 (half a grey level of 8 bits; "
-                  "V is 1 on an open plain); its 99th percentile may be at most 5 times it.")
+                  "V is 1 on an open plain); its 99th percentile may be at most 5 times it."))
         self.addParameter(p)
         p = QgsProcessingParameterNumber(
-            SAMPLE_SIZE, "Sample size (cells on a side)", compat.NUMBER_INTEGER, 200,
+            SAMPLE_SIZE, tr("Sample size (cells on a side)"), compat.NUMBER_INTEGER, 200,
             minValue=50, maxValue=1000)
-        p.setHelp("Cells on a side of the sample window, 50..1000, default 200. Bigger is "
-                  "more representative and slower (the reference run takes the longest).")
+        p.setHelp(tr("Cells on a side of the sample window, 50..1000, default 200. Bigger is "
+                  "more representative and slower (the reference run takes the longest)."))
         self.addParameter(compat.set_advanced(p))
         p = QgsProcessingParameterFileDestination(
-            OUTPUT_HTML, "Settings report", "HTML files (*.html)")
-        p.setHelp("The HTML report: the time-against-error chart of every setting tried, "
-                  "the automatic search radius and the recommended method and setting.")
+            OUTPUT_HTML, tr("Settings report"), "HTML files (*.html)")
+        p.setHelp(tr("The HTML report: the time-against-error chart of every setting tried, "
+                  "the automatic search radius and the recommended method and setting."))
         self.addParameter(p)
-        self.addOutput(QgsProcessingOutputNumber(RECOMMENDED, "Recommended setting"))
-        self.addOutput(QgsProcessingOutputString(RECOMMENDED_METHOD, "Recommended method"))
-        self.addOutput(QgsProcessingOutputNumber(AUTO_RADIUS, "Automatic search radius (m)"))
+        self.addOutput(QgsProcessingOutputNumber(RECOMMENDED, tr("Recommended setting")))
+        self.addOutput(QgsProcessingOutputString(RECOMMENDED_METHOD, tr("Recommended method")))
+        self.addOutput(QgsProcessingOutputNumber(AUTO_RADIUS, tr("Automatic search radius (m)")))
 
     def process_dem(self, src, parameters, context, feedback):
         clock = Stopwatch()
@@ -191,15 +192,15 @@ class SettingsReportAlgorithm(SkyShadeAlgorithm):
             r0 = max(0, int(math.floor((ext.yMaximum() - gt[3]) / gt[5])))
             r1 = min(src.rows, int(math.ceil((ext.yMinimum() - gt[3]) / gt[5])))
             if r1 - r0 < 8 or c1 - c0 < 8:
-                raise common.fail(EXTENT, "the extent covers fewer than 8 x 8 cells of the DEM",
-                                  "Draw a larger extent over the DEM, or leave it empty.")
+                raise common.fail(EXTENT, tr("the extent covers fewer than 8 x 8 cells of the DEM"),
+                                  tr("Draw a larger extent over the DEM, or leave it empty."))
         z = src.read(r0, r1, c0, c1)
         if not np.isfinite(z).any():
-            raise common.fail(INPUT, "no valid height in the chosen area",
-                              "Choose another extent or band.")
-        feedback.pushInfo(f"Timing {len(HORIZON_SECTORS) + len(TABLE1_COUNTS)} settings on a sample of up to "
-                          f"{size} x {size} cells, scored against an exact ray march on up "
-                          f"to {SCORED_CELLS} of them.")
+            raise common.fail(INPUT, tr("no valid height in the chosen area"),
+                              tr("Choose another extent or band."))
+        feedback.pushInfo(tr("Timing {n_settings} settings on a sample of up to "
+                          "{size} x {size} cells, scored against an exact ray march on up "
+                          "to {SCORED_CELLS} of them.").format(n_settings=len(HORIZON_SECTORS) + len(TABLE1_COUNTS), size=size, SCORED_CELLS=SCORED_CELLS))
         try:
             trials, info = evaluate(z, src.geometry.rows(r0, r1), target, DEFAULT_TOLERANCE, size,
                                     progress=lambda f: (feedback.setProgress(100 * f),
@@ -207,18 +208,18 @@ class SettingsReportAlgorithm(SkyShadeAlgorithm):
         except InterruptedError:
             raise common.cancelled()
         except ValueError as exc:
-            raise common.fail(INPUT, str(exc), "Choose an extent with more valid cells.")
+            raise common.fail(INPUT, str(exc), tr("Choose an extent with more valid cells."))
         best = recommend(trials, target)
         for t in trials:
-            feedback.pushInfo(f"  {t.label:28s} {t.seconds:7.3f} s  mean {t.mean_error:.4f}  "
-                              f"p99 {t.p99_error:.4f}")
+            feedback.pushInfo(tr("  {label:28s} {seconds:7.3f} s  mean {mean_error:.4f}  "
+                              "p99 {p99_error:.4f}").format(label=t.label, seconds=t.seconds, mean_error=t.mean_error, p99_error=t.p99_error))
         full = src.rows * src.cols
         png = chart_png(trials, target, full, info["cells"])
         out = self.parameterAsFileOutput(parameters, OUTPUT_HTML, context)
         common.write_text_safely(
             out, report_html(src.layer.name(), trials, info, best, target, full, png))
-        feedback.pushInfo(f"Recommended: {best.label if best else 'none meets the target'}; "
-                          f"automatic radius {info['radius']:.0f} m. Done in {clock}.")
+        feedback.pushInfo(tr("Recommended: {recommended}; "
+                          "automatic radius {auto_radius:.0f} m. Done in {clock}.").format(recommended=best.label if best else tr("none meets the target"), auto_radius=info['radius'], clock=clock))
         return {OUTPUT_HTML: out, RECOMMENDED: best.setting if best else None,
                 RECOMMENDED_METHOD: best.method if best else "",
                 AUTO_RADIUS: info["radius"]}

@@ -15,6 +15,7 @@ from typing import Callable, List, Optional
 from qgis.core import QgsProcessingException
 
 from . import common
+from .i18n import tr
 from .common import CREATION_OPTIONS, OutputRaster, SkyShadeAlgorithm, Stopwatch
 from .styling import finish_output
 
@@ -67,7 +68,7 @@ def gdal_hillshade_errors():
     try:
         yield
     except RuntimeError as exc:
-        raise QgsProcessingException(f"GDAL's hillshade failed: {exc}") from exc
+        raise QgsProcessingException(tr("GDAL's hillshade failed: {exc}").format(exc=exc)) from exc
 
 
 @contextlib.contextmanager
@@ -142,5 +143,5 @@ class TiledRasterAlgorithm(SkyShadeAlgorithm):
             feedback.pushInfo(plan.summary())
         for o in plan.outputs:
             finish_output(self, context, paths[o.name], o.name, o.title)
-        feedback.pushInfo(f"Done in {clock}: {src.cols} x {src.rows} cells{plan.done}.")
+        feedback.pushInfo(tr("Done in {clock}: {cols} x {rows} cells{done}.").format(clock=clock, cols=src.cols, rows=src.rows, done=plan.done))
         return paths
