@@ -69,8 +69,8 @@ gdal.UseExceptions()
 def add_dem_parameters(alg):
     p = QgsProcessingParameterRasterLayer(INPUT, tr("Elevation layer"))
     p.setHelp(tr("A DEM (DTM or lidar DSM), heights in metres, on a north-up grid. Projected "
-              "rasters use their cell size in metres; geographic (degree) rasters get a "
-              "metric cell size per row."))
+                 "rasters use their cell size in metres; geographic (degree) rasters get a "
+                 "metric cell size per row."))
     alg.addParameter(p)
     # Optional, so that an omitted BAND means its default everywhere: QGIS 3.22 refuses a
     # mandatory parameter left out of qgis_process or processing.run even when it has one.
@@ -81,7 +81,7 @@ def add_dem_parameters(alg):
         Z_FACTOR, tr("Z factor (vertical exaggeration)"), compat.NUMBER_DOUBLE, 1.0,
         minValue=0.0)
     z.setHelp(tr("Multiplies heights before anything else; > 0, default 1 (heights as they are). "
-              "The paper used 5 for a mountain range."))
+                 "The paper used 5 for a mountain range."))
     alg.addParameter(z)
 
 
@@ -91,13 +91,13 @@ def add_output_parameters(alg, description):
                                         optional=True)
     opts.setMetadata(compat.creation_options_widget())
     opts.setHelp(tr("GDAL creation options separated by |, e.g. COMPRESS=DEFLATE|PREDICTOR=3. "
-                 "Default for GeoTIFF: COMPRESS=DEFLATE|PREDICTOR=3|TILED=YES."))
+                    "Default for GeoTIFF: COMPRESS=DEFLATE|PREDICTOR=3|TILED=YES."))
     alg.addParameter(compat.set_advanced(opts))
     out = QgsProcessingParameterRasterDestination(OUTPUT, description)
     out.setHelp(tr("Float32 raster on the input's grid; nodata (-9999) where the input is nodata. "
-                "Written under a temporary name and renamed when the run succeeds, so a failed "
-                "run leaves the previous file. Loads with a fixed grayscale stretch, the same in "
-                "every run (V: black 0.5 to white 1; a .qml beside a GeoTIFF keeps it)."))
+                   "Written under a temporary name and renamed when the run succeeds, so a failed "
+                   "run leaves the previous file. Loads with a fixed grayscale stretch, the same in "
+                   "every run (V: black 0.5 to white 1; a .qml beside a GeoTIFF keeps it)."))
     alg.addParameter(out)
 
 
@@ -106,9 +106,9 @@ def add_tile_parameter(alg):
         TILE_SIZE, tr("Tile size (cells; 0 = whole raster)"), compat.NUMBER_INTEGER,
         DEFAULT_TILE, minValue=0)
     p.setHelp(tr("Rows and columns of a tile, default 1024; each tile is read with a halo as wide "
-              "as the search radius, so tiles reproduce an untiled run. Smaller tiles use less "
-              "memory (sizes below 4 halos, 16 cells, or a 64th of the raster are raised, "
-              "said in the log); 0 processes the raster in one piece."))
+                 "as the search radius, so tiles reproduce an untiled run. Smaller tiles use less "
+                 "memory (sizes below 4 halos, 16 cells, or a 64th of the raster are raised, "
+                 "said in the log); 0 processes the raster in one piece."))
     alg.addParameter(compat.set_advanced(p))
 
 
@@ -120,20 +120,20 @@ def add_point_shadow_parameters(alg):
         SHADOW_WEIGHT, tr("Point-shadow weight (0 = off; 0.2 = the paper's 4:1)"),
         compat.NUMBER_DOUBLE, 0.0, minValue=0.0, maxValue=1.0)
     p.setHelp(tr("Darkens the point source's cast shadows: out = V (1 - w (1 - S)), S = 1 lit, "
-              "0 in shadow. 0..1, default 0 (off); 0.2 is the paper's 4 : 1 (Figures 7(b), "
-              "8(b))."))
+                 "0 in shadow. 0..1, default 0 (off); 0.2 is the paper's 4 : 1 (Figures 7(b), "
+                 "8(b))."))
     alg.addParameter(compat.set_advanced(p))
     p = QgsProcessingParameterNumber(
         SHADOW_AZIMUTH, tr("Point-shadow azimuth (degrees clockwise from north)"),
         compat.NUMBER_DOUBLE, 315.0, minValue=0.0, maxValue=360.0)
     p.setHelp(tr("Direction of the point source, degrees clockwise from north, 0..360, "
-              "default 315 (north-west). Used only when the weight is above 0."))
+                 "default 315 (north-west). Used only when the weight is above 0."))
     alg.addParameter(compat.set_advanced(p))
     p = QgsProcessingParameterNumber(
         SHADOW_ALTITUDE, tr("Point-shadow altitude (degrees above the horizon)"),
         compat.NUMBER_DOUBLE, 45.0, minValue=0.0, maxValue=90.0)
     p.setHelp(tr("Height of the point source above the horizon, degrees, above 0 and at most 90, "
-              "default 45. Lower sources cast longer shadows."))
+                 "default 45. Lower sources cast longer shadows."))
     alg.addParameter(compat.set_advanced(p))
 
 
@@ -151,7 +151,8 @@ def read_point_shadow(alg, parameters, context):
     require(0.0 <= w <= 1.0, SHADOW_WEIGHT, tr("{w} is outside 0..1").format(w=w),
             tr("Give 0 (off), 0.2 (the paper's 4:1) or another fraction."))
     alt = alg.parameterAsDouble(parameters, SHADOW_ALTITUDE, context)
-    require(not w > 0 or 0.0 < alt <= 90.0, SHADOW_ALTITUDE, tr("{alt} deg casts no usable shadow").format(alt=alt),
+    require(not w > 0 or 0.0 < alt <= 90.0, SHADOW_ALTITUDE, tr("{alt} deg casts no usable shadow").format(
+        alt=alt),
             tr("Give an altitude above 0 and at most 90 degrees (the paper used 45-50)."))
     az = alg.parameterAsDouble(parameters, SHADOW_AZIMUTH, context)
     require(0.0 <= az <= 360.0, SHADOW_AZIMUTH, tr("{az} is outside 0..360").format(az=az),
@@ -162,9 +163,10 @@ def read_point_shadow(alg, parameters, context):
 def read_radius(alg, parameters, context):
     """RADIUS in metres (0 = automatic): its one rule."""
     radius = alg.parameterAsDouble(parameters, RADIUS, context)
-    require(math.isfinite(radius), RADIUS, tr("{radius} m is not a finite distance").format(radius=radius),
+    require(math.isfinite(radius), RADIUS, tr("{radius} m is not a finite distance").format(
+        radius=radius),
             tr("Give 0 for the automatic radius or a distance in metres (one larger than the "
-            "raster searches it all)."))
+               "raster searches it all)."))
     require(radius >= 0, RADIUS, tr("{radius} m is negative").format(radius=radius),
             tr("Give 0 for the automatic radius or a distance in metres."))
     return radius
@@ -174,17 +176,20 @@ def z_factor_problem(zf):
     """None, or the message for an unusable Z_FACTOR (not positive, not finite, too large)."""
     if not math.isfinite(zf) or zf <= 0:
         return (tr("{Z_FACTOR}: {zf} is not a usable vertical exaggeration. "
-                "Give a positive number (1 = heights as they are).").format(Z_FACTOR=Z_FACTOR, zf=zf))
+                   "Give a positive number (1 = heights as they are).").format(
+                    Z_FACTOR=Z_FACTOR, zf=zf))
     if zf > MAX_Z_FACTOR:
         return (tr("{Z_FACTOR}: {zf:g} exaggerates heights beyond what can be computed (the "
-                "slopes' squares overflow). Give at most {MAX_Z_FACTOR:g} (1 = heights as "
-                "they are; the paper used 5).").format(Z_FACTOR=Z_FACTOR, zf=zf, MAX_Z_FACTOR=MAX_Z_FACTOR))
+                   "slopes' squares overflow). Give at most {MAX_Z_FACTOR:g} (1 = heights as "
+                   "they are; the paper used 5).").format(
+                    Z_FACTOR=Z_FACTOR, zf=zf, MAX_Z_FACTOR=MAX_Z_FACTOR))
     return None
 
 
 def fail(param, problem, fix):
     """A QgsProcessingException naming the parameter, the problem and the fix."""
-    return QgsProcessingException(tr("{param}: {problem}. {fix}").format(param=param, problem=problem, fix=fix))
+    return QgsProcessingException(tr("{param}: {problem}. {fix}").format(
+        param=param, problem=problem, fix=fix))
 
 
 def require_kernels(name="_horizon_kernels"):
@@ -205,11 +210,13 @@ def check_dem_parameters(alg, parameters, context):
     """Shared checks for checkParameterValues: (ok, message)."""
     layer = alg.parameterAsRasterLayer(parameters, INPUT, context)
     if layer is None or not layer.isValid():
-        return False, tr("{INPUT}: the elevation layer could not be opened. Choose a readable raster.").format(INPUT=INPUT)
+        return False, tr("{INPUT}: the elevation layer could not be opened. Choose a readable raster.").format(
+            INPUT=INPUT)
     band = alg.parameterAsInt(parameters, BAND, context)
     if band < 1 or band > layer.bandCount():
         return False, (tr("{BAND}: band {band} does not exist; the layer has {band_count} "
-                       "band(s). Choose a band from 1 to {band_count}.").format(BAND=BAND, band=band, band_count=layer.bandCount()))
+                          "band(s). Choose a band from 1 to {band_count}.").format(
+                           BAND=BAND, band=band, band_count=layer.bandCount()))
     zf = alg.parameterAsDouble(parameters, Z_FACTOR, context)
     problem = z_factor_problem(zf)
     if problem:
@@ -219,13 +226,14 @@ def check_dem_parameters(alg, parameters, context):
         ds = gdal.Open(source, gdal.GA_ReadOnly)
     except RuntimeError as exc:
         return False, (tr("{INPUT}: GDAL cannot read '{source}' ({exc}). Save the layer as a "
-                       "GeoTIFF and try again.").format(INPUT=INPUT, source=source, exc=exc))
+                          "GeoTIFF and try again.").format(INPUT=INPUT, source=source, exc=exc))
     crs = layer.crs()
     problem = grid_problem(raster_geotransform(ds), ds.RasterYSize,
                            crs.isValid() and crs.isGeographic())
     ds = None
     if problem:
-        return False, tr("{INPUT}: {problem}. {fix}").format(INPUT=INPUT, problem=problem[0], fix=problem[1])
+        return False, tr("{INPUT}: {problem}. {fix}").format(
+            INPUT=INPUT, problem=problem[0], fix=problem[1])
     return True, ""
 
 
@@ -380,31 +388,36 @@ def check_output_path(alg, parameters, context, name=OUTPUT):
     directory = os.path.dirname(os.path.abspath(out))
     if os.path.isdir(out):
         return False, (tr("{name}: '{out}' is a folder. Give a file name, e.g. "
-                       "{example}.").format(name=name, out=out, example=os.path.join(out, 'skyshade.tif')))
+                          "{example}.").format(
+                           name=name, out=out, example=os.path.join(out, 'skyshade.tif')))
     if not os.path.isdir(directory):
         what = tr("is a file, not a folder") if os.path.exists(directory) else tr("does not exist")
         return False, (tr("{name}: the folder '{directory}' {what}. Create the folder or "
-                       "choose another one.").format(name=name, directory=directory, what=what))
+                          "choose another one.").format(name=name, directory=directory, what=what))
     if not _can_create_in(directory):
         return False, (tr("{name}: the folder '{directory}' is not writable. Choose a "
-                       "folder you can write to.").format(name=name, directory=directory))
+                          "folder you can write to.").format(name=name, directory=directory))
     if os.path.exists(out) and not os.access(out, os.W_OK):
         return False, (tr("{name}: '{out}' exists and cannot be overwritten. Choose "
-                       "another file name.").format(name=name, out=out))
+                          "another file name.").format(name=name, out=out))
     raster = isinstance(definition, QgsProcessingParameterRasterDestination)
     ext = os.path.splitext(out)[1].lstrip(".").lower()
     if raster and _writable_driver(ext) is None:
         return False, (tr("{name}: SkyShade cannot write '.{ext}' rasters tile by tile. Save as "
-                       ".tif (GeoTIFF) or another of: "
-                       "{extensions}.").format(name=name, ext=ext, extensions=', '.join('.' + e for e in writable_raster_extensions())))
+                          ".tif (GeoTIFF) or another of: "
+                          "{extensions}.").format(
+                           name=name, ext=ext,
+                           extensions=', '.join('.' + e for e in writable_raster_extensions())))
     mine = written_paths(out) if raster else [out]
     for param, read in _read_paths(alg, parameters, context):
         for w in mine:
             if _same_file(w, read):
                 what = (tr("the output path is the input raster itself") if w == out else
-                        tr("writing '{file}' would overwrite '{read}'").format(file=os.path.basename(w), read=read))
+                        tr("writing '{file}' would overwrite '{read}'").format(
+                            file=os.path.basename(w), read=read))
                 return False, (tr("{name}: {what}, which the run reads as {param}. Choose "
-                               "another file name; SkyShade never modifies its input.").format(name=name, what=what, param=param))
+                                  "another file name; SkyShade never modifies its input.").format(
+                                   name=name, what=what, param=param))
     for d in alg.destinationParameterDefinitions():
         if d.name() == name:
             continue
@@ -417,10 +430,11 @@ def check_output_path(alg, parameters, context, name=OUTPUT):
             for t in theirs:
                 if _norm(w) == _norm(t):
                     what = (tr("the same file") if w == out and t == other else
-                            tr("the same style or statistics file '{file}'").format(file=os.path.basename(w)))
+                            tr("the same style or statistics file '{file}'").format(
+                                file=os.path.basename(w)))
                     return False, (tr("{name} and {other} would both write {what}. Give "
-                                   "each output its own file name (not differing only in "
-                                   ".tif/.tiff).").format(name=name, other=d.name(), what=what))
+                                      "each output its own file name (not differing only in "
+                                      ".tif/.tiff).").format(name=name, other=d.name(), what=what))
     return True, ""
 
 
@@ -445,7 +459,8 @@ def read_scene_statistics(src, feedback, block=1024):
                    tr("Choose another band or fix the raster's nodata value."))
     if max(abs(lo), abs(hi)) > MAX_HEIGHT:
         raise fail(Z_FACTOR, tr("heights x {Z_FACTOR} reach {height:.3g} m, beyond "
-                   "what the slope arithmetic can square ({MAX_HEIGHT:g} m)").format(Z_FACTOR=Z_FACTOR, height=max(abs(lo), abs(hi)), MAX_HEIGHT=MAX_HEIGHT),
+                   "what the slope arithmetic can square ({MAX_HEIGHT:g} m)").format(
+                       Z_FACTOR=Z_FACTOR, height=max(abs(lo), abs(hi)), MAX_HEIGHT=MAX_HEIGHT),
                    tr("Give a smaller Z factor, or check the band's scale and nodata value."))
     src.lowest = lo
     return lo, hi, (0.5 * math.pi if holes else steep), holes
@@ -475,22 +490,30 @@ def plan_run(src, radius, tile_size, bytes_per_cell, feedback, what=tr_noop("sea
         if 0 < tile_size < smallest:
             feedback.pushInfo(
                 tr("{TILE_SIZE} {tile_size} raised to {smallest} cells: with a halo of {halo} "
-                "cells on each side, {tile_size}-cell tiles would read up to "
-                "{ratio:.0f} times the cells they "
-                "compute (from this size on at most {max_ratio:.2f} "
-                "times), and a run is kept to about {MAX_TILES} tiles (each has a fixed "
-                "cost per sector or source).").format(TILE_SIZE=TILE_SIZE, tile_size=tile_size, smallest=smallest, halo=halo, ratio=((tile_size + 2 * halo) / tile_size) ** 2, max_ratio=(1 + 2 * halo / smallest) ** 2, MAX_TILES=MAX_TILES))
+                   "cells on each side, {tile_size}-cell tiles would read up to "
+                   "{ratio:.0f} times the cells they "
+                   "compute (from this size on at most {max_ratio:.2f} "
+                   "times), and a run is kept to about {MAX_TILES} tiles (each has a fixed "
+                   "cost per sector or source).").format(
+                    TILE_SIZE=TILE_SIZE, tile_size=tile_size, smallest=smallest, halo=halo,
+                    ratio=((tile_size + 2 * halo) / tile_size) ** 2,
+                    max_ratio=(1 + 2 * halo / smallest) ** 2, MAX_TILES=MAX_TILES))
             tile_size = smallest
         tiles = plan_tiles(src.rows, src.cols, tile_size, hr, hc)
     curvature = curvature_matters(radius if radius > 0 else extent)
     biggest = max(t.read_shape[0] * t.read_shape[1] for t in tiles)
     if biggest * bytes_per_cell > MEMORY_LIMIT:
-        shown = tr("{radius:.0f} m").format(radius=radius) if radius > 0 else tr("the whole raster")
+        shown = tr("{radius:.0f} m").format(
+            radius=radius) if radius > 0 else tr("the whole raster")
         raise fail(RADIUS, tr("a {what} radius of {shown} needs tiles of {biggest:,} cells "
-                   "(~{gigabytes:.0f} GB)").format(what=tr(what), shown=shown, biggest=biggest, gigabytes=biggest * bytes_per_cell / 1e9),
+                   "(~{gigabytes:.0f} GB)").format(
+                       what=tr(what), shown=shown, biggest=biggest,
+                       gigabytes=biggest * bytes_per_cell / 1e9),
                    tr("Give a smaller radius in metres."))
     feedback.pushInfo(tr("{n_tiles} tile(s) of at most {biggest:,} cells (halo included); "
-                      "earth curvature {curvature}.").format(n_tiles=len(tiles), biggest=biggest, curvature=tr("on") if curvature else tr("off")))
+                         "earth curvature {curvature}.").format(
+                          n_tiles=len(tiles), biggest=biggest,
+                          curvature=tr("on") if curvature else tr("off")))
     return tiles, radius, curvature
 
 
@@ -523,11 +546,13 @@ class DemSource:
         try:
             self.ds = gdal.Open(source, gdal.GA_ReadOnly)
         except RuntimeError as exc:
-            raise fail(INPUT, tr("GDAL cannot read '{source}' ({exc})").format(source=source, exc=exc),
+            raise fail(INPUT, tr("GDAL cannot read '{source}' ({exc})").format(
+                source=source, exc=exc),
                        tr("Save the layer as a GeoTIFF and try again.")) from exc
         if self.band_index < 1 or self.band_index > self.ds.RasterCount:
             raise fail(BAND, tr("band {band} does not exist").format(band=self.band_index),
-                       tr("Choose a band from 1 to {band_count}.").format(band_count=self.ds.RasterCount))
+                       tr("Choose a band from 1 to {band_count}.").format(
+                           band_count=self.ds.RasterCount))
         self.band = self.ds.GetRasterBand(self.band_index)
         self.nodata = self.band.GetNoDataValue()
         # GDAL's scale and offset (QGIS shows scaled values: decimetres as metres)
@@ -540,7 +565,9 @@ class DemSource:
         self.lowest = None
         if (self.scale, self.offset) != (1.0, 0.0):
             feedback.pushInfo(tr("{INPUT}: band {band} holds scaled values: heights "
-                              "= {scale:g} x value + {offset:g}.").format(INPUT=INPUT, band=self.band_index, scale=self.scale, offset=self.offset))
+                                 "= {scale:g} x value + {offset:g}.").format(
+                                  INPUT=INPUT, band=self.band_index, scale=self.scale,
+                                  offset=self.offset))
         self.rows = self.ds.RasterYSize
         self.cols = self.ds.RasterXSize
         gt = raster_geotransform(self.ds)
@@ -553,10 +580,11 @@ class DemSource:
         if gt == UNGEOREFERENCED and self.ds.GetGeoTransform(can_return_null=True) is None:
             feedback.pushWarning(
                 tr("{INPUT}: the raster has no georeferencing; cells are taken as 1 m squares, "
-                "row 0 north.").format(INPUT=INPUT))
+                   "row 0 north.").format(INPUT=INPUT))
         elif not self.crs.isValid():
             feedback.pushWarning(
-                tr("{INPUT}: the layer has no CRS; cell sizes are taken as metres.").format(INPUT=INPUT))
+                tr("{INPUT}: the layer has no CRS; cell sizes are taken as metres.").format(
+                    INPUT=INPUT))
         if self.geographic:
             self.geometry = GridGeometry.geographic(self.rows, gt[3], gt[1], gt[5])
         else:
@@ -569,12 +597,15 @@ class DemSource:
             raw = self.band.ReadAsArray(c0, r0, c1 - c0, r1 - r0)
         except RuntimeError as exc:
             raise fail(INPUT, tr("GDAL cannot read rows {r0}-{last_row} of '{source}' "
-                       "({exc}); the file is truncated or damaged").format(r0=r0, last_row=r1 - 1, source=self.source, exc=exc),
+                       "({exc}); the file is truncated or damaged").format(
+                           r0=r0, last_row=r1 - 1, source=self.source, exc=exc),
                        tr("Restore the file or export the layer again (Raster > Conversion > "
-                       "Translate), then run again.")) from exc
+                          "Translate), then run again.")) from exc
         if raw is None:
             raise fail(INPUT, tr("GDAL returned no data for rows {r0}-{last_row} of "
-                       "'{source}'").format(r0=r0, last_row=r1 - 1, source=self.source), tr("Restore the file or export the layer again."))
+                       "'{source}'").format(
+                           r0=r0, last_row=r1 - 1,
+                           source=self.source), tr("Restore the file or export the layer again."))
         a = raw.astype(np.float64)
         bad = ~np.isfinite(a)
         if self.nodata is not None and not math.isnan(self.nodata):
@@ -723,7 +754,8 @@ class OutputRaster:
         ext = os.path.splitext(path)[1].lstrip(".")
         driver = _writable_driver(ext.lower())
         if driver is None:
-            raise fail(OUTPUT, tr("SkyShade cannot write '.{ext}' rasters tile by tile").format(ext=ext),
+            raise fail(OUTPUT, tr("SkyShade cannot write '.{ext}' rasters tile by tile").format(
+                ext=ext),
                        tr("Save as .tif (GeoTIFF)."))
         driver_name = driver.ShortName
         opts = [o.strip() for o in (creation_options or "").split("|") if o.strip()]
@@ -808,10 +840,11 @@ class OutputRaster:
                 os.remove(f)
         if problem is not None:
             raise fail(CREATION_OPTIONS, tr("GDAL's {driver} driver cannot write a "
-                       "Float32 raster with '{options}' ({problem})").format(driver=driver.ShortName, options='|'.join(opts), problem=problem),
+                       "Float32 raster with '{options}' ({problem})").format(
+                           driver=driver.ShortName, options='|'.join(opts), problem=problem),
                        tr("Remove or correct the option (block sizes must be multiples of 16; "
-                       "JPEG holds only 8/12-bit bands: use COMPRESS=DEFLATE or LZW). "
-                       "Nothing was written."))
+                          "JPEG holds only 8/12-bit bands: use COMPRESS=DEFLATE or LZW). "
+                          "Nothing was written."))
 
     def write(self, band, array, r0, c0):
         a = np.asarray(array, dtype=np.float32)
@@ -851,7 +884,8 @@ class OutputRaster:
             self._rename()
         except RuntimeError as exc:
             self.discard()
-            raise fail(OUTPUT, tr("GDAL could not finish '{path}' ({exc})").format(path=self.path, exc=exc),
+            raise fail(OUTPUT, tr("GDAL could not finish '{path}' ({exc})").format(
+                path=self.path, exc=exc),
                        tr("Check the free space and the creation options.")) from exc
         self.done = True
         UNFINISHED.remove(self)
@@ -901,7 +935,7 @@ def write_text_safely(path, text):
         with contextlib.suppress(OSError):
             os.remove(tmp)
         raise QgsProcessingException(tr("Cannot write '{path}' ({exc}). Choose a folder you "
-                                     "can write to.").format(path=path, exc=exc)) from exc
+                                        "can write to.").format(path=path, exc=exc)) from exc
 
 
 def suppress_flush(ds):
@@ -963,8 +997,8 @@ def announce_compile(feedback, kernel_module):
     """Say so when the kernels are not yet loaded in this process (first run compiles)."""
     if not _numba.is_compiled(kernel_module.sweep):
         feedback.pushInfo(tr("First run in this QGIS session: loading the Numba kernels "
-                          "(compiling them takes up to a minute the very first time; "
-                          "they are cached afterwards)."))
+                             "(compiling them takes up to a minute the very first time; "
+                             "they are cached afterwards)."))
 
 
 class SkyShadeAlgorithm(QgsProcessingAlgorithm):
@@ -975,6 +1009,12 @@ class SkyShadeAlgorithm(QgsProcessingAlgorithm):
         context defaults to the plugin's one (:data:`i18n.CONTEXT`), so a string keeps its
         translation whichever subclass or helper calls it."""
         return tr(string, context or CONTEXT)
+
+    def search_tags(self, tags):
+        """The comma-separated ``tags`` in English (what the help and most searches use)
+        followed by their translation's, as QGIS's own algorithms translate theirs."""
+        english = tags.split(",")
+        return english + [t for t in self.tr(tags).split(",") if t and t not in english]
 
     def group(self):
         return self.tr("Terrain shading")
@@ -1014,8 +1054,9 @@ class SkyShadeAlgorithm(QgsProcessingAlgorithm):
                 if folder is not None:
                     raise QgsProcessingException(
                         tr("Numba's cache of the compiled SkyShade kernels is damaged ({exc!r}). "
-                        "Delete the folder '{folder}' (or the files in it) and run again: the "
-                        "kernels are then compiled afresh (about a minute, once).").format(exc=exc, folder=folder)) from exc
+                           "Delete the folder '{folder}' (or the files in it) and run again: the "
+                           "kernels are then compiled afresh (about a minute, once).").format(
+                            exc=exc, folder=folder)) from exc
                 raise
 
     def process_dem(self, src, parameters, context, feedback):

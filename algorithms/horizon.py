@@ -49,15 +49,20 @@ def albedo_raster_problem(alb, dem):
         return None
     if not alb.isValid():
         return (tr("{ALBEDO_RASTER}: the albedo raster could not be opened. Choose a readable "
-                "raster.").format(ALBEDO_RASTER=ALBEDO_RASTER))
+                   "raster.").format(ALBEDO_RASTER=ALBEDO_RASTER))
     if alb.crs().isValid() and dem.crs().isValid() and alb.crs() != dem.crs():
         return (tr("{ALBEDO_RASTER}: the albedo raster is in {albedo_crs}"
-                ", the DEM in {dem_crs}; the same numbers in "
-                "another CRS are another place. Reproject it onto the DEM's grid "
-                "(Raster > Align rasters).").format(ALBEDO_RASTER=ALBEDO_RASTER, albedo_crs=alb.crs().authid() or tr("another CRS"), dem_crs=dem.crs().authid() or tr("another CRS")))
+                   ", the DEM in {dem_crs}; the same numbers in "
+                   "another CRS are another place. Reproject it onto the DEM's grid "
+                   "(Raster > Align rasters).").format(
+                    ALBEDO_RASTER=ALBEDO_RASTER,
+                    albedo_crs=alb.crs().authid() or tr("another CRS"),
+                    dem_crs=dem.crs().authid() or tr("another CRS")))
     if alb.width() != dem.width() or alb.height() != dem.height():
         return (tr("{ALBEDO_RASTER}: the albedo raster is {alb_width} x {alb_height} cells, "
-                "the DEM {dem_width} x {dem_height}; they must share one grid. {ALIGN}").format(ALBEDO_RASTER=ALBEDO_RASTER, alb_width=alb.width(), alb_height=alb.height(), dem_width=dem.width(), dem_height=dem.height(), ALIGN=tr(_ALIGN)))
+                   "the DEM {dem_width} x {dem_height}; they must share one grid. {ALIGN}").format(
+                    ALBEDO_RASTER=ALBEDO_RASTER, alb_width=alb.width(), alb_height=alb.height(),
+                    dem_width=dem.width(), dem_height=dem.height(), ALIGN=tr(_ALIGN)))
     a, d = alb.extent(), dem.extent()
     if a.toRectF() == d.toRectF():
         return None
@@ -66,14 +71,17 @@ def albedo_raster_problem(alb, dem):
     ax, ay = alb.rasterUnitsPerPixelX(), alb.rasterUnitsPerPixelY()
     if not (math.isclose(ax, cx, rel_tol=1e-9) and math.isclose(ay, cy, rel_tol=1e-9)):
         return (tr("{ALBEDO_RASTER}: the albedo raster's cells are {ax:g} x {ay:g}, the DEM's "
-                "{cx:g} x {cy:g} (same number of cells, another extent); they must share one "
-                "grid. {ALIGN}").format(ALBEDO_RASTER=ALBEDO_RASTER, ax=ax, ay=ay, cx=cx, cy=cy, ALIGN=tr(_ALIGN)))
+                   "{cx:g} x {cy:g} (same number of cells, another extent); they must share one "
+                   "grid. {ALIGN}").format(
+                    ALBEDO_RASTER=ALBEDO_RASTER, ax=ax, ay=ay, cx=cx, cy=cy, ALIGN=tr(_ALIGN)))
     sx = (a.xMinimum() - d.xMinimum()) / cx
     sy = (a.yMaximum() - d.yMaximum()) / cy
     return (tr("{ALBEDO_RASTER}: the albedo raster has the DEM's {dem_width} x {dem_height} "
-            "cells but is shifted by {sx:g} cell(s) east and {sy:g} cell(s) north "
-            "(the same numbers in another place); a reflectance applies only cell for cell. "
-            "{ALIGN}").format(ALBEDO_RASTER=ALBEDO_RASTER, dem_width=dem.width(), dem_height=dem.height(), sx=sx, sy=sy, ALIGN=tr(_ALIGN)))
+               "cells but is shifted by {sx:g} cell(s) east and {sy:g} cell(s) north "
+               "(the same numbers in another place); a reflectance applies only cell for cell. "
+               "{ALIGN}").format(
+                ALBEDO_RASTER=ALBEDO_RASTER, dem_width=dem.width(), dem_height=dem.height(), sx=sx,
+                sy=sy, ALIGN=tr(_ALIGN)))
 
 
 class AlbedoRaster:
@@ -86,7 +94,8 @@ class AlbedoRaster:
         try:
             self.ds = gdal.Open(source, gdal.GA_ReadOnly)
         except RuntimeError as exc:
-            raise common.fail(ALBEDO_RASTER, tr("GDAL cannot read '{source}' ({exc})").format(source=source, exc=exc),
+            raise common.fail(ALBEDO_RASTER, tr("GDAL cannot read '{source}' ({exc})").format(
+                source=source, exc=exc),
                               tr("Save it as a GeoTIFF and try again.")) from exc
         self.band = self.ds.GetRasterBand(1)
         self.nodata = self.band.GetNoDataValue()
@@ -122,38 +131,39 @@ class HorizonAlgorithm(TiledRasterAlgorithm):
         return tr("Terrain lit by a uniform sky: horizons in N sectors, then the closed-form radiance.")
 
     def tags(self):
-        return ["sky view factor", "diffuse", "illumination", "ambient occlusion", "horizon",
-                "hillshade", "relief", "lidar", "terrain", "shading"]
+        return self.search_tags(tr_noop(
+            "sky view factor,diffuse,illumination,ambient occlusion,horizon,"
+            "hillshade,relief,lidar,terrain,shading"))
 
     def shortHelpString(self):  # noqa: N802
         return (
             tr("Shades terrain as if lit by a uniform, overcast sky: every cell is as bright as "
-            "the part of the sky it sees. Valleys, gullies, ditches and the foot of cliffs "
-            "darken, ridges and plains stay bright, and there is no light direction to choose. "
-            "This is the Horizon Technique of P. J. Kennelly and A. J. Stewart, 'Terrain "
-            "rendering using uniform diffuse illumination' (section 3.2).\n"
-            "How: the horizon of every cell is found in SECTORS azimuth sectors by an exact "
-            "convex-hull line sweep (time independent of the search radius), then the "
-            "radiance of the visible sky is summed in closed form. Output V (float32): 1 on an "
-            "open horizontal plain, (1 + cos slope)/2 on an open plane, lower where terrain "
-            "hides the sky. Optional outputs: the sky-view factor (visible fraction of the "
-            "sky, 0..1) and the horizon angle of each sector (degrees, one band per sector).\n"
-            "When to use which: this algorithm is the accurate and fast default, and the only "
-            "one with sky-view factor and horizons. 'Diffuse sky shade (multi-hillshade)' is "
-            "the paper's GIS recipe (a weighted sum of many hillshades with shadows): use it "
-            "to reproduce the paper or to compare; it is slower and bands at low source "
-            "counts. 'Hillshade with cast shadows' is a single sun, to blend with V.\n"
-            "Settings: SECTORS 16 is a preview, 32 is within 0.002 of a dense reference on "
-            "natural terrain, 48 (default) also on urban lidar. Search "
-            "radius 0 (default) is automatic: terrain farther away cannot change V by more "
-            "than the tolerance. Albedo 0..1 scales V; interreflection uses Stewart & "
-            "Langer's rho V / (1 - rho (1 - V)). A point-shadow weight of 0.2 adds the "
-            "paper's 4 : 1 point shadows (its Figures 7(b) and 8(b)).\n"
-            "Edges and nodata: terrain beyond the raster edge is unknown and taken as open "
-            "sky, so a band as wide as the search radius along the edges may come out too "
-            "bright. Nodata cells stay nodata (transparent on load).\n"
-            "Figures and every parameter with its unit, range and default: the Help button "
-            "(help/horizon.html in the plugin folder).")
+               "the part of the sky it sees. Valleys, gullies, ditches and the foot of cliffs "
+               "darken, ridges and plains stay bright, and there is no light direction to choose. "
+               "This is the Horizon Technique of P. J. Kennelly and A. J. Stewart, 'Terrain "
+               "rendering using uniform diffuse illumination' (section 3.2).\n"
+               "How: the horizon of every cell is found in SECTORS azimuth sectors by an exact "
+               "convex-hull line sweep (time independent of the search radius), then the "
+               "radiance of the visible sky is summed in closed form. Output V (float32): 1 on an "
+               "open horizontal plain, (1 + cos slope)/2 on an open plane, lower where terrain "
+               "hides the sky. Optional outputs: the sky-view factor (visible fraction of the "
+               "sky, 0..1) and the horizon angle of each sector (degrees, one band per sector).\n"
+               "When to use which: this algorithm is the accurate and fast default, and the only "
+               "one with sky-view factor and horizons. 'Diffuse sky shade (multi-hillshade)' is "
+               "the paper's GIS recipe (a weighted sum of many hillshades with shadows): use it "
+               "to reproduce the paper or to compare; it is slower and bands at low source "
+               "counts. 'Hillshade with cast shadows' is a single sun, to blend with V.\n"
+               "Settings: SECTORS 16 is a preview, 32 is within 0.002 of a dense reference on "
+               "natural terrain, 48 (default) also on urban lidar. Search "
+               "radius 0 (default) is automatic: terrain farther away cannot change V by more "
+               "than the tolerance. Albedo 0..1 scales V; interreflection uses Stewart & "
+               "Langer's rho V / (1 - rho (1 - V)). A point-shadow weight of 0.2 adds the "
+               "paper's 4 : 1 point shadows (its Figures 7(b) and 8(b)).\n"
+               "Edges and nodata: terrain beyond the raster edge is unknown and taken as open "
+               "sky, so a band as wide as the search radius along the edges may come out too "
+               "bright. Nodata cells stay nodata (transparent on load).\n"
+               "Figures and every parameter with its unit, range and default: the Help button "
+               "(help/horizon.html in the plugin folder).")
         )
 
     def initAlgorithm(self, config=None):  # noqa: N802
@@ -161,22 +171,22 @@ class HorizonAlgorithm(TiledRasterAlgorithm):
         p = QgsProcessingParameterNumber(SECTORS, tr("Azimuth sectors"), compat.NUMBER_INTEGER,
                                          DEFAULT_SECTORS, minValue=4, maxValue=MAX_SECTORS)
         p.setHelp(tr("Number of azimuth sectors, 4..1024, default 48 (mean error within 0.002 "
-                  "of a dense reference on mountains and urban lidar alike); 32 is enough "
-                  "for natural terrain, 16 is a preview. Time grows in proportion."))
+                     "of a dense reference on mountains and urban lidar alike); 32 is enough "
+                     "for natural terrain, 16 is a preview. Time grows in proportion."))
         self.addParameter(p)
         p = QgsProcessingParameterEnum(SECTOR_VALUE, tr("Horizon of a sector"),
                                        [tr(v) for v in SECTOR_VALUES],
                                        defaultValue=0)
         p.setHelp(tr("0 (default): the horizon of the ray at the sector's centre, unbiased. "
-                  "1: the mean of 4 sub-rays. 2: the maximum of 4 sub-rays, as in the paper "
-                  "(biased dark, by 0.048 at 32 sectors in a canyon as deep as wide). 1 and 2 "
-                  "cost 4 sweeps per sector."))
+                     "1: the mean of 4 sub-rays. 2: the maximum of 4 sub-rays, as in the paper "
+                     "(biased dark, by 0.048 at 32 sectors in a canyon as deep as wide). 1 and 2 "
+                     "cost 4 sweeps per sector."))
         self.addParameter(compat.set_advanced(p))
         p = QgsProcessingParameterNumber(RADIUS, tr("Search radius (m; 0 = automatic)"),
                                          compat.NUMBER_DOUBLE, 0.0, minValue=0.0)
         p.setHelp(tr("How far to look for the horizon, metres, >= 0, default 0 = automatic from "
-                  "the scene's relief and the tolerance. A radius larger than the raster "
-                  "searches it all; a smaller one is faster but misses distant terrain."))
+                     "the scene's relief and the tolerance. A radius larger than the raster "
+                     "searches it all; a smaller one is faster but misses distant terrain."))
         self.addParameter(compat.set_advanced(p))
         p = QgsProcessingParameterNumber(
             ALBEDO, tr("Albedo (0..1)"), compat.NUMBER_DOUBLE, 1.0, minValue=0.0, maxValue=1.0)
@@ -186,20 +196,20 @@ class HorizonAlgorithm(TiledRasterAlgorithm):
             ALBEDO_RASTER, tr("Albedo raster (0..1, same grid; overrides the constant)"),
             optional=True)
         p.setHelp(tr("Optional reflectance per cell, 0..1 (values outside are clipped; nodata and "
-                  "NaN cells give nodata), on exactly the DEM's grid and CRS (Raster > Align "
-                  "rasters). Overrides the constant albedo."))
+                     "NaN cells give nodata), on exactly the DEM's grid and CRS (Raster > Align "
+                     "rasters). Overrides the constant albedo."))
         self.addParameter(p)
         p = QgsProcessingParameterBoolean(
             INTERREFLECTION, tr("Interreflection (Stewart and Langer)"), defaultValue=False)
         p.setHelp(tr("Off (default): direct sky light only. On: light reflected by the surrounding "
-                  "terrain too, rho V / (1 - rho (1 - V)); with albedo 1 every cell becomes 1."))
+                     "terrain too, rho V / (1 - rho (1 - V)); with albedo 1 every cell becomes 1."))
         self.addParameter(p)
         p = QgsProcessingParameterNumber(
             TOLERANCE, tr("Tolerance of the automatic radius (V units)"), compat.NUMBER_DOUBLE,
             DEFAULT_TOLERANCE, minValue=1e-5, maxValue=0.1)
         p.setHelp(tr("How much terrain beyond the automatic radius may still change V, "
-                  "0.00001..0.1, default 0.002 (half a grey level of 8 bits). Smaller is a "
-                  "larger radius."))
+                     "0.00001..0.1, default 0.002 (half a grey level of 8 bits). Smaller is a "
+                     "larger radius."))
         self.addParameter(compat.set_advanced(p))
         common.add_point_shadow_parameters(self)
         common.add_tile_parameter(self)
@@ -207,21 +217,23 @@ class HorizonAlgorithm(TiledRasterAlgorithm):
         p = QgsProcessingParameterRasterDestination(
             SKY_VIEW, tr("Sky-view factor"), optional=True, createByDefault=False)
         p.setHelp(tr("Optional: the visible fraction of the sky hemisphere, 0..1 (float32); not "
-                  "created unless a path is given."))
+                     "created unless a path is given."))
         self.addParameter(p)
         p = QgsProcessingParameterRasterDestination(
             HORIZONS, tr("Horizon angles (degrees, one band per sector)"), optional=True,
             createByDefault=False)
         p.setHelp(tr("Optional: the horizon angle of each sector, degrees above the horizontal "
-                  "(band i: azimuth (i - 1/2) 360 / SECTORS); not created unless a path is "
-                  "given. Large: SECTORS bands."))
+                     "(band i: azimuth (i - 1/2) 360 / SECTORS); not created unless a path is "
+                     "given. Large: SECTORS bands."))
         self.addParameter(p)
 
     def read_settings(self, parameters, context):
         n_sectors = self.parameterAsInt(parameters, SECTORS, context)
         require(4 <= n_sectors <= MAX_SECTORS, SECTORS,
-                tr("{n_sectors} sectors is outside 4..{MAX_SECTORS}").format(n_sectors=n_sectors, MAX_SECTORS=MAX_SECTORS),
-                tr("Use {DEFAULT_SECTORS} for general work, 32 for natural terrain.").format(DEFAULT_SECTORS=DEFAULT_SECTORS))
+                tr("{n_sectors} sectors is outside 4..{MAX_SECTORS}").format(
+                    n_sectors=n_sectors, MAX_SECTORS=MAX_SECTORS),
+                tr("Use {DEFAULT_SECTORS} for general work, 32 for natural terrain.").format(
+                    DEFAULT_SECTORS=DEFAULT_SECTORS))
         radius = common.read_radius(self, parameters, context)
         shadow = common.read_point_shadow(self, parameters, context)
         albedo = self.parameterAsDouble(parameters, ALBEDO, context)
@@ -248,8 +260,11 @@ class HorizonAlgorithm(TiledRasterAlgorithm):
         else:
             radius = automatic_radius(hi - lo, steep, s.tolerance)
             how = (tr("automatic: relief {relief:.1f} m, steepest facet "
-                   "{steepest:.1f} deg{nodata}, "
-                   "tolerance {tolerance:g}").format(relief=hi - lo, steepest=math.degrees(steep), nodata=tr(" (nodata: taken as 90)") if holes else "", tolerance=s.tolerance))
+                      "{steepest:.1f} deg{nodata}, "
+                      "tolerance {tolerance:g}").format(
+                       relief=hi - lo, steepest=math.degrees(steep),
+                       nodata=tr(" (nodata: taken as 90)") if holes else "",
+                       tolerance=s.tolerance))
         if sh_w > 0:
             # the point source's shadows are exact only within their own radius
             radius = max(radius, shadow_radius(hi - lo, sh_alt))
@@ -260,7 +275,8 @@ class HorizonAlgorithm(TiledRasterAlgorithm):
                 "shadow at azimuth {azimuth:g} deg, altitude {altitude:g} deg, weight {weight:g}.")
              if sh_w > 0 else
              tr("Search radius: {radius} ({how}); {n_sectors} sectors, {sector_value}."))
-            .format(radius=tr("{radius:.0f} m").format(radius=sweep_radius) if sweep_radius else tr("whole raster"), how=how, n_sectors=n_sectors,
+            .format(radius=tr("{radius:.0f} m").format(
+                radius=sweep_radius) if sweep_radius else tr("whole raster"), how=how, n_sectors=n_sectors,
                     sector_value=tr(SECTOR_VALUES[s.sector_value]).lower(),
                     azimuth=math.degrees(sh_az), altitude=math.degrees(sh_alt), weight=sh_w))
         alb_raster = AlbedoRaster(s.albedo_layer) if s.albedo_layer is not None else None
@@ -295,4 +311,5 @@ class HorizonAlgorithm(TiledRasterAlgorithm):
             RasterOutput(SKY_VIEW, tr("Sky-view factor (horizon)"), ["sky-view factor"], True),
             RasterOutput(HORIZONS, tr("Horizon angles (horizon)"),
                          [f"horizon at azimuth {a:.2f} deg" for a in azimuths], True)]
-        return TilePlan(tiles, outputs, compute, steps=n_sectors, done=tr(", {n_sectors} sectors").format(n_sectors=n_sectors))
+        return TilePlan(tiles, outputs, compute, steps=n_sectors, done=tr(", {n_sectors} sectors").format(
+            n_sectors=n_sectors))

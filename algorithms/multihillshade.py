@@ -35,8 +35,9 @@ def read_samples(n):
     except ValueError:
         raise fail(SAMPLES, tr("{n} sources cannot be spread evenly over the sky").format(n=n),
                    tr("Give (m - 1)^2 sources for an even m >= 4: {COUNTS_TEXT} (the paper's "
-                   "Table 1; 121 removes most shadow artifacts, 529 also smooths flats), or "
-                   "9, 169, 289, ... up to {MAX_SAMPLES}.").format(COUNTS_TEXT=COUNTS_TEXT, MAX_SAMPLES=MAX_SAMPLES)) from None
+                      "Table 1; 121 removes most shadow artifacts, 529 also smooths flats), or "
+                      "9, 169, 289, ... up to {MAX_SAMPLES}.").format(
+                       COUNTS_TEXT=COUNTS_TEXT, MAX_SAMPLES=MAX_SAMPLES)) from None
 
 
 def lowest_shadowed_inclination(samples, shadows, shadow_altitude, shadow_weight):
@@ -58,49 +59,50 @@ class MultiHillshadeAlgorithm(TiledRasterAlgorithm):
 
     def shortDescription(self):  # noqa: N802
         return (tr("Terrain lit by a uniform sky: GDAL hillshades with cast shadows from N point "
-                "sources, weighted by sky area and summed."))
+                   "sources, weighted by sky area and summed."))
 
     def tags(self):
-        return ["sky view factor", "diffuse", "illumination", "ambient occlusion", "hillshade",
-                "multidirectional", "shadow", "relief", "lidar", "terrain", "shading"]
+        return self.search_tags(tr_noop(
+            "sky view factor,diffuse,illumination,ambient occlusion,hillshade,"
+            "multidirectional,shadow,relief,lidar,terrain,shading"))
 
     def shortHelpString(self):  # noqa: N802
         return (
             tr("Shades terrain as if lit by a uniform, overcast sky, with the GIS-based technique "
-            "of P. J. Kennelly and A. J. Stewart, 'Terrain rendering using uniform diffuse "
-            "illumination' (section 3.1): the sky is sampled by point sources every pi/m in "
-            "azimuth and inclination, plus one at the zenith; GDAL's hillshade under each "
-            "source, times its cast shadows, is weighted by the area of sky the source stands "
-            "for (equation 2) and summed.\n"
-            "Output V (float32) = sum w G / sum w sin(inclination): exactly 1 on an open "
-            "horizontal plain for every count, (1 + cos slope)/2 on an open plane, comparable "
-            "cell by cell with 'Diffuse sky shade (horizon)'.\n"
-            "When to use which: use this one to reproduce the paper's figures or to compare "
-            "with its recipe. 'Diffuse sky shade (horizon)' computes the same V more "
-            "accurately and faster, without banding, and also gives the sky-view factor; "
-            "'Hillshade with cast shadows' is a single sun.\n"
-            "Sources: (m - 1)^2 for an even m; the paper's Table 1 gives 25, 49, 81, 121 "
-            "(15 deg spacing, default), 225 and 529 (7.5 deg). 121 removes most shadow "
-            "artifacts; 529 is needed for smooth flats. Run time grows with the count. "
-            "Cast shadows off gives the paper's shading without shadowing (every source "
-            "lights every cell facing it).\n"
-            "Point shadow (optional, the paper's Figures 7(b) and 8(b)): the paper combines "
-            "'renderings from diffuse illumination and point shadowing using weights of four "
-            "and one'; in the shadows 'the values are reduced by 20%' and 'areas outside of "
-            "the shadows are unaffected'. So out = V (1 - w (1 - S)), S = 1 in light and 0 in "
-            "the cast shadow of the source at the shadow azimuth and altitude; weight 0 "
-            "(default) is off, 0.2 is the paper's 4 : 1.\n"
-            "Known limits of the technique: the zenith source is never shadowed, so the floors "
-            "of canyons deeper than 90 deg - spacing come out too bright, by up to "
-            "2 (1 - cos spacing) cos slope (0.068 at 121 sources, 0.017 at 529); each source's "
-            "shadow edge is a step of about pi/(2N) (banding: about 10 grey levels at 25 "
-            "sources, 3 at 121, 1 at 529).\n"
-            "Edges and nodata: the shadow search reaches exactly as far as terrain could rise "
-            "above the lowest source (relief / tan(lowest inclination)), so tiles reproduce "
-            "an untiled run; terrain beyond the raster edge is taken as open sky. Nodata cells "
-            "stay nodata (transparent on load).\n"
-            "Figures and every parameter with its unit, range and default: the Help button "
-            "(help/multihillshade.html in the plugin folder).")
+               "of P. J. Kennelly and A. J. Stewart, 'Terrain rendering using uniform diffuse "
+               "illumination' (section 3.1): the sky is sampled by point sources every pi/m in "
+               "azimuth and inclination, plus one at the zenith; GDAL's hillshade under each "
+               "source, times its cast shadows, is weighted by the area of sky the source stands "
+               "for (equation 2) and summed.\n"
+               "Output V (float32) = sum w G / sum w sin(inclination): exactly 1 on an open "
+               "horizontal plain for every count, (1 + cos slope)/2 on an open plane, comparable "
+               "cell by cell with 'Diffuse sky shade (horizon)'.\n"
+               "When to use which: use this one to reproduce the paper's figures or to compare "
+               "with its recipe. 'Diffuse sky shade (horizon)' computes the same V more "
+               "accurately and faster, without banding, and also gives the sky-view factor; "
+               "'Hillshade with cast shadows' is a single sun.\n"
+               "Sources: (m - 1)^2 for an even m; the paper's Table 1 gives 25, 49, 81, 121 "
+               "(15 deg spacing, default), 225 and 529 (7.5 deg). 121 removes most shadow "
+               "artifacts; 529 is needed for smooth flats. Run time grows with the count. "
+               "Cast shadows off gives the paper's shading without shadowing (every source "
+               "lights every cell facing it).\n"
+               "Point shadow (optional, the paper's Figures 7(b) and 8(b)): the paper combines "
+               "'renderings from diffuse illumination and point shadowing using weights of four "
+               "and one'; in the shadows 'the values are reduced by 20%' and 'areas outside of "
+               "the shadows are unaffected'. So out = V (1 - w (1 - S)), S = 1 in light and 0 in "
+               "the cast shadow of the source at the shadow azimuth and altitude; weight 0 "
+               "(default) is off, 0.2 is the paper's 4 : 1.\n"
+               "Known limits of the technique: the zenith source is never shadowed, so the floors "
+               "of canyons deeper than 90 deg - spacing come out too bright, by up to "
+               "2 (1 - cos spacing) cos slope (0.068 at 121 sources, 0.017 at 529); each source's "
+               "shadow edge is a step of about pi/(2N) (banding: about 10 grey levels at 25 "
+               "sources, 3 at 121, 1 at 529).\n"
+               "Edges and nodata: the shadow search reaches exactly as far as terrain could rise "
+               "above the lowest source (relief / tan(lowest inclination)), so tiles reproduce "
+               "an untiled run; terrain beyond the raster edge is taken as open sky. Nodata cells "
+               "stay nodata (transparent on load).\n"
+               "Figures and every parameter with its unit, range and default: the Help button "
+               "(help/multihillshade.html in the plugin folder).")
         )
 
     def initAlgorithm(self, config=None):  # noqa: N802
@@ -108,8 +110,10 @@ class MultiHillshadeAlgorithm(TiledRasterAlgorithm):
         p = QgsProcessingParameterNumber(SAMPLES, tr("Number of point sources"), compat.NUMBER_INTEGER,
                                          DEFAULT_SAMPLES, minValue=9, maxValue=MAX_SAMPLES)
         p.setHelp(tr("(m - 1)^2 for an even m: {COUNTS_TEXT} (Table 1), up to {MAX_SAMPLES}; "
-                  "default {DEFAULT_SAMPLES}. 121 is the paper's 15 deg spacing; 529 for "
-                  "smooth flats. Time grows with the count.").format(COUNTS_TEXT=COUNTS_TEXT, MAX_SAMPLES=MAX_SAMPLES, DEFAULT_SAMPLES=DEFAULT_SAMPLES))
+                     "default {DEFAULT_SAMPLES}. 121 is the paper's 15 deg spacing; 529 for "
+                     "smooth flats. Time grows with the count.").format(
+                      COUNTS_TEXT=COUNTS_TEXT, MAX_SAMPLES=MAX_SAMPLES,
+                      DEFAULT_SAMPLES=DEFAULT_SAMPLES))
         # the dialogs offer the valid counts as a choice; the value stays the count
         p.setMetadata({"widget_wrapper": {
             "class": f"{__package__}.samples_widget.SamplesWidgetWrapper"}})
@@ -117,15 +121,15 @@ class MultiHillshadeAlgorithm(TiledRasterAlgorithm):
         p = QgsProcessingParameterBoolean(SHADOWS, tr("Cast shadows of every source"),
                                           defaultValue=True)
         p.setHelp(tr("On (default): each source lights only the cells that see it. Off: the "
-                  "shading without shadowing (paper section 2), faster."))
+                     "shading without shadowing (paper section 2), faster."))
         self.addParameter(p)
         common.add_point_shadow_parameters(self)
         p = QgsProcessingParameterNumber(
             RADIUS, tr("Shadow search radius (m; 0 = automatic, exact)"), compat.NUMBER_DOUBLE,
             0.0, minValue=0.0)
         p.setHelp(tr("Metres, >= 0, default 0 = automatic: relief / tan(lowest source), beyond "
-                  "which nothing can cast a shadow. A smaller radius is faster but misses "
-                  "long shadows."))
+                     "which nothing can cast a shadow. A smaller radius is faster but misses "
+                     "long shadows."))
         self.addParameter(compat.set_advanced(p))
         common.add_tile_parameter(self)
         common.add_output_parameters(self, tr("Diffuse sky shade (multi-hillshade)"))
@@ -147,9 +151,13 @@ class MultiHillshadeAlgorithm(TiledRasterAlgorithm):
         deg = [f"{math.degrees(t):g}" for t in samples.ring_inclinations]
         feedback.pushInfo(
             tr("{count} point sources: {n_azimuths} azimuths every "
-            "{spacing:g} deg x {n_rings} rings at "
-            "{inclinations} deg, plus the zenith (weight {zenith_weight:.4f}); "
-            "cast shadows {shadows}.").format(count=samples.count, n_azimuths=samples.n_azimuths, spacing=math.degrees(samples.spacing), n_rings=samples.n_rings, inclinations=', '.join(deg), zenith_weight=samples.zenith_weight, shadows=tr("on") if s.shadows else tr("off")))
+               "{spacing:g} deg x {n_rings} rings at "
+               "{inclinations} deg, plus the zenith (weight {zenith_weight:.4f}); "
+               "cast shadows {shadows}.").format(
+                count=samples.count, n_azimuths=samples.n_azimuths,
+                spacing=math.degrees(samples.spacing), n_rings=samples.n_rings,
+                inclinations=', '.join(deg), zenith_weight=samples.zenith_weight,
+                shadows=tr("on") if s.shadows else tr("off")))
         lowest = lowest_shadowed_inclination(samples, s.shadows, sh_alt, sh_w)
         if lowest is not None and not relief > 0:
             lowest = None
@@ -161,7 +169,8 @@ class MultiHillshadeAlgorithm(TiledRasterAlgorithm):
         else:
             radius = shadow_radius(relief, lowest)
             how = (tr("automatic: relief {relief:.1f} m over tan({lowest:g} deg), "
-                   "beyond which nothing can cast a shadow").format(relief=relief, lowest=math.degrees(lowest)))
+                      "beyond which nothing can cast a shadow").format(
+                       relief=relief, lowest=math.degrees(lowest)))
         tiles, sweep_radius, curvature = common.plan_run(
             src, radius, s.tile_size, BYTES_PER_CELL + BYTES_PER_RING_CELL * samples.n_rings,
             feedback, tr_noop("shadow search"))
@@ -169,7 +178,9 @@ class MultiHillshadeAlgorithm(TiledRasterAlgorithm):
         if lowest is not None:
             feedback.pushInfo(
                 tr("Shadow search radius: "
-                "{radius} ({how}).").format(radius=tr("{radius:.0f} m").format(radius=sweep_radius) if sweep_radius else tr("whole raster"), how=how))
+                   "{radius} ({how}).").format(
+                    radius=tr("{radius:.0f} m").format(radius=sweep_radius) if sweep_radius else tr("whole raster"),
+                    how=how))
         if sh_w > 0:
             feedback.pushInfo(
                 (tr("Point shadow: azimuth {azimuth:g} deg, altitude {altitude:g} deg, weight "
@@ -191,9 +202,12 @@ class MultiHillshadeAlgorithm(TiledRasterAlgorithm):
 
         def summary():
             return (tr("{renderings} source renderings ({count} sources x "
-                    "{n_tiles} tile(s)), {sweeps} horizon sweeps, "
-                    "{skipped} shadow masks skipped (rings above every horizon "
-                    "of their azimuth). Time {times}.").format(renderings=timing.sources, count=samples.count, n_tiles=len(tiles), sweeps=timing.sweeps, skipped=timing.skipped_masks, times=timing.summary()))
+                       "{n_tiles} tile(s)), {sweeps} horizon sweeps, "
+                       "{skipped} shadow masks skipped (rings above every horizon "
+                       "of their azimuth). Time {times}.").format(
+                        renderings=timing.sources, count=samples.count, n_tiles=len(tiles),
+                        sweeps=timing.sweeps, skipped=timing.skipped_masks,
+                        times=timing.summary()))
 
         outputs = [RasterOutput(OUTPUT, tr("Diffuse sky shade (multi-hillshade)"),
                                 [f"diffuse sky shade V (multi-hillshade, {samples.count} sources)"])]

@@ -28,36 +28,36 @@ class PointShadeAlgorithm(TiledRasterAlgorithm):
 
     def shortDescription(self):  # noqa: N802
         return (tr("GDAL's hillshade from one point source, with the cells in its cast shadows "
-                "darkened."))
+                   "darkened."))
 
     def tags(self):
-        return ["hillshade", "shadow", "cast shadow", "point source", "illumination", "relief",
-                "terrain", "shading", "lidar"]
+        return self.search_tags(tr_noop(
+            "hillshade,shadow,cast shadow,point source,illumination,relief,terrain,shading,lidar"))
 
     def shortHelpString(self):  # noqa: N802
         return (
             tr("A hillshade from one point source (a sun) with cast shadows: the point-source "
-            "illumination of P. J. Kennelly and A. J. Stewart, 'Terrain rendering using "
-            "uniform diffuse illumination', Figures 7(c,d) and 8(c,d). GDAL's hillshade "
-            "(Horn's normals) gives cos(gamma), the cosine between the surface normal and the "
-            "source, 0 where the cell faces away; cells in the source's cast shadow (the "
-            "source below the cell's horizon, found by an exact horizon sweep) are darkened "
-            "by a fraction.\n"
-            "Output (float32, 0..1, 1 = lit head-on): cos(gamma) (1 - d (1 - S)), S = 1 lit, "
-            "0 in cast shadow. The paper: 'In those areas [the shadows], the values are "
-            "reduced by 20%' (d = 0.2, the default) and 'Areas outside of the shadows are "
-            "unaffected'. d = 0: a plain hillshade; d = 1: shadows black. Unlike GDAL's Byte "
-            "hillshade the shading is decoded, (B - 1)/254, so it blends directly with the "
-            "diffuse sky shade V (see the example model help/relief_composite.model3).\n"
-            "When to use which: a sun gives directional relief and long shadows but leaves "
-            "the side away from it dark and can invert relief; 'Diffuse sky shade (horizon)' "
-            "has no direction and is the accurate default; 'Diffuse sky shade "
-            "(multi-hillshade)' sums many of these hillshades over the sky, as in the paper.\n"
-            "Edges: the search for shadows reaches as far as terrain could rise above the "
-            "source (relief / tan(altitude)); terrain beyond the raster edge is taken as open "
-            "sky. Nodata cells stay nodata (transparent on load).\n"
-            "Figures and every parameter with its unit, range and default: the Help button "
-            "(help/pointshade.html in the plugin folder).")
+               "illumination of P. J. Kennelly and A. J. Stewart, 'Terrain rendering using "
+               "uniform diffuse illumination', Figures 7(c,d) and 8(c,d). GDAL's hillshade "
+               "(Horn's normals) gives cos(gamma), the cosine between the surface normal and the "
+               "source, 0 where the cell faces away; cells in the source's cast shadow (the "
+               "source below the cell's horizon, found by an exact horizon sweep) are darkened "
+               "by a fraction.\n"
+               "Output (float32, 0..1, 1 = lit head-on): cos(gamma) (1 - d (1 - S)), S = 1 lit, "
+               "0 in cast shadow. The paper: 'In those areas [the shadows], the values are "
+               "reduced by 20%' (d = 0.2, the default) and 'Areas outside of the shadows are "
+               "unaffected'. d = 0: a plain hillshade; d = 1: shadows black. Unlike GDAL's Byte "
+               "hillshade the shading is decoded, (B - 1)/254, so it blends directly with the "
+               "diffuse sky shade V (see the example model help/relief_composite.model3).\n"
+               "When to use which: a sun gives directional relief and long shadows but leaves "
+               "the side away from it dark and can invert relief; 'Diffuse sky shade (horizon)' "
+               "has no direction and is the accurate default; 'Diffuse sky shade "
+               "(multi-hillshade)' sums many of these hillshades over the sky, as in the paper.\n"
+               "Edges: the search for shadows reaches as far as terrain could rise above the "
+               "source (relief / tan(altitude)); terrain beyond the raster edge is taken as open "
+               "sky. Nodata cells stay nodata (transparent on load).\n"
+               "Figures and every parameter with its unit, range and default: the Help button "
+               "(help/pointshade.html in the plugin folder).")
         )
 
     def initAlgorithm(self, config=None):  # noqa: N802
@@ -66,25 +66,25 @@ class PointShadeAlgorithm(TiledRasterAlgorithm):
             AZIMUTH, tr("Azimuth of the light (degrees clockwise from north)"), compat.NUMBER_DOUBLE,
             315.0, minValue=0.0, maxValue=360.0)
         p.setHelp(tr("Direction the light comes from, degrees clockwise from north, 0..360, "
-                  "default 315 (north-west, the cartographic convention)."))
+                     "default 315 (north-west, the cartographic convention)."))
         self.addParameter(p)
         p = QgsProcessingParameterNumber(
             ALTITUDE, tr("Altitude of the light (degrees above the horizon)"), compat.NUMBER_DOUBLE,
             45.0, minValue=0.0, maxValue=90.0)
         p.setHelp(tr("Height of the light above the horizon, degrees, above 0 and at most 90, "
-                  "default 45. Lower lights cast longer shadows (and take longer)."))
+                     "default 45. Lower lights cast longer shadows (and take longer)."))
         self.addParameter(p)
         p = QgsProcessingParameterNumber(
             SHADOW_DARKENING, tr("Shadow darkening (fraction; the paper's 0.2 = 20 %)"),
             compat.NUMBER_DOUBLE, PAPER_SHADOW_WEIGHT, minValue=0.0, maxValue=1.0)
         p.setHelp(tr("Cells in cast shadow are multiplied by 1 - this fraction; 0..1, default "
-                  "0.2 (the paper's 20 %). 0: no shadows (a plain hillshade), 1: black shadows."))
+                     "0.2 (the paper's 20 %). 0: no shadows (a plain hillshade), 1: black shadows."))
         self.addParameter(p)
         p = QgsProcessingParameterNumber(
             RADIUS, tr("Shadow search radius (m; 0 = automatic, exact)"), compat.NUMBER_DOUBLE,
             0.0, minValue=0.0)
         p.setHelp(tr("Metres, >= 0, default 0 = automatic: relief / tan(altitude), beyond which "
-                  "nothing can cast a shadow. A smaller radius is faster but cuts long shadows."))
+                     "nothing can cast a shadow. A smaller radius is faster but cuts long shadows."))
         self.addParameter(compat.set_advanced(p))
         common.add_tile_parameter(self)
         common.add_output_parameters(self, tr("Hillshade with cast shadows"))
@@ -94,7 +94,8 @@ class PointShadeAlgorithm(TiledRasterAlgorithm):
         require(0.0 <= az <= 360.0, AZIMUTH, tr("{az} is outside 0..360").format(az=az),
                 tr("Give degrees clockwise from north."))
         alt = self.parameterAsDouble(parameters, ALTITUDE, context)
-        require(0.0 < alt <= 90.0, ALTITUDE, tr("{alt} deg is not a light above the horizon").format(alt=alt),
+        require(0.0 < alt <= 90.0, ALTITUDE, tr("{alt} deg is not a light above the horizon").format(
+            alt=alt),
                 tr("Give an altitude above 0 and at most 90 degrees (45 is usual)."))
         d = self.parameterAsDouble(parameters, SHADOW_DARKENING, context)
         require(0.0 <= d <= 1.0, SHADOW_DARKENING, tr("{d} is outside 0..1").format(d=d),
@@ -119,8 +120,10 @@ class PointShadeAlgorithm(TiledRasterAlgorithm):
         if shadows:
             feedback.pushInfo(
                 tr("Shadow search radius: "
-                "{radius} "
-                "({how}).").format(radius=tr("{radius:.0f} m").format(radius=sweep_radius) if sweep_radius else tr("whole raster"), how=tr("as given") if s.radius > 0 else tr("relief / tan(altitude)")))
+                   "{radius} "
+                   "({how}).").format(
+                    radius=tr("{radius:.0f} m").format(radius=sweep_radius) if sweep_radius else tr("whole raster"),
+                    how=tr("as given") if s.radius > 0 else tr("relief / tan(altitude)")))
         timing = Timing()
         shaded = [0]
 
@@ -137,7 +140,7 @@ class PointShadeAlgorithm(TiledRasterAlgorithm):
         def summary():
             share = 100.0 * shaded[0] / max(1, src.rows * src.cols)
             return (tr("{shaded:,} cells in cast shadow ({share:.1f} %). "
-                    "Time {times}.").format(shaded=shaded[0], share=share, times=timing.summary()))
+                       "Time {times}.").format(shaded=shaded[0], share=share, times=timing.summary()))
 
         outputs = [RasterOutput(OUTPUT, tr("Hillshade with cast shadows"), [
             f"hillshade az {s.azimuth_deg:g} alt {s.altitude_deg:g}, "

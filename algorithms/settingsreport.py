@@ -19,7 +19,7 @@ from ..core.settings_eval import (
 )
 from ..core.sky_weights import TABLE1_COUNTS
 from . import common, compat
-from .i18n import tr
+from .i18n import tr, tr_noop
 from .common import INPUT, SkyShadeAlgorithm, Stopwatch
 
 EXTENT = "EXTENT"
@@ -79,14 +79,19 @@ def report_html(name, trials, info, best, target, full_cells, png):
             f"<td>{'yes' if id(t) in front else ''}</td></tr>")
     if best is None:
         advice = (tr("No tried setting meets a mean error of {target:g}; use the horizon "
-                  "algorithm with 128 sectors or more, or relax the target.").format(target=target))
+                     "algorithm with 128 sectors or more, or relax the target.").format(
+                      target=target))
     elif best.method == "horizon":
         advice = (tr("Use <b>Diffuse sky shade (horizon)</b> with <b>SECTORS = {best_setting}</b>: "
-                  "mean error {best_mean_error:.4f}, 99th percentile {best_p99_error:.4f}.").format(best_setting=best.setting, best_mean_error=best.mean_error, best_p99_error=best.p99_error))
+                     "mean error {best_mean_error:.4f}, 99th percentile {best_p99_error:.4f}.").format(
+                      best_setting=best.setting, best_mean_error=best.mean_error,
+                      best_p99_error=best.p99_error))
     else:
         advice = (tr("Use <b>Diffuse sky shade (multi-hillshade)</b> with <b>SAMPLES = "
-                  "{best_setting}</b>: mean error {best_mean_error:.4f}, 99th percentile "
-                  "{best_p99_error:.4f}.").format(best_setting=best.setting, best_mean_error=best.mean_error, best_p99_error=best.p99_error))
+                     "{best_setting}</b>: mean error {best_mean_error:.4f}, 99th percentile "
+                     "{best_p99_error:.4f}.").format(
+                      best_setting=best.setting, best_mean_error=best.mean_error,
+                      best_p99_error=best.p99_error))
     img = f'<p><img src="data:image/png;base64,{png}" alt="time against error"></p>' if png else (
         "<p>(matplotlib is not available: chart omitted)</p>")
     radius = info["radius"]
@@ -133,47 +138,48 @@ class SettingsReportAlgorithm(SkyShadeAlgorithm):
         return tr("Times both methods at several settings on a sample of your DEM and recommends one.")
 
     def tags(self):
-        return ["benchmark", "accuracy", "sectors", "samples", "report", "sky view factor"]
+        return self.search_tags(tr_noop(
+            "benchmark,accuracy,sectors,samples,report,sky view factor"))
 
     def shortHelpString(self):  # noqa: N802
         return (
             tr("Model no more than the scene needs: runs the horizon algorithm (8 to 128 sectors) "
-            "and the multi-hillshade algorithm (25 to 529 sources) on a representative "
-            "sample window of the DEM, scores each against the exact V of a few hundred "
-            "of its cells (an exact ray march per cell), and writes an HTML report "
-            "with the time-against-error chart, the automatic search radius and the fastest "
-            "setting that meets the error target.\n\n"
-            "Error target: mean |V error| (V is 1 on an open plain; 0.002 = half a grey "
-            "level); the 99th percentile may be at most 5 times it.\n"
-            "Extent (optional): where to take the sample from.\n"
-            "Sample size: cells on a side of the sample window (50..1000; bigger is more "
-            "representative and slower).")
+               "and the multi-hillshade algorithm (25 to 529 sources) on a representative "
+               "sample window of the DEM, scores each against the exact V of a few hundred "
+               "of its cells (an exact ray march per cell), and writes an HTML report "
+               "with the time-against-error chart, the automatic search radius and the fastest "
+               "setting that meets the error target.\n\n"
+               "Error target: mean |V error| (V is 1 on an open plain; 0.002 = half a grey "
+               "level); the 99th percentile may be at most 5 times it.\n"
+               "Extent (optional): where to take the sample from.\n"
+               "Sample size: cells on a side of the sample window (50..1000; bigger is more "
+               "representative and slower).")
         )
 
     def initAlgorithm(self, config=None):  # noqa: N802
         common.add_dem_parameters(self)
         p = QgsProcessingParameterExtent(EXTENT, tr("Sample from this extent"), optional=True)
         p.setHelp(tr("Optional: the part of the DEM to take the sample window from (at least 8 x 8 "
-                  "cells of it); empty = the whole DEM. Choose terrain typical of what you "
-                  "will shade: the recommendation holds for terrain like the sample's."))
+                     "cells of it); empty = the whole DEM. Choose terrain typical of what you "
+                     "will shade: the recommendation holds for terrain like the sample's."))
         self.addParameter(p)
         p = QgsProcessingParameterNumber(
             ERROR_TARGET, tr("Error target (mean |V error|)"), compat.NUMBER_DOUBLE, 0.002,
             minValue=1e-4, maxValue=0.1)
         p.setHelp(tr("The largest mean |V error| against the reference that a recommended "
-                  "setting may have, 0.0001..0.1, default 0.002 (half a grey level of 8 bits; "
-                  "V is 1 on an open plain); its 99th percentile may be at most 5 times it."))
+                     "setting may have, 0.0001..0.1, default 0.002 (half a grey level of 8 bits; "
+                     "V is 1 on an open plain); its 99th percentile may be at most 5 times it."))
         self.addParameter(p)
         p = QgsProcessingParameterNumber(
             SAMPLE_SIZE, tr("Sample size (cells on a side)"), compat.NUMBER_INTEGER, 200,
             minValue=50, maxValue=1000)
         p.setHelp(tr("Cells on a side of the sample window, 50..1000, default 200. Bigger is "
-                  "more representative and slower (the reference run takes the longest)."))
+                     "more representative and slower (the reference run takes the longest)."))
         self.addParameter(compat.set_advanced(p))
         p = QgsProcessingParameterFileDestination(
             OUTPUT_HTML, tr("Settings report"), "HTML files (*.html)")
         p.setHelp(tr("The HTML report: the time-against-error chart of every setting tried, "
-                  "the automatic search radius and the recommended method and setting."))
+                     "the automatic search radius and the recommended method and setting."))
         self.addParameter(p)
         self.addOutput(QgsProcessingOutputNumber(RECOMMENDED, tr("Recommended setting")))
         self.addOutput(QgsProcessingOutputString(RECOMMENDED_METHOD, tr("Recommended method")))
@@ -199,8 +205,10 @@ class SettingsReportAlgorithm(SkyShadeAlgorithm):
             raise common.fail(INPUT, tr("no valid height in the chosen area"),
                               tr("Choose another extent or band."))
         feedback.pushInfo(tr("Timing {n_settings} settings on a sample of up to "
-                          "{size} x {size} cells, scored against an exact ray march on up "
-                          "to {SCORED_CELLS} of them.").format(n_settings=len(HORIZON_SECTORS) + len(TABLE1_COUNTS), size=size, SCORED_CELLS=SCORED_CELLS))
+                             "{size} x {size} cells, scored against an exact ray march on up "
+                             "to {SCORED_CELLS} of them.").format(
+                              n_settings=len(HORIZON_SECTORS) + len(TABLE1_COUNTS), size=size,
+                              SCORED_CELLS=SCORED_CELLS))
         try:
             trials, info = evaluate(z, src.geometry.rows(r0, r1), target, DEFAULT_TOLERANCE, size,
                                     progress=lambda f: (feedback.setProgress(100 * f),
@@ -212,14 +220,18 @@ class SettingsReportAlgorithm(SkyShadeAlgorithm):
         best = recommend(trials, target)
         for t in trials:
             feedback.pushInfo(tr("  {label:28s} {seconds:7.3f} s  mean {mean_error:.4f}  "
-                              "p99 {p99_error:.4f}").format(label=t.label, seconds=t.seconds, mean_error=t.mean_error, p99_error=t.p99_error))
+                                 "p99 {p99_error:.4f}").format(
+                                  label=t.label, seconds=t.seconds, mean_error=t.mean_error,
+                                  p99_error=t.p99_error))
         full = src.rows * src.cols
         png = chart_png(trials, target, full, info["cells"])
         out = self.parameterAsFileOutput(parameters, OUTPUT_HTML, context)
         common.write_text_safely(
             out, report_html(src.layer.name(), trials, info, best, target, full, png))
         feedback.pushInfo(tr("Recommended: {recommended}; "
-                          "automatic radius {auto_radius:.0f} m. Done in {clock}.").format(recommended=best.label if best else tr("none meets the target"), auto_radius=info['radius'], clock=clock))
+                             "automatic radius {auto_radius:.0f} m. Done in {clock}.").format(
+                              recommended=best.label if best else tr("none meets the target"),
+                              auto_radius=info['radius'], clock=clock))
         return {OUTPUT_HTML: out, RECOMMENDED: best.setting if best else None,
                 RECOMMENDED_METHOD: best.method if best else "",
                 AUTO_RADIUS: info["radius"]}

@@ -143,5 +143,6 @@ class TiledRasterAlgorithm(SkyShadeAlgorithm):
             feedback.pushInfo(plan.summary())
         for o in plan.outputs:
             finish_output(self, context, paths[o.name], o.name, o.title)
-        feedback.pushInfo(tr("Done in {clock}: {cols} x {rows} cells{done}.").format(clock=clock, cols=src.cols, rows=src.rows, done=plan.done))
+        feedback.pushInfo(tr("Done in {clock}: {cols} x {rows} cells{done}.").format(
+            clock=clock, cols=src.cols, rows=src.rows, done=plan.done))
         return paths

@@ -86,6 +86,8 @@ def test_names_labels_and_messages_come_out_translated(installed):
     assert alg.parameterDefinition("SECTORS").help().startswith(PREFIX + "Number of azimuth")
     assert alg.parameterDefinition("SECTOR_VALUE").options()[0] == PREFIX + "Centre ray (unbiased)"
     assert alg.parameterDefinition("BAND").name() == "BAND"
+    tags = alg.tags()  # the English ones kept for the search, the translated ones added
+    assert "sky view factor" in tags and PREFIX + "sky view factor" in tags
     with pytest.raises(QgsProcessingException) as err:
         common.read_radius(alg, {"RADIUS": -5.0}, QgsProcessingContext())
     # the template of fail() and each of its pieces, formatted after translation
@@ -170,6 +172,11 @@ def untranslated(source, rel="<text>"):
             found.append(f"{rel}:{node.lineno}: {what}: {ast.get_source_segment(source, node)}")
 
     for node in ast.walk(tree):
+        if isinstance(node, ast.FunctionDef) and node.name == "tags":
+            for r in ast.walk(node):
+                if isinstance(r, ast.Return) and isinstance(r.value, ast.List):
+                    for e in r.value.elts:
+                        check(e, "tag")
         if isinstance(node, ast.FunctionDef) and node.name in TEXT_METHODS:
             for r in ast.walk(node):
                 if isinstance(r, ast.Return):
@@ -227,6 +234,7 @@ def test_every_user_facing_string_goes_through_tr():
     "raise fail(RADIUS, f'{r} m is negative', tr('Give 0.'))\n",
     "require(ok, ALBEDO, tr('{a} outside').format(a=a), 'Give 0..1.')\n",
     "x = tr(f'{n} sectors')\n",
+    "class A:\n    def tags(self):\n        return ['hillshade', 'relief']\n",
     "QgsProcessingParameterEnum(SECTOR_VALUE, tr('Horizon'), ['Centre ray'])\n",
     "self.addOutput(QgsProcessingOutputNumber(RECOMMENDED, 'Recommended setting'))\n",
 ])
