@@ -177,7 +177,7 @@ class SettingsReportAlgorithm(SkyShadeAlgorithm):
                      "more representative and slower (the reference run takes the longest)."))
         self.addParameter(compat.set_advanced(p))
         p = QgsProcessingParameterFileDestination(
-            OUTPUT_HTML, tr("Settings report"), "HTML files (*.html)")
+            OUTPUT_HTML, tr("Settings report"), tr("HTML files (*.html)"))
         p.setHelp(tr("The HTML report: the time-against-error chart of every setting tried, "
                      "the automatic search radius and the recommended method and setting."))
         self.addParameter(p)

@@ -1081,6 +1081,11 @@ Sample size: cells on a side of the sample window (50..1000; bigger is more repr
       <translation type="unfinished" />
     </message>
     <message>
+      <location filename="../algorithms/settingsreport.py" line="180" />
+      <source>HTML files (*.html)</source>
+      <translation type="unfinished" />
+    </message>
+    <message>
       <location filename="../algorithms/settingsreport.py" line="181" />
       <source>The HTML report: the time-against-error chart of every setting tried, the automatic search radius and the recommended method and setting.</source>
       <translation type="unfinished" />
