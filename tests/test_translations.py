@@ -12,6 +12,7 @@
 """
 import ast
 import importlib.util
+import os
 import shutil
 import subprocess
 
@@ -270,3 +271,50 @@ def test_lrelease_compiles_the_shipped_template(tmp_path):
     out = subprocess.run([exe, str(ROOT / "i18n" / "skyshade.ts"), "-qm",
                           str(tmp_path / "t.qm")], capture_output=True, text=True)
     assert out.returncode == 0, out.stderr
+
+
+@pytest.mark.slow
+def test_qgis_process_shows_the_users_language(tmp_path):
+    """End to end as qgis_process runs the plugin (classFactory(None), then initProcessing):
+    with 'locale/userLocale' = zz in the profile and i18n/skyshade_zz.qm in the plugin, the
+    algorithm's name and a parameter label come out translated (a copy of the plugin, so the
+    checkout's i18n/ is never written)."""
+    if shutil.which("lrelease") is None:
+        pytest.skip("no lrelease on this machine")
+    from conftest import interpreter_site_packages, qgisenv, run_qgis_process
+
+    copy = tmp_path / "skyshade"
+    keep = ["__init__.py", "metadata.txt", "icon.png", "icon.svg", "skyshade_plugin.py",
+            "skyshade_provider.py", "algorithms", "core", "i18n"]
+    copy.mkdir()
+    for name in keep:
+        src = ROOT / name
+        if src.is_dir():
+            shutil.copytree(src, copy / name, ignore=shutil.ignore_patterns("__pycache__"))
+        else:
+            shutil.copy2(src, copy / name)
+    mod = load_script("update_translations")
+    ts = tmp_path / "skyshade_zz.ts"
+    mod.write_ts(str(ts), mod.collect(), "zz")
+    text = ts.read_text(encoding="utf-8")
+    for source, translation in (("Diffuse sky shade (horizon)", "ZZ Himmelsschatten"),
+                                ("Elevation layer", "ZZ Hoehenmodell")):
+        tag = f"<source>{source}</source>"
+        start = text.index(tag) + len(tag)
+        end = text.index("</message>", start)
+        text = text[:start] + f"<translation>{translation}</translation>" + text[end:]
+    ts.write_text(text, encoding="utf-8")
+    subprocess.run(["lrelease", "-silent", str(ts), "-qm", str(copy / "i18n" / "skyshade_zz.qm")],
+                   check=True)
+    env = qgisenv.qgis_process_env(
+        qgisenv.link_plugin(str(tmp_path / "plugins"), str(copy)), str(tmp_path / "config"),
+        interpreter_site_packages(), os.environ.get("NUMBA_CACHE_DIR"))
+    qgisenv.enable_plugin(env)
+    ini = next((tmp_path / "config").rglob("QGIS3.ini"))
+    with open(ini, "a", encoding="utf-8") as f:
+        f.write("\n[locale]\nuserLocale=zz\noverrideFlag=true\n")
+    out = run_qgis_process(["help", "skyshade:horizon"], env)
+    assert out.returncode == 0, out.stdout + out.stderr
+    assert "ZZ Himmelsschatten (skyshade:horizon)" in out.stdout
+    assert "INPUT: ZZ Hoehenmodell" in out.stdout
+    assert "Z factor (vertical exaggeration)" in out.stdout  # untranslated: the English
