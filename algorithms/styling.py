@@ -171,26 +171,32 @@ def write_qml_sidecar(path, name="V", stretch=V_STRETCH):
         ds = None
     except RuntimeError:
         return None
-    template = f"/vsimem/skyshade_style_{uuid.uuid4().hex}.tif"
-    mem = gdal.GetDriverByName("GTiff").Create(template, 1, 1, 1, data_type)
-    mem.GetRasterBand(1).SetNoDataValue(-9999.0)
-    mem.GetRasterBand(1).Fill(1.0)  # a valid cell, so that QGIS's own look at it finds one
-    mem = None
-    try:
-        layer = QgsRasterLayer(template, name, "gdal")
-        if not layer.isValid():
-            return None
-        apply_style(layer, 1, stretch)
-        qml = sidecar_path(path)
-        message, ok = layer.saveNamedStyle(qml)
-        del layer
-        return qml if ok else None
-    finally:
-        gdal.Unlink(template)
-        try:
-            gdal.Unlink(template + ".aux.xml")
-        except RuntimeError:
-            pass
+    layer = QgsRasterLayer(_template(data_type), name, "gdal")
+    if not layer.isValid():
+        return None
+    apply_style(layer, 1, stretch)
+    qml = sidecar_path(path)
+    message, ok = layer.saveNamedStyle(qml)
+    return qml if ok else None
+
+
+_TEMPLATES = {}
+
+
+def _template(data_type):
+    """A georeferenced one-cell GeoTIFF in GDAL's memory file system per data type, made once
+    and kept: QGIS may hold a raster's dataset open after its layer is gone, so it is never
+    removed under it."""
+    path = _TEMPLATES.get(data_type)
+    if path is None:
+        path = f"/vsimem/skyshade_style_{uuid.uuid4().hex}_{data_type}.tif"
+        mem = gdal.GetDriverByName("GTiff").Create(path, 1, 1, 1, data_type)
+        mem.SetGeoTransform((0.0, 1.0, 0.0, 1.0, 0.0, -1.0))
+        mem.GetRasterBand(1).SetNoDataValue(-9999.0)
+        mem.GetRasterBand(1).Fill(1.0)  # a valid cell, so that QGIS's own look finds one
+        mem = None
+        _TEMPLATES[data_type] = path
+    return path
 
 
 def finish_output(alg, context, path, param_name, name):

@@ -36,6 +36,7 @@ DEM_NAME = "delft_ahn3_dsm_1m"
 SHADERS = ["horizon", "multihillshade", "pointshade"]
 DIALOG_SIZE = (1180, 780)
 FIGURE_SIZE = (560, 486)  # the Delft DSM is 265 x 230 cells
+_keep = []
 
 
 # --------------------------------------------------------------------------------------------
@@ -129,8 +130,10 @@ def _inside_qgis():
         path = os.path.join(out_dir, "model_designer.png")
         report["model"] = {"png": path if designer.grab().save(path) else None,
                            "valid": bool(valid), "issues": list(issues)}
-        designer.hide()  # not close(): a close may ask whether to save
-        designer.deleteLater()
+        # not close(), which may ask whether to save; not deleted either: the designer owns
+        # the model it was given, so both live until QGIS quits
+        designer.hide()
+        _keep.extend([designer, model])
         wait(300)
 
         canvas = iface.mapCanvas()
