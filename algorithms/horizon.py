@@ -5,6 +5,7 @@ from types import SimpleNamespace
 import numpy as np
 from osgeo import gdal
 from qgis.core import (
+    QgsProcessingException,
     QgsProcessingParameterBoolean,
     QgsProcessingParameterEnum,
     QgsProcessingParameterNumber,
@@ -34,6 +35,78 @@ MAX_SECTORS = 1024
 # float64 working arrays per tile cell (heights, normals, accumulators and
 # their transposed copies): the memory guard of common.plan_run
 BYTES_PER_CELL = 120
+
+
+_ALIGN = "Resample it onto the DEM (Raster > Align rasters)."
+
+
+def albedo_raster_problem(alb, dem):
+    """None, or the message for an albedo raster not on the DEM's grid (size, CRS, origin,
+    cell size): a per-cell reflectance applies only cell for cell."""
+    if alb is None or dem is None:
+        return None
+    if not alb.isValid():
+        return (f"{ALBEDO_RASTER}: the albedo raster could not be opened. Choose a readable "
+                "raster.")
+    if alb.crs().isValid() and dem.crs().isValid() and alb.crs() != dem.crs():
+        return (f"{ALBEDO_RASTER}: the albedo raster is in {alb.crs().authid() or 'another CRS'}"
+                f", the DEM in {dem.crs().authid() or 'another CRS'}; the same numbers in "
+                f"another CRS are another place. Reproject it onto the DEM's grid "
+                "(Raster > Align rasters).")
+    if alb.width() != dem.width() or alb.height() != dem.height():
+        return (f"{ALBEDO_RASTER}: the albedo raster is {alb.width()} x {alb.height()} cells, "
+                f"the DEM {dem.width()} x {dem.height()}; they must share one grid. {_ALIGN}")
+    a, d = alb.extent(), dem.extent()
+    if a.toRectF() == d.toRectF():
+        return None
+    cx = dem.rasterUnitsPerPixelX() or 1.0
+    cy = dem.rasterUnitsPerPixelY() or 1.0
+    ax, ay = alb.rasterUnitsPerPixelX(), alb.rasterUnitsPerPixelY()
+    if not (math.isclose(ax, cx, rel_tol=1e-9) and math.isclose(ay, cy, rel_tol=1e-9)):
+        return (f"{ALBEDO_RASTER}: the albedo raster's cells are {ax:g} x {ay:g}, the DEM's "
+                f"{cx:g} x {cy:g} (same number of cells, another extent); they must share one "
+                f"grid. {_ALIGN}")
+    sx = (a.xMinimum() - d.xMinimum()) / cx
+    sy = (a.yMaximum() - d.yMaximum()) / cy
+    return (f"{ALBEDO_RASTER}: the albedo raster has the DEM's {dem.width()} x {dem.height()} "
+            f"cells but is shifted by {sx:g} cell(s) east and {sy:g} cell(s) north "
+            f"(the same numbers in another place); a reflectance applies only cell for cell. "
+            f"{_ALIGN}")
+
+
+class AlbedoRaster:
+    """Band 1 of ALBEDO_RASTER, read on the DEM's windows: clipped to 0..1, NaN (so that V
+    is nodata there) where the band is nodata or not finite. A -9999 block is missing
+    reflectance, never black."""
+
+    def __init__(self, layer):
+        source = layer.source().split("|")[0]
+        try:
+            self.ds = gdal.Open(source, gdal.GA_ReadOnly)
+        except RuntimeError as exc:
+            raise common.fail(ALBEDO_RASTER, f"GDAL cannot read '{source}' ({exc})",
+                              "Save it as a GeoTIFF and try again.") from exc
+        self.band = self.ds.GetRasterBand(1)
+        self.nodata = self.band.GetNoDataValue()
+        self.scale = self.band.GetScale() or 1.0
+        self.offset = self.band.GetOffset() or 0.0
+        self.source = source
+
+    def read(self, r0, r1, c0, c1):
+        try:
+            raw = self.band.ReadAsArray(c0, r0, c1 - c0, r1 - r0)
+        except RuntimeError as exc:
+            raise common.fail(ALBEDO_RASTER, f"GDAL cannot read '{self.source}' ({exc}); the "
+                              "file is truncated or damaged",
+                              "Restore it or export it again.") from exc
+        a = raw.astype(np.float64)
+        bad = ~np.isfinite(a)
+        if self.nodata is not None and not math.isnan(self.nodata):
+            bad |= a == self.nodata
+        a = a * self.scale + self.offset
+        a = np.clip(a, 0.0, 1.0)
+        a[bad] = np.nan
+        return a
 
 
 class HorizonAlgorithm(TiledRasterAlgorithm):
@@ -109,8 +182,9 @@ class HorizonAlgorithm(TiledRasterAlgorithm):
         p = QgsProcessingParameterRasterLayer(
             ALBEDO_RASTER, "Albedo raster (0..1, same grid; overrides the constant)",
             optional=True)
-        p.setHelp("Optional reflectance per cell, 0..1 (values outside are clipped), on exactly "
-                  "the DEM's grid (Raster > Align rasters). Overrides the constant albedo.")
+        p.setHelp("Optional reflectance per cell, 0..1 (values outside are clipped; nodata and "
+                  "NaN cells give nodata), on exactly the DEM's grid and CRS (Raster > Align "
+                  "rasters). Overrides the constant albedo.")
         self.addParameter(p)
         p = QgsProcessingParameterBoolean(
             INTERREFLECTION, "Interreflection (Stewart and Langer)", defaultValue=False)
@@ -151,13 +225,10 @@ class HorizonAlgorithm(TiledRasterAlgorithm):
         require(0 <= albedo <= 1, ALBEDO, f"{albedo} is outside 0..1",
                 "Give a reflectance from 0 to 1.")
         alb = self.parameterAsRasterLayer(parameters, ALBEDO_RASTER, context)
-        dem = self.parameterAsRasterLayer(parameters, INPUT, context)
-        if alb is not None and dem is not None:
-            require(alb.width() == dem.width() and alb.height() == dem.height()
-                    and alb.extent().toRectF() == dem.extent().toRectF(), ALBEDO_RASTER,
-                    f"the albedo raster is {alb.width()} x {alb.height()} cells, the DEM "
-                    f"{dem.width()} x {dem.height()}; they must share one grid",
-                    "Resample it onto the DEM (Raster > Align rasters).")
+        problem = albedo_raster_problem(alb, self.parameterAsRasterLayer(parameters, INPUT,
+                                                                          context))
+        if problem:
+            raise QgsProcessingException(problem)
         return SimpleNamespace(
             n_sectors=n_sectors, radius=radius, shadow=shadow, albedo=albedo, albedo_layer=alb,
             sector_value=self.parameterAsEnum(parameters, SECTOR_VALUE, context),
@@ -186,9 +257,7 @@ class HorizonAlgorithm(TiledRasterAlgorithm):
             f"({how}); {n_sectors} sectors, {SECTOR_VALUES[s.sector_value].lower()}"
             + (f"; point shadow at azimuth {math.degrees(sh_az):g} deg, altitude "
                f"{math.degrees(sh_alt):g} deg, weight {sh_w:g}" if sh_w > 0 else "") + ".")
-        alb_ds = None
-        if s.albedo_layer is not None:
-            alb_ds = gdal.Open(s.albedo_layer.source().split("|")[0])
+        alb_raster = AlbedoRaster(s.albedo_layer) if s.albedo_layer is not None else None
         g = src.geometry
 
         def compute(t, z, progress, out):
@@ -202,9 +271,8 @@ class HorizonAlgorithm(TiledRasterAlgorithm):
                                  sweep_radius, curvature)
             V, SVF = sky_radiance(z, tile_g, n_sectors, s.sector_value, horizon_sink=sink,
                                   progress=progress, sweep=sweep)
-            if alb_ds is not None:
-                rho = np.clip(alb_ds.GetRasterBand(1).ReadAsArray(
-                    t.wc0, t.wr0, t.wc1 - t.wc0, t.wr1 - t.wr0).astype(np.float64), 0, 1)
+            if alb_raster is not None:
+                rho = alb_raster.read(t.wr0, t.wr1, t.wc0, t.wc1)
             else:
                 rho = s.albedo
             V = apply_albedo(V[core], rho, s.interreflection)

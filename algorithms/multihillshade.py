@@ -182,7 +182,8 @@ class MultiHillshadeAlgorithm(TiledRasterAlgorithm):
             with gdal_hillshade_errors():
                 V = multihillshade_tile(z, src.geometry.rows(t.r0, t.r1), samples, s.shadows,
                                         (t.r0, t.c0), (src.rows, src.cols), sweep_radius,
-                                        curvature, point, progress, timing)
+                                        curvature, point, progress, timing,
+                                        height_offset=src.lowest)
             out.write(OUTPUT, V[t.core])
 
         def summary():

@@ -127,7 +127,8 @@ class PointShadeAlgorithm(TiledRasterAlgorithm):
             with gdal_hillshade_errors():
                 G, lit = pointshade_tile(z, src.geometry.rows(t.r0, t.r1), az, alt,
                                          s.darkening if shadows else 0.0, (t.r0, t.c0),
-                                         (src.rows, src.cols), sweep_radius, curvature, timing)
+                                         (src.rows, src.cols), sweep_radius, curvature, timing,
+                                         height_offset=src.lowest)
             if lit is not None:
                 shaded[0] += int(np.count_nonzero(~lit[t.core] & np.isfinite(z[t.core])))
             out.write(OUTPUT, G[t.core])
