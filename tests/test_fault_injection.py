@@ -158,8 +158,9 @@ def test_killed_runs_leave_the_previous_file_or_a_complete_one(tmp_path):
 
 @pytest.mark.slow
 def test_damaged_numba_cache_names_the_folder_to_delete(tmp_path):
-    cache = os.path.join(ROOT, "build", "numba-cache")
-    if not any(n.startswith("core_") for n in os.listdir(cache)):
+    # the cache this run uses (make test: build/numba-cache; a matrix root has its own)
+    cache = os.environ.get("NUMBA_CACHE_DIR") or os.path.join(ROOT, "build", "numba-cache")
+    if not os.path.isdir(cache) or not any(n.startswith("core_") for n in os.listdir(cache)):
         pytest.skip("no compiled kernels cached yet")
     damaged = tmp_path / "numba-cache"
     shutil.copytree(cache, damaged)
