@@ -28,6 +28,8 @@ case "$suite" in *[!a-z]*) echo "not a Debian code name: $suite" >&2; exit 2;; e
 target="$ROOT/build/roots/$suite"
 stamp="$target/.skyshade-root-stamp"
 export DEBIAN_FRONTEND=noninteractive LC_ALL=C.UTF-8
+# debootstrap and chroot live in /usr/sbin, which a non-login or minimal PATH may lack
+export PATH="$PATH:/usr/sbin:/sbin"
 
 need_root() {
     if [ "$(id -u)" != 0 ]; then echo "matrix.sh $cmd needs root (debootstrap, mount, chroot)" >&2; exit 2; fi
