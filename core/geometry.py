@@ -1,4 +1,4 @@
-"""Grid geometry: metric cell sizes, search radius and earth curvature (model.md 1 and 5)."""
+"""Grid geometry: metric cell sizes, search radius and earth curvature (method.html sections 1 and 5)."""
 import math
 from dataclasses import dataclass
 
@@ -6,7 +6,7 @@ import numpy as np
 
 # Mean earth radius (IUGG), metres.
 EARTH_RADIUS = 6371008.8
-# Half a grey level of an 8-bit rendering (model.md section 5).
+# Half a grey level of an 8-bit rendering (method §5).
 DEFAULT_TOLERANCE = 0.002
 
 
@@ -53,7 +53,7 @@ class GridGeometry:
 def horizon_tolerance_angle(tolerance, max_slope):
     """Horizon inclination below which a raised horizon changes V by < tolerance.
 
-    model.md 5: sin^2(theta) on flats, about 2 sin(delta) theta / pi on a slope
+    method §5: sin^2(theta) on flats, about 2 sin(delta) theta / pi on a slope
     delta facing the horizon; the stricter of the two.
     """
     theta_flat = math.asin(math.sqrt(tolerance))
@@ -67,7 +67,7 @@ def automatic_radius(relief, max_slope, tolerance=DEFAULT_TOLERANCE):
 
     ``relief`` is the largest height excess over any receiving cell (metres,
     already scaled by Z_FACTOR), ``max_slope`` the steepest facet (radians).
-    R = dz_max / tan(theta_t) (model.md 5).
+    R = dz_max / tan(theta_t) (method §5).
     """
     if not relief > 0:
         return 0.0

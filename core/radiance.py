@@ -1,4 +1,7 @@
-"""Albedo and interreflection (model.md section 2, paper section 2)."""
+"""Albedo and interreflection, and the records of the sector sum (method.html section 2,
+paper section 2)."""
+from collections import namedtuple
+
 import numpy as np
 
 
@@ -17,3 +20,12 @@ def apply_albedo(V, albedo=1.0, interreflection=False):
         denom = 1.0 - rho * (1.0 - V)
         out = np.where(denom > 0, rho * V / np.where(denom > 0, denom, 1.0), 1.0)
     return out
+
+
+# The Horn normal of every cell as the radiance kernel takes it (method §1):
+# p = dz/deast, q = dz/dnorth, cos_slope = cos(delta) = 1 / sqrt(1 + p^2 + q^2).
+Normals = namedtuple("Normals", ["p", "q", "cos_slope"])
+
+# The accumulators of the sector sum (method §2): the weighted sector terms
+# (radiance V) and the weighted sin(max(horizon, 0)) (for the sky-view factor).
+SkySums = namedtuple("SkySums", ["radiance", "sine"])

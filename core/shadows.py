@@ -1,4 +1,4 @@
-"""Cast shadows from horizons (model.md section 3), and the paper's point-shadow combination.
+"""Cast shadows from horizons (method.html section 8), and the paper's point-shadow combination.
 
 A point source at azimuth phi and inclination theta lights a cell when it
 stands above the cell's horizon along phi: ``vis = tan(theta) > tan(Theta(phi))``.
@@ -27,7 +27,7 @@ def shadow_radius(relief, inclination):
 
     Terrain rising at most ``relief`` metres above a cell subtends less than
     ``inclination`` beyond ``relief / tan(inclination)``; earth curvature only
-    lowers it further.  Exact, unlike the tolerance radius of model.md 5.
+    lowers it further.  Exact, unlike the tolerance radius of method §5.
     0 when nothing rises (flat raster).
     """
     if not relief > 0:
@@ -58,7 +58,7 @@ def ring_lit_masks(horizon_tan, inclinations):
 
 
 def point_lit_mask(z, geometry, azimuth, altitude, origin=(0, 0), shape=None, radius=0.0,
-                   curvature=False, sweep=None):
+                   curvature=False, *, sweep=None):
     """Cast-shadow mask of one point source over one tile: True = lit, False = in shadow.
 
     ``azimuth`` and ``altitude`` in radians (clockwise from north, up from the

@@ -1,4 +1,4 @@
-"""Point sources that sample a uniform sky: the layout of model.md section 3.
+"""Point sources that sample a uniform sky: the layout of method.html section 7.
 
 Kennelly & Stewart, section 3.1 ("A GIS-Based Technique"), model the sky as a
 hemisphere of point sources spaced every ``a`` radians in azimuth and every
@@ -111,7 +111,7 @@ class SkySamples:
         A point source at inclination theta lights a horizontal plane with
         cos(gamma) = sin(theta).  The weights are fractions of the sky's 2 pi,
         so this tends to 1/2; dividing by it makes an open plain exactly 1 for
-        every N (model.md 3).
+        every N (method §7).
         """
         return float(self.n_azimuths * np.dot(self.ring_weights, np.sin(self.ring_inclinations))
                      + self.zenith_weight)

@@ -87,6 +87,26 @@ def test_one_pass_sweep_equals_general_path(shape):
             assert np.abs(a[fin] - b[fin]).max(initial=0.0) <= 1e-9 * (1.0 + np.abs(b[fin]).max(initial=0.0)), phi
 
 
+@pytest.mark.parametrize("phi", [math.pi / 2 + 0.02, math.pi / 2 - 0.03, 1.5 * math.pi + 0.025,
+                                 1.5 * math.pi - 0.02])
+def test_windowed_sweep_equals_one_pass_on_tiles(phi):
+    """A tile of a bigger raster puts its lines at a phase; at a shallow slope a line can
+    then leave the grid before its first column (method §4.1).  The cells between it and
+    the line before are that line's alone in both sweeps (main's windowed sweep read
+    another line's, or an unwritten, tangent there, up to 0.08 off)."""
+    GN, GM = 30, 100
+    z = fractal(GN, GM, seed=5) * 0.3
+    G = GridGeometry.projected(GN, 10.0, 10.0)
+    for (r0, c0), (n, m) in (((0, 25), (8, 60)), ((22, 37), (8, 63)), ((3, 4), (20, 50))):
+        g = G.rows(r0, r0 + n)
+        tile = z[r0:r0 + n, c0:c0 + m]
+        a = HorizonSweep(tile, g, (r0, c0), (GN, GM)).horizon_tan(phi)
+        b = HorizonSweep(tile, g, (r0, c0), (GN, GM), radius=1e7).horizon_tan(phi)
+        assert np.array_equal(np.isfinite(a), np.isfinite(b))
+        fin = np.isfinite(b)
+        assert np.abs(a[fin] - b[fin]).max() <= 1e-9 * (1.0 + np.abs(b[fin]).max())
+
+
 @pytest.mark.parametrize("geographic", [False, True])
 def test_tiled_equals_untiled(geographic):
     n, m = 150, 190

@@ -1,0 +1,158 @@
+"""The grid-line surface along one sweep line (method.html sections 3, 4.1 and 4.3).
+
+Line k of a direction (``core.direction``) passes the oriented row
+``k + phase + s * column``.  Its heights are sampled where it crosses grid
+lines: every column grid line, and every row grid line crossed between two
+columns.  On grid lines the bilinear surface is linear, so these samples and
+the straight segments between them carry every corner of the surface the line
+passes, and an open plane gives exact horizons (method §3).  Heights are
+reduced by the earth-curvature drop t^2 / 2R at the distance t along the line
+(method §5; exact with the constant t_x / R added at query time).
+
+:func:`column_samples` is the one sample generator of both sweeps; the
+unlimited sweep walks it backward, the windowed one forward into arrays
+(:func:`line_samples`).
+"""
+import math
+
+import numpy as np
+from numba import njit
+
+from ..tolerances import ON_GRID_LINE
+
+
+@njit(cache=True, nogil=True, inline="always")
+def grid_line_height(za, zb, w):
+    """Height a fraction w of the way from za to zb along a grid line, where the
+    bilinear surface is linear; an unknown end (NaN) takes the other's height,
+    so a line bridges a one-cell hole (method §3).  NaN only if both are unknown."""
+    za1 = zb if math.isnan(za) else za
+    zb1 = za if math.isnan(zb) else zb
+    return za1 + w * (zb1 - za1)
+
+
+@njit(cache=True, nogil=True, inline="always")
+def curved(z, t, inv_re):
+    """Height z at distance t reduced by the earth-curvature drop t^2 / 2R (method §5)."""
+    return z - 0.5 * t * t * inv_re
+
+
+@njit(cache=True, nogil=True, inline="always")
+def line_columns(k, lines, n_rows, n_cols):
+    """First and last column where line k is inside the grid
+    (0 <= k + phase + s c <= n_rows - 1); first > last where it never is (method §4.1)."""
+    s = lines.slope
+    phase = lines.phase
+    if s > 0.0:
+        return (max(0, int(math.ceil((-k - phase - ON_GRID_LINE) / s))),
+                min(n_cols - 1, int(math.floor((n_rows - 1 - k - phase + ON_GRID_LINE) / s))))
+    if k + phase < -ON_GRID_LINE or k + phase > n_rows - 1 + ON_GRID_LINE:
+        return 1, 0
+    return 0, n_cols - 1
+
+
+@njit(cache=True, nogil=True, inline="always")
+def cell_columns(k, lines, n_rows, n_cols):
+    """Columns that may hold a cell between lines k - 1 and k: those where
+    0 <= ceil(k - 1 + phase + s c) <= n_rows - 1, with a column to spare (method §4.5)."""
+    s = lines.slope
+    if s > 0.0:
+        return (max(0, int(math.floor((-k - lines.phase) / s))),
+                min(n_cols - 1, int(math.ceil((n_rows - k - lines.phase) / s))))
+    return 0, n_cols - 1
+
+
+@njit(cache=True, nogil=True, inline="always")
+def nearer_row(k, c, columns):
+    """The oriented row nearer line k at column c (whose metres per step count there)."""
+    return k + columns.row[c] + (1 if columns.frac[c] >= 0.5 else 0)
+
+
+@njit(cache=True, nogil=True, inline="always")
+def column_step(k, c, columns, steps):
+    """Metres along line k from column c to the next (method §4.1)."""
+    return steps.along_row[nearer_row(k, c, columns)] * steps.along_col[c]
+
+
+@njit(cache=True, nogil=True, inline="always")
+def column_samples(d, k, c, t):
+    """The samples of line k at column c, t metres along it (method §3).
+
+    Returns (pos, t_row, u_row, u_col): the row grid line crossed between
+    columns c and c + 1 (also the last row, where the line leaves the grid)
+    at position pos (in columns) and distance t_row, and the column crossing
+    at distance t; heights u are reduced by the curvature drop.  u is NaN
+    where unknown (nodata on both ends) and u_row also where there is no
+    row crossing.
+    """
+    heights = d.surface.heights
+    inv_re = d.surface.inv_re
+    columns = d.columns
+    r0 = k + columns.row[c]
+    w = columns.frac[c]
+    za = heights[r0, c]
+    z = za if w == 0.0 else grid_line_height(za, heights[r0 + 1, c], w)
+    u_col = curved(z, t, inv_re)
+    if not columns.crosses[c] or r0 + 1 > heights.shape[0] - 1:
+        return float(c), t, np.nan, u_col
+    f = columns.crossing[c]
+    te = t + f * column_step(k, c, columns, d.steps)
+    ze = grid_line_height(heights[r0 + 1, c], heights[r0 + 1, c + 1], f)
+    return c + f, te, curved(ze, te, inv_re), u_col
+
+
+@njit(cache=True, nogil=True, inline="always")
+def query_heights(d, k, c, t):
+    """Query heights of the two cells beside line k at column c, t metres along it (method §4.3).
+
+    The line passes between two cell centres there, the cells at ceil(row)
+    (above) and one row below; each is seen from its own height carried
+    along its own (Horn) tangent plane to the line.  On a plane that is the
+    line's height, so planes stay exact; at a one-cell pit or mast it stays
+    the cell's height.  On a cell centre (frac 0) that cell is above the
+    line and the one a row lower below it.  Reduced by the curvature drop.
+    """
+    heights = d.surface.heights
+    gradient = d.surface.gradient
+    r0 = k + d.columns.row[c]
+    w = d.columns.frac[c]
+    step = d.steps.across[c]
+    drop = 0.5 * t * t * d.surface.inv_re
+    za = heights[r0, c]
+    if w == 0.0:
+        up = za - drop
+        down = heights[r0 - 1, c] + gradient[r0 - 1, c] * step - drop if r0 >= 1 else np.nan
+    else:
+        up = heights[r0 + 1, c] + gradient[r0 + 1, c] * step * (w - 1.0) - drop
+        down = za + gradient[r0, c] * step * w - drop
+    return up, down
+
+
+@njit(cache=True, nogil=True)
+def line_samples(d, k, line):
+    """Store line k's samples (:func:`column_samples`, in order of distance, unknown
+    ones left out) and its columns' query distances and heights into ``line``.
+    Returns (samples, first column, last column); none where first > last."""
+    n_rows, n_cols = d.surface.heights.shape
+    first, last = line_columns(k, d.lines, n_rows, n_cols)
+    t = 0.0
+    n = 0
+    for c in range(first, last + 1):
+        line.query_t[c] = t
+        line.query_up[c], line.query_down[c] = query_heights(d, k, c, t)
+        pos, t_row, u_row, u_col = column_samples(d, k, c, t)
+        n = _store(line, n, c, t, u_col)
+        n = _store(line, n, pos, t_row, u_row)
+        t += column_step(k, c, d.columns, d.steps)
+    return n, first, last
+
+
+@njit(cache=True, nogil=True, inline="always")
+def _store(line, n, pos, t, u):
+    """Sample n of the line, unless unknown (which no hull would take); returns the count."""
+    if math.isnan(u):
+        return n
+    line.pos[n] = pos
+    line.t[n] = t
+    line.u[n] = u
+    return n + 1

@@ -1,0 +1,19 @@
+"""Working records of the sweep kernels (method.html section 4), made inside the kernels.
+
+The per-direction inputs are in ``core.direction`` (``Direction`` and its parts).
+"""
+from collections import namedtuple
+
+# One line k and what it hands on (method §4.5): ``up``, the tangents of the
+# cells above it (for the next line), ``prev_up`` those of the previous line,
+# and the tangents raster into which the cells between the two go when
+# ``serves`` (the first line of a run only feeds the next).
+LinePair = namedtuple("LinePair", ["k", "serves", "up", "prev_up", "tangents"])
+
+# A line's stored samples (position in columns, distance in metres, height
+# reduced by the curvature drop) and, per column, the query distance and the
+# query heights of the cells above and below it (windowed sweep, method §4.6).
+LineSamples = namedtuple("LineSamples", ["pos", "t", "u", "query_t", "query_up", "query_down"])
+
+# Far-field tangents of the cells above and below a line, per column.
+Tangents = namedtuple("Tangents", ["up", "down"])

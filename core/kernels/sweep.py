@@ -1,0 +1,285 @@
+"""The line sweep of one direction: far-field horizon tangents (method.html section 4).
+
+Lines k = first .. first + count - 1 of a :class:`core.direction.Direction`
+are swept in contiguous runs, one run per chunk of a parallel loop.  Each
+line's samples (``lines.column_samples``) go into one upper convex hull
+(``hull``); each column's two neighbouring cells ask it for their far-field
+tangent from their query heights (``lines.query_heights``); each pair of
+neighbouring lines then serves the cells between them, blended
+(``blend.put_cell``, method §4.5).  No per-line buffer outlives two lines.
+
+Two query strategies share that generator and hull:
+
+* unlimited radius (:func:`_sweep_line_unlimited`): one backward pass per
+  line, each sample joining the hull as it is made, each column answered once
+  the samples ``near`` columns ahead of it have joined (method §4.2);
+* windowed (finite radius, :func:`_sweep_line_windowed`): the samples are
+  stored, a backward hull restarted at block boundaries answers each column's
+  own block, and a forward hull adds the rest of its window (method §4.6).
+
+The near field (each cell's own ray) is added afterwards (``near_field``,
+method §4.4).  Tangents: -inf where nothing is known ahead, NaN at nodata.
+"""
+import math
+
+import numpy as np
+from numba import njit, prange
+
+from ..direction import Columns, Direction, Lines, Steps, Surface
+from ..tolerances import BEFORE_EVERY_COLUMN, ON_GRID_LINE
+from .blend import put_cell
+from .hull import Hull, push_far, push_near, tangent_pair
+from .lines import (cell_columns, column_samples, column_step, line_columns, line_samples,
+                    query_heights)
+from .records import LinePair, LineSamples, Tangents
+
+
+@njit(cache=True, parallel=True)
+def sweep(d, H, nchunk):
+    """Far-field horizon tangents of direction ``d`` into H (the oriented view of the tile).
+
+    A single oriented row has cells beside no line, which only the windowed
+    path's cell loop visits, so it takes that path even with no window.
+    """
+    # a parallel loop's body takes arrays and scalars only: the records are
+    # taken apart here and made again in each chunk
+    heights, gradient, inv_re = d.surface
+    phase, slope, first, count, window, near, block_origin = d.lines
+    row, frac, crossing, crosses, cell_row, cell_frac = d.columns
+    along_row, along_col, across = d.steps
+    per = (count - 1 + nchunk - 1) // nchunk
+    one_pass = window <= 0 and near >= 1 and heights.shape[0] >= 2
+    for ch in prange(nchunk):
+        lo = ch * per
+        hi = min(lo + per, count - 1)
+        if lo >= hi:
+            continue
+        chunk = Direction(Surface(heights, gradient, inv_re),
+                          Lines(phase, slope, first, count, window, near, block_origin),
+                          Columns(row, frac, crossing, crosses, cell_row, cell_frac),
+                          Steps(along_row, along_col, across))
+        if one_pass:
+            _run_unlimited(chunk, lo, hi, H)
+        else:
+            _run_windowed(chunk, lo, hi, H)
+
+
+# -- unlimited radius: one backward pass per line ---------------------------------------------
+
+@njit(cache=True, nogil=True)
+def _run_unlimited(d, lo, hi, H):
+    """Lines first + lo .. first + hi; the run's first line only feeds the next
+    line's cells (the run before this one writes the cells below it)."""
+    n_cols = d.surface.heights.shape[1]
+    hull = Hull(np.empty(2 * n_cols), np.empty(2 * n_cols))
+    prev_up = np.empty(n_cols)
+    cur_up = np.empty(n_cols)
+    for li in range(lo, hi + 1):
+        prev_up, cur_up = cur_up, prev_up
+        _sweep_line_unlimited(d, LinePair(d.lines.first + li, li > lo, cur_up, prev_up, H), hull)
+
+
+@njit(cache=True, nogil=True, inline="always")
+def _serve_cell(d, pair, c, h_below, z):
+    """The cell between lines k - 1 and k at column c, from the previous line's
+    tangent and ``h_below`` (this line's); z: its height or query height (NaN: nodata)."""
+    columns = d.columns
+    put_cell(pair.tangents, pair.k - 1 + columns.cell_row[c], c, pair.prev_up[c], h_below, z,
+             columns.cell_frac[c])
+
+
+@njit(cache=True, nogil=True)
+def _sweep_line_unlimited(d, pair, hull):
+    """Line k = ``pair.k`` in one backward pass, and (if ``pair.serves``) the cells
+    between it and the previous line (method §4.2).
+
+    The line is generated from its far end, each sample joining the hull as
+    it is made; distances run negative from there (only differences and the
+    t_q / R term enter, so the origin is free).  Column c is answered after
+    column c + near has joined, from query heights made at that moment by a
+    second cursor ``near`` columns behind: the cell above the line into
+    ``pair.up`` (for the next line), the cell below straight into the tangents.
+    """
+    n_rows, n_cols = d.surface.heights.shape
+    first, last = line_columns(pair.k, d.lines, n_rows, n_cols)
+    pair.up[:max(first, 0)] = np.nan
+    pair.up[max(last + 1, 0):] = np.nan
+    if pair.serves:
+        _cells_past_line(d, pair, first, last)
+    if first > last:
+        return
+    cq, tq = _columns_without_far_field(d, pair, first, last)
+    near = d.lines.near
+    top = 0
+    starts = (0, 0)
+    t = 0.0
+    for c in range(last, first - 1, -1):
+        pos, t_row, u_row, u_col = column_samples(d, pair.k, c, t)
+        if not math.isnan(u_row):
+            top = push_near(hull, top, t_row, u_row)
+        if not math.isnan(u_col):
+            top = push_near(hull, top, t, u_col)
+        if cq >= first and cq == c - near:
+            up, down = query_heights(d, pair.k, cq, tq)
+            pair.up[cq], h_down, starts = tangent_pair(hull, top, starts, tq, up, down,
+                                                       d.surface.inv_re)
+            if pair.serves:
+                _serve_cell(d, pair, cq, h_down, down)
+            cq -= 1
+            if cq >= first:
+                tq -= column_step(pair.k, cq, d.columns, d.steps)
+        if c > first:
+            t -= column_step(pair.k, c - 1, d.columns, d.steps)
+
+
+@njit(cache=True, nogil=True)
+def _cells_past_line(d, pair, first, last):
+    """Cells that only the previous line serves: this one has left the grid past
+    the last row there (or never entered it)."""
+    n_rows, n_cols = d.surface.heights.shape
+    p_first, p_last = line_columns(pair.k - 1, d.lines, n_rows, n_cols)
+    for c in range(max(p_first, last + 1 if first <= last else p_first), p_last + 1):
+        r = pair.k - 1 + d.columns.cell_row[c]
+        if r < n_rows:
+            _serve_cell(d, pair, c, np.nan, d.surface.heights[r, c])
+
+
+@njit(cache=True, nogil=True)
+def _columns_without_far_field(d, pair, first, last):
+    """The line's last ``near`` columns see nothing in their far field: -inf (NaN at
+    nodata).  Returns the next column to answer and its distance along the line."""
+    cq = last
+    tq = 0.0
+    while cq >= first and cq > last - d.lines.near:
+        up, down = query_heights(d, pair.k, cq, tq)
+        pair.up[cq] = np.nan if math.isnan(up) else -np.inf
+        if pair.serves:
+            _serve_cell(d, pair, cq, -np.inf, down)
+        cq -= 1
+        if cq >= first:
+            tq -= column_step(pair.k, cq, d.columns, d.steps)
+    return cq, tq
+
+
+# -- finite radius: stored samples, block hulls --------------------------------------------------
+
+@njit(cache=True, nogil=True)
+def _run_windowed(d, lo, hi, H):
+    """Lines first + lo .. first + hi with stored samples; then the cells between
+    each pair of them (the run's first line only feeds the next line's cells)."""
+    n_cols = d.surface.heights.shape[1]
+    hull = Hull(np.empty(2 * n_cols), np.empty(2 * n_cols))
+    line = LineSamples(np.empty(2 * n_cols), np.empty(2 * n_cols), np.empty(2 * n_cols),
+                       np.empty(n_cols), np.empty(n_cols), np.empty(n_cols))
+    prev = Tangents(np.empty(n_cols), np.empty(n_cols))
+    cur = Tangents(np.empty(n_cols), np.empty(n_cols))
+    for li in range(lo, hi + 1):
+        prev, cur = cur, prev
+        k = d.lines.first + li
+        n, first, last = line_samples(d, k, line)
+        _sweep_line_windowed(d, line, n, first, last, cur, hull)
+        if li > lo:
+            _cells_between(d, k, prev.up, cur.down, H)
+
+
+@njit(cache=True, nogil=True)
+def _sweep_line_windowed(d, line, n, first, last, tan, hull):
+    """Far-field tangents ``tan`` of the two cells beside every column of a line
+    from its stored samples, with a window of ``d.lines.window`` columns or none
+    (method §4.6).  The far field of column c is every sample at pos >= c + near
+    (and <= c + window).  ``tan.up[c]`` / ``tan.down[c]``: the cells at ceil(row)
+    and ceil(row) - 1 (NaN: no cell, -inf: nothing in the far field)."""
+    tan.up[:max(first, 0)] = np.nan
+    tan.down[:max(first, 0)] = np.nan
+    # a line may leave the grid before column 0 (last < -1): clear it all, or
+    # the cells between it and the previous line would read another line's
+    # (or an unwritten) tangent
+    tan.up[max(last + 1, 0):] = np.nan
+    tan.down[max(last + 1, 0):] = np.nan
+    if first > last:
+        return
+    lines = d.lines
+    if lines.window > 0 and lines.window - lines.near < 1:
+        for c in range(first, last + 1):
+            tan.up[c] = -np.inf if not math.isnan(line.query_up[c]) else np.nan
+            tan.down[c] = -np.inf if not math.isnan(line.query_down[c]) else np.nan
+        return
+    _backward_blocks(lines, d.surface.inv_re, line, n, first, last, tan, hull)
+    if lines.window > 0:
+        _forward_windows(lines, d.surface.inv_re, line, n, first, last, tan, hull)
+
+
+@njit(cache=True, nogil=True)
+def _backward_blocks(lines, inv_re, line, n, first, last, tan, hull):
+    """Backward pass: the hull of the samples ahead, restarted at block boundaries
+    with a window (blocks of window - near columns, aligned on global columns
+    so that tiles agree); column c is answered just before the first sample
+    below c + near joins it, by a short walk from the previous answer."""
+    length = lines.window - lines.near
+    edge = lines.near - ON_GRID_LINE if lines.near > 0 else ON_GRID_LINE
+    top = 0
+    block = -1
+    qc = last
+    starts = (0, 0)
+    for j in range(n - 1, -2, -1):
+        pj = line.pos[j] if j >= 0 else BEFORE_EVERY_COLUMN
+        while qc >= first and pj < qc + edge:
+            # with a window only this block's samples count; none yet when the
+            # far field starts in a lower block
+            own = lines.window <= 0 or (qc + lines.near + lines.block_origin) // length == block
+            tan.up[qc], tan.down[qc], starts = tangent_pair(
+                hull, top if own else 0, starts, line.query_t[qc], line.query_up[qc],
+                line.query_down[qc], inv_re)
+            qc -= 1
+        if j < 0:
+            break
+        if lines.window > 0:
+            b = int(math.floor(pj + lines.block_origin)) // length
+            if b != block:
+                top = 0
+                block = b
+        top = push_near(hull, top, line.t[j], line.u[j])
+
+
+@njit(cache=True, nogil=True)
+def _forward_windows(lines, inv_re, line, n, first, last, tan, hull):
+    """Forward pass: the rest of each column's window, a prefix of the next block
+    (pos in [next block's start, c + window]), by a hull built from the near
+    end and a walk from the previous column's tangent; raises ``tan``."""
+    length = lines.window - lines.near
+    m = 0
+    block = -1
+    j = 0
+    starts = (0, 0)
+    for c in range(first, last + 1):
+        b = (c + lines.near + lines.block_origin) // length
+        if b != block:
+            block = b
+            m = 0
+            starts = (0, 0)
+            start = (b + 1) * length - lines.block_origin
+            while j < n and line.pos[j] < start:
+                j += 1
+        while j < n and line.pos[j] <= c + lines.window + ON_GRID_LINE:
+            m = push_far(hull, m, line.t[j], line.u[j])
+            j += 1
+        if m == 0:
+            continue
+        h_up, h_down, starts = tangent_pair(hull, m, starts, line.query_t[c], line.query_up[c],
+                                            line.query_down[c], inv_re)
+        if not (h_up <= tan.up[c]):
+            tan.up[c] = h_up
+        if not (h_down <= tan.down[c]):
+            tan.down[c] = h_down
+
+
+@njit(cache=True, nogil=True)
+def _cells_between(d, k, prev_up, cur_down, H):
+    """The cells between lines k - 1 and k (method §4.5)."""
+    n_rows, n_cols = d.surface.heights.shape
+    c_lo, c_hi = cell_columns(k, d.lines, n_rows, n_cols)
+    for c in range(c_lo, c_hi + 1):
+        r = k - 1 + d.columns.cell_row[c]
+        if 0 <= r < n_rows:
+            put_cell(H, r, c, prev_up[c], cur_down[c], d.surface.heights[r, c],
+                     d.columns.cell_frac[c])

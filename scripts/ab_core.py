@@ -1,0 +1,204 @@
+"""A/B of the horizon core against a base commit (default fe8f10e, main before issue 12).
+
+Outputs: horizon tangents at several azimuths and sky_radiance's V and SVF, on random tiles
+(nodata, geographic rows, curvature, radii 0 and finite, shapes 1 x 1 to 70 x 70, the three
+sector values, tiles of a bigger raster) and on every shipped DEM in data/ (48 sectors, radius 0
+and a finite one).  Speed: core ns per cell and direction, 1000 x 1000 fractal at 32 sectors,
+unlimited and finite radius, old and new runs interleaved, best of N each.
+
+    python scripts/ab_core.py [--base REV] [--tiles 300] [--dems] [--speed N]
+
+The base's core is exported (``git archive``) to a temporary folder and imported as the
+package ``oldcore`` beside this checkout's ``skyshade.core``.
+"""
+import argparse
+import importlib
+import math
+import os
+import pathlib
+import subprocess
+import sys
+import tempfile
+import time
+
+import numpy as np
+
+HERE = pathlib.Path(__file__).resolve().parent
+ROOT = HERE.parent
+sys.path.insert(0, str(ROOT / "tests"))
+import _pkg  # noqa: E402,F401
+from skyshade.core import horizons as new  # noqa: E402
+from skyshade.core.geometry import GridGeometry  # noqa: E402
+from synthetic import spectral_fractal  # noqa: E402
+
+
+# main before issue 12 cleared a windowed line's tangents from ``last + 1`` on, which counts
+# from the end when the line leaves the grid before column 0 (last < -1): the cells between it
+# and the previous line then read another line's, or a never written, tangent.  The fixed base
+# has only that line changed.
+STALE = ("    up[last + 1:] = np.nan\n    dn[last + 1:] = np.nan\n",
+         "    up[max(last + 1, 0):] = np.nan\n    dn[max(last + 1, 0):] = np.nan\n")
+
+
+def load_old(base, name="oldcore", fix_stale=False):
+    """The base commit's core as the package ``name``."""
+    folder = pathlib.Path(tempfile.mkdtemp(prefix="ab_core_"))
+    tar = subprocess.run(["git", "-C", str(ROOT), "archive", base, "core"], check=True,
+                         capture_output=True).stdout
+    subprocess.run(["tar", "-x", "-C", str(folder)], input=tar, check=True)
+    (folder / "core").rename(folder / name)
+    if fix_stale:
+        kernels = folder / name / "_horizon_kernels.py"
+        text = kernels.read_text()
+        assert text.count(STALE[0]) == 1, "the base has no such line to fix"
+        kernels.write_text(text.replace(*STALE))
+    sys.path.insert(0, str(folder))
+    return importlib.import_module(f"{name}.horizons")
+
+
+class Diff:
+    """Largest |new - old| over finite values; counts of cells whose NaN / inf pattern differs."""
+
+    def __init__(self):
+        self.max_abs = 0.0
+        self.pattern = 0
+        self.compared = 0
+        self.worst = ""
+
+    def add(self, a, b, where):
+        a = np.asarray(a, dtype=np.float64)
+        b = np.asarray(b, dtype=np.float64)
+        self.compared += a.size
+        same = (a == b) | (np.isnan(a) & np.isnan(b))
+        finite = np.isfinite(a) & np.isfinite(b)
+        self.pattern += int(np.count_nonzero(~same & ~finite))
+        if finite.any():
+            d = float(np.max(np.abs(a[finite] - b[finite])))
+            if d > self.max_abs:
+                self.max_abs, self.worst = d, where
+
+    def line(self, name):
+        return (f"{name}: {self.compared} values, max |diff| {self.max_abs:.3g}"
+                f"{' at ' + self.worst if self.worst else ''}, NaN/inf pattern differs at "
+                f"{self.pattern}")
+
+
+def random_case(rng):
+    """(heights of the tile, tile geometry, origin, raster shape, radius, curvature, sectors, mode)."""
+    n, m = int(rng.integers(1, 71)), int(rng.integers(1, 71))
+    big = rng.random() < 0.5
+    GN = n + (int(rng.integers(0, 40)) if big else 0)
+    GM = m + (int(rng.integers(0, 40)) if big else 0)
+    r0, c0 = int(rng.integers(0, GN - n + 1)), int(rng.integers(0, GM - m + 1))
+    if rng.random() < 0.3:
+        full = GridGeometry.geographic(GN, float(rng.uniform(-70, 70)), 1 / 1200, 1 / 1200)
+    else:
+        full = GridGeometry.projected(GN, float(rng.uniform(0.5, 40)), float(rng.uniform(0.5, 40)))
+    z = spectral_fractal(max(GN, 2), max(GM, 2), seed=int(rng.integers(1 << 30)),
+                         relief=float(rng.uniform(1, 2000)))[:GN, :GM]
+    if rng.random() < 0.3:
+        z = np.round(z / 50.0) * 50.0  # flats and exact ties
+    if rng.random() < 0.4:
+        z = z.copy()
+        z[rng.random(z.shape) < rng.uniform(0.01, 0.3)] = np.nan
+    tile = z[r0:r0 + n, c0:c0 + m]
+    radius = 0.0 if rng.random() < 0.4 else float(rng.uniform(1, 60)) * full.min_cell
+    return (tile, full.rows(r0, r0 + n), (r0, c0), (GN, GM), radius, bool(rng.random() < 0.4),
+            int(rng.choice([4, 8, 12, 16, 32, 48])), int(rng.integers(0, 3)))
+
+
+def compare_tiles(bases, count, seed=12):
+    """{(base, output): Diff} of the new core against each base over ``count`` random tiles."""
+    rng = np.random.default_rng(seed)
+    diffs = {(b, o): Diff() for b in bases for o in ("horizon_tan", "V", "SVF")}
+    for i in range(count):
+        z, g, origin, shape, radius, curv, sectors, mode = random_case(rng)
+        where = f"tile {i} {z.shape} r={radius:.1f} curv={curv} mode={mode}"
+        phis = list(rng.uniform(0, 2 * math.pi, 4)) + [0.0, math.pi / 4, math.pi / 2, 1.25 * math.pi]
+        args = dict(n_sectors=sectors, sector_value=mode, radius=radius, curvature=curv,
+                    origin=origin, shape=shape)
+        hs_new = new.HorizonSweep(z, g, origin, shape, radius, curv)
+        h_new = [hs_new.horizon_tan(phi) for phi in phis]
+        v1, s1 = new.sky_radiance(z, g, **args)
+        for name, old in bases.items():
+            hs_old = old.HorizonSweep(z, g, origin, shape, radius, curv)
+            for phi, h in zip(phis, h_new):
+                diffs[name, "horizon_tan"].add(h, hs_old.horizon_tan(phi), f"{where} phi={phi:.3f}")
+            v0, s0 = old.sky_radiance(z, g, **args)
+            diffs[name, "V"].add(v1, v0, where)
+            diffs[name, "SVF"].add(s1, s0, where)
+    return diffs
+
+
+def read_dem(path):
+    from osgeo import gdal
+    gdal.UseExceptions()
+    ds = gdal.Open(str(path))
+    band = ds.GetRasterBand(1)
+    z = band.ReadAsArray().astype(np.float64)
+    nd = band.GetNoDataValue()
+    if nd is not None:
+        z[z == nd] = np.nan
+    gt = ds.GetGeoTransform()
+    srs = ds.GetSpatialRef()
+    if srs is not None and srs.IsGeographic():
+        return z, GridGeometry.geographic(z.shape[0], gt[3], gt[1], gt[5])
+    return z, GridGeometry.projected(z.shape[0], gt[1], gt[5])
+
+
+def compare_dems(bases):
+    lines = []
+    for path in sorted((ROOT / "data").glob("*.tif")):
+        z, g = read_dem(path)
+        for radius in (0.0, 40.0 * g.min_cell):
+            v1, s1 = new.sky_radiance(z, g, new.DEFAULT_SECTORS, radius=radius)
+            for name, old in bases.items():
+                dv, ds = Diff(), Diff()
+                v0, s0 = old.sky_radiance(z, g, new.DEFAULT_SECTORS, radius=radius)
+                dv.add(v1, v0, path.name)
+                ds.add(s1, s0, path.name)
+                lines += [dv.line(f"{path.name} radius {radius:.0f} m V vs {name}"),
+                          ds.line(f"{path.name} radius {radius:.0f} m SVF vs {name}")]
+    return lines
+
+
+def speed(old, repeats, n=1000, sectors=32):
+    z = spectral_fractal(n, n, seed=1)
+    g = GridGeometry.projected(n, 30.0, 30.0)
+    out = []
+    for radius in (0.0, 3000.0):
+        for mod in (old, new):
+            mod.sky_radiance(z[:64, :64], g.rows(0, 64), 4, radius=radius)  # compile / load cache
+        best = {"old": math.inf, "new": math.inf}
+        for _ in range(repeats):
+            for name, mod in (("old", old), ("new", new)):
+                t0 = time.perf_counter()
+                mod.sky_radiance(z, g, sectors, radius=radius)
+                best[name] = min(best[name], time.perf_counter() - t0)
+        ns = {k: v / (n * n * sectors) * 1e9 for k, v in best.items()}
+        out.append(f"radius {radius:.0f} m: old {ns['old']:.2f} ns, new {ns['new']:.2f} ns per cell "
+                   f"and direction (new/old {ns['new'] / ns['old']:.3f}, best of {repeats})")
+    return out
+
+
+def main():
+    ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    ap.add_argument("--base", default="fe8f10e")
+    ap.add_argument("--tiles", type=int, default=300)
+    ap.add_argument("--dems", action="store_true")
+    ap.add_argument("--speed", type=int, default=0, help="repeats of the speed A/B (0: none)")
+    a = ap.parse_args()
+    old = load_old(a.base)
+    bases = {f"{a.base}+fix": load_old(a.base, "oldfix", fix_stale=True), a.base: old}
+    print(f"threads: {os.environ.get('NUMBA_NUM_THREADS', 'default')}")
+    if a.tiles:
+        for (name, out), d in compare_tiles(bases, a.tiles).items():
+            print(d.line(f"{a.tiles} tiles {out} vs {name}"))
+    if a.dems:
+        print("\n".join(compare_dems(bases)))
+    if a.speed:
+        print("\n".join(speed(old, a.speed)))
+
+
+if __name__ == "__main__":
+    main()
