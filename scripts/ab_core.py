@@ -62,6 +62,7 @@ class Diff:
     def __init__(self):
         self.max_abs = 0.0
         self.pattern = 0
+        self.changed = 0
         self.compared = 0
         self.worst = ""
 
@@ -72,13 +73,15 @@ class Diff:
         same = (a == b) | (np.isnan(a) & np.isnan(b))
         finite = np.isfinite(a) & np.isfinite(b)
         self.pattern += int(np.count_nonzero(~same & ~finite))
+        self.changed += int(np.count_nonzero(~same))
         if finite.any():
             d = float(np.max(np.abs(a[finite] - b[finite])))
             if d > self.max_abs:
                 self.max_abs, self.worst = d, where
 
     def line(self, name):
-        return (f"{name}: {self.compared} values, max |diff| {self.max_abs:.3g}"
+        return (f"{name}: {self.compared} values, {self.changed} not identical, max |diff| "
+                f"{self.max_abs:.3g}"
                 f"{' at ' + self.worst if self.worst else ''}, NaN/inf pattern differs at "
                 f"{self.pattern}")
 

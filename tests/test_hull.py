@@ -41,7 +41,7 @@ def build_near(t, u):
     h = Hull(np.empty(2 * t.size), np.empty(2 * t.size))
     top = 0
     for i in range(t.size - 1, -1, -1):
-        top = hull_mod.push_near(h, top, t[i], u[i])
+        top = hull_mod.push_near(h.t, h.u, top, t[i], u[i])
     return h, top
 
 
@@ -49,7 +49,7 @@ def build_far(t, u):
     h = Hull(np.empty(2 * t.size), np.empty(2 * t.size))
     top = 0
     for i in range(t.size):
-        top = hull_mod.push_far(h, top, t[i], u[i])
+        top = hull_mod.push_far(h.t, h.u, top, t[i], u[i])
     return h, top
 
 
@@ -78,7 +78,7 @@ def test_tangent_is_the_steepest_sample_from_any_start(seed):
             best = np.max((u - uq) / (t - tq))
             inv_re = float(rng.choice([0.0, 1.0 / 6371008.8]))
             for start in (0, top // 2, top - 1, 10 * top):
-                tan, vertex = hull_mod.tangent(h, top, start, tq, uq, inv_re)
+                tan, vertex = hull_mod.tangent(h.t, h.u, top, start, tq, uq, inv_re)
                 assert tan == pytest.approx(best + tq * inv_re, rel=1e-12, abs=1e-12)
                 assert 0 <= vertex < top
 
@@ -89,25 +89,15 @@ def test_tangent_of_a_prefix_is_that_prefixs_steepest():
     t, u = points(rng, 40)
     h, top = build_near(t[20:], u[20:])
     tq, uq = -3.0, 1.0
-    tan, _ = hull_mod.tangent(h, top, 0, tq, uq, 0.0)
+    tan, _ = hull_mod.tangent(h.t, h.u, top, 0, tq, uq, 0.0)
     assert tan == pytest.approx(np.max((u[20:] - uq) / (t[20:] - tq)), rel=1e-12)
 
 
 def test_unknown_query_and_empty_hull():
     h = Hull(np.empty(4), np.empty(4))
-    top = hull_mod.push_near(h, 0, 5.0, 1.0)
-    tan, vertex = hull_mod.tangent(h, top, 3, 0.0, math.nan, 0.0)
+    top = hull_mod.push_near(h.t, h.u, 0, 5.0, 1.0)
+    tan, vertex = hull_mod.tangent(h.t, h.u, top, 3, 0.0, math.nan, 0.0)
     assert math.isnan(tan) and vertex == 3
-    tan, vertex = hull_mod.tangent(h, 0, 2, 0.0, 1.0, 0.0)
+    tan, vertex = hull_mod.tangent(h.t, h.u, 0, 2, 0.0, 1.0, 0.0)
     assert tan == -math.inf and vertex == 2
-    assert hull_mod.tangent(h, top, 0, 0.0, 0.0, 0.0)[0] == pytest.approx(0.2)
-
-
-def test_tangent_pair_answers_both_cells():
-    rng = np.random.default_rng(3)
-    t, u = points(rng, 20)
-    h, top = build_near(t, u)
-    up, down, starts = hull_mod.tangent_pair(h, top, (0, top - 1), -1.0, 2.0, -4.0, 0.0)
-    assert up == pytest.approx(np.max((u - 2.0) / (t + 1.0)), rel=1e-12)
-    assert down == pytest.approx(np.max((u + 4.0) / (t + 1.0)), rel=1e-12)
-    assert all(0 <= s < top for s in starts)
+    assert hull_mod.tangent(h.t, h.u, top, 0, 0.0, 0.0, 0.0)[0] == pytest.approx(0.2)

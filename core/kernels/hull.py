@@ -14,7 +14,10 @@ from collections import namedtuple
 import numpy as np
 from numba import njit
 
-# Vertex distances and heights; the chain's length is kept by the caller.
+# Vertex distances and heights; the chain's length is kept by the caller.  The
+# functions below take the two arrays themselves: a record's member read
+# inside a loop costs a reference count each time, so the sweeps take the
+# record apart once per line.
 Hull = namedtuple("Hull", ["t", "u"])
 
 
@@ -26,47 +29,47 @@ def steeper(tq, uq, ta, ua, tb, ub):
 
 
 @njit(cache=True, nogil=True, inline="always")
-def push_near(hull, top, t, u):
+def push_near(hull_t, hull_u, top, t, u):
     """Add (t, u) at the near end of the chain (t below every vertex); returns the new length.
 
     A vertex that the new point does not see above the one beyond it is no
     longer on the upper hull."""
-    while top >= 2 and not steeper(t, u, hull.t[top - 1], hull.u[top - 1],
-                                   hull.t[top - 2], hull.u[top - 2]):
+    while top >= 2 and not steeper(t, u, hull_t[top - 1], hull_u[top - 1],
+                                   hull_t[top - 2], hull_u[top - 2]):
         top -= 1
-    hull.t[top] = t
-    hull.u[top] = u
+    hull_t[top] = t
+    hull_u[top] = u
     return top + 1
 
 
 @njit(cache=True, nogil=True, inline="always")
-def push_far(hull, top, t, u):
+def push_far(hull_t, hull_u, top, t, u):
     """Add (t, u) at the far end of the chain (t above every vertex); returns the new length."""
-    while top >= 2 and not steeper(hull.t[top - 2], hull.u[top - 2], hull.t[top - 1],
-                                   hull.u[top - 1], t, u):
+    while top >= 2 and not steeper(hull_t[top - 2], hull_u[top - 2], hull_t[top - 1],
+                                   hull_u[top - 1], t, u):
         top -= 1
-    hull.t[top] = t
-    hull.u[top] = u
+    hull_t[top] = t
+    hull_u[top] = u
     return top + 1
 
 
 @njit(cache=True, nogil=True, inline="always")
-def walk(hull, top, j, tq, uq):
+def walk(hull_t, hull_u, top, j, tq, uq):
     """Index of the vertex of steepest slope from (tq, uq), walking from j.
 
     Seen from a point behind it, slopes to the vertices of an upper convex
     chain rise and then fall, so a walk uphill from any start ends at the
     tangent; started at the tangent of a nearby query it takes a step or two.
     """
-    while j >= 1 and steeper(tq, uq, hull.t[j - 1], hull.u[j - 1], hull.t[j], hull.u[j]):
+    while j >= 1 and steeper(tq, uq, hull_t[j - 1], hull_u[j - 1], hull_t[j], hull_u[j]):
         j -= 1
-    while j + 1 < top and steeper(tq, uq, hull.t[j + 1], hull.u[j + 1], hull.t[j], hull.u[j]):
+    while j + 1 < top and steeper(tq, uq, hull_t[j + 1], hull_u[j + 1], hull_t[j], hull_u[j]):
         j += 1
     return j
 
 
 @njit(cache=True, nogil=True, inline="always")
-def tangent(hull, top, start, tq, uq, inv_re):
+def tangent(hull_t, hull_u, top, start, tq, uq, inv_re):
     """Horizon tangent from (tq, uq) over the chain's first ``top`` vertices and the
     vertex it touches, walking from ``start``: NaN when there is no query cell
     (uq NaN), -inf when the chain is empty (nothing in the far field).  Earth
@@ -75,14 +78,5 @@ def tangent(hull, top, start, tq, uq, inv_re):
         return np.nan, start
     if top == 0:
         return -np.inf, start
-    i = walk(hull, top, min(start, top - 1), tq, uq)
-    return (hull.u[i] - uq) / (hull.t[i] - tq) + tq * inv_re, i
-
-
-@njit(cache=True, nogil=True, inline="always")
-def tangent_pair(hull, top, starts, tq, up, down, inv_re):
-    """Tangents of the two cells beside one column (query heights up and down,
-    ``lines.query_heights``) and the new walk starts."""
-    h_up, i_up = tangent(hull, top, starts[0], tq, up, inv_re)
-    h_down, i_down = tangent(hull, top, starts[1], tq, down, inv_re)
-    return h_up, h_down, (i_up, i_down)
+    i = walk(hull_t, hull_u, top, min(start, top - 1), tq, uq)
+    return (hull_u[i] - uq) / (hull_t[i] - tq) + tq * inv_re, i

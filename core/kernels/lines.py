@@ -135,24 +135,26 @@ def line_samples(d, k, line):
     Returns (samples, first column, last column); none where first > last."""
     n_rows, n_cols = d.surface.heights.shape
     first, last = line_columns(k, d.lines, n_rows, n_cols)
+    # taken apart once: a record's member read inside a loop costs a reference count
+    pos, ts, us, query_t, query_up, query_down = line
     t = 0.0
     n = 0
     for c in range(first, last + 1):
-        line.query_t[c] = t
-        line.query_up[c], line.query_down[c] = query_heights(d, k, c, t)
-        pos, t_row, u_row, u_col = column_samples(d, k, c, t)
-        n = _store(line, n, c, t, u_col)
-        n = _store(line, n, pos, t_row, u_row)
+        query_t[c] = t
+        query_up[c], query_down[c] = query_heights(d, k, c, t)
+        p_row, t_row, u_row, u_col = column_samples(d, k, c, t)
+        n = _store(pos, ts, us, n, c, t, u_col)
+        n = _store(pos, ts, us, n, p_row, t_row, u_row)
         t += column_step(k, c, d.columns, d.steps)
     return n, first, last
 
 
 @njit(cache=True, nogil=True, inline="always")
-def _store(line, n, pos, t, u):
+def _store(pos, ts, us, n, p, t, u):
     """Sample n of the line, unless unknown (which no hull would take); returns the count."""
     if math.isnan(u):
         return n
-    line.pos[n] = pos
-    line.t[n] = t
-    line.u[n] = u
+    pos[n] = p
+    ts[n] = t
+    us[n] = u
     return n + 1

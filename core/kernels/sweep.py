@@ -28,7 +28,7 @@ from numba import njit, prange
 from ..direction import Columns, Direction, Lines, Steps, Surface
 from ..tolerances import BEFORE_EVERY_COLUMN, ON_GRID_LINE
 from .blend import put_cell
-from .hull import Hull, push_far, push_near, tangent_pair
+from .hull import Hull, push_far, push_near, tangent
 from .lines import (cell_columns, column_samples, column_step, line_columns, line_samples,
                     query_heights)
 from .records import LinePair, LineSamples, Tangents
@@ -110,20 +110,22 @@ def _sweep_line_unlimited(d, pair, hull):
         return
     cq, tq = _columns_without_far_field(d, pair, first, last)
     near = d.lines.near
+    hull_t, hull_u = hull
     top = 0
-    starts = (0, 0)
+    iu = 0
+    idn = 0
     t = 0.0
     for c in range(last, first - 1, -1):
         pos, t_row, u_row, u_col = column_samples(d, pair.k, c, t)
         if not math.isnan(u_row):
-            top = push_near(hull, top, t_row, u_row)
+            top = push_near(hull_t, hull_u, top, t_row, u_row)
         if not math.isnan(u_col):
-            top = push_near(hull, top, t, u_col)
+            top = push_near(hull_t, hull_u, top, t, u_col)
         if cq >= first and cq == c - near:
             up, down = query_heights(d, pair.k, cq, tq)
-            pair.up[cq], h_down, starts = tangent_pair(hull, top, starts, tq, up, down,
-                                                       d.surface.inv_re)
+            pair.up[cq], iu = tangent(hull_t, hull_u, top, iu, tq, up, d.surface.inv_re)
             if pair.serves:
+                h_down, idn = tangent(hull_t, hull_u, top, idn, tq, down, d.surface.inv_re)
                 _serve_cell(d, pair, cq, h_down, down)
             cq -= 1
             if cq >= first:
@@ -215,30 +217,37 @@ def _backward_blocks(lines, inv_re, line, n, first, last, tan, hull):
     with a window (blocks of window - near columns, aligned on global columns
     so that tiles agree); column c is answered just before the first sample
     below c + near joins it, by a short walk from the previous answer."""
-    length = lines.window - lines.near
-    edge = lines.near - ON_GRID_LINE if lines.near > 0 else ON_GRID_LINE
+    # records taken apart once: a member read inside a loop costs a reference count
+    pos, ts, us, query_t, query_up, query_down = line
+    tan_up, tan_down = tan
+    hull_t, hull_u = hull
+    window, near, origin = lines.window, lines.near, lines.block_origin
+    length = window - near
+    edge = near - ON_GRID_LINE if near > 0 else ON_GRID_LINE
     top = 0
     block = -1
     qc = last
-    starts = (0, 0)
+    i_up = 0
+    i_down = 0
     for j in range(n - 1, -2, -1):
-        pj = line.pos[j] if j >= 0 else BEFORE_EVERY_COLUMN
+        pj = pos[j] if j >= 0 else BEFORE_EVERY_COLUMN
         while qc >= first and pj < qc + edge:
             # with a window only this block's samples count; none yet when the
             # far field starts in a lower block
-            own = lines.window <= 0 or (qc + lines.near + lines.block_origin) // length == block
-            tan.up[qc], tan.down[qc], starts = tangent_pair(
-                hull, top if own else 0, starts, line.query_t[qc], line.query_up[qc],
-                line.query_down[qc], inv_re)
+            avail = top if window <= 0 or (qc + near + origin) // length == block else 0
+            tan_up[qc], i_up = tangent(hull_t, hull_u, avail, i_up, query_t[qc], query_up[qc],
+                                       inv_re)
+            tan_down[qc], i_down = tangent(hull_t, hull_u, avail, i_down, query_t[qc],
+                                           query_down[qc], inv_re)
             qc -= 1
         if j < 0:
             break
-        if lines.window > 0:
-            b = int(math.floor(pj + lines.block_origin)) // length
+        if window > 0:
+            b = int(math.floor(pj + origin)) // length
             if b != block:
                 top = 0
                 block = b
-        top = push_near(hull, top, line.t[j], line.u[j])
+        top = push_near(hull_t, hull_u, top, ts[j], us[j])
 
 
 @njit(cache=True, nogil=True)
@@ -246,31 +255,37 @@ def _forward_windows(lines, inv_re, line, n, first, last, tan, hull):
     """Forward pass: the rest of each column's window, a prefix of the next block
     (pos in [next block's start, c + window]), by a hull built from the near
     end and a walk from the previous column's tangent; raises ``tan``."""
-    length = lines.window - lines.near
+    pos, ts, us, query_t, query_up, query_down = line
+    tan_up, tan_down = tan
+    hull_t, hull_u = hull
+    window, near, origin = lines.window, lines.near, lines.block_origin
+    length = window - near
     m = 0
     block = -1
     j = 0
-    starts = (0, 0)
+    i_up = 0
+    i_down = 0
     for c in range(first, last + 1):
-        b = (c + lines.near + lines.block_origin) // length
+        b = (c + near + origin) // length
         if b != block:
             block = b
             m = 0
-            starts = (0, 0)
-            start = (b + 1) * length - lines.block_origin
-            while j < n and line.pos[j] < start:
+            i_up = 0
+            i_down = 0
+            start = (b + 1) * length - origin
+            while j < n and pos[j] < start:
                 j += 1
-        while j < n and line.pos[j] <= c + lines.window + ON_GRID_LINE:
-            m = push_far(hull, m, line.t[j], line.u[j])
+        while j < n and pos[j] <= c + window + ON_GRID_LINE:
+            m = push_far(hull_t, hull_u, m, ts[j], us[j])
             j += 1
         if m == 0:
             continue
-        h_up, h_down, starts = tangent_pair(hull, m, starts, line.query_t[c], line.query_up[c],
-                                            line.query_down[c], inv_re)
-        if not (h_up <= tan.up[c]):
-            tan.up[c] = h_up
-        if not (h_down <= tan.down[c]):
-            tan.down[c] = h_down
+        h_up, i_up = tangent(hull_t, hull_u, m, i_up, query_t[c], query_up[c], inv_re)
+        h_down, i_down = tangent(hull_t, hull_u, m, i_down, query_t[c], query_down[c], inv_re)
+        if not (h_up <= tan_up[c]):
+            tan_up[c] = h_up
+        if not (h_down <= tan_down[c]):
+            tan_down[c] = h_down
 
 
 @njit(cache=True, nogil=True)
