@@ -291,10 +291,12 @@ def _forward_windows(lines, inv_re, line, n, first, last, tan, hull):
 @njit(cache=True, nogil=True)
 def _cells_between(d, k, prev_up, cur_down, H):
     """The cells between lines k - 1 and k (method §4.5)."""
-    n_rows, n_cols = d.surface.heights.shape
+    heights = d.surface.heights
+    cell_row = d.columns.cell_row
+    cell_frac = d.columns.cell_frac
+    n_rows, n_cols = heights.shape
     c_lo, c_hi = cell_columns(k, d.lines, n_rows, n_cols)
     for c in range(c_lo, c_hi + 1):
-        r = k - 1 + d.columns.cell_row[c]
+        r = k - 1 + cell_row[c]
         if 0 <= r < n_rows:
-            put_cell(H, r, c, prev_up[c], cur_down[c], d.surface.heights[r, c],
-                     d.columns.cell_frac[c])
+            put_cell(H, r, c, prev_up[c], cur_down[c], heights[r, c], cell_frac[c])
