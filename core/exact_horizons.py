@@ -21,6 +21,7 @@ import numpy as np
 
 from ._numba import KERNEL_LOCK, kernels
 from .geometry import EARTH_RADIUS
+from .radiance import Normals, SkySums
 
 # Azimuths of the exact V (sector centres).  The quadrature error of an
 # equal-weight rule over azimuths falls about as 1/N on terrain with walls
@@ -69,7 +70,7 @@ def exact_radiance(z, geometry, rows, cols, n_azimuths=EXACT_AZIMUTHS, radius=0.
 
     The sector sum of method §2 over ``n_azimuths`` equal sectors, each at its
     centre ray's exact horizon, with the sweep's own Horn normals and sector
-    term (core._horizon_kernels), so only the horizons and the number of
+    term (core/kernels/radiance.py), so only the horizons and the number of
     azimuths differ from a sweep.  NaN at nodata cells.
     """
     HK = kernels("_horizon_kernels")
@@ -93,7 +94,8 @@ def exact_radiance(z, geometry, rows, cols, n_azimuths=EXACT_AZIMUTHS, radius=0.
     w = 1.0 / n_azimuths
     with KERNEL_LOCK:
         for a, phi in enumerate(phis):
-            HK.radiance_from_tan(Ht[a:a + 1], p, q, cosd, math.sin(phi), math.cos(phi), w, V, SV)
+            HK.radiance_from_tan(Ht[a:a + 1], Normals(p, q, cosd), math.sin(phi), math.cos(phi),
+                                 w, SkySums(V, SV))
     V, SV = V[0], SV[0]
     bad = np.isnan(z[rows, cols])
     V[bad] = np.nan
