@@ -195,8 +195,9 @@ class MultiHillshadeAlgorithm(TiledRasterAlgorithm):
         def compute(t, z, progress, out):
             with gdal_hillshade_errors():
                 V = multihillshade_tile(z, src.geometry.rows(t.r0, t.r1), samples, s.shadows,
-                                        (t.r0, t.c0), (src.rows, src.cols), sweep_radius,
-                                        curvature, point, progress, timing,
+                                        origin=(t.r0, t.c0), shape=(src.rows, src.cols),
+                                        radius=sweep_radius, curvature=curvature,
+                                        point_shadow=point, progress=progress, timing=timing,
                                         height_offset=src.lowest)
             out.write(OUTPUT, V[t.core])
 

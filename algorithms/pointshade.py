@@ -130,8 +130,9 @@ class PointShadeAlgorithm(TiledRasterAlgorithm):
         def compute(t, z, progress, out):
             with gdal_hillshade_errors():
                 G, lit = pointshade_tile(z, src.geometry.rows(t.r0, t.r1), az, alt,
-                                         s.darkening if shadows else 0.0, (t.r0, t.c0),
-                                         (src.rows, src.cols), sweep_radius, curvature, timing,
+                                         s.darkening if shadows else 0.0, origin=(t.r0, t.c0),
+                                         shape=(src.rows, src.cols), radius=sweep_radius,
+                                         curvature=curvature, timing=timing,
                                          height_offset=src.lowest)
             if lit is not None:
                 shaded[0] += int(np.count_nonzero(~lit[t.core] & np.isfinite(z[t.core])))

@@ -49,7 +49,31 @@ def _source_done(done, total, timing, progress):
     return done
 
 
-def multihillshade_tile(z, geometry, samples, shadows=True, origin=(0, 0), shape=None,
+def _prepare(z, geometry, where, timing, height_offset):
+    """A tile's shared set-up: (timing, t, valid cells, its HorizonSweep, its TileHillshader).
+
+    ``where``: HorizonSweep's (origin, shape, radius, curvature).  ``t`` is the
+    clock reading the caller's next ``timing.add("other", t)`` starts from.
+    """
+    timing = timing if timing is not None else Timing()
+    t = time.perf_counter()
+    valid = np.isfinite(z)
+    sweep = HorizonSweep(z, geometry, *where)
+    hs = TileHillshader(z, geometry, sweep.P, sweep.Q, offset=height_offset)
+    return timing, t, valid, sweep, hs
+
+
+def _point_shadow(G, sweep, azimuth, altitude, weight, timing):
+    """G with the one source's cast shadows darkened by ``weight``; returns (G, lit mask)."""
+    t = time.perf_counter()
+    lit = lit_mask(sweep.horizon_tan(azimuth), altitude)
+    timing.sweeps += 1
+    G = apply_point_shadow(G, lit, weight)
+    timing.add("shadows", t)
+    return G, lit
+
+
+def multihillshade_tile(z, geometry, samples, shadows=True, *, origin=(0, 0), shape=None,
                         radius=0.0, curvature=False, point_shadow=None, progress=None,
                         timing=None, height_offset=None):
     """Diffuse sky shade V2 of one tile by the multi-hillshade technique.
@@ -66,17 +90,25 @@ def multihillshade_tile(z, geometry, samples, shadows=True, origin=(0, 0), shape
 
     Returns V2 (float64, NaN at nodata): 1 on an open plain for every N.
     """
-    timing = timing if timing is not None else Timing()
-    t = time.perf_counter()
-    valid = np.isfinite(z)
-    sweep = HorizonSweep(z, geometry, origin, shape, radius, curvature)
-    hs = TileHillshader(z, geometry, sweep.P, sweep.Q, offset=height_offset)
+    timing, t, valid, sweep, hs = _prepare(z, geometry, (origin, shape, radius, curvature),
+                                           timing, height_offset)
+    sums, done, t = _ring_sums(samples, shadows, sweep, hs, timing, progress, t)
+    V = _zenith_and_normalise(samples, sums, hs, valid, timing, t)
+    _source_done(done, samples.count, timing, progress)
+    if point_shadow is not None and point_shadow[2] > 0:
+        V, _ = _point_shadow(V, sweep, *point_shadow, timing)
+    return V
+
+
+def _ring_sums(samples, shadows, sweep, hs, timing, progress, t):
+    """Per ring, the sum over azimuths of the lit sources' GDAL bytes less 1; returns (sums, done, t).
+
+    Integers, so the sum is exact and cheap: each is (B - 1) = 254 max(0, cos gamma),
+    and 2m * 255 < 65536 for m <= 128 azimuths.
+    """
     n_rings = samples.n_rings
-    rows, cols = z.shape
-    # per ring, the sum over azimuths of the lit sources' (B - 1) = 254 max(0, cos gamma):
-    # integers, so the sum is exact and cheap (2m * 255 < 65536 for m <= 128)
+    rows, cols = sweep.z.shape
     sums = [np.zeros((rows, cols), dtype=np.uint16) for _ in range(n_rings)]
-    zenith = np.zeros((rows, cols), dtype=np.uint16)
     total = samples.count
     done = 0
     t = timing.add("other", t)
@@ -100,54 +132,48 @@ def multihillshade_tile(z, geometry, samples, shadows=True, origin=(0, 0), shape
             t = timing.add("accumulate", t)
             done = _source_done(done, total, timing, progress)
             t = time.perf_counter()
+    return sums, done, t
+
+
+def _zenith_and_normalise(samples, sums, hs, valid, timing, t):
+    """Add the zenith source and divide by the plain's response (method section 7); returns V."""
+    rows, cols = valid.shape
+    zenith = np.zeros((rows, cols), dtype=np.uint16)
     # the zenith source: never shadowed on a height field
     B = hs.shade_bytes(0.0, 90.0)
     t = timing.add("gdal", t)
     np.subtract(B, 1, out=B)
     np.add(zenith, B, out=zenith)
     acc = zenith * (samples.zenith_weight / 254.0)
-    for k in range(n_rings):
+    for k in range(samples.n_rings):
         acc += sums[k] * (samples.ring_weights[k] / 254.0)
     V = acc / samples.plain_response()
     # GDAL's Byte rounding (+-1/508 a source) lifts open flats up to 1 + 0.004; the true
     # V never exceeds 1, so the clip only removes error (tests/test_properties.py)
     np.minimum(V, 1.0, out=V)
     V[~valid] = np.nan
-    t = timing.add("accumulate", t)
-    _source_done(done, total, timing, progress)
-    t = time.perf_counter()
-    if point_shadow is not None and point_shadow[2] > 0:
-        az, alt, weight = point_shadow
-        lit = lit_mask(sweep.horizon_tan(az), alt)
-        timing.sweeps += 1
-        V = apply_point_shadow(V, lit, weight)
-        t = timing.add("shadows", t)
+    timing.add("accumulate", t)
     return V
 
 
-def pointshade_tile(z, geometry, azimuth, altitude, darkening, origin=(0, 0), shape=None,
+def pointshade_tile(z, geometry, azimuth, altitude, darkening, *, origin=(0, 0), shape=None,
                     radius=0.0, curvature=False, timing=None, height_offset=None):
     """GDAL hillshade (decoded cos gamma) of one tile, cast shadows darkened.
 
     ``azimuth``, ``altitude`` in radians; ``darkening`` 0..1 is the fraction by
     which cast-shadowed cells are reduced (:func:`core.shadows.apply_point_shadow`).
-    ``height_offset``: as for :func:`multihillshade_tile`.
+    ``origin``, ``shape``, ``radius``, ``curvature``, ``height_offset``: as for
+    :func:`multihillshade_tile`.
     Returns (shade float64 with NaN at nodata, lit mask or None without shadows).
     """
-    timing = timing if timing is not None else Timing()
-    t = time.perf_counter()
-    valid = np.isfinite(z)
-    sweep = HorizonSweep(z, geometry, origin, shape, radius, curvature)
-    hs = TileHillshader(z, geometry, sweep.P, sweep.Q, offset=height_offset)
+    timing, t, valid, sweep, hs = _prepare(z, geometry, (origin, shape, radius, curvature),
+                                           timing, height_offset)
     t = timing.add("other", t)
     G = hs.shade(math.degrees(azimuth), math.degrees(altitude))
     timing.sources += 1
-    t = timing.add("gdal", t)
+    timing.add("gdal", t)
     lit = None
     if darkening > 0:
-        lit = lit_mask(sweep.horizon_tan(azimuth), altitude)
-        timing.sweeps += 1
-        G = apply_point_shadow(G, lit, darkening)
-        t = timing.add("shadows", t)
+        G, lit = _point_shadow(G, sweep, azimuth, altitude, darkening, timing)
     G[~valid] = np.nan
     return G, lit

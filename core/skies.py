@@ -357,45 +357,9 @@ def parse_sky(spec):
         where = f"sky item {pos} ({item!r})"
         if not item:
             raise ValueError(f"{where}: empty item (two ';' in a row); " + SPEC_HELP)
-        kind, _, rest = item.partition(":")
-        kind = kind.strip().lower()
-        args = [a.strip() for a in rest.split(",")] if rest.strip() else []
-        rgb = None
-        nums = []
-        for a in args:
-            if a.lower().startswith("rgb"):
-                key, eq, val = a.partition("=")
-                parts = val.split("/")
-                if not eq or len(parts) != 3:
-                    raise ValueError(f"{where}: write the colour as rgb=R/G/B, e.g. rgb=1/0.9/0.7")
-                try:
-                    rgb = tuple(float(v) for v in parts)
-                except ValueError:
-                    raise ValueError(f"{where}: rgb=R/G/B needs three numbers, "
-                                     f"not {val!r}") from None
-            elif rgb is not None:
-                raise ValueError(f"{where}: rgb=R/G/B must come last")
-            else:
-                try:
-                    nums.append(float(a))
-                except ValueError:
-                    raise ValueError(f"{where}: {a!r} is not a number; " + SPEC_HELP) from None
+        kind, nums, rgb = _tokenize_item(item, where)
         try:
-            if kind == "uniform":
-                if len(nums) > 1:
-                    raise ValueError(f"{where}: uniform takes at most a weight (uniform:WEIGHT)")
-                comps.append(_uniform_c(nums[0] if nums else 1.0, rgb))
-            elif kind in ("overcast", "cie", "cie_overcast"):
-                if len(nums) > 1:
-                    raise ValueError(f"{where}: overcast takes at most a weight (overcast:WEIGHT)")
-                comps.append(_overcast_c(nums[0] if nums else 1.0, rgb))
-            elif kind == "spot":
-                if len(nums) not in (3, 4):
-                    raise ValueError(f"{where}: a spot needs AZIMUTH,ALTITUDE,N[,WEIGHT], e.g. "
-                                     f"spot:315,45,50,1 (got {len(nums)} numbers)")
-                comps.append(_spot_c(*nums, rgb=rgb))
-            else:
-                raise ValueError(f"{where}: unknown kind {kind!r}; " + SPEC_HELP)
+            comps.append(_parse_component(kind, nums, rgb, where))
         except ValueError as e:
             msg = str(e)
             raise ValueError(msg if msg.startswith("sky item") else f"{where}: {msg}") from None
@@ -404,6 +368,52 @@ def parse_sky(spec):
                                                        c.azimuth, c.altitude, c.exponent)
                  for c in comps]
     return Sky(tuple(comps))
+
+
+def _tokenize_item(item, where):
+    """One sky item ``KIND[:N,N,...][,rgb=R/G/B]`` split into (kind, numbers, rgb or None)."""
+    kind, _, rest = item.partition(":")
+    kind = kind.strip().lower()
+    args = [a.strip() for a in rest.split(",")] if rest.strip() else []
+    rgb = None
+    nums = []
+    for a in args:
+        if a.lower().startswith("rgb"):
+            key, eq, val = a.partition("=")
+            parts = val.split("/")
+            if not eq or len(parts) != 3:
+                raise ValueError(f"{where}: write the colour as rgb=R/G/B, e.g. rgb=1/0.9/0.7")
+            try:
+                rgb = tuple(float(v) for v in parts)
+            except ValueError:
+                raise ValueError(f"{where}: rgb=R/G/B needs three numbers, "
+                                 f"not {val!r}") from None
+        elif rgb is not None:
+            raise ValueError(f"{where}: rgb=R/G/B must come last")
+        else:
+            try:
+                nums.append(float(a))
+            except ValueError:
+                raise ValueError(f"{where}: {a!r} is not a number; " + SPEC_HELP) from None
+    return kind, nums, rgb
+
+
+def _parse_component(kind, nums, rgb, where):
+    """The :class:`Component` of one tokenized sky item; ValueError if its numbers do not fit."""
+    if kind == "uniform":
+        if len(nums) > 1:
+            raise ValueError(f"{where}: uniform takes at most a weight (uniform:WEIGHT)")
+        return _uniform_c(nums[0] if nums else 1.0, rgb)
+    if kind in ("overcast", "cie", "cie_overcast"):
+        if len(nums) > 1:
+            raise ValueError(f"{where}: overcast takes at most a weight (overcast:WEIGHT)")
+        return _overcast_c(nums[0] if nums else 1.0, rgb)
+    if kind == "spot":
+        if len(nums) not in (3, 4):
+            raise ValueError(f"{where}: a spot needs AZIMUTH,ALTITUDE,N[,WEIGHT], e.g. "
+                             f"spot:315,45,50,1 (got {len(nums)} numbers)")
+        return _spot_c(*nums, rgb=rgb)
+    raise ValueError(f"{where}: unknown kind {kind!r}; " + SPEC_HELP)
 
 
 # --------------------------------------------------------------------------- quadrature
