@@ -86,10 +86,132 @@ def _segment_max(alpha, beta, gamma, t_in, kappa, mu_out, best, grid_only):
     return best
 
 
-@njit(cache=True, parallel=True)
-def exact_horizon_tan(z, dx_rows, dy, rows, cols, phis, zmax, inv_2re, max_dist, grid_only, out):
-    """out[i, a] = horizon tangent of cell (rows[i], cols[i]) at azimuth phis[a].
+@njit(cache=True, nogil=True, inline="always")
+def _direction(phi, dy, dx):
+    """Index steps per unit ray parameter at azimuth ``phi`` (method §1: clockwise
+    from north, rows down), from the start cell's spacing; a near-zero step is 0
+    so that an axis-parallel ray never crosses that axis's grid lines."""
+    vr = -math.cos(phi) / dy
+    vc = math.sin(phi) / dx
+    if abs(vr) < 1e-15:
+        vr = 0.0
+    if abs(vc) < 1e-15:
+        vc = 0.0
+    return vr, vc
 
+
+@njit(cache=True, nogil=True, inline="always")
+def _to_next_line(f, v):
+    """Ray parameter from index position ``f`` to the next grid line ahead on
+    that axis at step ``v`` per unit parameter (inf when ``v`` is 0)."""
+    eps = 1e-9
+    if v > 0.0:
+        return (math.floor(f + eps) + 1.0 - f) / v
+    if v < 0.0:
+        return (math.ceil(f - eps) - 1.0 - f) / v
+    return np.inf
+
+
+@njit(cache=True, nogil=True, inline="always")
+def _sampled_max(z, ray, seg, z0, march, best):
+    """max(best, tangents to the segment's points) in a square with a nodata
+    corner: the crossing (and, off grid lines, 7 points inside the square) with
+    renormalised weights (method §3, §6).  ``ray`` = (fr, fc, vr, vc): the
+    segment's start and steps; ``seg`` = (t, kappa, mu_out): its start distance,
+    metres per unit parameter and length in parameter."""
+    fr, fc, vr, vc = ray
+    t, kappa, mu_out = seg
+    for k in range(8 if march.grid_only else 1, 9):
+        mu = mu_out * k / 8.0
+        zs = _bilinear(z, fr + mu * vr, fc + mu * vc)
+        if not math.isnan(zs):
+            tt = t + kappa * mu
+            g = (zs - z0) / tt - tt * march.inv_2re
+            if g > best:
+                best = g
+    return best
+
+
+@njit(cache=True, nogil=True, inline="always")
+def _square_max(z, i0, j0, ray, seg, z0, march, best):
+    """max(best, the highest tangent to the segment in square (i0, j0)); ``ray``
+    and ``seg`` as in :func:`_sampled_max`.  With four known corners the bilinear
+    surface along the segment, less the curvature drop (method §5), is a
+    quadratic in the parameter, maximised by :func:`_segment_max`."""
+    n, m = z.shape
+    z00 = z[i0, j0]
+    z01 = z[i0, min(j0 + 1, m - 1)]
+    z10 = z[min(i0 + 1, n - 1), j0]
+    z11 = z[min(i0 + 1, n - 1), min(j0 + 1, m - 1)]
+    if math.isnan(z00) or math.isnan(z01) or math.isnan(z10) or math.isnan(z11):
+        return _sampled_max(z, ray, seg, z0, march, best)
+    fr, fc, vr, vc = ray
+    t, kappa, mu_out = seg
+    a0 = fr - i0
+    b0 = fc - j0
+    # z(a, b) = z00 + (z10 - z00) a + (z01 - z00) b + e a b,
+    # a = a0 + vr mu, b = b0 + vc mu: a quadratic in mu
+    e = z00 - z01 - z10 + z11
+    ga = (z10 - z00) + e * b0
+    gb = (z01 - z00) + e * a0
+    gamma = z00 + (z10 - z00) * a0 + (z01 - z00) * b0 + e * a0 * b0 - z0
+    beta = ga * vr + gb * vc
+    alpha = e * vr * vc
+    inv_2re = march.inv_2re
+    if inv_2re > 0.0:
+        # the curvature drop (t + kappa mu)^2 / 2R is quadratic too
+        alpha -= inv_2re * kappa * kappa
+        beta -= 2.0 * inv_2re * t * kappa
+        gamma -= inv_2re * t * t
+    return _segment_max(alpha, beta, gamma, t, kappa, mu_out, best, march.grid_only)
+
+
+@njit(cache=True, nogil=True, inline="always")
+def _march(z, dx_rows, dy, zmax, r, c, phi, march):
+    """Horizon tangent of cell (r, c) at azimuth ``phi``: the ray run square by
+    square (method §3) to the raster's edge or ``march.max_dist`` metres, stopped
+    once even the highest height ``zmax`` could no longer raise the horizon."""
+    n, m = z.shape
+    z0 = z[r, c]
+    if math.isnan(z0):
+        return np.nan
+    vr, vc = _direction(phi, dy, dx_rows[r])
+    max_dist = march.max_dist
+    lam = 0.0
+    t = 0.0
+    best = -np.inf
+    while True:
+        fr = r + lam * vr
+        fc = c + lam * vc
+        dl = min(_to_next_line(fr, vr), _to_next_line(fc, vc))
+        # the square holding the segment is the one holding its midpoint
+        mr = fr + 0.5 * dl * vr
+        mc = fc + 0.5 * dl * vc
+        if mr < 0.0 or mr > n - 1 or mc < 0.0 or mc > m - 1:
+            break
+        i0 = 0 if n == 1 else min(int(math.floor(mr)), n - 2)
+        j0 = 0 if m == 1 else min(int(math.floor(mc)), m - 2)
+        kappa = math.hypot(vc * _dx_at(dx_rows, mr), vr * dy)  # metres per unit parameter
+        if t > 0.0 and (zmax - z0) / t <= best:
+            break
+        mu_out = dl
+        last = False
+        if max_dist > 0.0 and t + kappa * mu_out >= max_dist:
+            mu_out = (max_dist - t) / kappa
+            last = True
+        best = _square_max(z, i0, j0, (fr, fc, vr, vc), (t, kappa, mu_out), z0, march, best)
+        t += kappa * mu_out
+        lam += mu_out
+        if last:
+            break
+    return best
+
+
+@njit(cache=True, parallel=True)
+def exact_horizon_tan(surface, rays, march, out):
+    """out[i, a] = horizon tangent of cell (rays.rows[i], rays.cols[i]) at azimuth rays.phis[a].
+
+    ``surface``, ``rays`` and ``march`` are the records of core/exact_horizons.py.
     The ray is straight in index space, in the direction of the start cell's
     metric spacing; distances use the spacing of the rows crossed (geographic
     rasters).  It runs square by square to the raster's edge or ``max_dist``
@@ -98,94 +220,11 @@ def exact_horizon_tan(z, dx_rows, dy, rows, cols, phis, zmax, inv_2re, max_dist,
     (method §5; inv_2re = 1 / 2R, or 0).  -inf where nothing lies ahead, NaN
     at nodata cells (method §6).
     """
-    n, m = z.shape
-    ncell = rows.shape[0]
+    # the records taken apart once: a member read inside the loop costs a reference count
+    z, dx_rows, dy, zmax = surface
+    rows, cols, phis = rays
     naz = phis.shape[0]
-    eps = 1e-9
-    for i in prange(ncell * naz):
+    for i in prange(rows.shape[0] * naz):
         ci = i // naz
         ai = i - ci * naz
-        r = rows[ci]
-        c = cols[ci]
-        z0 = z[r, c]
-        if math.isnan(z0):
-            out[ci, ai] = np.nan
-            continue
-        vr = -math.cos(phis[ai]) / dy
-        vc = math.sin(phis[ai]) / dx_rows[r]
-        if abs(vr) < 1e-15:
-            vr = 0.0
-        if abs(vc) < 1e-15:
-            vc = 0.0
-        lam = 0.0
-        t = 0.0
-        best = -np.inf
-        while True:
-            fr = r + lam * vr
-            fc = c + lam * vc
-            # parameter to the next grid line of each axis
-            if vr > 0.0:
-                lr = (math.floor(fr + eps) + 1.0 - fr) / vr
-            elif vr < 0.0:
-                lr = (math.ceil(fr - eps) - 1.0 - fr) / vr
-            else:
-                lr = np.inf
-            if vc > 0.0:
-                lc = (math.floor(fc + eps) + 1.0 - fc) / vc
-            elif vc < 0.0:
-                lc = (math.ceil(fc - eps) - 1.0 - fc) / vc
-            else:
-                lc = np.inf
-            dl = min(lr, lc)
-            # the square holding the segment is the one holding its midpoint
-            mr = fr + 0.5 * dl * vr
-            mc = fc + 0.5 * dl * vc
-            if mr < 0.0 or mr > n - 1 or mc < 0.0 or mc > m - 1:
-                break
-            i0 = 0 if n == 1 else min(int(math.floor(mr)), n - 2)
-            j0 = 0 if m == 1 else min(int(math.floor(mc)), m - 2)
-            kappa = math.hypot(vc * _dx_at(dx_rows, mr), vr * dy)  # metres per unit parameter
-            if t > 0.0 and (zmax - z0) / t <= best:
-                break
-            mu_out = dl
-            last = False
-            if max_dist > 0.0 and t + kappa * mu_out >= max_dist:
-                mu_out = (max_dist - t) / kappa
-                last = True
-            z00 = z[i0, j0]
-            z01 = z[i0, min(j0 + 1, m - 1)]
-            z10 = z[min(i0 + 1, n - 1), j0]
-            z11 = z[min(i0 + 1, n - 1), min(j0 + 1, m - 1)]
-            a0 = fr - i0
-            b0 = fc - j0
-            if math.isnan(z00) or math.isnan(z01) or math.isnan(z10) or math.isnan(z11):
-                # a nodata corner: the crossing (and, off grid lines, 7 points
-                # inside the square) with renormalised weights
-                for k in range(8 if grid_only else 1, 9):
-                    mu = mu_out * k / 8.0
-                    zs = _bilinear(z, fr + mu * vr, fc + mu * vc)
-                    if not math.isnan(zs):
-                        tt = t + kappa * mu
-                        g = (zs - z0) / tt - tt * inv_2re
-                        if g > best:
-                            best = g
-            else:
-                # z(a, b) = z00 + (z10 - z00) a + (z01 - z00) b + e a b,
-                # a = a0 + vr mu, b = b0 + vc mu: a quadratic in mu
-                e = z00 - z01 - z10 + z11
-                ga = (z10 - z00) + e * b0
-                gb = (z01 - z00) + e * a0
-                gamma = z00 + (z10 - z00) * a0 + (z01 - z00) * b0 + e * a0 * b0 - z0
-                beta = ga * vr + gb * vc
-                alpha = e * vr * vc
-                if inv_2re > 0.0:
-                    # the curvature drop (t + kappa mu)^2 / 2R is quadratic too
-                    alpha -= inv_2re * kappa * kappa
-                    beta -= 2.0 * inv_2re * t * kappa
-                    gamma -= inv_2re * t * t
-                best = _segment_max(alpha, beta, gamma, t, kappa, mu_out, best, grid_only)
-            t += kappa * mu_out
-            lam += mu_out
-            if last:
-                break
-        out[ci, ai] = best
+        out[ci, ai] = _march(z, dx_rows, dy, zmax, rows[ci], cols[ci], phis[ai], march)

@@ -16,6 +16,7 @@ method page, for the accuracy tests; it stays separate on purpose (a test of
 the core must not run the core's code as its truth), and it checks this one.
 """
 import math
+from collections import namedtuple
 
 import numpy as np
 
@@ -28,6 +29,15 @@ from .radiance import Normals, SkySums
 # (measured on the shipped Delft lidar: 0.0021 mean at 32); at 720 it is
 # below 1e-4 there, a twentieth of the report's default target.
 EXACT_AZIMUTHS = 720
+
+# The records of the exact march (core/_exact_kernels.py): the surface the rays
+# cross (heights, east-west spacing per row, north-south spacing, the highest
+# height, for pruning), the rays (start cells and azimuths), and how they run
+# (1 / 2R or 0 for no curvature, method §5; the radius in metres or 0 for
+# none; ``grid_only``: over the grid-line surface of method §3 alone).
+Surface = namedtuple("Surface", ["z", "dx_rows", "dy", "zmax"])
+Rays = namedtuple("Rays", ["rows", "cols", "phis"])
+March = namedtuple("March", ["inv_2re", "max_dist", "grid_only"])
 
 
 def azimuths(n):
@@ -58,9 +68,9 @@ def exact_horizons(z, geometry, rows, cols, phis, radius=0.0, curvature=False,
         return out
     inv_2re = 0.5 / EARTH_RADIUS if curvature else 0.0
     with KERNEL_LOCK:
-        K.exact_horizon_tan(z, dx_rows, float(geometry.dy), rows, cols, phis,
-                            float(np.nanmax(z)), inv_2re, float(radius or 0.0),
-                            bool(grid_lines_only), out)
+        K.exact_horizon_tan(Surface(z, dx_rows, float(geometry.dy), float(np.nanmax(z))),
+                            Rays(rows, cols, phis),
+                            March(inv_2re, float(radius or 0.0), bool(grid_lines_only)), out)
     return out
 
 

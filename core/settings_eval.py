@@ -88,7 +88,46 @@ def _errors(V, ref, cells):
     return float(d.mean()), float(np.percentile(d, 99))
 
 
-def evaluate(z, geometry, target, tolerance=0.002, sample_size=200, margin=None,
+def context_window(z, geometry, window, radius, margin=None):
+    """The sample window with its context: (zc, gc, context, inner).
+
+    ``window`` = (r0, c0, h, w) from :func:`representative_window`.  Around it
+    lie ``margin`` cells (by default the automatic ``radius`` in cells, at most
+    half the window), so that horizons there see the terrain that matters;
+    ``context`` = (R0, R1, C0, C1) in rows and columns of ``z``, ``gc`` its
+    geometry, ``inner`` the window's slices in ``zc``.
+    """
+    r0, c0, h, w = window
+    if margin is None:
+        margin = int(min(max(z.shape), math.ceil(radius / geometry.min_cell))) if radius else 0
+        margin = min(margin, max(h, w) // 2)
+    R0, R1 = max(0, r0 - margin), min(z.shape[0], r0 + h + margin)
+    C0, C1 = max(0, c0 - margin), min(z.shape[1], c0 + w + margin)
+    inner = (slice(r0 - R0, r0 - R0 + h), slice(c0 - C0, c0 - C0 + w))
+    return z[R0:R1, C0:C1], geometry.rows(R0, R1), (R0, R1, C0, C1), inner
+
+
+def _run_trials(zc, gc, scored, ref, sectors, sources, tick):
+    """One timed Trial per horizon sector count and per multi-hillshade source
+    count on (zc, gc), scored on cells ``scored`` against ``ref``; ``tick()``
+    after each."""
+    trials = []
+    for n in sectors:
+        t0 = time.perf_counter()
+        V, _ = sky_radiance(zc, gc, n, SECTOR_CENTRE)
+        dt = time.perf_counter() - t0
+        trials.append(Trial("horizon", n, dt, *_errors(V, ref, scored)))
+        tick()
+    for n in sources:
+        t0 = time.perf_counter()
+        V = multihillshade_tile(zc, gc, sky_samples_for_count(n), True)
+        dt = time.perf_counter() - t0
+        trials.append(Trial("multihillshade", n, dt, *_errors(V, ref, scored)))
+        tick()
+    return trials
+
+
+def evaluate(z, geometry, target, tolerance=0.002, sample_size=200, *, margin=None,
              sources=TABLE1_COUNTS, sectors=HORIZON_SECTORS, progress=None,
              cells=SCORED_CELLS, azimuths=EXACT_AZIMUTHS):
     """Trials of both methods on a representative window of ``z`` (heights x Z_FACTOR, NaN nodata).
@@ -98,20 +137,14 @@ def evaluate(z, geometry, target, tolerance=0.002, sample_size=200, margin=None,
     azimuths (the same raster, radius and edges).  Returns (trials, info):
     ``info`` holds the window, the automatic radius, the scored cells (rows
     and columns of ``z``) and the reference's cost.  ``progress(fraction)``
-    may return True to cancel.
+    may return True to cancel.  The options after ``sample_size`` are
+    keyword-only.
     """
     lo, hi, steep = scene_statistics(z, geometry)
     radius = automatic_radius(hi - lo, steep, tolerance)
     r0, c0, h, w = representative_window(z, sample_size)
-    # context around the window, so horizons there see the terrain that matters
-    if margin is None:
-        margin = int(min(max(z.shape), math.ceil(radius / geometry.min_cell))) if radius else 0
-        margin = min(margin, max(h, w) // 2)
-    R0, R1 = max(0, r0 - margin), min(z.shape[0], r0 + h + margin)
-    C0, C1 = max(0, c0 - margin), min(z.shape[1], c0 + w + margin)
-    zc = z[R0:R1, C0:C1]
-    gc = geometry.rows(R0, R1)
-    inner = (slice(r0 - R0, r0 - R0 + h), slice(c0 - C0, c0 - C0 + w))
+    zc, gc, (R0, R1, C0, C1), inner = context_window(z, geometry, (r0, c0, h, w), radius,
+                                                     margin)
     mask = np.zeros(zc.shape, bool)
     mask[inner] = np.isfinite(zc[inner])
     scored = scored_cells(mask, cells)
@@ -132,19 +165,7 @@ def evaluate(z, geometry, target, tolerance=0.002, sample_size=200, margin=None,
     ref, _ = exact_radiance(zc, gc, *scored, azimuths)
     ref_seconds = time.perf_counter() - t0
     tick()
-    trials = []
-    for n in sectors:
-        t0 = time.perf_counter()
-        V, _ = sky_radiance(zc, gc, n, SECTOR_CENTRE)
-        dt = time.perf_counter() - t0
-        trials.append(Trial("horizon", n, dt, *_errors(V, ref, scored)))
-        tick()
-    for n in sources:
-        t0 = time.perf_counter()
-        V = multihillshade_tile(zc, gc, sky_samples_for_count(n), True)
-        dt = time.perf_counter() - t0
-        trials.append(Trial("multihillshade", n, dt, *_errors(V, ref, scored)))
-        tick()
+    trials = _run_trials(zc, gc, scored, ref, sectors, sources, tick)
     info = {"window": (r0, c0, h, w), "context": (R0, R1, C0, C1), "radius": radius,
             "relief": hi - lo, "steepest_deg": math.degrees(steep),
             "reference_seconds": ref_seconds, "cells": int(mask.sum()),
