@@ -21,27 +21,13 @@ from qgis.core import QgsProcessingException, QgsProcessingFeedback, QgsRasterLa
 
 from mh_helpers import read, write_tif
 from synthetic import fractal_dem
+from feedbacks import CancelAt
 
 pytestmark = pytest.mark.usefixtures("skyshade_provider")
 
 PARAMS = {"horizon": {"SECTORS": 64, "TILE_SIZE": 128},
           "multihillshade": {"SAMPLES": 121, "TILE_SIZE": 128},
           "pointshade": {"TILE_SIZE": 64}}
-
-
-class CancelAt(QgsProcessingFeedback):
-    """Cancels once progress reaches ``at`` percent and notes when."""
-
-    def __init__(self, at):
-        super().__init__()
-        self.at = at
-        self.cancelled_at = None
-        self.progressChanged.connect(self._progress)
-
-    def _progress(self, value):
-        if value >= self.at and self.cancelled_at is None:
-            self.cancelled_at = time.perf_counter()
-            self.cancel()
 
 
 @pytest.fixture(scope="module")

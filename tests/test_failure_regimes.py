@@ -40,30 +40,13 @@ from skyshade.core.gdal_hillshade import QUANTUM
 from skyshade.core.geometry import GridGeometry
 from skyshade.core.horizons import sky_radiance
 from skyshade.core.sky_weights import sky_samples_for_count
+from feedbacks import LogFeedback
 
 gdal.UseExceptions()
 pytestmark = pytest.mark.usefixtures("skyshade_provider")
 
 #: every terrain algorithm with the cheapest settings that still exercise it
 ALGS = {"horizon": {}, "multihillshade": {"SAMPLES": 25}, "pointshade": {}}
-
-
-class LogFeedback(QgsProcessingFeedback):
-    """Collects info and warnings."""
-
-    def __init__(self):
-        super().__init__()
-        self.lines = []
-
-    def pushInfo(self, info):  # noqa: N802
-        self.lines.append(info)
-
-    def pushWarning(self, warning):  # noqa: N802
-        self.lines.append("WARNING " + warning)
-
-    @property
-    def text(self):
-        return "\n".join(self.lines)
 
 
 def mh_bound(n, slope_quadrature=True):

@@ -16,6 +16,8 @@ from qgis.core import QgsProcessingException, QgsProcessingFeedback
 
 from mh_helpers import crop, read
 from synthetic import fractal_dem
+from feedbacks import LogFeedback as Log
+from feedbacks import CancelAt
 
 gdal.UseExceptions()
 pytestmark = pytest.mark.usefixtures("skyshade_provider")
@@ -23,22 +25,6 @@ pytestmark = pytest.mark.usefixtures("skyshade_provider")
 ALGS = {"horizon": {"SECTORS": 16}, "multihillshade": {"SAMPLES": 25}, "pointshade": {}}
 DATA = os.path.join(os.path.dirname(os.path.dirname(os.path.abspath(__file__))), "data")
 DELFT = os.path.join(DATA, "delft_ahn3_dsm_1m.tif")
-
-
-class Log(QgsProcessingFeedback):
-    def __init__(self):
-        super().__init__()
-        self.lines = []
-
-    def pushInfo(self, info):  # noqa: N802
-        self.lines.append(info)
-
-    def pushWarning(self, warning):  # noqa: N802
-        self.lines.append("WARNING " + warning)
-
-    @property
-    def text(self):
-        return "\n".join(self.lines)
 
 
 def tif(path, z, nodata=-9999.0, dtype=gdal.GDT_Float32, dx=10.0, epsg=32611,
@@ -390,19 +376,6 @@ def test_tiled_hillshades_are_exact(tmp_path, alg, extra):
 
 
 # -- cancel with HORIZONS ------------------------------------------------------------------------
-
-
-class CancelAt(QgsProcessingFeedback):
-    def __init__(self, at):
-        super().__init__()
-        self.at = at
-        self.cancelled_at = None
-        self.progressChanged.connect(self._progress)
-
-    def _progress(self, value):
-        if value >= self.at and self.cancelled_at is None:
-            self.cancelled_at = time.perf_counter()
-            self.cancel()
 
 
 def test_cancel_with_horizons_is_prompt(tmp_path):
