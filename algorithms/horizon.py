@@ -179,7 +179,8 @@ class HorizonAlgorithm(TiledRasterAlgorithm):
                                        defaultValue=0)
         p.setHelp(tr("0 (default): the horizon of the ray at the sector's centre, unbiased. "
                      "1: the mean of 4 sub-rays. 2: the maximum of 4 sub-rays, as in the paper "
-                     "(biased dark, by 0.048 at 32 sectors in a canyon as deep as wide). 1 and 2 "
+                     "(biased dark: by 0.025 at 48 sectors, 0.038 at 32, on the floor of a canyon "
+                     "as deep as wide). 1 and 2 "
                      "cost 4 sweeps per sector."))
         self.addParameter(compat.set_advanced(p))
         p = QgsProcessingParameterNumber(RADIUS, tr("Search radius (m; 0 = automatic)"),

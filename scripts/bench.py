@@ -1,6 +1,7 @@
 """`make bench`: end-to-end timings of SkyShade through qgis_process.
 
-The base case times ``skyshade:horizon`` on a 500 x 500 crop of Big Tujunga (SRTM 30 m),
+Also writes the help's measured claims (scripts/help_numbers.py). The base case times
+``skyshade:horizon`` on a 500 x 500 crop of Big Tujunga (SRTM 30 m),
 start-up of qgis_process included, after one warm-up run that compiles (or loads from the
 cache) the Numba kernels. Others extend this file: call :func:`qgis_process_time` for any
 algorithm and parameters.
@@ -140,6 +141,10 @@ def main(argv=None):
                      f"{100 * run['share_accumulate']:.0f} %"))
         print(f"{rows[-1][0]}  {rows[-1][1]}")
     write_benchmarks(rows)
+    # the numbers the help quotes about the techniques' limits (canyon, pit, SECTOR_VALUE max,
+    # open plane) -> their <!--hn:KEY--> markers in help/*.html and README.md
+    import help_numbers
+    help_numbers.main([])
     # wall time against error, ours and the peers -> help/tradeoff.csv, help/images/tradeoff.png,
     # help/tradeoff.md, README "Accuracy and speed"; then the paper's figures -> help/images/
     if not opts.no_tradeoff and os.environ.get("SKYSHADE_BENCH_TRADEOFF", "1") != "0":

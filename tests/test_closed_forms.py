@@ -244,8 +244,9 @@ def test_canyon_sector_mean_mode():
 
 
 def test_canyon_sector_max_mode_is_dark():
-    """The maximum of the sub-rays is biased dark (method.html §2: -0.048 at Ns = 32 for a
-    sector's true maximum on H/W = 1; 4 sub-rays catch less of it)."""
+    """The maximum of the sub-rays is biased dark (method.html §2, H/W = 1: -0.025 at the
+    default 48 sectors, -0.038 at 32; the help's figures come from scripts/help_numbers.py
+    and tests/test_help_numbers.py checks them)."""
     case = S.canyon(min_ray_angle=S.SUBRAY_ANGLE)
     z, g, pts = case
     V, _ = sky_radiance(z, g, sector_value=SECTOR_MAX)

@@ -376,8 +376,10 @@ def test_urban_canyon_deeper_than_the_zenith_cap(tmp_path):
     technique at 32 sectors: 5.1e-3 to 8.2e-3 below Oke's closed form on the floor, of
     which all but 6e-4 is the 32-azimuth quadrature (exact horizons at the same azimuths:
     4.5e-3 to 6.9e-3).  Multi-hillshade cannot shadow its zenith source, so at 121
-    sources (cap above 75 deg) the floor comes out 0.037 to 0.052 too bright, within the
-    bound 2 (1 - cos 15 deg) = 0.068 (method.html §7)."""
+    sources (cap above 75 deg) the floor comes out 0.037 to 0.052 too bright, under the
+    pit's bound 2 (1 - cos 15 deg) = 0.068 (method.html §7) here; that is not a bound for
+    canyons along a source azimuth (their axis sources stay lit: +0.079 at H = 300 m, floor
+    30 m, tests/test_help_numbers.py)."""
     case = S.canyon(H=40.0, n_floor=9, cell=1.0)
     path = tif(tmp_path / "canyon.tif", case.z, dx=1.0)
     rows, cols, exp = (np.array(v) for v in zip(*case.points))
