@@ -97,9 +97,10 @@ screenshots: $(STAMP)
 	@$(call apt_install,$(SCREENSHOT_APT_PACKAGES))
 	VENV=$(VENV) $(SYS_PYTHON) $(ROOT)/scripts/screenshots.py --out $(ROOT)/help/images
 
-# The example model of the help, written by the QGIS API (tests/test_model.py checks the copy).
+# The example model of the help, written by the QGIS API (tests/test_model.py checks the copy);
+# QT_HASH_SEED=0 keeps the XML attributes in one order, so a rewrite diffs only what changed.
 model:
-	$(SYS_PYTHON) $(ROOT)/scripts/make_model.py --out $(ROOT)/help/relief_composite.model3
+	QT_HASH_SEED=0 $(SYS_PYTHON) $(ROOT)/scripts/make_model.py --out $(ROOT)/help/relief_composite.model3
 
 bench: $(STAMP)
 	$(VENV_PYTHON) $(ROOT)/scripts/bench.py

@@ -8,8 +8,11 @@ The model (group "SkyShade examples", name "Relief composite"):
      └───> skyshade:pointshade (SUN_AZIMUTH, SUN_ALTITUDE) ─┴─> gdal:rastercalculator
                                                       (1 - W) * A + W * B  ->  Relief composite
 
-a diffuse sky shade blended with a hillshade with cast shadows, W = SUN_WEIGHT (default 0.2,
-Kennelly and Stewart's 4 : 1 weighting of diffuse and point-source renderings). The blend is
+a diffuse sky shade blended with a hillshade with cast shadows, W = SUN_WEIGHT (default 0.2).
+This composite is not the paper's recipe: Kennelly and Stewart's Figures 7(b) and 8(b) combine the
+diffuse rendering with a point source's *shadows* only ("weights of four and one": shadowed cells
+20 % darker, lit cells unchanged, no sunlit shading), which the diffuse algorithms' SHADOW_WEIGHT
+= 0.2 does in one step; here the sun's hillshade itself is blended in as well. The blend is
 GDAL's raster calculator, which runs headless under qgis_process on 3.22 and later (QGIS's own
 raster calculator names layers by their layer names, which a model cannot know); its formula is
 an expression over the model's SUN_WEIGHT. Output: the composite (float32, nodata -9999).
@@ -71,9 +74,11 @@ def build_model():
     model.setHelpContent({
         "ALG_DESC": ("A relief composite: the diffuse sky shade of the DEM (skyshade:horizon) "
                      "blended with a hillshade with cast shadows (skyshade:pointshade), "
-                     "(1 - w) * diffuse + w * sun, by GDAL's raster calculator. w = 0.2 is "
-                     "Kennelly and Stewart's 4 : 1 weighting of diffuse and point-source "
-                     "renderings."),
+                     "(1 - w) * diffuse + w * sun, by GDAL's raster calculator, w = 0.2 by "
+                     "default. Not the paper's Figure 7(b), which darkens the diffuse shade "
+                     "by a point source's shadows only (weights four and one, sunlit "
+                     "shading left out): for that set SHADOW_WEIGHT = 0.2 in "
+                     "skyshade:horizon or skyshade:multihillshade."),
         "ALG_CREATOR": "SkyShade",
         "DEM": "Elevation raster (heights in metres, band 1).",
         "SECTORS": f"Azimuth sectors of the diffuse sky shade, 4..1024 (default {DEFAULT_SECTORS}).",
