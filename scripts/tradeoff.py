@@ -41,8 +41,9 @@ from tradeoff_chart import plot, save_compact  # noqa: F401  (paper_figures)
 from tradeoff_compare import (  # noqa: F401  (tests/test_tradeoff.py)
     add_ratios, mark_pareto, peer_comparisons, ratio_lines, verdict_lines)
 from tradeoff_pages import (  # noqa: F401  (tests/test_tradeoff.py, paper_figures)
-    FIG_BEGIN, FIG_END, dedupe_status, existing_figures_section, md_table_html, notes_for_chart,
-    readme_block, set_html_block, table_md, update_help_html, update_readme, write_markdown)
+    FIG_BEGIN, FIG_END, dedupe_status, existing_figures_section, md_table_html, meta_from_markdown,
+    notes_for_chart, readme_block, set_html_block, table_md, update_help_html, update_readme,
+    write_markdown)
 from tradeoff_peers import ensure_peers, gdal_rows, grass_rows, rvt_rows, saga_rows
 from tradeoff_scoring import (  # noqa: F401  (paper_figures)
     DELFT, DEMS, HELP, META_JSON, MH_COUNTS, N_AZ_REF, ROOT, WORK, Reference, grid_lines_kw,
@@ -148,14 +149,16 @@ def main(argv=None):
     args = parser.parse_args(argv)
     if args.replot:
         rows = read_csv(os.path.join(HELP, "tradeoff.csv"))
-        meta = json.load(open(META_JSON))
+        md = os.path.join(HELP, "tradeoff.md")
+        # the run's own record, else what its tradeoff.md says (a fresh checkout has no build/)
+        meta = json.load(open(META_JSON)) if os.path.exists(META_JSON) else \
+            meta_from_markdown(md)
         status = dedupe_status(meta.pop("status"))
         saga_st = [s for s in status if "SAGA" in s and "subtracted" in s]
         saga_note = ", ".join(f"{s.split(':')[0]} {s.split('(')[-1].rstrip(')')}" for s in saga_st)
         notes = notes_for_chart(status, meta, saga_note or "SAGA not run")
         meta["fairness"] = notes[:4]
         plot(rows, os.path.join(HELP, "images", "tradeoff.png"), notes)
-        md = os.path.join(HELP, "tradeoff.md")
         write_markdown(rows, md, "images/tradeoff.png", status, meta,
                        existing_figures_section(md))
         if not args.no_readme:

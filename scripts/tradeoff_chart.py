@@ -3,12 +3,13 @@ import os
 
 from tradeoff_compare import CHARTED, default_row, short_label
 from tradeoff_scoring import DEMS
+from tradeoff_skyshade import DEFAULT_SECTORS
 
 
 STYLE = {
     "horizon": dict(color="#1f5fbf", marker="o", label="skyshade:horizon, centre ray, SECTORS 4..256"),
     "horizon-sub": dict(color="#5b8fe0", marker="s", label="skyshade:horizon, mean/max of 4 sub-rays"),
-    "horizon-radius": dict(color="#8fb3ee", marker="v", label="skyshade:horizon, SECTORS 32, fixed RADIUS"),
+    "horizon-radius": dict(color="#8fb3ee", marker="v", label="skyshade:horizon, SECTORS {radius_sectors}, fixed RADIUS"),
     "multihillshade": dict(color="#2a9d3f", marker="^", label="skyshade:multihillshade, shadows on, SAMPLES 25..529"),
     "multihillshade-noshadow": dict(color="#8fd19e", marker="^", label="skyshade:multihillshade, shadows off"),
     "rvt": dict(color="#e07b00", marker="P", label="RVT sky_view_factor (SVF)"),
@@ -16,6 +17,14 @@ STYLE = {
     "grass": dict(color="#7d3c98", marker="X", label="GRASS r.horizon -> SVF"),
     "gdal": dict(color="#555555", marker="*", label="GDAL multidirectional hillshade (no horizons)"),
 }
+
+
+def _sectors_of(rows, keep):
+    """The SECTORS of the rows kept, as the chart's legend names them ('48', or '32/48' if a
+    run mixed them); the plugin's default when no row says."""
+    got = sorted({int(float(r["sectors"])) for r in rows
+                  if keep(r) and r.get("sectors") not in (None, "")})
+    return "/".join(str(v) for v in got) or str(DEFAULT_SECTORS)
 
 
 def _style_key(r):
@@ -83,12 +92,16 @@ def plot(rows, path, notes):
             ax.set_title(f"{dem['title']}\n{qname[q]}: {mname[metric]}", fontsize=9.5)
     from matplotlib.lines import Line2D
     present = {_style_key(r) for r in rows if r["quantity"] in CHARTED}
+    # the legend names the settings of the rows charted (the CSV's), never a constant
+    default_sectors = _sectors_of(rows, lambda r: r["family"] == "horizon" and r["default"])
+    radius_sectors = _sectors_of(rows, lambda r: _style_key(r) == "horizon-radius")
     handles = [Line2D([], [], color=st["color"], marker=st["marker"], ls="none", markersize=7,
-                      label=st["label"]) for key, st in STYLE.items() if key in present]
+                      label=st["label"].format(radius_sectors=radius_sectors))
+               for key, st in STYLE.items() if key in present]
     handles += [Line2D([], [], marker="o", ls=":", color="black", markerfacecolor="none",
                        markersize=10, label="Pareto front (per panel)"),
                 Line2D([], [], marker="*", ls="none", markersize=15, markerfacecolor="gold",
-                       markeredgecolor="black", label="skyshade:horizon defaults (SECTORS 32)")]
+                       markeredgecolor="black", label=f"skyshade:horizon defaults (SECTORS {default_sectors})")]
     fig.legend(handles=handles, loc="lower center", ncol=4, fontsize=8.5, frameon=False,
                bbox_to_anchor=(0.5, 0.065))
     import textwrap

@@ -145,6 +145,22 @@ def _bullets(items, width=100):
                           break_on_hyphens=False, break_long_words=False) for t in items]
 
 
+def meta_from_markdown(path):
+    """The run's description (when, machine, surface, cells, status) back from the
+    tradeoff.md that :func:`write_markdown` wrote, for ``--replot`` where the run's
+    build/bench/tradeoff_meta.json is gone (a fresh checkout)."""
+    import re
+    text = open(path).read()
+    flat = " ".join(text.split("\n## What it shows")[0].split())
+    m = re.search(r"in one run on (.+?): (.+?)\. Every number below", flat)
+    fair = " ".join(text.split("## Fairness notes")[1].split("\n## ")[0].split())
+    r = re.search(r"Reference: (.+?) surface, \d+ azimuths, sampled cells (.+?); cells", fair)
+    peers = text.split("\n## Peers\n")[1].split("\n## ")[0]
+    status = [" ".join(b.split()) for b in re.split(r"\n- ", "\n" + peers.strip())[1:]]
+    return dict(when=m.group(1), machine=m.group(2), surface=r.group(1), cells=r.group(2),
+                status=status)
+
+
 def write_markdown(rows, path, chart_rel, status, meta, figures=None):
     lines = [
         "# Accuracy and speed: skyshade:horizon, skyshade:multihillshade and the peers",

@@ -94,3 +94,31 @@ def test_html_blocks_inside_the_marker(tmp_path):
 def test_md_table_html():
     html = tradeoff.md_table_html("| a | b |\n|---|---|\n| **x** | `y` |")
     assert "<th>a</th>" in html and "<b>x</b>" in html and "<code>y</code>" in html
+
+
+def test_chart_legend_names_the_charted_rows_sectors():
+    """The legend's "defaults (SECTORS n)" and fixed-RADIUS entries come from the rows charted
+    (it said SECTORS 32 after the default became 48)."""
+    import tradeoff_chart
+    rows = rows_fixture()
+    assert tradeoff_chart._sectors_of(
+        rows, lambda r: r["family"] == "horizon" and r["default"]) == "32"
+    rows48 = [dict(r, sectors=48) if r.get("default") else r for r in rows]
+    rows48.append(row("bigtujunga", "horizon", 0.5, 0.002, 0.01, sectors=48, radius=1000.0,
+                      sector_value="centre"))
+    assert tradeoff_chart._sectors_of(
+        rows48, lambda r: r["family"] == "horizon" and r["default"]) == "48"
+    assert tradeoff_chart._sectors_of(
+        rows48, lambda r: tradeoff_chart._style_key(r) == "horizon-radius") == "48"
+    src = (ROOT / "scripts" / "tradeoff_chart.py").read_text()
+    assert "SECTORS 32" not in src
+
+
+def test_replot_recovers_the_run_description_from_the_shipped_markdown():
+    """--replot on a fresh checkout (no build/bench/tradeoff_meta.json) reads the run's
+    description back from help/tradeoff.md: what notes_for_chart and the pages need."""
+    meta = tradeoff.meta_from_markdown(str(ROOT / "help" / "tradeoff.md"))
+    assert set(meta) == {"when", "machine", "surface", "cells", "status"}
+    assert meta["status"] and all(": " in s for s in meta["status"])
+    notes = tradeoff.notes_for_chart(meta["status"], meta, "x")
+    assert meta["machine"] in notes[0] and meta["cells"] in notes[2]
