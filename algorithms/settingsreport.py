@@ -174,7 +174,10 @@ class SettingsReportAlgorithm(SkyShadeAlgorithm):
             SAMPLE_SIZE, tr("Sample size (cells on a side)"), compat.NUMBER_INTEGER, 200,
             minValue=50, maxValue=1000)
         p.setHelp(tr("Cells on a side of the sample window, 50..1000, default 200. Bigger is "
-                     "more representative and slower (the reference run takes the longest)."))
+                     "more representative and slower: every setting runs on the whole window "
+                     "(time grows with its area; 128 sectors and 529 sources take the "
+                     "longest), the exact ray march that scores them on 500 of its cells only "
+                     "with its side."))
         self.addParameter(compat.set_advanced(p))
         p = QgsProcessingParameterFileDestination(
             OUTPUT_HTML, tr("Settings report"), tr("HTML files (*.html)"))
