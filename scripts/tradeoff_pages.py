@@ -213,7 +213,7 @@ def readme_block(rows, meta):
         _para(HOW_TO_READ.format(cells=meta["cells"], naz=N_AZ_REF)),
         "",
         _para(f"Measured by `make bench` on {meta['when']} ({meta['machine']}). Every run, the "
-              "fairness notes and the paper's Figures 7, 8 and 10 made by the plugin (with their "
+              "fairness notes and the paper's Figures 7 to 11 made by the plugin (with their "
               "measured errors) are in [help/tradeoff.md](help/tradeoff.md); every number in "
               "[help/tradeoff.csv](help/tradeoff.csv)."),
         "",
