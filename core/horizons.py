@@ -115,12 +115,15 @@ class HorizonSweep:
         SUB_RAYS rays spread across the sector (the paper's two options).
         Returns the sector's horizon tangent raster.
         """
-        if sector_value == SECTOR_CENTRE:
-            H = self.horizon_tan(phi)
-        else:
-            H = self.sector_horizon_tan(phi, n_sectors, sector_value)
+        H = self.sector_tan(phi, sector_value, n_sectors)
         self.add_radiance_from_tan(H, phi, weight)
         return H
+
+    def sector_tan(self, phi, sector_value=SECTOR_CENTRE, n_sectors=None):
+        """The horizon tangent raster of the sector at azimuth phi (see :meth:`add_sector`)."""
+        if sector_value == SECTOR_CENTRE:
+            return self.horizon_tan(phi)
+        return self.sector_horizon_tan(phi, n_sectors, sector_value)
 
     def sector_horizon_tan(self, phi, n_sectors, sector_value):
         """Sector horizon tangent from SUB_RAYS sub-rays (mean angle or maximum)."""
@@ -146,6 +149,11 @@ class HorizonSweep:
                                      math.sin(phi), math.cos(phi), weight,
                                      SkySums(self.V, self.SV))
 
+    def add_sky_view_from_tan(self, H, weight):
+        """Add ``weight`` sin(max(Theta, 0)) to SV only: the sky-view factor without V."""
+        with KERNEL_LOCK:
+            self.K.sine_from_tan(np.ascontiguousarray(H), weight, self.SV)
+
     def radiance(self):
         """Sum of the weighted sector terms (V) and of the weighted sin(horizon) (for SVF)."""
         V = self.V.copy()
@@ -157,11 +165,14 @@ class HorizonSweep:
 
 def sky_radiance(z, geometry, n_sectors=DEFAULT_SECTORS, sector_value=SECTOR_CENTRE, radius=0.0,
                  curvature=False, *, origin=(0, 0), shape=None, horizon_sink=None,
-                 progress=None, sweep=None):
+                 progress=None, sweep=None, radiance=True, sky_view=True):
     """Horizon-technique radiance V and sky-view factor of one tile (method §2).
 
     Returns ``(V, SVF)``: V = 1 on an open plain; SVF = 1 - mean sin(max(Theta, 0)),
-    the plain visible-sky fraction.  ``horizon_sink(i, H)`` (optional) receives
+    the plain visible-sky fraction.  ``radiance=False``: V is not summed (None is
+    returned for it; the sky-view factor then costs one cheap sum per sector), and
+    ``sky_view=False`` with it: nor is SVF (None), for a run that wants only the
+    horizons (``horizon_sink``).  ``horizon_sink(i, H)`` (optional) receives
     each sector's horizon tangent raster (-inf where nothing is known ahead).
     ``progress(k, n)`` is called after each sector (k done); if it returns True the
     computation stops with :class:`InterruptedError`.  ``sweep``: a fresh
@@ -176,13 +187,18 @@ def sky_radiance(z, geometry, n_sectors=DEFAULT_SECTORS, sector_value=SECTOR_CEN
     g = sweep.geometry
     order = sorted(range(n_sectors), key=lambda i: Orientation(phis[i], g.dx_ref, g.dy).key)
     for done, i in enumerate(order):
-        H = sweep.add_sector(phis[i], w, sector_value, n_sectors)
+        if radiance:
+            H = sweep.add_sector(phis[i], w, sector_value, n_sectors)
+        else:
+            H = sweep.sector_tan(phis[i], sector_value, n_sectors)
+            if sky_view:
+                sweep.add_sky_view_from_tan(H, w)
         if horizon_sink is not None:
             horizon_sink(i, H)
         if progress is not None and progress(done + 1, n_sectors):
             raise InterruptedError("cancelled")
     V, SV = sweep.radiance()
-    return V, 1.0 - SV
+    return (V if radiance else None), (1.0 - SV if radiance or sky_view else None)
 
 
 def horizon_degrees(H):

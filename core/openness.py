@@ -27,17 +27,26 @@ direction has no horizon, so by default (``unknown="exclude"``) it is left out
 of the mean and the cell's openness is the mean over its known directions
 (NaN if it has none); ``unknown="horizontal"`` counts it as a flat
 continuation (beta = 0, 90 degrees), as the radiance does (``max(H, 0)``).
-RVT (rvt-py's ``sky_view_factor(compute_opns=True)``, in the version read)
-starts each direction's maximum at a tangent of -1000 (beta = -89.94 degrees),
-so a direction with no sample would count as nearly 90 + 90 degrees open; it
-never happens there because the raster is framed by a border of zeros, which
-cells near the edge see as terrain at height 0.  Neither convention is copied:
-near the raster edge the result here is the mean of what is known, so it
-differs from RVT's in a band one radius wide (compare away from the edges).
+RVT (rvt-py 2.2.3's ``sky_view_factor(compute_opns=True)``) starts each
+direction's maximum at a tangent of -1000 (beta = -89.94 degrees), so a
+direction with no sample would count as nearly 90 + 90 degrees open; it never
+happens there because the raster is first padded by its mirror image
+(``np.pad(mode="reflect")``, one radius wide), which cells near the edge see as
+terrain.  Neither convention is copied: near the raster edge the result here
+is the mean of what is known, so it differs from RVT's in a band one radius
+wide (compare away from the edges).
 
-Pure NumPy: no QGIS, GDAL or Numba import.
+A run does not hold the ``(Ns, rows, cols)`` cube: :class:`OpennessSums` adds
+each sector as the sweep produces it (a Numba kernel, loaded lazily as the
+sweep's are), and :func:`negative_openness_tile` sweeps ``-z``.  Both give
+what :func:`openness` gives from the stacked horizons (``unknown="exclude"``,
+equal sectors).  :func:`openness` itself is pure NumPy.
 """
 import numpy as np
+
+from ._numba import KERNEL_LOCK, kernels
+from .geometry import EARTH_RADIUS
+from .horizons import HorizonSweep, sky_radiance
 
 UNKNOWN_MODES = ("exclude", "horizontal")
 
@@ -89,3 +98,53 @@ def negative_openness(H_inverted, unknown="exclude", weights=None):
     Pass the sweep of ``-z``.
     """
     return openness(H_inverted, unknown, weights)
+
+
+class OpennessSums:
+    """Openness of one tile summed sector by sector (method §2.1).
+
+    ``add(H)`` for each sector's horizon tangents (the sweep's, ``(rows, cols)``);
+    :meth:`degrees` is then :func:`openness` of the stacked sectors with
+    ``unknown="exclude"`` and equal sectors: the mean of ``90 - beta`` over each
+    cell's known directions, NaN at nodata and where no direction is known.
+    Two tile-sized arrays, whatever the number of sectors.
+    """
+
+    def __init__(self, shape):
+        self.K = kernels("_horizon_kernels")
+        self.angle = np.zeros(shape)   # sum of the known horizon angles, radians
+        self.count = np.zeros(shape)   # number of known directions
+
+    def add(self, H):
+        with KERNEL_LOCK:
+            self.K.openness_from_tan(np.ascontiguousarray(H, dtype=np.float64),
+                                     (self.angle, self.count))
+
+    def degrees(self):
+        known = self.count > 0
+        mean = np.divide(self.angle, self.count, out=np.zeros_like(self.angle), where=known)
+        return np.where(known, 90.0 - np.degrees(mean), np.nan)
+
+
+def inverted_sweep(z, geometry, origin=(0, 0), shape=None, radius=0.0, curvature=False):
+    """The HorizonSweep of ``-z`` (method §2.1): its horizons are minus the lowest
+    elevation angles of z.  The earth's curvature lowers far terrain of z, so it
+    raises far terrain of ``-z``: the curvature term changes sign (method §5)."""
+    sweep = HorizonSweep(-np.asarray(z, dtype=np.float64), geometry, origin, shape, radius,
+                         curvature=False)
+    if curvature:
+        sweep.inv_re = -1.0 / EARTH_RADIUS
+    return sweep
+
+
+def negative_openness_tile(z, geometry, n_sectors, sector_value=0, radius=0.0, curvature=False,
+                           *, origin=(0, 0), shape=None, progress=None):
+    """Negative openness (degrees) of one tile: the sectors of the sweep of ``-z``
+    (:func:`inverted_sweep`), the same sectors, sector value and radius as the
+    sweep of z, summed by :class:`OpennessSums`.  ``progress`` as in
+    ``core.horizons.sky_radiance`` (called once per sector)."""
+    sweep = inverted_sweep(z, geometry, origin, shape, radius, curvature)
+    sums = OpennessSums(sweep.z.shape)
+    sky_radiance(sweep.z, geometry, n_sectors, sector_value, horizon_sink=lambda i, H: sums.add(H),
+                 progress=progress, sweep=sweep, radiance=False, sky_view=False)
+    return sums.degrees()

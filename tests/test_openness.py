@@ -158,3 +158,72 @@ def test_unequal_sector_weights():
     assert abs(openness(H2, "horizontal", w)[0, 0] - (90.0 + 0.125 * 45)) < 1e-12
     with pytest.raises(ValueError, match="one per sector"):
         openness(H, weights=w[:3])
+
+
+# -- per-sector accumulation on the sweep (core/openness.py, core/kernels/horizon_sums.py) --------
+# These run the sweep; the truth is openness() of the stacked sector horizons above, or a closed
+# form.
+
+
+def _sweep_stack(sweep, n_sectors):
+    from skyshade.core.direction import sector_azimuths
+
+    return np.stack([sweep.horizon_tan(phi) for phi in sector_azimuths(n_sectors)])
+
+
+def _fractal_with_holes():
+    from synthetic import fractal_dem
+
+    z, g = fractal_dem(70, 90, relief=400.0, cell=10.0, seed=5)
+    z[20:26, 30:41] = np.nan
+    return z, g
+
+
+def test_sums_equal_openness_of_the_stacked_sectors():
+    from skyshade.core.horizons import HorizonSweep, sky_radiance
+    from skyshade.core.openness import OpennessSums, inverted_sweep, negative_openness_tile
+
+    z, g = _fractal_with_holes()
+    ns = 16
+    sums = OpennessSums(z.shape)
+    sky_radiance(z, g, ns, radius=250.0, horizon_sink=lambda i, H: sums.add(H))
+    stack = _sweep_stack(HorizonSweep(z, g, radius=250.0), ns)
+    ref = openness(stack)
+    assert np.array_equal(np.isnan(sums.degrees()), np.isnan(ref))
+    assert np.nanmax(np.abs(sums.degrees() - ref)) < 1e-9
+    neg = negative_openness_tile(z, g, ns, radius=250.0)
+    ref_n = negative_openness(_sweep_stack(inverted_sweep(z, g, radius=250.0), ns))
+    assert np.array_equal(np.isnan(neg), np.isnan(ref_n))
+    assert np.nanmax(np.abs(neg - ref_n)) < 1e-9
+    # and they are not the same thing: the fractal's ridges and valleys differ
+    assert np.nanmax(np.abs(neg - ref)) > 10.0
+
+
+def test_sky_view_only_is_the_same_bits_without_v():
+    from skyshade.core.horizons import sky_radiance
+
+    z, g = _fractal_with_holes()
+    V, S = sky_radiance(z, g, 16, radius=300.0)
+    V2, S2 = sky_radiance(z, g, 16, radius=300.0, radiance=False)
+    assert V2 is None and np.array_equal(S, S2, equal_nan=True)
+    assert sky_radiance(z, g, 8, radiance=False, sky_view=False) == (None, None)
+
+
+def test_negative_openness_with_curvature_on_a_plain():
+    """A level plain on a curved earth falls away ahead: tan(beta) = -d / 2R at distance d.
+    Positive openness: 90 + the nearest sample's tiny drop; negative: 90 - atan(L / 2R) at the
+    radius L (the sweep of -z sees the far plain rising)."""
+    from skyshade.core.geometry import EARTH_RADIUS, GridGeometry
+    from skyshade.core.horizons import sky_radiance
+    from skyshade.core.openness import OpennessSums, negative_openness_tile
+
+    n, cell, L = 321, 100.0, 12000.0
+    z = np.zeros((n, n))
+    g = GridGeometry.projected(n, cell, cell)
+    sums = OpennessSums(z.shape)
+    sky_radiance(z, g, 16, radius=L, curvature=True, horizon_sink=lambda i, H: sums.add(H))
+    c = n // 2
+    assert abs(sums.degrees()[c, c] - 90.0) < 0.01
+    neg = negative_openness_tile(z, g, 16, radius=L, curvature=True)[c, c]
+    expect = 90.0 - math.degrees(math.atan(L / (2.0 * EARTH_RADIUS)))     # 89.946
+    assert abs(neg - expect) < 0.1 * (90.0 - expect), (neg, expect)

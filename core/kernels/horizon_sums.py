@@ -1,0 +1,45 @@
+"""Sums over the sectors of a cell's horizons other than the radiance (method.html section 2):
+the sky-view factor alone, for a run that asks for no V, and openness (method §2.1).
+
+Each adds one sector's horizon tangents to tile-sized accumulators, so no sectors x
+cells cube is held.
+"""
+import math
+
+from numba import njit, prange
+
+from .radiance import atan_pos
+
+
+@njit(cache=True, parallel=True, error_model="numpy")
+def sine_from_tan(H, weight, sine):
+    """``sine += weight sin(max(Theta, 0))``: the sky-view factor's sum of
+    ``radiance_from_tan`` (the same expression, so the same bits) without the
+    radiance terms, which a run that writes no V does not need (method §2)."""
+    n_rows, n_cols = H.shape
+    for r in prange(n_rows):
+        h_row = H[r]
+        s_row = sine[r]
+        for c in range(n_cols):
+            h = h_row[c]
+            h = h if h > 0.0 else 0.0  # also NaN / -inf: nothing above the horizontal
+            s_row[c] += weight * (h / math.sqrt(1.0 + h * h))
+
+
+@njit(cache=True, parallel=True, error_model="numpy")
+def openness_from_tan(H, sums):
+    """Add one sector to the openness sums (method §2.1): ``sums.angle += Theta`` (radians,
+    signed: below the horizontal is negative) and ``sums.count += 1`` where the sector's
+    horizon is known; ``-inf`` (nothing ahead: the raster's edge) and NaN (nodata) add
+    nothing, so the mean is over the known directions."""
+    n_rows, n_cols = H.shape
+    angle, count = sums
+    for r in prange(n_rows):
+        h_row = H[r]
+        a_row = angle[r]
+        n_row = count[r]
+        for c in range(n_cols):
+            h = h_row[c]
+            if h > -math.inf:  # False for -inf and NaN
+                a_row[c] += atan_pos(h) if h >= 0.0 else -atan_pos(-h)
+                n_row[c] += 1.0
