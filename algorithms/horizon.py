@@ -15,6 +15,7 @@ from qgis.core import (
 
 from ..core.geometry import DEFAULT_TOLERANCE, automatic_radius
 from ..core.horizons import DEFAULT_SECTORS, HorizonSweep, horizon_degrees, sky_radiance
+from ..core.openness import OpennessSums, negative_openness_tile
 from ..core.radiance import apply_albedo
 from ..core.shadows import apply_point_shadow, point_lit_mask, shadow_radius
 from . import common, compat
@@ -30,6 +31,10 @@ INTERREFLECTION = "INTERREFLECTION"
 TOLERANCE = "TOLERANCE"
 SKY_VIEW = "SKY_VIEW"
 HORIZONS = "HORIZONS"
+POSITIVE_OPENNESS = "POSITIVE_OPENNESS"
+NEGATIVE_OPENNESS = "NEGATIVE_OPENNESS"
+# every raster a run can write; OUTPUT may be left out when another is asked for
+DESTINATIONS = (OUTPUT, SKY_VIEW, HORIZONS, POSITIVE_OPENNESS, NEGATIVE_OPENNESS)
 
 SECTOR_VALUES = [tr_noop("Centre ray (unbiased)"), tr_noop("Mean of 4 sub-rays"),
                  tr_noop("Maximum of 4 sub-rays (paper; biased dark)")]
@@ -37,6 +42,8 @@ MAX_SECTORS = 1024
 # float64 working arrays per tile cell (heights, normals, accumulators and
 # their transposed copies): the memory guard of common.plan_run
 BYTES_PER_CELL = 120
+# the two sums of an openness output (the sweep of -z comes after the first sweep is gone)
+OPENNESS_BYTES_PER_CELL = 16
 
 
 _ALIGN = tr_noop("Resample it onto the DEM (Raster > Align rasters).")
@@ -132,8 +139,8 @@ class HorizonAlgorithm(TiledRasterAlgorithm):
 
     def tags(self):
         return self.search_tags(tr_noop(
-            "sky view factor,diffuse,illumination,ambient occlusion,horizon,"
-            "hillshade,relief,lidar,terrain,shading"))
+            "sky view factor,diffuse,illumination,ambient occlusion,horizon,openness,"
+            "positive openness,negative openness,hillshade,relief,lidar,terrain,shading"))
 
     def shortHelpString(self):  # noqa: N802
         return (
@@ -147,9 +154,14 @@ class HorizonAlgorithm(TiledRasterAlgorithm):
                "radiance of the visible sky is summed in closed form. Output V (float32): 1 on an "
                "open horizontal plain, (1 + cos slope)/2 on an open plane, lower where terrain "
                "hides the sky. Optional outputs: the sky-view factor (visible fraction of the "
-               "sky, 0..1) and the horizon angle of each sector (degrees, one band per sector).\n"
+               "sky, 0..1), the horizon angle of each sector (degrees, one band per sector), "
+               "and positive and negative openness (Yokoyama et al. 2002: the mean over the "
+               "sectors of 90 degrees minus the horizon angle, of the surface and of the surface "
+               "upside down, within the search radius, which they depend on; negative openness "
+               "is a second sweep). V itself may be skipped when another output is asked for: a "
+               "sky-view-factor-only run is faster.\n"
                "When to use which: this algorithm is the accurate and fast default, and the only "
-               "one with sky-view factor and horizons. 'Diffuse sky shade (multi-hillshade)' is "
+               "one with sky-view factor, horizons and openness. 'Diffuse sky shade (multi-hillshade)' is "
                "the paper's GIS recipe (a weighted sum of many hillshades with shadows): use it "
                "to reproduce the paper or to compare; it is slower and bands at low source "
                "counts. 'Hillshade with cast shadows' is a single sun, to blend with V.\n"
@@ -214,6 +226,13 @@ class HorizonAlgorithm(TiledRasterAlgorithm):
         common.add_point_shadow_parameters(self)
         common.add_tile_parameter(self)
         common.add_output_parameters(self, tr("Diffuse sky shade"))
+        p = self.parameterDefinition(OUTPUT)
+        p.setFlags(p.flags() | compat.FLAG_OPTIONAL)  # when another output is asked for
+        p.setCreateByDefault(True)
+        p.setHelp(p.help() + " " + tr(
+            "Optional when another output (SKY_VIEW, HORIZONS, POSITIVE_OPENNESS, "
+            "NEGATIVE_OPENNESS) is given: skipped, V is not computed, and a sky-view factor "
+            "alone costs the horizons only."))
         p = QgsProcessingParameterRasterDestination(
             SKY_VIEW, tr("Sky-view factor"), optional=True, createByDefault=False)
         p.setHelp(tr("Optional: the visible fraction of the sky hemisphere, 0..1 (float32); not "
@@ -225,6 +244,24 @@ class HorizonAlgorithm(TiledRasterAlgorithm):
         p.setHelp(tr("Optional: the horizon angle of each sector, degrees above the horizontal "
                      "(band i: azimuth (i - 1/2) 360 / SECTORS); not created unless a path is "
                      "given. Large: SECTORS bands."))
+        self.addParameter(p)
+        p = QgsProcessingParameterRasterDestination(
+            POSITIVE_OPENNESS, tr("Positive openness (degrees)"), optional=True,
+            createByDefault=False)
+        p.setHelp(tr("Optional: Yokoyama's positive openness, degrees (float32): the mean over "
+                     "the SECTORS directions of 90 minus the horizon angle within the search "
+                     "radius (Yokoyama's L; it depends on RADIUS). 90 on any open plane, less in "
+                     "valleys and pits, more than 90 on ridges and peaks (0..180). Loads black at "
+                     "60 to white at 95 (RVT's stretch); not created unless a path is given."))
+        self.addParameter(p)
+        p = QgsProcessingParameterRasterDestination(
+            NEGATIVE_OPENNESS, tr("Negative openness (degrees)"), optional=True,
+            createByDefault=False)
+        p.setHelp(tr("Optional: Yokoyama's negative openness, degrees (float32): the positive "
+                     "openness of the surface upside down (-z), i.e. 90 plus the mean lowest "
+                     "elevation angle within the search radius. 90 on any open plane, less on "
+                     "ridges and peaks, more in valleys and pits (0..180). A second sweep (about "
+                     "doubles the run time); not created unless a path is given."))
         self.addParameter(p)
 
     def read_settings(self, parameters, context):
@@ -244,7 +281,13 @@ class HorizonAlgorithm(TiledRasterAlgorithm):
                                                                           context))
         if problem:
             raise QgsProcessingException(problem)
+        wanted = {name for name in DESTINATIONS
+                  if self.parameterAsOutputLayer(parameters, name, context)}
+        require(wanted, OUTPUT, tr("no output is asked for"),
+                tr("Give a file (or a temporary output) for {OUTPUT}, or for one of {others}.")
+                .format(OUTPUT=OUTPUT, others=", ".join(DESTINATIONS[1:])))
         return SimpleNamespace(
+            wanted=wanted,
             n_sectors=n_sectors, radius=radius, shadow=shadow, albedo=albedo, albedo_layer=alb,
             sector_value=self.parameterAsEnum(parameters, SECTOR_VALUE, context),
             tolerance=self.parameterAsDouble(parameters, TOLERANCE, context),
@@ -265,11 +308,13 @@ class HorizonAlgorithm(TiledRasterAlgorithm):
                        relief=hi - lo, steepest=math.degrees(steep),
                        nodata=tr(" (nodata: taken as 90)") if holes else "",
                        tolerance=s.tolerance))
-        if sh_w > 0:
+        if sh_w > 0 and OUTPUT in s.wanted:
             # the point source's shadows are exact only within their own radius
             radius = max(radius, shadow_radius(hi - lo, sh_alt))
-        tiles, sweep_radius, curvature = common.plan_run(src, radius, s.tile_size,
-                                                         BYTES_PER_CELL, feedback)
+        openness = s.wanted & {POSITIVE_OPENNESS, NEGATIVE_OPENNESS}
+        tiles, sweep_radius, curvature = common.plan_run(
+            src, radius, s.tile_size,
+            BYTES_PER_CELL + OPENNESS_BYTES_PER_CELL * bool(openness), feedback)
         feedback.pushInfo(
             (tr("Search radius: {radius} ({how}); {n_sectors} sectors, {sector_value}; point "
                 "shadow at azimuth {azimuth:g} deg, altitude {altitude:g} deg, weight {weight:g}.")
@@ -280,36 +325,63 @@ class HorizonAlgorithm(TiledRasterAlgorithm):
                     sector_value=tr(SECTOR_VALUES[s.sector_value]).lower(),
                     azimuth=math.degrees(sh_az), altitude=math.degrees(sh_alt), weight=sh_w))
         alb_raster = AlbedoRaster(s.albedo_layer) if s.albedo_layer is not None else None
+        compute = self._tile_computer(src, s, sweep_radius, curvature, alb_raster)
+        steps = n_sectors * (2 if NEGATIVE_OPENNESS in s.wanted else 1)
+
+        azimuths = [(i + 0.5) * 360.0 / n_sectors for i in range(n_sectors)]
+        outputs = [
+            RasterOutput(OUTPUT, tr("Diffuse sky shade (horizon)"), ["diffuse sky shade V"], True),
+            RasterOutput(SKY_VIEW, tr("Sky-view factor (horizon)"), ["sky-view factor"], True),
+            RasterOutput(HORIZONS, tr("Horizon angles (horizon)"),
+                         [f"horizon at azimuth {a:.2f} deg" for a in azimuths], True),
+            RasterOutput(POSITIVE_OPENNESS, tr("Positive openness (horizon)"),
+                         ["positive openness, degrees"], True),
+            RasterOutput(NEGATIVE_OPENNESS, tr("Negative openness (horizon)"),
+                         ["negative openness, degrees"], True)]
+        return TilePlan(tiles, outputs, compute, steps=steps, done=tr(", {n_sectors} sectors").format(
+            n_sectors=n_sectors))
+
+    @staticmethod
+    def _tile_computer(src, s, sweep_radius, curvature, alb_raster):
+        """The core call of one tile: the sweep of z (its sectors give V, the sky-view factor,
+        the horizons and positive openness as asked, method §2, §2.1), then, for negative
+        openness, the sweep of -z with the first one gone (method §2.1)."""
         g = src.geometry
+        sh_az, sh_alt, sh_w = s.shadow
 
         def compute(t, z, progress, out):
             core = t.core
             tile_g = g.rows(t.r0, t.r1)
-            sink = None
-            if HORIZONS in out:
-                def sink(i, H):
+            positive = OpennessSums(z.shape) if POSITIVE_OPENNESS in out else None
+
+            def sink(i, H):
+                if HORIZONS in out:
                     out.write(HORIZONS, horizon_degrees(H[core]), band=i + 1)
+                if positive is not None:
+                    positive.add(H)
+
             sweep = HorizonSweep(z, tile_g, (t.r0, t.c0), (src.rows, src.cols),
                                  sweep_radius, curvature)
-            V, SVF = sky_radiance(z, tile_g, n_sectors, s.sector_value, horizon_sink=sink,
-                                  progress=progress, sweep=sweep)
-            if alb_raster is not None:
-                rho = alb_raster.read(t.wr0, t.wr1, t.wc0, t.wc1)
-            else:
-                rho = s.albedo
-            V = apply_albedo(V[core], rho, s.interreflection)
-            if sh_w > 0:
-                lit = point_lit_mask(z, tile_g, sh_az, sh_alt, sweep=sweep)
-                V = apply_point_shadow(V, lit[core], sh_w)
-            out.write(OUTPUT, V)
+            V, SVF = sky_radiance(z, tile_g, s.n_sectors, s.sector_value, horizon_sink=sink,
+                                  progress=progress, sweep=sweep, radiance=OUTPUT in out,
+                                  sky_view=SKY_VIEW in out)
+            if OUTPUT in out:
+                rho = (alb_raster.read(t.wr0, t.wr1, t.wc0, t.wc1) if alb_raster is not None
+                       else s.albedo)
+                V = apply_albedo(V[core], rho, s.interreflection)
+                if sh_w > 0:
+                    lit = point_lit_mask(z, tile_g, sh_az, sh_alt, sweep=sweep)
+                    V = apply_point_shadow(V, lit[core], sh_w)
+                out.write(OUTPUT, V)
             if SKY_VIEW in out:
                 out.write(SKY_VIEW, SVF[core])
+            if positive is not None:
+                out.write(POSITIVE_OPENNESS, positive.degrees()[core])
+            del sweep, V, SVF, positive
+            if NEGATIVE_OPENNESS in out:
+                negative = negative_openness_tile(
+                    z, tile_g, s.n_sectors, s.sector_value, sweep_radius, curvature,
+                    origin=(t.r0, t.c0), shape=(src.rows, src.cols), progress=progress)
+                out.write(NEGATIVE_OPENNESS, negative[core])
 
-        azimuths = [(i + 0.5) * 360.0 / n_sectors for i in range(n_sectors)]
-        outputs = [
-            RasterOutput(OUTPUT, tr("Diffuse sky shade (horizon)"), ["diffuse sky shade V"]),
-            RasterOutput(SKY_VIEW, tr("Sky-view factor (horizon)"), ["sky-view factor"], True),
-            RasterOutput(HORIZONS, tr("Horizon angles (horizon)"),
-                         [f"horizon at azimuth {a:.2f} deg" for a in azimuths], True)]
-        return TilePlan(tiles, outputs, compute, steps=n_sectors, done=tr(", {n_sectors} sectors").format(
-            n_sectors=n_sectors))
+        return compute

@@ -19,7 +19,10 @@ area print alike (a per-output percentile cut would map Luxembourg's V of 0.995 
 * the hillshade with cast shadows: black at 0 (in shadow or facing away), white at 1 (lit
   head-on);
 * horizon angles: white at 0 degrees (a level horizon), black at 45 degrees, so that a high
-  horizon reads dark as it does in V; negative angles (ridges) are white.
+  horizon reads dark as it does in V; negative angles (ridges) are white;
+* positive and negative openness: black at 60 degrees, white at 95 (RVT's default byte scale
+  for both); 90 is an open plane of any slope, so ridges (positive) or valley floors
+  (negative) are white and enclosed cells dark.
 
 No statistics are computed, so no histogram ``.aux.xml`` is written beside the output. Cells that
 are nodata stay transparent (QGIS's raster renderers draw nothing where the provider's nodata
@@ -55,8 +58,10 @@ WHITE_TO_BLACK = getattr(_GRADIENT, "WhiteToBlack", None)
 V_STRETCH = (0.5, 1.0, "black-to-white")
 SHADE_STRETCH = (0.0, 1.0, "black-to-white")
 HORIZON_STRETCH = (0.0, 45.0, "white-to-black")
+OPENNESS_STRETCH = (60.0, 95.0, "black-to-white")
 #: output parameter name -> stretch; OUTPUT of skyshade:pointshade is the hillshade
-STRETCHES = {"OUTPUT": V_STRETCH, "SKY_VIEW": V_STRETCH, "HORIZONS": HORIZON_STRETCH}
+STRETCHES = {"OUTPUT": V_STRETCH, "SKY_VIEW": V_STRETCH, "HORIZONS": HORIZON_STRETCH,
+             "POSITIVE_OPENNESS": OPENNESS_STRETCH, "NEGATIVE_OPENNESS": OPENNESS_STRETCH}
 ALGORITHM_STRETCHES = {("pointshade", "OUTPUT"): SHADE_STRETCH}
 
 #: the custom property that marks a .qml as SkyShade's (so that it may be replaced)

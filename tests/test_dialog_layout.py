@@ -1,6 +1,7 @@
 """What the dialogs promise: help text on every parameter of every algorithm (the settings
-report's too), the point-shadow knobs (off by default) in the Advanced section, and no tag for
-an output that does not exist ("openness")."""
+report's too), the point-shadow knobs (off by default) in the Advanced section, and the
+"openness" tag exactly where the outputs exist (skyshade:horizon's POSITIVE_OPENNESS and
+NEGATIVE_OPENNESS, and the plugin's metadata)."""
 import pytest
 
 from conftest import ROOT
@@ -36,12 +37,18 @@ def test_point_shadow_knobs_are_advanced(skyshade_provider, name):
         assert p.flags() & compat.FLAG_ADVANCED, f"{name}.{p.name()} is in the main section"
 
 
-def test_no_openness_tag(skyshade_provider):
+def test_openness_tag_where_openness_is_offered(skyshade_provider):
+    """The tag only on the algorithm that writes openness (and the plugin offering it)."""
     for name in expected_algorithms():
-        assert "openness" not in [t.lower() for t in algorithm(name).tags()], name
+        alg = algorithm(name)
+        offers = any("OPENNESS" in d.name() for d in alg.destinationParameterDefinitions())
+        tagged = "openness" in [t.lower() for t in alg.tags()]
+        assert tagged == offers == (name == "horizon"), name
+    for out in ("POSITIVE_OPENNESS", "NEGATIVE_OPENNESS"):
+        assert algorithm("horizon").parameterDefinition(out) is not None
     tags = [line for line in (ROOT / "metadata.txt").read_text().splitlines()
             if line.startswith("tags=")]
-    assert tags and "openness" not in tags[0].lower()
+    assert tags and "openness" in tags[0].lower().split("=", 1)[1].split(",")
 
 
 def test_samples_is_a_choice_of_valid_counts_and_stays_a_count(gui):
