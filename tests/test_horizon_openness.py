@@ -137,3 +137,88 @@ def test_openness_outputs_load_with_their_stretch(provider, tmp_path):
     for o in ("positive_openness", "negative_openness"):
         assert qml_stretch(tmp_path / f"st_{o}.qml") == (*OPENNESS_STRETCH[:2], "BlackToWhite")
         assert not (tmp_path / f"st_{o}.tif.aux.xml").exists()
+
+
+def test_a_model_step_asked_only_for_the_sky_view_factor(provider, tmp_path):
+    """In a model, an optional destination that is neither a model output nor used downstream
+    gets no value: the step runs without V (no temporary V is written) and the model still
+    validates and runs."""
+    import processing
+    from qgis.core import (
+        QgsProcessingFeedback,
+        QgsProcessingModelAlgorithm,
+        QgsProcessingModelChildAlgorithm,
+        QgsProcessingModelChildParameterSource,
+        QgsProcessingModelOutput,
+        QgsProcessingModelParameter,
+        QgsProcessingParameterRasterLayer,
+    )
+
+    from skyshade.algorithms.compat import model_output_parameter
+
+    model = QgsProcessingModelAlgorithm("svf only", "tests", "svf")
+    model.addModelParameter(QgsProcessingParameterRasterLayer("DEM", "DEM"),
+                            QgsProcessingModelParameter("DEM"))
+    child = QgsProcessingModelChildAlgorithm("skyshade:horizon")
+    child.setChildId("hz")
+    child.addParameterSources(
+        "INPUT", [QgsProcessingModelChildParameterSource.fromModelParameter("DEM")])
+    child.addParameterSources("BAND", [QgsProcessingModelChildParameterSource.fromStaticValue(1)])
+    child.addParameterSources(
+        "SECTORS", [QgsProcessingModelChildParameterSource.fromStaticValue(SECTORS)])
+    out = QgsProcessingModelOutput("SKY_VIEW", "Sky-view factor")
+    out.setChildId("hz")
+    out.setChildOutputName("SKY_VIEW")
+    child.setModelOutputs({"SKY_VIEW": out})
+    model.addChildAlgorithm(child)
+    model.updateDestinationParameters()
+    dem = write_tif(tmp_path / "dem.tif", _fractal(), dx=10.0)
+
+    class Log(QgsProcessingFeedback):
+        text = []
+
+        def pushInfo(self, info):  # noqa: N802
+            self.text.append(info)
+            super().pushInfo(info)
+
+        def pushCommandInfo(self, info):  # noqa: N802
+            self.text.append(info)
+            super().pushCommandInfo(info)
+
+    log = Log()
+    dest = model_output_parameter(model, "hz", "SKY_VIEW")
+    res = processing.run(model, {"DEM": dem, dest: str(tmp_path / "svf.tif")}, feedback=log)
+    assert res[dest] == str(tmp_path / "svf.tif")
+    alone, _ = run(tmp_path, _fractal(), "alone", dx=10.0, outputs=("SKY_VIEW",))
+    assert np.array_equal(read(tmp_path / "svf.tif"), alone["SKY_VIEW"], equal_nan=True)
+    # what the model handed its step (QGIS logs it as the model's results): no OUTPUT
+    inputs = [t.split("'CHILD_RESULTS'")[0] for t in log.text if "'CHILD_INPUTS'" in t]
+    assert inputs and "'SKY_VIEW'" in inputs[0] and "'OUTPUT'" not in inputs[0], log.text
+
+
+@pytest.mark.slow
+def test_qgis_process_openness_without_v_and_nothing_refused(plugin_dir_env, tmp_path):
+    """qgis_process: outputs not given are not written (results: null); no output at all exits
+    non-zero naming OUTPUT, without a traceback."""
+    import json
+
+    from conftest import DELFT, run_qgis_process
+
+    pos, neg = tmp_path / "pos.tif", tmp_path / "neg.tif"
+    proc = run_qgis_process(["--json", "run", "skyshade:horizon", f"--INPUT={DELFT}",
+                             "--BAND=1", "--SECTORS=8", "--RADIUS=20",
+                             f"--POSITIVE_OPENNESS={pos}", f"--NEGATIVE_OPENNESS={neg}"],
+                            plugin_dir_env)
+    assert proc.returncode == 0, proc.stdout + proc.stderr
+    results = json.loads(proc.stdout[proc.stdout.index("{"):])["results"]
+    assert results["POSITIVE_OPENNESS"] == str(pos) and results["NEGATIVE_OPENNESS"] == str(neg)
+    assert not results.get("OUTPUT") and not results.get("SKY_VIEW")
+    assert sorted(p.name for p in tmp_path.iterdir()) == ["neg.qml", "neg.tif", "pos.qml",
+                                                          "pos.tif"]
+    a, b = read(pos), read(neg)
+    assert np.isfinite(a).mean() > 0.9 and np.array_equal(np.isnan(a), np.isnan(b))
+    assert 0.0 <= np.nanmin(a) and np.nanmax(a) <= 180.0 and np.nanmax(np.abs(a - b)) > 10.0
+    proc = run_qgis_process(["run", "skyshade:horizon", f"--INPUT={DELFT}", "--BAND=1"],
+                            plugin_dir_env)
+    text = proc.stdout + proc.stderr
+    assert proc.returncode != 0 and "OUTPUT" in text and "Traceback" not in text, text

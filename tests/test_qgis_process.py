@@ -114,7 +114,8 @@ SHADERS = [n for n in ("horizon", "multihillshade", "pointshade") if n in expect
 # a run of each, every output asked for; small settings keep each to a few seconds
 RUNS = {
     "horizon": ["--SECTORS=8", "--OUTPUT={d}/v.tif", "--SKY_VIEW={d}/svf.tif",
-                "--HORIZONS={d}/hz.tif"],
+                "--HORIZONS={d}/hz.tif", "--POSITIVE_OPENNESS={d}/po.tif",
+                "--NEGATIVE_OPENNESS={d}/no.tif"],
     "multihillshade": ["--SAMPLES=25", "--OUTPUT={d}/v.tif"],
     "pointshade": ["--AZIMUTH=300", "--ALTITUDE=30", "--OUTPUT={d}/s.tif"],
 }
