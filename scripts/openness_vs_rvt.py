@@ -1,0 +1,273 @@
+"""`make bench`: openness, ours against RVT's, and what openness and a sky-view-factor-only run
+cost against the uniform V.
+
+* RVT (PyPI rvt-py, in-process; installed as scripts/tradeoff_peers.py installs it, never
+  touching NumPy) computes positive openness with ``rvt.vis.sky_view_factor(compute_opns=True)``
+  and negative openness the way RVT's own ``rvt.default`` does, from the DEM times -1; ours comes
+  from the sweep's horizons (core/openness.py, method §2.1).  Same DEM, same radius in cells,
+  same directions: RVT's azimuths are k 360 / n (k = 0..n-1), and ours are computed at exactly
+  those (HorizonSweep.horizon_tan), and also at the plugin's sector centres (k + 1/2) 360 / n,
+  which is what skyshade:horizon's POSITIVE_OPENNESS / NEGATIVE_OPENNESS write.  Scored on the
+  cells at least one radius (+1) from the raster's edge, where both see the same terrain;
+  the edge band is given apart.
+* Cost: the core on a 1000 x 1000 fractal at 32 sectors, unlimited radius (the case of the
+  core's ns-per-cell row): V (with the sky-view factor, as a default run), V plus positive
+  openness, the sky-view factor alone (no radiance pass) and negative openness (a second
+  sweep, of -z); interleaved repeats, best of each.
+
+Writes the table into help/benchmarks.md (after the rows bench.py writes) and into the
+``openness:rvt`` block of help/horizon.html.  Run alone: ``python scripts/openness_vs_rvt.py``.
+"""
+import math
+import os
+import re
+import sys
+import time
+
+import numpy as np
+
+HERE = os.path.dirname(os.path.abspath(__file__))
+sys.path.insert(0, HERE)
+sys.path.insert(0, os.path.join(os.path.dirname(HERE), "tests"))
+import _pkg  # noqa: E402,F401
+from bench_horizon import read  # noqa: E402
+from skyshade.core.horizons import HorizonSweep, sky_radiance  # noqa: E402
+from skyshade.core.openness import (  # noqa: E402
+    OpennessSums, inverted_sweep, negative_openness_tile)
+from synthetic import spectral_fractal  # noqa: E402
+
+ROOT = os.path.dirname(HERE)
+DATA = os.path.join(ROOT, "data")
+DEMS = [("Big Tujunga (SRTM 30 m)", os.path.join(DATA, "bigtujunga_srtm1_utm11n_30m.tif")),
+        ("Delft (AHN3 DSM 1 m)", os.path.join(DATA, "delft_ahn3_dsm_1m.tif"))]
+# (directions, radius in cells): RVT's defaults, and a wider search
+SETTINGS = [(16, 10), (32, 30)]
+BENCH_MD = os.path.join(ROOT, "help", "benchmarks.md")
+HORIZON_HTML = os.path.join(ROOT, "help", "horizon.html")
+MD_BEGIN, MD_END = "<!-- openness:rvt (written by make bench) -->", "<!-- /openness:rvt -->"
+
+
+def load_rvt(log=print):
+    """rvt.vis, installed the way the trade-off bench installs it; None when unavailable."""
+    try:
+        import rvt.vis
+        return rvt.vis
+    except Exception:
+        pass
+    try:
+        import tradeoff_peers
+        tradeoff_peers.ensure_peers(log)
+        import rvt.vis
+        return rvt.vis
+    except Exception as exc:  # not installed: skipped, never faked
+        log(f"RVT skipped: rvt-py not importable ({exc})")
+        return None
+
+
+def rvt_openness(vis, z, cell, n_dir, r_px):
+    """RVT's (positive, negative) openness in degrees and the seconds each took."""
+    out, secs = [], []
+    for sign in (1.0, -1.0):
+        t0 = time.perf_counter()
+        d = vis.sky_view_factor((sign * z).astype(np.float32), cell, compute_svf=False,
+                                compute_opns=True, svf_n_dir=n_dir, svf_r_max=r_px,
+                                svf_noise=0)
+        secs.append(time.perf_counter() - t0)
+        out.append(d["opns"].astype(np.float64))
+    return out, secs
+
+
+def ours_at(z, g, phis, radius):
+    """Our (positive, negative) openness at azimuths ``phis`` (radians) and the seconds."""
+    out, secs = [], []
+    for make in (lambda: HorizonSweep(z, g, radius=radius),
+                 lambda: inverted_sweep(z, g, radius=radius)):
+        t0 = time.perf_counter()
+        sweep = make()
+        sums = OpennessSums(z.shape)
+        for phi in phis:
+            sums.add(sweep.horizon_tan(phi))
+        secs.append(time.perf_counter() - t0)
+        out.append(sums.degrees())
+    return out, secs
+
+
+def plugin_openness(z, g, n_sectors, radius):
+    """(positive, negative) as skyshade:horizon computes them (sector centres)."""
+    sums = OpennessSums(z.shape)
+    sky_radiance(z, g, n_sectors, radius=radius, horizon_sink=lambda i, H: sums.add(H),
+                 radiance=False, sky_view=False)
+    return sums.degrees(), negative_openness_tile(z, g, n_sectors, radius=radius)
+
+
+def scores(a, b, r_px):
+    """Pearson r, mean d = a - b and p99 |d| in the interior; mean |d| in the edge band."""
+    both = np.isfinite(a) & np.isfinite(b)
+    interior = np.zeros_like(both)
+    k = r_px + 1
+    interior[k:-k, k:-k] = True
+    m = both & interior
+    d = a[m] - b[m]
+    edge = a[both & ~interior] - b[both & ~interior]
+    return dict(r=float(np.corrcoef(a[m], b[m])[0, 1]), mean=float(d.mean()),
+                p99=float(np.percentile(np.abs(d), 99)),
+                edge=float(np.abs(edge).mean()) if edge.size else math.nan, cells=int(m.sum()))
+
+
+def compare(vis, log=print):
+    """One row per DEM, setting and quantity."""
+    rows = []
+    for name, path in DEMS:
+        z, g = read(path)
+        cell = float(g.dy)
+        for n_dir, r_px in SETTINGS:
+            radius = r_px * cell
+            phis = 2.0 * math.pi * np.arange(n_dir) / n_dir
+            (rp, rn), rt = rvt_openness(vis, z, cell, n_dir, r_px)
+            (op, on), ot = ours_at(z, g, phis, radius)
+            cp, cn = plugin_openness(z, g, n_dir, radius)
+            for q, ours, centre, theirs, t_o, t_r in (("positive", op, cp, rp, ot[0], rt[0]),
+                                                      ("negative", on, cn, rn, ot[1], rt[1])):
+                s = scores(ours, theirs, r_px)
+                sc = scores(centre, theirs, r_px)
+                rows.append(dict(dem=name, shape=f"{z.shape[1]} x {z.shape[0]}", n_dir=n_dir,
+                                 r_px=r_px, radius=radius, quantity=q, same=s, centres=sc,
+                                 ours_s=t_o, rvt_s=t_r, rvt_mean=float(np.nanmean(theirs))))
+                log(f"{name} {n_dir} dirs {r_px} px {q}: r {s['r']:.4f} mean d {s['mean']:+.3f}"
+                    f" p99 {s['p99']:.2f} edge {s['edge']:.2f}; centres r {sc['r']:.4f} mean"
+                    f" {sc['mean']:+.3f} p99 {sc['p99']:.2f}; ours {t_o:.2f} s RVT {t_r:.2f} s")
+    return rows
+
+
+def _best(fns, repeats):
+    """Best seconds of each of ``fns`` (a dict), run interleaved ``repeats`` times."""
+    best = {k: math.inf for k in fns}
+    for _ in range(repeats):
+        for k, fn in fns.items():
+            t0 = time.perf_counter()
+            fn()
+            best[k] = min(best[k], time.perf_counter() - t0)
+    return best
+
+
+def cost(n=1000, sectors=32, repeats=3):
+    """Seconds of V, V + positive openness, sky-view factor alone, negative openness."""
+    from skyshade.core.geometry import GridGeometry
+
+    z = spectral_fractal(n, n, seed=1)
+    g = GridGeometry.projected(n, 30.0, 30.0)
+    sky_radiance(z[:64, :64], g.rows(0, 64), 4)  # compile / load the cache
+    negative_openness_tile(z[:64, :64], g.rows(0, 64), 4)
+
+    def v_and_positive():
+        sums = OpennessSums(z.shape)
+        sky_radiance(z, g, sectors, horizon_sink=lambda i, H: sums.add(H))
+        return sums.degrees()
+
+    return _best({"V": lambda: sky_radiance(z, g, sectors),
+                  "V+PO": v_and_positive,
+                  "SVF": lambda: sky_radiance(z, g, sectors, radiance=False),
+                  "NO": lambda: negative_openness_tile(z, g, sectors)}, repeats)
+
+
+def cost_rows(t):
+    """bench.py's (what, measured) rows from :func:`cost`."""
+    return [
+        ("openness cost, core, 1000 x 1000 fractal, 32 sectors, unlimited radius",
+         f"V {t['V']:.2f} s; V + POSITIVE_OPENNESS {t['V+PO']:.2f} s = "
+         f"{t['V+PO'] / t['V']:.2f}x (target < 1.3x); NEGATIVE_OPENNESS alone (a second sweep, "
+         f"of -z) {t['NO']:.2f} s = {t['NO'] / t['V']:.2f}x more"),
+        ("sky-view factor alone (OUTPUT skipped: no radiance pass), same case",
+         f"{t['SVF']:.2f} s vs {t['V']:.2f} s with V: {t['V'] / t['SVF']:.2f}x faster "
+         f"({100 * (1 - t['SVF'] / t['V']):.0f} % less time)")]
+
+
+def _fmt_row(r, sep):
+    s, c = r["same"], r["centres"]
+    cells = [r["dem"], r["shape"], f"{r['n_dir']}, {r['r_px']} ({r['radius']:g} m)", r["quantity"],
+             f"{s['r']:.4f}", f"{s['mean']:+.2f}", f"{s['p99']:.2f}", f"{s['edge']:.2f}",
+             f"{c['r']:.4f}", f"{c['mean']:+.2f}", f"{r['ours_s']:.2f} / {r['rvt_s']:.2f}"]
+    return sep[0] + sep[1].join(cells) + sep[2]
+
+
+HEADER = ["DEM", "cells", "directions, radius in cells", "openness",
+          "r (RVT's azimuths)", "mean d, deg", "p99 |d|, deg", "edge band mean |d|",
+          "r (sector centres)", "mean d (centres)", "seconds ours / RVT"]
+
+
+def caption(load):
+    return (f"Openness, ours minus RVT's (rvt-py {_rvt_version()}, "
+            "``sky_view_factor(compute_opns=True, svf_noise=0)``; negative: the same on -DEM), "
+            "in degrees, on the cells at least radius + 1 cells from the raster's edge; "
+            "'edge band': the cells nearer the edge. Ours at RVT's azimuths k 360 / n, and at "
+            "the plugin's sector centres (what skyshade:horizon writes). Written by "
+            f"`make bench` on {time.strftime('%Y-%m-%d %H:%M')} (load average {load:.1f}).")
+
+
+def _rvt_version():
+    try:
+        from importlib.metadata import version
+        return version("rvt-py")
+    except Exception:
+        return "?"
+
+
+def markdown(rows, load):
+    lines = [MD_BEGIN, "", "## Openness against RVT", "", caption(load).replace("``", "`"), "",
+             "| " + " | ".join(HEADER) + " |", "|" + "---|" * len(HEADER)]
+    lines += [_fmt_row(r, ("| ", " | ", " |")) for r in rows]
+    return "\n".join(lines + ["", MD_END])
+
+
+def html(rows, load):
+    cap = re.sub(r"``(.*?)``", r"<code>\1</code>", caption(load))
+    cap = re.sub(r"`(.*?)`", r"<code>\1</code>", cap)
+    head = "<tr>" + "".join(f"<th>{h}</th>" for h in HEADER) + "</tr>"
+    body = "\n".join(_fmt_row(r, ("<tr><td>", "</td><td>", "</td></tr>")) for r in rows)
+    return f"{MD_BEGIN}\n<table>\n<caption>{cap}</caption>\n{head}\n{body}\n</table>\n{MD_END}"
+
+
+def _replace_block(text, block):
+    i, j = text.find(MD_BEGIN), text.find(MD_END)
+    if i >= 0 and j > i:
+        return text[:i] + block + text[j + len(MD_END):]
+    return None
+
+
+def update_pages(rows, load, md=BENCH_MD, page=HORIZON_HTML):
+    """The table into help/benchmarks.md (appended, or replacing its block) and into the
+    block of help/horizon.html (which must hold the markers)."""
+    text = open(md, encoding="utf-8").read() if os.path.exists(md) else ""
+    new = _replace_block(text, markdown(rows, load))
+    if new is None:
+        new = text.rstrip("\n") + "\n\n" + markdown(rows, load) + "\n"
+    with open(md, "w", encoding="utf-8") as f:
+        f.write(new)
+    text = open(page, encoding="utf-8").read()
+    new = _replace_block(text, html(rows, load))
+    if new is None:
+        raise RuntimeError(f"{page} has no {MD_BEGIN} ... {MD_END} block")
+    with open(page, "w", encoding="utf-8") as f:
+        f.write(new)
+    print(f"wrote the openness table into {md} and {page}")
+
+
+def main(rows_out=None):
+    """Runs both parts; appends the cost rows to ``rows_out`` (bench.py's rows) when given,
+    else writes them with the table.  Returns the comparison rows."""
+    load = os.getloadavg()[0]
+    t = cost()
+    crow = cost_rows(t)
+    for name, value in crow:
+        print(f"{name}  {value}")
+    if rows_out is not None:
+        rows_out.extend(crow)
+    vis = load_rvt()
+    rows = compare(vis) if vis is not None else []
+    return rows, load
+
+
+if __name__ == "__main__":
+    rows, load = main()
+    if rows:
+        update_pages(rows, load)
