@@ -112,17 +112,20 @@ class OpennessSums:
 
     def __init__(self, shape):
         self.K = kernels("_horizon_kernels")
-        self.angle = np.zeros(shape)   # sum of the known horizon angles, radians
-        self.count = np.zeros(shape)   # number of known directions
+        self.angle = np.zeros(shape)     # sum of the known horizon angles, radians
+        self.unknown = np.zeros(shape)   # directions with nothing known (edge, nodata)
+        self.sectors = 0
 
     def add(self, H):
         with KERNEL_LOCK:
             self.K.openness_from_tan(np.ascontiguousarray(H, dtype=np.float64),
-                                     (self.angle, self.count))
+                                     (self.angle, self.unknown))
+        self.sectors += 1
 
     def degrees(self):
-        known = self.count > 0
-        mean = np.divide(self.angle, self.count, out=np.zeros_like(self.angle), where=known)
+        count = self.sectors - self.unknown
+        known = count > 0
+        mean = np.divide(self.angle, count, out=np.zeros_like(self.angle), where=known)
         return np.where(known, 90.0 - np.degrees(mean), np.nan)
 
 

@@ -13,7 +13,9 @@ cost against the uniform V.
 * Cost: the core on a 1000 x 1000 fractal at 32 sectors, unlimited radius (the case of the
   core's ns-per-cell row): V (with the sky-view factor, as a default run), V plus positive
   openness, the sky-view factor alone (no radiance pass) and negative openness (a second
-  sweep, of -z); interleaved repeats, best of each.
+  sweep, of -z); interleaved repeats, best wall and best CPU time of each (the CPU time of
+  all threads holds up under other processes' load).  And end to end through qgis_process
+  on the same fractal: OUTPUT + SKY_VIEW against SKY_VIEW alone (the algorithm's own time).
 
 Writes the table into help/benchmarks.md (after the rows bench.py writes) and into the
 ``openness:rvt`` block of help/horizon.html.  Run alone: ``python scripts/openness_vs_rvt.py``.
@@ -114,6 +116,26 @@ def scores(a, b, r_px):
                 edge=float(np.abs(edge).mean()) if edge.size else math.nan, cells=int(m.sum()))
 
 
+def exact_openness(z, g, phis, radius, cells):
+    """(positive, negative) openness of ``cells`` (rows, cols) from the exact ray march over
+    the grid-line surface (core/exact_horizons.py: each ray on its own, method §3), the
+    truth both are scored against."""
+    from skyshade.core.exact_horizons import exact_horizons
+    from skyshade.core.openness import openness
+
+    out = []
+    for zz in (z, -z):
+        H = exact_horizons(zz, g, cells[0], cells[1], phis, radius=radius)
+        out.append(openness(H.T[:, :, None])[:, 0])
+    return out
+
+
+def sample_cells(shape, r_px, n=400, seed=0):
+    rng = np.random.default_rng(seed)
+    k = r_px + 1
+    return (rng.integers(k, shape[0] - k, n), rng.integers(k, shape[1] - k, n))
+
+
 def compare(vis, log=print):
     """One row per DEM, setting and quantity."""
     rows = []
@@ -126,36 +148,64 @@ def compare(vis, log=print):
             (rp, rn), rt = rvt_openness(vis, z, cell, n_dir, r_px)
             (op, on), ot = ours_at(z, g, phis, radius)
             cp, cn = plugin_openness(z, g, n_dir, radius)
-            for q, ours, centre, theirs, t_o, t_r in (("positive", op, cp, rp, ot[0], rt[0]),
-                                                      ("negative", on, cn, rn, ot[1], rt[1])):
+            cells = sample_cells(z.shape, r_px)
+            ep, en = exact_openness(z, g, phis, radius, cells)
+            for q, ours, centre, theirs, exact, t_o, t_r in (
+                    ("positive", op, cp, rp, ep, ot[0], rt[0]),
+                    ("negative", on, cn, rn, en, ot[1], rt[1])):
                 s = scores(ours, theirs, r_px)
                 sc = scores(centre, theirs, r_px)
+                vs_exact = (float(np.nanmean(ours[cells] - exact)),
+                            float(np.nanmean(theirs[cells] - exact)))
                 rows.append(dict(dem=name, shape=f"{z.shape[1]} x {z.shape[0]}", n_dir=n_dir,
                                  r_px=r_px, radius=radius, quantity=q, same=s, centres=sc,
-                                 ours_s=t_o, rvt_s=t_r, rvt_mean=float(np.nanmean(theirs))))
+                                 exact=vs_exact, ours_s=t_o, rvt_s=t_r))
                 log(f"{name} {n_dir} dirs {r_px} px {q}: r {s['r']:.4f} mean d {s['mean']:+.3f}"
                     f" p99 {s['p99']:.2f} edge {s['edge']:.2f}; centres r {sc['r']:.4f} mean"
-                    f" {sc['mean']:+.3f} p99 {sc['p99']:.2f}; ours {t_o:.2f} s RVT {t_r:.2f} s")
+                    f" {sc['mean']:+.3f}; vs exact: ours {vs_exact[0]:+.3f} RVT "
+                    f"{vs_exact[1]:+.3f}; ours {t_o:.2f} s RVT {t_r:.2f} s")
     return rows
 
 
 def _best(fns, repeats):
-    """Best seconds of each of ``fns`` (a dict), run interleaved ``repeats`` times."""
-    best = {k: math.inf for k in fns}
+    """Best wall and best CPU seconds (all threads) of each of ``fns`` (a dict), run
+    interleaved ``repeats`` times: under other processes' load the CPU time still counts
+    only this work."""
+    wall = {k: math.inf for k in fns}
+    cpu = {k: math.inf for k in fns}
     for _ in range(repeats):
         for k, fn in fns.items():
-            t0 = time.perf_counter()
+            t0, c0 = time.perf_counter(), time.process_time()
             fn()
-            best[k] = min(best[k], time.perf_counter() - t0)
-    return best
+            wall[k] = min(wall[k], time.perf_counter() - t0)
+            cpu[k] = min(cpu[k], time.process_time() - c0)
+    return wall, cpu
 
 
-def cost(n=1000, sectors=32, repeats=3):
-    """Seconds of V, V + positive openness, sky-view factor alone, negative openness."""
+def fractal_case(n=1000, cell=30.0):
+    """The cost case: the core's n x n spectral fractal, in memory and as a GeoTIFF."""
+    from osgeo import gdal, osr
+
     from skyshade.core.geometry import GridGeometry
 
     z = spectral_fractal(n, n, seed=1)
-    g = GridGeometry.projected(n, 30.0, 30.0)
+    path = os.path.join(ROOT, "build", "bench", f"fractal_{n}.tif")
+    if not os.path.exists(path):
+        os.makedirs(os.path.dirname(path), exist_ok=True)
+        ds = gdal.GetDriverByName("GTiff").Create(path, n, n, 1, gdal.GDT_Float32)
+        ds.SetGeoTransform((500000.0, cell, 0.0, 4000000.0, 0.0, -cell))
+        srs = osr.SpatialReference()
+        srs.ImportFromEPSG(32611)
+        ds.SetProjection(srs.ExportToWkt())
+        ds.GetRasterBand(1).WriteArray(z.astype(np.float32))
+        ds = None
+    return z, GridGeometry.projected(n, cell, cell), path
+
+
+def cost(sectors=32, repeats=5):
+    """Core seconds (wall, CPU) of V, V + positive openness, the sky-view factor alone and
+    negative openness on the 1000 x 1000 fractal, unlimited radius."""
+    z, g, _ = fractal_case()
     sky_radiance(z[:64, :64], g.rows(0, 64), 4)  # compile / load the cache
     negative_openness_tile(z[:64, :64], g.rows(0, 64), 4)
 
@@ -170,29 +220,62 @@ def cost(n=1000, sectors=32, repeats=3):
                   "NO": lambda: negative_openness_tile(z, g, sectors)}, repeats)
 
 
-def cost_rows(t):
-    """bench.py's (what, measured) rows from :func:`cost`."""
-    return [
+def end_to_end(sectors=32, repeats=3):
+    """skyshade:horizon's own time ("Done in") through qgis_process on the fractal GeoTIFF:
+    OUTPUT + SKY_VIEW (what a sky-view factor cost before OUTPUT was optional) against
+    SKY_VIEW alone; interleaved, best of each."""
+    import bench
+
+    _, _, path = fractal_case()
+    sv = os.path.join(bench.BUILD, "openness_svf.tif")
+    runs = {"V+SVF": dict(params={"SECTORS": sectors, "SKY_VIEW": sv}),
+            "SVF": dict(params={"SECTORS": sectors}, output_name="SKY_VIEW")}
+    best = {k: math.inf for k in runs}
+    bench.qgis_process_time("skyshade:horizon", path, {"SECTORS": 4}, repeats=1)  # warm
+    for _ in range(repeats):
+        for k, kw in runs.items():
+            r = bench.qgis_process_time("skyshade:horizon", path, repeats=1, warmup=0, **kw)
+            best[k] = min(best[k], min(r["algorithm_s"] or [r["min"]]))
+    return best
+
+
+def cost_rows(t, e2e=None):
+    """bench.py's (what, measured) rows from :func:`cost` and :func:`end_to_end`."""
+    wall, cpu = t
+    load = os.getloadavg()[0]
+    rows = [
         ("openness cost, core, 1000 x 1000 fractal, 32 sectors, unlimited radius",
-         f"V {t['V']:.2f} s; V + POSITIVE_OPENNESS {t['V+PO']:.2f} s = "
-         f"{t['V+PO'] / t['V']:.2f}x (target < 1.3x); NEGATIVE_OPENNESS alone (a second sweep, "
-         f"of -z) {t['NO']:.2f} s = {t['NO'] / t['V']:.2f}x more"),
-        ("sky-view factor alone (OUTPUT skipped: no radiance pass), same case",
-         f"{t['SVF']:.2f} s vs {t['V']:.2f} s with V: {t['V'] / t['SVF']:.2f}x faster "
-         f"({100 * (1 - t['SVF'] / t['V']):.0f} % less time)")]
+         f"V {wall['V']:.2f} s wall ({cpu['V']:.2f} s CPU); V + POSITIVE_OPENNESS "
+         f"{wall['V+PO'] / wall['V']:.2f}x wall, {cpu['V+PO'] / cpu['V']:.2f}x CPU "
+         f"(target < 1.3x); NEGATIVE_OPENNESS, a second sweep (of -z), "
+         f"{wall['NO'] / wall['V']:.2f}x wall, {cpu['NO'] / cpu['V']:.2f}x CPU on top "
+         f"(load average {load:.1f})"),
+        ("sky-view factor alone (no radiance pass), core, same case",
+         f"{wall['SVF']:.2f} s wall ({cpu['SVF']:.2f} s CPU) vs {wall['V']:.2f} s "
+         f"({cpu['V']:.2f} s) with V: {wall['V'] / wall['SVF']:.2f}x wall, "
+         f"{cpu['V'] / cpu['SVF']:.2f}x CPU")]
+    if e2e:
+        rows.append(("sky-view factor alone (OUTPUT skipped), skyshade:horizon through "
+                     "qgis_process, same case as a GeoTIFF, 32 sectors",
+                     f"{e2e['SVF']:.2f} s vs {e2e['V+SVF']:.2f} s with OUTPUT too: "
+                     f"{e2e['V+SVF'] / e2e['SVF']:.2f}x faster (the algorithm's own time; "
+                     f"load average {load:.1f})"))
+    return rows
 
 
 def _fmt_row(r, sep):
     s, c = r["same"], r["centres"]
     cells = [r["dem"], r["shape"], f"{r['n_dir']}, {r['r_px']} ({r['radius']:g} m)", r["quantity"],
              f"{s['r']:.4f}", f"{s['mean']:+.2f}", f"{s['p99']:.2f}", f"{s['edge']:.2f}",
-             f"{c['r']:.4f}", f"{c['mean']:+.2f}", f"{r['ours_s']:.2f} / {r['rvt_s']:.2f}"]
+             f"{c['r']:.4f}", f"{c['mean']:+.2f}",
+             f"{r['exact'][0]:+.2f} / {r['exact'][1]:+.2f}", f"{r['ours_s']:.2f} / {r['rvt_s']:.2f}"]
     return sep[0] + sep[1].join(cells) + sep[2]
 
 
 HEADER = ["DEM", "cells", "directions, radius in cells", "openness",
-          "r (RVT's azimuths)", "mean d, deg", "p99 |d|, deg", "edge band mean |d|",
-          "r (sector centres)", "mean d (centres)", "seconds ours / RVT"]
+          "r (RVT's azimuths)", "mean d, deg", "p99 of abs(d), deg", "edge band: mean abs(d)",
+          "r (sector centres)", "mean d (centres)",
+          "mean vs exact ray march, ours / RVT", "seconds ours / RVT"]
 
 
 def caption(load):
@@ -200,7 +283,10 @@ def caption(load):
             "``sky_view_factor(compute_opns=True, svf_noise=0)``; negative: the same on -DEM), "
             "in degrees, on the cells at least radius + 1 cells from the raster's edge; "
             "'edge band': the cells nearer the edge. Ours at RVT's azimuths k 360 / n, and at "
-            "the plugin's sector centres (what skyshade:horizon writes). Written by "
+            "the plugin's sector centres (what skyshade:horizon writes). 'vs exact ray march': "
+            "the mean of each minus the openness of an exact march of every ray over the "
+            "grid-line surface (core/exact_horizons.py, 400 interior cells, RVT's azimuths and "
+            "radius), the same truth for both. Written by "
             f"`make bench` on {time.strftime('%Y-%m-%d %H:%M')} (load average {load:.1f}).")
 
 
@@ -252,12 +338,33 @@ def update_pages(rows, load, md=BENCH_MD, page=HORIZON_HTML):
     print(f"wrote the openness table into {md} and {page}")
 
 
+def update_rows(rows, md=BENCH_MD):
+    """Put bench.py-style (what, measured) rows into help/benchmarks.md's table (a row of the
+    same name replaced, else added at the table's end): for a run of this script alone."""
+    lines = open(md, encoding="utf-8").read().split("\n")
+    for name, value in rows:
+        row = f"| {name} | {value} |"
+        same = [i for i, line in enumerate(lines) if line.startswith(f"| {name} |")]
+        if same:
+            lines[same[0]] = row
+        else:
+            last = max(i for i, line in enumerate(lines) if line.startswith("| "))
+            lines.insert(last + 1, row)
+    with open(md, "w", encoding="utf-8") as f:
+        f.write("\n".join(lines))
+
+
 def main(rows_out=None):
     """Runs both parts; appends the cost rows to ``rows_out`` (bench.py's rows) when given,
     else writes them with the table.  Returns the comparison rows."""
     load = os.getloadavg()[0]
     t = cost()
-    crow = cost_rows(t)
+    try:
+        e2e = end_to_end()
+    except Exception as exc:  # qgis_process missing or failing: the core rows still stand
+        print(f"end to end skipped: {exc}")
+        e2e = None
+    crow = cost_rows(t, e2e)
     for name, value in crow:
         print(f"{name}  {value}")
     if rows_out is not None:
@@ -268,6 +375,8 @@ def main(rows_out=None):
 
 
 if __name__ == "__main__":
-    rows, load = main()
+    cost_out = []
+    rows, load = main(cost_out)
+    update_rows(cost_out)
     if rows:
         update_pages(rows, load)

@@ -29,17 +29,19 @@ def sine_from_tan(H, weight, sine):
 @njit(cache=True, parallel=True, error_model="numpy")
 def openness_from_tan(H, sums):
     """Add one sector to the openness sums (method §2.1): ``sums.angle += Theta`` (radians,
-    signed: below the horizontal is negative) and ``sums.count += 1`` where the sector's
-    horizon is known; ``-inf`` (nothing ahead: the raster's edge) and NaN (nodata) add
-    nothing, so the mean is over the known directions."""
+    signed: below the horizontal is negative) where the sector's horizon is known, else
+    ``sums.unknown += 1``: ``-inf`` (nothing ahead: the raster's edge) and NaN (nodata) are
+    left out of the mean.  Counting the unknown rather than the known directions writes the
+    second array only at the edges and at nodata (a third less memory traffic)."""
     n_rows, n_cols = H.shape
-    angle, count = sums
+    angle, unknown = sums
     for r in prange(n_rows):
         h_row = H[r]
         a_row = angle[r]
-        n_row = count[r]
+        u_row = unknown[r]
         for c in range(n_cols):
             h = h_row[c]
             if h > -math.inf:  # False for -inf and NaN
                 a_row[c] += atan_pos(h) if h >= 0.0 else -atan_pos(-h)
-                n_row[c] += 1.0
+            else:
+                u_row[c] += 1.0
