@@ -158,8 +158,9 @@ class HorizonAlgorithm(TiledRasterAlgorithm):
                "and positive and negative openness (Yokoyama et al. 2002: the mean over the "
                "sectors of 90 degrees minus the horizon angle, of the surface and of the surface "
                "upside down, within the search radius, which they depend on; negative openness "
-               "is a second sweep). V itself may be skipped when another output is asked for: a "
-               "sky-view-factor-only run is faster.\n"
+               "is a second sweep). V itself may be skipped when another output is asked for "
+               "(its radiance terms are then not summed; the horizons, most of the time, "
+               "are still needed).\n"
                "When to use which: this algorithm is the accurate and fast default, and the only "
                "one with sky-view factor, horizons and openness. 'Diffuse sky shade (multi-hillshade)' is "
                "the paper's GIS recipe (a weighted sum of many hillshades with shadows): use it "
@@ -231,8 +232,9 @@ class HorizonAlgorithm(TiledRasterAlgorithm):
         p.setCreateByDefault(True)
         p.setHelp(p.help() + " " + tr(
             "Optional when another output (SKY_VIEW, HORIZONS, POSITIVE_OPENNESS, "
-            "NEGATIVE_OPENNESS) is given: skipped, V is not computed, and a sky-view factor "
-            "alone costs the horizons only."))
+            "NEGATIVE_OPENNESS) is given: skipped, V and its radiance terms are not computed "
+            "(the horizons, most of the run's time, still are; help/benchmarks.md has the "
+            "saving)."))
         p = QgsProcessingParameterRasterDestination(
             SKY_VIEW, tr("Sky-view factor"), optional=True, createByDefault=False)
         p.setHelp(tr("Optional: the visible fraction of the sky hemisphere, 0..1 (float32); not "

@@ -142,10 +142,10 @@ def main(argv=None):
     # openness: its cost and the sky-view-factor-only run (rows), ours against RVT (a table
     # after the rows, and in help/horizon.html)
     import openness_vs_rvt
-    openness_rows, load = openness_vs_rvt.main(rows)
+    openness_rows, load, openness_costs = openness_vs_rvt.main(rows)
     write_benchmarks(rows)
     if openness_rows:
-        openness_vs_rvt.update_pages(openness_rows, load)
+        openness_vs_rvt.update_pages(openness_rows, load, openness_costs)
     # wall time against error, ours and the peers -> help/tradeoff.csv, help/images/tradeoff.png,
     # help/tradeoff.md, README "Accuracy and speed"; then the paper's figures -> help/images/
     if not opts.no_tradeoff and os.environ.get("SKYSHADE_BENCH_TRADEOFF", "1") != "0":

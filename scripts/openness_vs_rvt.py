@@ -130,6 +130,30 @@ def exact_openness(z, g, phis, radius, cells):
     return out
 
 
+def rvt_steps_on_the_ray(z, cells, n_dir, r_px):
+    """(positive, negative) openness of ``cells`` sampled at RVT's own distances (1 to r_px
+    pixels in steps of 1/3) but on the ray itself, heights interpolated bilinearly: RVT
+    without its rounding to whole-pixel offsets, to show what that rounding does."""
+    rows, cols = (np.asarray(c, dtype=np.float64) for c in cells)
+    steps = np.arange((r_px - 1) * 3 + 1) / 3.0 + 1.0
+    out = []
+    for zz in (z, -z):
+        z0 = zz[cells]
+        best = np.full((rows.size, n_dir), -np.inf)
+        for k in range(n_dir):
+            a = 2.0 * math.pi * k / n_dir
+            for s in steps:     # RVT's direction k: rows - cos(a) s, columns - sin(a) s
+                fr, fc = rows - math.cos(a) * s, cols - math.sin(a) * s
+                r0 = np.clip(np.floor(fr).astype(int), 0, zz.shape[0] - 2)
+                c0 = np.clip(np.floor(fc).astype(int), 0, zz.shape[1] - 2)
+                u, v = fr - r0, fc - c0
+                h = ((1 - u) * (1 - v) * zz[r0, c0] + (1 - u) * v * zz[r0, c0 + 1]
+                     + u * (1 - v) * zz[r0 + 1, c0] + u * v * zz[r0 + 1, c0 + 1])
+                best[:, k] = np.fmax(best[:, k], (h - z0) / s)
+        out.append(90.0 - np.degrees(np.arctan(best)).mean(axis=1))
+    return out
+
+
 def sample_cells(shape, r_px, n=400, seed=0):
     rng = np.random.default_rng(seed)
     k = r_px + 1
@@ -150,20 +174,24 @@ def compare(vis, log=print):
             cp, cn = plugin_openness(z, g, n_dir, radius)
             cells = sample_cells(z.shape, r_px)
             ep, en = exact_openness(z, g, phis, radius, cells)
-            for q, ours, centre, theirs, exact, t_o, t_r in (
-                    ("positive", op, cp, rp, ep, ot[0], rt[0]),
-                    ("negative", on, cn, rn, en, ot[1], rt[1])):
+            # RVT's heights are divided by the cell size: so are these, to the same tangents
+            sp, sn = rvt_steps_on_the_ray(z / cell, cells, n_dir, r_px)
+            for q, ours, centre, theirs, exact, on_ray, t_o, t_r in (
+                    ("positive", op, cp, rp, ep, sp, ot[0], rt[0]),
+                    ("negative", on, cn, rn, en, sn, ot[1], rt[1])):
                 s = scores(ours, theirs, r_px)
                 sc = scores(centre, theirs, r_px)
                 vs_exact = (float(np.nanmean(ours[cells] - exact)),
-                            float(np.nanmean(theirs[cells] - exact)))
+                            float(np.nanmean(theirs[cells] - exact)),
+                            float(np.nanmean(on_ray - exact)))
                 rows.append(dict(dem=name, shape=f"{z.shape[1]} x {z.shape[0]}", n_dir=n_dir,
                                  r_px=r_px, radius=radius, quantity=q, same=s, centres=sc,
                                  exact=vs_exact, ours_s=t_o, rvt_s=t_r))
                 log(f"{name} {n_dir} dirs {r_px} px {q}: r {s['r']:.4f} mean d {s['mean']:+.3f}"
                     f" p99 {s['p99']:.2f} edge {s['edge']:.2f}; centres r {sc['r']:.4f} mean"
                     f" {sc['mean']:+.3f}; vs exact: ours {vs_exact[0]:+.3f} RVT "
-                    f"{vs_exact[1]:+.3f}; ours {t_o:.2f} s RVT {t_r:.2f} s")
+                    f"{vs_exact[1]:+.3f} RVT's steps on the ray {vs_exact[2]:+.3f}; "
+                    f"ours {t_o:.2f} s RVT {t_r:.2f} s")
     return rows
 
 
@@ -247,9 +275,9 @@ def cost_rows(t, e2e=None):
         ("openness cost, core, 1000 x 1000 fractal, 32 sectors, unlimited radius",
          f"V {wall['V']:.2f} s wall ({cpu['V']:.2f} s CPU); V + POSITIVE_OPENNESS "
          f"{wall['V+PO'] / wall['V']:.2f}x wall, {cpu['V+PO'] / cpu['V']:.2f}x CPU "
-         f"(target < 1.3x); NEGATIVE_OPENNESS, a second sweep (of -z), "
-         f"{wall['NO'] / wall['V']:.2f}x wall, {cpu['NO'] / cpu['V']:.2f}x CPU on top "
-         f"(load average {load:.1f})"),
+         f"(target < 1.3x); NEGATIVE_OPENNESS is a second sweep (of -z), on its own "
+         f"{wall['NO'] / wall['V']:.2f}x wall, {cpu['NO'] / cpu['V']:.2f}x CPU of V, added to "
+         f"the first (load average {load:.1f})"),
         ("sky-view factor alone (no radiance pass), core, same case",
          f"{wall['SVF']:.2f} s wall ({cpu['SVF']:.2f} s CPU) vs {wall['V']:.2f} s "
          f"({cpu['V']:.2f} s) with V: {wall['V'] / wall['SVF']:.2f}x wall, "
@@ -268,14 +296,16 @@ def _fmt_row(r, sep):
     cells = [r["dem"], r["shape"], f"{r['n_dir']}, {r['r_px']} ({r['radius']:g} m)", r["quantity"],
              f"{s['r']:.4f}", f"{s['mean']:+.2f}", f"{s['p99']:.2f}", f"{s['edge']:.2f}",
              f"{c['r']:.4f}", f"{c['mean']:+.2f}",
-             f"{r['exact'][0]:+.2f} / {r['exact'][1]:+.2f}", f"{r['ours_s']:.2f} / {r['rvt_s']:.2f}"]
+             f"{r['exact'][0]:+.2f} / {r['exact'][1]:+.2f} / {r['exact'][2]:+.2f}",
+             f"{r['ours_s']:.2f} / {r['rvt_s']:.2f}"]
     return sep[0] + sep[1].join(cells) + sep[2]
 
 
 HEADER = ["DEM", "cells", "directions, radius in cells", "openness",
           "r (RVT's azimuths)", "mean d, deg", "p99 of abs(d), deg", "edge band: mean abs(d)",
           "r (sector centres)", "mean d (centres)",
-          "mean vs exact ray march, ours / RVT", "seconds ours / RVT"]
+          "mean vs exact ray march: ours / RVT / RVT's steps on the ray",
+          "seconds ours / RVT"]
 
 
 def caption(load):
@@ -286,7 +316,9 @@ def caption(load):
             "the plugin's sector centres (what skyshade:horizon writes). 'vs exact ray march': "
             "the mean of each minus the openness of an exact march of every ray over the "
             "grid-line surface (core/exact_horizons.py, 400 interior cells, RVT's azimuths and "
-            "radius), the same truth for both. Written by "
+            "radius), the same truth for both; 'RVT's steps on the ray': RVT's sample "
+            "distances (1/3-pixel steps) taken on the ray itself, heights interpolated, i.e. RVT "
+            "without its rounding to whole-pixel offsets. Written by "
             f"`make bench` on {time.strftime('%Y-%m-%d %H:%M')} (load average {load:.1f}).")
 
 
@@ -305,12 +337,18 @@ def markdown(rows, load):
     return "\n".join(lines + ["", MD_END])
 
 
-def html(rows, load):
-    cap = re.sub(r"``(.*?)``", r"<code>\1</code>", caption(load))
-    cap = re.sub(r"`(.*?)`", r"<code>\1</code>", cap)
+def _code(text):
+    text = re.sub(r"``(.*?)``", r"<code>\1</code>", text)
+    return re.sub(r"`(.*?)`", r"<code>\1</code>", text)
+
+
+def html(rows, load, costs=()):
     head = "<tr>" + "".join(f"<th>{h}</th>" for h in HEADER) + "</tr>"
     body = "\n".join(_fmt_row(r, ("<tr><td>", "</td><td>", "</td></tr>")) for r in rows)
-    return f"{MD_BEGIN}\n<table>\n<caption>{cap}</caption>\n{head}\n{body}\n</table>\n{MD_END}"
+    cost = "".join(f"<li>{_code(name)}: {_code(value)}</li>\n" for name, value in costs)
+    cost = f"<ul>\n{cost}</ul>\n" if cost else ""
+    return (f"{MD_BEGIN}\n<table>\n<caption>{_code(caption(load))}</caption>\n{head}\n{body}"
+            f"\n</table>\n{cost}{MD_END}")
 
 
 def _replace_block(text, block):
@@ -320,9 +358,9 @@ def _replace_block(text, block):
     return None
 
 
-def update_pages(rows, load, md=BENCH_MD, page=HORIZON_HTML):
-    """The table into help/benchmarks.md (appended, or replacing its block) and into the
-    block of help/horizon.html (which must hold the markers)."""
+def update_pages(rows, load, costs=(), md=BENCH_MD, page=HORIZON_HTML):
+    """The table into help/benchmarks.md (appended, or replacing its block) and, with the
+    cost rows below it, into the block of help/horizon.html (which must hold the markers)."""
     text = open(md, encoding="utf-8").read() if os.path.exists(md) else ""
     new = _replace_block(text, markdown(rows, load))
     if new is None:
@@ -330,7 +368,7 @@ def update_pages(rows, load, md=BENCH_MD, page=HORIZON_HTML):
     with open(md, "w", encoding="utf-8") as f:
         f.write(new)
     text = open(page, encoding="utf-8").read()
-    new = _replace_block(text, html(rows, load))
+    new = _replace_block(text, html(rows, load, costs))
     if new is None:
         raise RuntimeError(f"{page} has no {MD_BEGIN} ... {MD_END} block")
     with open(page, "w", encoding="utf-8") as f:
@@ -355,8 +393,8 @@ def update_rows(rows, md=BENCH_MD):
 
 
 def main(rows_out=None):
-    """Runs both parts; appends the cost rows to ``rows_out`` (bench.py's rows) when given,
-    else writes them with the table.  Returns the comparison rows."""
+    """Runs both parts; appends the cost rows to ``rows_out`` (bench.py's rows) when given.
+    Returns the comparison rows, the load average at the start and the cost rows."""
     load = os.getloadavg()[0]
     t = cost()
     try:
@@ -371,12 +409,12 @@ def main(rows_out=None):
         rows_out.extend(crow)
     vis = load_rvt()
     rows = compare(vis) if vis is not None else []
-    return rows, load
+    return rows, load, crow
 
 
 if __name__ == "__main__":
     cost_out = []
-    rows, load = main(cost_out)
+    rows, load, costs = main(cost_out)
     update_rows(cost_out)
     if rows:
-        update_pages(rows, load)
+        update_pages(rows, load, costs)
