@@ -231,8 +231,9 @@ def fractal_case(n=1000, cell=30.0):
 
 
 def cost(sectors=32, repeats=5):
-    """Core seconds (wall, CPU) of V, V + positive openness, the sky-view factor alone and
-    negative openness on the 1000 x 1000 fractal, unlimited radius."""
+    """Core seconds (wall, CPU) of V, V + positive openness, the sky-view factor alone, the
+    horizons alone (the floor of any run: what skipping the radiance pass can at most save)
+    and negative openness on the 1000 x 1000 fractal, unlimited radius."""
     z, g, _ = fractal_case()
     sky_radiance(z[:64, :64], g.rows(0, 64), 4)  # compile / load the cache
     negative_openness_tile(z[:64, :64], g.rows(0, 64), 4)
@@ -245,6 +246,7 @@ def cost(sectors=32, repeats=5):
     return _best({"V": lambda: sky_radiance(z, g, sectors),
                   "V+PO": v_and_positive,
                   "SVF": lambda: sky_radiance(z, g, sectors, radiance=False),
+                  "H": lambda: sky_radiance(z, g, sectors, radiance=False, sky_view=False),
                   "NO": lambda: negative_openness_tile(z, g, sectors)}, repeats)
 
 
@@ -280,14 +282,16 @@ def cost_rows(t, e2e=None):
          f"the first (load average {load:.1f})"),
         ("sky-view factor alone (no radiance pass), core, same case",
          f"{wall['SVF']:.2f} s wall ({cpu['SVF']:.2f} s CPU) vs {wall['V']:.2f} s "
-         f"({cpu['V']:.2f} s) with V: {wall['V'] / wall['SVF']:.2f}x wall, "
-         f"{cpu['V'] / cpu['SVF']:.2f}x CPU")]
+         f"({cpu['V']:.2f} s) with V: speed-up {wall['V'] / wall['SVF']:.2f}x wall, "
+         f"{cpu['V'] / cpu['SVF']:.2f}x CPU; the horizons alone (no sum at all, the "
+         f"floor) {wall['H']:.2f} s ({cpu['H']:.2f} s CPU), {cpu['V'] / cpu['H']:.2f}x CPU: "
+         f"the radiance pass is {100 * (1 - cpu['H'] / cpu['V']):.0f} % of the time")]
     if e2e:
         rows.append(("sky-view factor alone (OUTPUT skipped), skyshade:horizon through "
                      "qgis_process, same case as a GeoTIFF, 32 sectors",
-                     f"{e2e['SVF']:.2f} s vs {e2e['V+SVF']:.2f} s with OUTPUT too: "
-                     f"{e2e['V+SVF'] / e2e['SVF']:.2f}x faster (the algorithm's own time; "
-                     f"load average {load:.1f})"))
+                     f"{e2e['SVF']:.2f} s vs {e2e['V+SVF']:.2f} s with OUTPUT too: speed-up "
+                     f"{e2e['V+SVF'] / e2e['SVF']:.2f}x (the algorithm's own time, best of 3 "
+                     f"interleaved; load average {load:.1f})"))
     return rows
 
 
