@@ -389,8 +389,10 @@ def update_rows(rows, md=BENCH_MD):
         same = [i for i, line in enumerate(lines) if line.startswith(f"| {name} |")]
         if same:
             lines[same[0]] = row
-        else:
-            last = max(i for i, line in enumerate(lines) if line.startswith("| "))
+        else:  # after the last row of the first table (bench.py's), not of the RVT table
+            last = lines.index("| what | measured |")
+            while last + 1 < len(lines) and lines[last + 1].startswith("|"):
+                last += 1
             lines.insert(last + 1, row)
     with open(md, "w", encoding="utf-8") as f:
         f.write("\n".join(lines))
