@@ -140,7 +140,13 @@ def main(argv=None):
                      f"sweeps {100 * run['share_shadows']:.0f} %, accumulation "
                      f"{100 * run['share_accumulate']:.0f} %"))
         print(f"{rows[-1][0]}  {rows[-1][1]}")
+    # openness: its cost and the sky-view-factor-only run (rows), ours against RVT (a table
+    # after the rows, and in help/horizon.html)
+    import openness_vs_rvt
+    openness_rows, load, openness_costs = openness_vs_rvt.main(rows)
     write_benchmarks(rows)
+    if openness_rows:
+        openness_vs_rvt.update_pages(openness_rows, load, openness_costs)
     # the numbers the help quotes about the techniques' limits (canyon, pit, SECTOR_VALUE max,
     # open plane) -> their <!--hn:KEY--> markers in help/*.html and README.md
     import help_numbers
