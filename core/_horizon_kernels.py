@@ -4,12 +4,13 @@ module to load lazily through ``core._numba.kernels("_horizon_kernels")``.
 Each concept has its own module under ``core/kernels``: the grid-line
 surface along a line (``lines``), the convex hull (``hull``), the two query
 strategies of the sweep (``sweep``), the blend between lines (``blend``),
-the near field (``near_field``), the sector radiance (``radiance``) and
-Horn's gradient (``gradient``).
+the near field (``near_field``), the sector radiance (``radiance``; a non-uniform
+sky's from its tables, ``sky_tables``) and Horn's gradient (``gradient``).
 """
 import numba  # noqa: F401  (first: without Numba this module fails to import, as it must)
 
 from .kernels.gradient import horn_gradient, steepest_facet  # noqa: F401
 from .kernels.near_field import near_field  # noqa: F401
 from .kernels.radiance import radiance_from_tan  # noqa: F401
+from .kernels.sky_tables import radiance_from_tables  # noqa: F401
 from .kernels.sweep import sweep  # noqa: F401

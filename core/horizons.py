@@ -39,9 +39,13 @@ class HorizonSweep:
     shape    : (rows, cols) of the whole raster
     radius   : search radius in metres, 0 or None = unlimited
     curvature: model earth curvature (method §5)
+    sky      : keyword-only, None (the uniform sky's closed form) or the
+               :class:`~.skies.SectorTables` of another sky (method §2): V then has
+               one plane per band of the sky
     """
 
-    def __init__(self, z, geometry, origin=(0, 0), shape=None, radius=0.0, curvature=False):
+    def __init__(self, z, geometry, origin=(0, 0), shape=None, radius=0.0, curvature=False, *,
+                 sky=None):
         self.K = kernels("_horizon_kernels")
         self.z = np.ascontiguousarray(z, dtype=np.float64)
         self.geometry = geometry
@@ -64,6 +68,19 @@ class HorizonSweep:
         # accumulators of the weighted sector terms and sin(horizon), method §2
         self.V = np.zeros((N, M))
         self.SV = np.zeros((N, M))
+        self.sky = None
+        if sky is not None:
+            self.use_sky(sky)
+
+    def use_sky(self, tables):
+        """Accumulate V under the sky of ``tables`` (SectorTables; None: the uniform sky).
+
+        The accumulators start again from 0: V becomes ``(bands, rows, cols)``.
+        """
+        self.sky = tables
+        shape = self.z.shape if tables is None else (tables.bands,) + self.z.shape
+        self.V = np.zeros(shape)
+        self.SV = np.zeros(self.z.shape)
 
     # -- orientation bookkeeping --------------------------------------------
     def _oriented_copy(self, name, o):
@@ -107,19 +124,22 @@ class HorizonSweep:
         """
         return self._sweep(phi)
 
-    def add_sector(self, phi, weight, sector_value=SECTOR_CENTRE, n_sectors=None):
+    def add_sector(self, phi, weight, sector_value=SECTOR_CENTRE, n_sectors=None, *,
+                   sector=None):
         """Add ``weight`` x the sector radiance of azimuth phi to V (and SV).
 
         SECTOR_CENTRE: one ray at the sector centre (unbiased, the default);
         SECTOR_MEAN / SECTOR_MAX: the mean or maximum horizon angle of
-        SUB_RAYS rays spread across the sector (the paper's two options).
+        SUB_RAYS rays spread across the sector (the paper's two options;
+        ``n_sectors`` may be fractional: 2 pi / the sector's width).
+        ``sector``: the index of the sector in the sky's tables (with a sky).
         Returns the sector's horizon tangent raster.
         """
         if sector_value == SECTOR_CENTRE:
             H = self.horizon_tan(phi)
         else:
             H = self.sector_horizon_tan(phi, n_sectors, sector_value)
-        self.add_radiance_from_tan(H, phi, weight)
+        self.add_radiance_from_tan(H, phi, weight, sector=sector)
         return H
 
     def sector_horizon_tan(self, phi, n_sectors, sector_value):
@@ -140,24 +160,36 @@ class HorizonSweep:
             acc[~self.valid] = np.nan
         return acc
 
-    def add_radiance_from_tan(self, H, phi, weight):
+    def add_radiance_from_tan(self, H, phi, weight, *, sector=None):
+        """Add one sector's term from its tangents H: the closed form, or the sky's tables
+        of sector ``sector`` (method §2)."""
+        normals = Normals(self.P, self.Q, self.C)
         with KERNEL_LOCK:
-            self.K.radiance_from_tan(np.ascontiguousarray(H), Normals(self.P, self.Q, self.C),
-                                     math.sin(phi), math.cos(phi), weight,
-                                     SkySums(self.V, self.SV))
+            if self.sky is None:
+                self.K.radiance_from_tan(np.ascontiguousarray(H), normals, math.sin(phi),
+                                         math.cos(phi), weight, SkySums(self.V, self.SV))
+            else:
+                self.K.radiance_from_tables(np.ascontiguousarray(H), normals, math.sin(phi),
+                                            math.cos(phi), float(weight),
+                                            self.sky.sector(sector), SkySums(self.V, self.SV))
 
     def radiance(self):
-        """Sum of the weighted sector terms (V) and of the weighted sin(horizon) (for SVF)."""
+        """Sum of the weighted sector terms (V) and of the weighted sin(horizon) (for SVF).
+
+        Under a sky of one band V is ``(rows, cols)``; of three, ``(3, rows, cols)``.
+        """
         V = self.V.copy()
+        if V.ndim == 3 and V.shape[0] == 1:
+            V = V[0]
         SV = self.SV.copy()
-        V[~self.valid] = np.nan
+        V[..., ~self.valid] = np.nan
         SV[~self.valid] = np.nan
         return V, SV
 
 
 def sky_radiance(z, geometry, n_sectors=DEFAULT_SECTORS, sector_value=SECTOR_CENTRE, radius=0.0,
                  curvature=False, *, origin=(0, 0), shape=None, horizon_sink=None,
-                 progress=None, sweep=None):
+                 progress=None, sweep=None, sky=None):
     """Horizon-technique radiance V and sky-view factor of one tile (method §2).
 
     Returns ``(V, SVF)``: V = 1 on an open plain; SVF = 1 - mean sin(max(Theta, 0)),
@@ -167,19 +199,37 @@ def sky_radiance(z, geometry, n_sectors=DEFAULT_SECTORS, sector_value=SECTOR_CEN
     computation stops with :class:`InterruptedError`.  ``sweep``: a fresh
     :class:`HorizonSweep` of this tile to use (and keep, e.g. for its point
     shadows) instead of building one from the arguments before it.
+
+    ``sky``: None (the uniform sky, closed form) or a :class:`~.skies.SectorTables`
+    (from :func:`~.skies.sweep_tables`, or a Sky or spec, tabulated here): its
+    sectors (``azimuths``, ``weights``, possibly unequal, then replace the
+    ``n_sectors`` equal ones, and ``horizon_sink`` gets their indices) and V per
+    band of the sky (``(3, rows, cols)`` for a coloured one).
     """
     if sweep is None:
         sweep = HorizonSweep(z, geometry, origin, shape, radius, curvature)
-    w = 1.0 / n_sectors
-    phis = sector_azimuths(n_sectors)
+    if sky is not None and not hasattr(sky, "values"):
+        from .skies import sweep_tables
+        sky = sweep_tables(sky, n_sectors)
+    if sky is not None:
+        sweep.use_sky(sky)
+        phis, weights = sky.azimuths, sky.weights
+        # sub-rays spread across each sector's own width
+        spread = 2.0 * math.pi / np.diff(sky.bounds)
+    else:
+        phis = sector_azimuths(n_sectors)
+    total = len(phis)
     # sectors of one octant share an orientation, so the oriented heights are made once
     g = sweep.geometry
-    order = sorted(range(n_sectors), key=lambda i: Orientation(phis[i], g.dx_ref, g.dy).key)
+    order = sorted(range(total), key=lambda i: Orientation(phis[i], g.dx_ref, g.dy).key)
     for done, i in enumerate(order):
-        H = sweep.add_sector(phis[i], w, sector_value, n_sectors)
+        if sky is None:
+            H = sweep.add_sector(phis[i], 1.0 / n_sectors, sector_value, n_sectors)
+        else:
+            H = sweep.add_sector(phis[i], weights[i], sector_value, spread[i], sector=i)
         if horizon_sink is not None:
             horizon_sink(i, H)
-        if progress is not None and progress(done + 1, n_sectors):
+        if progress is not None and progress(done + 1, total):
             raise InterruptedError("cancelled")
     V, SV = sweep.radiance()
     return V, 1.0 - SV

@@ -699,6 +699,26 @@ def refined_sector_bounds(sky, n_sectors, per_width=2.0):
     return np.array(out)
 
 
+def sweep_tables(sky, n_sectors):
+    """The tables the sweep uses for ``sky`` at ``n_sectors`` (method §2), or None.
+
+    None for the uniform sky: its closed form (exact on open planes) is kept, so
+    uniform output is unchanged bit for bit.  Any other sky gets
+    :func:`sector_tables`; a sky with spots on :func:`refined_sector_bounds` of
+    ``n_sectors`` (only sectors across a spot narrower than half a sector are
+    cut, so a wide spot keeps the equal sectors and a narrow one is resolved:
+    on the Delft lidar DSM an n = 400 spot at 41 deg has p99 0.10 at 48 equal
+    sectors, 0.0075 refined).
+    """
+    if isinstance(sky, str):
+        sky = parse_sky(sky)
+    if sky.is_uniform:
+        return None
+    if any(c.kind == "spot" for c in sky.components):
+        return sector_tables(sky, refined_sector_bounds(sky, n_sectors))
+    return sector_tables(sky, n_sectors)
+
+
 def uniform_closed_form(T, n_sectors):
     """The uniform sky's exact tables at angles T: (A, Bs/sin phi_i, Bc/cos phi_i) factors.
 
