@@ -28,6 +28,7 @@ from qgis.core import (
 from qgis.PyQt.QtCore import QUrl
 
 from ..core import _numba
+from ..core import skies
 from ..core.errors import NumbaUnavailableError
 from ..core.geometry import GridGeometry, curvature_matters
 from ..core.horizons import scene_statistics
@@ -45,6 +46,7 @@ TILE_SIZE = "TILE_SIZE"
 SHADOW_WEIGHT = "SHADOW_WEIGHT"
 SHADOW_AZIMUTH = "SHADOW_AZIMUTH"
 SHADOW_ALTITUDE = "SHADOW_ALTITUDE"
+SKY = "SKY"
 
 #: nodata of every output: no output value can take it (V, sky-view factor and shading lie in
 #: [0, 1], horizons in [-90, 90] degrees), whatever the input's nodata was
@@ -135,6 +137,77 @@ def add_point_shadow_parameters(alg):
     p.setHelp(tr("Height of the point source above the horizon, degrees, above 0 and at most 90, "
                  "default 45. Lower sources cast longer shadows."))
     alg.addParameter(compat.set_advanced(p))
+
+
+SKY_HELP = tr_noop(
+    "The sky that lights the terrain (the paper's section 2.1), one line of text; default "
+    "'uniform' (the paper's uniform sky, unchanged numbers). Components joined by ';': "
+    "'uniform[:WEIGHT]'; 'overcast[:WEIGHT]', the CIE standard overcast sky (radiance "
+    "(1 + 2 sin(elevation))/3 of the zenith's: brighter overhead); "
+    "'spot:AZIMUTH,ALTITUDE,N[,WEIGHT]', a cos^N spot (azimuth 0..360 deg clockwise from north, "
+    "altitude 0..90 deg, N 1..10000: 10 is a broad glow, 400 a sun about 3 deg wide; soft "
+    "shadows); any component may end with ',rgb=R/G/B' (numbers >= 0) and then the output has "
+    "3 bands, red, green and blue. WEIGHT (>= 0, default 1) is the share of an open plain's "
+    "light, so an open horizontal plain is 1 under every sky, per band. Examples: 'overcast', "
+    "'spot:315,45,50', 'overcast:0.3;spot:315,45,50,1', "
+    "'overcast:0.2;spot:315,45,50,1,rgb=1/0.9/0.7;spot:135,30,20,0.5,rgb=0.6/0.7/1'. "
+    "Sectors across a narrow spot are subdivided (SECTORS is the base count).")
+
+
+def add_sky_parameter(alg):
+    """SKY, shared by skyshade:horizon and skyshade:multihillshade (method §2, §7)."""
+    p = QgsProcessingParameterString(SKY, tr("Sky (uniform, overcast, spots, colours)"),
+                                     defaultValue="uniform", optional=True)
+    p.setHelp(tr(SKY_HELP))
+    alg.addParameter(p)
+
+
+def read_sky(alg, parameters, context):
+    """The :class:`core.skies.Sky` of SKY (empty: uniform): its one rule."""
+    spec = (alg.parameterAsString(parameters, SKY, context) or "").strip() or "uniform"
+    try:
+        return skies.parse_sky(spec)
+    except ValueError as exc:
+        raise fail(SKY, tr("'{spec}' is not a sky ({exc})").format(spec=spec, exc=exc),
+                   tr("Write e.g. 'uniform', 'overcast' or 'spot:315,45,50,1' (see the help "
+                      "of SKY).")) from None
+
+
+def sky_tables(sky, n_sectors):
+    """The sweep's tables of ``sky`` at ``n_sectors`` (None: uniform); a sky too sharp to
+    tabulate names SKY."""
+    try:
+        return skies.sweep_tables(sky, n_sectors)
+    except ValueError as exc:
+        raise fail(SKY, str(exc), tr("Lower the spots' exponents N.")) from None
+
+
+BAND_COLOURS = ("red", "green", "blue")
+
+
+def band_descriptions(description, bands):
+    """One description per band: ``description`` alone, or with red, green and blue."""
+    if bands == 1:
+        return [description]
+    return [f"{description} ({c})" for c in BAND_COLOURS[:bands]]
+
+
+def sky_bands(V, bands):
+    """V as ``(bands, rows, cols)``: a uniform sky's one plane repeated for a coloured sky."""
+    V = np.asarray(V)
+    if V.ndim == 2:
+        V = np.broadcast_to(V, (bands,) + V.shape)
+    return V
+
+
+def write_bands(out, name, V):
+    """Write every band of V ``(bands, rows, cols)`` (or 2-D) into output ``name``."""
+    V = np.asarray(V)
+    if V.ndim == 2:
+        out.write(name, V)
+        return
+    for b in range(V.shape[0]):
+        out.write(name, V[b], band=b + 1)
 
 
 def require(ok, param, problem, fix):

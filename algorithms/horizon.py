@@ -159,6 +159,9 @@ class HorizonAlgorithm(TiledRasterAlgorithm):
                "than the tolerance. Albedo 0..1 scales V; interreflection uses Stewart & "
                "Langer's rho V / (1 - rho (1 - V)). A point-shadow weight of 0.2 adds the "
                "paper's 4 : 1 point shadows (its Figures 7(b) and 8(b)).\n"
+               "Sky (SKY): uniform by default; also the CIE overcast sky, cos^n spots (soft "
+               "shadows) and coloured sources (a 3-band red, green, blue output), e.g. "
+               "'overcast:0.3;spot:315,45,50,1'.\n"
                "Edges and nodata: terrain beyond the raster edge is unknown and taken as open "
                "sky, so a band as wide as the search radius along the edges may come out too "
                "bright. Nodata cells stay nodata (transparent on load).\n"
@@ -174,6 +177,7 @@ class HorizonAlgorithm(TiledRasterAlgorithm):
                      "of a dense reference on mountains and urban lidar alike); 32 is enough "
                      "for natural terrain, 16 is a preview. Time grows in proportion."))
         self.addParameter(p)
+        common.add_sky_parameter(self)
         p = QgsProcessingParameterEnum(SECTOR_VALUE, tr("Horizon of a sector"),
                                        [tr(v) for v in SECTOR_VALUES],
                                        defaultValue=0)
@@ -246,6 +250,7 @@ class HorizonAlgorithm(TiledRasterAlgorithm):
             raise QgsProcessingException(problem)
         return SimpleNamespace(
             n_sectors=n_sectors, radius=radius, shadow=shadow, albedo=albedo, albedo_layer=alb,
+            sky=common.read_sky(self, parameters, context),
             sector_value=self.parameterAsEnum(parameters, SECTOR_VALUE, context),
             tolerance=self.parameterAsDouble(parameters, TOLERANCE, context),
             tile_size=self.parameterAsInt(parameters, TILE_SIZE, context),
@@ -281,6 +286,12 @@ class HorizonAlgorithm(TiledRasterAlgorithm):
                     azimuth=math.degrees(sh_az), altitude=math.degrees(sh_alt), weight=sh_w))
         alb_raster = AlbedoRaster(s.albedo_layer) if s.albedo_layer is not None else None
         g = src.geometry
+        tables = common.sky_tables(s.sky, n_sectors)
+        sweeps = tables.n_sectors if tables is not None else n_sectors
+        if not s.sky.is_uniform:
+            feedback.pushInfo(tr("Sky: {spec}; {sweeps} sectors swept ({n_sectors} refined "
+                                 "across narrow spots).").format(spec=s.sky.spec(), sweeps=sweeps,
+                                                                 n_sectors=n_sectors))
 
         def compute(t, z, progress, out):
             core = t.core
@@ -292,24 +303,27 @@ class HorizonAlgorithm(TiledRasterAlgorithm):
             sweep = HorizonSweep(z, tile_g, (t.r0, t.c0), (src.rows, src.cols),
                                  sweep_radius, curvature)
             V, SVF = sky_radiance(z, tile_g, n_sectors, s.sector_value, horizon_sink=sink,
-                                  progress=progress, sweep=sweep)
+                                  progress=progress, sweep=sweep, sky=tables)
+            V = common.sky_bands(V, s.sky.bands)
             if alb_raster is not None:
                 rho = alb_raster.read(t.wr0, t.wr1, t.wc0, t.wc1)
             else:
                 rho = s.albedo
-            V = apply_albedo(V[core], rho, s.interreflection)
+            V = apply_albedo(V[(slice(None),) + core], rho, s.interreflection)
             if sh_w > 0:
                 lit = point_lit_mask(z, tile_g, sh_az, sh_alt, sweep=sweep)
                 V = apply_point_shadow(V, lit[core], sh_w)
-            out.write(OUTPUT, V)
+            common.write_bands(out, OUTPUT, V)
             if SKY_VIEW in out:
                 out.write(SKY_VIEW, SVF[core])
 
-        azimuths = [(i + 0.5) * 360.0 / n_sectors for i in range(n_sectors)]
+        azimuths = ([(i + 0.5) * 360.0 / n_sectors for i in range(n_sectors)] if tables is None
+                    else [math.degrees(a) for a in tables.azimuths])
         outputs = [
-            RasterOutput(OUTPUT, tr("Diffuse sky shade (horizon)"), ["diffuse sky shade V"]),
+            RasterOutput(OUTPUT, tr("Diffuse sky shade (horizon)"),
+                         common.band_descriptions("diffuse sky shade V", s.sky.bands)),
             RasterOutput(SKY_VIEW, tr("Sky-view factor (horizon)"), ["sky-view factor"], True),
             RasterOutput(HORIZONS, tr("Horizon angles (horizon)"),
                          [f"horizon at azimuth {a:.2f} deg" for a in azimuths], True)]
-        return TilePlan(tiles, outputs, compute, steps=n_sectors, done=tr(", {n_sectors} sectors").format(
+        return TilePlan(tiles, outputs, compute, steps=sweeps, done=tr(", {n_sectors} sectors").format(
             n_sectors=n_sectors))

@@ -97,6 +97,9 @@ class MultiHillshadeAlgorithm(TiledRasterAlgorithm):
                "2 (1 - cos spacing) cos slope (0.068 at 121 sources, 0.017 at 529); each source's "
                "shadow edge is a step of about pi/(2N) (banding: about 10 grey levels at 25 "
                "sources, 3 at 121, 1 at 529).\n"
+               "Sky (SKY): uniform by default; the overcast sky, cos^n spots and coloured "
+               "sources weight the sources by the same sky as 'Diffuse sky shade (horizon)', so "
+               "the two agree.\n"
                "Edges and nodata: the shadow search reaches exactly as far as terrain could rise "
                "above the lowest source (relief / tan(lowest inclination)), so tiles reproduce "
                "an untiled run; terrain beyond the raster edge is taken as open sky. Nodata cells "
@@ -118,6 +121,7 @@ class MultiHillshadeAlgorithm(TiledRasterAlgorithm):
         p.setMetadata({"widget_wrapper": {
             "class": f"{__package__}.samples_widget.SamplesWidgetWrapper"}})
         self.addParameter(p)
+        common.add_sky_parameter(self)
         p = QgsProcessingParameterBoolean(SHADOWS, tr("Cast shadows of every source"),
                                           defaultValue=True)
         p.setHelp(tr("On (default): each source lights only the cells that see it. Off: the "
@@ -138,7 +142,7 @@ class MultiHillshadeAlgorithm(TiledRasterAlgorithm):
         samples = read_samples(self.parameterAsInt(parameters, SAMPLES, context))
         shadow = common.read_point_shadow(self, parameters, context)
         return SimpleNamespace(
-            samples=samples, shadow=shadow,
+            samples=samples, shadow=shadow, sky=common.read_sky(self, parameters, context),
             radius=common.read_radius(self, parameters, context),
             shadows=self.parameterAsBoolean(parameters, SHADOWS, context),
             tile_size=self.parameterAsInt(parameters, TILE_SIZE, context))
@@ -198,8 +202,9 @@ class MultiHillshadeAlgorithm(TiledRasterAlgorithm):
                                         origin=(t.r0, t.c0), shape=(src.rows, src.cols),
                                         radius=sweep_radius, curvature=curvature,
                                         point_shadow=point, progress=progress, timing=timing,
-                                        height_offset=src.lowest)
-            out.write(OUTPUT, V[t.core])
+                                        height_offset=src.lowest, sky=s.sky)
+            common.write_bands(out, OUTPUT, common.sky_bands(V, s.sky.bands)[(slice(None),)
+                                                                             + t.core])
 
         def summary():
             return (tr("{renderings} source renderings ({count} sources x "
@@ -211,6 +216,8 @@ class MultiHillshadeAlgorithm(TiledRasterAlgorithm):
                         times=timing.summary()))
 
         outputs = [RasterOutput(OUTPUT, tr("Diffuse sky shade (multi-hillshade)"),
-                                [f"diffuse sky shade V (multi-hillshade, {samples.count} sources)"])]
+                                common.band_descriptions(
+                                    f"diffuse sky shade V (multi-hillshade, {samples.count} "
+                                    "sources)", s.sky.bands))]
         return TilePlan(tiles, outputs, compute, steps=samples.count, summary=summary,
                         done=tr(", {count} sources").format(count=samples.count))

@@ -18,6 +18,8 @@ area print alike (a per-output percentile cut would map Luxembourg's V of 0.995 
   only the floors of deep canyons fall below it (method §1, §2);
 * the hillshade with cast shadows: black at 0 (in shadow or facing away), white at 1 (lit
   head-on);
+* a 3-band V (a coloured SKY: red, green, blue): a multiband colour renderer with V's fixed
+  0.5 to 1 stretch on each band, so that a coloured run and a grey one print alike;
 * horizon angles: white at 0 degrees (a level horizon), black at 45 degrees, so that a high
   horizon reads dark as it does in V; negative angles (ridges) are white.
 
@@ -38,6 +40,7 @@ from osgeo import gdal
 from qgis.core import (
     QgsBilinearRasterResampler,
     QgsContrastEnhancement,
+    QgsMultiBandColorRenderer,
     QgsProcessingLayerPostProcessorInterface,
     QgsRasterLayer,
     QgsSingleBandGrayRenderer,
@@ -89,9 +92,30 @@ def gray_renderer(layer, band=1, stretch=V_STRETCH):
     return renderer
 
 
+def colour_renderer(layer, stretch=V_STRETCH):
+    """A QgsMultiBandColorRenderer of bands 1, 2, 3 (red, green, blue), each with ``stretch``."""
+    lo, hi, _ = stretch
+    provider = layer.dataProvider()
+    renderer = QgsMultiBandColorRenderer(provider, 1, 2, 3)
+    setters = (renderer.setRedContrastEnhancement, renderer.setGreenContrastEnhancement,
+               renderer.setBlueContrastEnhancement)
+    for band, setter in enumerate(setters, 1):
+        provider.setUseSourceNoDataValue(band, True)
+        ce = QgsContrastEnhancement(provider.dataType(band))
+        if STRETCH is not None:
+            ce.setContrastEnhancementAlgorithm(STRETCH)
+        ce.setMinimumValue(lo)
+        ce.setMaximumValue(hi)
+        setter(ce)
+    return renderer
+
+
 def apply_style(layer, band=1, stretch=V_STRETCH):
-    """Style a loaded raster layer as SkyShade outputs are styled."""
-    layer.setRenderer(gray_renderer(layer, band, stretch))
+    """Style a loaded raster layer as SkyShade outputs are styled (3 bands of V: in colour)."""
+    if layer.bandCount() == 3 and stretch != HORIZON_STRETCH:
+        layer.setRenderer(colour_renderer(layer, stretch))
+    else:
+        layer.setRenderer(gray_renderer(layer, band, stretch))
     resample = layer.resampleFilter()
     if resample is not None:
         resample.setZoomedOutResampler(QgsBilinearRasterResampler())
@@ -168,10 +192,11 @@ def write_qml_sidecar(path, name="V", stretch=V_STRETCH):
     try:
         ds = gdal.Open(path)
         data_type = ds.GetRasterBand(1).DataType
+        bands = 3 if ds.RasterCount == 3 else 1
         ds = None
     except RuntimeError:
         return None
-    layer = QgsRasterLayer(_template(data_type), name, "gdal")
+    layer = QgsRasterLayer(_template(data_type, bands), name, "gdal")
     if not layer.isValid():
         return None
     apply_style(layer, 1, stretch)
@@ -183,19 +208,20 @@ def write_qml_sidecar(path, name="V", stretch=V_STRETCH):
 _TEMPLATES = {}
 
 
-def _template(data_type):
-    """A georeferenced one-cell GeoTIFF in GDAL's memory file system per data type, made once
-    and kept: QGIS may hold a raster's dataset open after its layer is gone, so it is never
-    removed under it."""
-    path = _TEMPLATES.get(data_type)
+def _template(data_type, bands=1):
+    """A georeferenced one-cell GeoTIFF in GDAL's memory file system per data type and band
+    count, made once and kept: QGIS may hold a raster's dataset open after its layer is gone,
+    so it is never removed under it."""
+    path = _TEMPLATES.get((data_type, bands))
     if path is None:
-        path = f"/vsimem/skyshade_style_{uuid.uuid4().hex}_{data_type}.tif"
-        mem = gdal.GetDriverByName("GTiff").Create(path, 1, 1, 1, data_type)
+        path = f"/vsimem/skyshade_style_{uuid.uuid4().hex}_{data_type}_{bands}.tif"
+        mem = gdal.GetDriverByName("GTiff").Create(path, 1, 1, bands, data_type)
         mem.SetGeoTransform((0.0, 1.0, 0.0, 1.0, 0.0, -1.0))
-        mem.GetRasterBand(1).SetNoDataValue(-9999.0)
-        mem.GetRasterBand(1).Fill(1.0)  # a valid cell, so that QGIS's own look finds one
+        for b in range(1, bands + 1):
+            mem.GetRasterBand(b).SetNoDataValue(-9999.0)
+            mem.GetRasterBand(b).Fill(1.0)  # a valid cell, so that QGIS's own look finds one
         mem = None
-        _TEMPLATES[data_type] = path
+        _TEMPLATES[(data_type, bands)] = path
     return path
 
 

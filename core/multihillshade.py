@@ -75,7 +75,7 @@ def _point_shadow(G, sweep, azimuth, altitude, weight, timing):
 
 def multihillshade_tile(z, geometry, samples, shadows=True, *, origin=(0, 0), shape=None,
                         radius=0.0, curvature=False, point_shadow=None, progress=None,
-                        timing=None, height_offset=None):
+                        timing=None, height_offset=None, sky=None):
     """Diffuse sky shade V2 of one tile by the multi-hillshade technique.
 
     z, geometry, origin, shape, radius, curvature: as for :class:`HorizonSweep`
@@ -87,17 +87,78 @@ def multihillshade_tile(z, geometry, samples, shadows=True, *, origin=(0, 0), sh
     after each source; returning True raises InterruptedError.  ``timing``: a
     :class:`Timing` to add this tile's seconds to.  ``height_offset``: the raster's
     lowest height, subtracted before GDAL's float32 copy (tiles then equal one tile).
+    ``sky``: None or the uniform sky (the paper's weights, unchanged), or any
+    other :class:`~.skies.Sky` (or spec): its sources weighted by
+    :func:`~.skies.source_weights` (method §7), V per band.
 
-    Returns V2 (float64, NaN at nodata): 1 on an open plain for every N.
+    Returns V2 (float64, NaN at nodata): 1 on an open plain for every N; under a
+    coloured sky ``(3, rows, cols)``.
     """
     timing, t, valid, sweep, hs = _prepare(z, geometry, (origin, shape, radius, curvature),
                                            timing, height_offset)
-    sums, done, t = _ring_sums(samples, shadows, sweep, hs, timing, progress, t)
-    V = _zenith_and_normalise(samples, sums, hs, valid, timing, t)
+    W = _sky_source_weights(sky, samples)
+    if W is None:
+        sums, done, t = _ring_sums(samples, shadows, sweep, hs, timing, progress, t)
+        V = _zenith_and_normalise(samples, sums, hs, valid, timing, t)
+    else:
+        V, done = _sky_sum(samples, W, shadows, (sweep, hs, valid), timing, progress, t)
     _source_done(done, samples.count, timing, progress)
     if point_shadow is not None and point_shadow[2] > 0:
         V, _ = _point_shadow(V, sweep, *point_shadow, timing)
     return V
+
+
+def _sky_source_weights(sky, samples):
+    """``(bands, N)`` source weights of a non-uniform sky, or None for the uniform one."""
+    if sky is None:
+        return None
+    from .skies import parse_sky, source_weights
+    sky = parse_sky(sky) if isinstance(sky, str) else sky
+    return None if sky.is_uniform else source_weights(sky, samples)
+
+
+def _sky_sum(samples, W, shadows, tile, timing, progress, t):
+    """``V2_b = sum_j W_bj G_j vis_j / sum_j W_bj sin(theta_j)`` (method §7); returns (V, done).
+
+    Float sums per band (the weights vary along a ring); a source of weight 0 in
+    every band (far from a narrow spot) is not rendered, an azimuth with none
+    is not swept.  No clip at 1: a slope facing a spot is brighter than a plain.
+    """
+    sweep, hs, valid = tile
+    n_rings, naz = samples.n_rings, samples.n_azimuths
+    acc = np.zeros((W.shape[0],) + valid.shape)
+    done = 0
+    for j, phi in enumerate(samples.azimuths):
+        cols = [k * naz + j for k in range(n_rings)]
+        masks = [None] * n_rings
+        if shadows and W[:, cols].any():
+            masks = ring_lit_masks(sweep.horizon_tan(phi), samples.ring_inclinations)
+            timing.sweeps += 1
+            t = timing.add("shadows", t)
+        for k, col in enumerate(cols):
+            if W[:, col].any():
+                G = _decoded(hs, math.degrees(phi), math.degrees(samples.ring_inclinations[k]),
+                             masks[k], timing, t)
+                t = time.perf_counter()
+                acc += W[:, col, None, None] * G[None]
+                t = timing.add("accumulate", t)
+            done = _source_done(done, samples.count, timing, progress)
+    acc += W[:, -1, None, None] * _decoded(hs, 0.0, 90.0, None, timing, t)[None]
+    t = time.perf_counter()
+    V = acc / (W @ np.sin(samples.sources()[:, 1]))[:, None, None]
+    V[:, ~valid] = np.nan
+    timing.add("accumulate", t)
+    return (V[0] if V.shape[0] == 1 else V), done
+
+
+def _decoded(hs, azimuth_deg, altitude_deg, lit, timing, t):
+    """GDAL's hillshade bytes decoded to max(0, cos gamma) (float), 0 where ``lit`` is False."""
+    B = hs.shade_bytes(azimuth_deg, altitude_deg)
+    timing.add("gdal", t)
+    G = (B.astype(np.float64) - 1.0) / 254.0    # nodata (0) gives -1/254: masked at the end
+    if lit is not None:
+        G[~lit] = 0.0
+    return G
 
 
 def _ring_sums(samples, shadows, sweep, hs, timing, progress, t):
