@@ -139,6 +139,9 @@ def main(argv=None):
                      f"sweeps {100 * run['share_shadows']:.0f} %, accumulation "
                      f"{100 * run['share_accumulate']:.0f} %"))
         print(f"{rows[-1][0]}  {rows[-1][1]}")
+    # the cost of each sky relative to the uniform V (scripts/bench_skies.py)
+    import bench_skies
+    rows += bench_skies.sky_costs()
     write_benchmarks(rows)
     # wall time against error, ours and the peers -> help/tradeoff.csv, help/images/tradeoff.png,
     # help/tradeoff.md, README "Accuracy and speed"; then the paper's figures -> help/images/

@@ -172,3 +172,29 @@ def test_the_two_techniques_agree_under_every_sky(skyshade_provider, tmp_path):
     mean0, p990 = diff["uniform"]
     for spec, (mean, p99) in diff.items():
         assert mean <= 1.25 * mean0 and p99 <= 1.25 * p990, (spec, diff)
+
+
+def test_sky_with_point_shadow_horizons_and_sky_view(skyshade_provider, tmp_path):
+    """A refined spot sky: HORIZONS has a band per swept sector, SKY_VIEW is the sky's alone,
+    the point shadow and the albedo apply to every band."""
+    from skyshade.core.skies import sweep_tables
+
+    dem = crop("bigtujunga", tmp_path)
+    spec = "spot:300,35,400,1;overcast:0.5,rgb=0.7/0.8/1"
+    tables = sweep_tables(spec, 16)
+    assert tables.n_sectors > 16
+    V, _ = run("horizon", dem, tmp_path / "v.tif", SECTORS=16, SKY=spec, ALBEDO=0.5,
+               SHADOW_WEIGHT=0.2, SKY_VIEW=str(tmp_path / "svf.tif"),
+               HORIZONS=str(tmp_path / "hz.tif"))
+    H, names = read_bands(tmp_path / "hz.tif")
+    assert H.shape[0] == tables.n_sectors
+    assert names[0].startswith(f"horizon at azimuth {np.degrees(tables.azimuths[0]):.2f}")
+    svf, _ = read_bands(tmp_path / "svf.tif")
+    svf0, _ = read_bands(run("horizon", dem, tmp_path / "u.tif", SECTORS=16,
+                             SKY_VIEW=str(tmp_path / "svf0.tif")) and tmp_path / "svf0.tif")
+    assert np.nanmax(np.abs(svf - svf0)) < 2e-3       # the same horizons, unequal sectors
+    plain, _ = run("horizon", dem, tmp_path / "p.tif", SECTORS=16, SKY=spec)
+    assert V.shape == plain.shape == (3,) + plain.shape[1:]
+    ratio = V / plain
+    assert np.nanmax(ratio) <= 0.5 + 1e-6 and np.nanmin(ratio) >= 0.4 - 1e-6
+    assert np.nanmin(ratio) < 0.45                    # some cells in the point's shadow
