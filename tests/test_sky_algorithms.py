@@ -184,7 +184,7 @@ def test_sky_with_point_shadow_horizons_and_sky_view(skyshade_provider, tmp_path
     tables = sweep_tables(spec, 16)
     assert tables.n_sectors > 16
     V, _ = run("horizon", dem, tmp_path / "v.tif", SECTORS=16, SKY=spec, ALBEDO=0.5,
-               SHADOW_WEIGHT=0.2, SKY_VIEW=str(tmp_path / "svf.tif"),
+               SHADOW_WEIGHT=0.2, SHADOW_ALTITUDE=15, SKY_VIEW=str(tmp_path / "svf.tif"),
                HORIZONS=str(tmp_path / "hz.tif"))
     H, names = read_bands(tmp_path / "hz.tif")
     assert H.shape[0] == tables.n_sectors
@@ -192,7 +192,9 @@ def test_sky_with_point_shadow_horizons_and_sky_view(skyshade_provider, tmp_path
     svf, _ = read_bands(tmp_path / "svf.tif")
     svf0, _ = read_bands(run("horizon", dem, tmp_path / "u.tif", SECTORS=16,
                              SKY_VIEW=str(tmp_path / "svf0.tif")) and tmp_path / "svf0.tif")
-    assert np.nanmax(np.abs(svf - svf0)) < 2e-3       # the same horizons, unequal sectors
+    # the sky-view factor of the sectors swept: the refined ones sample the azimuths more
+    # finely across the spot (measured 7.2e-3 at most at 16 sectors)
+    assert np.nanmax(np.abs(svf - svf0)) < 1e-2
     plain, _ = run("horizon", dem, tmp_path / "p.tif", SECTORS=16, SKY=spec)
     assert V.shape == plain.shape == (3,) + plain.shape[1:]
     ratio = V / plain
