@@ -153,6 +153,9 @@ def main(argv=None):
         fig_rows = paper_figures.make_figures(env=bench_env())
         paper_figures.update_markdown(fig_rows)
         paper_figures.update_help_html(fig_rows)
+        # the skies' figure (the paper's Figure 3 idea, a coloured sky) -> help/images/sky_*.png
+        import sky_figures
+        sky_figures.main()
     return 0
 
 

@@ -6,17 +6,18 @@ crop of Big Tujunga (SRTM 30 m, rows 70-569, columns 350-849, heights as they ar
 renders, with the plugin's core (what skyshade:horizon and skyshade:pointshade run, 48 sectors,
 refined across the spots):
 
-(a) the uniform sky; (b) to (d) a cos^n spot at azimuth 315, altitude 30 deg for n = 10, 50, 400
-(SKY 'spot:315,30,N'); (e) the point source of the same direction with its cast shadows black
+(a) the uniform sky; (b) to (d) a cos^n spot at azimuth 315, altitude 15 deg for n = 10, 50, 400
+(SKY 'spot:315,15,N'); (e) the point source of the same direction with its cast shadows black
 (the sharp point shadow); (f) a coloured sky, 'overcast:0.3;spot:315,30,50,1,rgb=1/0.85/0.6;
 spot:135,35,20,0.6,rgb=0.55/0.7/1' (warm light from the north-west, cool from the south-east),
 written as red, green, blue.
 
 Grey panels: 2-98 % stretch of each panel; the coloured one: one 2-98 % stretch over its three
-bands, so that colour shows as the sky made it.  Writes help/images/sky_spots_bigtujunga.png (the
-captioned sheet) and help/images/sky_colour_bigtujunga.png (panel f at full resolution).
-Run: ``python scripts/sky_figures.py`` (a few seconds after Numba's cache is warm).
+bands, so that colour shows as the sky made it.  Writes help/images/sky_spots_bigtujunga.png, the
+captioned sheet, in 256 colours (about 0.5 MB).
+Run by `make bench` (with the paper's figures) or alone: ``python scripts/sky_figures.py``.
 """
+import io
 import os
 import sys
 import time
@@ -37,7 +38,7 @@ from skyshade.core.skies import sweep_tables  # noqa: E402
 IMAGES = os.path.join(ROOT, "help", "images")
 DEM = os.path.join(ROOT, "data", "bigtujunga_srtm1_utm11n_30m.tif")
 WINDOW = (350, 70, 500, 500)        # col0, row0, cols, rows
-AZ, ALT = 315.0, 30.0
+AZ, ALT = 315.0, 15.0
 COLOUR = "overcast:0.3;spot:315,30,50,1,rgb=1/0.85/0.6;spot:135,35,20,0.6,rgb=0.55/0.7/1"
 PANELS = [("(a) uniform sky", "uniform"),
           ("(b) cos^10 spot", f"spot:{AZ:g},{ALT:g},10"),
@@ -81,13 +82,11 @@ def main():
 
     z, g = read_crop()
     fig, axes = plt.subplots(2, 3, figsize=(12, 8.6))
-    colour = None
     for ax, (title, spec) in zip(axes.ravel(), PANELS):
         img, sec = render(z, g, spec)
         unit = to_unit(img)
         if unit.shape[0] == 3:
-            colour = np.moveaxis(unit, 0, -1)
-            ax.imshow(colour, interpolation="bilinear")
+            ax.imshow(np.moveaxis(unit, 0, -1), interpolation="bilinear")
         else:
             ax.imshow(unit[0], cmap="gray", vmin=0, vmax=1, interpolation="bilinear")
         ax.set_title(title, fontsize=11)
@@ -99,8 +98,11 @@ def main():
     fig.tight_layout()
     os.makedirs(IMAGES, exist_ok=True)
     sheet = os.path.join(IMAGES, "sky_spots_bigtujunga.png")
-    fig.savefig(sheet, dpi=80)
-    plt.imsave(os.path.join(IMAGES, "sky_colour_bigtujunga.png"), colour)
+    buf = io.BytesIO()
+    fig.savefig(buf, dpi=80)
+    # an adaptive 256-colour palette: half the size of the full-colour sheet, no visible loss
+    from PIL import Image
+    Image.open(buf).convert("RGB").quantize(256).save(sheet, optimize=True)
     print("wrote", sheet)
 
 
