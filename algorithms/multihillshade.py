@@ -162,6 +162,9 @@ class MultiHillshadeAlgorithm(TiledRasterAlgorithm):
                 spacing=math.degrees(samples.spacing), n_rings=samples.n_rings,
                 inclinations=', '.join(deg), zenith_weight=samples.zenith_weight,
                 shadows=tr("on") if s.shadows else tr("off")))
+        if not s.sky.is_uniform:
+            feedback.pushInfo(tr("Sky: {spec}; the sources weighted by it.").format(
+                spec=s.sky.spec()))
         lowest = lowest_shadowed_inclination(samples, s.shadows, sh_alt, sh_w)
         if lowest is not None and not relief > 0:
             lowest = None
