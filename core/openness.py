@@ -103,9 +103,10 @@ def negative_openness(H_inverted, unknown="exclude", weights=None):
 class OpennessSums:
     """Openness of one tile summed sector by sector (method §2.1).
 
-    ``add(H)`` for each sector's horizon tangents (the sweep's, ``(rows, cols)``);
-    :meth:`degrees` is then :func:`openness` of the stacked sectors with
-    ``unknown="exclude"`` and equal sectors: the mean of ``90 - beta`` over each
+    ``add(H, weight)`` for each sector's horizon tangents (the sweep's, ``(rows, cols)``)
+    and its width (any unit; 1 for equal sectors, the widths of a sky's refined sectors
+    otherwise); :meth:`degrees` is then :func:`openness` of the stacked sectors with
+    ``unknown="exclude"`` and those widths as weights: the mean of ``90 - beta`` over each
     cell's known directions, NaN at nodata and where no direction is known.
     Two tile-sized arrays, whatever the number of sectors.
     """
@@ -116,11 +117,11 @@ class OpennessSums:
         self.unknown = np.zeros(shape)   # directions with nothing known (edge, nodata)
         self.sectors = 0
 
-    def add(self, H):
+    def add(self, H, weight=1.0):
         with KERNEL_LOCK:
-            self.K.openness_from_tan(np.ascontiguousarray(H, dtype=np.float64),
+            self.K.openness_from_tan(np.ascontiguousarray(H, dtype=np.float64), float(weight),
                                      (self.angle, self.unknown))
-        self.sectors += 1
+        self.sectors += weight
 
     def degrees(self):
         count = self.sectors - self.unknown

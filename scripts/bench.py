@@ -144,6 +144,9 @@ def main(argv=None):
     # after the rows, and in help/horizon.html)
     import openness_vs_rvt
     openness_rows, load, openness_costs = openness_vs_rvt.main(rows)
+    # the cost of each sky relative to the uniform V (scripts/bench_skies.py)
+    import bench_skies
+    rows += bench_skies.sky_costs()
     write_benchmarks(rows)
     if openness_rows:
         openness_vs_rvt.update_pages(openness_rows, load, openness_costs)
@@ -161,6 +164,9 @@ def main(argv=None):
         fig_rows = paper_figures.make_figures(env=bench_env())
         paper_figures.update_markdown(fig_rows)
         paper_figures.update_help_html(fig_rows)
+        # the skies' figure (the paper's Figure 3 idea, a coloured sky) -> help/images/sky_*.png
+        import sky_figures
+        sky_figures.main()
     return 0
 
 

@@ -27,10 +27,10 @@ def sine_from_tan(H, weight, sine):
 
 
 @njit(cache=True, parallel=True, error_model="numpy")
-def openness_from_tan(H, sums):
-    """Add one sector to the openness sums (method §2.1): ``sums.angle += Theta`` (radians,
-    signed: below the horizontal is negative) where the sector's horizon is known, else
-    ``sums.unknown += 1``: ``-inf`` (nothing ahead: the raster's edge) and NaN (nodata) are
+def openness_from_tan(H, weight, sums):
+    """Add one sector, of relative width ``weight``, to the openness sums (method §2.1):
+    ``sums.angle += weight Theta`` (radians, signed: below the horizontal is negative) where
+    the sector's horizon is known, else ``sums.unknown += weight``: ``-inf`` (nothing ahead: the raster's edge) and NaN (nodata) are
     left out of the mean.  Counting the unknown rather than the known directions writes the
     second array only at the edges and at nodata (a third less memory traffic)."""
     n_rows, n_cols = H.shape
@@ -42,6 +42,6 @@ def openness_from_tan(H, sums):
         for c in range(n_cols):
             h = h_row[c]
             if h > -math.inf:  # False for -inf and NaN
-                a_row[c] += atan_pos(h) if h >= 0.0 else -atan_pos(-h)
+                a_row[c] += weight * (atan_pos(h) if h >= 0.0 else -atan_pos(-h))
             else:
-                u_row[c] += 1.0
+                u_row[c] += weight
