@@ -51,6 +51,17 @@ def test_open_plane_is_90_at_any_slope(provider, tmp_path):
         assert abs(out["NEGATIVE_OPENNESS"][r, c] - 90.0) < 1e-4, (r, c)
 
 
+def test_positive_openness_weighs_a_skys_refined_sectors_by_width(provider, tmp_path):
+    """Under a narrow spot the sky's sectors are refined around it (unequal widths); openness
+    is still the mean over azimuth, so on an open plane it stays 90 (an unweighted mean of
+    the refined sectors leans towards the spot's uphill azimuth: several degrees below)."""
+    case = S.tilted_plane(25.0, 120.0, n=41, dx=5.0)
+    out, _ = run(tmp_path, case.z, "plane_spot", dx=5.0, outputs=("POSITIVE_OPENNESS",),
+                 SKY="spot:300,30,400,1")
+    for r, c, _ in case.points:
+        assert abs(out["POSITIVE_OPENNESS"][r, c] - 90.0) < 0.05, (r, c)
+
+
 def test_pit_and_mesa(provider, tmp_path):
     case = S.cylindrical_pit(R_cells=30.5, D=12.0, cell=2.0)
     rc, cc = case.info["centre"]
