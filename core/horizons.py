@@ -39,15 +39,22 @@ class HorizonSweep:
     shape    : (rows, cols) of the whole raster
     radius   : search radius in metres, 0 or None = unlimited
     curvature: model earth curvature (method §5)
+    far_field: the raster's :class:`core.pyramid.Pyramid` (keyword), or None:
+               then the full-resolution sweep reaches ``far_field.plan.near_radius``
+               (``radius`` is not used) and the pyramid's levels the rest
+               (method §5.1); the tile's halo must be at least near_radius
     """
 
-    def __init__(self, z, geometry, origin=(0, 0), shape=None, radius=0.0, curvature=False):
+    def __init__(self, z, geometry, origin=(0, 0), shape=None, radius=0.0, curvature=False, *,
+                 far_field=None):
         self.K = kernels("_horizon_kernels")
         self.z = np.ascontiguousarray(z, dtype=np.float64)
         self.geometry = geometry
         self.origin = origin
         self.shape = tuple(shape) if shape is not None else self.z.shape
         self.radius = float(radius or 0.0)
+        if far_field is not None:
+            self.radius = float(far_field.plan.near_radius)
         self.inv_re = 1.0 / EARTH_RADIUS if curvature else 0.0
         self.valid = ~np.isnan(self.z)
         self.has_nan = not bool(self.valid.all())
@@ -64,6 +71,10 @@ class HorizonSweep:
         # accumulators of the weighted sector terms and sin(horizon), method §2
         self.V = np.zeros((N, M))
         self.SV = np.zeros((N, M))
+        self.far = None
+        if far_field is not None:
+            from .far_field import TileFarField
+            self.far = TileFarField(far_field, self.z, geometry, self.origin, self.shape)
 
     # -- orientation bookkeeping --------------------------------------------
     def _oriented_copy(self, name, o):
@@ -97,6 +108,8 @@ class HorizonSweep:
         with KERNEL_LOCK:
             self.K.sweep(direction, o.view(H), nchunk)
             self.K.near_field(self.z, plan.near, plan.ray_step, self.inv_re, self.has_nan, H)
+        if self.far is not None:
+            self.far.raise_horizons(phi, H, self.z, self.inv_re)
         return H
 
     # -- public -------------------------------------------------------------

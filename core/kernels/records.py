@@ -17,3 +17,10 @@ LineSamples = namedtuple("LineSamples", ["pos", "t", "u", "query_t", "query_up",
 
 # Far-field tangents of the cells above and below a line, per column.
 Tangents = namedtuple("Tangents", ["up", "down"])
+
+# The far field (method §5.1): per coarse cell of a level, the heights of the
+# block's highest and lowest fine cell (NaN: no fine cell of the tile there) ...
+FarQuery = namedtuple("FarQuery", ["hi", "lo"])
+# ... and the hull vertex that sets the horizon from each: its distance ahead
+# of the block centre along the ray (metres, NaN: none) and its height.
+FarVertices = namedtuple("FarVertices", ["dist_hi", "z_hi", "dist_lo", "z_lo"])

@@ -1,0 +1,224 @@
+"""The far field: horizons from coarse copies of the DEM beyond a full-resolution window
+(method.html section 5.1).
+
+A cell's horizon is the larger of two parts: the full-resolution windowed
+sweep out to ``near_radius`` (method §4.6) and, farther out, one sweep per
+level of a :class:`core.pyramid.Pyramid` (block maxima of ``factor`` x
+``factor`` cells, aligned on the global grid).  Level l covers distances
+``[start_l, end_l]``; its blocks grow in step with its distance
+(``start_l = K factor_l cell``, factors x4 per level), so the relative error
+of a far tangent, half a block's diagonal over the distance, is the same
+``1 / (sqrt 2 K)`` at every level and :func:`plan_far_field` picks K from the
+tolerance (method §5.1).
+
+Each level's sweep finds, per coarse cell and for the block's highest and
+lowest fine cell, the hull vertex that sets the horizon (its distance from
+the block centre and its height); every fine cell then takes the steeper of
+the two vertices seen from its own height and its own position along the ray
+(:class:`TileFarField`), O(1) per fine cell and level.
+"""
+import math
+from dataclasses import dataclass
+
+import numpy as np
+
+from ._numba import KERNEL_LOCK, kernels
+from .direction import plan_direction
+from .geometry import DEFAULT_TOLERANCE
+
+# Factor of the first coarse level and between levels: blocks of 4, 16, 64 ... cells.
+LEVEL_RATIO = 4
+# Coarse cells from a level's start to its cells (K): bounds on the search.
+MIN_K, MAX_K = 16, 512
+# Rasters whose extent is below this many fine cells (diagonal) keep the plain sweep.
+MIN_EXTENT_CELLS = 512
+# The full-resolution window reaches this many first-level blocks past the
+# first level's start, so that no terrain falls between the two.
+OVERLAP_BLOCKS = 2
+
+
+@dataclass(frozen=True)
+class FarFieldPlan:
+    """Levels of the far field (method §5.1).
+
+    near_radius : metres of the full-resolution window (the tiles' halo)
+    levels      : ((factor, start_m, end_m), ...), the last ending at the
+                  raster's extent or at the hard ``radius``
+    bound       : the V error bound the levels guarantee (crest displacement)
+    k           : coarse cells from a level's start to its cells
+    unlimited   : whether the last level runs to the raster's edge (no radius)
+    """
+
+    near_radius: float
+    levels: tuple
+    bound: float
+    k: int
+    unlimited: bool = True
+
+    @property
+    def factors(self):
+        return tuple(f for f, _, _ in self.levels)
+
+    def describe(self):
+        """One log line: levels, switch distances and the bound."""
+        parts = ", ".join(f"{f}x{f} cells from {s:,.0f} m to {e:,.0f} m"
+                          for f, s, e in self.levels)
+        return (f"Far field: full resolution to {self.near_radius:,.0f} m, then block maxima of "
+                f"{parts}; error bound {self.bound:.2g} in V (method 5.1).")
+
+
+def _slope_factor(theta_max, max_slope):
+    """max over 0 <= theta <= theta_max of dV / e (method §5.1): a tangent raised by
+    a factor (1 + e) moves V by at most e (2 sin^2 cos^2 + (2/pi) sin(delta) sin cos^3)."""
+    th = np.linspace(0.0, max(theta_max, 0.0), 257)
+    s, c = np.sin(th), np.cos(th)
+    g = 2.0 * s * s * c * c + (2.0 / math.pi) * math.sin(max_slope) * s * c ** 3
+    return float(g.max())
+
+
+def level_bound(k, relief, max_slope, cell):
+    """V error bound of levels whose first starts at k x LEVEL_RATIO cells (method §5.1).
+
+    A block's maximum is placed at its centre, at most half its diagonal from
+    the crest: dtan / tan <= (factor cell / sqrt 2) / start = 1 / (sqrt 2 k) at
+    every level.  The far horizon cannot exceed atan(relief / start of level 1).
+    """
+    e = 1.0 / (math.sqrt(2.0) * k)
+    theta = math.atan(relief / (k * LEVEL_RATIO * cell)) if relief > 0 else 0.0
+    return e * _slope_factor(theta, max_slope)
+
+
+def plan_far_field(shape, geometry, relief, max_slope, radius=0.0, tolerance=DEFAULT_TOLERANCE):
+    """The far field's levels for a raster (method §5.1), or None where the plain
+    full-resolution sweep covers it (decided from the raster alone, never the tile).
+
+    shape: (rows, cols); relief: the scene's relief in metres; max_slope: its
+    steepest facet (radians); radius: a hard cut in metres (0: none).
+    """
+    rows, cols = shape
+    cell = float(max(geometry.dx_rows.max(), geometry.dy))
+    extent = math.hypot(cols * float(geometry.dx_rows.max()), rows * geometry.dy)
+    limit = min(extent, radius) if radius and radius > 0 else extent
+    if math.hypot(rows, cols) < MIN_EXTENT_CELLS or not relief > 0:
+        return None
+    k = MIN_K
+    while k < MAX_K and level_bound(k, relief, max_slope, cell) > tolerance:
+        k += 1
+    start = k * LEVEL_RATIO * cell
+    near_radius = start + OVERLAP_BLOCKS * LEVEL_RATIO * cell
+    if near_radius >= limit:
+        return None
+    levels = []
+    factor = LEVEL_RATIO
+    while start < limit:
+        end = min(start * LEVEL_RATIO, limit)
+        levels.append((factor, start, end))
+        start, factor = end, factor * LEVEL_RATIO
+    return FarFieldPlan(near_radius, tuple(levels), level_bound(k, relief, max_slope, cell), k,
+                        not (radius and 0 < radius < extent))
+
+
+# -- one tile ------------------------------------------------------------------------------------
+
+class TileFarField:
+    """The far field of one tile of the raster (method §5.1), for a HorizonSweep.
+
+    pyramid : the raster's :class:`core.pyramid.Pyramid` (with its plan)
+    z       : the tile's heights (halo included), origin: its (row, col) in the raster
+    """
+
+    def __init__(self, pyramid, z, geometry, origin, shape):
+        self.K = kernels("_horizon_kernels")
+        self.pyramid = pyramid
+        self.plan = pyramid.plan
+        self.origin = tuple(int(v) for v in origin)
+        self.shape = tuple(shape)
+        self.dx_rows = np.ascontiguousarray(geometry.dx_rows, dtype=np.float64)
+        self.dy = float(geometry.dy)
+        self.queries = []
+        r0, c0 = self.origin
+        n, m = z.shape
+        for li, (f, _, _) in enumerate(self.plan.levels):
+            a0, b0 = r0 // f, c0 // f
+            a1, b1 = (r0 + n - 1) // f + 1, (c0 + m - 1) // f + 1
+            hi = np.empty((a1 - a0, b1 - b0))
+            lo = np.empty((a1 - a0, b1 - b0))
+            with KERNEL_LOCK:
+                self.K.block_extremes(z, r0 - a0 * f, c0 - b0 * f, f, hi, lo)
+            self.queries.append(((a0, a1, b0, b1), hi, lo))
+
+    def _region(self, li, phi):
+        """Coarse window a level's sweep needs for azimuth phi: the tile's blocks and,
+        ahead of them, the level's reach (the whole level when unlimited)."""
+        f, _, end = self.plan.levels[li]
+        (a0, a1, b0, b1), _, _ = self.queries[li]
+        cn, cm = self.pyramid.level_shape(li)
+        if self.plan.unlimited and li == len(self.plan.levels) - 1:
+            return 0, cn, 0, cm
+        g = self.pyramid.level_geometry(li)
+        reach = int(math.ceil(end / min(g.dy, float(g.dx_rows.min())))) + 3
+        east, south = math.sin(phi), -math.cos(phi)
+        r_lo = a0 - (reach if south < -1e-12 else 2)
+        r_hi = a1 + (reach if south > 1e-12 else 2)
+        c_lo = b0 - (reach if east < -1e-12 else 2)
+        c_hi = b1 + (reach if east > 1e-12 else 2)
+        return max(0, r_lo), min(cn, r_hi), max(0, c_lo), min(cm, c_hi)
+
+    def raise_horizons(self, phi, H, z, inv_re):
+        """Raise H (the tile's horizon tangents, azimuth phi) to every level's far field."""
+        for li in range(len(self.plan.levels)):
+            self._level(li, phi, H, z, inv_re)
+
+    def _level(self, li, phi, H, z, inv_re):
+        f, start, end = self.plan.levels[li]
+        R0, R1, C0, C1 = self._region(li, phi)
+        (a0, a1, b0, b1), hi, lo = self.queries[li]
+        heights = self.pyramid.heights(li, R0, R1, C0, C1)
+        qhi = np.full(heights.shape, np.nan)
+        qlo = np.full(heights.shape, np.nan)
+        qhi[a0 - R0:a1 - R0, b0 - C0:b1 - C0] = hi
+        qlo[a0 - R0:a1 - R0, b0 - C0:b1 - C0] = lo
+        g = self.pyramid.level_geometry(li).rows(R0, R1)
+        last = self.plan.unlimited and li == len(self.plan.levels) - 1
+        vertices = _sweep_level(self.K, phi, heights, g, (R0, C0), self.pyramid.level_shape(li),
+                                (qhi, qlo), (start, 0.0 if last else end), inv_re)
+        dist_hi, z_hi, dist_lo, z_lo = (v[a0 - R0:a1 - R0, b0 - C0:b1 - C0] for v in vertices)
+        from .kernels.records import FarVertices
+        with KERNEL_LOCK:
+            self.K.carry_down(z, H, FarVertices(np.ascontiguousarray(dist_hi),
+                                                np.ascontiguousarray(z_hi),
+                                                np.ascontiguousarray(dist_lo),
+                                                np.ascontiguousarray(z_lo)),
+                              (self.origin[0] - a0 * f, self.origin[1] - b0 * f, f),
+                              self.dx_rows, (self.dy, math.sin(phi), math.cos(phi), inv_re))
+
+
+def _sweep_level(K, phi, heights, geometry, origin, shape, queries, reach, inv_re):
+    """(dist_hi, z_hi, dist_lo, z_lo): per coarse cell, the hull vertex that sets the
+    horizon from the block's highest / lowest fine cell (method §5.1)."""
+    from .direction import Direction, Surface
+    from .kernels.records import FarQuery, FarVertices
+    from .horizons import _chunks
+    start, end = reach
+    plan = plan_direction(phi, geometry, heights.shape, origin, shape, 0.0)
+    o = plan.orientation
+    h_ref = _h_ref(o, geometry)
+    near = max(1, int(math.floor(start / h_ref)) - 1)
+    window = int(math.floor(end / h_ref)) + 2 if end > 0 else 0
+    lines = plan.lines._replace(window=window, near=near)
+    oh = np.ascontiguousarray(o.view(heights))
+    surface = Surface(oh, np.zeros_like(oh), inv_re)
+    d = Direction(surface, lines, plan.columns, plan.steps)
+    out = [np.full(heights.shape, np.nan) for _ in range(4)]
+    q = FarQuery(np.ascontiguousarray(o.view(queries[0])), np.ascontiguousarray(o.view(queries[1])))
+    v = FarVertices(*(o.view(a) for a in out))
+    nchunk = max(1, min(lines.count, _chunks()))
+    with KERNEL_LOCK:
+        K.far_vertices(d, q, v, nchunk)
+    return out
+
+
+def _h_ref(o, g):
+    if o.transpose:
+        return math.hypot(g.dy, o.s * g.dx_ref)
+    return math.hypot(g.dx_ref, o.s * g.dy)
