@@ -23,8 +23,9 @@ from dataclasses import dataclass
 import numpy as np
 
 from ._numba import KERNEL_LOCK, kernels
-from .direction import plan_direction
-from .geometry import DEFAULT_TOLERANCE
+from .direction import Direction, Surface, plan_direction
+from .geometry import DEFAULT_TOLERANCE, GridGeometry
+from .kernels.records import FarQuery, FarVertices
 
 # Factor of the first coarse level and between levels: blocks of 4, 16, 64 ... cells.
 LEVEL_RATIO = 4
@@ -173,31 +174,44 @@ class TileFarField:
         f, start, end = self.plan.levels[li]
         R0, R1, C0, C1 = self._region(li, phi)
         (a0, a1, b0, b1), hi, lo = self.queries[li]
-        heights = self.pyramid.heights(li, R0, R1, C0, C1)
+        cn, cm = self.pyramid.level_shape(li)
+        # a ring of NaN around the level: every cell then has a line nearer it
+        # inside the grid (lines run only inside it, method §4.1)
+        pads = ((int(R0 == 0), int(R1 == cn)), (int(C0 == 0), int(C1 == cm)))
+        heights = _pad(self.pyramid.heights(li, R0, R1, C0, C1), pads)
         qhi = np.full(heights.shape, np.nan)
         qlo = np.full(heights.shape, np.nan)
-        qhi[a0 - R0:a1 - R0, b0 - C0:b1 - C0] = hi
-        qlo[a0 - R0:a1 - R0, b0 - C0:b1 - C0] = lo
-        g = self.pyramid.level_geometry(li).rows(R0, R1)
+        top, left = a0 - R0 + pads[0][0], b0 - C0 + pads[1][0]
+        qhi[top:top + a1 - a0, left:left + b1 - b0] = hi
+        qlo[top:top + a1 - a0, left:left + b1 - b0] = lo
+        g = self.pyramid.level_geometry(li)
+        dx = np.pad(g.dx_rows[R0:R1], pads[0], mode="edge")
+        g = GridGeometry(dx, g.dy, g.dx_ref)
         last = self.plan.unlimited and li == len(self.plan.levels) - 1
-        vertices = _sweep_level(self.K, phi, heights, g, (R0, C0), self.pyramid.level_shape(li),
+        origin = (R0 + 1 - pads[0][0], C0 + 1 - pads[1][0])
+        vertices = _sweep_level(self.K, phi, heights, g, origin, (cn + 2, cm + 2),
                                 (qhi, qlo), (start, 0.0 if last else end), inv_re)
-        dist_hi, z_hi, dist_lo, z_lo = (v[a0 - R0:a1 - R0, b0 - C0:b1 - C0] for v in vertices)
-        from .kernels.records import FarVertices
+        dist_hi, z_hi, dist_lo, z_lo = (np.ascontiguousarray(a[top:top + a1 - a0,
+                                                              left:left + b1 - b0])
+                                        for a in vertices)
+        # no vertex (nothing in the level's reach, or no fine cell): height -inf
+        for d, zv in ((dist_hi, z_hi), (dist_lo, z_lo)):
+            none = np.isnan(d)
+            d[none] = 1e300
+            zv[none] = -np.inf
+        v = FarVertices(dist_hi, z_hi, dist_lo, z_lo)
         with KERNEL_LOCK:
-            self.K.carry_down(z, H, FarVertices(np.ascontiguousarray(dist_hi),
-                                                np.ascontiguousarray(z_hi),
-                                                np.ascontiguousarray(dist_lo),
-                                                np.ascontiguousarray(z_lo)),
-                              (self.origin[0] - a0 * f, self.origin[1] - b0 * f, f),
+            self.K.carry_down(z, H, v, (self.origin[0] - a0 * f, self.origin[1] - b0 * f, f),
                               self.dx_rows, (self.dy, math.sin(phi), math.cos(phi), inv_re))
+
+
+def _pad(a, pads):
+    return np.pad(a, pads, constant_values=np.nan) if any(map(any, pads)) else a
 
 
 def _sweep_level(K, phi, heights, geometry, origin, shape, queries, reach, inv_re):
     """(dist_hi, z_hi, dist_lo, z_lo): per coarse cell, the hull vertex that sets the
     horizon from the block's highest / lowest fine cell (method §5.1)."""
-    from .direction import Direction, Surface
-    from .kernels.records import FarQuery, FarVertices
     from .horizons import _chunks
     start, end = reach
     plan = plan_direction(phi, geometry, heights.shape, origin, shape, 0.0)
@@ -209,13 +223,19 @@ def _sweep_level(K, phi, heights, geometry, origin, shape, queries, reach, inv_r
     oh = np.ascontiguousarray(o.view(heights))
     surface = Surface(oh, np.zeros_like(oh), inv_re)
     d = Direction(surface, lines, plan.columns, plan.steps)
-    out = [np.full(heights.shape, np.nan) for _ in range(4)]
+    # every array contiguous in the oriented frame: one compiled signature for all directions
+    out = [np.full(oh.shape, np.nan) for _ in range(4)]
     q = FarQuery(np.ascontiguousarray(o.view(queries[0])), np.ascontiguousarray(o.view(queries[1])))
-    v = FarVertices(*(o.view(a) for a in out))
     nchunk = max(1, min(lines.count, _chunks()))
     with KERNEL_LOCK:
-        K.far_vertices(d, q, v, nchunk)
-    return out
+        K.far_vertices(d, q, FarVertices(*out), nchunk)
+    return [_unview(o, a) for a in out]
+
+
+def _unview(o, a):
+    """The array whose oriented view (Orientation.view) is a."""
+    a = o.flips(a)
+    return a.T if o.transpose else a
 
 
 def _h_ref(o, g):

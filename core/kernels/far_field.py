@@ -19,8 +19,8 @@ from numba import njit, prange
 from ..direction import Columns, Direction, Lines, Steps, Surface
 from ..tolerances import BEFORE_EVERY_COLUMN, ON_GRID_LINE
 from .hull import Hull, push_far, push_near, steeper, walk
-from .lines import column_step, line_samples
-from .records import FarQuery, FarVertices, LineSamples
+from .lines import line_samples
+from .records import FarQuery, FarVertices, LineQueries, LineSamples
 
 
 @njit(cache=True, parallel=True)
@@ -76,41 +76,102 @@ def _vertex_run(d, q, v, lo, hi):
     fwd = Hull(np.empty(2 * n_cols), np.empty(2 * n_cols))
     line = LineSamples(np.empty(2 * n_cols), np.empty(2 * n_cols), np.empty(2 * n_cols),
                        np.empty(n_cols), np.empty(n_cols), np.empty(n_cols))
+    lq = LineQueries(np.empty(n_cols, dtype=np.int64), np.empty(n_cols), np.empty(n_cols),
+                     np.empty(n_cols), np.empty(n_cols), np.empty(n_cols), np.empty(n_cols),
+                     np.empty(n_cols))
+    window = (d.lines.window, d.lines.near, d.lines.block_origin, d.surface.inv_re)
     for li in range(lo, hi):
         k = d.lines.first + li
         n, first, last = line_samples(d, k, line)
         if first > last:
             continue
-        _backward(d, k, (line, n, first, last), q, v, back)
-        if d.lines.window > 0:
-            _forward(d, k, (line, n, first, last), q, v, fwd)
+        _line_queries(d, k, (first, last, line.query_t), q, lq)
+        samples = (line.pos, line.t, line.u, n, first, last)
+        _backward(samples, window, lq, back)
+        if window[0] > 0:
+            _forward(samples, window, lq, fwd)
+        _scatter(lq, first, last, window[3], v)
 
 
 @njit(cache=True, nogil=True)
-def _backward(d, k, samples, q, v, hull):
+def _line_queries(d, k, span, q, lq):
+    """The cell line k serves at each column (the nearer of the two beside it; the
+    level's NaN ring gives every cell a line nearer it inside the grid), its own
+    distance along the ray and its block's highest / lowest fine heights."""
+    first, last, query_t = span
+    row, frac = d.columns.row, d.columns.frac
+    along_row, along_col, across = d.steps.along_row, d.steps.along_col, d.steps.across
+    slope = d.lines.slope
+    q_hi, q_lo = q
+    rows, t, hi, lo = lq.row, lq.t, lq.hi, lq.lo
+    for c in range(first, last + 1):
+        r0 = k + row[c]
+        w = frac[c]
+        up = 1 if w >= 0.5 else 0
+        r = r0 + up
+        rows[c] = r
+        hi[c] = q_hi[r, c]
+        lo[c] = q_lo[r, c]
+        # the cell centre's offset across the line moves it along the ray
+        a = across[c]
+        t[c] = query_t[c] + (up - w) * slope * a * a / (along_row[r] * along_col[c])
+        lq.dist_hi[c] = np.nan
+        lq.dist_lo[c] = np.nan
+
+
+@njit(cache=True, nogil=True)
+def _scatter(lq, first, last, inv_re, v):
+    """A line's vertices into the level's arrays, heights back from the curvature
+    drop along the line (kept in metres ahead of the cell from here on)."""
+    rows, t_q, h_hi = lq.row, lq.t, lq.hi
+    vd_hi, vz_hi, vd_lo, vz_lo = lq.dist_hi, lq.z_hi, lq.dist_lo, lq.z_lo
+    dist_hi, z_hi, dist_lo, z_lo = v
+    for c in range(first, last + 1):
+        r = rows[c]
+        if math.isnan(h_hi[c]):
+            continue
+        t = t_q[c]
+        dist_hi[r, c] = vd_hi[c]
+        z_hi[r, c] = vz_hi[c] + 0.5 * (vd_hi[c] + t) ** 2 * inv_re
+        dist_lo[r, c] = vd_lo[c]
+        z_lo[r, c] = vz_lo[c] + 0.5 * (vd_lo[c] + t) ** 2 * inv_re
+
+
+@njit(cache=True, nogil=True)
+def _backward(samples, window, lq, hull):
     """The hull of the samples ahead, restarted at blocks of window - near columns
     with a window (aligned on global columns); column c answered once every
     sample at pos >= c + near has joined (as the windowed sweep, method §4.6)."""
-    line, n, first, last = samples
-    pos, ts, us = line.pos, line.t, line.u
+    pos, ts, us, n, first, last = samples
+    # records taken apart once: a member read inside a loop costs a reference count
+    t_q, h_hi, h_lo = lq.t, lq.hi, lq.lo
+    vd_hi, vz_hi, vd_lo, vz_lo = lq.dist_hi, lq.z_hi, lq.dist_lo, lq.z_lo
     hull_t, hull_u = hull
-    window, near, origin = d.lines.window, d.lines.near, d.lines.block_origin
-    length = window - near
+    width, near, origin, inv_re = window
+    length = width - near
     edge = near - ON_GRID_LINE
     top = 0
     block = -1
     qc = last
-    start = (0, 0)
+    s_hi = 0
+    s_lo = 0
     for j in range(n - 1, -2, -1):
         pj = pos[j] if j >= 0 else BEFORE_EVERY_COLUMN
         while qc >= first and pj < qc + edge:
-            avail = top if window <= 0 or (qc + near + origin) // length == block else 0
-            start = _serve_column(d, k, qc, line.query_t[qc], (hull_t, hull_u, avail, 1), start,
-                                  q, v)
+            avail = top if width <= 0 or (qc + near + origin) // length == block else 0
+            if avail > 0 and not math.isnan(h_hi[qc]):
+                tq = t_q[qc]
+                drop = 0.5 * tq * tq * inv_re
+                s_hi = _vertex(hull_t, hull_u, avail, 1, s_hi, tq, h_hi[qc] - drop)
+                s_lo = _vertex(hull_t, hull_u, avail, 1, s_lo, tq, h_lo[qc] - drop)
+                vd_hi[qc] = hull_t[s_hi] - tq
+                vz_hi[qc] = hull_u[s_hi]
+                vd_lo[qc] = hull_t[s_lo] - tq
+                vz_lo[qc] = hull_u[s_lo]
             qc -= 1
         if j < 0:
             break
-        if window > 0:
+        if width > 0:
             b = int(math.floor(pj + origin)) // length
             if b != block:
                 top = 0
@@ -119,103 +180,66 @@ def _backward(d, k, samples, q, v, hull):
 
 
 @njit(cache=True, nogil=True)
-def _forward(d, k, samples, q, v, hull):
+def _forward(samples, window, lq, hull):
     """The rest of each column's window, a prefix of the next block, by a hull built
     from the near end (method §4.6); raises the vertices where steeper."""
-    line, n, first, last = samples
-    pos, ts, us = line.pos, line.t, line.u
+    pos, ts, us, n, first, last = samples
+    t_q, h_hi, h_lo = lq.t, lq.hi, lq.lo
+    vd_hi, vz_hi, vd_lo, vz_lo = lq.dist_hi, lq.z_hi, lq.dist_lo, lq.z_lo
     hull_t, hull_u = hull
-    window, near, origin = d.lines.window, d.lines.near, d.lines.block_origin
-    length = window - near
+    width, near, origin, inv_re = window
+    length = width - near
     m = 0
     block = -1
     j = 0
-    start = (0, 0)
+    s_hi = 0
+    s_lo = 0
     for c in range(first, last + 1):
         b = (c + near + origin) // length
         if b != block:
             block = b
             m = 0
-            start = (0, 0)
+            s_hi = 0
+            s_lo = 0
             begin = (b + 1) * length - origin
             while j < n and pos[j] < begin:
                 j += 1
-        while j < n and pos[j] <= c + window + ON_GRID_LINE:
+        while j < n and pos[j] <= c + width + ON_GRID_LINE:
             m = push_far(hull_t, hull_u, m, ts[j], us[j])
             j += 1
-        if m > 0:
-            start = _serve_column(d, k, c, line.query_t[c], (hull_t, hull_u, m, -1), start, q, v)
+        if m > 0 and not math.isnan(h_hi[c]):
+            tq = t_q[c]
+            drop = 0.5 * tq * tq * inv_re
+            s_hi = _vertex(hull_t, hull_u, m, -1, s_hi, tq, h_hi[c] - drop)
+            s_lo = _vertex(hull_t, hull_u, m, -1, s_lo, tq, h_lo[c] - drop)
+            # raised where steeper than the backward pass's vertex (none: dist NaN)
+            if not (_slope(vd_hi[c], vz_hi[c], h_hi[c] - drop)
+                    >= _slope(hull_t[s_hi] - tq, hull_u[s_hi], h_hi[c] - drop)):
+                vd_hi[c] = hull_t[s_hi] - tq
+                vz_hi[c] = hull_u[s_hi]
+            if not (_slope(vd_lo[c], vz_lo[c], h_lo[c] - drop)
+                    >= _slope(hull_t[s_lo] - tq, hull_u[s_lo], h_lo[c] - drop)):
+                vd_lo[c] = hull_t[s_lo] - tq
+                vz_lo[c] = hull_u[s_lo]
 
 
 @njit(cache=True, nogil=True, inline="always")
-def _served_rows(k, c, d):
-    """The cells line k serves at column c: the nearer one of the two beside it and,
-    at the grid's first or last row, the edge cell no line inside the grid is
-    nearer.  Returns (row, second row or -1, the line's row there)."""
-    n_rows = d.surface.heights.shape[0]
-    r0 = k + d.columns.row[c]
-    w = d.columns.frac[c]
-    y = r0 + w
-    if w < 0.5:
-        extra = r0 + 1 if (w > 0.0 and r0 + 1 == n_rows - 1) else -1
-        return r0, extra, y
-    return r0 + 1, (0 if r0 == 0 else -1), y
-
-
-@njit(cache=True, nogil=True)
-def _serve_column(d, k, c, t_line, hull, start, q, v):
-    """The vertices of the cells line k serves at column c from the hull
-    ``(t, u, length, nearer)`` (nearer: +1 where the chain runs far to near, -1
-    near to far).  Where ``nearer`` is +1 (the backward pass) the vertices are
-    written, else raised where steeper.  Returns the walks' next starts."""
-    ra, rb, y = _served_rows(k, c, d)
-    h = column_step(k, c, d.columns, d.steps)
-    a = d.steps.across[c]
-    for r in (ra, rb):
-        if r < 0:
-            continue
-        tq = t_line + (r - y) * d.lines.slope * a * a / h
-        s_hi = _vertex(hull, start[0], tq, q.hi[r, c], d.surface.inv_re, v.dist_hi, v.z_hi, r, c)
-        s_lo = _vertex(hull, start[1], tq, q.lo[r, c], d.surface.inv_re, v.dist_lo, v.z_lo, r, c)
-        start = (s_hi, s_lo)
-    return start
+def _slope(dist, u, uq):
+    """Slope from a query of reduced height uq to a vertex dist metres ahead (NaN: none)."""
+    return (u - uq) / dist
 
 
 @njit(cache=True, nogil=True, inline="always")
-def vertex_tan(dist, z_vertex, z, delta, inv_re):
-    """Horizon tangent from height z, ``delta`` metres ahead of the block centre, to a
-    vertex ``dist`` metres ahead of it (curvature drop from the cell, method §5)."""
-    t = dist - delta
-    if not (t > 0.0):
-        return -np.inf
-    return (z_vertex - z) / t - 0.5 * t * inv_re
-
-
-@njit(cache=True, nogil=True, inline="always")
-def _vertex(hull, start, tq, h, inv_re, dist, zv, r, c):
-    """The vertex of steepest slope from (tq, h) into dist[r, c], zv[r, c]; the
-    nearer of two equally steep.  Returns the walk's end (next start)."""
-    hull_t, hull_u, top, nearer = hull
-    if math.isnan(h):
-        return start
-    if top == 0:
-        if nearer > 0:
-            dist[r, c] = np.nan
-        return start
-    uq = h - 0.5 * tq * tq * inv_re
+def _vertex(hull_t, hull_u, top, nearer, start, tq, uq):
+    """Index of the vertex of steepest slope from (tq, uq) over the chain's first
+    ``top`` vertices, walking from ``start``; of two equally steep the nearer
+    (nearer: +1 where the chain runs far to near, -1 near to far), so that the
+    vertex, not only the tangent, is the same whatever the tile."""
     i = walk(hull_t, hull_u, top, min(start, top - 1), tq, uq)
     j = i + nearer
     while 0 <= j < top and not steeper(tq, uq, hull_t[i], hull_u[i], hull_t[j], hull_u[j]):
         i = j
         j = i + nearer
-    new_dist = hull_t[i] - tq
-    new_z = hull_u[i] + 0.5 * hull_t[i] * hull_t[i] * inv_re
-    if nearer < 0 and not math.isnan(dist[r, c]):
-        if not (vertex_tan(new_dist, new_z, h, 0.0, inv_re)
-                > vertex_tan(dist[r, c], zv[r, c], h, 0.0, inv_re)):
-            return i
-    dist[r, c] = new_dist
-    zv[r, c] = new_z
     return i
 
 
@@ -225,7 +249,8 @@ def carry_down(z, H, v, where, dx_rows, ray):
     seen from its own height and position along the ray (method §5.1).
 
     where = (dr, dc, f): cell (i, j) of z is in block ((i + dr) // f, (j + dc) // f)
-    of v's arrays; ray = (dy, sin phi, cos phi, 1 / R).  NaN cells stay NaN.
+    of v's arrays (a block with no vertex: height -inf); ray = (dy, sin phi,
+    cos phi, 1 / R).  NaN cells stay NaN.
     """
     dist_hi, z_hi, dist_lo, z_lo = v
     dr, dc, f = where
@@ -234,17 +259,32 @@ def carry_down(z, H, v, where, dx_rows, ray):
     half = 0.5 * (f - 1)
     for i in prange(n):
         a = (i + dr) // f
-        north = -((i + dr) - a * f - half) * dy
-        dx = dx_rows[i]
-        for j in range(m):
-            zf = z[i, j]
-            if math.isnan(zf):
-                continue
-            b = (j + dc) // f
-            delta = ((j + dc) - b * f - half) * dx * sin_phi + north * cos_phi
-            best = H[i, j]
-            if not math.isnan(dist_hi[a, b]):
-                best = max(best, vertex_tan(dist_hi[a, b], z_hi[a, b], zf, delta, inv_re))
-            if not math.isnan(dist_lo[a, b]):
-                best = max(best, vertex_tan(dist_lo[a, b], z_lo[a, b], zf, delta, inv_re))
-            H[i, j] = best
+        # the cell's distance ahead of its block centre along the ray, delta
+        step = dx_rows[i] * sin_phi
+        delta0 = -((i + dr) - a * f - half) * dy * cos_phi - half * step
+        b = dc // f
+        j = 0
+        jj = dc - b * f
+        zi = z[i]
+        hi = H[i]
+        while j < m:
+            stop = min(m, j + f - jj)
+            _carry_block(zi, hi, (j, stop, delta0 + (jj - j) * step, step, inv_re),
+                         (dist_hi[a, b], z_hi[a, b], dist_lo[a, b], z_lo[a, b]))
+            j = stop
+            jj = 0
+            b += 1
+
+
+@njit(cache=True, nogil=True, inline="always", error_model="numpy")
+def _carry_block(z, H, span, vertices):
+    """The cells j0 .. j1 - 1 of one row in one block: delta = base + j step."""
+    j0, j1, base, step, inv_re = span
+    d1, z1, d2, z2 = vertices
+    for j in range(j0, j1):
+        delta = base + j * step
+        t1 = d1 - delta
+        t2 = d2 - delta
+        g = max((z1 - z[j]) / t1 - 0.5 * t1 * inv_re, (z2 - z[j]) / t2 - 0.5 * t2 * inv_re)
+        if g > H[j]:
+            H[j] = g

@@ -24,3 +24,9 @@ FarQuery = namedtuple("FarQuery", ["hi", "lo"])
 # ... and the hull vertex that sets the horizon from each: its distance ahead
 # of the block centre along the ray (metres, NaN: none) and its height.
 FarVertices = namedtuple("FarVertices", ["dist_hi", "z_hi", "dist_lo", "z_lo"])
+# One line's queries in a level's sweep, per column: the cell it serves (row),
+# that cell's distance along the line, its block's highest / lowest fine
+# heights (NaN: none), and the vertices found for them (distance ahead of
+# the cell, NaN: none; height reduced by the curvature drop along the line).
+LineQueries = namedtuple("LineQueries", ["row", "t", "hi", "lo", "dist_hi", "z_hi", "dist_lo",
+                                         "z_lo"])
