@@ -137,6 +137,7 @@ class TileFarField:
         self.dx_rows = np.ascontiguousarray(geometry.dx_rows, dtype=np.float64)
         self.dy = float(geometry.dy)
         self.queries = []
+        self.cells = []
         r0, c0 = self.origin
         n, m = z.shape
         for li, (f, _, _) in enumerate(self.plan.levels):
@@ -147,6 +148,7 @@ class TileFarField:
             with KERNEL_LOCK:
                 self.K.block_extremes(z, r0 - a0 * f, c0 - b0 * f, f, hi, lo)
             self.queries.append(((a0, a1, b0, b1), hi, lo))
+            self.cells.append(_cell_blocks(r0, n, a0, f) + _cell_blocks(c0, m, b0, f))
 
     def _region(self, li, phi):
         """Coarse window a level's sweep needs for azimuth phi: the tile's blocks and,
@@ -201,8 +203,16 @@ class TileFarField:
             zv[none] = -np.inf
         v = FarVertices(dist_hi, z_hi, dist_lo, z_lo)
         with KERNEL_LOCK:
-            self.K.carry_down(z, H, v, (self.origin[0] - a0 * f, self.origin[1] - b0 * f, f),
-                              self.dx_rows, (self.dy, math.sin(phi), math.cos(phi), inv_re))
+            self.K.carry_down(z, H, v, self.cells[li], self.dx_rows,
+                              (self.dy, math.sin(phi), math.cos(phi), inv_re))
+
+
+def _cell_blocks(start, count, first_block, f):
+    """(block index within the tile's blocks, offset from the block centre in cells)
+    of ``count`` consecutive global rows or columns from ``start``."""
+    g = np.arange(start, start + count)
+    blocks = g // f
+    return (blocks - first_block).astype(np.int64), (g - blocks * f - 0.5 * (f - 1)).astype(np.float64)
 
 
 def _pad(a, pads):

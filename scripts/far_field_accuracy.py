@@ -41,6 +41,20 @@ def big_tujunga():
     return z, GridGeometry.projected(z.shape[0], gt[1], gt[5])
 
 
+def block_mean(z, factor):
+    """float32 mean of each factor x factor block (NaN ignored): the alternative to
+    the maximum, for comparison only (method §5.1)."""
+    n, m = z.shape
+    a, b = -(-n // factor), -(-m // factor)
+    pad = np.full((a * factor, b * factor), np.nan)
+    pad[:n, :m] = z
+    blocks = pad.reshape(a, factor, b, factor)
+    ok = np.isfinite(blocks)
+    with np.errstate(invalid="ignore"):
+        mean = np.where(ok, blocks, 0.0).sum(axis=(1, 3)) / ok.sum(axis=(1, 3))
+    return mean.astype(np.float32)
+
+
 def compare(name, z, g, sectors, tolerance=DEFAULT_TOLERANCE, block="max"):
     lo, hi, steep = scene_statistics(z, g)
     plan = plan_far_field(z.shape, g, hi - lo, steep, tolerance=tolerance)
@@ -49,6 +63,9 @@ def compare(name, z, g, sectors, tolerance=DEFAULT_TOLERANCE, block="max"):
         return None
     t0 = time.perf_counter()
     pyr = Pyramid.from_array(z, g, plan)
+    if block == "mean":
+        pyr = Pyramid(plan, [block_mean(z, f) for f in plan.factors], z.shape, g)
+        name += ", block MEAN"
     t_pyr = time.perf_counter() - t0
     t0 = time.perf_counter()
     V1, S1 = sky_radiance(z, g, sectors, sweep=HorizonSweep(z, g, far_field=pyr))
@@ -76,6 +93,7 @@ def main(argv=None):
     ap.add_argument("--relief", type=float, default=600.0)
     ap.add_argument("--sectors", type=int, default=48)
     ap.add_argument("--skip-dem", action="store_true")
+    ap.add_argument("--mean", action="store_true", help="also block means instead of maxima")
     a = ap.parse_args(argv)
     print("| raster | K | mean dV | p99 dV | max dV | dSVF mean / max | bound | far s (pyramid) | "
           "exact s |")
@@ -84,6 +102,8 @@ def main(argv=None):
     n = 1000 if a.quick else a.size
     z, g = fractal(n, a.relief * n / 4000.0 if a.quick else a.relief)
     rows.append(compare(f"fractal {n} x {n}, 1 m", z, g, a.sectors))
+    if a.mean:
+        rows.append(compare(f"fractal {n} x {n}, 1 m", z, g, a.sectors, block="mean"))
     if not (a.quick or a.skip_dem):
         z, g = big_tujunga()
         rows.append(compare("Big Tujunga 30 m", z, g, a.sectors))

@@ -248,43 +248,38 @@ def carry_down(z, H, v, where, dx_rows, ray):
     """Raise each fine cell's tangent H to the steeper of its block's two vertices
     seen from its own height and position along the ray (method §5.1).
 
-    where = (dr, dc, f): cell (i, j) of z is in block ((i + dr) // f, (j + dc) // f)
-    of v's arrays (a block with no vertex: height -inf); ray = (dy, sin phi,
-    cos phi, 1 / R).  NaN cells stay NaN.
+    where = (block row of each row of z, its offset from the block centre in
+    cells, the same for each column); v: per block,
+    the vertex distances ahead of the block centre (a block with no vertex:
+    height -inf); ray = (dy, sin phi, cos phi, 1 / R).  NaN cells stay NaN.
+    A cell delta metres ahead of the block centre is D - delta from a vertex;
+    1 / (D - delta) = (1 + delta / D) / D to within (delta / D)^2 < 1 / (2 K^2),
+    which keeps the loop free of divisions.
     """
     dist_hi, z_hi, dist_lo, z_lo = v
-    dr, dc, f = where
+    block_row, off_row, block_col, off_col = where
     dy, sin_phi, cos_phi, inv_re = ray
     n, m = z.shape
-    half = 0.5 * (f - 1)
     for i in prange(n):
-        a = (i + dr) // f
-        # the cell's distance ahead of its block centre along the ray, delta
+        a = block_row[i]
         step = dx_rows[i] * sin_phi
-        delta0 = -((i + dr) - a * f - half) * dy * cos_phi - half * step
-        b = dc // f
-        j = 0
-        jj = dc - b * f
+        north = -off_row[i] * dy * cos_phi
         zi = z[i]
         hi = H[i]
-        while j < m:
-            stop = min(m, j + f - jj)
-            _carry_block(zi, hi, (j, stop, delta0 + (jj - j) * step, step, inv_re),
-                         (dist_hi[a, b], z_hi[a, b], dist_lo[a, b], z_lo[a, b]))
-            j = stop
-            jj = 0
-            b += 1
+        d1, z1, d2, z2 = dist_hi[a], z_hi[a], dist_lo[a], z_lo[a]
+        for j in range(m):
+            b = block_col[j]
+            delta = north + off_col[j] * step
+            g1 = _tan_ahead(d1[b], z1[b], zi[j], delta, inv_re)
+            g2 = _tan_ahead(d2[b], z2[b], zi[j], delta, inv_re)
+            g = max(g1, g2)
+            if g > hi[j]:
+                hi[j] = g
 
 
 @njit(cache=True, nogil=True, inline="always", error_model="numpy")
-def _carry_block(z, H, span, vertices):
-    """The cells j0 .. j1 - 1 of one row in one block: delta = base + j step."""
-    j0, j1, base, step, inv_re = span
-    d1, z1, d2, z2 = vertices
-    for j in range(j0, j1):
-        delta = base + j * step
-        t1 = d1 - delta
-        t2 = d2 - delta
-        g = max((z1 - z[j]) / t1 - 0.5 * t1 * inv_re, (z2 - z[j]) / t2 - 0.5 * t2 * inv_re)
-        if g > H[j]:
-            H[j] = g
+def _tan_ahead(dist, z_vertex, z, delta, inv_re):
+    """Tangent from height z, delta metres ahead of the block centre, to a vertex
+    dist metres ahead of it (curvature drop from the cell, method §5)."""
+    inv = 1.0 / dist
+    return (z_vertex - z) * inv * (1.0 + delta * inv) - 0.5 * (dist - delta) * inv_re
