@@ -25,7 +25,7 @@ import numpy as np
 from ._numba import KERNEL_LOCK, kernels
 from .direction import Direction, Surface, plan_direction
 from .geometry import DEFAULT_TOLERANCE, GridGeometry
-from .kernels.records import FarQuery, FarVertices
+from .kernels.records import FarVertices
 
 # Factor of the first coarse level and between levels: blocks of 4, 16, 64 ... cells.
 LEVEL_RATIO = 4
@@ -36,6 +36,8 @@ MIN_EXTENT_CELLS = 512
 # The full-resolution window reaches this many first-level blocks past the
 # first level's start, so that no terrain falls between the two.
 OVERLAP_BLOCKS = 2
+# A level ending within this factor of the limit runs on to it (no short last level).
+MERGE_LAST = 2.0
 
 
 @dataclass(frozen=True)
@@ -112,7 +114,12 @@ def plan_far_field(shape, geometry, relief, max_slope, radius=0.0, tolerance=DEF
     levels = []
     factor = LEVEL_RATIO
     while start < limit:
-        end = min(start * LEVEL_RATIO, limit)
+        end = start * LEVEL_RATIO
+        # a level may reach farther than 4 x its start without loosening the bound
+        # (its blocks only shrink relative to the distance): the last one runs
+        # on to the limit rather than leave a short level (a pass over every cell)
+        if end * MERGE_LAST >= limit:
+            end = limit
         levels.append((factor, start, end))
         start, factor = end, factor * LEVEL_RATIO
     return FarFieldPlan(near_radius, tuple(levels), level_bound(k, relief, max_slope, cell), k,
@@ -147,14 +154,17 @@ class TileFarField:
             lo = np.empty((a1 - a0, b1 - b0))
             with KERNEL_LOCK:
                 self.K.block_extremes(z, r0 - a0 * f, c0 - b0 * f, f, hi, lo)
-            self.queries.append(((a0, a1, b0, b1), hi, lo))
+            # one query per block, from the middle of its extremes: the vertex seen
+            # from its highest and from its lowest cell coincide almost always (the
+            # block is small beside the distance), so one vertex is carried down
+            self.queries.append(((a0, a1, b0, b1), 0.5 * (hi + lo)))
             self.cells.append(_cell_blocks(r0, n, a0, f) + _cell_blocks(c0, m, b0, f))
 
     def _region(self, li, phi):
         """Coarse window a level's sweep needs for azimuth phi: the tile's blocks and,
         ahead of them, the level's reach (the whole level when unlimited)."""
         f, _, end = self.plan.levels[li]
-        (a0, a1, b0, b1), _, _ = self.queries[li]
+        (a0, a1, b0, b1), _ = self.queries[li]
         cn, cm = self.pyramid.level_shape(li)
         if self.plan.unlimited and li == len(self.plan.levels) - 1:
             return 0, cn, 0, cm
@@ -175,35 +185,29 @@ class TileFarField:
     def _level(self, li, phi, H, z, inv_re):
         f, start, end = self.plan.levels[li]
         R0, R1, C0, C1 = self._region(li, phi)
-        (a0, a1, b0, b1), hi, lo = self.queries[li]
+        (a0, a1, b0, b1), mid = self.queries[li]
         cn, cm = self.pyramid.level_shape(li)
         # a ring of NaN around the level: every cell then has a line nearer it
         # inside the grid (lines run only inside it, method §4.1)
         pads = ((int(R0 == 0), int(R1 == cn)), (int(C0 == 0), int(C1 == cm)))
         heights = _pad(self.pyramid.heights(li, R0, R1, C0, C1), pads)
-        qhi = np.full(heights.shape, np.nan)
-        qlo = np.full(heights.shape, np.nan)
+        query = np.full(heights.shape, np.nan)
         top, left = a0 - R0 + pads[0][0], b0 - C0 + pads[1][0]
-        qhi[top:top + a1 - a0, left:left + b1 - b0] = hi
-        qlo[top:top + a1 - a0, left:left + b1 - b0] = lo
+        inner = (slice(top, top + a1 - a0), slice(left, left + b1 - b0))
+        query[inner] = mid
         g = self.pyramid.level_geometry(li)
-        dx = np.pad(g.dx_rows[R0:R1], pads[0], mode="edge")
-        g = GridGeometry(dx, g.dy, g.dx_ref)
+        g = GridGeometry(np.pad(g.dx_rows[R0:R1], pads[0], mode="edge"), g.dy, g.dx_ref)
         last = self.plan.unlimited and li == len(self.plan.levels) - 1
         origin = (R0 + 1 - pads[0][0], C0 + 1 - pads[1][0])
-        vertices = _sweep_level(self.K, phi, heights, g, origin, (cn + 2, cm + 2),
-                                (qhi, qlo), (start, 0.0 if last else end), inv_re)
-        dist_hi, z_hi, dist_lo, z_lo = (np.ascontiguousarray(a[top:top + a1 - a0,
-                                                              left:left + b1 - b0])
-                                        for a in vertices)
+        dist, zv = (np.ascontiguousarray(a[inner]) for a in
+                    _sweep_level(self.K, phi, heights, g, origin, (cn + 2, cm + 2), query,
+                                 (start, 0.0 if last else end), inv_re))
         # no vertex (nothing in the level's reach, or no fine cell): height -inf
-        for d, zv in ((dist_hi, z_hi), (dist_lo, z_lo)):
-            none = np.isnan(d)
-            d[none] = 1e300
-            zv[none] = -np.inf
-        v = FarVertices(dist_hi, z_hi, dist_lo, z_lo)
+        none = np.isnan(dist)
+        dist[none] = 1e300
+        zv[none] = -np.inf
         with KERNEL_LOCK:
-            self.K.carry_down(z, H, v, self.cells[li], self.dx_rows,
+            self.K.carry_down(z, H, FarVertices(dist, zv), self.cells[li], self.dx_rows,
                               (self.dy, math.sin(phi), math.cos(phi), inv_re))
 
 
@@ -219,9 +223,9 @@ def _pad(a, pads):
     return np.pad(a, pads, constant_values=np.nan) if any(map(any, pads)) else a
 
 
-def _sweep_level(K, phi, heights, geometry, origin, shape, queries, reach, inv_re):
-    """(dist_hi, z_hi, dist_lo, z_lo): per coarse cell, the hull vertex that sets the
-    horizon from the block's highest / lowest fine cell (method §5.1)."""
+def _sweep_level(K, phi, heights, geometry, origin, shape, query, reach, inv_re):
+    """(dist, z): per coarse cell, the hull vertex that sets the horizon from its
+    query height (method §5.1); NaN where none."""
     from .horizons import _chunks
     start, end = reach
     plan = plan_direction(phi, geometry, heights.shape, origin, shape, 0.0)
@@ -231,14 +235,12 @@ def _sweep_level(K, phi, heights, geometry, origin, shape, queries, reach, inv_r
     window = int(math.floor(end / h_ref)) + 2 if end > 0 else 0
     lines = plan.lines._replace(window=window, near=near)
     oh = np.ascontiguousarray(o.view(heights))
-    surface = Surface(oh, np.zeros_like(oh), inv_re)
-    d = Direction(surface, lines, plan.columns, plan.steps)
+    d = Direction(Surface(oh, np.zeros_like(oh), inv_re), lines, plan.columns, plan.steps)
     # every array contiguous in the oriented frame: one compiled signature for all directions
-    out = [np.full(oh.shape, np.nan) for _ in range(4)]
-    q = FarQuery(np.ascontiguousarray(o.view(queries[0])), np.ascontiguousarray(o.view(queries[1])))
+    out = FarVertices(np.full(oh.shape, np.nan), np.full(oh.shape, np.nan))
     nchunk = max(1, min(lines.count, _chunks()))
     with KERNEL_LOCK:
-        K.far_vertices(d, q, FarVertices(*out), nchunk)
+        K.far_vertices(d, np.ascontiguousarray(o.view(query)), out, nchunk)
     return [_unview(o, a) for a in out]
 
 

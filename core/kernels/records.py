@@ -18,15 +18,12 @@ LineSamples = namedtuple("LineSamples", ["pos", "t", "u", "query_t", "query_up",
 # Far-field tangents of the cells above and below a line, per column.
 Tangents = namedtuple("Tangents", ["up", "down"])
 
-# The far field (method §5.1): per coarse cell of a level, the heights of the
-# block's highest and lowest fine cell (NaN: no fine cell of the tile there) ...
-FarQuery = namedtuple("FarQuery", ["hi", "lo"])
-# ... and the hull vertex that sets the horizon from each: its distance ahead
-# of the block centre along the ray (metres, NaN: none) and its height.
-FarVertices = namedtuple("FarVertices", ["dist_hi", "z_hi", "dist_lo", "z_lo"])
+# The far field (method §5.1), per coarse cell of a level: the hull vertex that
+# sets the horizon from its query height, its distance ahead of the block
+# centre along the ray (metres, NaN: none) and its height.
+FarVertices = namedtuple("FarVertices", ["dist", "z"])
 # One line's queries in a level's sweep, per column: the cell it serves (row),
-# that cell's distance along the line, its block's highest / lowest fine
-# heights (NaN: none), and the vertices found for them (distance ahead of
-# the cell, NaN: none; height reduced by the curvature drop along the line).
-LineQueries = namedtuple("LineQueries", ["row", "t", "hi", "lo", "dist_hi", "z_hi", "dist_lo",
-                                         "z_lo"])
+# that cell's distance along the line, its query height (NaN: none) and the
+# vertex found (distance ahead of the cell, NaN: none; height reduced by the
+# curvature drop along the line).
+LineQueries = namedtuple("LineQueries", ["row", "t", "h", "dist", "z"])
