@@ -11,10 +11,10 @@ of a far tangent, half a block's diagonal over the distance, is the same
 ``1 / (sqrt 2 K)`` at every level and :func:`plan_far_field` picks K from the
 tolerance (method §5.1).
 
-Each level's sweep finds, per coarse cell and for the block's highest and
-lowest fine cell, the hull vertex that sets the horizon (its distance from
-the block centre and its height); every fine cell then takes the steeper of
-the two vertices seen from its own height and its own position along the ray
+Each level's sweep finds, per coarse cell, the hull vertex that sets the
+horizon from the block's middle height (its distance ahead of the block
+centre and its height); every fine cell then takes that vertex's tangent seen
+from its own height and its own position along the ray
 (:class:`TileFarField`), O(1) per fine cell and level.
 """
 import math
@@ -200,7 +200,7 @@ class TileFarField:
         last = self.plan.unlimited and li == len(self.plan.levels) - 1
         origin = (R0 + 1 - pads[0][0], C0 + 1 - pads[1][0])
         dist, zv = (np.ascontiguousarray(a[inner]) for a in
-                    _sweep_level(self.K, phi, heights, g, origin, (cn + 2, cm + 2), query,
+                    _sweep_level(self.K, phi, heights, g, (origin, (cn + 2, cm + 2)), query,
                                  (start, 0.0 if last else end), inv_re))
         # no vertex (nothing in the level's reach, or no fine cell): height -inf
         none = np.isnan(dist)
@@ -216,17 +216,20 @@ def _cell_blocks(start, count, first_block, f):
     of ``count`` consecutive global rows or columns from ``start``."""
     g = np.arange(start, start + count)
     blocks = g // f
-    return (blocks - first_block).astype(np.int64), (g - blocks * f - 0.5 * (f - 1)).astype(np.float64)
+    offsets = (g - blocks * f - 0.5 * (f - 1)).astype(np.float64)
+    return (blocks - first_block).astype(np.int64), offsets
 
 
 def _pad(a, pads):
     return np.pad(a, pads, constant_values=np.nan) if any(map(any, pads)) else a
 
 
-def _sweep_level(K, phi, heights, geometry, origin, shape, query, reach, inv_re):
+def _sweep_level(K, phi, heights, geometry, where, query, reach, inv_re):
     """(dist, z): per coarse cell, the hull vertex that sets the horizon from its
-    query height (method §5.1); NaN where none."""
+    query height (method §5.1); NaN where none.  where: (origin, shape) of the
+    window in the level's grid; reach: (start, end) metres, end 0: unlimited."""
     from .horizons import _chunks
+    origin, shape = where
     start, end = reach
     plan = plan_direction(phi, geometry, heights.shape, origin, shape, 0.0)
     o = plan.orientation

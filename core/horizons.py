@@ -39,10 +39,11 @@ class HorizonSweep:
     shape    : (rows, cols) of the whole raster
     radius   : search radius in metres, 0 or None = unlimited
     curvature: model earth curvature (method §5)
-    far_field: the raster's :class:`core.pyramid.Pyramid` (keyword), or None:
-               then the full-resolution sweep reaches ``far_field.plan.near_radius``
-               (``radius`` is not used) and the pyramid's levels the rest
-               (method §5.1); the tile's halo must be at least near_radius
+    far_field: the raster's :class:`core.pyramid.Pyramid` (keyword) or None (the
+               plain sweep).  With a pyramid the full-resolution sweep reaches
+               ``far_field.plan.near_radius`` (``radius`` is not used) and the
+               pyramid's levels the rest (method §5.1); the tile's halo must be
+               at least near_radius for tiles to equal the untiled result
     """
 
     def __init__(self, z, geometry, origin=(0, 0), shape=None, radius=0.0, curvature=False, *,

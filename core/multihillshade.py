@@ -49,16 +49,17 @@ def _source_done(done, total, timing, progress):
     return done
 
 
-def _prepare(z, geometry, where, timing, height_offset):
+def _prepare(z, geometry, where, timing, height_offset, far_field=None):
     """A tile's shared set-up: (timing, t, valid cells, its HorizonSweep, its TileHillshader).
 
-    ``where``: HorizonSweep's (origin, shape, radius, curvature).  ``t`` is the
-    clock reading the caller's next ``timing.add("other", t)`` starts from.
+    ``where``: HorizonSweep's (origin, shape, radius, curvature); ``far_field``:
+    its pyramid or None (method §5.1).  ``t`` is the clock reading the caller's
+    next ``timing.add("other", t)`` starts from.
     """
     timing = timing if timing is not None else Timing()
     t = time.perf_counter()
     valid = np.isfinite(z)
-    sweep = HorizonSweep(z, geometry, *where)
+    sweep = HorizonSweep(z, geometry, *where, far_field=far_field)
     hs = TileHillshader(z, geometry, sweep.P, sweep.Q, offset=height_offset)
     return timing, t, valid, sweep, hs
 
@@ -75,10 +76,10 @@ def _point_shadow(G, sweep, azimuth, altitude, weight, timing):
 
 def multihillshade_tile(z, geometry, samples, shadows=True, *, origin=(0, 0), shape=None,
                         radius=0.0, curvature=False, point_shadow=None, progress=None,
-                        timing=None, height_offset=None):
+                        timing=None, height_offset=None, far_field=None):
     """Diffuse sky shade V2 of one tile by the multi-hillshade technique.
 
-    z, geometry, origin, shape, radius, curvature: as for :class:`HorizonSweep`
+    z, geometry, origin, shape, radius, curvature, far_field: as for :class:`HorizonSweep`
     (heights with Z_FACTOR applied, NaN = nodata).  ``samples``: a
     :class:`core.sky_weights.SkySamples`.  ``shadows``: apply each source's cast
     shadows (False: the paper's shading without shadowing).  ``point_shadow``:
@@ -91,7 +92,7 @@ def multihillshade_tile(z, geometry, samples, shadows=True, *, origin=(0, 0), sh
     Returns V2 (float64, NaN at nodata): 1 on an open plain for every N.
     """
     timing, t, valid, sweep, hs = _prepare(z, geometry, (origin, shape, radius, curvature),
-                                           timing, height_offset)
+                                           timing, height_offset, far_field)
     sums, done, t = _ring_sums(samples, shadows, sweep, hs, timing, progress, t)
     V = _zenith_and_normalise(samples, sums, hs, valid, timing, t)
     _source_done(done, samples.count, timing, progress)
@@ -157,17 +158,17 @@ def _zenith_and_normalise(samples, sums, hs, valid, timing, t):
 
 
 def pointshade_tile(z, geometry, azimuth, altitude, darkening, *, origin=(0, 0), shape=None,
-                    radius=0.0, curvature=False, timing=None, height_offset=None):
+                    radius=0.0, curvature=False, timing=None, height_offset=None, far_field=None):
     """GDAL hillshade (decoded cos gamma) of one tile, cast shadows darkened.
 
     ``azimuth``, ``altitude`` in radians; ``darkening`` 0..1 is the fraction by
     which cast-shadowed cells are reduced (:func:`core.shadows.apply_point_shadow`).
-    ``origin``, ``shape``, ``radius``, ``curvature``, ``height_offset``: as for
-    :func:`multihillshade_tile`.
+    ``origin``, ``shape``, ``radius``, ``curvature``, ``height_offset``, ``far_field``:
+    as for :func:`multihillshade_tile`.
     Returns (shade float64 with NaN at nodata, lit mask or None without shadows).
     """
     timing, t, valid, sweep, hs = _prepare(z, geometry, (origin, shape, radius, curvature),
-                                           timing, height_offset)
+                                           timing, height_offset, far_field)
     t = timing.add("other", t)
     G = hs.shade(math.degrees(azimuth), math.degrees(altitude))
     timing.sources += 1

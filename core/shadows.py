@@ -58,18 +58,18 @@ def ring_lit_masks(horizon_tan, inclinations):
 
 
 def point_lit_mask(z, geometry, azimuth, altitude, origin=(0, 0), shape=None, radius=0.0,
-                   curvature=False, *, sweep=None):
+                   curvature=False, *, sweep=None, far_field=None):
     """Cast-shadow mask of one point source over one tile: True = lit, False = in shadow.
 
     ``azimuth`` and ``altitude`` in radians (clockwise from north, up from the
     horizontal).  ``z``, ``geometry``, ``origin``, ``shape``, ``radius`` and
-    ``curvature`` as for :class:`core.horizons.HorizonSweep`; pass ``sweep``
-    to reuse one already built for the tile.  The radius must reach
+    ``curvature`` (and ``far_field``) as for :class:`core.horizons.HorizonSweep`;
+    pass ``sweep`` to reuse one already built for the tile.  The radius must reach
     :func:`shadow_radius` (or be 0 = unlimited) for the mask to be exact.
     Nodata cells come out False (use the tile's own nodata for the output).
     """
     if sweep is None:
-        sweep = HorizonSweep(z, geometry, origin, shape, radius, curvature)
+        sweep = HorizonSweep(z, geometry, origin, shape, radius, curvature, far_field=far_field)
     return lit_mask(sweep.horizon_tan(azimuth), altitude)
 
 

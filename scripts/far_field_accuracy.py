@@ -6,7 +6,6 @@ sectors, and the wall time of each (same process, interleaved).  Run by
 ``make bench``; alone: ``python scripts/far_field_accuracy.py [--quick]``.
 """
 import argparse
-import math
 import pathlib
 import sys
 import time
@@ -26,7 +25,8 @@ from skyshade.core.pyramid import Pyramid  # noqa: E402
 def fractal(n, relief, seed=7):
     """n x n, 1 m cells: the spectral fractal of the core tests (beta 3), 0..relief m."""
     from synthetic import spectral_fractal
-    return spectral_fractal(n, n, seed=seed, relief=relief, beta=3.0), GridGeometry.projected(n, 1.0, 1.0)
+    z = spectral_fractal(n, n, seed=seed, relief=relief, beta=3.0)
+    return z, GridGeometry.projected(n, 1.0, 1.0)
 
 
 def big_tujunga():

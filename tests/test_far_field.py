@@ -198,3 +198,26 @@ def test_earth_curvature_lowers_far_terrain():
     rel = 1.0 / (math.sqrt(2.0) * plan.k)
     np.testing.assert_allclose(h_exact[20, cols], closed, rtol=1e-6)
     assert np.all(np.abs(h_far[20, cols] - closed) <= rel * height / d + 1e-9)
+
+
+def test_point_shadows_and_multihillshade_take_the_far_field():
+    from skyshade.core.multihillshade import multihillshade_tile
+    from skyshade.core.shadows import point_lit_mask
+    from skyshade.core.sky_weights import sky_samples_for_count
+    z, g, wall_at, height = _distant_wall(height=120.0)
+    plan = _plan(z, g)
+    pyr = Pyramid.from_array(z, g, plan)
+    # a low sun in the east: only the distant wall shades the west end
+    alt = math.atan(120.0 / 1500.0)
+    lit_far = point_lit_mask(z, g, math.pi / 2, alt, far_field=pyr)
+    lit_exact = point_lit_mask(z, g, math.pi / 2, alt)
+    assert not lit_exact[20, :200].any()
+    assert np.array_equal(lit_far[20, :200], lit_exact[20, :200])
+    samples = sky_samples_for_count(25)
+    sun = (math.pi / 2, alt, 0.5)
+    V_far = multihillshade_tile(z, g, samples, True, point_shadow=sun, far_field=pyr)
+    V_near = multihillshade_tile(z, g, samples, True, point_shadow=sun, radius=plan.near_radius)
+    V_exact = multihillshade_tile(z, g, samples, True, point_shadow=sun)
+    cols = slice(0, 200)
+    np.testing.assert_array_equal(V_far[20, cols], V_exact[20, cols])
+    assert np.abs(V_near[20, cols] - V_exact[20, cols]).min() > 0.1
