@@ -238,7 +238,8 @@ def _sweep_level(K, phi, heights, geometry, where, query, reach, inv_re):
     window = int(math.floor(end / h_ref)) + 2 if end > 0 else 0
     lines = plan.lines._replace(window=window, near=near)
     oh = np.ascontiguousarray(o.view(heights))
-    d = Direction(Surface(oh, np.zeros_like(oh), inv_re), lines, plan.columns, plan.steps)
+    # no cell-height queries on a level: the gradient is not read (the heights stand in)
+    d = Direction(Surface(oh, oh, inv_re), lines, plan.columns, plan.steps)
     # every array contiguous in the oriented frame: one compiled signature for all directions
     out = FarVertices(np.full(oh.shape, np.nan), np.full(oh.shape, np.nan))
     nchunk = max(1, min(lines.count, _chunks()))

@@ -3,7 +3,7 @@ the hull vertices of one pyramid level's sweep, and their carry-down to the
 fine cells.
 
 A level's sweep uses the lines, samples and hull of the full-resolution sweep
-(``lines.line_samples``, ``hull``) on the level's coarse grid, with the same
+(``lines.column_samples``, ``hull``) on the level's coarse grid, with the same
 window logic as the windowed sweep (method §4.6): the far field of coarse
 column c is every sample at pos in [c + near, c + window] (window 0: no end).
 Each coarse cell is served by its nearest line, asking for the vertex that
@@ -19,7 +19,7 @@ from numba import njit, prange
 from ..direction import Columns, Direction, Lines, Steps, Surface
 from ..tolerances import BEFORE_EVERY_COLUMN, ON_GRID_LINE
 from .hull import Hull, push_far, push_near, steeper, walk
-from .lines import line_samples
+from .lines import _store, column_samples, column_step, line_columns
 from .records import FarVertices, LineQueries, LineSamples
 
 
@@ -80,7 +80,7 @@ def _vertex_run(d, query, v, lo, hi):
     window = (d.lines.window, d.lines.near, d.lines.block_origin, d.surface.inv_re)
     for li in range(lo, hi):
         k = d.lines.first + li
-        n, first, last = line_samples(d, k, line)
+        n, first, last = _level_samples(d, k, line)
         if first > last:
             continue
         _line_queries(d, k, (first, last, line.query_t), query, lq)
@@ -89,6 +89,24 @@ def _vertex_run(d, query, v, lo, hi):
         if window[0] > 0:
             _forward(samples, window, lq, fwd)
         _scatter(lq, first, last, window[3], v)
+
+
+@njit(cache=True, nogil=True)
+def _level_samples(d, k, line):
+    """Line k's samples and its columns' distances, as ``lines.line_samples`` stores
+    them but without the cell-height queries (a level asks from its own heights)."""
+    n_rows, n_cols = d.surface.heights.shape
+    first, last = line_columns(k, d.lines, n_rows, n_cols)
+    pos, ts, us, query_t = line.pos, line.t, line.u, line.query_t
+    t = 0.0
+    n = 0
+    for c in range(first, last + 1):
+        query_t[c] = t
+        p_row, t_row, u_row, u_col = column_samples(d, k, c, t)
+        n = _store(pos, ts, us, n, c, t, u_col)
+        n = _store(pos, ts, us, n, p_row, t_row, u_row)
+        t += column_step(k, c, d.columns, d.steps)
+    return n, first, last
 
 
 @njit(cache=True, nogil=True)
