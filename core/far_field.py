@@ -33,6 +33,11 @@ LEVEL_RATIO = 4
 MIN_K, MAX_K = 16, 512
 # Rasters whose extent is below this many fine cells (diagonal) keep the plain sweep.
 MIN_EXTENT_CELLS = 512
+# Rasters of at most this many cells keep the plain sweep by default: one tile of
+# them fits in about half a GB (120 bytes a cell), and there the unlimited sweep
+# is exact and faster than the window plus the levels (Big Tujunga, 8 sectors,
+# one thread, loaded machine: 1.8-2.1 s unlimited, 3.3-3.9 s with the far field).
+MIN_CELLS = 2048 * 2048
 # The full-resolution window reaches this many first-level blocks past the
 # first level's start, so that no terrain falls between the two.
 OVERLAP_BLOCKS = 2
@@ -91,14 +96,18 @@ def level_bound(k, relief, max_slope, cell):
     return e * _slope_factor(theta, max_slope)
 
 
-def plan_far_field(shape, geometry, relief, max_slope, radius=0.0, tolerance=DEFAULT_TOLERANCE):
+def plan_far_field(shape, geometry, relief, max_slope, radius=0.0, tolerance=DEFAULT_TOLERANCE,
+                   *, min_cells=MIN_CELLS):
     """The far field's levels for a raster (method §5.1), or None where the plain
     full-resolution sweep covers it (decided from the raster alone, never the tile).
 
     shape: (rows, cols); relief: the scene's relief in metres; max_slope: its
-    steepest facet (radians); radius: a hard cut in metres (0: none).
+    steepest facet (radians); radius: a hard cut in metres (0: none); min_cells:
+    rasters of at most this many cells keep the plain sweep (0: plan for any).
     """
     rows, cols = shape
+    if rows * cols <= min_cells:
+        return None
     cell = float(max(geometry.dx_rows.max(), geometry.dy))
     extent = math.hypot(cols * float(geometry.dx_rows.max()), rows * geometry.dy)
     limit = min(extent, radius) if radius and radius > 0 else extent

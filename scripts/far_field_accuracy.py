@@ -57,10 +57,12 @@ def block_mean(z, factor):
 
 def compare(name, z, g, sectors, tolerance=DEFAULT_TOLERANCE, block="max"):
     lo, hi, steep = scene_statistics(z, g)
-    plan = plan_far_field(z.shape, g, hi - lo, steep, tolerance=tolerance)
+    plan = plan_far_field(z.shape, g, hi - lo, steep, tolerance=tolerance, min_cells=0)
     if plan is None:
         print(f"| {name} | plain sweep (no far field) | | | | | |")
         return None
+    if plan_far_field(z.shape, g, hi - lo, steep, tolerance=tolerance) is None:
+        name += " (far field forced: the default is the plain sweep)"
     t0 = time.perf_counter()
     pyr = Pyramid.from_array(z, g, plan)
     if block == "mean":

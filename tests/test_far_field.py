@@ -21,7 +21,8 @@ LOOSE = 0.03
 
 def _plan(z, g, tolerance=LOOSE, radius=0.0):
     lo, hi, steep = scene_statistics(z, g)
-    return plan_far_field(z.shape, g, hi - lo, steep, radius=radius, tolerance=tolerance)
+    return plan_far_field(z.shape, g, hi - lo, steep, radius=radius, tolerance=tolerance,
+                          min_cells=0)
 
 
 def _sweeps(z, g, tolerance=LOOSE, curvature=False):
@@ -73,7 +74,11 @@ def test_pyramid_from_blocks_equals_from_array_and_cancels():
 
 def test_plan_none_for_small_or_flat_rasters():
     g = GridGeometry.projected(100, 1.0, 1.0)
-    assert plan_far_field((100, 100), g, 50.0, 0.5) is None
+    assert plan_far_field((100, 100), g, 50.0, 0.5, min_cells=0) is None
+    # up to MIN_CELLS cells the plain sweep by default (Big Tujunga's size, 1197 x 643)
+    g = GridGeometry.projected(1197, 30.0, 30.0)
+    assert plan_far_field((1197, 643), g, 1700.0, 1.0) is None
+    assert plan_far_field((1197, 643), g, 1700.0, 1.0, min_cells=0) is not None
     g = GridGeometry.projected(5000, 1.0, 1.0)
     assert plan_far_field((5000, 5000), g, 0.0, 0.0) is None
     # a radius inside the full-resolution window: the plain windowed sweep
