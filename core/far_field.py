@@ -209,7 +209,7 @@ class TileFarField:
         last = self.plan.unlimited and li == len(self.plan.levels) - 1
         origin = (R0 + 1 - pads[0][0], C0 + 1 - pads[1][0])
         dist, zv = (np.ascontiguousarray(a[inner]) for a in
-                    _sweep_level(self.K, phi, heights, g, (origin, (cn + 2, cm + 2)), query,
+                    _sweep_level(self.K, phi, heights, g, (origin, (cn + 2, cm + 2), inner), query,
                                  (start, 0.0 if last else end), inv_re))
         # no vertex (nothing in the level's reach, or no fine cell): height -inf
         none = np.isnan(dist)
@@ -236,16 +236,18 @@ def _pad(a, pads):
 def _sweep_level(K, phi, heights, geometry, where, query, reach, inv_re):
     """(dist, z): per coarse cell, the hull vertex that sets the horizon from its
     query height (method §5.1); NaN where none.  where: (origin, shape) of the
-    window in the level's grid; reach: (start, end) metres, end 0: unlimited."""
+    window in the level's grid and the slices of the tile's blocks in it;
+    reach: (start, end) metres, end 0: unlimited."""
     from .horizons import _chunks
-    origin, shape = where
+    origin, shape, inner = where
     start, end = reach
     plan = plan_direction(phi, geometry, heights.shape, origin, shape, 0.0)
     o = plan.orientation
     h_ref = _h_ref(o, geometry)
     near = max(1, int(math.floor(start / h_ref)) - 1)
     window = int(math.floor(end / h_ref)) + 2 if end > 0 else 0
-    lines = plan.lines._replace(window=window, near=near)
+    lines = _lines_through(o, plan.lines._replace(window=window, near=near), heights.shape,
+                           inner)
     oh = np.ascontiguousarray(o.view(heights))
     # no cell-height queries on a level: the gradient is not read (the heights stand in)
     d = Direction(Surface(oh, oh, inv_re), lines, plan.columns, plan.steps)
@@ -255,6 +257,24 @@ def _sweep_level(K, phi, heights, geometry, where, query, reach, inv_re):
     with KERNEL_LOCK:
         K.far_vertices(d, np.ascontiguousarray(o.view(query)), out, nchunk)
     return [_unview(o, a) for a in out]
+
+
+def _lines_through(o, lines, shape, inner):
+    """Only the lines that pass the tile's blocks (``inner``, slices of the window):
+    the others serve no cell with a query.  Line k passes oriented row
+    k + phase + s c; two lines to spare on each side."""
+    mask = np.zeros(shape, dtype=bool)
+    mask[inner] = True
+    om = o.view(mask)
+    rows = np.flatnonzero(om.any(axis=1))
+    cols = np.flatnonzero(om.any(axis=0))
+    if rows.size == 0:
+        return lines._replace(count=0)
+    k_lo = int(math.floor(rows[0] - lines.phase - lines.slope * cols[-1])) - 2
+    k_hi = int(math.ceil(rows[-1] - lines.phase - lines.slope * cols[0])) + 2
+    lo = max(0, k_lo - lines.first)
+    hi = min(lines.count, k_hi - lines.first + 1)
+    return lines._replace(first=lines.first + lo, count=max(0, hi - lo))
 
 
 def _unview(o, a):
