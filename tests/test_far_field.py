@@ -226,3 +226,23 @@ def test_point_shadows_and_multihillshade_take_the_far_field():
     cols = slice(0, 200)
     np.testing.assert_array_equal(V_far[20, cols], V_exact[20, cols])
     assert np.abs(V_near[20, cols] - V_exact[20, cols]).min() > 0.1
+
+
+def test_tiles_equal_untiled_with_two_windowed_levels():
+    z = spectral_fractal(1500, 1500, seed=11, relief=120.0, beta=3.0)
+    g = GridGeometry.projected(1500, 1.0, 1.0)
+    plan = _plan(z, g)
+    assert len(plan.levels) == 3            # 4x4 and 16x16 windowed, 64x64 to the edge
+    pyr = Pyramid.from_array(z, g, plan)
+    halo = int(math.ceil(plan.near_radius)) + 2
+    for phi in (0.7, 3.9):
+        whole = HorizonSweep(z, g, far_field=pyr).horizon_tan(phi)
+        for r0, c0, n in ((0, 0, 200), (700, 650, 180), (1300, 1290, 200)):
+            R0, C0 = max(0, r0 - halo), max(0, c0 - halo)
+            R1, C1 = min(1500, r0 + n + halo), min(1500, c0 + n + halo)
+            tile = HorizonSweep(z[R0:R1, C0:C1], g.rows(R0, R1), (R0, C0), z.shape,
+                                far_field=pyr)
+            h = tile.horizon_tan(phi)[r0 - R0:r0 - R0 + n, c0 - C0:c0 - C0 + n]
+            ref = whole[r0:r0 + n, c0:c0 + n]
+            # distances along a line are summed from where it enters the window: round-off
+            np.testing.assert_allclose(h, ref, rtol=0, atol=1e-12)
