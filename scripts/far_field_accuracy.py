@@ -96,6 +96,8 @@ def main(argv=None):
     ap.add_argument("--sectors", type=int, default=48)
     ap.add_argument("--skip-dem", action="store_true")
     ap.add_argument("--mean", action="store_true", help="also block means instead of maxima")
+    ap.add_argument("--tolerance", type=float, default=DEFAULT_TOLERANCE,
+                    help="the V tolerance the levels are planned for (sets K)")
     a = ap.parse_args(argv)
     print("| raster | K | mean dV | p99 dV | max dV | dSVF mean / max | bound | far s (pyramid) | "
           "exact s |")
@@ -103,12 +105,13 @@ def main(argv=None):
     rows = []
     n = 1000 if a.quick else a.size
     z, g = fractal(n, a.relief * n / 4000.0 if a.quick else a.relief)
-    rows.append(compare(f"fractal {n} x {n}, 1 m", z, g, a.sectors))
+    rows.append(compare(f"fractal {n} x {n}, 1 m", z, g, a.sectors, a.tolerance))
     if a.mean:
-        rows.append(compare(f"fractal {n} x {n}, 1 m", z, g, a.sectors, block="mean"))
+        rows.append(compare(f"fractal {n} x {n}, 1 m", z, g, a.sectors, a.tolerance,
+                            block="mean"))
     if not (a.quick or a.skip_dem):
         z, g = big_tujunga()
-        rows.append(compare("Big Tujunga 30 m", z, g, a.sectors))
+        rows.append(compare("Big Tujunga 30 m", z, g, a.sectors, a.tolerance))
     return rows
 
 
