@@ -246,3 +246,18 @@ def test_tiles_equal_untiled_with_two_windowed_levels():
             ref = whole[r0:r0 + n, c0:c0 + n]
             # distances along a line are summed from where it enters the window: round-off
             np.testing.assert_allclose(h, ref, rtol=0, atol=1e-12)
+
+
+def test_a_hard_radius_cuts_the_far_field():
+    z, g, wall_at, height = _distant_wall()
+    plan = _plan(z, g, radius=600.0)
+    assert not plan.unlimited and plan.levels[-1][2] == 600.0
+    pyr = Pyramid.from_array(z, g, plan)
+    h = HorizonSweep(z, g, far_field=pyr).horizon_tan(math.pi / 2)[20]
+    d = wall_at - np.arange(z.shape[1])
+    # within the radius (less a block of the last level) the wall is seen ...
+    seen = (d > plan.near_radius + 8) & (d < 600 - 2 * plan.levels[-1][0])
+    rel = 1.0 / (math.sqrt(2.0) * plan.k)
+    assert np.all(np.abs(h[seen] - height / d[seen]) <= rel * height / d[seen])
+    # ... beyond it (plus two blocks of slack) nothing rises above the flat
+    assert np.all(h[d > 600 + 2 * plan.levels[-1][0]] <= 1e-12)
