@@ -42,16 +42,23 @@ class HorizonSweep:
     sky      : keyword-only, None (the uniform sky's closed form) or the
                :class:`~.skies.SectorTables` of another sky (method §2): V then has
                one plane per band of the sky
+    far_field: the raster's :class:`core.pyramid.Pyramid` (keyword) or None (the
+               plain sweep).  With a pyramid the full-resolution sweep reaches
+               ``far_field.plan.near_radius`` (``radius`` is not used) and the
+               pyramid's levels the rest (method §5.1); the tile's halo must be
+               at least near_radius for tiles to equal the untiled result
     """
 
     def __init__(self, z, geometry, origin=(0, 0), shape=None, radius=0.0, curvature=False, *,
-                 sky=None):
+                 sky=None, far_field=None):
         self.K = kernels("_horizon_kernels")
         self.z = np.ascontiguousarray(z, dtype=np.float64)
         self.geometry = geometry
         self.origin = origin
         self.shape = tuple(shape) if shape is not None else self.z.shape
         self.radius = float(radius or 0.0)
+        if far_field is not None:
+            self.radius = float(far_field.plan.near_radius)
         self.inv_re = 1.0 / EARTH_RADIUS if curvature else 0.0
         self.valid = ~np.isnan(self.z)
         self.has_nan = not bool(self.valid.all())
@@ -71,6 +78,10 @@ class HorizonSweep:
         self.sky = None
         if sky is not None:
             self.use_sky(sky)
+        self.far = None
+        if far_field is not None:
+            from .far_field import TileFarField
+            self.far = TileFarField(far_field, self.z, geometry, self.origin, self.shape)
 
     def use_sky(self, tables):
         """Accumulate V under the sky of ``tables`` (SectorTables; None: the uniform sky).
@@ -114,6 +125,8 @@ class HorizonSweep:
         with KERNEL_LOCK:
             self.K.sweep(direction, o.view(H), nchunk)
             self.K.near_field(self.z, plan.near, plan.ray_step, self.inv_re, self.has_nan, H)
+        if self.far is not None:
+            self.far.raise_horizons(phi, H, self.z, self.inv_re)
         return H
 
     # -- public -------------------------------------------------------------
