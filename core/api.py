@@ -1,0 +1,269 @@
+"""The Python API: SkyShade's algorithms on NumPy arrays and on raster files, without QGIS.
+
+The functions are named after the Processing algorithms and take their parameters as
+lower-case keywords (``SECTORS`` -> ``sectors``, ``SKY_VIEW`` -> ``sky_view``), with the
+same defaults, the same rules and the same automatic settings (scene statistics, the
+automatic radius and the far field, method §5 and §5.1), so that an array or a file gives
+the numbers the QGIS algorithm writes for it::
+
+    import skyshade
+    r = skyshade.horizon(z, cell_size=1.0, sky_view=True)        # r.v, r.sky_view
+    skyshade.horizon_file("dem.tif", "v.tif", sky_view="svf.tif")
+
+Arrays: ``cell_size`` (metres, one number or (dx, dy)) or ``geotransform`` (GDAL's six
+numbers) with ``crs`` (a geographic CRS gives metric cell sizes per row, method §1);
+``nodata`` (a raw value; NaN is always nodata), ``scale`` and ``offset`` (heights = scale x
+value + offset), ``z_factor``.  Results are float32, NaN where the DEM is nodata.
+A bad parameter raises :class:`InputProblem` (a ValueError) naming it and the fix.
+``progress(fraction)`` is called as the run advances; returning True cancels
+(InterruptedError; a file run then leaves no output).
+"""
+import os
+from typing import NamedTuple, Optional
+
+import numpy as np
+
+from . import jobs
+from .geometry import GridGeometry
+from .planning import InputProblem
+from .rasters import ArraySource, GdalSource, RasterWriter, grid_geometry, is_geographic
+
+__all__ = ["horizon", "multihillshade", "pointshade", "horizon_file", "multihillshade_file",
+           "pointshade_file", "HorizonResult", "InputProblem", "grid_for"]
+
+
+class HorizonResult(NamedTuple):
+    """Outputs of :func:`horizon`: ``v`` (rows, cols), ``sky_view`` (rows, cols) or None,
+    ``horizons`` (sectors, rows, cols, degrees; band i at azimuth (i + 1/2) 360 / sectors)
+    or None, and ``log``: the run's plan in words (radius, far field, tiles)."""
+    v: np.ndarray
+    sky_view: Optional[np.ndarray]
+    horizons: Optional[np.ndarray]
+    log: str
+
+
+def grid_for(shape, cell_size=None, geotransform=None, crs=None):
+    """The GridGeometry of an array: from ``cell_size`` (metres; a number or (dx, dy)) or
+    from ``geotransform`` and ``crs`` (geographic: degrees, metric sizes per row)."""
+    rows = int(shape[0])
+    if geotransform is not None:
+        return grid_geometry(geotransform, rows, is_geographic(crs))
+    if cell_size is None:
+        raise InputProblem("CELL_SIZE", "neither cell_size nor geotransform is given",
+                           "Give cell_size in metres (e.g. 1.0 or (dx, dy)) or a GDAL "
+                           "geotransform with its crs")
+    dx, dy = (cell_size, cell_size) if np.ndim(cell_size) == 0 else tuple(cell_size)
+    if not (np.isfinite(dx) and np.isfinite(dy) and dx > 0 and dy > 0):
+        raise InputProblem("CELL_SIZE", f"{cell_size} is not a positive cell size",
+                           "Give the cell size in metres, > 0")
+    return GridGeometry.projected(rows, float(dx), float(dy))
+
+
+def _array_source(dem, cell_size, geotransform, crs, nodata, scale, offset, z_factor):
+    problem = jobs.z_factor_problem(float(z_factor))
+    if problem:
+        raise problem
+    z = np.asarray(dem)
+    g = grid_for(z.shape, cell_size, geotransform, crs)
+    return ArraySource(z, g, nodata, scale, offset, z_factor)
+
+
+def _progress_steps(job, progress):
+    """A core progress(k, n) callback over the whole run, and a tile-done one."""
+    total = max(1, len(job.plan.tiles) * job.steps)
+    done = [0]
+
+    def step(k, n):
+        done[0] += 1
+        return bool(progress(min(1.0, done[0] / total))) if progress else False
+
+    def tile_done(i):
+        done[0] = (i + 1) * job.steps
+        if progress and progress(min(1.0, done[0] / total)):
+            raise InterruptedError("cancelled")
+    return step, tile_done
+
+
+def run_tiles(job, src, deliver, progress=None, albedo=None):
+    """Every tile of ``job`` in this process: read its window, compute, ``deliver(tile,
+    outputs)``; the far field's pyramid made once first."""
+    pyramid = jobs.make_pyramid(job, src.read)
+    step, tile_done = _progress_steps(job, progress)
+    for i, t in enumerate(job.plan.tiles):
+        rho = None
+        if albedo is not None:
+            rho = np.clip(np.asarray(albedo, dtype=np.float64)[t.wr0:t.wr1, t.wc0:t.wc1], 0, 1)
+        deliver(t, jobs.compute_tile(job, t, src.read(t.r0, t.r1, t.c0, t.c1), pyramid,
+                                     step, rho))
+        tile_done(i)
+
+
+def run_in_memory(job, src, progress=None, albedo=None):
+    """{name: float32 (bands, rows, cols)} of a run in this process."""
+    arrays = jobs.empty_outputs(job)
+
+    def deliver(t, outputs):
+        for name, bands in outputs.items():
+            for band, a in bands:
+                arrays[name][band - 1, t.wr0:t.wr1, t.wc0:t.wc1] = a
+    run_tiles(job, src, deliver, progress, albedo)
+    return arrays
+
+
+def horizon(dem, cell_size=None, geotransform=None, crs=None, *, nodata=None, scale=1.0,
+            offset=0.0, z_factor=1.0, sectors=48, sector_value=0, radius=0.0, albedo=1.0,
+            interreflection=False, tolerance=0.002, shadow_weight=0.0, shadow_azimuth=315.0,
+            shadow_altitude=45.0, sky_view=False, horizons=False, tile_size=1024,
+            progress=None):
+    """Diffuse sky shade by the horizon technique (skyshade:horizon; method §2-§5).
+
+    dem: 2-D heights; sectors: azimuth sectors 4..1024 (48); sector_value: 0 centre ray,
+    1 mean / 2 maximum of 4 sub-rays; radius: metres, 0 = automatic (far field beyond the
+    full-resolution window), > 0 a hard cut; albedo: 0..1 or an array on the DEM's grid;
+    interreflection: Stewart and Langer; tolerance: V units (0.002); shadow_*: the point
+    shadow (weight 0 = off, azimuth and altitude in degrees); sky_view, horizons: also
+    return the sky-view factor and the horizon angles; tile_size: cells (1024, 0 = one).
+    Returns a :class:`HorizonResult`.
+    """
+    src = _array_source(dem, cell_size, geotransform, crs, nodata, scale, offset, z_factor)
+    s = jobs.horizon_settings(sectors, sector_value, radius, 1.0 if np.ndim(albedo) else albedo,
+                              interreflection, tolerance, shadow_weight, shadow_azimuth,
+                              shadow_altitude, tile_size, sky_view, horizons)
+    if np.ndim(albedo):
+        a = np.asarray(albedo, dtype=np.float64)
+        if a.shape != (src.rows, src.cols):
+            raise InputProblem("ALBEDO_RASTER", f"the albedo array is {a.shape}, the DEM "
+                               f"{(src.rows, src.cols)}", "Give reflectances on the DEM's grid")
+        albedo = a
+    else:
+        albedo = None
+    job = jobs.plan_job("horizon", src, s)
+    out = run_in_memory(job, src, progress, albedo)
+    return HorizonResult(out["v"][0], out["sky_view"][0] if sky_view else None,
+                         out["horizons"] if horizons else None, job.log())
+
+
+def pointshade(dem, cell_size=None, geotransform=None, crs=None, *, nodata=None, scale=1.0,
+               offset=0.0, z_factor=1.0, azimuth=315.0, altitude=45.0, shadow_darkening=0.2,
+               radius=0.0, tile_size=1024, progress=None):
+    """Hillshade with cast shadows (skyshade:pointshade; method §8): azimuth and altitude of
+    the light in degrees (315, 45), shadow_darkening 0..1 (the paper's 0.2), radius metres
+    (0 = automatic, exact: relief / tan(altitude)). Returns the float32 shade."""
+    src = _array_source(dem, cell_size, geotransform, crs, nodata, scale, offset, z_factor)
+    s = jobs.pointshade_settings(azimuth, altitude, shadow_darkening, radius, tile_size)
+    job = jobs.plan_job("pointshade", src, s)
+    return run_in_memory(job, src, progress)["v"][0]
+
+
+def multihillshade(dem, cell_size=None, geotransform=None, crs=None, *, nodata=None,
+                   scale=1.0, offset=0.0, z_factor=1.0, samples=121, shadows=True,
+                   shadow_weight=0.0, shadow_azimuth=315.0, shadow_altitude=45.0, radius=0.0,
+                   tile_size=1024, progress=None):
+    """Diffuse sky shade by the multi-hillshade technique (skyshade:multihillshade; method
+    §7): samples (m - 1)^2 point sources (121), shadows: cast shadows of every source,
+    shadow_*: the point shadow, radius metres (0 = automatic). Returns the float32 V2."""
+    src = _array_source(dem, cell_size, geotransform, crs, nodata, scale, offset, z_factor)
+    s = jobs.multihillshade_settings(samples, shadows, radius, shadow_weight, shadow_azimuth,
+                                     shadow_altitude, tile_size)
+    job = jobs.plan_job("multihillshade", src, s)
+    return run_in_memory(job, src, progress)["v"][0]
+
+
+# -- files -------------------------------------------------------------------------------
+
+def _file_job(algorithm, src_path, band, z_factor, settings):
+    problem = jobs.z_factor_problem(float(z_factor))
+    if problem:
+        raise problem
+    src = GdalSource(src_path, band, z_factor)
+    return src, jobs.plan_job(algorithm, src, settings)
+
+
+def open_writers(job, src, paths, creation_options=()):
+    """{name: RasterWriter} for the outputs given a path (the others are not made)."""
+    writers = {}
+    try:
+        for name, descriptions in job.outputs:
+            if paths.get(name):
+                check_output(paths[name], src.path)
+                writers[name] = RasterWriter(paths[name], src, descriptions, creation_options)
+    except BaseException:
+        for w in writers.values():
+            w.discard()
+        raise
+    return writers
+
+
+def check_output(path, src_path):
+    ext = os.path.splitext(path)[1].lower()
+    if ext not in (".tif", ".tiff"):
+        raise InputProblem("OUTPUT", f"SkyShade writes GeoTIFF tile by tile, not '{ext}'",
+                           "Save as .tif (GeoTIFF; COG: gdal_translate -of COG afterwards)")
+    if os.path.abspath(path) == os.path.abspath(src_path):
+        raise InputProblem("OUTPUT", "the output would overwrite the input DEM",
+                           "Choose another file name")
+
+
+def write_run(job, writers, run):
+    """Run ``run(deliver)``, writing each tile's cores; rename every output at the end,
+    delete them all on any failure or cancel."""
+    written = set()
+
+    def deliver(t, outputs):
+        if (t.wr0, t.wc0) in written:   # a tile recomputed elsewhere: written once
+            return
+        for name, bands in outputs.items():
+            if name in writers:
+                for band, a in bands:
+                    writers[name].write(band, a, t.wr0, t.wc0)
+        written.add((t.wr0, t.wc0))
+    try:
+        run(deliver)
+        if len(written) != len(job.plan.tiles):
+            raise RuntimeError(f"{len(job.plan.tiles) - len(written)} tile(s) missing")
+    except BaseException:
+        for w in writers.values():
+            w.discard()
+        raise
+    for w in writers.values():
+        w.commit()
+
+
+def horizon_file(src_path, dst_path, *, sky_view=None, horizons=None, band=1, z_factor=1.0,
+                 creation_options=(), progress=None, executor=None, **settings):
+    """skyshade:horizon from a raster file to GeoTIFF(s), tile by tile (each window read
+    with the far field's halo, the pyramid read once in bands): ``dst_path`` V,
+    ``sky_view`` / ``horizons`` optional paths, the other keywords as :func:`horizon`
+    (albedo a number). Written under temporary names, renamed when the run succeeds.
+    ``executor``: a :class:`skyshade.cluster.DaskExecutor` (None: this process).
+    Returns the run's log."""
+    s = jobs.horizon_settings(sky_view=bool(sky_view), horizons=bool(horizons), **settings)
+    src, job = _file_job("horizon", src_path, band, z_factor, s)
+    paths = {"v": dst_path, "sky_view": sky_view, "horizons": horizons}
+    return _run_file(job, src, paths, creation_options, progress, executor)
+
+
+def pointshade_file(src_path, dst_path, *, band=1, z_factor=1.0, creation_options=(),
+                    progress=None, executor=None, **settings):
+    """skyshade:pointshade from a raster file to a GeoTIFF (keywords as :func:`pointshade`)."""
+    src, job = _file_job("pointshade", src_path, band, z_factor,
+                         jobs.pointshade_settings(**settings))
+    return _run_file(job, src, {"v": dst_path}, creation_options, progress, executor)
+
+
+def multihillshade_file(src_path, dst_path, *, band=1, z_factor=1.0, creation_options=(),
+                        progress=None, executor=None, **settings):
+    """skyshade:multihillshade from a raster file to a GeoTIFF (keywords as
+    :func:`multihillshade`)."""
+    src, job = _file_job("multihillshade", src_path, band, z_factor,
+                         jobs.multihillshade_settings(**settings))
+    return _run_file(job, src, {"v": dst_path}, creation_options, progress, executor)
+
+
+def _run_file(job, src, paths, creation_options, progress, executor):
+    writers = open_writers(job, src, paths, creation_options)
+    if executor is None:
+        write_run(job, writers, lambda deliver: run_tiles(job, src, deliver, progress))
+    else:
+        write_run(job, writers, lambda deliver: executor.run(job, src, deliver, progress))
+    return job.log()

@@ -1,0 +1,204 @@
+"""Rasters in and out without QGIS (method §1 and §6): a DEM band read in windows as QGIS
+reads it (scale and offset, nodata, Z factor), and a float32 output written tile by tile
+under a temporary name and renamed onto its destination only when the run succeeds.
+GDAL is imported here and in no other module of the API.
+"""
+import math
+import os
+import secrets
+
+import numpy as np
+
+from .geometry import GridGeometry
+from .planning import InputProblem
+
+#: The outputs' nodata, which no output value can take (as in QGIS, algorithms/common.py).
+OUTPUT_NODATA = -9999.0
+#: QGIS's convention for a raster without georeferencing: row 0 on top, 1 unit per cell.
+UNGEOREFERENCED = (0.0, 1.0, 0.0, 0.0, 0.0, -1.0)
+#: Marks temporary outputs, as QGIS's runs do (".name.skyshade-tmp-PID-TOKEN.tif").
+TEMP_MARK = ".skyshade-tmp-"
+
+
+def _gdal():
+    from osgeo import gdal
+    gdal.UseExceptions()
+    return gdal
+
+
+def to_heights(raw, nodata, scale, offset, z_factor):
+    """float64 heights = (scale x raw + offset) x z_factor, NaN where raw is nodata (a raw
+    value, compared before scaling) or not finite (method §6)."""
+    a = np.asarray(raw).astype(np.float64)
+    bad = ~np.isfinite(a)
+    if nodata is not None and not math.isnan(nodata):
+        bad |= a == nodata
+    if (scale, offset) != (1.0, 0.0):
+        a *= scale
+        a += offset
+    a[bad] = np.nan
+    a *= z_factor
+    return a
+
+
+def grid_geometry(geotransform, rows, geographic):
+    """GridGeometry of a north-up grid (refused otherwise, naming INPUT)."""
+    gt = tuple(float(v) for v in geotransform)
+    if not all(math.isfinite(v) for v in gt) or gt[1] == 0 or gt[5] == 0:
+        raise InputProblem("INPUT", "the raster's cell size is 0 or not finite",
+                           "Check the raster's georeferencing")
+    if gt[2] != 0 or gt[4] != 0 or gt[1] < 0 or gt[5] > 0:
+        raise InputProblem("INPUT", "the raster is not north-up (rotated, sheared, east to west "
+                           "or south-up)", "Warp it to a north-up grid first (gdalwarp)")
+    if geographic:
+        if gt[3] > 90.0001 or gt[3] + gt[5] * rows < -90.0001:
+            raise InputProblem("INPUT", "latitudes beyond +-90 degrees in a geographic raster",
+                               "Check the raster's georeferencing")
+        g = GridGeometry.geographic(rows, gt[3], gt[1], gt[5])
+        if np.min(g.dx_rows) < 1e-3 * g.dy:
+            raise InputProblem("INPUT", "the raster reaches a pole, where east-west cells shrink "
+                               "to 0 m", "Reproject it to a polar projection (e.g. EPSG:3413)")
+        return g
+    return GridGeometry.projected(rows, gt[1], gt[5])
+
+
+def is_geographic(crs):
+    """Whether a CRS (WKT, "EPSG:4326", PROJ string or osr.SpatialReference) is geographic."""
+    if crs is None or crs == "":
+        return False
+    from osgeo import osr
+    if isinstance(crs, osr.SpatialReference):
+        return bool(crs.IsGeographic())
+    srs = osr.SpatialReference()
+    try:
+        srs.SetFromUserInput(str(crs))
+    except RuntimeError as exc:
+        raise InputProblem("CRS", f"'{crs}' is not a CRS GDAL knows ({exc})",
+                           "Give an EPSG code such as 'EPSG:25832' or a WKT string") from exc
+    return bool(srs.IsGeographic())
+
+
+class ArraySource:
+    """A DEM held in memory: ``read(r0, r1, c0, c1)`` gives heights as QGIS reads a band."""
+
+    def __init__(self, z, geometry, nodata=None, scale=1.0, offset=0.0, z_factor=1.0):
+        self.z = np.asarray(z)
+        if self.z.ndim != 2 or min(self.z.shape) < 1:
+            raise InputProblem("INPUT", f"the DEM is an array of shape {self.z.shape}",
+                               "Give a 2-D array of heights (rows, columns)")
+        self.rows, self.cols = self.z.shape
+        self.geometry = geometry
+        self.nodata, self.scale, self.offset = nodata, float(scale), float(offset)
+        self.z_factor = float(z_factor)
+
+    def read(self, r0, r1, c0, c1):
+        return to_heights(self.z[r0:r1, c0:c1], self.nodata, self.scale, self.offset,
+                          self.z_factor)
+
+
+class GdalSource:
+    """A DEM band of a file GDAL reads, opened on first use (so that it pickles: a Dask
+    worker opens its own copy and reads its own windows)."""
+
+    def __init__(self, path, band=1, z_factor=1.0):
+        self.path, self.band_index, self.z_factor = str(path), int(band), float(z_factor)
+        self._band = None
+        ds = self._open()
+        self.rows, self.cols = ds.RasterYSize, ds.RasterXSize
+        gt = ds.GetGeoTransform(can_return_null=True)
+        self.georeferenced = gt is not None
+        self.geotransform = UNGEOREFERENCED if gt is None else tuple(gt)
+        self.projection = ds.GetProjection() or ""
+        srs = ds.GetSpatialRef()
+        self.geometry = grid_geometry(self.geotransform, self.rows,
+                                      srs is not None and bool(srs.IsGeographic()))
+
+    def _open(self):
+        gdal = _gdal()
+        try:
+            ds = gdal.Open(self.path, gdal.GA_ReadOnly)
+        except RuntimeError as exc:
+            raise InputProblem("INPUT", f"GDAL cannot read '{self.path}' ({exc})",
+                               "Give a readable raster (a GeoTIFF, a VRT ...)") from exc
+        if not 1 <= self.band_index <= ds.RasterCount:
+            raise InputProblem("BAND", f"band {self.band_index} does not exist",
+                               f"Choose a band from 1 to {ds.RasterCount}")
+        b = ds.GetRasterBand(self.band_index)
+        self._ds, self._band = ds, b
+        nodata, scale, offset = b.GetNoDataValue(), b.GetScale(), b.GetOffset()
+        self.nodata = nodata
+        self.scale = 1.0 if scale in (None, 0) else float(scale)
+        self.offset = 0.0 if offset is None else float(offset)
+        return ds
+
+    def __getstate__(self):
+        state = dict(self.__dict__)
+        state["_band"] = state["_ds"] = None
+        return state
+
+    def read(self, r0, r1, c0, c1):
+        if self._band is None:
+            self._open()
+        try:
+            raw = self._band.ReadAsArray(c0, r0, c1 - c0, r1 - r0)
+        except RuntimeError as exc:
+            raise InputProblem("INPUT", f"GDAL cannot read rows {r0}-{r1 - 1} of '{self.path}' "
+                               f"({exc}); the file is truncated or damaged",
+                               "Restore the file or export it again (gdal_translate)") from exc
+        return to_heights(raw, self.nodata, self.scale, self.offset, self.z_factor)
+
+
+def temporary_path(path):
+    """A hidden name beside ``path`` (same extension) to write it under."""
+    directory, base = os.path.split(os.path.abspath(path))
+    stem, ext = os.path.splitext(base)
+    return os.path.join(directory, f".{stem}{TEMP_MARK}{os.getpid()}-{secrets.token_hex(4)}{ext}")
+
+
+class RasterWriter:
+    """A float32 GeoTIFF on the source's grid, written by windows into a temporary file;
+    :meth:`commit` renames it onto ``path``, :meth:`discard` deletes it (a failed or
+    cancelled run leaves nothing). NaN and infinities are written as OUTPUT_NODATA."""
+
+    def __init__(self, path, src, descriptions, creation_options=()):
+        gdal = _gdal()
+        directory = os.path.dirname(os.path.abspath(path))
+        if not os.path.isdir(directory) or not os.access(directory, os.W_OK):
+            raise InputProblem("OUTPUT", f"cannot write into '{directory}'",
+                               "Choose a folder you can write to")
+        opts = list(creation_options)
+        if not any(o.upper().startswith("COMPRESS") for o in opts):
+            opts += ["COMPRESS=DEFLATE", "PREDICTOR=3"]
+        if not any(o.upper().startswith("TILED") for o in opts):
+            opts += ["TILED=YES"]
+        if len(descriptions) * src.rows * src.cols * 4 > 3.5e9:
+            opts += ["BIGTIFF=IF_SAFER"]
+        self.path, self.tmp_path = path, temporary_path(path)
+        self.ds = gdal.GetDriverByName("GTiff").Create(self.tmp_path, src.cols, src.rows,
+                                                       len(descriptions), gdal.GDT_Float32, opts)
+        self.ds.SetGeoTransform(getattr(src, "geotransform", UNGEOREFERENCED))
+        if getattr(src, "projection", ""):
+            self.ds.SetProjection(src.projection)
+        for i, d in enumerate(descriptions):
+            b = self.ds.GetRasterBand(i + 1)
+            b.SetNoDataValue(OUTPUT_NODATA)
+            b.SetDescription(d)
+
+    def write(self, band, array, r0, c0):
+        a = np.asarray(array, dtype=np.float32)
+        a = np.where(np.isfinite(a), a, np.float32(OUTPUT_NODATA)).astype(np.float32)
+        self.ds.GetRasterBand(band).WriteArray(a, c0, r0)
+
+    def commit(self):
+        self.ds.FlushCache()
+        self.ds = None
+        os.replace(self.tmp_path, self.path)
+        for leftover in (self.path + ".aux.xml",):
+            if os.path.exists(leftover):
+                os.remove(leftover)
+
+    def discard(self):
+        self.ds = None
+        for p in (self.tmp_path, self.tmp_path + ".aux.xml"):
+            if os.path.exists(p):
+                os.remove(p)
