@@ -30,6 +30,7 @@ class InputProblem(ValueError):
 
     def __init__(self, param, problem, fix):
         self.param = param
+        fix = fix if fix.endswith((".", ")")) else fix + "."
         super().__init__(f"{param}: {problem}. {fix}")
 
 

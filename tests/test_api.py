@@ -1,0 +1,161 @@
+"""The Python API (core/api.py) against the core it calls and against the QGIS algorithm.
+
+The API plans a run with the rules the QGIS algorithms apply (core/planning.py) and computes
+each tile with the same core calls, so its numbers equal processing.run's bit for bit.
+"""
+import math
+
+import numpy as np
+import pytest
+from osgeo import gdal
+
+from conftest import BIG_TUJUNGA, DATA, DELFT
+from skyshade.core import api
+from skyshade.core.geometry import GridGeometry
+from skyshade.core.horizons import HorizonSweep, horizon_degrees, sky_radiance
+from skyshade.core.planning import InputProblem
+
+LUXEMBOURG = DATA / "luxembourg_30arcsec_wgs84_nodata.tif"
+
+
+def _dem(n=50, m=60, seed=3):
+    rng = np.random.default_rng(seed)
+    return rng.normal(size=(n, m)).cumsum(0).cumsum(1) * 0.5
+
+
+def _read(path, band=1):
+    ds = gdal.Open(str(path))
+    a = ds.GetRasterBand(band).ReadAsArray().astype(np.float64)
+    a[a == -9999.0] = np.nan
+    return a
+
+
+def test_array_equals_the_sweep_it_calls():
+    z = _dem()
+    g = GridGeometry.projected(z.shape[0], 2.0, 3.0)
+    r = api.horizon(z, cell_size=(2.0, 3.0), sectors=16, sky_view=True, horizons=True)
+    V, SVF = sky_radiance(z, g, 16)
+    assert np.array_equal(r.v, V.astype(np.float32))
+    assert np.array_equal(r.sky_view, SVF.astype(np.float32))
+    sweep = HorizonSweep(z, g)
+    phi = (0.5) * 2 * math.pi / 16
+    H = horizon_degrees(sweep.horizon_tan(phi))
+    assert r.horizons.shape == (16,) + z.shape
+    np.testing.assert_array_equal(r.horizons[0], H.astype(np.float32))
+
+
+def test_nodata_scale_offset_and_z_factor():
+    z = _dem()
+    raw = np.round(z * 10).astype(np.int16)          # decimetres
+    raw[5:9, 7:12] = -32768
+    ref = raw * 0.1 + 100.0
+    ref = ref.astype(np.float64) * 2.0
+    ref[raw == -32768] = np.nan
+    a = api.horizon(raw, cell_size=1.0, nodata=-32768, scale=0.1, offset=100.0, z_factor=2.0,
+                    sectors=8)
+    b = api.horizon(ref, cell_size=1.0, sectors=8)
+    assert np.isnan(a.v[6, 8]) and np.isnan(b.v[6, 8])
+    np.testing.assert_array_equal(a.v, b.v)
+
+
+def test_geotransform_geographic_gives_metric_rows():
+    z = _dem(40, 40)
+    gt = (6.0, 0.01, 0.0, 50.0, 0.0, -0.01)
+    r = api.horizon(z, geotransform=gt, crs="EPSG:4326", sectors=8, radius=1e9)
+    g = GridGeometry.geographic(40, 50.0, 0.01, -0.01)
+    V, _ = sky_radiance(z, g, 8, curvature=True)   # 40 km across: curvature on, as in QGIS
+    np.testing.assert_array_equal(r.v, V.astype(np.float32))
+    assert "earth curvature on" in r.log
+    projected = api.horizon(z, geotransform=gt, crs=None, sectors=8, radius=1e9)   # 0.01 m cells
+    assert not np.array_equal(projected.v, r.v)
+
+
+@pytest.mark.parametrize("kwargs, param", [
+    (dict(sectors=3), "SECTORS"), (dict(radius=-1.0), "RADIUS"), (dict(albedo=2.0), "ALBEDO"),
+    (dict(z_factor=0.0), "Z_FACTOR"), (dict(shadow_weight=0.5, shadow_altitude=0.0),
+                                       "SHADOW_ALTITUDE")])
+def test_bad_parameters_name_the_parameter_and_the_fix(kwargs, param):
+    with pytest.raises(InputProblem) as e:
+        api.horizon(_dem(), cell_size=1.0, **kwargs)
+    assert e.value.param == param and str(e.value).startswith(param + ":")
+    problem, fix = str(e.value)[len(param) + 2:].split(". ", 1)
+    assert problem and fix.startswith(("Give", "Use")) and fix.endswith((".", ")"))
+
+
+def test_missing_cell_size_and_all_nodata():
+    with pytest.raises(InputProblem, match="CELL_SIZE"):
+        api.horizon(_dem())
+    with pytest.raises(InputProblem, match="INPUT: the band holds no valid height"):
+        api.horizon(np.full((10, 10), np.nan), cell_size=1.0)
+
+
+def test_cancel_from_progress_leaves_no_file(tmp_path):
+    dst = tmp_path / "v.tif"
+    with pytest.raises(InterruptedError):
+        api.horizon_file(str(DELFT), str(dst), sectors=8, tile_size=64,
+                         progress=lambda f: f > 0.3)
+    assert list(tmp_path.iterdir()) == []
+
+
+def test_file_equals_array(tmp_path):
+    dst = tmp_path / "v.tif"
+    api.horizon_file(str(DELFT), str(dst), sectors=16, sky_view=str(tmp_path / "s.tif"))
+    ds = gdal.Open(str(DELFT))
+    b = ds.GetRasterBand(1)
+    r = api.horizon(b.ReadAsArray(), geotransform=ds.GetGeoTransform(),
+                    crs=ds.GetProjection(), nodata=b.GetNoDataValue(), sectors=16, sky_view=True)
+    np.testing.assert_array_equal(_read(dst), r.v.astype(np.float64))
+    np.testing.assert_array_equal(_read(tmp_path / "s.tif"), r.sky_view.astype(np.float64))
+    assert sorted(p.name for p in tmp_path.iterdir()) == ["s.tif", "v.tif"]
+
+
+def _qgis_horizon(path, out, **params):
+    import processing
+    res = processing.run("skyshade:horizon", {"INPUT": str(path), "OUTPUT": str(out), **params})
+    return res
+
+
+@pytest.mark.parametrize("dem", [DELFT, LUXEMBOURG], ids=["delft", "luxembourg"])
+def test_same_numbers_as_qgis(skyshade_provider, tmp_path, dem):
+    """Defaults and SKY_VIEW: bit-identical to processing.run (projected lidar; geographic
+    with nodata). Both rasters are small enough to need no far field."""
+    _qgis_horizon(dem, tmp_path / "q.tif", SKY_VIEW=str(tmp_path / "qs.tif"))
+    api.horizon_file(str(dem), str(tmp_path / "a.tif"), sky_view=str(tmp_path / "as.tif"))
+    for q, a in (("q.tif", "a.tif"), ("qs.tif", "as.tif")):
+        qa, aa = _read(tmp_path / q), _read(tmp_path / a)
+        assert np.isnan(qa).sum() == np.isnan(aa).sum()
+        np.testing.assert_array_equal(qa, aa)
+
+
+def test_same_numbers_as_qgis_with_options(skyshade_provider, tmp_path):
+    opts = dict(SECTORS=24, SECTOR_VALUE=1, RADIUS=60.0, ALBEDO=0.8, INTERREFLECTION=True,
+                SHADOW_WEIGHT=0.2, TILE_SIZE=64, Z_FACTOR=2.0)
+    _qgis_horizon(DELFT, tmp_path / "q.tif", **opts)
+    api.horizon_file(str(DELFT), str(tmp_path / "a.tif"), sectors=24, sector_value=1,
+                     radius=60.0, albedo=0.8, interreflection=True, shadow_weight=0.2,
+                     tile_size=100, z_factor=2.0)
+    np.testing.assert_array_equal(_read(tmp_path / "q.tif"), _read(tmp_path / "a.tif"))
+
+
+@pytest.mark.slow
+def test_same_numbers_as_qgis_far_field(skyshade_provider, tmp_path):
+    """Big Tujunga needs the far field (1197 x 643 cells): equal to 1e-6 once the QGIS
+    algorithm plans it (branch `tiles`); until then QGIS runs the exact unlimited sweep."""
+    from qgis.core import QgsProcessingFeedback
+
+    class Log(QgsProcessingFeedback):
+        text = ""
+
+        def pushInfo(self, info):  # noqa: N802
+            Log.text += info + "\n"
+    import processing
+    processing.run("skyshade:horizon", {"INPUT": str(BIG_TUJUNGA),
+                                        "OUTPUT": str(tmp_path / "q.tif"), "SECTORS": 16},
+                   feedback=Log())
+    log = api.horizon_file(str(BIG_TUJUNGA), str(tmp_path / "a.tif"), sectors=16, tile_size=256)
+    assert "Far field" in log
+    q, a = _read(tmp_path / "q.tif"), _read(tmp_path / "a.tif")
+    if "Far field" not in Log.text:
+        assert np.nanmax(np.abs(q - a)) < 0.002   # the far field's tolerance, vs exact
+        pytest.skip("the QGIS algorithm does not plan the far field yet (branch tiles)")
+    np.testing.assert_allclose(a, q, atol=1e-6)
