@@ -35,7 +35,9 @@ MAX_BYTES = 25 * 1024 * 1024
 
 # What ships: top-level files and folders.
 INCLUDE = ["__init__.py", "metadata.txt", "LICENSE", "icon.png", "icon.svg", "README.md",
-           "skyshade_provider.py", "skyshade_plugin.py", "algorithms/", "core/", "help/", "i18n/"]
+           "skyshade_provider.py", "skyshade_plugin.py", "algorithms/", "core/", "help/", "i18n/",
+           # `pip install .` from the unpacked zip: the package, the command line, Dask
+           "pyproject.toml", "cli.py", "cluster.py", "__main__.py"]
 REQUIRED = ["__init__.py", "metadata.txt", "LICENSE"]
 # Never ships, even inside an included folder.
 EXCLUDE_PARTS = {"__pycache__", ".git", ".venv", "build", "dist", "tests", "data", "scripts",
