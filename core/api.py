@@ -126,9 +126,12 @@ def horizon(dem, cell_size=None, geotransform=None, crs=None, *, nodata=None, sc
     Returns a :class:`HorizonResult`.
     """
     src = _array_source(dem, cell_size, geotransform, crs, nodata, scale, offset, z_factor)
-    s = jobs.horizon_settings(sectors, sector_value, radius, 1.0 if np.ndim(albedo) else albedo,
-                              interreflection, tolerance, shadow_weight, shadow_azimuth,
-                              shadow_altitude, tile_size, sky_view, horizons)
+    s = jobs.horizon_settings(sectors=sectors, sector_value=sector_value, radius=radius,
+                              albedo=1.0 if np.ndim(albedo) else albedo,
+                              interreflection=interreflection, tolerance=tolerance,
+                              shadow_weight=shadow_weight, shadow_azimuth=shadow_azimuth,
+                              shadow_altitude=shadow_altitude, tile_size=tile_size,
+                              sky_view=sky_view, horizons=horizons)
     if np.ndim(albedo):
         a = np.asarray(albedo, dtype=np.float64)
         if a.shape != (src.rows, src.cols):
@@ -150,7 +153,9 @@ def pointshade(dem, cell_size=None, geotransform=None, crs=None, *, nodata=None,
     the light in degrees (315, 45), shadow_darkening 0..1 (the paper's 0.2), radius metres
     (0 = automatic, exact: relief / tan(altitude)). Returns the float32 shade."""
     src = _array_source(dem, cell_size, geotransform, crs, nodata, scale, offset, z_factor)
-    s = jobs.pointshade_settings(azimuth, altitude, shadow_darkening, radius, tile_size)
+    s = jobs.pointshade_settings(azimuth=azimuth, altitude=altitude,
+                                 shadow_darkening=shadow_darkening, radius=radius,
+                                 tile_size=tile_size)
     job = jobs.plan_job("pointshade", src, s)
     return run_in_memory(job, src, progress)["v"][0]
 
@@ -163,8 +168,9 @@ def multihillshade(dem, cell_size=None, geotransform=None, crs=None, *, nodata=N
     §7): samples (m - 1)^2 point sources (121), shadows: cast shadows of every source,
     shadow_*: the point shadow, radius metres (0 = automatic). Returns the float32 V2."""
     src = _array_source(dem, cell_size, geotransform, crs, nodata, scale, offset, z_factor)
-    s = jobs.multihillshade_settings(samples, shadows, radius, shadow_weight, shadow_azimuth,
-                                     shadow_altitude, tile_size)
+    s = jobs.multihillshade_settings(samples=samples, shadows=shadows, radius=radius,
+                                     shadow_weight=shadow_weight, shadow_azimuth=shadow_azimuth,
+                                     shadow_altitude=shadow_altitude, tile_size=tile_size)
     job = jobs.plan_job("multihillshade", src, s)
     return run_in_memory(job, src, progress)["v"][0]
 

@@ -163,7 +163,7 @@ def check(ok, param, problem, fix):
         raise InputProblem(param, problem, fix)
 
 
-def horizon_settings(sectors=DEFAULT_SECTORS, sector_value=0, radius=0.0, albedo=1.0,
+def horizon_settings(*, sectors=DEFAULT_SECTORS, sector_value=0, radius=0.0, albedo=1.0,
                      interreflection=False, tolerance=0.002, shadow_weight=0.0,
                      shadow_azimuth=315.0, shadow_altitude=45.0, tile_size=1024,
                      sky_view=False, horizons=False):
@@ -183,7 +183,7 @@ def horizon_settings(sectors=DEFAULT_SECTORS, sector_value=0, radius=0.0, albedo
                 shadow=_shadow(shadow_weight, shadow_azimuth, shadow_altitude))
 
 
-def pointshade_settings(azimuth=315.0, altitude=45.0, shadow_darkening=PAPER_SHADOW_WEIGHT,
+def pointshade_settings(*, azimuth=315.0, altitude=45.0, shadow_darkening=PAPER_SHADOW_WEIGHT,
                         radius=0.0, tile_size=1024):
     check(0.0 <= float(azimuth) <= 360.0, "AZIMUTH", f"{azimuth} is outside 0..360",
           "Give degrees clockwise from north")
@@ -196,7 +196,7 @@ def pointshade_settings(azimuth=315.0, altitude=45.0, shadow_darkening=PAPER_SHA
                 tile_size=_tile(tile_size))
 
 
-def multihillshade_settings(samples=121, shadows=True, radius=0.0, shadow_weight=0.0,
+def multihillshade_settings(*, samples=121, shadows=True, radius=0.0, shadow_weight=0.0,
                             shadow_azimuth=315.0, shadow_altitude=45.0, tile_size=1024):
     from .sky_weights import samples_to_m, sky_samples
     try:
