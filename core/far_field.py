@@ -11,10 +11,10 @@ of a far tangent, half a block's diagonal over the distance, is the same
 ``1 / (sqrt 2 K)`` at every level and :func:`plan_far_field` picks K from the
 tolerance (method §5.1).
 
-Each level's sweep finds, per coarse cell and for the block's highest and
-lowest fine cell, the hull vertex that sets the horizon (its distance from
-the block centre and its height); every fine cell then takes the steeper of
-the two vertices seen from its own height and its own position along the ray
+Each level's sweep finds, per coarse cell, the hull vertex that sets the
+horizon from the block's middle height (its distance ahead of the block
+centre and its height); every fine cell then takes that vertex's tangent seen
+from its own height and its own position along the ray
 (:class:`TileFarField`), O(1) per fine cell and level.
 """
 import math
@@ -23,8 +23,9 @@ from dataclasses import dataclass
 import numpy as np
 
 from ._numba import KERNEL_LOCK, kernels
-from .direction import plan_direction
-from .geometry import DEFAULT_TOLERANCE
+from .direction import Direction, Surface, plan_direction
+from .geometry import DEFAULT_TOLERANCE, GridGeometry
+from .kernels.records import FarVertices
 
 # Factor of the first coarse level and between levels: blocks of 4, 16, 64 ... cells.
 LEVEL_RATIO = 4
@@ -32,9 +33,16 @@ LEVEL_RATIO = 4
 MIN_K, MAX_K = 16, 512
 # Rasters whose extent is below this many fine cells (diagonal) keep the plain sweep.
 MIN_EXTENT_CELLS = 512
+# Rasters of at most this many cells keep the plain sweep by default: one tile of
+# them fits in about half a GB (120 bytes a cell), and there the unlimited sweep
+# is exact and faster than the window plus the levels (Big Tujunga, 8 sectors,
+# one thread, loaded machine: 1.8-2.1 s unlimited, 3.3-3.9 s with the far field).
+MIN_CELLS = 2048 * 2048
 # The full-resolution window reaches this many first-level blocks past the
 # first level's start, so that no terrain falls between the two.
 OVERLAP_BLOCKS = 2
+# A level ending within this factor of the limit runs on to it (no short last level).
+MERGE_LAST = 2.0
 
 
 @dataclass(frozen=True)
@@ -88,14 +96,18 @@ def level_bound(k, relief, max_slope, cell):
     return e * _slope_factor(theta, max_slope)
 
 
-def plan_far_field(shape, geometry, relief, max_slope, radius=0.0, tolerance=DEFAULT_TOLERANCE):
+def plan_far_field(shape, geometry, relief, max_slope, radius=0.0, tolerance=DEFAULT_TOLERANCE,
+                   *, min_cells=MIN_CELLS):
     """The far field's levels for a raster (method §5.1), or None where the plain
     full-resolution sweep covers it (decided from the raster alone, never the tile).
 
     shape: (rows, cols); relief: the scene's relief in metres; max_slope: its
-    steepest facet (radians); radius: a hard cut in metres (0: none).
+    steepest facet (radians); radius: a hard cut in metres (0: none); min_cells:
+    rasters of at most this many cells keep the plain sweep (0: plan for any).
     """
     rows, cols = shape
+    if rows * cols <= min_cells:
+        return None
     cell = float(max(geometry.dx_rows.max(), geometry.dy))
     extent = math.hypot(cols * float(geometry.dx_rows.max()), rows * geometry.dy)
     limit = min(extent, radius) if radius and radius > 0 else extent
@@ -111,7 +123,12 @@ def plan_far_field(shape, geometry, relief, max_slope, radius=0.0, tolerance=DEF
     levels = []
     factor = LEVEL_RATIO
     while start < limit:
-        end = min(start * LEVEL_RATIO, limit)
+        end = start * LEVEL_RATIO
+        # a level may reach farther than 4 x its start without loosening the bound
+        # (its blocks only shrink relative to the distance): the last one runs
+        # on to the limit rather than leave a short level (a pass over every cell)
+        if end * MERGE_LAST >= limit:
+            end = limit
         levels.append((factor, start, end))
         start, factor = end, factor * LEVEL_RATIO
     return FarFieldPlan(near_radius, tuple(levels), level_bound(k, relief, max_slope, cell), k,
@@ -136,6 +153,7 @@ class TileFarField:
         self.dx_rows = np.ascontiguousarray(geometry.dx_rows, dtype=np.float64)
         self.dy = float(geometry.dy)
         self.queries = []
+        self.cells = []
         r0, c0 = self.origin
         n, m = z.shape
         for li, (f, _, _) in enumerate(self.plan.levels):
@@ -145,13 +163,17 @@ class TileFarField:
             lo = np.empty((a1 - a0, b1 - b0))
             with KERNEL_LOCK:
                 self.K.block_extremes(z, r0 - a0 * f, c0 - b0 * f, f, hi, lo)
-            self.queries.append(((a0, a1, b0, b1), hi, lo))
+            # one query per block, from the middle of its extremes: the vertex seen
+            # from its highest and from its lowest cell coincide almost always (the
+            # block is small beside the distance), so one vertex is carried down
+            self.queries.append(((a0, a1, b0, b1), 0.5 * (hi + lo)))
+            self.cells.append(_cell_blocks(r0, n, a0, f) + _cell_blocks(c0, m, b0, f))
 
     def _region(self, li, phi):
         """Coarse window a level's sweep needs for azimuth phi: the tile's blocks and,
         ahead of them, the level's reach (the whole level when unlimited)."""
         f, _, end = self.plan.levels[li]
-        (a0, a1, b0, b1), _, _ = self.queries[li]
+        (a0, a1, b0, b1), _ = self.queries[li]
         cn, cm = self.pyramid.level_shape(li)
         if self.plan.unlimited and li == len(self.plan.levels) - 1:
             return 0, cn, 0, cm
@@ -172,50 +194,93 @@ class TileFarField:
     def _level(self, li, phi, H, z, inv_re):
         f, start, end = self.plan.levels[li]
         R0, R1, C0, C1 = self._region(li, phi)
-        (a0, a1, b0, b1), hi, lo = self.queries[li]
-        heights = self.pyramid.heights(li, R0, R1, C0, C1)
-        qhi = np.full(heights.shape, np.nan)
-        qlo = np.full(heights.shape, np.nan)
-        qhi[a0 - R0:a1 - R0, b0 - C0:b1 - C0] = hi
-        qlo[a0 - R0:a1 - R0, b0 - C0:b1 - C0] = lo
-        g = self.pyramid.level_geometry(li).rows(R0, R1)
+        (a0, a1, b0, b1), mid = self.queries[li]
+        cn, cm = self.pyramid.level_shape(li)
+        # a ring of NaN around the level: every cell then has a line nearer it
+        # inside the grid (lines run only inside it, method §4.1)
+        pads = ((int(R0 == 0), int(R1 == cn)), (int(C0 == 0), int(C1 == cm)))
+        heights = _pad(self.pyramid.heights(li, R0, R1, C0, C1), pads)
+        query = np.full(heights.shape, np.nan)
+        top, left = a0 - R0 + pads[0][0], b0 - C0 + pads[1][0]
+        inner = (slice(top, top + a1 - a0), slice(left, left + b1 - b0))
+        query[inner] = mid
+        g = self.pyramid.level_geometry(li)
+        g = GridGeometry(np.pad(g.dx_rows[R0:R1], pads[0], mode="edge"), g.dy, g.dx_ref)
         last = self.plan.unlimited and li == len(self.plan.levels) - 1
-        vertices = _sweep_level(self.K, phi, heights, g, (R0, C0), self.pyramid.level_shape(li),
-                                (qhi, qlo), (start, 0.0 if last else end), inv_re)
-        dist_hi, z_hi, dist_lo, z_lo = (v[a0 - R0:a1 - R0, b0 - C0:b1 - C0] for v in vertices)
-        from .kernels.records import FarVertices
+        origin = (R0 + 1 - pads[0][0], C0 + 1 - pads[1][0])
+        dist, zv = (np.ascontiguousarray(a[inner]) for a in
+                    _sweep_level(self.K, phi, heights, g, (origin, (cn + 2, cm + 2), inner), query,
+                                 (start, 0.0 if last else end), inv_re))
+        # no vertex (nothing in the level's reach, or no fine cell): height -inf
+        none = np.isnan(dist)
+        dist[none] = 1e300
+        zv[none] = -np.inf
         with KERNEL_LOCK:
-            self.K.carry_down(z, H, FarVertices(np.ascontiguousarray(dist_hi),
-                                                np.ascontiguousarray(z_hi),
-                                                np.ascontiguousarray(dist_lo),
-                                                np.ascontiguousarray(z_lo)),
-                              (self.origin[0] - a0 * f, self.origin[1] - b0 * f, f),
-                              self.dx_rows, (self.dy, math.sin(phi), math.cos(phi), inv_re))
+            self.K.carry_down(z, H, FarVertices(dist, zv), self.cells[li], self.dx_rows,
+                              (self.dy, math.sin(phi), math.cos(phi), inv_re))
 
 
-def _sweep_level(K, phi, heights, geometry, origin, shape, queries, reach, inv_re):
-    """(dist_hi, z_hi, dist_lo, z_lo): per coarse cell, the hull vertex that sets the
-    horizon from the block's highest / lowest fine cell (method §5.1)."""
-    from .direction import Direction, Surface
-    from .kernels.records import FarQuery, FarVertices
+def _cell_blocks(start, count, first_block, f):
+    """(block index within the tile's blocks, offset from the block centre in cells)
+    of ``count`` consecutive global rows or columns from ``start``."""
+    g = np.arange(start, start + count)
+    blocks = g // f
+    offsets = (g - blocks * f - 0.5 * (f - 1)).astype(np.float64)
+    return (blocks - first_block).astype(np.int64), offsets
+
+
+def _pad(a, pads):
+    return np.pad(a, pads, constant_values=np.nan) if any(map(any, pads)) else a
+
+
+def _sweep_level(K, phi, heights, geometry, where, query, reach, inv_re):
+    """(dist, z): per coarse cell, the hull vertex that sets the horizon from its
+    query height (method §5.1); NaN where none.  where: (origin, shape) of the
+    window in the level's grid and the slices of the tile's blocks in it;
+    reach: (start, end) metres, end 0: unlimited."""
     from .horizons import _chunks
+    origin, shape, inner = where
     start, end = reach
     plan = plan_direction(phi, geometry, heights.shape, origin, shape, 0.0)
     o = plan.orientation
     h_ref = _h_ref(o, geometry)
     near = max(1, int(math.floor(start / h_ref)) - 1)
     window = int(math.floor(end / h_ref)) + 2 if end > 0 else 0
-    lines = plan.lines._replace(window=window, near=near)
+    lines = _lines_through(o, plan.lines._replace(window=window, near=near), heights.shape,
+                           inner)
     oh = np.ascontiguousarray(o.view(heights))
-    surface = Surface(oh, np.zeros_like(oh), inv_re)
-    d = Direction(surface, lines, plan.columns, plan.steps)
-    out = [np.full(heights.shape, np.nan) for _ in range(4)]
-    q = FarQuery(np.ascontiguousarray(o.view(queries[0])), np.ascontiguousarray(o.view(queries[1])))
-    v = FarVertices(*(o.view(a) for a in out))
+    # no cell-height queries on a level: the gradient is not read (the heights stand in)
+    d = Direction(Surface(oh, oh, inv_re), lines, plan.columns, plan.steps)
+    # every array contiguous in the oriented frame: one compiled signature for all directions
+    out = FarVertices(np.full(oh.shape, np.nan), np.full(oh.shape, np.nan))
     nchunk = max(1, min(lines.count, _chunks()))
     with KERNEL_LOCK:
-        K.far_vertices(d, q, v, nchunk)
-    return out
+        K.far_vertices(d, np.ascontiguousarray(o.view(query)), out, nchunk)
+    return [_unview(o, a) for a in out]
+
+
+def _lines_through(o, lines, shape, inner):
+    """Only the lines that pass the tile's blocks (``inner``, slices of the window):
+    the others serve no cell with a query.  Line k passes oriented row
+    k + phase + s c; two lines to spare on each side."""
+    mask = np.zeros(shape, dtype=bool)
+    mask[inner] = True
+    om = o.view(mask)
+    rows = np.flatnonzero(om.any(axis=1))
+    cols = np.flatnonzero(om.any(axis=0))
+    if rows.size == 0:
+        return lines._replace(count=0)
+    k_lo = int(math.floor(rows[0] - lines.phase - lines.slope * cols[-1])) - 2
+    k_hi = int(math.ceil(rows[-1] - lines.phase - lines.slope * cols[0])) + 2
+    lo = max(0, k_lo - lines.first)
+    hi = min(lines.count, k_hi - lines.first + 1)
+    return lines._replace(first=lines.first + lo, count=max(0, hi - lo))
+
+
+def _unview(o, a):
+    """The array whose oriented view (Orientation.view) is a."""
+    a = o.flips(a)
+    return a.T if o.transpose else a
 
 
 def _h_ref(o, g):

@@ -3,11 +3,11 @@ the hull vertices of one pyramid level's sweep, and their carry-down to the
 fine cells.
 
 A level's sweep uses the lines, samples and hull of the full-resolution sweep
-(``lines.line_samples``, ``hull``) on the level's coarse grid, with the same
+(``lines.column_samples``, ``hull``) on the level's coarse grid, with the same
 window logic as the windowed sweep (method §4.6): the far field of coarse
 column c is every sample at pos in [c + near, c + window] (window 0: no end).
 Each coarse cell is served by its nearest line, asking for the vertex that
-sets the horizon from the block's highest and from its lowest fine cell.  A
+sets the horizon from its query height (the middle of its block's extremes).  A
 tie between two vertices goes to the nearer one, so that the vertex, not only
 the tangent, is the same whatever the tile.
 """
@@ -19,8 +19,8 @@ from numba import njit, prange
 from ..direction import Columns, Direction, Lines, Steps, Surface
 from ..tolerances import BEFORE_EVERY_COLUMN, ON_GRID_LINE
 from .hull import Hull, push_far, push_near, steeper, walk
-from .lines import column_step, line_samples
-from .records import FarQuery, FarVertices, LineSamples
+from .lines import _store, column_samples, column_step, line_columns
+from .records import FarVertices, LineQueries, LineSamples
 
 
 @njit(cache=True, parallel=True)
@@ -45,15 +45,15 @@ def block_extremes(z, dr, dc, f, hi, lo):
 
 
 @njit(cache=True, parallel=True)
-def far_vertices(d, q, v, nchunk):
-    """The horizon-setting vertices of one level and direction (method §5.1) into v."""
+def far_vertices(d, query, v, nchunk):
+    """The horizon-setting vertex of every coarse cell of one level and direction,
+    seen from its query height (NaN: no query), into v (method §5.1)."""
     # a parallel loop's body takes arrays and scalars only: records made again per chunk
     heights, gradient, inv_re = d.surface
     phase, slope, first, count, window, near, block_origin = d.lines
     row, frac, crossing, crosses, cell_row, cell_frac = d.columns
     along_row, along_col, across = d.steps
-    q_hi, q_lo = q
-    dist_hi, z_hi, dist_lo, z_lo = v
+    dist, zv = v
     per = (count + nchunk - 1) // nchunk
     for ch in prange(nchunk):
         lo = ch * per
@@ -64,53 +64,117 @@ def far_vertices(d, q, v, nchunk):
                           Lines(phase, slope, first, count, window, near, block_origin),
                           Columns(row, frac, crossing, crosses, cell_row, cell_frac),
                           Steps(along_row, along_col, across))
-        _vertex_run(chunk, FarQuery(q_hi, q_lo), FarVertices(dist_hi, z_hi, dist_lo, z_lo),
-                    lo, hi)
+        _vertex_run(chunk, query, FarVertices(dist, zv), lo, hi)
 
 
 @njit(cache=True, nogil=True)
-def _vertex_run(d, q, v, lo, hi):
+def _vertex_run(d, query, v, lo, hi):
     """Lines first + lo .. first + hi - 1: each serves its own cells."""
     n_cols = d.surface.heights.shape[1]
     back = Hull(np.empty(2 * n_cols), np.empty(2 * n_cols))
     fwd = Hull(np.empty(2 * n_cols), np.empty(2 * n_cols))
     line = LineSamples(np.empty(2 * n_cols), np.empty(2 * n_cols), np.empty(2 * n_cols),
                        np.empty(n_cols), np.empty(n_cols), np.empty(n_cols))
+    lq = LineQueries(np.empty(n_cols, dtype=np.int64), np.empty(n_cols), np.empty(n_cols),
+                     np.empty(n_cols), np.empty(n_cols))
+    window = (d.lines.window, d.lines.near, d.lines.block_origin, d.surface.inv_re)
     for li in range(lo, hi):
         k = d.lines.first + li
-        n, first, last = line_samples(d, k, line)
+        n, first, last = _level_samples(d, k, line)
         if first > last:
             continue
-        _backward(d, k, (line, n, first, last), q, v, back)
-        if d.lines.window > 0:
-            _forward(d, k, (line, n, first, last), q, v, fwd)
+        _line_queries(d, k, (first, last, line.query_t), query, lq)
+        samples = (line.pos, line.t, line.u, n, first, last)
+        _backward(samples, window, lq, back)
+        if window[0] > 0:
+            _forward(samples, window, lq, fwd)
+        _scatter(lq, first, last, window[3], v)
 
 
 @njit(cache=True, nogil=True)
-def _backward(d, k, samples, q, v, hull):
+def _level_samples(d, k, line):
+    """Line k's samples and its columns' distances, as ``lines.line_samples`` stores
+    them but without the cell-height queries (a level asks from its own heights)."""
+    n_rows, n_cols = d.surface.heights.shape
+    first, last = line_columns(k, d.lines, n_rows, n_cols)
+    pos, ts, us, query_t = line.pos, line.t, line.u, line.query_t
+    t = 0.0
+    n = 0
+    for c in range(first, last + 1):
+        query_t[c] = t
+        p_row, t_row, u_row, u_col = column_samples(d, k, c, t)
+        n = _store(pos, ts, us, n, c, t, u_col)
+        n = _store(pos, ts, us, n, p_row, t_row, u_row)
+        t += column_step(k, c, d.columns, d.steps)
+    return n, first, last
+
+
+@njit(cache=True, nogil=True)
+def _line_queries(d, k, span, query, lq):
+    """The cell line k serves at each column (the nearer of the two beside it; the
+    level's NaN ring gives every cell a line nearer it inside the grid), its own
+    distance along the ray and its query height."""
+    first, last, query_t = span
+    row, frac = d.columns.row, d.columns.frac
+    along_row, along_col, across = d.steps.along_row, d.steps.along_col, d.steps.across
+    slope = d.lines.slope
+    rows, t, h, dist = lq.row, lq.t, lq.h, lq.dist
+    for c in range(first, last + 1):
+        r0 = k + row[c]
+        w = frac[c]
+        up = 1 if w >= 0.5 else 0
+        r = r0 + up
+        rows[c] = r
+        h[c] = query[r, c]
+        # the cell centre's offset across the line moves it along the ray
+        a = across[c]
+        t[c] = query_t[c] + (up - w) * slope * a * a / (along_row[r] * along_col[c])
+        dist[c] = np.nan
+
+
+@njit(cache=True, nogil=True)
+def _scatter(lq, first, last, inv_re, v):
+    """A line's vertices into the level's arrays, heights back from the curvature
+    drop along the line (kept in metres ahead of the cell from here on)."""
+    rows, t_q, h, vd, vz = lq.row, lq.t, lq.h, lq.dist, lq.z
+    dist, zv = v
+    for c in range(first, last + 1):
+        if math.isnan(h[c]):
+            continue
+        r = rows[c]
+        dist[r, c] = vd[c]
+        zv[r, c] = vz[c] + 0.5 * (vd[c] + t_q[c]) ** 2 * inv_re
+
+
+@njit(cache=True, nogil=True)
+def _backward(samples, window, lq, hull):
     """The hull of the samples ahead, restarted at blocks of window - near columns
     with a window (aligned on global columns); column c answered once every
     sample at pos >= c + near has joined (as the windowed sweep, method §4.6)."""
-    line, n, first, last = samples
-    pos, ts, us = line.pos, line.t, line.u
+    pos, ts, us, n, first, last = samples
+    # records taken apart once: a member read inside a loop costs a reference count
+    t_q, h, vd, vz = lq.t, lq.h, lq.dist, lq.z
     hull_t, hull_u = hull
-    window, near, origin = d.lines.window, d.lines.near, d.lines.block_origin
-    length = window - near
+    width, near, origin, inv_re = window
+    length = width - near
     edge = near - ON_GRID_LINE
     top = 0
     block = -1
     qc = last
-    start = (0, 0)
+    i = 0
     for j in range(n - 1, -2, -1):
         pj = pos[j] if j >= 0 else BEFORE_EVERY_COLUMN
         while qc >= first and pj < qc + edge:
-            avail = top if window <= 0 or (qc + near + origin) // length == block else 0
-            start = _serve_column(d, k, qc, line.query_t[qc], (hull_t, hull_u, avail, 1), start,
-                                  q, v)
+            avail = top if width <= 0 or (qc + near + origin) // length == block else 0
+            if avail > 0 and not math.isnan(h[qc]):
+                tq = t_q[qc]
+                i = _vertex(hull_t, hull_u, avail, 1, i, tq, h[qc] - 0.5 * tq * tq * inv_re)
+                vd[qc] = hull_t[i] - tq
+                vz[qc] = hull_u[i]
             qc -= 1
         if j < 0:
             break
-        if window > 0:
+        if width > 0:
             b = int(math.floor(pj + origin)) // length
             if b != block:
                 top = 0
@@ -119,132 +183,83 @@ def _backward(d, k, samples, q, v, hull):
 
 
 @njit(cache=True, nogil=True)
-def _forward(d, k, samples, q, v, hull):
+def _forward(samples, window, lq, hull):
     """The rest of each column's window, a prefix of the next block, by a hull built
-    from the near end (method §4.6); raises the vertices where steeper."""
-    line, n, first, last = samples
-    pos, ts, us = line.pos, line.t, line.u
+    from the near end (method §4.6); raises the vertex where steeper."""
+    pos, ts, us, n, first, last = samples
+    t_q, h, vd, vz = lq.t, lq.h, lq.dist, lq.z
     hull_t, hull_u = hull
-    window, near, origin = d.lines.window, d.lines.near, d.lines.block_origin
-    length = window - near
+    width, near, origin, inv_re = window
+    length = width - near
     m = 0
     block = -1
     j = 0
-    start = (0, 0)
+    i = 0
     for c in range(first, last + 1):
         b = (c + near + origin) // length
         if b != block:
             block = b
             m = 0
-            start = (0, 0)
+            i = 0
             begin = (b + 1) * length - origin
             while j < n and pos[j] < begin:
                 j += 1
-        while j < n and pos[j] <= c + window + ON_GRID_LINE:
+        while j < n and pos[j] <= c + width + ON_GRID_LINE:
             m = push_far(hull_t, hull_u, m, ts[j], us[j])
             j += 1
-        if m > 0:
-            start = _serve_column(d, k, c, line.query_t[c], (hull_t, hull_u, m, -1), start, q, v)
+        if m > 0 and not math.isnan(h[c]):
+            tq = t_q[c]
+            uq = h[c] - 0.5 * tq * tq * inv_re
+            i = _vertex(hull_t, hull_u, m, -1, i, tq, uq)
+            # raised where steeper than the backward pass's vertex (none: dist NaN)
+            if not ((vz[c] - uq) / vd[c] >= (hull_u[i] - uq) / (hull_t[i] - tq)):
+                vd[c] = hull_t[i] - tq
+                vz[c] = hull_u[i]
 
 
 @njit(cache=True, nogil=True, inline="always")
-def _served_rows(k, c, d):
-    """The cells line k serves at column c: the nearer one of the two beside it and,
-    at the grid's first or last row, the edge cell no line inside the grid is
-    nearer.  Returns (row, second row or -1, the line's row there)."""
-    n_rows = d.surface.heights.shape[0]
-    r0 = k + d.columns.row[c]
-    w = d.columns.frac[c]
-    y = r0 + w
-    if w < 0.5:
-        extra = r0 + 1 if (w > 0.0 and r0 + 1 == n_rows - 1) else -1
-        return r0, extra, y
-    return r0 + 1, (0 if r0 == 0 else -1), y
-
-
-@njit(cache=True, nogil=True)
-def _serve_column(d, k, c, t_line, hull, start, q, v):
-    """The vertices of the cells line k serves at column c from the hull
-    ``(t, u, length, nearer)`` (nearer: +1 where the chain runs far to near, -1
-    near to far).  Where ``nearer`` is +1 (the backward pass) the vertices are
-    written, else raised where steeper.  Returns the walks' next starts."""
-    ra, rb, y = _served_rows(k, c, d)
-    h = column_step(k, c, d.columns, d.steps)
-    a = d.steps.across[c]
-    for r in (ra, rb):
-        if r < 0:
-            continue
-        tq = t_line + (r - y) * d.lines.slope * a * a / h
-        s_hi = _vertex(hull, start[0], tq, q.hi[r, c], d.surface.inv_re, v.dist_hi, v.z_hi, r, c)
-        s_lo = _vertex(hull, start[1], tq, q.lo[r, c], d.surface.inv_re, v.dist_lo, v.z_lo, r, c)
-        start = (s_hi, s_lo)
-    return start
-
-
-@njit(cache=True, nogil=True, inline="always")
-def vertex_tan(dist, z_vertex, z, delta, inv_re):
-    """Horizon tangent from height z, ``delta`` metres ahead of the block centre, to a
-    vertex ``dist`` metres ahead of it (curvature drop from the cell, method §5)."""
-    t = dist - delta
-    if not (t > 0.0):
-        return -np.inf
-    return (z_vertex - z) / t - 0.5 * t * inv_re
-
-
-@njit(cache=True, nogil=True, inline="always")
-def _vertex(hull, start, tq, h, inv_re, dist, zv, r, c):
-    """The vertex of steepest slope from (tq, h) into dist[r, c], zv[r, c]; the
-    nearer of two equally steep.  Returns the walk's end (next start)."""
-    hull_t, hull_u, top, nearer = hull
-    if math.isnan(h):
-        return start
-    if top == 0:
-        if nearer > 0:
-            dist[r, c] = np.nan
-        return start
-    uq = h - 0.5 * tq * tq * inv_re
+def _vertex(hull_t, hull_u, top, nearer, start, tq, uq):
+    """Index of the vertex of steepest slope from (tq, uq) over the chain's first
+    ``top`` vertices, walking from ``start``; of two equally steep the nearer
+    (nearer: +1 where the chain runs far to near, -1 near to far), so that the
+    vertex, not only the tangent, is the same whatever the tile."""
     i = walk(hull_t, hull_u, top, min(start, top - 1), tq, uq)
     j = i + nearer
     while 0 <= j < top and not steeper(tq, uq, hull_t[i], hull_u[i], hull_t[j], hull_u[j]):
         i = j
         j = i + nearer
-    new_dist = hull_t[i] - tq
-    new_z = hull_u[i] + 0.5 * hull_t[i] * hull_t[i] * inv_re
-    if nearer < 0 and not math.isnan(dist[r, c]):
-        if not (vertex_tan(new_dist, new_z, h, 0.0, inv_re)
-                > vertex_tan(dist[r, c], zv[r, c], h, 0.0, inv_re)):
-            return i
-    dist[r, c] = new_dist
-    zv[r, c] = new_z
     return i
 
 
 @njit(cache=True, parallel=True, error_model="numpy")
 def carry_down(z, H, v, where, dx_rows, ray):
-    """Raise each fine cell's tangent H to the steeper of its block's two vertices
-    seen from its own height and position along the ray (method §5.1).
+    """Raise each fine cell's tangent H to that of its block's vertex seen from its
+    own height and position along the ray (method §5.1).
 
-    where = (dr, dc, f): cell (i, j) of z is in block ((i + dr) // f, (j + dc) // f)
-    of v's arrays; ray = (dy, sin phi, cos phi, 1 / R).  NaN cells stay NaN.
+    where = (block row of each row of z, its offset from the block centre in
+    cells, the same for each column); v: per block, the vertex's distance
+    ahead of the block centre and its height (no vertex: height -inf); ray =
+    (dy, sin phi, cos phi, 1 / R).  NaN cells stay NaN.  A cell delta metres
+    ahead of the block centre is D - delta from the vertex; 1 / (D - delta) =
+    (1 + delta / D) / D to within (delta / D)^2 < 1 / (2 K^2), which keeps the
+    loop free of divisions.
     """
-    dist_hi, z_hi, dist_lo, z_lo = v
-    dr, dc, f = where
+    dist, zv = v
+    block_row, off_row, block_col, off_col = where
     dy, sin_phi, cos_phi, inv_re = ray
     n, m = z.shape
-    half = 0.5 * (f - 1)
     for i in prange(n):
-        a = (i + dr) // f
-        north = -((i + dr) - a * f - half) * dy
-        dx = dx_rows[i]
+        a = block_row[i]
+        step = dx_rows[i] * sin_phi
+        north = -off_row[i] * dy * cos_phi
+        zi = z[i]
+        hi = H[i]
+        inv = 1.0 / dist[a]
+        za = zv[a]
+        da = dist[a]
         for j in range(m):
-            zf = z[i, j]
-            if math.isnan(zf):
-                continue
-            b = (j + dc) // f
-            delta = ((j + dc) - b * f - half) * dx * sin_phi + north * cos_phi
-            best = H[i, j]
-            if not math.isnan(dist_hi[a, b]):
-                best = max(best, vertex_tan(dist_hi[a, b], z_hi[a, b], zf, delta, inv_re))
-            if not math.isnan(dist_lo[a, b]):
-                best = max(best, vertex_tan(dist_lo[a, b], z_lo[a, b], zf, delta, inv_re))
-            H[i, j] = best
+            b = block_col[j]
+            delta = north + off_col[j] * step
+            g = (za[b] - zi[j]) * inv[b] * (1.0 + delta * inv[b]) - 0.5 * (da[b] - delta) * inv_re
+            if g > hi[j]:
+                hi[j] = g
