@@ -14,6 +14,8 @@ the temporary file.  Memory per worker: one tile and the pyramid.
 """
 import secrets
 
+import numpy as np
+
 from .core import jobs
 from .core.planning import InputProblem
 
@@ -23,9 +25,12 @@ DASK_MISSING = ("Dask is not installed in this Python. Install it with: python -
 
 
 def tile_task(job, src, tile, pyramid):
-    """On a worker: read one tile's window (core + halo) and compute its core cells."""
+    """On a worker: read one tile's window (core + halo) and compute its core cells, sent
+    back as float32 (what the output stores: half the bytes, the same file)."""
     z = src.read(tile.r0, tile.r1, tile.c0, tile.c1)
-    return jobs.compute_tile(job, tile, z, pyramid)
+    out = jobs.compute_tile(job, tile, z, pyramid)
+    return {name: [(band, np.asarray(a, dtype=np.float32)) for band, a in bands]
+            for name, bands in out.items()}
 
 
 class DaskExecutor:
@@ -77,7 +82,10 @@ class DaskExecutor:
                           tiles=len(futures))
         try:
             for done, f in enumerate(as_completed(futures), 1):
-                deliver(tiles[f.key], f.result())
+                out = f.result()
+                self.moved["result_bytes"] = self.moved.get("result_bytes", 0) + sum(
+                    a.nbytes for bands in out.values() for _, a in bands)
+                deliver(tiles[f.key], out)
                 f.release()
                 if progress is not None and progress(done / len(futures)):
                     raise InterruptedError("cancelled")

@@ -138,24 +138,17 @@ def test_same_numbers_as_qgis_with_options(skyshade_provider, tmp_path):
 
 
 @pytest.mark.slow
-def test_same_numbers_as_qgis_far_field(skyshade_provider, tmp_path):
-    """Big Tujunga needs the far field (1197 x 643 cells): equal to 1e-6 once the QGIS
-    algorithm plans it (branch `tiles`); until then QGIS runs the exact unlimited sweep."""
-    from qgis.core import QgsProcessingFeedback
-
-    class Log(QgsProcessingFeedback):
-        text = ""
-
-        def pushInfo(self, info):  # noqa: N802
-            Log.text += info + "\n"
+def test_same_numbers_as_qgis_big_tujunga(skyshade_provider, tmp_path):
+    """Big Tujunga (1197 x 643, 30 m) at the defaults but 16 sectors, tiled differently:
+    bit-identical to processing.run.  The far field starts above 2048 x 2048 cells
+    (core/far_field.py MIN_CELLS), so no shipped DEM takes it; a far-field raster is
+    compared with the QGIS algorithm once it plans the far field (branch `tiles`), and
+    with the run in one process on a Dask cluster (tests/test_cluster.py)."""
     import processing
-    processing.run("skyshade:horizon", {"INPUT": str(BIG_TUJUNGA),
-                                        "OUTPUT": str(tmp_path / "q.tif"), "SECTORS": 16},
-                   feedback=Log())
-    log = api.horizon_file(str(BIG_TUJUNGA), str(tmp_path / "a.tif"), sectors=16, tile_size=256)
-    assert "Far field" in log
-    q, a = _read(tmp_path / "q.tif"), _read(tmp_path / "a.tif")
-    if "Far field" not in Log.text:
-        assert np.nanmax(np.abs(q - a)) < 0.002   # the far field's tolerance, vs exact
-        pytest.skip("the QGIS algorithm does not plan the far field yet (branch tiles)")
-    np.testing.assert_allclose(a, q, atol=1e-6)
+    processing.run("skyshade:horizon", {"INPUT": str(BIG_TUJUNGA), "SECTORS": 16,
+                                        "OUTPUT": str(tmp_path / "q.tif"),
+                                        "SKY_VIEW": str(tmp_path / "qs.tif")})
+    api.horizon_file(str(BIG_TUJUNGA), str(tmp_path / "a.tif"), sectors=16, tile_size=256,
+                     sky_view=str(tmp_path / "as.tif"))
+    np.testing.assert_array_equal(_read(tmp_path / "q.tif"), _read(tmp_path / "a.tif"))
+    np.testing.assert_array_equal(_read(tmp_path / "qs.tif"), _read(tmp_path / "as.tif"))
