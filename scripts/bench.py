@@ -117,6 +117,9 @@ def main(argv=None):
     parser.add_argument("--no-figures", action="store_true",
                         help="skip the paper's Figures 7, 8, 10 (scripts/paper_figures.py); "
                              "also SKYSHADE_BENCH_FIGURES=0")
+    parser.add_argument("--no-cluster", action="store_true",
+                        help="skip the Dask row (scripts/bench_cluster.py: 10,000^2 in one "
+                             "process vs two workers); also SKYSHADE_BENCH_CLUSTER=0")
     parser.add_argument("--no-peers", action="store_true",
                         help="chart SkyShade only: no RVT, SAGA, GRASS, GDAL (and no installs)")
     opts = parser.parse_args(argv)
@@ -139,6 +142,16 @@ def main(argv=None):
                      f"sweeps {100 * run['share_shadows']:.0f} %, accumulation "
                      f"{100 * run['share_accumulate']:.0f} %"))
         print(f"{rows[-1][0]}  {rows[-1][1]}")
+    if not opts.no_cluster and os.environ.get("SKYSHADE_BENCH_CLUSTER", "1") != "0":
+        try:
+            import distributed  # noqa: F401
+        except ImportError:
+            print("cluster row skipped: Dask is not installed (make venv installs it)")
+        else:
+            import bench_cluster
+            for row in bench_cluster.bench_cluster():
+                rows.append(row)
+                print(f"{row[0]}  {row[1]}")
     write_benchmarks(rows)
     # wall time against error, ours and the peers -> help/tradeoff.csv, help/images/tradeoff.png,
     # help/tradeoff.md, README "Accuracy and speed"; then the paper's figures -> help/images/
