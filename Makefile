@@ -27,11 +27,11 @@ APT_PACKAGES := qgis python3-qgis qgis-providers python3-gdal gdal-bin python3-n
 # `make screenshots` starts QGIS desktop on a virtual X display
 SCREENSHOT_APT_PACKAGES := xvfb fonts-dejavu-core
 # Dask for `skyshade ... --workers/--scheduler` and tests/test_cluster.py: 2024.8.0 requires
-# Python >= 3.9 and NumPy >= 1.21 with no upper bound, so the same pins install beside
-# Debian 12's NumPy 1.24 / Python 3.11 and Debian 13's NumPy 2.2 / Python 3.13 (the numpy==
-# pin below keeps the system's NumPy)
-PIP_PACKAGES := numba==0.68.1 pytest==8.3.5 pytest-qgis==5.0.2 "dask[array]==2024.8.0" \
-                distributed==2024.8.0
+# Dask 2024.12.1: Python >= 3.10 (3.13 listed) and NumPy >= 1.24 with no upper bound, so the
+# same pins install beside Debian 12's NumPy 1.24 / Python 3.11 and Debian 13's NumPy 2.2 /
+# Python 3.13 (the numpy== pin below keeps the system's NumPy)
+PIP_PACKAGES := numba==0.68.1 pytest==8.3.5 pytest-qgis==5.0.2 "dask[array]==2024.12.1" \
+                distributed==2024.12.1
 QGIS_PLUGINS_DIR ?= $(HOME)/.local/share/QGIS/QGIS3/profiles/default/python/plugins
 PYTEST_ARGS ?=
 export PYTEST_ARGS

@@ -149,7 +149,9 @@ def test_scheduler_that_is_not_there(tmp_path):
 
 
 @pytest.mark.slow
-@pytest.mark.parametrize("n", [int(os.environ.get("SKYSHADE_CLUSTER_N", "4000"))])
+# 2,100^2 is the smallest square that takes the far field (core.far_field.MIN_CELLS); the
+# issue's 4,000^2 (about 16 min on 2 busy cores, too long for every CI run): SKYSHADE_CLUSTER_N=4000
+@pytest.mark.parametrize("n", [int(os.environ.get("SKYSHADE_CLUSTER_N", "2100"))])
 def test_synthetic_with_a_worker_killed(tmp_path, n):
     """An n x n synthetic DEM (1 m, 300 m relief) at defaults (the far field): the
     two-worker cluster, one worker killed after the first tile arrives, gives the output
