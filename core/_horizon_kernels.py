@@ -13,4 +13,4 @@ from .kernels.gradient import horn_gradient, steepest_facet  # noqa: F401
 from .kernels.near_field import near_field  # noqa: F401
 from .kernels.radiance import radiance_from_tan  # noqa: F401
 from .kernels.sweep import sweep  # noqa: F401
-from .kernels.far_field import block_extremes, carry_down, far_vertices  # noqa: F401
+from .kernels.far_field import block_extremes, carry_down, carry_level, far_vertices  # noqa: F401

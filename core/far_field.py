@@ -15,7 +15,9 @@ Each level's sweep finds, per coarse cell, the hull vertex that sets the
 horizon from the block's middle height (its distance ahead of the block
 centre and its height); every fine cell then takes that vertex's tangent seen
 from its own height and its own position along the ray
-(:class:`TileFarField`), O(1) per fine cell and level.
+(:class:`TileFarField`).  The levels are carried down level by level first, each
+block keeping the steeper of its own vertex and its parent's, so the fine cells
+carry one vertex whatever the number of levels (O(1) per fine cell).
 """
 import math
 from dataclasses import dataclass
@@ -168,6 +170,18 @@ class TileFarField:
             # block is small beside the distance), so one vertex is carried down
             self.queries.append(((a0, a1, b0, b1), 0.5 * (hi + lo)))
             self.cells.append(_cell_blocks(r0, n, a0, f) + _cell_blocks(c0, m, b0, f))
+        self.parents = [self._parent_blocks(li) for li in range(len(self.plan.levels) - 1)]
+
+    def _parent_blocks(self, li):
+        """Where each block of level li lies in its parent block of level li + 1: the
+        ``where`` record of carry_level (method §5.1), from global indices only, so
+        that every tile gets the same numbers."""
+        f = self.plan.levels[li][0]
+        (a0, a1, b0, b1), _ = self.queries[li]
+        (p0, p1, q0, _), _ = self.queries[li + 1]
+        dx = self.pyramid.level_geometry(li + 1).dx_rows[p0:p1] / (LEVEL_RATIO * f)
+        return (_parent_of(a0, a1, p0, f) + _parent_of(b0, b1, q0, f)
+                + (np.ascontiguousarray(dx, dtype=np.float64),))
 
     def _region(self, li, phi):
         """Coarse window a level's sweep needs for azimuth phi: the tile's blocks and,
@@ -187,11 +201,31 @@ class TileFarField:
         return max(0, r_lo), min(cn, r_hi), max(0, c_lo), min(cm, c_hi)
 
     def raise_horizons(self, phi, H, z, inv_re):
-        """Raise H (the tile's horizon tangents, azimuth phi) to every level's far field."""
-        for li in range(len(self.plan.levels)):
-            self._level(li, phi, H, z, inv_re)
+        """Raise H (the tile's horizon tangents, azimuth phi) to every level's far field:
+        the levels' vertices carried from the coarsest level down to the first, the
+        better one kept per cell, then one carry-down to the fine cells (method §5.1)."""
+        ray = (self.dy, math.sin(phi), math.cos(phi), inv_re)
+        if not self.hierarchical:
+            for li in range(len(self.plan.levels)):
+                self._carry(li, self._vertices(li, phi, inv_re), H, z, ray)
+            return
+        v = self._vertices(len(self.plan.levels) - 1, phi, inv_re)
+        for li in range(len(self.plan.levels) - 2, -1, -1):
+            own = self._vertices(li, phi, inv_re)
+            with KERNEL_LOCK:
+                self.K.carry_level(self.queries[li][1], own, v, self.parents[li], ray)
+            v = own
+        self._carry(0, v, H, z, ray)
 
-    def _level(self, li, phi, H, z, inv_re):
+    # per level, one carry-down to the fine cells (the former path, for comparison)
+    hierarchical = True
+
+    def _carry(self, li, v, H, z, ray):
+        with KERNEL_LOCK:
+            self.K.carry_down(z, H, v, self.cells[li], self.dx_rows, ray)
+
+    def _vertices(self, li, phi, inv_re):
+        """FarVertices of the tile's blocks of level li (no vertex: height -inf)."""
         f, start, end = self.plan.levels[li]
         R0, R1, C0, C1 = self._region(li, phi)
         (a0, a1, b0, b1), mid = self.queries[li]
@@ -215,9 +249,7 @@ class TileFarField:
         none = np.isnan(dist)
         dist[none] = 1e300
         zv[none] = -np.inf
-        with KERNEL_LOCK:
-            self.K.carry_down(z, H, FarVertices(dist, zv), self.cells[li], self.dx_rows,
-                              (self.dy, math.sin(phi), math.cos(phi), inv_re))
+        return FarVertices(dist, zv)
 
 
 def _cell_blocks(start, count, first_block, f):
@@ -227,6 +259,15 @@ def _cell_blocks(start, count, first_block, f):
     blocks = g // f
     offsets = (g - blocks * f - 0.5 * (f - 1)).astype(np.float64)
     return (blocks - first_block).astype(np.int64), offsets
+
+
+def _parent_of(first, end, first_parent, f):
+    """(parent index within the tile's parent blocks, the block centre's offset from
+    the parent's centre in fine cells) of blocks ``first`` .. ``end - 1`` of factor f."""
+    g = np.arange(first, end)
+    parent = g // LEVEL_RATIO
+    offsets = ((g + 0.5) * f - (parent + 0.5) * (LEVEL_RATIO * f)).astype(np.float64)
+    return (parent - first_parent).astype(np.int64), offsets
 
 
 def _pad(a, pads):

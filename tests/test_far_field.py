@@ -261,3 +261,30 @@ def test_a_hard_radius_cuts_the_far_field():
     assert np.all(np.abs(h[seen] - height / d[seen]) <= rel * height / d[seen])
     # ... beyond it (plus two blocks of slack) nothing rises above the flat
     assert np.all(h[d > 600 + 2 * plan.levels[-1][0]] <= 1e-12)
+
+
+def test_levels_carried_down_level_by_level_match_every_level_to_the_cells():
+    """The hierarchical carry-down (method §5.1: each level keeps the steeper of its
+    own vertex and its parent's, the fine cells carry one) against every level
+    carried to every fine cell: they differ where two levels' vertices are almost
+    equally steep from a block's middle height (new lower), and by the second-order
+    1/(D - delta) term (the per-level path takes delta from the coarser block's
+    centre)."""
+    from skyshade.core.far_field import TileFarField
+    z = spectral_fractal(1500, 1500, seed=11, relief=120.0, beta=3.0)
+    g = GridGeometry.projected(1500, 1.0, 1.0)
+    plan = _plan(z, g)
+    assert len(plan.levels) == 3
+    pyr = Pyramid.from_array(z, g, plan)
+    for phi in (0.7, 3.9):
+        new = HorizonSweep(z, g, far_field=pyr).horizon_tan(phi)
+        try:
+            TileFarField.hierarchical = False
+            old = HorizonSweep(z, g, far_field=pyr).horizon_tan(phi)
+        finally:
+            TileFarField.hierarchical = True
+        ok = np.isfinite(old)
+        d = (new - old)[ok]
+        assert np.isfinite(new[ok]).all()
+        assert np.abs(d).mean() <= 3e-5 and np.percentile(np.abs(d), 99) <= 5e-4
+        assert d.max() <= 2e-3 and d.min() >= -0.02

@@ -263,3 +263,37 @@ def carry_down(z, H, v, where, dx_rows, ray):
             g = (za[b] - zi[j]) * inv[b] * (1.0 + delta * inv[b]) - 0.5 * (da[b] - delta) * inv_re
             if g > hi[j]:
                 hi[j] = g
+
+
+@njit(cache=True, parallel=True, error_model="numpy")
+def carry_level(query, v, parent, where, ray):
+    """Keep, per cell of a level, the better of its own vertex and its parent
+    block's (the next coarser level's combined vertex), both seen from the cell's
+    query height and centre (method §5.1): the fine cells then carry one vertex
+    down, whatever the number of levels.
+
+    v: the level's (dist, z), overwritten; parent: the coarser level's; where =
+    (parent row of each row, the row's centre offset from the parent's centre
+    in fine cells, the same for columns, fine-cell dx of each parent row); ray =
+    (dy, sin phi, cos phi, 1 / R).  Equal tangents keep the cell's own vertex.
+    """
+    dist, zv = v
+    pd, pz = parent
+    p_row, off_row, p_col, off_col, dx_parent = where
+    dy, sin_phi, cos_phi, inv_re = ray
+    n, m = dist.shape
+    for a in prange(n):
+        A = p_row[a]
+        north = -off_row[a] * dy * cos_phi
+        step = dx_parent[A] * sin_phi
+        for b in range(m):
+            q = query[a, b]
+            if math.isnan(q):
+                continue
+            B = p_col[b]
+            D = pd[A, B] - (north + off_col[b] * step)
+            g_up = (pz[A, B] - q) / D - 0.5 * D * inv_re
+            d = dist[a, b]
+            if g_up > (zv[a, b] - q) / d - 0.5 * d * inv_re:
+                dist[a, b] = D
+                zv[a, b] = pz[A, B]
