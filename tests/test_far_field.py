@@ -284,7 +284,7 @@ def test_levels_carried_down_level_by_level_match_every_level_to_the_cells():
         finally:
             TileFarField.hierarchical = True
         ok = np.isfinite(old)
-        d = (new - old)[ok]
         assert np.isfinite(new[ok]).all()
+        d = new[ok] - old[ok]
         assert np.abs(d).mean() <= 3e-5 and np.percentile(np.abs(d), 99) <= 5e-4
         assert d.max() <= 2e-3 and d.min() >= -0.02
