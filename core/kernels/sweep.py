@@ -13,9 +13,12 @@ Two query strategies share that generator and hull:
 * unlimited radius (:func:`_sweep_line_unlimited`): one backward pass per
   line, each sample joining the hull as it is made, each column answered once
   the samples ``near`` columns ahead of it have joined (method §4.2);
-* windowed (finite radius, :func:`_sweep_line_windowed`): the samples are
-  stored, a backward hull restarted at block boundaries answers each column's
-  own block, and a forward hull adds the rest of its window (method §4.6).
+* windowed (finite radius, :func:`_sweep_line_windowed`): the same one pass,
+  with the hull restarted at block boundaries; each block's columns are
+  finished, when the pass leaves the block, by a forward hull over the
+  block ahead, asked only where a bound says it may raise them (method §4.6).
+  A single oriented row, or a window no longer than the near field, takes the
+  general stored path (:func:`_run_stored`).
 
 The near field (each cell's own ray) is added afterwards (``near_field``,
 method §4.4).  Tangents: -inf where nothing is known ahead, NaN at nodata.
@@ -31,15 +34,16 @@ from .blend import put_cell
 from .hull import Hull, push_far, push_near, tangent
 from .lines import (cell_columns, column_samples, column_step, line_columns, line_samples,
                     query_heights)
-from .records import LinePair, LineSamples, Tangents
+from .records import Ahead, Answers, LinePair, LineSamples, Tangents
 
 
 @njit(cache=True, parallel=True)
 def sweep(d, H, nchunk):
     """Far-field horizon tangents of direction ``d`` into H (the oriented view of the tile).
 
-    A single oriented row has cells beside no line, which only the windowed
-    path's cell loop visits, so it takes that path even with no window.
+    A single oriented row has cells beside no line, which only the stored
+    path's cell loop visits, so it takes that path (as does a window no longer
+    than the near field, where the far field is empty).
     """
     # a parallel loop's body takes arrays and scalars only: the records are
     # taken apart here and made again in each chunk
@@ -48,7 +52,8 @@ def sweep(d, H, nchunk):
     row, frac, crossing, crosses, cell_row, cell_frac = d.columns
     along_row, along_col, across = d.steps
     per = (count - 1 + nchunk - 1) // nchunk
-    one_pass = window <= 0 and near >= 1 and heights.shape[0] >= 2
+    # one pass per line: unlimited, or a window with a far field after the near one
+    one_pass = near >= 1 and heights.shape[0] >= 2 and (window <= 0 or window - near >= 1)
     for ch in prange(nchunk):
         lo = ch * per
         hi = min(lo + per, count - 1)
@@ -58,10 +63,12 @@ def sweep(d, H, nchunk):
                           Lines(phase, slope, first, count, window, near, block_origin),
                           Columns(row, frac, crossing, crosses, cell_row, cell_frac),
                           Steps(along_row, along_col, across))
-        if one_pass:
+        if one_pass and window <= 0:
             _run_unlimited(chunk, lo, hi, H)
-        else:
+        elif one_pass:
             _run_windowed(chunk, lo, hi, H)
+        else:
+            _run_stored(chunk, lo, hi, H)
 
 
 # -- unlimited radius: one backward pass per line ---------------------------------------------
@@ -163,12 +170,150 @@ def _columns_without_far_field(d, pair, first, last):
     return cq, tq
 
 
-# -- finite radius: stored samples, block hulls --------------------------------------------------
+# -- finite radius: one pass per line, block hulls --------------------------------------------
 
 @njit(cache=True, nogil=True)
 def _run_windowed(d, lo, hi, H):
+    """Lines first + lo .. first + hi, each in one backward pass with a window
+    (the run's first line only feeds the next line's cells)."""
+    n_cols = d.surface.heights.shape[1]
+    size = 2 * n_cols + 2
+    hull = Hull(np.empty(size), np.empty(size))
+    ahead = Ahead(np.empty(size), np.empty(size), np.empty(size), np.empty(size), np.empty(size))
+    answers = Answers(np.empty(n_cols), np.empty(n_cols), np.empty(n_cols), np.empty(n_cols),
+                      np.empty(n_cols))
+    prev_up = np.empty(n_cols)
+    cur_up = np.empty(n_cols)
+    for li in range(lo, hi + 1):
+        prev_up, cur_up = cur_up, prev_up
+        _sweep_line_windowed(d, LinePair(d.lines.first + li, li > lo, cur_up, prev_up, H), hull,
+                             ahead, answers)
+
+
+@njit(cache=True, nogil=True)
+def _sweep_line_windowed(d, pair, hull, ahead, answers):
+    """Line k = ``pair.k`` in one backward pass with a window of ``d.lines.window``
+    columns, and (if ``pair.serves``) the cells between it and the previous line
+    (method §4.6).
+
+    As in the unlimited pass, the samples join the hull as they are made and
+    column c is asked once column c + near has joined; the hull restarts at
+    blocks of window - near columns (aligned on global columns, so that tiles
+    agree) and answers the part of c's window inside its own block.  The rest,
+    a prefix of the block ahead (whose samples are kept), is added as the pass
+    leaves the block (:func:`_finish_block`)."""
+    n_rows, n_cols = d.surface.heights.shape
+    first, last = line_columns(pair.k, d.lines, n_rows, n_cols)
+    pair.up[:max(first, 0)] = np.nan
+    pair.up[max(last + 1, 0):] = np.nan
+    if pair.serves:
+        _cells_past_line(d, pair, first, last)
+    if first > last:
+        return
+    cq, tq = _columns_without_far_field(d, pair, first, last)
+    near, length, origin = d.lines.near, d.lines.window - d.lines.near, d.lines.block_origin
+    inv_re = d.surface.inv_re
+    hull_t, hull_u = hull
+    s_pos, s_t, s_u = ahead.pos, ahead.t, ahead.u
+    a_t, a_up, a_down, a_hup, a_hdown = answers
+    top = n = start = iu = idn = 0
+    block_start = last + 1    # the first column of the block being made
+    umax = -np.inf
+    t = 0.0
+    behind = (0, 0, -np.inf)  # the block ahead: its samples lo .. hi - 1, their highest
+    asked = cq                # columns asked since the block began: cq + 1 .. asked
+    for c in range(last, first - 1, -1):
+        if c < block_start:
+            # a new block: the one just left becomes the block ahead
+            _finish_block(d, pair, ahead, answers, (cq + 1, asked), behind)
+            block_start = ((c + origin) // length) * length - origin
+            behind = (start, n, umax)
+            asked = cq
+            start, umax, top = n, -np.inf, 0
+        pos, t_row, u_row, u_col = column_samples(d, pair.k, c, t)
+        if not math.isnan(u_row):
+            top = push_near(hull_t, hull_u, top, t_row, u_row)
+            s_pos[n], s_t[n], s_u[n] = pos, t_row, u_row
+            n += 1
+            umax = max(umax, u_row)
+        if not math.isnan(u_col):
+            top = push_near(hull_t, hull_u, top, t, u_col)
+            s_pos[n], s_t[n], s_u[n] = float(c), t, u_col
+            n += 1
+            umax = max(umax, u_col)
+        if cq >= first and cq == c - near:
+            up, down = query_heights(d, pair.k, cq, tq)
+            a_t[cq], a_up[cq], a_down[cq] = tq, up, down
+            a_hup[cq], iu = tangent(hull_t, hull_u, top, iu, tq, up, inv_re)
+            a_hdown[cq], idn = tangent(hull_t, hull_u, top, idn, tq, down, inv_re)
+            cq -= 1
+            if cq >= first:
+                tq -= column_step(pair.k, cq, d.columns, d.steps)
+        if c > first:
+            t -= column_step(pair.k, c - 1, d.columns, d.steps)
+    _finish_block(d, pair, ahead, answers, (cq + 1, asked), behind)
+
+
+@njit(cache=True, nogil=True)
+def _finish_block(d, pair, ahead, answers, cols, behind):
+    """Columns cols[0] .. cols[1], asked in one block, raised by the block ahead's
+    samples up to c + window (method §4.6), then handed on: the cell above the
+    line into ``pair.up``, the one below into the tangents.
+
+    Those samples (``behind``: lo .. hi - 1 of the kept ones, from the far
+    end, and their highest u) join a forward hull from their near end as the
+    columns go forward, only as far as a cell asks: seen from a cell they rise
+    no more steeply than a bound (:func:`_may_rise`), and where that does not
+    pass the block's own tangent the hull is not asked (nor made)."""
+    pos, ts, us, hull_t, hull_u = ahead
+    a_t, a_up, a_down, a_hup, a_hdown = answers
+    k, serves, up_out, prev_up, tangents = pair
+    cell_row, cell_frac = d.columns.cell_row, d.columns.cell_frac
+    lo, hi, umax = behind
+    inv_re = d.surface.inv_re
+    window_end = d.lines.window + ON_GRID_LINE
+    bound = (umax, ts[hi - 1], ts[lo]) if hi > lo else (-np.inf, 1.0, 1.0)
+    top = iu = idn = 0
+    j = hi - 1
+    for c in range(cols[0], cols[1] + 1):
+        tq, up, down, h_up, h_down = a_t[c], a_up[c], a_down[c], a_hup[c], a_hdown[c]
+        ask_up = _may_rise(bound, tq, up, h_up, inv_re)
+        ask_down = serves and _may_rise(bound, tq, down, h_down, inv_re)
+        if ask_up or ask_down:
+            while j >= lo and pos[j] <= c + window_end:
+                top = push_far(hull_t, hull_u, top, ts[j], us[j])
+                j -= 1
+            if ask_up:
+                h, iu = tangent(hull_t, hull_u, top, iu, tq, up, inv_re)
+                h_up = h_up if h <= h_up else h
+            if ask_down:
+                h, idn = tangent(hull_t, hull_u, top, idn, tq, down, inv_re)
+                h_down = h_down if h <= h_down else h
+        up_out[c] = h_up
+        if serves:
+            put_cell(tangents, k - 1 + cell_row[c], c, prev_up[c], h_down, down, cell_frac[c])
+
+
+@njit(cache=True, nogil=True, inline="always")
+def _may_rise(bound, tq, uq, h, inv_re):
+    """Whether samples no higher than umax and no nearer than t_near (``bound``:
+    umax, t_near, t_far) may raise tangent h of a query cell at (tq, uq): seen
+    from it they rise no more steeply than (umax - uq) / (t_near - tq), or,
+    where umax is below the cell, than over the farthest one's distance
+    (division is monotone, so the bound holds in floating point too and a
+    skip changes no bit).  An empty block (umax -inf) never does."""
+    umax, t_near, t_far = bound
+    reach = t_near if umax >= uq else t_far
+    return not ((umax - uq) / (reach - tq) + tq * inv_re <= h)
+
+
+# -- the general path: stored samples, block hulls, then a cell loop ----------------------------
+
+@njit(cache=True, nogil=True)
+def _run_stored(d, lo, hi, H):
     """Lines first + lo .. first + hi with stored samples; then the cells between
-    each pair of them (the run's first line only feeds the next line's cells)."""
+    each pair of them (the run's first line only feeds the next line's cells).
+    Only a single oriented row, or a window no longer than the near field, takes it."""
     n_cols = d.surface.heights.shape[1]
     hull = Hull(np.empty(2 * n_cols), np.empty(2 * n_cols))
     line = LineSamples(np.empty(2 * n_cols), np.empty(2 * n_cols), np.empty(2 * n_cols),
@@ -179,13 +324,13 @@ def _run_windowed(d, lo, hi, H):
         prev, cur = cur, prev
         k = d.lines.first + li
         n, first, last = line_samples(d, k, line)
-        _sweep_line_windowed(d, line, n, first, last, cur, hull)
+        _sweep_line_stored(d, line, n, first, last, cur, hull)
         if li > lo:
             _cells_between(d, k, prev.up, cur.down, H)
 
 
 @njit(cache=True, nogil=True)
-def _sweep_line_windowed(d, line, n, first, last, tan, hull):
+def _sweep_line_stored(d, line, n, first, last, tan, hull):
     """Far-field tangents ``tan`` of the two cells beside every column of a line
     from its stored samples, with a window of ``d.lines.window`` columns or none
     (method §4.6).  The far field of column c is every sample at pos >= c + near
