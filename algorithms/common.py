@@ -29,7 +29,7 @@ from qgis.PyQt.QtCore import QUrl
 
 from ..core import _numba
 from ..core.errors import NumbaUnavailableError
-from ..core.geometry import GridGeometry, curvature_matters
+from ..core.geometry import DEFAULT_TOLERANCE, GridGeometry, curvature_matters
 from ..core.horizons import scene_statistics
 from ..core.tiling import halo_cells, plan_tiles
 from . import compat
@@ -62,6 +62,16 @@ MAX_TILES = 64
 DEFAULT_TILE = 1024
 # working memory allowed for one tile before RADIUS is refused
 MEMORY_LIMIT = 6e9
+#: Rasters of at least this many cells take the far field (coarse copies of the DEM beyond a
+#: full-resolution window, method §5.1) wherever core.far_field.plan_far_field gives levels:
+#: tiles then read a halo of its near radius, so memory per tile is bounded by TILE_SIZE
+#: whatever the raster's size.  Smaller rasters keep the exact sweep (one tile when the radius
+#: reaches across them: about 120 bytes a cell, 0.5 GB at this size).  Decided from the raster
+#: alone, so results do not depend on TILE_SIZE.
+FAR_FIELD_MIN_CELLS = 1 << 22
+#: With the far field, TILE_SIZE is raised towards 4 halos (less halo read per cell computed)
+#: only as far as a tile's working memory stays under this (the 2 GB of a 20,000^2 run).
+FAR_TILE_BYTES = 1.2e9
 
 gdal.UseExceptions()
 
@@ -466,14 +476,49 @@ def read_scene_statistics(src, feedback, block=1024):
     return lo, hi, (0.5 * math.pi if holes else steep), holes
 
 
-def plan_run(src, radius, tile_size, bytes_per_cell, feedback, what=tr_noop("search")):
+def far_field_plan(src, relief, steep, radius, feedback, tolerance=DEFAULT_TOLERANCE):
+    """The run's :class:`core.far_field.FarFieldPlan` for a sweep radius (metres; the
+    automatic one, or RADIUS as a hard cut), or None where the exact sweep is kept
+    (rasters under FAR_FIELD_MIN_CELLS, or a radius the full-resolution window covers)."""
+    if src.rows * src.cols < FAR_FIELD_MIN_CELLS or not relief > 0:
+        return None
+    from ..core.far_field import plan_far_field
+    plan = plan_far_field((src.rows, src.cols), src.geometry, relief, steep, radius, tolerance)
+    if plan is not None:
+        feedback.pushInfo(plan.describe())
+    return plan
+
+
+def far_field_pyramid(src, plan, feedback):
+    """The raster's pyramid for ``plan`` (None: none), read once in bands of rows;
+    a cancel is answered between bands."""
+    if plan is None:
+        return None
+    from ..core.pyramid import Pyramid
+    clock = Stopwatch()
+    pyramid = Pyramid.from_blocks(src.read, (src.rows, src.cols), src.geometry, plan,
+                                  progress=lambda frac: feedback.isCanceled())
+    feedback.pushInfo(tr("Far-field pyramid: {levels} level(s), {mib:,.1f} MiB, read in "
+                         "{clock}.").format(levels=len(pyramid.levels),
+                                            mib=pyramid.nbytes / 2 ** 20, clock=clock))
+    return pyramid
+
+
+def plan_run(src, radius, tile_size, bytes_per_cell, feedback, what=tr_noop("search"), far=None):
     """Tiles for a sweep radius (metres, 0 = none needed): (tiles, sweep radius, curvature).
 
     A radius reaching across the raster means one tile and an unlimited sweep.
+    With a far-field plan ``far`` the tiles read a halo of its near radius
+    (the full-resolution window) and the pyramid covers the rest (method §5.1).
     Refuses, naming RADIUS, a plan whose tiles would not fit in memory.
     """
     g = src.geometry
     extent = math.hypot(src.cols * float(g.dx_rows.max()), src.rows * g.dy)
+    reach = None
+    if far is not None:
+        reach = far.levels[-1][2]
+        radius = far.near_radius
+        tile_size = tile_size if tile_size > 0 else DEFAULT_TILE
     if not radius > 0:
         # nothing can rise above the cells (flat raster): one cell keeps tiles exact
         radius = g.min_cell
@@ -483,10 +528,15 @@ def plan_run(src, radius, tile_size, bytes_per_cell, feedback, what=tr_noop("sea
     else:
         hr, hc = halo_cells(radius, float(g.dx_rows.min()), g.dy)
         halo = max(hr, hc)
-        smallest = max(MIN_TILE, 4 * halo,
-                       int(math.ceil(math.sqrt(src.rows * src.cols / MAX_TILES))))
-        fits = int(math.sqrt(MEMORY_LIMIT / bytes_per_cell)) - 2 * halo
-        smallest = min(smallest, max(tile_size, fits))
+        if far is None:
+            smallest = max(MIN_TILE, 4 * halo,
+                           int(math.ceil(math.sqrt(src.rows * src.cols / MAX_TILES))))
+            fits = int(math.sqrt(MEMORY_LIMIT / bytes_per_cell)) - 2 * halo
+            smallest = min(smallest, max(tile_size, fits))
+        else:
+            # far field: as many tiles as it takes; a tile reads at most FAR_TILE_BYTES
+            fits = int(math.sqrt(FAR_TILE_BYTES / bytes_per_cell)) - 2 * halo
+            smallest = max(MIN_TILE, min(4 * halo, fits))
         if 0 < tile_size < smallest:
             feedback.pushInfo(
                 tr("{TILE_SIZE} {tile_size} raised to {smallest} cells: with a halo of {halo} "
@@ -500,7 +550,7 @@ def plan_run(src, radius, tile_size, bytes_per_cell, feedback, what=tr_noop("sea
                     max_ratio=(1 + 2 * halo / smallest) ** 2, MAX_TILES=MAX_TILES))
             tile_size = smallest
         tiles = plan_tiles(src.rows, src.cols, tile_size, hr, hc)
-    curvature = curvature_matters(radius if radius > 0 else extent)
+    curvature = curvature_matters(reach or (radius if radius > 0 else extent))
     biggest = max(t.read_shape[0] * t.read_shape[1] for t in tiles)
     if biggest * bytes_per_cell > MEMORY_LIMIT:
         shown = tr("{radius:.0f} m").format(
@@ -509,7 +559,8 @@ def plan_run(src, radius, tile_size, bytes_per_cell, feedback, what=tr_noop("sea
                    "(~{gigabytes:.0f} GB)").format(
                        what=tr(what), shown=shown, biggest=biggest,
                        gigabytes=biggest * bytes_per_cell / 1e9),
-                   tr("Give a smaller radius in metres."))
+                   tr("Give a smaller radius in metres, or a TILE_SIZE above 0.") if tile_size <= 0
+                   else tr("Give a smaller radius in metres."))
     feedback.pushInfo(tr("{n_tiles} tile(s) of at most {biggest:,} cells (halo included); "
                          "earth curvature {curvature}.").format(
                           n_tiles=len(tiles), biggest=biggest,

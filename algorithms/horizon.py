@@ -268,8 +268,10 @@ class HorizonAlgorithm(TiledRasterAlgorithm):
         if sh_w > 0:
             # the point source's shadows are exact only within their own radius
             radius = max(radius, shadow_radius(hi - lo, sh_alt))
+        far = common.far_field_plan(src, hi - lo, steep, radius, feedback, s.tolerance)
         tiles, sweep_radius, curvature = common.plan_run(src, radius, s.tile_size,
-                                                         BYTES_PER_CELL, feedback)
+                                                         BYTES_PER_CELL, feedback, far=far)
+        pyramid = common.far_field_pyramid(src, far, feedback)
         feedback.pushInfo(
             (tr("Search radius: {radius} ({how}); {n_sectors} sectors, {sector_value}; point "
                 "shadow at azimuth {azimuth:g} deg, altitude {altitude:g} deg, weight {weight:g}.")
@@ -290,7 +292,7 @@ class HorizonAlgorithm(TiledRasterAlgorithm):
                 def sink(i, H):
                     out.write(HORIZONS, horizon_degrees(H[core]), band=i + 1)
             sweep = HorizonSweep(z, tile_g, (t.r0, t.c0), (src.rows, src.cols),
-                                 sweep_radius, curvature)
+                                 sweep_radius, curvature, far_field=pyramid)
             V, SVF = sky_radiance(z, tile_g, n_sectors, s.sector_value, horizon_sink=sink,
                                   progress=progress, sweep=sweep)
             if alb_raster is not None:

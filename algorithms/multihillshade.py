@@ -171,9 +171,12 @@ class MultiHillshadeAlgorithm(TiledRasterAlgorithm):
             how = (tr("automatic: relief {relief:.1f} m over tan({lowest:g} deg), "
                       "beyond which nothing can cast a shadow").format(
                        relief=relief, lowest=math.degrees(lowest)))
+        far = (common.far_field_plan(src, relief, steep, radius, feedback)
+               if lowest is not None else None)
         tiles, sweep_radius, curvature = common.plan_run(
             src, radius, s.tile_size, BYTES_PER_CELL + BYTES_PER_RING_CELL * samples.n_rings,
-            feedback, tr_noop("shadow search"))
+            feedback, tr_noop("shadow search"), far=far)
+        pyramid = common.far_field_pyramid(src, far, feedback)
         curvature = curvature and lowest is not None
         if lowest is not None:
             feedback.pushInfo(
@@ -198,7 +201,7 @@ class MultiHillshadeAlgorithm(TiledRasterAlgorithm):
                                         origin=(t.r0, t.c0), shape=(src.rows, src.cols),
                                         radius=sweep_radius, curvature=curvature,
                                         point_shadow=point, progress=progress, timing=timing,
-                                        height_offset=src.lowest)
+                                        height_offset=src.lowest, far_field=pyramid)
             out.write(OUTPUT, V[t.core])
 
         def summary():

@@ -113,9 +113,11 @@ class PointShadeAlgorithm(TiledRasterAlgorithm):
         radius = 0.0
         if shadows:
             radius = s.radius if s.radius > 0 else shadow_radius(relief, alt)
+        far = common.far_field_plan(src, relief, steep, radius, feedback) if shadows else None
         tiles, sweep_radius, curvature = common.plan_run(src, radius, s.tile_size,
                                                          BYTES_PER_CELL, feedback,
-                                                         tr_noop("shadow search"))
+                                                         tr_noop("shadow search"), far=far)
+        pyramid = common.far_field_pyramid(src, far, feedback)
         curvature = curvature and shadows
         if shadows:
             feedback.pushInfo(
@@ -133,7 +135,7 @@ class PointShadeAlgorithm(TiledRasterAlgorithm):
                                          s.darkening if shadows else 0.0, origin=(t.r0, t.c0),
                                          shape=(src.rows, src.cols), radius=sweep_radius,
                                          curvature=curvature, timing=timing,
-                                         height_offset=src.lowest)
+                                         height_offset=src.lowest, far_field=pyramid)
             if lit is not None:
                 shaded[0] += int(np.count_nonzero(~lit[t.core] & np.isfinite(z[t.core])))
             out.write(OUTPUT, G[t.core])
