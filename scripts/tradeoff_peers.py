@@ -30,6 +30,24 @@ def _dpkg_installed(pkg):
     return out.stdout.strip() == "installed"
 
 
+def ensure_rvt(log=print):
+    """Install PyPI rvt-py (--no-deps) when it is missing; a failure only prints.
+    SKYSHADE_BENCH_INSTALL=0 installs nothing."""
+    if os.environ.get("SKYSHADE_BENCH_INSTALL", "1") == "0":
+        return
+    try:
+        import rvt.vis  # noqa: F401
+    except Exception:
+        log(f"peers: installing rvt-py=={RVT_VERSION} from PyPI (--no-deps)")
+        try:
+            subprocess.run([sys.executable, "-m", "pip", "install", "--no-deps",
+                            f"rvt-py=={RVT_VERSION}"], check=True, capture_output=True,
+                           timeout=300)
+            importlib.invalidate_caches()
+        except (subprocess.SubprocessError, OSError) as exc:
+            log(f"peers: pip install rvt-py failed ({exc}) -- RVT is skipped")
+
+
 def ensure_peers(log=print):
     """Install the peers when missing (Debian saga, grass-core, python3-scipy; PyPI rvt-py
     with --no-deps so that pip never touches Debian's numpy).  A failure only prints: the
@@ -52,17 +70,7 @@ def ensure_peers(log=print):
             err = getattr(exc, "stderr", b"") or b""
             log(f"peers: apt-get install {' '.join(missing)} failed ({exc}); "
                 f"{err.decode(errors='replace')[-300:]} -- those peers are skipped")
-    try:
-        import rvt.vis  # noqa: F401
-    except Exception:
-        log(f"peers: installing rvt-py=={RVT_VERSION} from PyPI (--no-deps)")
-        try:
-            subprocess.run([sys.executable, "-m", "pip", "install", "--no-deps",
-                            f"rvt-py=={RVT_VERSION}"], check=True, capture_output=True,
-                           timeout=300)
-            importlib.invalidate_caches()
-        except (subprocess.SubprocessError, OSError) as exc:
-            log(f"peers: pip install rvt-py failed ({exc}) -- RVT is skipped")
+    ensure_rvt(log)
     import numpy
     if not numpy.__file__.startswith("/usr/lib/python3/dist-packages/"):
         log(f"peers: WARNING numpy now comes from {numpy.__file__}, not Debian's")

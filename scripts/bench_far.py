@@ -1,0 +1,161 @@
+"""`make bench`, issue 13: skyshade:horizon at its defaults from 1,000^2 to 20,000^2 cells.
+
+Synthetic DEMs of 1 m cells with hundreds of metres of relief (``bench_horizon.big_dem``,
+tiled DEFLATE GeoTIFFs in build/bench, written block by block) run through qgis_process at
+the defaults (48 sectors, automatic radius, TILE_SIZE 1024).  Per size: wall time, peak RSS
+of the qgis_process process tree (sampled from /proc every 0.2 s), and the path taken (exact
+sweep, or the far field's levels from the run's log).  The error rows come from
+scripts/far_field_accuracy.py (the far field against the exact unlimited sweep, in the core).
+Writes help/far_field_bench.md and the table between the markers in help/horizon.html.
+
+    python scripts/bench_far.py [--sizes 1000,2000,4000,10000,20000] [--no-accuracy]
+
+Also SKYSHADE_BENCH_SIZES.
+"""
+import argparse
+import os
+import re
+import subprocess
+import sys
+import threading
+import time
+
+HERE = os.path.dirname(os.path.abspath(__file__))
+sys.path.insert(0, HERE)
+import bench  # noqa: E402
+import qgisenv  # noqa: E402
+
+HELP_HTML = os.path.join(bench.ROOT, "help", "horizon.html")
+TABLE_MD = os.path.join(bench.ROOT, "help", "far_field_bench.md")
+BEGIN, END = "<!-- far-field table: scripts/bench_far.py -->", "<!-- /far-field table -->"
+
+
+def tree_rss(pid):
+    """Resident bytes of process ``pid`` and all its descendants (0 once gone)."""
+    total, todo = 0, [pid]
+    while todo:
+        p = todo.pop()
+        try:
+            with open(f"/proc/{p}/status") as f:
+                for line in f:
+                    if line.startswith("VmRSS:"):
+                        total += int(line.split()[1]) * 1024
+            for task in os.listdir(f"/proc/{p}/task"):
+                with open(f"/proc/{p}/task/{task}/children") as f:
+                    todo += [int(c) for c in f.read().split()]
+        except (OSError, ValueError):
+            continue
+    return total
+
+
+def run_measured(args, env):
+    """(returncode, stdout + stderr, seconds, peak tree RSS in bytes) of one command."""
+    t0 = time.perf_counter()
+    proc = subprocess.Popen(args, env=env, stdout=subprocess.PIPE, stderr=subprocess.STDOUT,
+                            text=True)
+    peak = [0]
+
+    def poll():
+        while proc.poll() is None:
+            peak[0] = max(peak[0], tree_rss(proc.pid))
+            time.sleep(0.2)
+
+    th = threading.Thread(target=poll, daemon=True)
+    th.start()
+    out = proc.communicate()[0]
+    th.join()
+    return proc.returncode, out, time.perf_counter() - t0, peak[0]
+
+
+def dem(n):
+    import bench_horizon
+    return bench_horizon.big_dem(os.path.join(bench.BUILD, f"fractal_1m_{n}.tif"), n=n, cell=1.0,
+                                 block=min(n, 1000))
+
+
+def run_size(n):
+    path = dem(n)
+    out = os.path.join(bench.BUILD, f"far_out_{n}.tif")
+    args = [qgisenv.qgis_process_executable(), "run", "skyshade:horizon", f"--INPUT={path}",
+            "--BAND=1", f"--OUTPUT={out}"]
+    rc, log, dt, peak = run_measured(args, bench.bench_env())
+    if rc != 0:
+        raise RuntimeError(f"{n} x {n}: qgis_process failed\n{log[-3000:]}")
+    far = re.search(r"Far field: (.*?); error bound ([0-9.e-]+)", log)
+    tiles = re.search(r"(\d+) tile\(s\) of at most ([0-9,]+) cells", log)
+    path_taken = (f"far field ({far.group(1).replace('full resolution to', 'full res. to')}; "
+                  f"bound {far.group(2)})" if far else "exact sweep")
+    return {"n": n, "seconds": dt, "peak": peak, "path": path_taken,
+            "tiles": f"{tiles.group(1)} x {tiles.group(2)} cells" if tiles else "?"}
+
+
+def accuracy_rows():
+    """The far field against the exact sweep (scripts/far_field_accuracy.py), its own lines."""
+    script = os.path.join(HERE, "far_field_accuracy.py")
+    if not os.path.exists(script):
+        return ["far_field_accuracy.py not found: no error rows"]
+    proc = subprocess.run([sys.executable, script], capture_output=True, text=True)
+    return [line for line in proc.stdout.splitlines() if line.strip()] or [proc.stderr[-500:]]
+
+
+def table(results, accuracy):
+    lines = ["| raster (1 m cells) | wall time | peak RSS | tiles (halo included) | path |",
+             "|---|---|---|---|---|"]
+    for r in results:
+        lines.append(f"| {r['n']:,} x {r['n']:,} | {r['seconds']:.0f} s | "
+                     f"{r['peak'] / 2 ** 30:.2f} GiB | {r['tiles']} | {r['path']} |")
+    by = {r["n"]: r for r in results}
+    if 10000 in by and 20000 in by:
+        lines.append("")
+        lines.append(f"20,000^2 / 10,000^2 time: {by[20000]['seconds'] / by[10000]['seconds']:.2f}"
+                     " (target <= 4.3).")
+    lines += ["", "Error against the exact unlimited sweep (scripts/far_field_accuracy.py):", "",
+              "```"] + accuracy + ["```"]
+    return lines
+
+
+def write_help(lines):
+    with open(TABLE_MD, "w", encoding="utf-8") as f:
+        f.write(f"# Far field: size against time, memory and error\n\nWritten by "
+                f"`make bench` (scripts/bench_far.py) on {time.strftime('%Y-%m-%d')}, "
+                f"{os.cpu_count()} cores, load {os.getloadavg()[0]:.1f} at the end.\n\n"
+                + "\n".join(lines) + "\n")
+    rows = [[c.strip() for c in line.strip("|").split("|")] for line in lines
+            if line.startswith("|") and not line.startswith("|---")]
+    rest = [line.replace("&", "&amp;").replace("<", "&lt;") for line in lines
+            if not line.startswith("|") and not line.startswith("```")]
+    html = ("<table>\n" + "\n".join(
+        "<tr>" + "".join(f"<{t}>{c}</{t}>" for c in r) + "</tr>"
+        for r, t in zip(rows, ["th"] + ["td"] * len(rows))) + "\n</table>\n<pre>"
+        + "\n".join(rest).strip() + "</pre>")
+    with open(HELP_HTML, encoding="utf-8") as f:
+        text = f.read()
+    if BEGIN in text and END in text:
+        a, b = text.index(BEGIN) + len(BEGIN), text.index(END)
+        text = text[:a] + "\n" + html + "\n" + text[b:]
+        with open(HELP_HTML, "w", encoding="utf-8") as f:
+            f.write(text)
+    print(f"wrote {TABLE_MD}")
+
+
+def main(argv=None):
+    ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    ap.add_argument("--sizes", default=os.environ.get("SKYSHADE_BENCH_SIZES",
+                                                      "1000,2000,4000,10000,20000"))
+    ap.add_argument("--no-accuracy", action="store_true")
+    a = ap.parse_args(argv)
+    os.makedirs(bench.BUILD, exist_ok=True)
+    results = []
+    for n in [int(s) for s in a.sizes.split(",") if s]:
+        results.append(run_size(n))
+        r = results[-1]
+        print(f"{n:,} x {n:,}: {r['seconds']:.0f} s, peak {r['peak'] / 2 ** 30:.2f} GiB, "
+              f"{r['tiles']}, {r['path']} (load {os.getloadavg()[0]:.1f})", flush=True)
+    lines = table(results, [] if a.no_accuracy else accuracy_rows())
+    print("\n".join(lines))
+    write_help(lines)
+    return results
+
+
+if __name__ == "__main__":
+    main()
