@@ -504,6 +504,12 @@ def far_field_pyramid(src, plan, feedback):
     return pyramid
 
 
+def core_box(tile):
+    """(r0, r1, c0, c1) of a tile's core inside its read window (HorizonSweep's ``core``)."""
+    rows, cols = tile.core
+    return rows.start, rows.stop, cols.start, cols.stop
+
+
 def plan_run(src, radius, tile_size, bytes_per_cell, feedback, what=tr_noop("search"), far=None):
     """Tiles for a sweep radius (metres, 0 = none needed): (tiles, sweep radius, curvature).
 

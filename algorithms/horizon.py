@@ -292,7 +292,8 @@ class HorizonAlgorithm(TiledRasterAlgorithm):
                 def sink(i, H):
                     out.write(HORIZONS, horizon_degrees(H[core]), band=i + 1)
             sweep = HorizonSweep(z, tile_g, (t.r0, t.c0), (src.rows, src.cols),
-                                 sweep_radius, curvature, far_field=pyramid)
+                                 sweep_radius, curvature, far_field=pyramid,
+                                 core=common.core_box(t))
             V, SVF = sky_radiance(z, tile_g, n_sectors, s.sector_value, horizon_sink=sink,
                                   progress=progress, sweep=sweep)
             if alb_raster is not None:

@@ -201,7 +201,8 @@ class MultiHillshadeAlgorithm(TiledRasterAlgorithm):
                                         origin=(t.r0, t.c0), shape=(src.rows, src.cols),
                                         radius=sweep_radius, curvature=curvature,
                                         point_shadow=point, progress=progress, timing=timing,
-                                        height_offset=src.lowest, far_field=pyramid)
+                                        height_offset=src.lowest, far_field=pyramid,
+                                        core=common.core_box(t))
             out.write(OUTPUT, V[t.core])
 
         def summary():

@@ -135,7 +135,8 @@ class PointShadeAlgorithm(TiledRasterAlgorithm):
                                          s.darkening if shadows else 0.0, origin=(t.r0, t.c0),
                                          shape=(src.rows, src.cols), radius=sweep_radius,
                                          curvature=curvature, timing=timing,
-                                         height_offset=src.lowest, far_field=pyramid)
+                                         height_offset=src.lowest, far_field=pyramid,
+                                         core=common.core_box(t))
             if lit is not None:
                 shaded[0] += int(np.count_nonzero(~lit[t.core] & np.isfinite(z[t.core])))
             out.write(OUTPUT, G[t.core])

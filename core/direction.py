@@ -276,3 +276,48 @@ def plan_direction(phi, geometry, tile_shape, origin=(0, 0), shape=None, radius=
         gradient=gradient,
         ray_step=ray_step,
         near=NearPattern(nr0, nc0, nr1, nc1, nw, nf2, nif))
+
+
+def oriented_rect(o, tile_shape, rect):
+    """Rectangle (r0, r1, c0, c1) of a tile of ``tile_shape`` seen in orientation o
+    (the same cells in :meth:`Orientation.view`'s rows and columns)."""
+    r0, r1, c0, c1 = rect
+    n, m = tile_shape
+    if o.transpose:
+        r0, r1, c0, c1, n, m = c0, c1, r0, r1, m, n
+    if o.flip_c:
+        c0, c1 = m - c1, m - c0
+    if o.flip_r:
+        r0, r1 = n - r1, n - r0
+    return r0, r1, c0, c1
+
+
+def crop_to_core(plan, tile_shape, core):
+    """The part of the oriented tile that a windowed sweep needs for the cells of
+    ``core`` (r0, r1, c0, c1 in the tile), method §4.6: their own rows and
+    columns and those ahead of them within the window (lines climb s rows a
+    column), with two cells to spare for the lines beside them and the row
+    crossings.  Returns (row slice, column slice, Lines, Columns, Steps) of the
+    oriented tile, the lines the same global lines as the whole tile's; None
+    where that is the whole tile (or the radius is unlimited)."""
+    lines = plan.lines
+    if lines.window <= 0:
+        return None
+    o = plan.orientation
+    N, M = o.oriented_shape(tile_shape)
+    r0, r1, c0, c1 = oriented_rect(o, tile_shape, core)
+    R0, R1 = max(0, r0 - 2), min(N, r1 + int(math.ceil(o.s * lines.window)) + 2)
+    C0, C1 = max(0, c0 - 2), min(M, c1 + lines.window + 2)
+    if (R0, R1, C0, C1) == (0, N, 0, M):
+        return None
+    block_origin = lines.block_origin + C0
+    n, m = R1 - R0, C1 - C0
+    sc = o.s * block_origin
+    phase = sc - math.floor(sc)
+    first = int(math.floor(-phase - o.s * (m - 1))) - 1
+    st = plan.steps
+    return (slice(R0, R1), slice(C0, C1),
+            Lines(float(phase), lines.slope, first, n + 1 - first, lines.window, lines.near,
+                  int(block_origin)),
+            column_table(phase, o.s, m),
+            Steps(st.along_row[R0:R1], st.along_col[C0:C1], st.across[C0:C1]))

@@ -13,7 +13,8 @@ import numpy as np
 
 from ._numba import KERNEL_LOCK, kernels
 from .direction import (  # noqa: F401  (NEAR_COLUMNS, SUB_RAYS, near_pattern: the public API)
-    NEAR_COLUMNS, SUB_RAYS, Direction, Orientation, Surface, near_pattern, plan_direction,
+    NEAR_COLUMNS, SUB_RAYS, Direction, Orientation, Surface, crop_to_core, near_pattern,
+    plan_direction,
     sector_azimuths, sub_ray_azimuths)
 from .geometry import EARTH_RADIUS
 from .radiance import Normals, SkySums
@@ -43,10 +44,14 @@ class HorizonSweep:
                then the full-resolution sweep reaches ``far_field.plan.near_radius``
                (``radius`` is not used) and the pyramid's levels the rest
                (method §5.1); the tile's halo must be at least near_radius
+    core     : (r0, r1, c0, c1), the cells of the tile whose horizons count (keyword;
+               None: all).  With a finite radius each direction then sweeps only
+               them and the terrain ahead of them (``direction.crop_to_core``);
+               other cells' horizons are -inf or approximate
     """
 
     def __init__(self, z, geometry, origin=(0, 0), shape=None, radius=0.0, curvature=False, *,
-                 far_field=None):
+                 far_field=None, core=None):
         self.K = kernels("_horizon_kernels")
         self.z = np.ascontiguousarray(z, dtype=np.float64)
         self.geometry = geometry
@@ -71,6 +76,7 @@ class HorizonSweep:
         # accumulators of the weighted sector terms and sin(horizon), method §2
         self.V = np.zeros((N, M))
         self.SV = np.zeros((N, M))
+        self.core = None if core is None else tuple(int(x) for x in core)
         self.far = None
         if far_field is not None:
             from .far_field import TileFarField
@@ -101,12 +107,24 @@ class HorizonSweep:
         o = plan.orientation
         if self._heights[0] != o.key:
             self._heights = (o.key, np.ascontiguousarray(self._oriented_copy("z", o)))
-        surface = Surface(self._heights[1], self._oriented_copy(plan.gradient, o), self.inv_re)
-        direction = Direction(surface, plan.lines, plan.columns, plan.steps)
-        H = np.empty(self.z.shape)
-        nchunk = max(1, min(plan.lines.count - 1, _chunks()))
+        crop = None if self.core is None else crop_to_core(plan, self.z.shape, self.core)
+        if crop is None:
+            surface = Surface(self._heights[1], self._oriented_copy(plan.gradient, o), self.inv_re)
+            direction = Direction(surface, plan.lines, plan.columns, plan.steps)
+            H = np.empty(self.z.shape)
+            view = o.view(H)
+        else:
+            # only the core's cells and the terrain ahead of them (method §4.6)
+            rows, cols, lines, columns, steps = crop
+            surface = Surface(np.ascontiguousarray(self._heights[1][rows, cols]),
+                              np.ascontiguousarray(self._oriented_copy(plan.gradient, o)[rows, cols]),
+                              self.inv_re)
+            direction = Direction(surface, lines, columns, steps)
+            H = np.full(self.z.shape, -np.inf)
+            view = o.view(H)[rows, cols]
+        nchunk = max(1, min(direction.lines.count - 1, _chunks()))
         with KERNEL_LOCK:
-            self.K.sweep(direction, o.view(H), nchunk)
+            self.K.sweep(direction, view, nchunk)
             self.K.near_field(self.z, plan.near, plan.ray_step, self.inv_re, self.has_nan, H)
         if self.far is not None:
             self.far.raise_horizons(phi, H, self.z, self.inv_re)

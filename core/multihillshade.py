@@ -52,13 +52,13 @@ def _source_done(done, total, timing, progress):
 def _prepare(z, geometry, where, timing, height_offset):
     """A tile's shared set-up: (timing, t, valid cells, its HorizonSweep, its TileHillshader).
 
-    ``where``: HorizonSweep's (origin, shape, radius, curvature, far_field).  ``t``
+    ``where``: HorizonSweep's (origin, shape, radius, curvature, far_field, core).  ``t``
     is the clock reading the caller's next ``timing.add("other", t)`` starts from.
     """
     timing = timing if timing is not None else Timing()
     t = time.perf_counter()
     valid = np.isfinite(z)
-    sweep = HorizonSweep(z, geometry, *where[:4], far_field=where[4])
+    sweep = HorizonSweep(z, geometry, *where[:4], far_field=where[4], core=where[5])
     hs = TileHillshader(z, geometry, sweep.P, sweep.Q, offset=height_offset)
     return timing, t, valid, sweep, hs
 
@@ -75,7 +75,7 @@ def _point_shadow(G, sweep, azimuth, altitude, weight, timing):
 
 def multihillshade_tile(z, geometry, samples, shadows=True, *, origin=(0, 0), shape=None,
                         radius=0.0, curvature=False, point_shadow=None, progress=None,
-                        timing=None, height_offset=None, far_field=None):
+                        timing=None, height_offset=None, far_field=None, core=None):
     """Diffuse sky shade V2 of one tile by the multi-hillshade technique.
 
     z, geometry, origin, shape, radius, curvature: as for :class:`HorizonSweep`
@@ -87,12 +87,13 @@ def multihillshade_tile(z, geometry, samples, shadows=True, *, origin=(0, 0), sh
     after each source; returning True raises InterruptedError.  ``timing``: a
     :class:`Timing` to add this tile's seconds to.  ``height_offset``: the raster's
     lowest height, subtracted before GDAL's float32 copy (tiles then equal one tile).
-    ``far_field``: the raster's pyramid, as for :class:`HorizonSweep` (method §5.1).
+    ``far_field``: the raster's pyramid, ``core``: the cells that count, as for
+    :class:`HorizonSweep` (method §5.1, §4.6).
 
     Returns V2 (float64, NaN at nodata): 1 on an open plain for every N.
     """
     timing, t, valid, sweep, hs = _prepare(z, geometry,
-                                           (origin, shape, radius, curvature, far_field),
+                                           (origin, shape, radius, curvature, far_field, core),
                                            timing, height_offset)
     sums, done, t = _ring_sums(samples, shadows, sweep, hs, timing, progress, t)
     V = _zenith_and_normalise(samples, sums, hs, valid, timing, t)
@@ -160,17 +161,17 @@ def _zenith_and_normalise(samples, sums, hs, valid, timing, t):
 
 def pointshade_tile(z, geometry, azimuth, altitude, darkening, *, origin=(0, 0), shape=None,
                     radius=0.0, curvature=False, timing=None, height_offset=None,
-                    far_field=None):
+                    far_field=None, core=None):
     """GDAL hillshade (decoded cos gamma) of one tile, cast shadows darkened.
 
     ``azimuth``, ``altitude`` in radians; ``darkening`` 0..1 is the fraction by
     which cast-shadowed cells are reduced (:func:`core.shadows.apply_point_shadow`).
-    ``origin``, ``shape``, ``radius``, ``curvature``, ``height_offset``, ``far_field``:
-    as for :func:`multihillshade_tile`.
+    ``origin``, ``shape``, ``radius``, ``curvature``, ``height_offset``, ``far_field``,
+    ``core``: as for :func:`multihillshade_tile`.
     Returns (shade float64 with NaN at nodata, lit mask or None without shadows).
     """
     timing, t, valid, sweep, hs = _prepare(z, geometry,
-                                           (origin, shape, radius, curvature, far_field),
+                                           (origin, shape, radius, curvature, far_field, core),
                                            timing, height_offset)
     t = timing.add("other", t)
     G = hs.shade(math.degrees(azimuth), math.degrees(altitude))

@@ -225,3 +225,32 @@ def test_albedo_and_interreflection():
 def test_sector_azimuths_are_centres():
     az = np.degrees(sector_azimuths(8))
     assert np.allclose(az, [22.5, 67.5, 112.5, 157.5, 202.5, 247.5, 292.5, 337.5])
+
+
+@pytest.mark.parametrize("geographic", [False, True])
+def test_core_crop_equals_whole_tile(geographic):
+    """With a finite radius each direction sweeps only the core's cells and the terrain
+    ahead of them (method §4.6): the core's horizons are those of the whole tile's sweep
+    (the same global lines), for every octant, axis and diagonal, with nodata."""
+    GN, GM = 90, 110
+    z = fractal(GN, GM, seed=8)
+    z[40:44, 50:57] = np.nan
+    G = (GridGeometry.geographic(GN, 46.0, 0.001, 0.0008) if geographic
+         else GridGeometry.projected(GN, 30.0, 20.0))
+    r0, c0, n, m = 10, 15, 70, 80
+    core = (17, 47, 21, 61)
+    tile = z[r0:r0 + n, c0:c0 + m]
+    g = G.rows(r0, r0 + n)
+    rng = np.random.default_rng(3)
+    phis = [0.0, math.pi / 4, math.pi / 2, math.pi, 1.25 * math.pi] + list(rng.uniform(0, 2 * math.pi, 10))
+    for radius in (150.0, 400.0):
+        whole = HorizonSweep(tile, g, (r0, c0), (GN, GM), radius)
+        cropped = HorizonSweep(tile, g, (r0, c0), (GN, GM), radius, core=core)
+        cut = (slice(core[0], core[1]), slice(core[2], core[3]))
+        for phi in phis:
+            a = whole.horizon_tan(phi)[cut]
+            b = cropped.horizon_tan(phi)[cut]
+            assert np.array_equal(np.isnan(a), np.isnan(b)), phi
+            assert np.array_equal(np.isneginf(a), np.isneginf(b)), phi
+            fin = np.isfinite(a)
+            assert np.abs(a[fin] - b[fin]).max() <= 1e-12 * (1 + np.abs(a[fin]).max()), (radius, phi)
