@@ -67,8 +67,9 @@ MEMORY_LIMIT = 6e9
 #: tiles then read a halo of its near radius, so memory per tile is bounded by TILE_SIZE
 #: whatever the raster's size.  Smaller rasters keep the exact sweep (one tile when the radius
 #: reaches across them: about 120 bytes a cell, 0.5 GB at this size).  Decided from the raster
-#: alone, so results do not depend on TILE_SIZE.
-FAR_FIELD_MIN_CELLS = 1 << 22
+#: alone, so results do not depend on TILE_SIZE.  SKYSHADE_FAR_FIELD_MIN_CELLS overrides it
+#: (make bench's warm-up compiles the far field's kernels on a small raster).
+FAR_FIELD_MIN_CELLS = int(os.environ.get("SKYSHADE_FAR_FIELD_MIN_CELLS", 1 << 22))
 #: With the far field, TILE_SIZE is raised towards 4 halos (less halo read per cell computed)
 #: only as far as a tile's working memory stays under this (the 2 GB of a 20,000^2 run).
 FAR_TILE_BYTES = 1.2e9

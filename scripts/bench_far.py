@@ -145,6 +145,13 @@ def main(argv=None):
     ap.add_argument("--no-accuracy", action="store_true")
     a = ap.parse_args(argv)
     os.makedirs(bench.BUILD, exist_ok=True)
+    # warm-up (not timed): compiles, or loads from the cache, the exact and far-field kernels
+    env = dict(bench.bench_env(), SKYSHADE_FAR_FIELD_MIN_CELLS="0")
+    for far in ("0", str(1 << 40)):
+        env["SKYSHADE_FAR_FIELD_MIN_CELLS"] = far
+        run_measured([qgisenv.qgis_process_executable(), "run", "skyshade:horizon",
+                      f"--INPUT={dem(1000)}", "--BAND=1", "--TILE_SIZE=400",
+                      f"--OUTPUT={os.path.join(bench.BUILD, 'far_warm.tif')}"], env)
     results = []
     for n in [int(s) for s in a.sizes.split(",") if s]:
         results.append(run_size(n))
