@@ -218,8 +218,7 @@ def _sweep_line_windowed(d, pair, hull, ahead, answers):
     a_t, a_up, a_down, a_hup, a_hdown = answers
     top = n = start = iu = idn = 0
     block_start = last + 1    # the first column of the block being made
-    umax = -np.inf
-    t = 0.0
+    umax, t = -np.inf, 0.0
     behind = (0, 0, -np.inf)  # the block ahead: its samples lo .. hi - 1, their highest
     asked = cq                # columns asked since the block began: cq + 1 .. asked
     for c in range(last, first - 1, -1):
