@@ -277,8 +277,10 @@ class HorizonAlgorithm(TiledRasterAlgorithm):
                 "shadow at azimuth {azimuth:g} deg, altitude {altitude:g} deg, weight {weight:g}.")
              if sh_w > 0 else
              tr("Search radius: {radius} ({how}); {n_sectors} sectors, {sector_value}."))
-            .format(radius=tr("{radius:.0f} m").format(
-                radius=sweep_radius) if sweep_radius else tr("whole raster"), how=how, n_sectors=n_sectors,
+            .format(radius=(tr("{radius:.0f} m, full resolution to {near:.0f} m").format(
+                radius=far.levels[-1][2], near=far.near_radius) if far is not None else
+                tr("{radius:.0f} m").format(radius=sweep_radius) if sweep_radius
+                else tr("whole raster")), how=how, n_sectors=n_sectors,
                     sector_value=tr(SECTOR_VALUES[s.sector_value]).lower(),
                     azimuth=math.degrees(sh_az), altitude=math.degrees(sh_alt), weight=sh_w))
         alb_raster = AlbedoRaster(s.albedo_layer) if s.albedo_layer is not None else None
