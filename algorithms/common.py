@@ -544,7 +544,17 @@ def plan_run(src, radius, tile_size, bytes_per_cell, feedback, what=tr_noop("sea
             # far field: as many tiles as it takes; a tile reads at most FAR_TILE_BYTES
             fits = int(math.sqrt(FAR_TILE_BYTES / bytes_per_cell)) - 2 * halo
             smallest = max(MIN_TILE, min(4 * halo, fits))
-        if 0 < tile_size < smallest:
+        if 0 < tile_size < smallest and far is not None:
+            feedback.pushInfo(
+                tr("{TILE_SIZE} {tile_size} raised to {smallest} cells: with the far field's "
+                   "halo of {halo} cells on each side, {tile_size}-cell tiles would read up to "
+                   "{ratio:.0f} times the cells they compute (from this size on at most "
+                   "{max_ratio:.2f} times).").format(
+                    TILE_SIZE=TILE_SIZE, tile_size=tile_size, smallest=smallest, halo=halo,
+                    ratio=((tile_size + 2 * halo) / tile_size) ** 2,
+                    max_ratio=(1 + 2 * halo / smallest) ** 2))
+            tile_size = smallest
+        elif 0 < tile_size < smallest:
             feedback.pushInfo(
                 tr("{TILE_SIZE} {tile_size} raised to {smallest} cells: with a halo of {halo} "
                    "cells on each side, {tile_size}-cell tiles would read up to "
