@@ -320,16 +320,20 @@ class HorizonAlgorithm(TiledRasterAlgorithm):
             # the point source's shadows are exact only within their own radius
             radius = max(radius, shadow_radius(hi - lo, sh_alt))
         openness = s.wanted & {POSITIVE_OPENNESS, NEGATIVE_OPENNESS}
+        far = common.far_field_plan(src, hi - lo, steep, radius, feedback, s.tolerance)
         tiles, sweep_radius, curvature = common.plan_run(
             src, radius, s.tile_size,
-            BYTES_PER_CELL + OPENNESS_BYTES_PER_CELL * bool(openness), feedback)
+            BYTES_PER_CELL + OPENNESS_BYTES_PER_CELL * bool(openness), feedback, far=far)
+        pyramid = common.far_field_pyramid(src, far, feedback)
         feedback.pushInfo(
             (tr("Search radius: {radius} ({how}); {n_sectors} sectors, {sector_value}; point "
                 "shadow at azimuth {azimuth:g} deg, altitude {altitude:g} deg, weight {weight:g}.")
              if sh_w > 0 else
              tr("Search radius: {radius} ({how}); {n_sectors} sectors, {sector_value}."))
-            .format(radius=tr("{radius:.0f} m").format(
-                radius=sweep_radius) if sweep_radius else tr("whole raster"), how=how, n_sectors=n_sectors,
+            .format(radius=(tr("{radius:.0f} m, full resolution to {near:.0f} m").format(
+                radius=far.levels[-1][2], near=far.near_radius) if far is not None else
+                tr("{radius:.0f} m").format(radius=sweep_radius) if sweep_radius
+                else tr("whole raster")), how=how, n_sectors=n_sectors,
                     sector_value=tr(SECTOR_VALUES[s.sector_value]).lower(),
                     azimuth=math.degrees(sh_az), altitude=math.degrees(sh_alt), weight=sh_w))
         alb_raster = AlbedoRaster(s.albedo_layer) if s.albedo_layer is not None else None
@@ -339,7 +343,8 @@ class HorizonAlgorithm(TiledRasterAlgorithm):
             feedback.pushInfo(tr("Sky: {spec}; {sweeps} sectors swept ({n_sectors} refined "
                                  "across narrow spots).").format(spec=s.sky.spec(), sweeps=sweeps,
                                                                  n_sectors=n_sectors))
-        compute = self._tile_computer(src, s, sweep_radius, curvature, alb_raster, tables)
+        compute = self._tile_computer(src, s, (sweep_radius, curvature, pyramid), alb_raster,
+                                      tables)
         steps = sweeps + (n_sectors if NEGATIVE_OPENNESS in s.wanted else 0)
 
         azimuths = ([(i + 0.5) * 360.0 / n_sectors for i in range(n_sectors)] if tables is None
@@ -358,12 +363,16 @@ class HorizonAlgorithm(TiledRasterAlgorithm):
             n_sectors=n_sectors))
 
     @staticmethod
-    def _tile_computer(src, s, sweep_radius, curvature, alb_raster, tables):
+    def _tile_computer(src, s, reach, alb_raster, tables):
         """The core call of one tile: the sweep of z (its sectors give V, the sky-view factor,
         the horizons and positive openness as asked, method §2, §2.1), then, for negative
-        openness, the sweep of -z with the first one gone (method §2.1)."""
+        openness, the sweep of -z with the first one gone (method §2.1).  ``reach``: the
+        sweep radius, curvature and far-field pyramid (or None) of the plan; the sweep of -z
+        has no pyramid (it holds block maxima of z), so negative openness reaches the
+        full-resolution radius only (method §5.1)."""
         g = src.geometry
         sh_az, sh_alt, sh_w = s.shadow
+        sweep_radius, curvature, pyramid = reach
         # positive openness weighs each sector by its width (a sky's refined sectors differ)
         widths = np.diff(tables.bounds) if tables is not None else None
 
@@ -379,7 +388,8 @@ class HorizonAlgorithm(TiledRasterAlgorithm):
                     positive.add(H, 1.0 if widths is None else widths[i])
 
             sweep = HorizonSweep(z, tile_g, (t.r0, t.c0), (src.rows, src.cols),
-                                 sweep_radius, curvature)
+                                 sweep_radius, curvature, far_field=pyramid,
+                                 core=common.core_box(t))
             V, SVF = sky_radiance(z, tile_g, s.n_sectors, s.sector_value, horizon_sink=sink,
                                   progress=progress, sweep=sweep, sky=tables,
                                   radiance=OUTPUT in out, sky_view=SKY_VIEW in out)

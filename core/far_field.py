@@ -20,6 +20,7 @@ block keeping the steeper of its own vertex and its parent's, so the fine cells
 carry one vertex whatever the number of levels (O(1) per fine cell).
 """
 import math
+import os
 from dataclasses import dataclass
 
 import numpy as np
@@ -36,10 +37,13 @@ MIN_K, MAX_K = 16, 512
 # Rasters whose extent is below this many fine cells (diagonal) keep the plain sweep.
 MIN_EXTENT_CELLS = 512
 # Rasters of at most this many cells keep the plain sweep by default: one tile of
-# them fits in about half a GB (120 bytes a cell), and there the unlimited sweep
-# is exact and faster than the window plus the levels (Big Tujunga, 8 sectors,
-# one thread, loaded machine: 1.8-2.1 s unlimited, 3.3-3.9 s with the far field).
-MIN_CELLS = 2048 * 2048
+# them fits in about 2 GB (120 bytes a cell), and there the unlimited sweep is
+# exact and faster than the window plus the levels (Big Tujunga, 8 sectors, one
+# thread, loaded machine: 1.8-2.1 s unlimited, 3.3-3.9 s with the far field; the
+# 4,000^2 fractal, 4 directions: 1.71 s unlimited, 4.17 s far field), so the
+# rasters the plain sweep already ran at the defaults run as fast as before.  The
+# environment variable SKYSHADE_FAR_FIELD_MIN_CELLS overrides it (benchmarks, tests).
+MIN_CELLS = int(os.environ.get("SKYSHADE_FAR_FIELD_MIN_CELLS", 4096 * 4096))
 # The full-resolution window reaches this many first-level blocks past the
 # first level's start, so that no terrain falls between the two.
 OVERLAP_BLOCKS = 2
@@ -99,16 +103,17 @@ def level_bound(k, relief, max_slope, cell):
 
 
 def plan_far_field(shape, geometry, relief, max_slope, radius=0.0, tolerance=DEFAULT_TOLERANCE,
-                   *, min_cells=MIN_CELLS):
+                   *, min_cells=None):
     """The far field's levels for a raster (method §5.1), or None where the plain
     full-resolution sweep covers it (decided from the raster alone, never the tile).
 
     shape: (rows, cols); relief: the scene's relief in metres; max_slope: its
     steepest facet (radians); radius: a hard cut in metres (0: none); min_cells:
-    rasters of at most this many cells keep the plain sweep (0: plan for any).
+    rasters of at most this many cells keep the plain sweep (0: plan for any; None:
+    MIN_CELLS).
     """
     rows, cols = shape
-    if rows * cols <= min_cells:
+    if rows * cols <= (MIN_CELLS if min_cells is None else min_cells):
         return None
     cell = float(max(geometry.dx_rows.max(), geometry.dy))
     extent = math.hypot(cols * float(geometry.dx_rows.max()), rows * geometry.dy)

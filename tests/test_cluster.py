@@ -149,13 +149,15 @@ def test_scheduler_that_is_not_there(tmp_path):
 
 
 @pytest.mark.slow
-# 2,100^2 is the smallest square that takes the far field (core.far_field.MIN_CELLS); the
-# issue's 4,000^2 (about 16 min on 2 busy cores, too long for every CI run): SKYSHADE_CLUSTER_N=4000
+# 2,100^2 with the far field forced (core.far_field.MIN_CELLS lowered); the issue's 4,000^2
+# (about 16 min on 2 busy cores, too long for every CI run): SKYSHADE_CLUSTER_N=4000
 @pytest.mark.parametrize("n", [int(os.environ.get("SKYSHADE_CLUSTER_N", "2100"))])
-def test_synthetic_with_a_worker_killed(tmp_path, n):
+def test_synthetic_with_a_worker_killed(tmp_path, n, monkeypatch):
     """An n x n synthetic DEM (1 m, 300 m relief) at defaults (the far field): the
     two-worker cluster, one worker killed after the first tile arrives, gives the output
     of the run in one process, and nothing else is left in the folder."""
+    from skyshade.core import far_field
+    monkeypatch.setattr(far_field, "MIN_CELLS", 0)
     dem = _synthetic(tmp_path / "dem.tif", n)
     out = tmp_path / "out"
     out.mkdir()
