@@ -153,7 +153,7 @@ def test_scheduler_that_is_not_there(tmp_path):
 # (about 16 min on 2 busy cores, too long for every CI run): SKYSHADE_CLUSTER_N=4000
 @pytest.mark.parametrize("n", [int(os.environ.get("SKYSHADE_CLUSTER_N", "2100"))])
 def test_synthetic_with_a_worker_killed(tmp_path, n, monkeypatch):
-    """An n x n synthetic DEM (1 m, 300 m relief) at defaults (the far field): the
+    """An n x n synthetic DEM (1 m, 300 m relief), the far field forced (TOLERANCE 0.01): the
     two-worker cluster, one worker killed after the first tile arrives, gives the output
     of the run in one process, and nothing else is left in the folder."""
     from skyshade.core import far_field
@@ -171,12 +171,15 @@ def test_synthetic_with_a_worker_killed(tmp_path, n, monkeypatch):
         return False
     try:
         ex = DaskExecutor(scheduler=c.address)
-        log = api.horizon_file(str(dem), str(out / "d.tif"), executor=ex, progress=progress)
+        # TOLERANCE 0.01: a near radius of ~170 m, so tiles of ~700 cells (at 0.002 the
+        # halo of ~650 cells raises TILE_SIZE past the raster: one tile, nothing to kill)
+        log = api.horizon_file(str(dem), str(out / "d.tif"), executor=ex, progress=progress,
+                               tolerance=0.01)
         ex.close()
     finally:
         c.close()
     assert killed and killed[0] < 1.0 and ex.moved["tiles"] > 2, log
-    api.horizon_file(str(dem), str(out / "s.tif"))
+    api.horizon_file(str(dem), str(out / "s.tif"), tolerance=0.01)
     assert "Far field" in log
     np.testing.assert_allclose(_read(out / "d.tif"), _read(out / "s.tif"), atol=1e-6, rtol=0)
     assert sorted(x.name for x in out.iterdir()) == ["d.tif", "s.tif"]
