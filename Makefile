@@ -23,13 +23,13 @@ STAMP := $(VENV)/.skyshade-venv-stamp
 BUILD := $(ROOT)/build
 
 APT_PACKAGES := qgis python3-qgis qgis-providers python3-gdal gdal-bin python3-numpy \
-                python3-hypothesis python3-venv ca-certificates git
+                python3-hypothesis python3-venv python3-setuptools ca-certificates git
 # `make screenshots` starts QGIS desktop on a virtual X display
 SCREENSHOT_APT_PACKAGES := xvfb fonts-dejavu-core
-# Dask for `skyshade ... --workers/--scheduler` and tests/test_cluster.py: 2024.8.0 requires
-# Dask 2024.12.1: Python >= 3.10 (3.13 listed) and NumPy >= 1.24 with no upper bound, so the
-# same pins install beside Debian 12's NumPy 1.24 / Python 3.11 and Debian 13's NumPy 2.2 /
-# Python 3.13 (the numpy== pin below keeps the system's NumPy)
+# Dask for `skyshade ... --workers/--scheduler` and tests/test_cluster.py (scripts/matrix.sh
+# installs the same pins in the Debian roots). Dask 2024.12.1: Python >= 3.10 (3.13 listed) and
+# NumPy >= 1.24 with no upper bound, so the same pins install beside Debian 12's NumPy 1.24 /
+# Python 3.11 and Debian 13's NumPy 2.2 / Python 3.13 (the numpy== pin keeps the system's NumPy)
 PIP_PACKAGES := numba==0.68.1 pytest==8.3.5 pytest-qgis==5.0.2 "dask[array]==2024.12.1" \
                 distributed==2024.12.1
 QGIS_PLUGINS_DIR ?= $(HOME)/.local/share/QGIS/QGIS3/profiles/default/python/plugins

@@ -71,8 +71,20 @@ def page():
             f"<h3><code>skyshade.cluster.DaskExecutor{html.escape(str(inspect.signature(cluster.DaskExecutor)))}"
             f"</code></h3><pre>{_doc(cluster.DaskExecutor)}</pre>",
             "<h2>Command line</h2>", f"<pre>{_doc(cli)}</pre>",
-            f"<pre>{html.escape(_cli_help())}</pre>", "</body>", "</html>", ""]
+            f'<pre class="cli-help" data-python="{PYTHON}">{html.escape(_cli_help())}</pre>',
+            "</body>", "</html>", ""]
     return "\n".join(out)
+
+
+PYTHON = "%d.%d" % sys.version_info[:2]
+_CLI_BLOCK = re.compile(r'<pre class="cli-help" data-python="([0-9.]+)">.*?</pre>', re.S)
+
+
+def _comparable(text, same_python):
+    """The page as --check compares it: argparse lays out --help differently from one Python
+    to the next (3.13 writes "-s, --sectors N" where 3.11 writes "-s N, --sectors N"), so the
+    command's --help block counts only when the page was written by this Python."""
+    return text if same_python else _CLI_BLOCK.sub("", text)
 
 
 def main():
@@ -82,7 +94,9 @@ def main():
     text = page()
     if a.check:
         current = open(PAGE, encoding="utf-8").read() if os.path.exists(PAGE) else ""
-        if current != text:
+        m = _CLI_BLOCK.search(current)
+        same = m is None or m.group(1) == PYTHON
+        if _comparable(current, same) != _comparable(text, same):
             print("help/api.html is out of date: run python3 scripts/api_help.py")
             return 1
         return 0

@@ -17,8 +17,12 @@ set -euo pipefail
 ROOT="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
 MIRROR="${DEBIAN_MIRROR:-http://deb.debian.org/debian}"
 PYTEST_QGIS="${PYTEST_QGIS:-pytest-qgis==5.0.2}"
+# the Makefile's Dask pins (tests/test_cluster.py, the command line's --workers/--scheduler)
+DASK="${DASK:-dask[array]==2024.12.1 distributed==2024.12.1}"
+# python3-setuptools: tests/test_cli.py's `pip install --no-build-isolation .`
 PACKAGES="qgis python3-qgis qgis-providers python3-gdal gdal-bin python3-numpy python3-numba
-          python3-pytest python3-hypothesis python3-venv python3-pip ca-certificates git make
+          python3-pytest python3-hypothesis python3-venv python3-pip python3-setuptools
+          ca-certificates git make
           xvfb xauth fonts-dejavu-core"
 
 cmd="${1:?usage: matrix.sh root|test|shell|umount SUITE}"
@@ -115,8 +119,8 @@ build_root() {
         python3 -m venv --system-site-packages /opt/venv
         numpy_version=\$(python3 -c 'import numpy; print(numpy.__version__)')
         env $(pip_env | tr '\n' ' ') PIP_DISABLE_PIP_VERSION_CHECK=1 \
-            /opt/venv/bin/python -m pip install '$PYTEST_QGIS' \"numpy==\$numpy_version\"
-        /opt/venv/bin/python -c 'import numpy, numba, pytest_qgis, sys; \
+            /opt/venv/bin/python -m pip install '$PYTEST_QGIS' $DASK \"numpy==\$numpy_version\"
+        /opt/venv/bin/python -c 'import numpy, numba, pytest_qgis, distributed, sys; \
             ok = numpy.__file__.startswith(\"/usr/lib/python3/dist-packages/\"); \
             sys.exit(0 if ok else \"pip replaced Debian numpy: \" + numpy.__file__)'
     "
