@@ -28,12 +28,16 @@ from qgis.core import (
 from qgis.PyQt.QtCore import QUrl
 
 from ..core import _numba
-from ..core import far_field as _far_field
+from ..core import planning
 from ..core import skies
 from ..core.errors import NumbaUnavailableError
-from ..core.geometry import DEFAULT_TOLERANCE, GridGeometry, curvature_matters
-from ..core.horizons import scene_statistics
-from ..core.tiling import halo_cells, plan_tiles
+from ..core.geometry import DEFAULT_TOLERANCE, GridGeometry
+# The planning rules' constants (TILE_SIZE's raise, memory per tile, the far field's tiles,
+# Z_FACTOR and heights), defined once in core/planning.py for the QGIS algorithms and the
+# Python API alike; which rasters take the far field: core.far_field.MIN_CELLS
+# (SKYSHADE_FAR_FIELD_MIN_CELLS overrides it).
+from ..core.planning import (  # noqa: F401
+    DEFAULT_TILE, FAR_TILE_BYTES, MAX_HEIGHT, MAX_TILES, MAX_Z_FACTOR, MEMORY_LIMIT, MIN_TILE)
 from . import compat
 from .i18n import CONTEXT, tr, tr_noop
 
@@ -52,30 +56,6 @@ SKY = "SKY"
 #: nodata of every output: no output value can take it (V, sky-view factor and shading lie in
 #: [0, 1], horizons in [-90, 90] degrees), whatever the input's nodata was
 OUTPUT_NODATA = -9999.0
-#: Z_FACTOR and heights beyond these overflow the squares of the slope arithmetic (1e155^2)
-MAX_Z_FACTOR = 1e6
-MAX_HEIGHT = 1e12
-#: TILE_SIZE is raised to at least MIN_TILE, to 4 halos (a tile then reads at most
-#: (1 + 2 halo / tile)^2 = 2.25 times the cells it computes; TILE_SIZE 7 with a 32-cell halo
-#: read 103 times) and to a size giving at most MAX_TILES tiles (each tile costs a fixed
-#: setup per sector or source: TILE_SIZE 1 on 1,000 x 1,000 cells, clamped to 4 halos only,
-#: still took 183 s instead of 3 s), never beyond what MEMORY_LIMIT allows
-MIN_TILE = 16
-MAX_TILES = 64
-DEFAULT_TILE = 1024
-# working memory allowed for one tile before RADIUS is refused
-MEMORY_LIMIT = 6e9
-#: Rasters of more than this many cells take the far field (coarse copies of the DEM beyond a
-#: full-resolution window, method §5.1) wherever core.far_field.plan_far_field gives levels:
-#: tiles then read a halo of its near radius, so memory per tile is bounded by TILE_SIZE
-#: whatever the raster's size.  Smaller rasters keep the exact sweep (one tile when the radius
-#: reaches across them: about 120 bytes a cell).  Decided from the raster alone, so results do
-#: not depend on TILE_SIZE.  core.far_field.MIN_CELLS (SKYSHADE_FAR_FIELD_MIN_CELLS overrides
-#: it); tests lower this copy.
-FAR_FIELD_MIN_CELLS = _far_field.MIN_CELLS
-#: With the far field, TILE_SIZE is raised towards 4 halos (less halo read per cell computed)
-#: only as far as a tile's working memory stays under this (the 2 GB of a 20,000^2 run).
-FAR_TILE_BYTES = 1.2e9
 
 gdal.UseExceptions()
 
@@ -524,41 +504,25 @@ def check_output_path(alg, parameters, context, name=OUTPUT):
 
 
 def read_scene_statistics(src, feedback, block=1024):
-    """(lowest, highest, steepest facet, has nodata) of the whole raster, in row blocks.
-
-    The steepest facet bounds every line of sight only where the sweeps do
-    not bridge nodata (a cliff behind a gap); with nodata it is taken as 90 deg.
-    """
-    lo, hi, steep, holes = math.inf, -math.inf, 0.0, False
-    for r0 in range(0, src.rows, block):
-        r1 = min(src.rows, r0 + block + 1)  # one row of overlap for facet slopes
-        z = src.read(r0, r1, 0, src.cols)
-        holes = holes or bool(np.isnan(z).any())
-        a, b, s = scene_statistics(z, src.geometry.rows(r0, r1))
-        if math.isfinite(a):
-            lo, hi, steep = min(lo, a), max(hi, b), max(steep, s)
-        if feedback.isCanceled():
-            raise QgsProcessingException(tr("Cancelled."))
-    if not math.isfinite(lo):
-        raise fail(INPUT, tr("the band holds no valid height (all nodata)"),
-                   tr("Choose another band or fix the raster's nodata value."))
-    if max(abs(lo), abs(hi)) > MAX_HEIGHT:
-        raise fail(Z_FACTOR, tr("heights x {Z_FACTOR} reach {height:.3g} m, beyond "
-                   "what the slope arithmetic can square ({MAX_HEIGHT:g} m)").format(
-                       Z_FACTOR=Z_FACTOR, height=max(abs(lo), abs(hi)), MAX_HEIGHT=MAX_HEIGHT),
-                   tr("Give a smaller Z factor, or check the band's scale and nodata value."))
-    src.lowest = lo
-    return lo, hi, (0.5 * math.pi if holes else steep), holes
+    """(lowest, highest, steepest facet, has nodata) of the whole raster, in row blocks
+    (core.planning.read_scene: with nodata the steepest facet is taken as 90 deg)."""
+    try:
+        scene = planning.read_scene(src.read, (src.rows, src.cols), src.geometry, block,
+                                    cancelled=feedback.isCanceled)
+    except InterruptedError:
+        raise QgsProcessingException(tr("Cancelled.")) from None
+    except planning.InputProblem as exc:
+        raise planning_problem(exc) from None
+    src.lowest = scene.lowest
+    return scene.lowest, scene.highest, scene.steepest, scene.holes
 
 
 def far_field_plan(src, relief, steep, radius, feedback, tolerance=DEFAULT_TOLERANCE):
     """The run's :class:`core.far_field.FarFieldPlan` for a sweep radius (metres; the
     automatic one, or RADIUS as a hard cut), or None where the exact sweep is kept
-    (rasters of at most FAR_FIELD_MIN_CELLS, or a radius the full-resolution window covers)."""
-    if not relief > 0:
-        return None
-    plan = _far_field.plan_far_field((src.rows, src.cols), src.geometry, relief, steep, radius,
-                                     tolerance, min_cells=FAR_FIELD_MIN_CELLS)
+    (core.planning.plan_far); its levels go to the log."""
+    plan = planning.plan_far((src.rows, src.cols), src.geometry, relief, steep, radius,
+                             tolerance)
     if plan is not None:
         feedback.pushInfo(plan.describe())
     return plan
@@ -588,75 +552,68 @@ def core_box(tile):
 def plan_run(src, radius, tile_size, bytes_per_cell, feedback, what=tr_noop("search"), far=None):
     """Tiles for a sweep radius (metres, 0 = none needed): (tiles, sweep radius, curvature).
 
-    A radius reaching across the raster means one tile and an unlimited sweep.
-    With a far-field plan ``far`` the tiles read a halo of its near radius
-    (the full-resolution window) and the pyramid covers the rest (method §5.1).
-    Refuses, naming RADIUS, a plan whose tiles would not fit in memory.
+    The rules are core.planning.plan_run's: a radius reaching across the raster means one
+    tile and an unlimited sweep; with a far-field plan ``far`` the tiles read a halo of its
+    near radius (method §5.1).  A raised TILE_SIZE and the tiles go to the log; a plan
+    whose tiles would not fit in memory is refused naming RADIUS.
     """
-    g = src.geometry
-    extent = math.hypot(src.cols * float(g.dx_rows.max()), src.rows * g.dy)
-    reach = None
-    if far is not None:
-        reach = far.levels[-1][2]
-        radius = far.near_radius
-        tile_size = tile_size if tile_size > 0 else DEFAULT_TILE
-    if not radius > 0:
-        # nothing can rise above the cells (flat raster): one cell keeps tiles exact
-        radius = g.min_cell
-    if radius >= extent:
-        tiles = plan_tiles(src.rows, src.cols, 0, 0, 0)
-        radius = 0.0
-    else:
-        hr, hc = halo_cells(radius, float(g.dx_rows.min()), g.dy)
-        halo = max(hr, hc)
-        if far is None:
-            smallest = max(MIN_TILE, 4 * halo,
-                           int(math.ceil(math.sqrt(src.rows * src.cols / MAX_TILES))))
-            fits = int(math.sqrt(MEMORY_LIMIT / bytes_per_cell)) - 2 * halo
-            smallest = min(smallest, max(tile_size, fits))
-        else:
-            # far field: as many tiles as it takes; a tile reads at most FAR_TILE_BYTES
-            fits = int(math.sqrt(FAR_TILE_BYTES / bytes_per_cell)) - 2 * halo
-            smallest = max(MIN_TILE, min(4 * halo, fits))
-        if 0 < tile_size < smallest and far is not None:
-            feedback.pushInfo(
-                tr("{TILE_SIZE} {tile_size} raised to {smallest} cells: with the far field's "
-                   "halo of {halo} cells on each side, {tile_size}-cell tiles would read up to "
-                   "{ratio:.0f} times the cells they compute (from this size on at most "
-                   "{max_ratio:.2f} times).").format(
-                    TILE_SIZE=TILE_SIZE, tile_size=tile_size, smallest=smallest, halo=halo,
-                    ratio=((tile_size + 2 * halo) / tile_size) ** 2,
-                    max_ratio=(1 + 2 * halo / smallest) ** 2))
-            tile_size = smallest
-        elif 0 < tile_size < smallest:
-            feedback.pushInfo(
-                tr("{TILE_SIZE} {tile_size} raised to {smallest} cells: with a halo of {halo} "
-                   "cells on each side, {tile_size}-cell tiles would read up to "
-                   "{ratio:.0f} times the cells they "
-                   "compute (from this size on at most {max_ratio:.2f} "
-                   "times), and a run is kept to about {MAX_TILES} tiles (each has a fixed "
-                   "cost per sector or source).").format(
-                    TILE_SIZE=TILE_SIZE, tile_size=tile_size, smallest=smallest, halo=halo,
-                    ratio=((tile_size + 2 * halo) / tile_size) ** 2,
-                    max_ratio=(1 + 2 * halo / smallest) ** 2, MAX_TILES=MAX_TILES))
-            tile_size = smallest
-        tiles = plan_tiles(src.rows, src.cols, tile_size, hr, hc)
-    curvature = curvature_matters(reach or (radius if radius > 0 else extent))
-    biggest = max(t.read_shape[0] * t.read_shape[1] for t in tiles)
-    if biggest * bytes_per_cell > MEMORY_LIMIT:
-        shown = tr("{radius:.0f} m").format(
-            radius=radius) if radius > 0 else tr("the whole raster")
-        raise fail(RADIUS, tr("a {what} radius of {shown} needs tiles of {biggest:,} cells "
-                   "(~{gigabytes:.0f} GB)").format(
-                       what=tr(what), shown=shown, biggest=biggest,
-                       gigabytes=biggest * bytes_per_cell / 1e9),
-                   tr("Give a smaller radius in metres, or a TILE_SIZE above 0.") if tile_size <= 0
-                   else tr("Give a smaller radius in metres."))
+    try:
+        plan = planning.plan_run((src.rows, src.cols), src.geometry, radius, tile_size,
+                                 bytes_per_cell, far=far, what=what)
+    except planning.InputProblem as exc:
+        if exc.values.get("raised") is not None:
+            feedback.pushInfo(tile_raise_message(exc.values["raised"]))
+        raise planning_problem(exc) from None
+    if plan.raised is not None:
+        feedback.pushInfo(tile_raise_message(plan.raised))
     feedback.pushInfo(tr("{n_tiles} tile(s) of at most {biggest:,} cells (halo included); "
                          "earth curvature {curvature}.").format(
-                          n_tiles=len(tiles), biggest=biggest,
-                          curvature=tr("on") if curvature else tr("off")))
-    return tiles, radius, curvature
+                          n_tiles=len(plan.tiles), biggest=plan.biggest,
+                          curvature=tr("on") if plan.curvature else tr("off")))
+    return plan.tiles, plan.radius, plan.curvature
+
+
+def tile_raise_message(r):
+    """The log line of a raised TILE_SIZE (a core.planning.TileRaise)."""
+    if r.far:
+        return tr("{TILE_SIZE} {tile_size} raised to {smallest} cells: with the far field's "
+                  "halo of {halo} cells on each side, {tile_size}-cell tiles would read up to "
+                  "{ratio:.0f} times the cells they compute (from this size on at most "
+                  "{max_ratio:.2f} times).").format(
+                   TILE_SIZE=TILE_SIZE, tile_size=r.asked, smallest=r.size, halo=r.halo,
+                   ratio=r.ratio, max_ratio=r.max_ratio)
+    return tr("{TILE_SIZE} {tile_size} raised to {smallest} cells: with a halo of {halo} "
+              "cells on each side, {tile_size}-cell tiles would read up to "
+              "{ratio:.0f} times the cells they "
+              "compute (from this size on at most {max_ratio:.2f} "
+              "times), and a run is kept to about {MAX_TILES} tiles (each has a fixed "
+              "cost per sector or source).").format(
+               TILE_SIZE=TILE_SIZE, tile_size=r.asked, smallest=r.size, halo=r.halo,
+               ratio=r.ratio, max_ratio=r.max_ratio, MAX_TILES=MAX_TILES)
+
+
+def planning_problem(exc):
+    """The QgsProcessingException of a core.planning.InputProblem, worded through tr()
+    from its code and values (its English text where it has no code)."""
+    v = exc.values
+    if exc.code == "all_nodata":
+        return fail(INPUT, tr("the band holds no valid height (all nodata)"),
+                    tr("Choose another band or fix the raster's nodata value."))
+    if exc.code == "heights_overflow":
+        return fail(Z_FACTOR, tr("heights x {Z_FACTOR} reach {height:.3g} m, beyond "
+                    "what the slope arithmetic can square ({MAX_HEIGHT:g} m)").format(
+                        Z_FACTOR=Z_FACTOR, height=v["height"], MAX_HEIGHT=MAX_HEIGHT),
+                    tr("Give a smaller Z factor, or check the band's scale and nodata value."))
+    if exc.code == "tiles_too_big":
+        shown = tr("{radius:.0f} m").format(
+            radius=v["radius"]) if v["radius"] > 0 else tr("the whole raster")
+        return fail(RADIUS, tr("a {what} radius of {shown} needs tiles of {biggest:,} cells "
+                    "(~{gigabytes:.0f} GB)").format(
+                        what=tr(v["what"]), shown=shown, biggest=v["biggest"],
+                        gigabytes=v["gigabytes"]),
+                    tr("Give a smaller radius in metres, or a TILE_SIZE above 0.")
+                    if v["tile_size"] <= 0 else tr("Give a smaller radius in metres."))
+    return QgsProcessingException(str(exc))
 
 
 def cancelled(*outputs):

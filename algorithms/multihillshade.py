@@ -8,6 +8,7 @@ from qgis.core import (
 )
 
 from ..core.multihillshade import Timing, multihillshade_tile
+from ..core.planning import lowest_shadowed_inclination
 from ..core.shadows import PAPER_SHADOW_WEIGHT, shadow_radius
 from ..core.sky_weights import DEFAULT_SAMPLES, MAX_M, TABLE1_COUNTS, samples_to_m, sky_samples
 from . import common, compat
@@ -38,16 +39,6 @@ def read_samples(n):
                       "Table 1; 121 removes most shadow artifacts, 529 also smooths flats), or "
                       "9, 169, 289, ... up to {MAX_SAMPLES}.").format(
                        COUNTS_TEXT=COUNTS_TEXT, MAX_SAMPLES=MAX_SAMPLES)) from None
-
-
-def lowest_shadowed_inclination(samples, shadows, shadow_altitude, shadow_weight):
-    """The lowest source inclination (radians) whose shadows are computed, or None."""
-    lows = []
-    if shadows:
-        lows.append(float(samples.ring_inclinations[0]))
-    if shadow_weight > 0:
-        lows.append(shadow_altitude)
-    return min(lows) if lows else None
 
 
 class MultiHillshadeAlgorithm(TiledRasterAlgorithm):

@@ -15,7 +15,8 @@ import numpy as np
 
 from .horizons import DEFAULT_SECTORS, HorizonSweep, horizon_degrees, sky_radiance
 from .multihillshade import multihillshade_tile, pointshade_tile
-from .planning import InputProblem, plan_horizon_run, plan_radius_run, read_scene
+from .planning import (MAX_Z_FACTOR, InputProblem, lowest_shadowed_inclination,
+                       plan_horizon_run, plan_shadow_run, read_scene)
 from .radiance import apply_albedo
 from .shadows import PAPER_SHADOW_WEIGHT, apply_point_shadow, point_lit_mask, shadow_radius
 
@@ -81,35 +82,38 @@ def _plan_shadows(algorithm, shape, geometry, scene, s):
         shadows = s["darkening"] > 0 and relief > 0
         radius = (s["radius"] if s["radius"] > 0 else shadow_radius(relief, s["altitude"])) \
             if shadows else 0.0
-        plan = plan_radius_run(shape, geometry, radius, s["tile_size"],
-                               BYTES_PER_CELL["pointshade"], "shadow search")
+        plan = plan_shadow_run(shape, geometry, scene, radius, s["tile_size"],
+                               BYTES_PER_CELL["pointshade"], shadows)
         s["shadows_on"] = shadows
         return plan, [("v", [f"hillshade az {math.degrees(s['azimuth']):g} alt "
                              f"{math.degrees(s['altitude']):g}, shadows x{1 - s['darkening']:g}"])]
     samples = s["samples"]
     sh_az, sh_alt, sh_w = s["shadow"]
-    lows = ([float(samples.ring_inclinations[0])] if s["shadows"] else []) + \
-        ([sh_alt] if sh_w > 0 else [])
-    lowest = min(lows) if lows and relief > 0 else None
+    lowest = lowest_shadowed_inclination(samples, s["shadows"], sh_alt, sh_w)
+    if not relief > 0:
+        lowest = None
     if lowest is None:
         radius = 0.0
     else:
         radius = s["radius"] if s["radius"] > 0 else shadow_radius(relief, lowest)
-    plan = plan_radius_run(shape, geometry, radius, s["tile_size"],
+    plan = plan_shadow_run(shape, geometry, scene, radius, s["tile_size"],
                            BYTES_PER_CELL["multihillshade"] + BYTES_PER_RING_CELL
-                           * samples.n_rings, "shadow search")
+                           * samples.n_rings, lowest is not None)
     s["shadows_on"] = lowest is not None
     return plan, [("v", [f"diffuse sky shade V (multi-hillshade, {samples.count} sources)"])]
 
 
 def compute_tile(job, tile, z, pyramid=None, progress=None, albedo=None):
     """{output name: [(band, core cells)]} of one tile; ``z`` its window (core + halo),
-    ``albedo`` the tile's reflectance window (or None: the constant setting)."""
+    ``pyramid`` the far field's (:func:`make_pyramid`), ``albedo`` the tile's reflectance
+    window (or None: the constant setting)."""
     g = job.geometry.rows(tile.r0, tile.r1)
-    where = dict(origin=(tile.r0, tile.c0), shape=job.shape)
-    if job.algorithm == "horizon":
-        return _horizon_tile(job, tile, z, g, pyramid, progress, albedo)
     s, p = job.settings, job.plan
+    pyramid = pyramid if p.far is not None else None
+    where = dict(origin=(tile.r0, tile.c0), shape=job.shape, far_field=pyramid,
+                 core=_core_box(tile))
+    if job.algorithm == "horizon":
+        return _horizon_tile(job, tile, z, g, where, progress, albedo)
     curvature = p.curvature and s["shadows_on"]
     if job.algorithm == "pointshade":
         G, _ = pointshade_tile(z, g, s["azimuth"], s["altitude"],
@@ -124,7 +128,13 @@ def compute_tile(job, tile, z, pyramid=None, progress=None, albedo=None):
     return {"v": [(1, V[tile.core])]}
 
 
-def _horizon_tile(job, tile, z, g, pyramid, progress, albedo):
+def _core_box(tile):
+    """(r0, r1, c0, c1) of a tile's core inside its window (the sweeps' ``core`` crop)."""
+    rows, cols = tile.core
+    return rows.start, rows.stop, cols.start, cols.stop
+
+
+def _horizon_tile(job, tile, z, g, where, progress, albedo):
     s, p, core = job.settings, job.plan, tile.core
     out = {}
     if s.get("horizons"):
@@ -134,8 +144,8 @@ def _horizon_tile(job, tile, z, g, pyramid, progress, albedo):
             bands.append((i + 1, horizon_degrees(H[core])))
     else:
         sink = None
-    sweep = HorizonSweep(z, g, (tile.r0, tile.c0), job.shape, p.radius, p.curvature,
-                         far_field=pyramid if p.far is not None else None)
+    sweep = HorizonSweep(z, g, where["origin"], job.shape, p.radius, p.curvature,
+                         far_field=where["far_field"], core=where["core"])
     V, SVF = sky_radiance(z, g, s["sectors"], s["sector_value"], horizon_sink=sink,
                           progress=progress, sweep=sweep)
     rho = s["albedo"] if albedo is None else albedo
@@ -236,7 +246,7 @@ def _shadow(w, az, alt):
     return math.radians(az % 360.0), math.radians(alt), w
 
 
-def z_factor_problem(zf, max_z=1e6):
+def z_factor_problem(zf, max_z=MAX_Z_FACTOR):
     if not math.isfinite(zf) or zf <= 0:
         return InputProblem("Z_FACTOR", f"{zf} is not a usable vertical exaggeration",
                             "Give a positive number (1 = heights as they are)")

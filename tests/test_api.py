@@ -152,3 +152,36 @@ def test_same_numbers_as_qgis_big_tujunga(skyshade_provider, tmp_path):
                      sky_view=str(tmp_path / "as.tif"))
     np.testing.assert_array_equal(_read(tmp_path / "q.tif"), _read(tmp_path / "a.tif"))
     np.testing.assert_array_equal(_read(tmp_path / "qs.tif"), _read(tmp_path / "as.tif"))
+
+
+@pytest.fixture(scope="module")
+def far_dem(tmp_path_factory):
+    """600 x 600 cells of 10 m, 150 m of relief: with core.far_field.MIN_CELLS lowered and
+    TOLERANCE 0.01 a near radius of 720 m (halo 74 cells) and two coarse levels."""
+    from mh_helpers import write_tif
+    from synthetic import fractal_dem
+    z = fractal_dem(600, 600, relief=150.0, cell=10.0, seed=4)[0]
+    return write_tif(tmp_path_factory.mktemp("far") / "dem.tif", z, dx=10.0)
+
+
+@pytest.mark.slow
+@pytest.mark.parametrize("alg, qgis, kwargs", [
+    ("horizon", dict(SECTORS=8, TOLERANCE=0.01, SHADOW_WEIGHT=0.2, TILE_SIZE=300),
+     dict(sectors=8, tolerance=0.01, shadow_weight=0.2, tile_size=300)),
+    ("pointshade", dict(ALTITUDE=3.0, TILE_SIZE=300), dict(altitude=3.0, tile_size=300)),
+    ("multihillshade", dict(SAMPLES=25, SHADOW_WEIGHT=0.2, SHADOW_ALTITUDE=3.0, TILE_SIZE=0),
+     dict(samples=25, shadow_weight=0.2, shadow_altitude=3.0, tile_size=0))],
+    ids=["horizon", "pointshade", "multihillshade"])
+def test_same_numbers_as_qgis_with_the_far_field(skyshade_provider, tmp_path, monkeypatch,
+                                                 far_dem, alg, qgis, kwargs):
+    """The far field planned by the one set of rules (core/planning.py): the same levels
+    (the automatic radius as the limit), the same tiles (FAR_TILE_BYTES; TILE_SIZE 0 =
+    DEFAULT_TILE) and the same numbers as processing.run, bit for bit."""
+    import processing
+    from skyshade.core import far_field
+    monkeypatch.setattr(far_field, "MIN_CELLS", 0)
+    processing.run(f"skyshade:{alg}", {"INPUT": str(far_dem), "OUTPUT": str(tmp_path / "q.tif"),
+                                       **qgis})
+    log = getattr(api, f"{alg}_file")(str(far_dem), str(tmp_path / "a.tif"), **kwargs)
+    assert "Far field: full resolution to" in log, log
+    np.testing.assert_array_equal(_read(tmp_path / "q.tif"), _read(tmp_path / "a.tif"))
