@@ -17,13 +17,40 @@ value + offset), ``z_factor``.  Results are float32, NaN where the DEM is nodata
 A bad parameter raises :class:`InputProblem` (a ValueError) naming it and the fix.
 ``progress(fraction)`` is called as the run advances; returning True cancels
 (InterruptedError; a file run then leaves no output).
+
+xarray DataArrays (``horizon``, ``multihillshade``, ``pointshade``; xarray is imported only
+when one is given).  The grid comes from rioxarray's ``.rio`` accessor (transform, CRS,
+nodata) where rioxarray is imported, else from regular ``x``/``y`` cell-centre coordinates
+(``lat``/``lon`` dims without a CRS: WGS 84 degrees) and the ``spatial_ref`` coordinate's
+``crs_wkt``; nodata from ``.rio.nodata`` or the ``_FillValue`` attribute, scale and offset
+from ``scale_factor`` / ``add_offset`` (undecoded values); keywords given win.  One band
+of rioxarray's (band, y, x) is taken as (y, x); a south-up array (``y`` ascending) is
+computed north-up and returned in its own order.  The results are DataArrays on the
+input's dims and coords (``spatial_ref`` and so ``.rio.crs`` carry over), float32, NaN at
+nodata, ``attrs["long_name"]`` saying what they hold (the DEM's own attrs, such as units or
+``_FillValue``, would be wrong for V); ``horizon`` returns the same :class:`HorizonResult`
+with DataArray fields, ``horizons`` on an ``azimuth`` dim (degrees).  A Dask-backed
+DataArray gives Dask-backed results, computed lazily: one chunk per tile of the run's
+plan, whose task reads the tile's window with the plan's halo (the far field's near
+radius) from the input's graph, so ``.compute()`` runs tile by tile; the scene's
+statistics and the far field's coarse pyramid are read from the data once, when the
+function is called.  The outputs of one call share their tiles' tasks: compute them
+together (``dask.compute(r.v, r.sky_view)``) to run each tile once.  ``progress`` is not
+called for lazy results (use Dask's progress bar).  The numbers are those of the same
+array as NumPy (tests/test_api_xarray.py)::
+
+    import rioxarray
+    dem = rioxarray.open_rasterio("dem.tif", chunks={"x": 2048, "y": 2048})
+    r = skyshade.horizon(dem, sky_view=True)              # lazy: planned, not computed
+    v, svf = dask.compute(r.v, r.sky_view)                # tile by tile
+    v.rio.to_raster("v.tif")
 """
 import os
 from typing import NamedTuple, Optional
 
 import numpy as np
 
-from . import jobs
+from . import dataarrays, jobs
 from .geometry import GridGeometry
 from .planning import InputProblem
 from .rasters import ArraySource, GdalSource, RasterWriter, grid_geometry, is_geographic
@@ -110,69 +137,81 @@ def run_in_memory(job, src, progress=None, albedo=None):
     return arrays
 
 
-def horizon(dem, cell_size=None, geotransform=None, crs=None, *, nodata=None, scale=1.0,
-            offset=0.0, z_factor=1.0, sectors=48, sector_value=0, radius=0.0, albedo=1.0,
+def horizon(dem, cell_size=None, geotransform=None, crs=None, *, nodata=None, scale=None,
+            offset=None, z_factor=1.0, sectors=48, sector_value=0, radius=0.0, albedo=1.0,
             interreflection=False, tolerance=0.002, shadow_weight=0.0, shadow_azimuth=315.0,
             shadow_altitude=45.0, sky_view=False, horizons=False, tile_size=1024,
             progress=None):
     """Diffuse sky shade by the horizon technique (skyshade:horizon; method §2-§5).
 
-    dem: 2-D heights; sectors: azimuth sectors 4..1024 (48); sector_value: 0 centre ray,
-    1 mean / 2 maximum of 4 sub-rays; radius: metres, 0 = automatic (far field beyond the
-    full-resolution window), > 0 a hard cut; albedo: 0..1 or an array on the DEM's grid;
-    interreflection: Stewart and Langer; tolerance: V units (0.002); shadow_*: the point
-    shadow (weight 0 = off, azimuth and altitude in degrees); sky_view, horizons: also
-    return the sky-view factor and the horizon angles; tile_size: cells (1024, 0 = one).
-    Returns a :class:`HorizonResult`.
+    dem: 2-D heights (a NumPy array or an xarray DataArray); sectors: azimuth sectors
+    4..1024 (48); sector_value: 0 centre ray, 1 mean / 2 maximum of 4 sub-rays; radius:
+    metres, 0 = automatic (far field beyond the full-resolution window), > 0 a hard cut;
+    albedo: 0..1 or an array on the DEM's grid; interreflection: Stewart and Langer;
+    tolerance: V units (0.002); shadow_*: the point shadow (weight 0 = off, azimuth and
+    altitude in degrees); sky_view, horizons: also return the sky-view factor and the
+    horizon angles; tile_size: cells (1024, 0 = one).
+    Returns a :class:`HorizonResult` (its fields DataArrays for a DataArray).
     """
-    src = _array_source(dem, cell_size, geotransform, crs, nodata, scale, offset, z_factor)
     s = jobs.horizon_settings(sectors=sectors, sector_value=sector_value, radius=radius,
                               albedo=1.0 if np.ndim(albedo) else albedo,
                               interreflection=interreflection, tolerance=tolerance,
                               shadow_weight=shadow_weight, shadow_azimuth=shadow_azimuth,
                               shadow_altitude=shadow_altitude, tile_size=tile_size,
                               sky_view=sky_view, horizons=horizons)
-    if np.ndim(albedo):
-        a = np.asarray(albedo, dtype=np.float64)
-        if a.shape != (src.rows, src.cols):
-            raise InputProblem("ALBEDO_RASTER", f"the albedo array is {a.shape}, the DEM "
-                               f"{(src.rows, src.cols)}", "Give reflectances on the DEM's grid")
-        albedo = a
-    else:
-        albedo = None
-    job = jobs.plan_job("horizon", src, s)
-    out = run_in_memory(job, src, progress, albedo)
+    out, job = _outputs("horizon", dem, _grid_args(**locals()), s, progress,
+                        albedo if np.ndim(albedo) else None)
     return HorizonResult(out["v"][0], out["sky_view"][0] if sky_view else None,
                          out["horizons"] if horizons else None, job.log())
 
 
-def pointshade(dem, cell_size=None, geotransform=None, crs=None, *, nodata=None, scale=1.0,
-               offset=0.0, z_factor=1.0, azimuth=315.0, altitude=45.0, shadow_darkening=0.2,
+def _grid_args(*, cell_size, geotransform, crs, nodata, scale, offset, z_factor, **_):
+    return dict(cell_size=cell_size, geotransform=geotransform, crs=crs, nodata=nodata,
+                scale=scale, offset=offset, z_factor=z_factor)
+
+
+def _outputs(algorithm, dem, grid, settings, progress, albedo=None):
+    """({name: float32 (bands, rows, cols)}, job) of a run in this process; for a DataArray
+    ({name: DataArray}, job), lazy where it is Dask-backed (core/dataarrays.py)."""
+    if dataarrays.is_dataarray(dem):
+        return dataarrays.run(algorithm, dem, grid, settings, progress, albedo)
+    grid = dict(grid, scale=1.0 if grid["scale"] is None else grid["scale"],
+                offset=0.0 if grid["offset"] is None else grid["offset"])
+    src = _array_source(dem, **grid)
+    if albedo is not None:
+        albedo = np.asarray(albedo, dtype=np.float64)
+        if albedo.shape != (src.rows, src.cols):
+            raise InputProblem("ALBEDO_RASTER", f"the albedo array is {albedo.shape}, the DEM "
+                               f"{(src.rows, src.cols)}", "Give reflectances on the DEM's grid")
+    job = jobs.plan_job(algorithm, src, settings)
+    return run_in_memory(job, src, progress, albedo), job
+
+
+def pointshade(dem, cell_size=None, geotransform=None, crs=None, *, nodata=None, scale=None,
+               offset=None, z_factor=1.0, azimuth=315.0, altitude=45.0, shadow_darkening=0.2,
                radius=0.0, tile_size=1024, progress=None):
     """Hillshade with cast shadows (skyshade:pointshade; method §8): azimuth and altitude of
     the light in degrees (315, 45), shadow_darkening 0..1 (the paper's 0.2), radius metres
-    (0 = automatic, exact: relief / tan(altitude)). Returns the float32 shade."""
-    src = _array_source(dem, cell_size, geotransform, crs, nodata, scale, offset, z_factor)
+    (0 = automatic, exact: relief / tan(altitude)). Returns the float32 shade (a DataArray
+    for a DataArray)."""
     s = jobs.pointshade_settings(azimuth=azimuth, altitude=altitude,
                                  shadow_darkening=shadow_darkening, radius=radius,
                                  tile_size=tile_size)
-    job = jobs.plan_job("pointshade", src, s)
-    return run_in_memory(job, src, progress)["v"][0]
+    return _outputs("pointshade", dem, _grid_args(**locals()), s, progress)[0]["v"][0]
 
 
 def multihillshade(dem, cell_size=None, geotransform=None, crs=None, *, nodata=None,
-                   scale=1.0, offset=0.0, z_factor=1.0, samples=121, shadows=True,
+                   scale=None, offset=None, z_factor=1.0, samples=121, shadows=True,
                    shadow_weight=0.0, shadow_azimuth=315.0, shadow_altitude=45.0, radius=0.0,
                    tile_size=1024, progress=None):
     """Diffuse sky shade by the multi-hillshade technique (skyshade:multihillshade; method
     §7): samples (m - 1)^2 point sources (121), shadows: cast shadows of every source,
-    shadow_*: the point shadow, radius metres (0 = automatic). Returns the float32 V2."""
-    src = _array_source(dem, cell_size, geotransform, crs, nodata, scale, offset, z_factor)
+    shadow_*: the point shadow, radius metres (0 = automatic). Returns the float32 V2 (a
+    DataArray for a DataArray)."""
     s = jobs.multihillshade_settings(samples=samples, shadows=shadows, radius=radius,
                                      shadow_weight=shadow_weight, shadow_azimuth=shadow_azimuth,
                                      shadow_altitude=shadow_altitude, tile_size=tile_size)
-    job = jobs.plan_job("multihillshade", src, s)
-    return run_in_memory(job, src, progress)["v"][0]
+    return _outputs("multihillshade", dem, _grid_args(**locals()), s, progress)[0]["v"][0]
 
 
 # -- files -------------------------------------------------------------------------------
