@@ -13,7 +13,8 @@ from qgis.core import (
     QgsProcessingParameterRasterLayer,
 )
 
-from ..core.geometry import DEFAULT_TOLERANCE, automatic_radius
+from ..core import planning
+from ..core.geometry import DEFAULT_TOLERANCE
 from ..core.horizons import DEFAULT_SECTORS, HorizonSweep, horizon_degrees, sky_radiance
 from ..core.openness import OpennessSums, negative_openness_tile
 from ..core.radiance import apply_albedo
@@ -307,18 +308,18 @@ class HorizonAlgorithm(TiledRasterAlgorithm):
         sh_az, sh_alt, sh_w = s.shadow
         lo, hi, steep, holes = common.read_scene_statistics(src, feedback)
         if s.radius > 0:
-            radius, how = s.radius, tr("as given")
+            how = tr("as given")
         else:
-            radius = automatic_radius(hi - lo, steep, s.tolerance)
             how = (tr("automatic: relief {relief:.1f} m, steepest facet "
                       "{steepest:.1f} deg{nodata}, "
                       "tolerance {tolerance:g}").format(
                        relief=hi - lo, steepest=math.degrees(steep),
                        nodata=tr(" (nodata: taken as 90)") if holes else "",
                        tolerance=s.tolerance))
-        if sh_w > 0 and OUTPUT in s.wanted:
-            # the point source's shadows are exact only within their own radius
-            radius = max(radius, shadow_radius(hi - lo, sh_alt))
+        # the point source's shadows are exact only within their own radius
+        radius = planning.horizon_radius(hi - lo, steep, s.radius, s.tolerance,
+                                         shadow_radius(hi - lo, sh_alt)
+                                         if sh_w > 0 and OUTPUT in s.wanted else 0.0)
         openness = s.wanted & {POSITIVE_OPENNESS, NEGATIVE_OPENNESS}
         far = common.far_field_plan(src, hi - lo, steep, radius, feedback, s.tolerance)
         tiles, sweep_radius, curvature = common.plan_run(

@@ -8,8 +8,8 @@ from qgis.core import (
 )
 
 from ..core.multihillshade import Timing, multihillshade_tile
-from ..core.planning import lowest_shadowed_inclination
-from ..core.shadows import PAPER_SHADOW_WEIGHT, shadow_radius
+from ..core.planning import lowest_shadowed_inclination, multihillshade_radius
+from ..core.shadows import PAPER_SHADOW_WEIGHT
 from ..core.sky_weights import DEFAULT_SAMPLES, MAX_M, TABLE1_COUNTS, samples_to_m, sky_samples
 from . import common, compat
 from .i18n import tr, tr_noop
@@ -156,16 +156,15 @@ class MultiHillshadeAlgorithm(TiledRasterAlgorithm):
         if not s.sky.is_uniform:
             feedback.pushInfo(tr("Sky: {spec}; the sources weighted by it.").format(
                 spec=s.sky.spec()))
-        lowest = lowest_shadowed_inclination(samples, s.shadows, sh_alt, sh_w)
-        if lowest is not None and not relief > 0:
-            lowest = None
+        wanted = lowest_shadowed_inclination(samples, s.shadows, sh_alt, sh_w)
+        radius, lowest = multihillshade_radius(relief, wanted, s.radius)
+        if wanted is not None and lowest is None:
             feedback.pushInfo(tr("The raster is flat: nothing can cast a shadow."))
         if lowest is None:
-            radius, how = 0.0, tr("no shadows to cast")
+            how = tr("no shadows to cast")
         elif s.radius > 0:
-            radius, how = s.radius, tr("as given")
+            how = tr("as given")
         else:
-            radius = shadow_radius(relief, lowest)
             how = (tr("automatic: relief {relief:.1f} m over tan({lowest:g} deg), "
                       "beyond which nothing can cast a shadow").format(
                        relief=relief, lowest=math.degrees(lowest)))

@@ -6,7 +6,8 @@ import numpy as np
 from qgis.core import QgsProcessingParameterNumber
 
 from ..core.multihillshade import Timing, pointshade_tile
-from ..core.shadows import PAPER_SHADOW_WEIGHT, shadow_radius
+from ..core import planning
+from ..core.shadows import PAPER_SHADOW_WEIGHT
 from . import common, compat
 from .i18n import tr, tr_noop
 from .common import OUTPUT, RADIUS, TILE_SIZE, require
@@ -109,10 +110,7 @@ class PointShadeAlgorithm(TiledRasterAlgorithm):
         az, alt = math.radians(s.azimuth_deg), math.radians(s.altitude_deg)
         lo, hi, steep, holes = common.read_scene_statistics(src, feedback)
         relief = hi - lo
-        shadows = s.darkening > 0 and relief > 0
-        radius = 0.0
-        if shadows:
-            radius = s.radius if s.radius > 0 else shadow_radius(relief, alt)
+        radius, shadows = planning.pointshade_radius(relief, s.darkening, alt, s.radius)
         far = common.far_field_plan(src, relief, steep, radius, feedback) if shadows else None
         tiles, sweep_radius, curvature = common.plan_run(src, radius, s.tile_size,
                                                          BYTES_PER_CELL, feedback,

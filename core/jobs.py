@@ -16,7 +16,8 @@ import numpy as np
 from .horizons import DEFAULT_SECTORS, HorizonSweep, horizon_degrees, sky_radiance
 from .multihillshade import multihillshade_tile, pointshade_tile
 from .planning import (MAX_Z_FACTOR, InputProblem, lowest_shadowed_inclination,
-                       plan_horizon_run, plan_shadow_run, read_scene)
+                       multihillshade_radius, plan_horizon_run, plan_shadow_run,
+                       pointshade_radius, read_scene)
 from .radiance import apply_albedo
 from .shadows import PAPER_SHADOW_WEIGHT, apply_point_shadow, point_lit_mask, shadow_radius
 
@@ -79,9 +80,7 @@ def plan_job(algorithm, src, settings, cancelled=None):
 def _plan_shadows(algorithm, shape, geometry, scene, s):
     relief = scene.relief
     if algorithm == "pointshade":
-        shadows = s["darkening"] > 0 and relief > 0
-        radius = (s["radius"] if s["radius"] > 0 else shadow_radius(relief, s["altitude"])) \
-            if shadows else 0.0
+        radius, shadows = pointshade_radius(relief, s["darkening"], s["altitude"], s["radius"])
         plan = plan_shadow_run(shape, geometry, scene, radius, s["tile_size"],
                                BYTES_PER_CELL["pointshade"], shadows)
         s["shadows_on"] = shadows
@@ -89,13 +88,8 @@ def _plan_shadows(algorithm, shape, geometry, scene, s):
                              f"{math.degrees(s['altitude']):g}, shadows x{1 - s['darkening']:g}"])]
     samples = s["samples"]
     sh_az, sh_alt, sh_w = s["shadow"]
-    lowest = lowest_shadowed_inclination(samples, s["shadows"], sh_alt, sh_w)
-    if not relief > 0:
-        lowest = None
-    if lowest is None:
-        radius = 0.0
-    else:
-        radius = s["radius"] if s["radius"] > 0 else shadow_radius(relief, lowest)
+    radius, lowest = multihillshade_radius(
+        relief, lowest_shadowed_inclination(samples, s["shadows"], sh_alt, sh_w), s["radius"])
     plan = plan_shadow_run(shape, geometry, scene, radius, s["tile_size"],
                            BYTES_PER_CELL["multihillshade"] + BYTES_PER_RING_CELL
                            * samples.n_rings, lowest is not None)

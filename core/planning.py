@@ -16,6 +16,7 @@ import numpy as np
 from . import far_field as _far_field
 from .geometry import DEFAULT_TOLERANCE, automatic_radius, curvature_matters
 from .horizons import scene_statistics
+from .shadows import shadow_radius
 from .tiling import halo_cells, plan_tiles
 
 #: TILE_SIZE is raised to at least MIN_TILE, to 4 halos (a tile then reads at most
@@ -211,19 +212,38 @@ def plan_run(shape, geometry, radius, tile_size, bytes_per_cell, far=None, what=
     return plan
 
 
-def horizon_radius(scene, radius, tolerance, min_radius=0.0):
+def horizon_radius(relief, steepest, radius, tolerance, min_radius=0.0):
     """The horizon sweep's radius (method §5): RADIUS where given, else the automatic one
     for the scene's relief and steepest facet; at least ``min_radius`` (a point shadow's
     exact reach, core.shadows.shadow_radius)."""
-    r = radius if radius > 0 else automatic_radius(scene.relief, scene.steepest, tolerance)
+    r = radius if radius > 0 else automatic_radius(relief, steepest, tolerance)
     return max(r, min_radius)
+
+
+def pointshade_radius(relief, darkening, altitude, radius):
+    """(shadow search radius in metres, whether shadows are cast) of skyshade:pointshade
+    (method §8): none where nothing darkens or nothing rises, else RADIUS where given, else
+    the exact relief / tan(altitude)."""
+    shadows = darkening > 0 and relief > 0
+    if not shadows:
+        return 0.0, False
+    return (radius if radius > 0 else shadow_radius(relief, altitude)), True
+
+
+def multihillshade_radius(relief, lowest, radius):
+    """(shadow search radius in metres, the lowest shadowed inclination or None) of
+    skyshade:multihillshade (method §7, §8): none on a flat raster or without shadows, else
+    RADIUS where given, else the exact relief / tan(lowest)."""
+    if lowest is None or not relief > 0:
+        return 0.0, None
+    return (radius if radius > 0 else shadow_radius(relief, lowest)), lowest
 
 
 def plan_horizon_run(shape, geometry, scene, radius, tile_size, tolerance, bytes_per_cell,
                      min_radius=0.0):
     """The run of the horizon sweep (skyshade:horizon): :func:`horizon_radius`, the far
     field where the raster needs one for it, then :func:`plan_run`."""
-    r = horizon_radius(scene, radius, tolerance, min_radius)
+    r = horizon_radius(scene.relief, scene.steepest, radius, tolerance, min_radius)
     far = plan_far(shape, geometry, scene.relief, scene.steepest, r, tolerance)
     return plan_run(shape, geometry, r, tile_size, bytes_per_cell, far)
 
