@@ -44,15 +44,15 @@ class ProgressBar:
             self.stream.flush()
 
 
-def _common(p):
+def _common(p, jobs):
     p.add_argument("input", help="the DEM: any raster GDAL reads (GeoTIFF, VRT ...), heights in "
                    "metres on a north-up grid")
     p.add_argument("output", help="the output GeoTIFF (float32, nodata -9999)")
     p.add_argument("--band", type=int, default=1, help="band holding the heights (default 1)")
     p.add_argument("--z-factor", type=float, default=1.0,
                    help="vertical exaggeration, > 0 (default 1: heights as they are)")
-    p.add_argument("--tile-size", type=int, default=1024,
-                   help="rows and columns of a tile, cells (default 1024; 0 = one piece)")
+    p.add_argument("--tile-size", type=int, default=jobs.DEFAULT_TILE,
+                   help="rows and columns of a tile, cells (default %(default)s; 0 = one piece)")
     p.add_argument("--co", action="append", default=[], metavar="NAME=VALUE",
                    help="GDAL creation option, repeatable (default COMPRESS=DEFLATE, "
                    "PREDICTOR=3, TILED=YES)")
@@ -73,6 +73,9 @@ def _point_shadow(p):
 
 
 def parser():
+    """The command's arguments; the defaults are the API's (core/jobs.py's constants), so
+    that --help shows what a run uses."""
+    from .core import jobs
     top = argparse.ArgumentParser(
         prog="skyshade", description="Terrain shading under a uniform diffuse sky (Kennelly & "
         "Stewart), the SkyShade QGIS algorithms without QGIS.",
@@ -81,8 +84,9 @@ def parser():
     h = sub.add_parser("horizon", help="diffuse sky shade by the horizon technique (and the "
                        "sky-view factor, horizon angles)",
                        description="Diffuse sky shade V by the horizon technique (skyshade:horizon).")
-    _common(h)
-    h.add_argument("--sectors", type=int, default=48, help="azimuth sectors 4..1024 (default 48)")
+    _common(h, jobs)
+    h.add_argument("--sectors", type=int, default=jobs.DEFAULT_SECTORS,
+                   help=f"azimuth sectors 4..{jobs.MAX_SECTORS} (default %(default)s)")
     h.add_argument("--sector-value", type=int, default=0, choices=(0, 1, 2),
                    help="0 centre ray (default), 1 mean of 4 sub-rays, 2 maximum (the paper's)")
     h.add_argument("--radius", type=float, default=0.0,
@@ -90,8 +94,9 @@ def parser():
     h.add_argument("--albedo", type=float, default=1.0, help="reflectance 0..1 (default 1)")
     h.add_argument("--interreflection", action="store_true",
                    help="add terrain-reflected light (Stewart and Langer)")
-    h.add_argument("--tolerance", type=float, default=0.002,
-                   help="V error the automatic settings may leave, 1e-5..0.1 (default 0.002)")
+    h.add_argument("--tolerance", type=float, default=jobs.DEFAULT_TOLERANCE,
+                   help="V error the automatic settings may leave, 1e-5..0.1 (default "
+                   "%(default)s)")
     _point_shadow(h)
     h.add_argument("--sky-view", metavar="PATH", help="also write the sky-view factor (0..1)")
     h.add_argument("--horizons", metavar="PATH",
@@ -99,23 +104,23 @@ def parser():
     m = sub.add_parser("multihillshade", help="diffuse sky shade by the multi-hillshade technique",
                        description="Diffuse sky shade V2 by a weighted sum of hillshades "
                        "(skyshade:multihillshade).")
-    _common(m)
-    m.add_argument("--samples", type=int, default=121,
+    _common(m, jobs)
+    m.add_argument("--samples", type=int, default=jobs.DEFAULT_SAMPLES,
                    help="point sources, (m - 1)^2 for an even m: 9, 25, 49, 81, 121 ... "
-                   "(default 121)")
+                   "(default %(default)s)")
     m.add_argument("--no-shadows", action="store_true", help="no cast shadows of the sources")
     m.add_argument("--radius", type=float, default=0.0,
                    help="shadow search radius, metres (default 0 = automatic, exact)")
     _point_shadow(m)
     p = sub.add_parser("pointshade", help="hillshade with cast shadows",
                        description="A single-sun hillshade with cast shadows (skyshade:pointshade).")
-    _common(p)
+    _common(p, jobs)
     p.add_argument("--azimuth", type=float, default=315.0,
                    help="light azimuth, degrees clockwise from north (default 315)")
     p.add_argument("--altitude", type=float, default=45.0,
                    help="light altitude, degrees above the horizon (default 45)")
-    p.add_argument("--shadow-darkening", type=float, default=0.2,
-                   help="fraction 0..1 by which shadows darken (default 0.2)")
+    p.add_argument("--shadow-darkening", type=float, default=jobs.PAPER_SHADOW_WEIGHT,
+                   help="fraction 0..1 by which shadows darken (default %(default)s)")
     p.add_argument("--radius", type=float, default=0.0,
                    help="shadow search radius, metres (default 0 = automatic, exact)")
     return top

@@ -16,6 +16,7 @@ from qgis.core import (
 from ..core import planning
 from ..core.geometry import DEFAULT_TOLERANCE
 from ..core.horizons import DEFAULT_SECTORS, HorizonSweep, horizon_degrees, sky_radiance
+from ..core.jobs import MAX_SECTORS
 from ..core.openness import OpennessSums, negative_openness_tile
 from ..core.radiance import apply_albedo
 from ..core.shadows import apply_point_shadow, point_lit_mask, shadow_radius
@@ -39,7 +40,6 @@ DESTINATIONS = (OUTPUT, SKY_VIEW, HORIZONS, POSITIVE_OPENNESS, NEGATIVE_OPENNESS
 
 SECTOR_VALUES = [tr_noop("Centre ray (unbiased)"), tr_noop("Mean of 4 sub-rays"),
                  tr_noop("Maximum of 4 sub-rays (paper; biased dark)")]
-MAX_SECTORS = 1024
 # float64 working arrays per tile cell (heights, normals, accumulators and
 # their transposed copies): the memory guard of common.plan_run
 BYTES_PER_CELL = 120

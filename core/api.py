@@ -138,9 +138,10 @@ def run_in_memory(job, src, progress=None, albedo=None):
 
 
 def horizon(dem, cell_size=None, geotransform=None, crs=None, *, nodata=None, scale=None,
-            offset=None, z_factor=1.0, sectors=48, sector_value=0, radius=0.0, albedo=1.0,
-            interreflection=False, tolerance=0.002, shadow_weight=0.0, shadow_azimuth=315.0,
-            shadow_altitude=45.0, sky_view=False, horizons=False, tile_size=1024,
+            offset=None, z_factor=1.0, sectors=jobs.DEFAULT_SECTORS, sector_value=0, radius=0.0,
+            albedo=1.0, interreflection=False, tolerance=jobs.DEFAULT_TOLERANCE,
+            shadow_weight=0.0, shadow_azimuth=315.0, shadow_altitude=45.0, sky_view=False,
+            horizons=False, tile_size=jobs.DEFAULT_TILE,
             progress=None):
     """Diffuse sky shade by the horizon technique (skyshade:horizon; method §2-§5).
 
@@ -188,8 +189,9 @@ def _outputs(algorithm, dem, grid, settings, progress, albedo=None):
 
 
 def pointshade(dem, cell_size=None, geotransform=None, crs=None, *, nodata=None, scale=None,
-               offset=None, z_factor=1.0, azimuth=315.0, altitude=45.0, shadow_darkening=0.2,
-               radius=0.0, tile_size=1024, progress=None):
+               offset=None, z_factor=1.0, azimuth=315.0, altitude=45.0,
+               shadow_darkening=jobs.PAPER_SHADOW_WEIGHT, radius=0.0, tile_size=jobs.DEFAULT_TILE,
+               progress=None):
     """Hillshade with cast shadows (skyshade:pointshade; method §8): azimuth and altitude of
     the light in degrees (315, 45), shadow_darkening 0..1 (the paper's 0.2), radius metres
     (0 = automatic, exact: relief / tan(altitude)). Returns the float32 shade (a DataArray
@@ -201,9 +203,9 @@ def pointshade(dem, cell_size=None, geotransform=None, crs=None, *, nodata=None,
 
 
 def multihillshade(dem, cell_size=None, geotransform=None, crs=None, *, nodata=None,
-                   scale=None, offset=None, z_factor=1.0, samples=121, shadows=True,
-                   shadow_weight=0.0, shadow_azimuth=315.0, shadow_altitude=45.0, radius=0.0,
-                   tile_size=1024, progress=None):
+                   scale=None, offset=None, z_factor=1.0, samples=jobs.DEFAULT_SAMPLES,
+                   shadows=True, shadow_weight=0.0, shadow_azimuth=315.0, shadow_altitude=45.0,
+                   radius=0.0, tile_size=jobs.DEFAULT_TILE, progress=None):
     """Diffuse sky shade by the multi-hillshade technique (skyshade:multihillshade; method
     §7): samples (m - 1)^2 point sources (121), shadows: cast shadows of every source,
     shadow_*: the point shadow, radius metres (0 = automatic). Returns the float32 V2 (a

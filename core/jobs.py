@@ -15,10 +15,12 @@ import numpy as np
 
 from .horizons import DEFAULT_SECTORS, HorizonSweep, horizon_degrees, sky_radiance
 from .multihillshade import multihillshade_tile, pointshade_tile
-from .planning import (MAX_Z_FACTOR, InputProblem, lowest_shadowed_inclination,
+from .geometry import DEFAULT_TOLERANCE
+from .planning import (DEFAULT_TILE, MAX_Z_FACTOR, InputProblem, lowest_shadowed_inclination,
                        multihillshade_radius, plan_horizon_run, plan_shadow_run,
                        pointshade_radius, read_scene)
 from .radiance import apply_albedo
+from .sky_weights import DEFAULT_SAMPLES
 from .shadows import PAPER_SHADOW_WEIGHT, apply_point_shadow, point_lit_mask, shadow_radius
 
 MAX_SECTORS = 1024
@@ -168,8 +170,8 @@ def check(ok, param, problem, fix):
 
 
 def horizon_settings(*, sectors=DEFAULT_SECTORS, sector_value=0, radius=0.0, albedo=1.0,
-                     interreflection=False, tolerance=0.002, shadow_weight=0.0,
-                     shadow_azimuth=315.0, shadow_altitude=45.0, tile_size=1024,
+                     interreflection=False, tolerance=DEFAULT_TOLERANCE, shadow_weight=0.0,
+                     shadow_azimuth=315.0, shadow_altitude=45.0, tile_size=DEFAULT_TILE,
                      sky_view=False, horizons=False):
     """The checked settings of skyshade:horizon (each parameter's one rule, as in QGIS)."""
     check(4 <= int(sectors) <= MAX_SECTORS, "SECTORS", f"{sectors} sectors is outside "
@@ -188,7 +190,7 @@ def horizon_settings(*, sectors=DEFAULT_SECTORS, sector_value=0, radius=0.0, alb
 
 
 def pointshade_settings(*, azimuth=315.0, altitude=45.0, shadow_darkening=PAPER_SHADOW_WEIGHT,
-                        radius=0.0, tile_size=1024):
+                        radius=0.0, tile_size=DEFAULT_TILE):
     check(0.0 <= float(azimuth) <= 360.0, "AZIMUTH", f"{azimuth} is outside 0..360",
           "Give degrees clockwise from north")
     check(0.0 < float(altitude) <= 90.0, "ALTITUDE", f"{altitude} deg is not a light above the "
@@ -200,8 +202,9 @@ def pointshade_settings(*, azimuth=315.0, altitude=45.0, shadow_darkening=PAPER_
                 tile_size=_tile(tile_size))
 
 
-def multihillshade_settings(*, samples=121, shadows=True, radius=0.0, shadow_weight=0.0,
-                            shadow_azimuth=315.0, shadow_altitude=45.0, tile_size=1024):
+def multihillshade_settings(*, samples=DEFAULT_SAMPLES, shadows=True, radius=0.0,
+                            shadow_weight=0.0, shadow_azimuth=315.0, shadow_altitude=45.0,
+                            tile_size=DEFAULT_TILE):
     from .sky_weights import samples_to_m, sky_samples
     try:
         sky = sky_samples(samples_to_m(int(samples)))
