@@ -26,6 +26,7 @@ from .rasters import to_heights
 
 #: dims taken as degrees of latitude and longitude (WGS 84) where no CRS is given
 LATLON_DIMS = (("lat", "lon"), ("latitude", "longitude"))
+X_DIMS, Y_DIMS = ("x", "lon", "longitude"), ("y", "lat", "latitude")
 
 
 def is_dataarray(obj):
@@ -66,6 +67,9 @@ def _two_d(da):
     if da.ndim != 2 or min(da.shape) < 1:
         raise InputProblem("INPUT", f"the DataArray has dims {da.dims} and shape {da.shape}",
                            "Give a 2-D array of heights (y, x), e.g. da.sel(band=1)")
+    if da.dims[0] in X_DIMS or da.dims[1] in Y_DIMS:
+        raise InputProblem("INPUT", f"the DataArray's dims are {da.dims}: rows must be y",
+                           f"Give it as (y, x): da.transpose{da.dims[::-1]}")
     return da
 
 

@@ -65,6 +65,8 @@ def test_without_coordinates_cell_size_is_needed():
         api.horizon(xr.DataArray(z, dims=("y", "x")))
     _equal(api.horizon(xr.DataArray(z, dims=("y", "x")), cell_size=2.0, sectors=8).v,
            api.horizon(z, cell_size=2.0, sectors=8).v)
+    with pytest.raises(InputProblem, match=r"transpose\('y', 'x'\)"):
+        api.horizon(_da(z).T)
     with pytest.raises(InputProblem, match="evenly spaced"):
         api.horizon(_da(z).assign_coords(x=np.r_[0.0, np.cumsum(np.arange(1, 30))]))
 
