@@ -1,0 +1,63 @@
+"""core/planning.py, the one set of planning rules of the QGIS algorithms and the API: the far
+field's tiles by FAR_TILE_BYTES, and the QGIS glue's tr() wording of its problems and notes
+(algorithms/common.py) equal to the English the API gives, so that the two never drift."""
+import math
+
+import numpy as np
+import pytest
+
+from skyshade.core import planning
+from skyshade.core.far_field import FarFieldPlan
+from skyshade.core.geometry import GridGeometry
+
+G = GridGeometry.projected(3000, 1.0, -1.0)
+FAR = FarFieldPlan(near_radius=100.0, levels=((4, 80.0, 4000.0),), bound=0.001, k=16)
+
+
+def test_far_tiles_are_sized_by_far_tile_bytes(monkeypatch):
+    p = planning.plan_run((3000, 3000), G, 0.0, 100, 120, far=FAR)
+    assert p.halo == (102, 102) and p.radius == 100.0 and p.far is FAR
+    assert p.raised == planning.TileRaise(100, 408, 102, True)       # 4 halos
+    assert p.notes[0] == FAR.describe() and "far field's halo" in p.notes[1]
+    t = planning.plan_run((3000, 3000), G, 0.0, 0, 120, far=FAR).tiles[0]   # 0 = DEFAULT_TILE
+    assert (t.wr1 - t.wr0, t.wc1 - t.wc0) == (planning.DEFAULT_TILE, planning.DEFAULT_TILE)
+    # a tile reads at most FAR_TILE_BYTES: 300-cell cores with this budget
+    monkeypatch.setattr(planning, "FAR_TILE_BYTES", 120 * (300 + 2 * 102) ** 2)
+    assert planning.plan_run((3000, 3000), G, 0.0, 100, 120, far=FAR).raised.size == 300
+
+
+def test_exact_sweep_tiles_keep_max_tiles():
+    p = planning.plan_run((3000, 3000), G, 30.0, 20, 120)
+    assert p.raised.size == max(4 * 32, math.ceil(math.sqrt(3000 * 3000 / planning.MAX_TILES)))
+    assert not p.raised.far and len(p.tiles) <= planning.MAX_TILES
+
+
+def _problems(monkeypatch):
+    g = GridGeometry.projected(50, 1.0, -1.0)
+    out = []
+    for z in (np.full((50, 50), np.nan), np.full((50, 50), 2e12)):
+        with pytest.raises(planning.InputProblem) as e:
+            planning.read_scene(lambda r0, r1, c0, c1: z[r0:r1, c0:c1], (50, 50), g)
+        out.append(e.value)
+    monkeypatch.setattr(planning, "MEMORY_LIMIT", 1000.0)
+    for radius, tile in ((0.0, 0), (10.0, 20)):
+        with pytest.raises(planning.InputProblem) as e:
+            planning.plan_run((50, 50), g, radius, tile, 120, what="shadow search")
+        out.append(e.value)
+    return out
+
+
+def test_qgis_words_the_problems_as_the_api(qgis_app, monkeypatch):
+    from skyshade.algorithms import common
+    problems = _problems(monkeypatch)
+    assert [p.code for p in problems] == ["all_nodata", "heights_overflow", "tiles_too_big",
+                                          "tiles_too_big"]
+    for p in problems:
+        assert str(common.planning_problem(p)) == str(p)
+
+
+def test_qgis_words_a_raised_tile_as_the_api(qgis_app):
+    from skyshade.algorithms import common
+    for far in (True, False):
+        r = planning.TileRaise(20, 128, 32, far)
+        assert common.tile_raise_message(r) == r.describe()
