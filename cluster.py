@@ -3,7 +3,7 @@
 
 A run is planned on the client (scene statistics, far field, tiles: core/planning.py), which
 also makes the far field's coarse pyramid once and sends it to every worker once
-(``scatter(broadcast=True)``: about 1/15 of the raster's cells, float32).  Each tile is one
+(``scatter(broadcast=True)``: about 4/15 of the raster's cells, float32).  Each tile is one
 task: the worker opens the DEM itself (the path must be readable on the workers: a shared
 file system or object store GDAL reads), reads its window with the halo, computes it with
 the same core call as a run in one process (core/jobs.py compute_tile) and returns its core

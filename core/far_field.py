@@ -6,7 +6,7 @@ sweep out to ``near_radius`` (method §4.6) and, farther out, one sweep per
 level of a :class:`core.pyramid.Pyramid` (block maxima of ``factor`` x
 ``factor`` cells, aligned on the global grid).  Level l covers distances
 ``[start_l, end_l]``; its blocks grow in step with its distance
-(``start_l = K factor_l cell``, factors x4 per level), so the relative error
+(``start_l = K factor_l cell``, factors 2, 8, 32 ...), so the relative error
 of a far tangent, half a block's diagonal over the distance, is the same
 ``1 / (sqrt 2 K)`` at every level and :func:`plan_far_field` picks K from the
 tolerance (method §5.1).
@@ -26,11 +26,18 @@ from dataclasses import dataclass
 import numpy as np
 
 from ._numba import KERNEL_LOCK, kernels
-from .direction import Direction, Surface, plan_direction
+from .direction import Direction, Surface, oriented_rect, plan_direction
 from .geometry import DEFAULT_TOLERANCE, GridGeometry
 from .kernels.records import FarVertices
 
-# Factor of the first coarse level and between levels: blocks of 4, 16, 64 ... cells.
+# Factor of the first coarse level, and between levels: blocks of 2, 8, 32 ... cells.
+# The full-resolution window ends where the first level starts, K x FIRST_FACTOR
+# cells out, and it is the tiles' halo: 2 x 2 first blocks halve the halo of 4 x 4
+# ones (a tile of the same memory computes more cells: 10,000^2 fractal, K = 233,
+# tiles of 3,162^2 cells read: cores of 2,214^2 rather than 1,282^2, 1.5 rather
+# than 3.0 cells swept per core cell); the first level is then 1/4 of the cells
+# (float32: 1/8 of the raster's float64 bytes), the others 1/64 together.
+FIRST_FACTOR = 2
 LEVEL_RATIO = 4
 # Coarse cells from a level's start to its cells (K): bounds on the search.
 MIN_K, MAX_K = 16, 512
@@ -91,14 +98,14 @@ def _slope_factor(theta_max, max_slope):
 
 
 def level_bound(k, relief, max_slope, cell):
-    """V error bound of levels whose first starts at k x LEVEL_RATIO cells (method §5.1).
+    """V error bound of levels whose first starts at k x FIRST_FACTOR cells (method §5.1).
 
     A block's maximum is placed at its centre, at most half its diagonal from
     the crest: dtan / tan <= (factor cell / sqrt 2) / start = 1 / (sqrt 2 k) at
     every level.  The far horizon cannot exceed atan(relief / start of level 1).
     """
     e = 1.0 / (math.sqrt(2.0) * k)
-    theta = math.atan(relief / (k * LEVEL_RATIO * cell)) if relief > 0 else 0.0
+    theta = math.atan(relief / (k * FIRST_FACTOR * cell)) if relief > 0 else 0.0
     return e * _slope_factor(theta, max_slope)
 
 
@@ -123,12 +130,12 @@ def plan_far_field(shape, geometry, relief, max_slope, radius=0.0, tolerance=DEF
     k = MIN_K
     while k < MAX_K and level_bound(k, relief, max_slope, cell) > tolerance:
         k += 1
-    start = k * LEVEL_RATIO * cell
-    near_radius = start + OVERLAP_BLOCKS * LEVEL_RATIO * cell
+    start = k * FIRST_FACTOR * cell
+    near_radius = start + OVERLAP_BLOCKS * FIRST_FACTOR * cell
     if near_radius >= limit:
         return None
     levels = []
-    factor = LEVEL_RATIO
+    factor = FIRST_FACTOR
     while start < limit:
         end = start * LEVEL_RATIO
         # a level may reach farther than 4 x its start without loosening the bound
@@ -149,33 +156,43 @@ class TileFarField:
 
     pyramid : the raster's :class:`core.pyramid.Pyramid` (with its plan)
     z       : the tile's heights (halo included), origin: its (row, col) in the raster
+    core    : (r0, r1, c0, c1), the cells of z that get a far field (None: all); the
+              others' horizons are not raised (a tile's halo cells are not written)
     """
 
-    def __init__(self, pyramid, z, geometry, origin, shape):
+    def __init__(self, pyramid, z, geometry, origin, shape, core=None):
         self.K = kernels("_horizon_kernels")
         self.pyramid = pyramid
         self.plan = pyramid.plan
-        self.origin = tuple(int(v) for v in origin)
         self.shape = tuple(shape)
-        self.dx_rows = np.ascontiguousarray(geometry.dx_rows, dtype=np.float64)
+        n, m = z.shape
+        i0, i1, j0, j1 = (0, n, 0, m) if core is None else core
+        self.box = (slice(i0, i1), slice(j0, j1))
+        # the core's rows and columns in the raster
+        r0, c0 = int(origin[0]) + i0, int(origin[1]) + j0
+        self.dx_rows = np.ascontiguousarray(geometry.dx_rows[i0:i1], dtype=np.float64)
         self.dy = float(geometry.dy)
         self.queries = []
         self.cells = []
-        r0, c0 = self.origin
-        n, m = z.shape
-        for li, (f, _, _) in enumerate(self.plan.levels):
+        for f, _, _ in self.plan.levels:
             a0, b0 = r0 // f, c0 // f
-            a1, b1 = (r0 + n - 1) // f + 1, (c0 + m - 1) // f + 1
+            a1, b1 = (r0 + i1 - i0 - 1) // f + 1, (c0 + j1 - j0 - 1) // f + 1
+            # the core's blocks whole where the tile holds them (a block's extremes
+            # then come from all its cells, the same in every tile)
+            s0, s1 = max(0, a0 * f - r0 + i0), min(n, a1 * f - r0 + i0)
+            t0, t1 = max(0, b0 * f - c0 + j0), min(m, b1 * f - c0 + j0)
             hi = np.empty((a1 - a0, b1 - b0))
             lo = np.empty((a1 - a0, b1 - b0))
             with KERNEL_LOCK:
-                self.K.block_extremes(z, r0 - a0 * f, c0 - b0 * f, f, hi, lo)
+                self.K.block_extremes(np.ascontiguousarray(z[s0:s1, t0:t1]),
+                                      r0 - i0 + s0 - a0 * f, c0 - j0 + t0 - b0 * f, f, hi, lo)
             # one query per block, from the middle of its extremes: the vertex seen
             # from its highest and from its lowest cell coincide almost always (the
             # block is small beside the distance), so one vertex is carried down
             self.queries.append(((a0, a1, b0, b1), 0.5 * (hi + lo)))
-            self.cells.append(_cell_blocks(r0, n, a0, f) + _cell_blocks(c0, m, b0, f))
+            self.cells.append(_cell_blocks(r0, i1 - i0, a0, f) + _cell_blocks(c0, j1 - j0, b0, f))
         self.parents = [self._parent_blocks(li) for li in range(len(self.plan.levels) - 1)]
+        self._windows = {}
 
     def _parent_blocks(self, li):
         """Where each block of level li lies in its parent block of level li + 1: the
@@ -208,31 +225,37 @@ class TileFarField:
     def raise_horizons(self, phi, H, z, inv_re):
         """Raise H (the tile's horizon tangents, azimuth phi) to every level's far field:
         the levels' vertices carried from the coarsest level down to the first, the
-        better one kept per cell, then one carry-down to the fine cells (method §5.1)."""
+        better one kept per cell, then one carry-down to the core's fine cells (method §5.1)."""
         ray = (self.dy, math.sin(phi), math.cos(phi), inv_re)
-        if not self.hierarchical:
-            for li in range(len(self.plan.levels)):
-                self._carry(li, self._vertices(li, phi, inv_re), H, z, ray)
-            return
         v = self._vertices(len(self.plan.levels) - 1, phi, inv_re)
         for li in range(len(self.plan.levels) - 2, -1, -1):
             own = self._vertices(li, phi, inv_re)
             with KERNEL_LOCK:
                 self.K.carry_level(self.queries[li][1], own, v, self.parents[li], ray)
             v = own
-        self._carry(0, v, H, z, ray)
-
-    # per level, one carry-down to the fine cells (the former path, for comparison)
-    hierarchical = True
-
-    def _carry(self, li, v, H, z, ray):
         with KERNEL_LOCK:
-            self.K.carry_down(z, H, v, self.cells[li], self.dx_rows, ray)
+            self.K.carry_down(z[self.box], H[self.box], v, self.cells[0], self.dx_rows, ray)
 
     def _vertices(self, li, phi, inv_re):
-        """FarVertices of the tile's blocks of level li (no vertex: height -inf)."""
+        """FarVertices of the core's blocks of level li (no vertex: height -inf)."""
         f, start, end = self.plan.levels[li]
-        R0, R1, C0, C1 = self._region(li, phi)
+        last = self.plan.unlimited and li == len(self.plan.levels) - 1
+        dist, zv = _sweep_level(self.K, phi, self._window(li, phi),
+                                (start, 0.0 if last else end), inv_re)
+        # no vertex (nothing in the level's reach, or no fine cell): height -inf
+        none = np.isnan(dist)
+        dist[none] = 1e300
+        zv[none] = -np.inf
+        return FarVertices(dist, zv)
+
+    def _window(self, li, phi):
+        """The :class:`LevelWindow` of level li for azimuth phi, kept while the next
+        direction needs the same region (the sectors of an octant run one after another)."""
+        region = self._region(li, phi)
+        kept = self._windows.get(li)
+        if kept is not None and kept.region == region:
+            return kept
+        R0, R1, C0, C1 = region
         (a0, a1, b0, b1), mid = self.queries[li]
         cn, cm = self.pyramid.level_shape(li)
         # a ring of NaN around the level: every cell then has a line nearer it
@@ -245,16 +268,36 @@ class TileFarField:
         query[inner] = mid
         g = self.pyramid.level_geometry(li)
         g = GridGeometry(np.pad(g.dx_rows[R0:R1], pads[0], mode="edge"), g.dy, g.dx_ref)
-        last = self.plan.unlimited and li == len(self.plan.levels) - 1
         origin = (R0 + 1 - pads[0][0], C0 + 1 - pads[1][0])
-        dist, zv = (np.ascontiguousarray(a[inner]) for a in
-                    _sweep_level(self.K, phi, heights, g, (origin, (cn + 2, cm + 2), inner), query,
-                                 (start, 0.0 if last else end), inv_re))
-        # no vertex (nothing in the level's reach, or no fine cell): height -inf
-        none = np.isnan(dist)
-        dist[none] = 1e300
-        zv[none] = -np.inf
-        return FarVertices(dist, zv)
+        window = LevelWindow(region, heights, query, g, (origin, (cn + 2, cm + 2), inner))
+        self._windows[li] = window
+        return window
+
+
+class LevelWindow:
+    """The part of one pyramid level a tile's sweep reads for the directions of one
+    region (``TileFarField._region``): heights with their NaN ring, the blocks' query
+    heights (NaN elsewhere), geometry, and ``where`` = (origin and shape of the window
+    in the level's grid with its ring, slices of the tile's blocks), with the copies
+    of one orientation at a time (method §4.1) and the arrays the sweep writes."""
+
+    def __init__(self, region, heights, query, geometry, where):
+        self.region = region
+        self.heights = heights
+        self.query = query
+        self.geometry = geometry
+        self.where = where
+        self._oriented = (None, None)
+
+    def oriented(self, o):
+        """(heights, query, FarVertices) contiguous in the frame of orientation o."""
+        key, arrays = self._oriented
+        if key != o.key:
+            oh = np.ascontiguousarray(o.view(self.heights))
+            arrays = (oh, np.ascontiguousarray(o.view(self.query)),
+                      FarVertices(np.empty(oh.shape), np.empty(oh.shape)))
+            self._oriented = (o.key, arrays)
+        return arrays
 
 
 def _cell_blocks(start, count, first_block, f):
@@ -279,45 +322,43 @@ def _pad(a, pads):
     return np.pad(a, pads, constant_values=np.nan) if any(map(any, pads)) else a
 
 
-def _sweep_level(K, phi, heights, geometry, where, query, reach, inv_re):
-    """(dist, z): per coarse cell, the hull vertex that sets the horizon from its
-    query height (method §5.1); NaN where none.  where: (origin, shape) of the
-    window in the level's grid and the slices of the tile's blocks in it;
-    reach: (start, end) metres, end 0: unlimited."""
+def _sweep_level(K, phi, window, reach, inv_re):
+    """(dist, z) of the tile's blocks: the hull vertex that sets each one's horizon
+    from its query height (method §5.1); NaN where none.  reach: (start, end)
+    metres, end 0: unlimited."""
     from .horizons import _chunks
-    origin, shape, inner = where
+    origin, shape, inner = window.where
     start, end = reach
-    plan = plan_direction(phi, geometry, heights.shape, origin, shape, 0.0)
+    plan = plan_direction(phi, window.geometry, window.heights.shape, origin, shape, 0.0)
     o = plan.orientation
-    h_ref = _h_ref(o, geometry)
+    h_ref = _h_ref(o, window.geometry)
     near = max(1, int(math.floor(start / h_ref)) - 1)
-    window = int(math.floor(end / h_ref)) + 2 if end > 0 else 0
-    lines = _lines_through(o, plan.lines._replace(window=window, near=near), heights.shape,
-                           inner)
-    oh = np.ascontiguousarray(o.view(heights))
+    width = int(math.floor(end / h_ref)) + 2 if end > 0 else 0
+    lines = _lines_through(o, plan.lines._replace(window=width, near=near),
+                           window.heights.shape, inner)
+    oh, oq, out = window.oriented(o)
+    # the blocks' cells are all written by the lines through them; NaN first, so that
+    # nothing of the previous direction is read back
+    for a in out:
+        _unview(o, a)[inner] = np.nan
     # no cell-height queries on a level: the gradient is not read (the heights stand in)
     d = Direction(Surface(oh, oh, inv_re), lines, plan.columns, plan.steps)
-    # every array contiguous in the oriented frame: one compiled signature for all directions
-    out = FarVertices(np.full(oh.shape, np.nan), np.full(oh.shape, np.nan))
     nchunk = max(1, min(lines.count, _chunks()))
     with KERNEL_LOCK:
-        K.far_vertices(d, np.ascontiguousarray(o.view(query)), out, nchunk)
-    return [_unview(o, a) for a in out]
+        K.far_vertices(d, oq, out, nchunk)
+    return [np.ascontiguousarray(_unview(o, a)[inner]) for a in out]
 
 
 def _lines_through(o, lines, shape, inner):
     """Only the lines that pass the tile's blocks (``inner``, slices of the window):
     the others serve no cell with a query.  Line k passes oriented row
     k + phase + s c; two lines to spare on each side."""
-    mask = np.zeros(shape, dtype=bool)
-    mask[inner] = True
-    om = o.view(mask)
-    rows = np.flatnonzero(om.any(axis=1))
-    cols = np.flatnonzero(om.any(axis=0))
-    if rows.size == 0:
+    r0, r1, c0, c1 = oriented_rect(o, shape, (inner[0].start, inner[0].stop,
+                                              inner[1].start, inner[1].stop))
+    if r1 <= r0 or c1 <= c0:
         return lines._replace(count=0)
-    k_lo = int(math.floor(rows[0] - lines.phase - lines.slope * cols[-1])) - 2
-    k_hi = int(math.ceil(rows[-1] - lines.phase - lines.slope * cols[0])) + 2
+    k_lo = int(math.floor(r0 - lines.phase - lines.slope * (c1 - 1))) - 2
+    k_hi = int(math.ceil(r1 - 1 - lines.phase - lines.slope * c0)) + 2
     lo = max(0, k_lo - lines.first)
     hi = min(lines.count, k_hi - lines.first + 1)
     return lines._replace(first=lines.first + lo, count=max(0, hi - lo))

@@ -81,13 +81,15 @@ class HorizonSweep:
         self.V = np.zeros((N, M))
         self.SV = np.zeros((N, M))
         self.core = None if core is None else tuple(int(x) for x in core)
+        # the cells whose near field is summed: the core's (the others are not written)
+        self._box = (0, N, 0, M) if core is None else self.core
         self.sky = None
         if sky is not None:
             self.use_sky(sky)
         self.far = None
         if far_field is not None:
             from .far_field import TileFarField
-            self.far = TileFarField(far_field, self.z, geometry, self.origin, self.shape)
+            self.far = TileFarField(far_field, self.z, geometry, self.origin, self.shape, self.core)
 
     def use_sky(self, tables):
         """Accumulate V under the sky of ``tables`` (SectorTables; None: the uniform sky).
@@ -142,7 +144,8 @@ class HorizonSweep:
         nchunk = max(1, min(direction.lines.count - 1, _chunks()))
         with KERNEL_LOCK:
             self.K.sweep(direction, view, nchunk)
-            self.K.near_field(self.z, plan.near, plan.ray_step, self.inv_re, self.has_nan, H)
+            self.K.near_field(self.z, plan.near, plan.ray_step, self.inv_re, self.has_nan, H,
+                              self._box)
         if self.far is not None:
             self.far.raise_horizons(phi, H, self.z, self.inv_re)
         return H

@@ -6,7 +6,8 @@ A :class:`Pyramid` holds, for each far-field level of a
 global grid (block (a, b) is rows a f .. a f + f - 1, columns b f ..), NaN
 where a block has no data.  The maximum keeps each crest's height; only its
 position moves, to the block centre (method §5.1).  Stored as float32: the
-first level is 1 / 16 of the raster's cells, all levels together 1 / 15.
+first level (2 x 2 blocks) is 1 / 4 of the raster's cells, all levels together
+4 / 15 (16 / 15 of a byte per cell).
 """
 import numpy as np
 
@@ -59,13 +60,14 @@ class Pyramid:
         rows, cols = shape
         first = plan.factors[0]
         band = max(first, (int(block_rows) // first) * first)
-        parts = []
+        # filled in place: no second copy of the first level while it is made
+        levels = [np.empty((-(-rows // first), -(-cols // first)), dtype=np.float32)]
         for r0 in range(0, rows, band):
             r1 = min(rows, r0 + band)
-            parts.append(block_max(np.asarray(read(r0, r1, 0, cols), dtype=np.float64), first))
+            part = block_max(np.asarray(read(r0, r1, 0, cols), dtype=np.float64), first)
+            levels[0][r0 // first:r0 // first + part.shape[0]] = part
             if progress is not None and progress(r1 / rows):
                 raise InterruptedError("cancelled")
-        levels = [np.concatenate(parts, axis=0)]
         for f_prev, f in zip(plan.factors, plan.factors[1:]):
             levels.append(block_max(levels[-1], f // f_prev))
         return cls(plan, levels, shape, geometry)

@@ -96,14 +96,9 @@ def main(argv=None):
     ap.add_argument("--sectors", type=int, default=48)
     ap.add_argument("--skip-dem", action="store_true")
     ap.add_argument("--mean", action="store_true", help="also block means instead of maxima")
-    ap.add_argument("--per-level", action="store_true",
-                    help="the former carry-down: every level to the fine cells (comparison)")
     ap.add_argument("--tolerance", type=float, default=DEFAULT_TOLERANCE,
                     help="the V tolerance the levels are planned for (sets K)")
     a = ap.parse_args(argv)
-    if a.per_level:
-        from skyshade.core.far_field import TileFarField
-        TileFarField.hierarchical = False
     print("| raster | K | mean dV | p99 dV | max dV | dSVF mean / max | bound | far s (pyramid) | "
           "exact s |")
     print("|---|---|---|---|---|---|---|---|---|")

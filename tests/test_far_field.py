@@ -9,7 +9,7 @@ import numpy as np
 import pytest
 
 import _pkg  # noqa: F401  (registers the checkout as package 'skyshade')
-from skyshade.core.far_field import LEVEL_RATIO, level_bound, plan_far_field
+from skyshade.core.far_field import FIRST_FACTOR, LEVEL_RATIO, level_bound, plan_far_field
 from skyshade.core.geometry import DEFAULT_TOLERANCE, GridGeometry
 from skyshade.core.horizons import HorizonSweep, scene_statistics, sky_radiance
 from skyshade.core.pyramid import Pyramid, block_max
@@ -64,7 +64,7 @@ def test_pyramid_from_blocks_equals_from_array_and_cancels():
         np.testing.assert_array_equal(la, lb)
         assert la.shape == (-(-700 // f), -(-650 // f))
         np.testing.assert_array_equal(la, block_max(z, f))
-    assert a.nbytes <= z.size * 4 / 15 + 4 * 1000
+    assert a.nbytes <= z.size * 16 / 15 + 4 * 1000     # float32, 1/4 + 1/64 + ... of the cells
     with pytest.raises(InterruptedError):
         Pyramid.from_blocks(lambda r0, r1, c0, c1: z[r0:r1, c0:c1], z.shape, g, plan,
                             block_rows=64, progress=lambda frac: frac > 0.3)
@@ -94,7 +94,7 @@ def test_plan_levels_cover_out_to_the_extent_within_the_tolerance(relief, slope,
     assert plan.bound <= DEFAULT_TOLERANCE
     assert plan.bound == pytest.approx(level_bound(plan.k, relief, slope, 1.0))
     f0, s0, _ = plan.levels[0]
-    assert f0 == LEVEL_RATIO and s0 < plan.near_radius      # the window overlaps level 1
+    assert f0 == FIRST_FACTOR and s0 < plan.near_radius     # the window overlaps level 1
     for (f, s, e), (f1, s1, _) in zip(plan.levels, plan.levels[1:]):
         assert e == s1 and f1 == LEVEL_RATIO * f            # no gap, blocks x4
         assert s == pytest.approx(plan.k * f * 1.0)         # start: K blocks
@@ -232,7 +232,7 @@ def test_tiles_equal_untiled_with_two_windowed_levels():
     z = spectral_fractal(1500, 1500, seed=11, relief=120.0, beta=3.0)
     g = GridGeometry.projected(1500, 1.0, 1.0)
     plan = _plan(z, g)
-    assert len(plan.levels) == 3            # 4x4 and 16x16 windowed, 64x64 to the edge
+    assert len(plan.levels) == 3            # 2x2 and 8x8 windowed, 32x32 to the edge
     pyr = Pyramid.from_array(z, g, plan)
     halo = int(math.ceil(plan.near_radius)) + 2
     for phi in (0.7, 3.9):
@@ -261,30 +261,3 @@ def test_a_hard_radius_cuts_the_far_field():
     assert np.all(np.abs(h[seen] - height / d[seen]) <= rel * height / d[seen])
     # ... beyond it (plus two blocks of slack) nothing rises above the flat
     assert np.all(h[d > 600 + 2 * plan.levels[-1][0]] <= 1e-12)
-
-
-def test_levels_carried_down_level_by_level_match_every_level_to_the_cells():
-    """The hierarchical carry-down (method §5.1: each level keeps the steeper of its
-    own vertex and its parent's, the fine cells carry one) against every level
-    carried to every fine cell: they differ where two levels' vertices are almost
-    equally steep from a block's middle height (new lower), and by the second-order
-    1/(D - delta) term (the per-level path takes delta from the coarser block's
-    centre)."""
-    from skyshade.core.far_field import TileFarField
-    z = spectral_fractal(1500, 1500, seed=11, relief=120.0, beta=3.0)
-    g = GridGeometry.projected(1500, 1.0, 1.0)
-    plan = _plan(z, g)
-    assert len(plan.levels) == 3
-    pyr = Pyramid.from_array(z, g, plan)
-    for phi in (0.7, 3.9):
-        new = HorizonSweep(z, g, far_field=pyr).horizon_tan(phi)
-        try:
-            TileFarField.hierarchical = False
-            old = HorizonSweep(z, g, far_field=pyr).horizon_tan(phi)
-        finally:
-            TileFarField.hierarchical = True
-        ok = np.isfinite(old)
-        assert np.isfinite(new[ok]).all()
-        d = new[ok] - old[ok]
-        assert np.abs(d).mean() <= 3e-5 and np.percentile(np.abs(d), 99) <= 5e-4
-        assert d.max() <= 2e-3 and d.min() >= -0.02

@@ -50,7 +50,7 @@ def test_horizon_far_field_independent_of_tile_size(dem, tmp_path, far_on):
     common = {"SECTORS": 16, "TOLERANCE": 0.01}
     runs = {t: _run("horizon", dem, tmp_path, f"t{t}", TILE_SIZE=t, **common) for t in (0, 128, 400)}
     log = runs[128][1]
-    assert "Far field: full resolution to 720 m" in log and "16x16 cells" in log, log
+    assert "Far field: full resolution to 480 m" in log and "8x8 cells" in log, log
     assert "Far-field pyramid: 2 level(s)" in log
     assert "9 tile(s)" in log and "4 tile(s)" in runs[400][1], log
     for t in (128, 400):

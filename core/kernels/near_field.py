@@ -5,7 +5,7 @@ from .lines import grid_line_height
 
 
 @njit(cache=True, parallel=True, error_model="numpy")
-def near_field(heights, pattern, ray_step, inv_re, has_nan, H):
+def near_field(heights, pattern, ray_step, inv_re, has_nan, H, box):
     """Raise every cell's horizon tangent H to that of its near field: its own ray.
 
     The ray from a cell centre crosses the grid lines at the same offsets
@@ -15,14 +15,15 @@ def near_field(heights, pattern, ray_step, inv_re, has_nan, H):
     are the grid-line crossings a sweep line samples (method §3), so this is
     the exact near horizon of that surface.  Each sample is one pass over a
     row of cells, which vectorises (a plain loop where there is no nodata and
-    no earth curvature).  Samples off the tile are skipped; NaN cells stay
-    NaN.  Run after the sweep, in place, so that the sweep never reads it back.
+    no earth curvature).  Only the cells of box = (r0, r1, c0, c1) are raised
+    (a tile's core); samples off the tile are skipped; NaN cells stay NaN.  Run after the sweep, in place, so that the sweep never reads it back.
     """
     n_rows, n_cols = heights.shape
     plain = not has_nan and inv_re == 0.0
     # a parallel loop's body takes arrays and scalars only
     row_a, col_a, row_b, col_b, weight, dist2, inv_dist = pattern
-    for r in prange(n_rows):
+    r0, r1, c0, c1 = box
+    for r in prange(r0, r1):
         drop_per_step2 = 0.5 * inv_re * ray_step[r] * ray_step[r]
         for j in range(weight.shape[0]):
             ra = r + row_a[j]
@@ -31,8 +32,8 @@ def near_field(heights, pattern, ray_step, inv_re, has_nan, H):
                 continue
             ca = col_a[j]
             cb = col_b[j]
-            start = max(0, -ca, -cb)
-            count = min(n_cols, n_cols - ca, n_cols - cb) - start
+            start = max(c0, -ca, -cb)
+            count = min(c1, n_cols - ca, n_cols - cb) - start
             if count <= 0:
                 continue
             za = heights[ra, start + ca:start + ca + count]
