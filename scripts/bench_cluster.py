@@ -45,7 +45,10 @@ def estimate(job, single_s, n_workers, size=100_000, cluster_bytes=None):
     hr, hc = job.plan.halo
     n_tasks = math.ceil(size / core) ** 2
     window = (core + 2 * hr) * (core + 2 * hc)
-    pyramid = size * size * 4 / 15.0 if job.plan.far is not None else 0.0
+    # float32 block maxima: 1/f^2 of the cells at the first level, 16/15 of that in all
+    from skyshade.core.far_field import FIRST_FACTOR
+    pyramid_per_cell = 4.0 / FIRST_FACTOR ** 2 * 16.0 / 15.0
+    pyramid = size * size * pyramid_per_cell if job.plan.far is not None else 0.0
     return dict(workers=n_workers, tasks=n_tasks, read_gb=n_tasks * window * 4 / 1e9,
                 result_gb=size * size * 4 / 1e9, pyramid_gb_each=pyramid / 1e9,
                 pyramid_gb_total=pyramid * n_workers / 1e9,

@@ -13,6 +13,7 @@ Writes help/far_field_bench.md and the table between the markers in help/horizon
 Also SKYSHADE_BENCH_SIZES.
 """
 import argparse
+import json
 import os
 import re
 import subprocess
@@ -98,17 +99,39 @@ def accuracy_rows():
     return [line for line in proc.stdout.splitlines() if line.strip()] or [proc.stderr[-500:]]
 
 
+def cancel_rows(n, at="20,120"):
+    """scripts/bench_cancel.py on the n x n DEM: how soon a cancel is answered."""
+    env = dict(bench.bench_env(), QT_QPA_PLATFORM="offscreen")
+    proc = subprocess.run([sys.executable, os.path.join(HERE, "bench_cancel.py"), dem(n),
+                           "--at", at], capture_output=True, text=True, env=env)
+    rows = [line for line in proc.stdout.splitlines() if line.startswith("cancel at")]
+    return [f"{n:,} x {n:,}, " + line for line in rows] or [proc.stderr[-500:]]
+
+
+def _accuracy(a):
+    if a.accuracy_file:
+        with open(a.accuracy_file, encoding="utf-8") as f:
+            return [line.rstrip() for line in f if line.startswith("|")]
+    return [] if a.no_accuracy else accuracy_rows()
+
+
 def table(results, accuracy):
-    lines = ["| raster (1 m cells) | wall time | peak RSS | tiles (halo included) | path |",
-             "|---|---|---|---|---|"]
+    lines = ["| raster (1 m cells) | wall time | peak RSS | tiles (halo included) | error in V | "
+             "path |", "|---|---|---|---|---|---|"]
     for r in results:
+        bound = re.search(r"bound ([0-9.e-]+)", r["path"])
+        error = (f"within {bound.group(1)} (bound; measured below)" if bound
+                 else "none (the exact sweep)")
         lines.append(f"| {r['n']:,} x {r['n']:,} | {r['seconds']:.0f} s | "
-                     f"{r['peak'] / 2 ** 30:.2f} GiB | {r['tiles']} | {r['path']} |")
+                     f"{r['peak'] / 2 ** 30:.2f} GiB | {r['tiles']} | {error} | {r['path']} |")
     by = {r["n"]: r for r in results}
     if 10000 in by and 20000 in by:
         lines.append("")
         lines.append(f"20,000^2 / 10,000^2 time: {by[20000]['seconds'] / by[10000]['seconds']:.2f}"
                      " (target <= 4.3).")
+    cancels = [c for r in results for c in r.get("cancel", [])]
+    if cancels:
+        lines += ["", "Cancel (scripts/bench_cancel.py, through processing.run):"] + cancels
     lines += ["", "Error against the exact unlimited sweep (scripts/far_field_accuracy.py):", "",
               "```"] + accuracy + ["```"]
     return lines
@@ -143,8 +166,17 @@ def main(argv=None):
     ap.add_argument("--sizes", default=os.environ.get("SKYSHADE_BENCH_SIZES",
                                                       "1000,2000,4000,10000,20000"))
     ap.add_argument("--no-accuracy", action="store_true")
+    ap.add_argument("--accuracy-file", help="far_field_accuracy.py's printed table, run before")
+    ap.add_argument("--table-only", action="store_true",
+                    help="rewrite the help from the last run's results (build/bench/far.json)")
     a = ap.parse_args(argv)
     os.makedirs(bench.BUILD, exist_ok=True)
+    saved = os.path.join(bench.BUILD, "far.json")
+    if a.table_only:
+        with open(saved, encoding="utf-8") as f:
+            results = json.load(f)
+        write_help(table(results, _accuracy(a)))
+        return results
     # warm-up (not timed): compiles, or loads from the cache, the exact and far-field kernels
     env = dict(bench.bench_env(), SKYSHADE_FAR_FIELD_MIN_CELLS="0")
     for far in ("0", str(1 << 40)):
@@ -158,7 +190,15 @@ def main(argv=None):
         r = results[-1]
         print(f"{n:,} x {n:,}: {r['seconds']:.0f} s, peak {r['peak'] / 2 ** 30:.2f} GiB, "
               f"{r['tiles']}, {r['path']} (load {os.getloadavg()[0]:.1f})", flush=True)
-    lines = table(results, [] if a.no_accuracy else accuracy_rows())
+        with open(saved, "w", encoding="utf-8") as f:
+            json.dump(results, f)
+    if any(r["n"] == 10000 for r in results):
+        cancels = cancel_rows(10000)
+        print("\n".join(cancels), flush=True)
+        results[-1]["cancel"] = cancels
+        with open(saved, "w", encoding="utf-8") as f:
+            json.dump(results, f)
+    lines = table(results, _accuracy(a))
     print("\n".join(lines))
     write_help(lines)
     return results
