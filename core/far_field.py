@@ -261,43 +261,52 @@ class TileFarField:
         # a ring of NaN around the level: every cell then has a line nearer it
         # inside the grid (lines run only inside it, method §4.1)
         pads = ((int(R0 == 0), int(R1 == cn)), (int(C0 == 0), int(C1 == cm)))
-        heights = _pad(self.pyramid.heights(li, R0, R1, C0, C1), pads)
-        query = np.full(heights.shape, np.nan)
         top, left = a0 - R0 + pads[0][0], b0 - C0 + pads[1][0]
         inner = (slice(top, top + a1 - a0), slice(left, left + b1 - b0))
-        query[inner] = mid
+
+        def arrays():
+            heights = _pad(self.pyramid.heights(li, R0, R1, C0, C1), pads)
+            query = np.full(heights.shape, np.nan)
+            query[inner] = mid
+            return heights, query
+
         g = self.pyramid.level_geometry(li)
         g = GridGeometry(np.pad(g.dx_rows[R0:R1], pads[0], mode="edge"), g.dy, g.dx_ref)
         origin = (R0 + 1 - pads[0][0], C0 + 1 - pads[1][0])
-        window = LevelWindow(region, heights, query, g, (origin, (cn + 2, cm + 2), inner))
+        shape = (R1 - R0 + sum(pads[0]), C1 - C0 + sum(pads[1]))
+        self._windows[li] = None  # the previous region's arrays go first
+        window = LevelWindow(region, arrays, shape, g, (origin, (cn + 2, cm + 2), inner))
         self._windows[li] = window
         return window
 
 
 class LevelWindow:
     """The part of one pyramid level a tile's sweep reads for the directions of one
-    region (``TileFarField._region``): heights with their NaN ring, the blocks' query
-    heights (NaN elsewhere), geometry, and ``where`` = (origin and shape of the window
-    in the level's grid with its ring, slices of the tile's blocks), with the copies
-    of one orientation at a time (method §4.1) and the arrays the sweep writes."""
+    region (``TileFarField._region``): ``arrays()`` makes its heights with their NaN
+    ring and the blocks' query heights (NaN elsewhere); ``shape``, ``geometry`` and
+    ``where`` = (origin and shape of the window in the level's grid with its ring,
+    slices of the tile's blocks).  Only the copies of one orientation are kept
+    (method §4.1), with the arrays the sweep writes."""
 
-    def __init__(self, region, heights, query, geometry, where):
+    def __init__(self, region, arrays, shape, geometry, where):
         self.region = region
-        self.heights = heights
-        self.query = query
+        self.arrays = arrays
+        self.shape = shape
         self.geometry = geometry
         self.where = where
         self._oriented = (None, None)
 
     def oriented(self, o):
         """(heights, query, FarVertices) contiguous in the frame of orientation o."""
-        key, arrays = self._oriented
+        key, kept = self._oriented
         if key != o.key:
-            oh = np.ascontiguousarray(o.view(self.heights))
-            arrays = (oh, np.ascontiguousarray(o.view(self.query)),
-                      FarVertices(np.empty(oh.shape), np.empty(oh.shape)))
-            self._oriented = (o.key, arrays)
-        return arrays
+            self._oriented = (None, None)
+            heights, query = self.arrays()
+            oh = np.ascontiguousarray(o.view(heights))
+            kept = (oh, np.ascontiguousarray(o.view(query)),
+                    FarVertices(np.empty(oh.shape), np.empty(oh.shape)))
+            self._oriented = (o.key, kept)
+        return kept
 
 
 def _cell_blocks(start, count, first_block, f):
@@ -329,13 +338,13 @@ def _sweep_level(K, phi, window, reach, inv_re):
     from .horizons import _chunks
     origin, shape, inner = window.where
     start, end = reach
-    plan = plan_direction(phi, window.geometry, window.heights.shape, origin, shape, 0.0)
+    plan = plan_direction(phi, window.geometry, window.shape, origin, shape, 0.0)
     o = plan.orientation
     h_ref = _h_ref(o, window.geometry)
     near = max(1, int(math.floor(start / h_ref)) - 1)
     width = int(math.floor(end / h_ref)) + 2 if end > 0 else 0
-    lines = _lines_through(o, plan.lines._replace(window=width, near=near),
-                           window.heights.shape, inner)
+    lines = _lines_through(o, plan.lines._replace(window=width, near=near), window.shape,
+                           inner)
     oh, oq, out = window.oriented(o)
     # the blocks' cells are all written by the lines through them; NaN first, so that
     # nothing of the previous direction is read back

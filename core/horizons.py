@@ -14,6 +14,7 @@ import numpy as np
 from ._numba import KERNEL_LOCK, kernels
 from .direction import (  # noqa: F401  (NEAR_COLUMNS, SUB_RAYS, near_pattern: the public API)
     NEAR_COLUMNS, SUB_RAYS, Direction, Orientation, Surface, crop_to_core, near_pattern,
+    oriented_rect,
     plan_direction,
     sector_azimuths, sub_ray_azimuths)
 from .geometry import EARTH_RADIUS
@@ -77,6 +78,7 @@ class HorizonSweep:
         self.C = 1.0 / np.sqrt(1.0 + self.P * self.P + self.Q * self.Q)
         self._oriented = {}
         self._heights = (None, None)  # the last orientation's contiguous heights
+        self._crop = None             # and its crop to the core (a windowed sweep)
         # accumulators of the weighted sector terms and sin(horizon), method §2
         self.V = np.zeros((N, M))
         self.SV = np.zeros((N, M))
@@ -112,6 +114,23 @@ class HorizonSweep:
             self._oriented[key] = a
         return o.flips(a)
 
+    def _cropped(self, o, gradient, rows, cols, window):
+        """Contiguous oriented heights and gradient (P or Q) over ``rows`` and ``cols`` of
+        the oriented tile (a windowed sweep's crop to the core, method §4.6).  Made once
+        per orientation, over the rows of its steepest possible lines (s = 1), so that
+        each direction of it takes a prefix of the rows; no whole-tile oriented copy."""
+        key = (o.key, gradient, rows.start, cols.start, cols.stop)
+        kept = self._crop
+        if kept is None or kept[0] != key or kept[1].shape[0] < rows.stop - rows.start:
+            self._crop = kept = None  # the previous orientation's copies go first
+            n_rows = o.oriented_shape(self.z.shape)[0]
+            r1 = oriented_rect(o, self.z.shape, self.core)[1]
+            part = (slice(rows.start, max(rows.stop, min(n_rows, r1 + window + 2))), cols)
+            kept = self._crop = (key, np.ascontiguousarray(o.view(self.z)[part]),
+                                 np.ascontiguousarray(o.view(getattr(self, gradient))[part]))
+        n = rows.stop - rows.start
+        return kept[1][:n], kept[2][:n]
+
     def _sweep(self, phi):
         """Horizon tangents of azimuth phi at every cell (original orientation).
 
@@ -124,10 +143,10 @@ class HorizonSweep:
         plan = plan_direction(phi, self.geometry, self.z.shape, self.origin, self.shape,
                               self.radius)
         o = plan.orientation
-        if self._heights[0] != o.key:
-            self._heights = (o.key, np.ascontiguousarray(self._oriented_copy("z", o)))
         crop = None if self.core is None else crop_to_core(plan, self.z.shape, self.core)
         if crop is None:
+            if self._heights[0] != o.key:
+                self._heights = (o.key, np.ascontiguousarray(self._oriented_copy("z", o)))
             surface = Surface(self._heights[1], self._oriented_copy(plan.gradient, o), self.inv_re)
             direction = Direction(surface, plan.lines, plan.columns, plan.steps)
             H = np.empty(self.z.shape)
@@ -135,10 +154,8 @@ class HorizonSweep:
         else:
             # only the core's cells and the terrain ahead of them (method §4.6)
             rows, cols, lines, columns, steps = crop
-            surface = Surface(np.ascontiguousarray(self._heights[1][rows, cols]),
-                              np.ascontiguousarray(self._oriented_copy(plan.gradient, o)[rows, cols]),
-                              self.inv_re)
-            direction = Direction(surface, lines, columns, steps)
+            heights, gradient = self._cropped(o, plan.gradient, rows, cols, lines.window)
+            direction = Direction(Surface(heights, gradient, self.inv_re), lines, columns, steps)
             H = np.full(self.z.shape, -np.inf)
             view = o.view(H)[rows, cols]
         nchunk = max(1, min(direction.lines.count - 1, _chunks()))
@@ -219,11 +236,13 @@ class HorizonSweep:
         """Sum of the weighted sector terms (V) and of the weighted sin(horizon) (for SVF).
 
         Under a sky of one band V is ``(rows, cols)``; of three, ``(3, rows, cols)``.
+        The accumulators themselves are handed over (no copy of two tile-sized arrays at
+        a tile's peak); the sweep's sums start again from 0.
         """
-        V = self.V.copy()
+        V, SV = self.V, self.SV
+        self.V, self.SV = np.zeros(V.shape), np.zeros(SV.shape)  # calloc: no memory till used
         if V.ndim == 3 and V.shape[0] == 1:
             V = V[0]
-        SV = self.SV.copy()
         V[..., ~self.valid] = np.nan
         SV[~self.valid] = np.nan
         return V, SV
@@ -284,7 +303,8 @@ def sky_radiance(z, geometry, n_sectors=DEFAULT_SECTORS, sector_value=SECTOR_CEN
         if progress is not None and progress(done + 1, total):
             raise InterruptedError("cancelled")
     V, SV = sweep.radiance()
-    return (V if radiance else None), (1.0 - SV if radiance or sky_view else None)
+    return (V if radiance else None), (np.subtract(1.0, SV, out=SV) if radiance or sky_view
+                                       else None)
 
 
 def horizon_degrees(H):
