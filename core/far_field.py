@@ -19,6 +19,7 @@ from its own height and its own position along the ray
 block keeping the steeper of its own vertex and its parent's, so the fine cells
 carry one vertex whatever the number of levels (O(1) per fine cell).
 """
+import functools
 import math
 import os
 from dataclasses import dataclass
@@ -264,17 +265,14 @@ class TileFarField:
         top, left = a0 - R0 + pads[0][0], b0 - C0 + pads[1][0]
         inner = (slice(top, top + a1 - a0), slice(left, left + b1 - b0))
 
-        def arrays():
-            heights = _pad(self.pyramid.heights(li, R0, R1, C0, C1), pads)
-            query = np.full(heights.shape, np.nan)
-            query[inner] = mid
-            return heights, query
-
         g = self.pyramid.level_geometry(li)
         g = GridGeometry(np.pad(g.dx_rows[R0:R1], pads[0], mode="edge"), g.dy, g.dx_ref)
         origin = (R0 + 1 - pads[0][0], C0 + 1 - pads[1][0])
         shape = (R1 - R0 + sum(pads[0]), C1 - C0 + sum(pads[1]))
         self._windows[li] = None  # the previous region's arrays go first
+        # no reference back to the tile's far field: a cycle would keep every tile's
+        # windows until Python's cyclic collector runs (GBs on a 10,000^2 run)
+        arrays = functools.partial(_level_arrays, self.pyramid, li, region, pads, (inner, mid))
         window = LevelWindow(region, arrays, shape, g, (origin, (cn + 2, cm + 2), inner))
         self._windows[li] = window
         return window
@@ -307,6 +305,16 @@ class LevelWindow:
                     FarVertices(np.empty(oh.shape), np.empty(oh.shape)))
             self._oriented = (o.key, kept)
         return kept
+
+
+def _level_arrays(pyramid, li, region, pads, queries):
+    """A level window's heights with their NaN ring (``pads``) and the query heights
+    ``queries`` = (slices of the tile's blocks, their heights), NaN elsewhere."""
+    heights = _pad(pyramid.heights(li, *region), pads)
+    query = np.full(heights.shape, np.nan)
+    inner, mid = queries
+    query[inner] = mid
+    return heights, query
 
 
 def _cell_blocks(start, count, first_block, f):

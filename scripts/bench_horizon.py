@@ -80,8 +80,11 @@ def big_dem(path, n=10000, cell=30.0, block=1000):
     """A 10k x 10k fractal-looking DEM written block by block (never whole in memory)."""
     if os.path.exists(path):
         return path
+    # written under another name and renamed when whole: a run stopped halfway leaves
+    # no DEM of empty (nodata) blocks for the next run to take
+    part = path + ".part.tif"
     drv = gdal.GetDriverByName("GTiff")
-    ds = drv.Create(path, n, n, 1, gdal.GDT_Float32,
+    ds = drv.Create(part, n, n, 1, gdal.GDT_Float32,
                     ["TILED=YES", "COMPRESS=DEFLATE", "PREDICTOR=3", "BIGTIFF=YES"])
     ds.SetGeoTransform([500000.0, cell, 0, 4000000.0, 0, -cell])
     ds.SetProjection(gdal.Open(bench.BIG_TUJUNGA).GetProjection())
@@ -99,6 +102,7 @@ def big_dem(path, n=10000, cell=30.0, block=1000):
             z += amp * np.sin(k * u + ph) * np.cos(0.7 * k * (yy * math.cos(ang) - xx * math.sin(ang)) + ph2)
         band.WriteArray(z.astype(np.float32), 0, r0)
     ds = None
+    os.replace(part, path)
     return path
 
 
