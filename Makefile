@@ -26,7 +26,7 @@ BUILD := $(ROOT)/build
 # Debian 12's keep NumPy 1.24)
 APT_PACKAGES := qgis python3-qgis qgis-providers python3-gdal gdal-bin python3-numpy \
                 python3-hypothesis python3-venv python3-setuptools python3-xarray \
-                python3-rioxarray ca-certificates git
+                python3-rioxarray proj-bin ca-certificates git
 # `make screenshots` starts QGIS desktop on a virtual X display
 SCREENSHOT_APT_PACKAGES := xvfb fonts-dejavu-core
 # Dask for `skyshade ... --workers/--scheduler` and tests/test_cluster.py (scripts/matrix.sh

@@ -20,10 +20,12 @@ PYTEST_QGIS="${PYTEST_QGIS:-pytest-qgis==5.0.2}"
 # the Makefile's Dask pins (tests/test_cluster.py, the command line's --workers/--scheduler)
 DASK="${DASK:-dask[array]==2024.12.1 distributed==2024.12.1}"
 # python3-setuptools: tests/test_cli.py's `pip install --no-build-isolation .`; python3-xarray,
-# python3-rioxarray: the API on DataArrays (tests/test_api_xarray.py)
+# python3-rioxarray: the API on DataArrays (tests/test_api_xarray.py); proj-bin: in a venv
+# pyproj finds PROJ's data (/usr/share/proj) only through the proj program (Debian 13:
+# "Valid PROJ data directory not found" otherwise)
 PACKAGES="qgis python3-qgis qgis-providers python3-gdal gdal-bin python3-numpy python3-numba
           python3-pytest python3-hypothesis python3-venv python3-pip python3-setuptools
-          python3-xarray python3-rioxarray
+          python3-xarray python3-rioxarray proj-bin
           ca-certificates git make
           xvfb xauth fonts-dejavu-core"
 

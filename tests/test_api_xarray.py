@@ -117,13 +117,16 @@ def test_dask_with_the_far_field(monkeypatch):
 def test_rioxarray_file_equals_the_file_run(tmp_path):
     rioxarray = pytest.importorskip("rioxarray")
     from osgeo import gdal
-    da = rioxarray.open_rasterio(DELFT)          # (band, y, x), _FillValue in attrs
-    r = api.horizon(da, sectors=16, sky_view=True)
+    # closed here, not by the garbage collector (Debian 13: a rasterio dataset closed during
+    # a later collection crashed the test process)
+    with rioxarray.open_rasterio(DELFT) as da:   # (band, y, x), _FillValue in attrs
+        r = api.horizon(da, sectors=16, sky_view=True)
+        crs, transform = da.rio.crs, da.rio.transform()
     api.horizon_file(str(DELFT), str(tmp_path / "v.tif"), sectors=16)
     v = gdal.Open(str(tmp_path / "v.tif")).ReadAsArray().astype(np.float64)
     v[v == -9999.0] = np.nan
     _equal(r.v.values.astype(np.float64), v)
-    assert r.v.rio.crs == da.rio.crs and r.v.rio.transform() == da.rio.transform()
+    assert r.v.rio.crs == crs and r.v.rio.transform() == transform
 
 
 def test_readme_xarray_example_runs(tmp_path):
