@@ -121,6 +121,10 @@ def main(argv=None):
     parser.add_argument("--no-cluster", action="store_true",
                         help="skip the Dask row (scripts/bench_cluster.py: 10,000^2 in one "
                              "process vs two workers); also SKYSHADE_BENCH_CLUSTER=0")
+    parser.add_argument("--no-far", action="store_true",
+                        help="skip the far field's size table (scripts/bench_far.py: 1,000^2 to "
+                             "20,000^2 at the defaults, about an hour on 2 cores, and its error "
+                             "against the exact sweep); also SKYSHADE_BENCH_FAR=0")
     parser.add_argument("--no-peers", action="store_true",
                         help="chart SkyShade only: no RVT, SAGA, GRASS, GDAL (and no installs)")
     opts = parser.parse_args(argv)
@@ -161,6 +165,11 @@ def main(argv=None):
                 rows.append(row)
                 print(f"{row[0]}  {row[1]}")
     write_benchmarks(rows)
+    # raster size against time, peak memory and error (the far field) -> help/far_field_bench.md
+    # and help/horizon.html; the cancel latency on 10,000^2
+    if not opts.no_far and os.environ.get("SKYSHADE_BENCH_FAR", "1") != "0":
+        import bench_far
+        bench_far.main([])
     if openness_rows:
         openness_vs_rvt.update_pages(openness_rows, load, openness_costs)
     # the numbers the help quotes about the techniques' limits (canyon, pit, SECTOR_VALUE max,

@@ -23,10 +23,18 @@ def cancel_lag(dem, at, out_dir):
     import processing
     from qgis.core import QgsProcessingException, QgsProcessingFeedback
 
-    feedback = QgsProcessingFeedback()
     last = [""]
-    feedback.progressTextChanged.connect(lambda text: last.__setitem__(0, text))
-    feedback.pushInfo = lambda text: last.__setitem__(0, text)  # what the run was doing
+
+    class Recorder(QgsProcessingFeedback):
+        """Keeps the last message: what the run was doing when it was cancelled."""
+
+        def pushInfo(self, text):  # noqa: N802
+            last[0] = text
+
+        def setProgressText(self, text):  # noqa: N802
+            last[0] = text
+
+    feedback = Recorder()
     cancelled_at = [None]
 
     def cancel():
