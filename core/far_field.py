@@ -161,11 +161,10 @@ class TileFarField:
               others' horizons are not raised (a tile's halo cells are not written)
     """
 
-    def __init__(self, pyramid, z, geometry, origin, shape, core=None):
+    def __init__(self, pyramid, z, geometry, origin, core=None):
         self.K = kernels("_horizon_kernels")
         self.pyramid = pyramid
         self.plan = pyramid.plan
-        self.shape = tuple(shape)
         n, m = z.shape
         i0, i1, j0, j1 = (0, n, 0, m) if core is None else core
         self.box = (slice(i0, i1), slice(j0, j1))

@@ -91,7 +91,7 @@ class HorizonSweep:
         self.far = None
         if far_field is not None:
             from .far_field import TileFarField
-            self.far = TileFarField(far_field, self.z, geometry, self.origin, self.shape, self.core)
+            self.far = TileFarField(far_field, self.z, geometry, self.origin, self.core)
 
     def use_sky(self, tables):
         """Accumulate V under the sky of ``tables`` (SectorTables; None: the uniform sky).

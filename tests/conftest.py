@@ -36,6 +36,26 @@ BIG_TUJUNGA = DATA / "bigtujunga_srtm1_utm11n_30m.tif"
 os.environ.setdefault("NUMBA_CACHE_DIR", str(ROOT / "build" / "numba-cache"))
 
 
+def run_readme_example(marker, tmp_path):
+    """The README's Python block between ``<!-- marker -->`` lines, run in a fresh interpreter
+    in ``tmp_path`` (with the Delft DEM under data/ and the checkout as package skyshade);
+    returns the CompletedProcess."""
+    import re
+    import shutil
+    import subprocess
+    import sys
+    text = (ROOT / "README.md").read_text(encoding="utf-8")
+    code = re.search(rf"<!-- {marker} -->\n```python\n(.*?)```", text, re.S).group(1)
+    (tmp_path / "data").mkdir()
+    shutil.copy(DELFT, tmp_path / "data" / DELFT.name)
+    tests = os.path.dirname(os.path.abspath(__file__))
+    boot = f"import sys; sys.path.insert(0, {tests!r}); import _pkg\n"
+    env = dict(os.environ)
+    env.setdefault("NUMBA_CACHE_DIR", str(ROOT / "build" / "numba-cache"))
+    return subprocess.run([sys.executable, "-c", boot + code], cwd=tmp_path,
+                          capture_output=True, text=True, env=env, timeout=600)
+
+
 def _load_qgisenv():
     spec = importlib.util.spec_from_file_location("skyshade_qgisenv",
                                                   ROOT / "scripts" / "qgisenv.py")

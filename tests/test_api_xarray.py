@@ -132,22 +132,8 @@ def test_rioxarray_file_equals_the_file_run(tmp_path):
 def test_readme_xarray_example_runs(tmp_path):
     pytest.importorskip("rioxarray")
     pytest.importorskip("dask.array")
-    import os
-    import re
-    import shutil
-    import subprocess
-    import sys
-    from conftest import ROOT
-    text = (ROOT / "README.md").read_text(encoding="utf-8")
-    code = re.search(r"<!-- api-xarray-example -->\n```python\n(.*?)```", text, re.S).group(1)
-    (tmp_path / "data").mkdir()
-    shutil.copy(DELFT, tmp_path / "data" / DELFT.name)
-    tests = os.path.dirname(os.path.abspath(__file__))
-    boot = f"import sys; sys.path.insert(0, {tests!r}); import _pkg\n"
-    env = dict(os.environ)
-    env.setdefault("NUMBA_CACHE_DIR", str(ROOT / "build" / "numba-cache"))
-    p = subprocess.run([sys.executable, "-c", boot + code], cwd=tmp_path, capture_output=True,
-                       text=True, env=env, timeout=600)
+    from conftest import run_readme_example
+    p = run_readme_example("api-xarray-example", tmp_path)
     assert p.returncode == 0, p.stderr
     assert "(3, 3) chunks; mean sky-view factor" in p.stdout, p.stdout
     assert (tmp_path / "delft_v_xarray.tif").exists()

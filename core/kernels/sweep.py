@@ -107,15 +107,9 @@ def _sweep_line_unlimited(d, pair, hull):
     second cursor ``near`` columns behind: the cell above the line into
     ``pair.up`` (for the next line), the cell below straight into the tangents.
     """
-    n_rows, n_cols = d.surface.heights.shape
-    first, last = line_columns(pair.k, d.lines, n_rows, n_cols)
-    pair.up[:max(first, 0)] = np.nan
-    pair.up[max(last + 1, 0):] = np.nan
-    if pair.serves:
-        _cells_past_line(d, pair, first, last)
+    first, last, cq, tq = _begin_line(d, pair)
     if first > last:
         return
-    cq, tq = _columns_without_far_field(d, pair, first, last)
     near = d.lines.near
     hull_t, hull_u = hull
     top = 0
@@ -139,6 +133,24 @@ def _sweep_line_unlimited(d, pair, hull):
                 tq -= column_step(pair.k, cq, d.columns, d.steps)
         if c > first:
             t -= column_step(pair.k, c - 1, d.columns, d.steps)
+
+
+@njit(cache=True, nogil=True, inline="always")
+def _begin_line(d, pair):
+    """What both one-pass sweeps do first on line k = ``pair.k``: its columns (first,
+    last), NaN in ``pair.up`` off them, the cells only the previous line serves, and
+    (for a line with columns) its last ``near`` columns, which see no far field.
+    Returns (first, last, the next column to answer, its distance along the line)."""
+    n_rows, n_cols = d.surface.heights.shape
+    first, last = line_columns(pair.k, d.lines, n_rows, n_cols)
+    pair.up[:max(first, 0)] = np.nan
+    pair.up[max(last + 1, 0):] = np.nan
+    if pair.serves:
+        _cells_past_line(d, pair, first, last)
+    if first > last:
+        return first, last, last, 0.0
+    cq, tq = _columns_without_far_field(d, pair, first, last)
+    return first, last, cq, tq
 
 
 @njit(cache=True, nogil=True)
@@ -202,15 +214,9 @@ def _sweep_line_windowed(d, pair, hull, ahead, answers):
     agree) and answers the part of c's window inside its own block.  The rest,
     a prefix of the block ahead (whose samples are kept), is added as the pass
     leaves the block (:func:`_finish_block`)."""
-    n_rows, n_cols = d.surface.heights.shape
-    first, last = line_columns(pair.k, d.lines, n_rows, n_cols)
-    pair.up[:max(first, 0)] = np.nan
-    pair.up[max(last + 1, 0):] = np.nan
-    if pair.serves:
-        _cells_past_line(d, pair, first, last)
+    first, last, cq, tq = _begin_line(d, pair)
     if first > last:
         return
-    cq, tq = _columns_without_far_field(d, pair, first, last)
     near, length, origin = d.lines.near, d.lines.window - d.lines.near, d.lines.block_origin
     inv_re = d.surface.inv_re
     hull_t, hull_u = hull
