@@ -4,6 +4,7 @@ The parameter names are the ones QGIS's own terrain algorithms use (INPUT,
 BAND, Z_FACTOR, CREATION_OPTIONS, OUTPUT) and are defined here once.
 """
 import contextlib
+import errno
 import math
 import os
 import secrets
@@ -420,12 +421,23 @@ def _writable_driver(ext):
     return driver
 
 
-def _can_create_in(directory):
+def _can_create_in(directory, out):
     """Whether a file can be created in ``directory`` (tried: os.access says yes to root on
-    a read-only folder, and to every folder of /proc)."""
+    a read-only folder, and to every folder of /proc).
+
+    Tried with an unnamed file (Linux's O_TMPFILE) where the file system has them, so that a
+    run killed right here leaves nothing; else with a file named as a temporary of ``out``,
+    which the next run writing ``out`` removes (:func:`remove_stale_temporaries`)."""
     if not os.access(directory, os.W_OK):
         return False
-    probe = temporary_path(os.path.join(directory, "probe"))
+    if hasattr(os, "O_TMPFILE"):
+        try:
+            os.close(os.open(directory, os.O_TMPFILE | os.O_WRONLY, 0o600))
+            return True
+        except OSError as exc:
+            if exc.errno not in (errno.EOPNOTSUPP, errno.EISDIR, errno.EINVAL):
+                return False  # refused (read-only, permissions, full): not writable
+    probe = temporary_path(out, "-folder")
     try:
         with open(probe, "w"):
             pass
@@ -459,7 +471,7 @@ def check_output_path(alg, parameters, context, name=OUTPUT):
         what = tr("is a file, not a folder") if os.path.exists(directory) else tr("does not exist")
         return False, (tr("{name}: the folder '{directory}' {what}. Create the folder or "
                           "choose another one.").format(name=name, directory=directory, what=what))
-    if not _can_create_in(directory):
+    if not _can_create_in(directory, out):
         return False, (tr("{name}: the folder '{directory}' is not writable. Choose a "
                           "folder you can write to.").format(name=name, directory=directory))
     if os.path.exists(out) and not os.access(out, os.W_OK):
@@ -540,6 +552,10 @@ def far_field_pyramid(src, plan, feedback):
     feedback.pushInfo(tr("Far-field pyramid: {levels} level(s), {mib:,.1f} MiB, read in "
                          "{clock}.").format(levels=len(pyramid.levels),
                                             mib=pyramid.nbytes / 2 ** 20, clock=clock))
+    if pyramid.held < len(pyramid.levels):
+        feedback.pushInfo(tr("Its first level ({mib:,.1f} MiB whole) is not held: each tile "
+                             "makes its window of it from its own read.").format(
+                                 mib=4 * math.prod(pyramid.level_shape(0)) / 2 ** 20))
     return pyramid
 
 
