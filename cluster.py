@@ -2,15 +2,19 @@
 ``--scheduler tcp://HOST:8786``; in Python ``horizon_file(..., executor=DaskExecutor(...))``).
 
 A run is planned on the client (scene statistics, far field, tiles: core/planning.py), which
-also makes the far field's coarse pyramid once and sends it to every worker once
-(``scatter(broadcast=True)``: about 4/15 of the raster's cells, float32).  Each tile is one
-task: the worker opens the DEM itself (the path must be readable on the workers: a shared
-file system or object store GDAL reads), reads its window with the halo, computes it with
-the same core call as a run in one process (core/jobs.py compute_tile) and returns its core
-cells.  The client gathers them as they finish and is the only process writing the output,
-into a temporary file renamed at the end (core/api.py write_run): a worker lost mid-run has
-its tasks recomputed by Dask, a tile is written once, and a failed or cancelled run deletes
-the temporary file.  Memory per worker: one tile and the pyramid.
+also makes the far field's coarse levels once (the pyramid without its first level: 1/60 of
+the raster's cells, float32).  Each tile is one task, sent with its windows of those levels
+(the last level whole: about (8 K)^2 blocks, K of the plan, however large the raster), a few
+per worker at a time, so that the scheduler too holds windows only of the tasks in flight.
+The worker opens the DEM itself (the path must be readable on the workers: a shared file
+system or object store GDAL reads), reads its window with the halo, makes its window of the
+first level from its own read (core/pyramid.py Pyramid.for_core), computes it with the same
+core call as a run in one process (core/jobs.py compute_tile) and returns its core cells.
+The client gathers them as they finish and is the only process writing the output, into a
+temporary file renamed at the end (core/api.py write_run): a worker lost mid-run has its
+tasks recomputed by Dask, a tile is written once, and a failed or cancelled run deletes the
+temporary file.  Memory per worker: one tile and its windows of the levels, bounded by the
+tile size and K, not by the raster.
 """
 import secrets
 
@@ -19,6 +23,8 @@ import numpy as np
 from .core import jobs
 from .core.planning import InputProblem
 
+# tasks queued or running per worker: one computing, one or two waiting with their windows
+IN_FLIGHT = 3
 DASK_MISSING = ("Dask is not installed in this Python. Install it with: python -m pip install "
                 "\"dask[array]\" distributed (or pip install \"skyshade[dask]\"), keeping the "
                 "NumPy you have")
@@ -26,7 +32,8 @@ DASK_MISSING = ("Dask is not installed in this Python. Install it with: python -
 
 def tile_task(job, src, tile, pyramid):
     """On a worker: read one tile's window (core + halo) and compute its core cells, sent
-    back as float32 (what the output stores: half the bytes, the same file)."""
+    back as float32 (what the output stores: half the bytes, the same file); ``pyramid``:
+    the tile's windows of the coarse levels (the first is made here, from ``src``)."""
     z = src.read(tile.r0, tile.r1, tile.c0, tile.c1)
     out = jobs.compute_tile(job, tile, z, pyramid)
     return {name: [(band, np.asarray(a, dtype=np.float32)) for band, a in bands]
@@ -64,38 +71,52 @@ class DaskExecutor:
 
     def run(self, job, src, deliver, progress=None):
         """Every tile of ``job`` as a task; ``deliver(tile, outputs)`` on the client, in the
-        order they finish; ``progress(fraction)`` True cancels (InterruptedError)."""
+        order they finish; ``progress(fraction)`` True cancels (InterruptedError).
+
+        Tasks are submitted as results come in, IN_FLIGHT per worker: a task's windows of
+        the coarse levels then live in the scheduler only while it is queued or running
+        (all 4,356 tasks of a 100,000^2 run at once would park 50 GB of them there)."""
         from dask.distributed import as_completed
         pyramid = jobs.make_pyramid(job, src.read)
         c = self.client
-        shared = c.scatter(pyramid, broadcast=True) if pyramid is not None else None
         [job_f] = c.scatter([job], broadcast=True)
         run_id = secrets.token_hex(4)
+        todo = list(enumerate(job.plan.tiles))[::-1]
         tiles = {}
-        futures = []
-        for i, t in enumerate(job.plan.tiles):
-            f = c.submit(tile_task, job_f, src, t, shared, key=f"skyshade-{run_id}-tile-{i}",
+        self.moved = dict(pyramid_bytes=0 if pyramid is None else pyramid.nbytes,
+                          window_bytes=0, tiles=len(todo), result_bytes=0)
+
+        def submit():
+            i, t = todo.pop()
+            windows = None
+            if pyramid is not None:
+                windows = pyramid.for_core((t.wr0, t.wr1, t.wc0, t.wc1), make=False)
+                self.moved["window_bytes"] += windows.nbytes
+            f = c.submit(tile_task, job_f, src, t, windows, key=f"skyshade-{run_id}-tile-{i}",
                          pure=False)
             tiles[f.key] = t
-            futures.append(f)
-        self.moved = dict(pyramid_bytes=0 if pyramid is None else pyramid.nbytes,
-                          tiles=len(futures))
+            return f
+
+        def top_up(running):
+            wanted = IN_FLIGHT * max(1, len(c.scheduler_info().get("workers", {})))
+            return [submit() for _ in range(min(len(todo), wanted - running))]
+
+        running = as_completed(top_up(0))
         try:
-            for done, f in enumerate(as_completed(futures), 1):
+            for done, f in enumerate(running, 1):
                 out = f.result()
-                self.moved["result_bytes"] = self.moved.get("result_bytes", 0) + sum(
-                    a.nbytes for bands in out.values() for _, a in bands)
-                deliver(tiles[f.key], out)
+                self.moved["result_bytes"] += sum(a.nbytes for bands in out.values()
+                                                  for _, a in bands)
+                deliver(tiles.pop(f.key), out)
                 f.release()
-                if progress is not None and progress(done / len(futures)):
+                if progress is not None and progress(done / self.moved["tiles"]):
                     raise InterruptedError("cancelled")
+                running.update(top_up(running.count()))
         except BaseException:
-            c.cancel(futures)
+            c.cancel(list(running.futures))
             raise
         finally:
-            for f in (shared, job_f):
-                if f is not None:
-                    f.release()
+            job_f.release()
 
     def close(self):
         if self.own_client:

@@ -179,7 +179,8 @@ def lazy_outputs(job, src, albedo=None):
     import dask
     import dask.array as darr
     token = secrets.token_hex(4)
-    pyramid = jobs.make_pyramid(job, src.read)
+    # held whole (the tasks then never read the source array outside their chunk's window)
+    pyramid = jobs.make_pyramid(job, src.read, hold_first=True)
     shared = [dask.delayed(x, name=f"skyshade-{what}-{token}") if x is not None else None
               for what, x in (("job", job), ("pyramid", pyramid))]
     rows = {}

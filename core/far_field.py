@@ -163,20 +163,21 @@ class TileFarField:
 
     def __init__(self, pyramid, z, geometry, origin, core=None):
         self.K = kernels("_horizon_kernels")
-        self.pyramid = pyramid
         self.plan = pyramid.plan
         n, m = z.shape
         i0, i1, j0, j1 = (0, n, 0, m) if core is None else core
         self.box = (slice(i0, i1), slice(j0, j1))
         # the core's rows and columns in the raster
         r0, c0 = int(origin[0]) + i0, int(origin[1]) + j0
+        # the levels' windows this tile reads (a level the pyramid does not hold is made
+        # now, from the raster: Pyramid.for_core)
+        self.pyramid = pyramid.for_core((r0, r0 + i1 - i0, c0, c0 + j1 - j0))
         self.dx_rows = np.ascontiguousarray(geometry.dx_rows[i0:i1], dtype=np.float64)
         self.dy = float(geometry.dy)
         self.queries = []
         self.cells = []
         for f, _, _ in self.plan.levels:
-            a0, b0 = r0 // f, c0 // f
-            a1, b1 = (r0 + i1 - i0 - 1) // f + 1, (c0 + j1 - j0 - 1) // f + 1
+            a0, a1, b0, b1 = core_blocks((r0, r0 + i1 - i0, c0, c0 + j1 - j0), f)
             # the core's blocks whole where the tile holds them (a block's extremes
             # then come from all its cells, the same in every tile)
             s0, s1 = max(0, a0 * f - r0 + i0), min(n, a1 * f - r0 + i0)
@@ -206,21 +207,9 @@ class TileFarField:
                 + (np.ascontiguousarray(dx, dtype=np.float64),))
 
     def _region(self, li, phi):
-        """Coarse window a level's sweep needs for azimuth phi: the tile's blocks and,
-        ahead of them, the level's reach (the whole level when unlimited)."""
-        f, _, end = self.plan.levels[li]
-        (a0, a1, b0, b1), _ = self.queries[li]
-        cn, cm = self.pyramid.level_shape(li)
-        if self.plan.unlimited and li == len(self.plan.levels) - 1:
-            return 0, cn, 0, cm
-        g = self.pyramid.level_geometry(li)
-        reach = int(math.ceil(end / min(g.dy, float(g.dx_rows.min())))) + 3
-        east, south = math.sin(phi), -math.cos(phi)
-        r_lo = a0 - (reach if south < -1e-12 else 2)
-        r_hi = a1 + (reach if south > 1e-12 else 2)
-        c_lo = b0 - (reach if east < -1e-12 else 2)
-        c_hi = b1 + (reach if east > 1e-12 else 2)
-        return max(0, r_lo), min(cn, r_hi), max(0, c_lo), min(cm, c_hi)
+        """Coarse window a level's sweep needs for azimuth phi (:func:`level_region`)."""
+        return level_region(self.plan, li, self.pyramid.level_shape(li),
+                            self.pyramid.level_geometry(li), self.queries[li][0], phi)
 
     def raise_horizons(self, phi, H, z, inv_re):
         """Raise H (the tile's horizon tangents, azimuth phi) to every level's far field:
@@ -275,6 +264,34 @@ class TileFarField:
         window = LevelWindow(region, arrays, shape, g, (origin, (cn + 2, cm + 2), inner))
         self._windows[li] = window
         return window
+
+
+def core_blocks(core, f):
+    """(a0, a1, b0, b1): the blocks of factor f that hold a tile's core, ``core`` =
+    (r0, r1, c0, c1) its rows and columns in the raster."""
+    r0, r1, c0, c1 = core
+    return r0 // f, (r1 - 1) // f + 1, c0 // f, (c1 - 1) // f + 1
+
+
+def level_region(plan, li, level_shape, geometry, blocks, phi=None):
+    """(R0, R1, C0, C1): the window of level li that a sweep of the blocks ``blocks``
+    (:func:`core_blocks`) reads: the blocks and, ahead of them towards azimuth phi, the
+    level's reach; phi None: towards every azimuth (a tile's whole need); the whole level
+    when it is the last and unlimited (method §5.1).  ``geometry``: the level's."""
+    f, _, end = plan.levels[li]
+    a0, a1, b0, b1 = blocks
+    cn, cm = level_shape
+    if plan.unlimited and li == len(plan.levels) - 1:
+        return 0, cn, 0, cm
+    reach = int(math.ceil(end / min(geometry.dy, float(geometry.dx_rows.min())))) + 3
+    if phi is None:
+        ahead = dict(north=reach, south=reach, west=reach, east=reach)
+    else:
+        east, south = math.sin(phi), -math.cos(phi)
+        ahead = dict(north=reach if south < -1e-12 else 2, south=reach if south > 1e-12 else 2,
+                     west=reach if east < -1e-12 else 2, east=reach if east > 1e-12 else 2)
+    return (max(0, a0 - ahead["north"]), min(cn, a1 + ahead["south"]),
+            max(0, b0 - ahead["west"]), min(cm, b1 + ahead["east"]))
 
 
 class LevelWindow:

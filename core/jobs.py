@@ -6,7 +6,8 @@ same numbers however it is spread.
 
 A job is planned from the raster's statistics by :func:`plan_job`, the rules the QGIS
 algorithms apply (core/planning.py); the coarse pyramid of the far field, where the plan has
-one, is made once per run and handed to every tile.
+one, is made once per run and handed to every tile (each tile reads its windows of it, and
+makes those of a level not held from the raster: core/pyramid.py).
 """
 import math
 from dataclasses import dataclass, field
@@ -156,12 +157,15 @@ def _horizon_tile(job, tile, z, g, where, progress, albedo):
     return out
 
 
-def make_pyramid(job, read, progress=None):
-    """The far field's coarse levels of the whole raster, once per run (None without one)."""
+def make_pyramid(job, read, progress=None, hold_first=False):
+    """The far field's coarse levels of the whole raster, once per run (None without one);
+    ``hold_first``: whether its first level is held whole (core.pyramid.Pyramid.from_blocks),
+    else each tile makes its window of it from ``read``."""
     if job.plan.far is None:
         return None
     from .pyramid import Pyramid
-    return Pyramid.from_blocks(read, job.shape, job.geometry, job.plan.far, progress=progress)
+    return Pyramid.from_blocks(read, job.shape, job.geometry, job.plan.far, progress=progress,
+                               hold_first=hold_first)
 
 
 def check(ok, param, problem, fix):

@@ -2,7 +2,8 @@
 relief) at the defaults in one process vs on a two-worker Dask LocalCluster on this machine,
 the bytes a run moves, and on paper, from those measurements, a 100,000 x 100,000 run on 16
 and on 64 workers.  `python3 scripts/bench_cluster.py [--size N]` (default 10,000; the
-machine's load belongs beside the numbers: it is printed)."""
+machine's load belongs beside the numbers: it is printed).  Writes help/cluster_bench.md;
+`make bench` also puts the rows into help/benchmarks.md."""
 import argparse
 import json
 import math
@@ -12,6 +13,7 @@ import tempfile
 import time
 
 ROOT = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
+TABLE_MD = os.path.join(ROOT, "help", "cluster_bench.md")
 sys.path.insert(0, os.path.join(ROOT, "tests"))
 import _pkg  # noqa: E402,F401  (the checkout as package "skyshade")
 
@@ -34,25 +36,53 @@ def _timed(fn):
     return time.perf_counter() - t, out
 
 
-def estimate(job, single_s, n_workers, size=100_000, cluster_bytes=None):
-    """Tasks, bytes moved and hours of a size x size run with this job's tile plan, from the
-    measured seconds per read cell of the run in one process (the far field scales with the
-    window; the pyramid is sent to every worker once)."""
-    tiles = job.plan.tiles
-    read = sum(t.read_shape[0] * t.read_shape[1] for t in tiles)
-    per_cell = single_s / read
-    core = max(t.wr1 - t.wr0 for t in tiles)
-    hr, hc = job.plan.halo
-    n_tasks = math.ceil(size / core) ** 2
-    window = (core + 2 * hr) * (core + 2 * hc)
-    # float32 block maxima: 1/f^2 of the cells at the first level, 16/15 of that in all
-    from skyshade.core.far_field import FIRST_FACTOR
-    pyramid_per_cell = 4.0 / FIRST_FACTOR ** 2 * 16.0 / 15.0
-    pyramid = size * size * pyramid_per_cell if job.plan.far is not None else 0.0
-    return dict(workers=n_workers, tasks=n_tasks, read_gb=n_tasks * window * 4 / 1e9,
-                result_gb=size * size * 4 / 1e9, pyramid_gb_each=pyramid / 1e9,
-                pyramid_gb_total=pyramid * n_workers / 1e9,
-                hours=n_tasks * window * per_cell / n_workers / 3600.0)
+def task_bytes(job, tile):
+    """Bytes one task moves, from the plan alone (no arrays): the worker reads its window
+    (float32 file cells) and the first level's region (core/pyramid.py Pyramid.for_core,
+    its 2 x 2 blocks made there), the client sends the windows of the coarser levels
+    (float32 blocks) and gets the core back (float32)."""
+    from skyshade.core.pyramid import Pyramid
+    read = 4 * tile.read_shape[0] * tile.read_shape[1]
+    core = (tile.wr0, tile.wr1, tile.wc0, tile.wc1)
+    first = sent = 0
+    far = job.plan.far
+    if far is not None:
+        shape_only = Pyramid(far, [None] * len(far.levels), job.shape, job.geometry)
+        for li, f in enumerate(far.factors):
+            R0, R1, C0, C1 = shape_only.tile_region(li, core)
+            if li == 0 and len(far.factors) > 1:
+                first = 4 * min(job.shape[0] - R0 * f, (R1 - R0) * f) * \
+                    min(job.shape[1] - C0 * f, (C1 - C0) * f)
+            else:
+                sent += 4 * (R1 - R0) * (C1 - C0)
+    return dict(read=read, first_level_read=first, sent=sent,
+                result=4 * (tile.wr1 - tile.wr0) * (tile.wc1 - tile.wc0))
+
+
+def estimate(job, worker_s_per_cell, n_workers, size=100_000):
+    """Tasks, bytes moved and hours of a size x size run of the same scene (relief, slopes,
+    1 m cells), planned as QGIS plans it, from the measured worker seconds per read cell of
+    the cluster run (its first-level reads included).  The moved bytes are summed over the
+    tasks (edge tiles read less)."""
+    from skyshade.core import jobs, planning
+    from skyshade.core.geometry import GridGeometry
+    g = GridGeometry.projected(size, 1.0, 1.0)
+    s = job.settings
+    plan = planning.plan_horizon_run((size, size), g, job.scene, s["radius"], s["tile_size"],
+                                     s["tolerance"], jobs.BYTES_PER_CELL["horizon"])
+    big = jobs.Job("horizon", s, (size, size), g, job.scene, plan)
+    tot = dict(read=0, first_level_read=0, sent=0, result=0)
+    cells = 0
+    for t in plan.tiles:
+        for k, v in task_bytes(big, t).items():
+            tot[k] += v
+        cells += t.read_shape[0] * t.read_shape[1]
+    biggest = max(plan.tiles, key=lambda t: t.read_shape[0] * t.read_shape[1])
+    most = task_bytes(big, biggest)
+    return dict(workers=n_workers, tasks=len(plan.tiles), far=plan.far, **{
+        f"{k}_gb": v / 1e9 for k, v in tot.items()}, sent_mb_task=most["sent"] / 1e6,
+        first_mb_task=most["first_level_read"] / 1e6,
+        hours=cells * worker_s_per_cell / n_workers / 3600.0)
 
 
 def bench_cluster(n=10_000, workers=2):
@@ -72,23 +102,60 @@ def bench_cluster(n=10_000, workers=2):
     try:
         cluster_s, _ = _timed(lambda: api.horizon_file(dem, os.path.join(tmp, "two.tif"),
                                                        executor=ex))
+        peak = ex.client.run(_peak_rss)
     finally:
         ex.close()
+    load = max(load, os.getloadavg()[0])
     m = ex.moved
+    per_task = [task_bytes(job, t) for t in job.plan.tiles]
+    mib = 2 ** 20
+    read_cells = sum(t.read_shape[0] * t.read_shape[1] for t in job.plan.tiles)
     rows = [(f"{n:,} x {n:,} synthetic at defaults, one process vs {workers}-worker "
-             f"LocalCluster (load {load:.1f})",
+             f"LocalCluster (load up to {load:.1f})",
              f"{single_s:.1f} s vs {cluster_s:.1f} s (ratio {cluster_s / single_s:.2f}); "
-             f"{m['tiles']} tiles; moved: pyramid {m['pyramid_bytes'] / 2**20:.1f} MiB to "
-             f"each worker once, results {m.get('result_bytes', 0) / m['tiles'] / 2**20:.1f} "
-             "MiB per tile (float32 cores), windows read by the workers from the file")]
+             f"{m['tiles']} tiles; per tile moved: the coarse levels' windows "
+             f"{m.get('window_bytes', 0) / m['tiles'] / mib:.1f} MiB from the client, the "
+             f"result {m.get('result_bytes', 0) / m['tiles'] / mib:.1f} MiB back (float32 "
+             f"cores); read by the worker from the file: its window "
+             f"{max(b['read'] for b in per_task) / mib:.0f} MiB and the first level's region "
+             f"{max(b['first_level_read'] for b in per_task) / mib:.0f} MiB (at most); peak "
+             f"RSS per worker {max(peak.values()) / 2 ** 30:.2f} GiB")]
+    worker_s_per_cell = cluster_s * workers / read_cells
     for w in (16, 64):
-        e = estimate(job, single_s, w)
+        e = estimate(job, worker_s_per_cell, w)
         rows.append((f"paper: 100,000 x 100,000 on {w} workers",
-                     f"{e['tasks']:,} tasks, windows read {e['read_gb']:,.0f} GB, results "
-                     f"{e['result_gb']:,.0f} GB to the client, pyramid {e['pyramid_gb_each']:.1f} "
-                     f"GB per worker ({e['pyramid_gb_total']:,.0f} GB in all); "
-                     f"~{e['hours']:.1f} h"))
+                     f"{e['tasks']:,} tasks; read by the workers {e['read_gb']:,.0f} GB of "
+                     f"windows and {e['first_level_read_gb']:,.0f} GB for the first level "
+                     f"({e['first_mb_task']:.0f} MB a task); sent by the client "
+                     f"{e['sent_gb']:,.0f} GB of coarse windows ({e['sent_mb_task']:.0f} MB a "
+                     f"task); results {e['result_gb']:,.0f} GB to the client; memory per "
+                     f"worker one tile and its windows (as at {n:,}^2); ~{e['hours']:.1f} h"))
+    write_table(rows)
     return rows
+
+
+def _peak_rss():
+    """This process's peak resident bytes (on each worker, through Client.run): VmHWM, not
+    ru_maxrss, which Linux carries over an exec from the parent (a spawned worker would
+    report the client's own peak)."""
+    with open("/proc/self/status") as f:
+        for line in f:
+            if line.startswith("VmHWM:"):
+                return int(line.split()[1]) * 1024
+    return 0
+
+
+def write_table(rows, path=TABLE_MD):
+    import platform
+    lines = ["# SkyShade on Dask (scripts/bench_cluster.py)", "",
+             f"Written on {time.strftime('%Y-%m-%d')}, {os.cpu_count()} cores "
+             f"({platform.processor() or platform.machine()}).  The paper rows scale the "
+             "measured worker seconds per read cell to the tiles QGIS would plan for a "
+             "100,000^2 raster of the same scene.", "", "| what | measured |", "|---|---|"]
+    lines += [f"| {name} | {value} |" for name, value in rows]
+    with open(path, "w", encoding="utf-8") as f:
+        f.write("\n".join(lines) + "\n")
+    print(f"wrote {path}")
 
 
 def main():

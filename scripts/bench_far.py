@@ -111,7 +111,9 @@ def cancel_rows(n, at="20,120"):
 def _accuracy(a):
     if a.accuracy_file:
         with open(a.accuracy_file, encoding="utf-8") as f:
-            return [line.rstrip() for line in f if line.startswith("|")]
+            return [line.rstrip() for line in f if line.startswith("|")] + [
+                "(rows of an earlier run of far_field_accuracy.py, given with --accuracy-file: "
+                "their times are that run's)"]
     return [] if a.no_accuracy else accuracy_rows()
 
 

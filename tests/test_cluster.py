@@ -149,18 +149,22 @@ def test_scheduler_that_is_not_there(tmp_path):
 
 
 @pytest.mark.slow
-# 2,100^2 with the far field forced (core.far_field.MIN_CELLS lowered); the issue's 4,000^2
-# (about 16 min on 2 busy cores, too long for every CI run): SKYSHADE_CLUSTER_N=4000
-@pytest.mark.parametrize("n", [int(os.environ.get("SKYSHADE_CLUSTER_N", "2100"))])
-def test_synthetic_with_a_worker_killed(tmp_path, n, monkeypatch):
-    """An n x n synthetic DEM (1 m, 300 m relief), the far field forced (TOLERANCE 0.01): the
-    two-worker cluster, one worker killed after the first tile arrives, gives the output
-    of the run in one process, and nothing else is left in the folder."""
+@pytest.mark.parametrize("n", [int(os.environ.get("SKYSHADE_CLUSTER_N", "4000"))])
+def test_synthetic_with_a_worker_killed(skyshade_provider, tmp_path, n, monkeypatch):
+    """An n x n synthetic DEM (1 m, 300 m relief) at the default tolerance, the far field
+    forced (core.far_field.MIN_CELLS lowered; 4,000^2 is just below where it starts), 8
+    sectors: the two-worker cluster, one worker killed after the first tile arrives, gives
+    the QGIS algorithm's output to 1e-6, as the run without a kill does, and nothing else is
+    left in the folder.  The workers make their windows of the first pyramid level from
+    their own reads (core/pyramid.py); the client sent none of it."""
+    import processing
     from skyshade.core import far_field
     monkeypatch.setattr(far_field, "MIN_CELLS", 0)
     dem = _synthetic(tmp_path / "dem.tif", n)
     out = tmp_path / "out"
     out.mkdir()
+    processing.run("skyshade:horizon", {"INPUT": str(dem), "OUTPUT": str(out / "q.tif"),
+                                        "SECTORS": 8})
     c = Cluster(tmp_path)
     killed = []
 
@@ -171,15 +175,18 @@ def test_synthetic_with_a_worker_killed(tmp_path, n, monkeypatch):
         return False
     try:
         ex = DaskExecutor(scheduler=c.address)
-        # TOLERANCE 0.01: a near radius of ~170 m, so tiles of ~700 cells (at 0.002 the
-        # halo of ~650 cells raises TILE_SIZE past the raster: one tile, nothing to kill)
-        log = api.horizon_file(str(dem), str(out / "d.tif"), executor=ex, progress=progress,
-                               tolerance=0.01)
+        log = api.horizon_file(str(dem), str(out / "whole.tif"), executor=ex, sectors=8)
+        log_killed = api.horizon_file(str(dem), str(out / "killed.tif"), executor=ex,
+                                      progress=progress, sectors=8)
         ex.close()
     finally:
         c.close()
-    assert killed and killed[0] < 1.0 and ex.moved["tiles"] > 2, log
-    api.horizon_file(str(dem), str(out / "s.tif"), tolerance=0.01)
+    assert killed and killed[0] < 1.0 and ex.moved["tiles"] > 2, log_killed
     assert "Far field" in log
-    np.testing.assert_allclose(_read(out / "d.tif"), _read(out / "s.tif"), atol=1e-6, rtol=0)
-    assert sorted(x.name for x in out.iterdir()) == ["d.tif", "s.tif"]
+    # the first level (2 x 2 blocks) stayed with the workers: the client held and sent
+    # only the coarser levels' windows
+    assert ex.moved["pyramid_bytes"] * 8 < n * n and ex.moved["window_bytes"] > 0, ex.moved
+    q = _read(out / "q.tif")
+    for name in ("whole.tif", "killed.tif"):
+        np.testing.assert_allclose(_read(out / name), q, atol=1e-6, rtol=0, err_msg=name)
+    assert sorted(x.name for x in out.iterdir()) == ["killed.tif", "q.qml", "q.tif", "whole.tif"]

@@ -58,7 +58,7 @@ def test_pyramid_from_blocks_equals_from_array_and_cancels():
     plan = _plan(z, g)
     a = Pyramid.from_array(z, g, plan)
     b = Pyramid.from_blocks(lambda r0, r1, c0, c1: z[r0:r1, c0:c1], z.shape, g, plan,
-                            block_rows=50)
+                            block_rows=50, hold_first=True)
     assert len(a.levels) == len(plan.levels) >= 2
     for la, lb, f in zip(a.levels, b.levels, plan.factors):
         np.testing.assert_array_equal(la, lb)
@@ -68,6 +68,47 @@ def test_pyramid_from_blocks_equals_from_array_and_cancels():
     with pytest.raises(InterruptedError):
         Pyramid.from_blocks(lambda r0, r1, c0, c1: z[r0:r1, c0:c1], z.shape, g, plan,
                             block_rows=64, progress=lambda frac: frac > 0.3)
+    # the first level not held (the default): the others read straight from the raster's
+    # bands, the same
+    c = Pyramid.from_blocks(lambda r0, r1, c0, c1: z[r0:r1, c0:c1], z.shape, g, plan,
+                            block_rows=50)
+    assert c.levels[0] is None and c.held == len(plan.levels) - 1
+    for la, lc in zip(a.levels[1:], c.levels[1:]):
+        np.testing.assert_array_equal(la, lc)
+    assert c.nbytes == a.nbytes - a.levels[0].nbytes
+    with pytest.raises(ValueError, match="not held"):
+        c.heights(0, 0, 10, 0, 10)
+
+
+def test_first_level_made_by_each_tile_gives_the_same_horizons():
+    """A pyramid without its first level (every run's but the DataArrays'): each tile's
+    window of it, made from the tile's own read, holds the
+    numbers of the whole level, so the horizons are bit-identical; the windows a client
+    cuts for a task (make=False) and a worker completes give them too.  The windows are
+    bounded by the tile and K, not by the raster."""
+    z = spectral_fractal(1500, 1500, seed=11, relief=120.0, beta=3.0)
+    g = GridGeometry.projected(1500, 1.0, 1.0)
+    plan = _plan(z, g)
+    assert len(plan.levels) == 3
+    held = Pyramid.from_array(z, g, plan)
+    made = Pyramid.from_array(z, g, plan, hold_first=False)
+    halo = int(math.ceil(plan.near_radius)) + 2
+    for r0, c0, n in ((0, 0, 200), (700, 650, 180), (1300, 1290, 200)):
+        core = (r0, r0 + n, c0, c0 + n)
+        R0, C0 = max(0, r0 - halo), max(0, c0 - halo)
+        R1, C1 = min(1500, r0 + n + halo), min(1500, c0 + n + halo)
+        sent = made.for_core(core, make=False)
+        assert sent.levels[0] is None and sent.nbytes < made.nbytes
+        window = held.for_core(core)
+        f, _, end = plan.levels[0]
+        side = n // f + 2 * (math.ceil(end / f) + 3) + 1
+        assert max(window.levels[0].shape) <= side
+        for phi in (0.7, 3.9):
+            h = [HorizonSweep(z[R0:R1, C0:C1], g.rows(R0, R1), (R0, C0), z.shape,
+                              far_field=p, core=(r0 - R0, r0 - R0 + n, c0 - C0, c0 - C0 + n)
+                              ).horizon_tan(phi)[r0 - R0:r0 - R0 + n, c0 - C0:c0 - C0 + n]
+                 for p in (held, made, sent)]
+            assert np.array_equal(h[0], h[1]) and np.array_equal(h[0], h[2]), (core, phi)
 
 
 # -- plan ---------------------------------------------------------------------------------------
