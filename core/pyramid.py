@@ -140,6 +140,12 @@ class Pyramid:
         return level_region(self.plan, li, self.shapes[li], self._geometries[li],
                             core_blocks(core, self.plan.factors[li]))
 
+    def fine_cells(self, li, region):
+        """(r0, r1, c0, c1): the raster's cells under blocks ``region`` of level li."""
+        R0, R1, C0, C1 = region
+        f = self.plan.factors[li]
+        return R0 * f, min(self.shape[0], R1 * f), C0 * f, min(self.shape[1], C1 * f)
+
     def for_core(self, core, make=True):
         """This pyramid cut to what one tile reads (``core``: (r0, r1, c0, c1), its rows
         and columns in the raster): each level's window (views of the levels held), the
@@ -151,10 +157,8 @@ class Pyramid:
             if a is not None:
                 a = self._held(li, R0, R1, C0, C1)
             elif make:
-                f = self.plan.factors[li]
-                rows, cols = self.shape
-                a = read_block_max(self.read, f, (R0 * f, min(rows, R1 * f),
-                                                  C0 * f, min(cols, C1 * f)))
+                a = read_block_max(self.read, self.plan.factors[li],
+                                   self.fine_cells(li, (R0, R1, C0, C1)))
             levels.append(a)
             origins.append((R0, C0))
         return Pyramid(self.plan, levels, self.shape, self.geometry, self.read, origins)

@@ -48,12 +48,13 @@ def task_bytes(job, tile):
     far = job.plan.far
     if far is not None:
         shape_only = Pyramid(far, [None] * len(far.levels), job.shape, job.geometry)
-        for li, f in enumerate(far.factors):
-            R0, R1, C0, C1 = shape_only.tile_region(li, core)
+        for li in range(len(far.factors)):
+            region = shape_only.tile_region(li, core)
             if li == 0 and len(far.factors) > 1:
-                first = 4 * min(job.shape[0] - R0 * f, (R1 - R0) * f) * \
-                    min(job.shape[1] - C0 * f, (C1 - C0) * f)
+                r0, r1, c0, c1 = shape_only.fine_cells(li, region)
+                first = 4 * (r1 - r0) * (c1 - c0)
             else:
+                R0, R1, C0, C1 = region
                 sent += 4 * (R1 - R0) * (C1 - C0)
     return dict(read=read, first_level_read=first, sent=sent,
                 result=4 * (tile.wr1 - tile.wr0) * (tile.wc1 - tile.wc0))
