@@ -44,107 +44,96 @@ class ProgressBar:
             self.stream.flush()
 
 
-def _common(p, jobs):
-    p.add_argument("input", help="the DEM: any raster GDAL reads (GeoTIFF, VRT ...), heights in "
-                   "metres on a north-up grid")
-    p.add_argument("output", help="the output GeoTIFF (float32, nodata -9999)")
-    p.add_argument("--band", type=int, default=1, help="band holding the heights (default 1)")
-    p.add_argument("--z-factor", type=float, default=1.0,
-                   help="vertical exaggeration, > 0 (default 1: heights as they are)")
-    p.add_argument("--tile-size", type=int, default=jobs.DEFAULT_TILE,
-                   help="rows and columns of a tile, cells (default %(default)s; 0 = one piece)")
-    p.add_argument("--co", action="append", default=[], metavar="NAME=VALUE",
-                   help="GDAL creation option, repeatable (default COMPRESS=DEFLATE, "
-                   "PREDICTOR=3, TILED=YES)")
+def shown(spec):
+    """A parameter's default as ``--help`` shows it (on/off, none, numbers as %g)."""
+    d = spec.default
+    if spec.is_output:
+        return "not written" if spec.optional else "required"
+    if spec.cli == "input":
+        return "required"
+    if d is None:
+        return "none"
+    if isinstance(d, bool):
+        return "on" if d else "off"
+    if isinstance(d, float):
+        return f"{d:g}"
+    return str(d)
+
+
+def _option(p, algorithm, spec):
+    """The command-line option of one parameter of core/parameters.py's table: its help
+    is QGIS's, followed by its QGIS name and default ("[SECTORS; default: 48]")."""
+    from .core import parameters as P
+    note = (" On the command line repeatable: each --co NAME=VALUE, or several joined by |."
+            if spec.name == "CREATION_OPTIONS" else "")
+    text = f"{spec.help_text()}{note} [{spec.name}; default: {shown(spec)}]".replace("%", "%%")
+    if spec.cli in ("input", "output"):
+        nargs = "?" if spec.optional else None
+        p.add_argument(spec.cli, nargs=nargs, default=None, help=text)
+        return
+    kw = dict(dest=spec.api, help=text, default=spec.default)
+    if spec.metavar:
+        kw["metavar"] = spec.metavar
+    if spec.kind == P.BOOLEAN:
+        kw.update(action=argparse.BooleanOptionalAction)
+        kw.pop("metavar", None)
+    elif spec.name == "CREATION_OPTIONS":
+        kw.update(action="append", default=[])
+    elif spec.kind == P.ENUM:
+        kw.update(type=int, choices=range(len(spec.options)), metavar=spec.name)
+        kw["help"] = text.replace(f"[{spec.name};", "[" + ", ".join(
+            f"{i} = {o}" for i, o in enumerate(spec.options)) + f"; {spec.name};")
+    else:
+        kw["type"] = {P.NUMBER: float, P.INTEGER: int}.get(spec.kind, str)
+    p.add_argument(spec.cli, **kw)
+
+
+def _algorithm(sub, algorithm, help, description):
+    """The subcommand of ``algorithm``: every parameter and output of its table, then the
+    command's own options (Dask, quiet)."""
+    from .core import parameters
+    p = sub.add_parser(algorithm, help=help, description=description + " Every parameter of "
+                       f"the QGIS algorithm skyshade:{algorithm}, with its default; the "
+                       "help/ pages give units and figures.")
+    for spec in parameters.parameters(algorithm):
+        if spec.cli:
+            _option(p, algorithm, spec)
     p.add_argument("--workers", type=int, default=0, metavar="N",
                    help="run the tiles on a local Dask cluster of N worker processes")
     p.add_argument("--scheduler", metavar="ADDRESS",
                    help="run the tiles on a Dask cluster, e.g. tcp://HOST:8786")
     p.add_argument("-q", "--quiet", action="store_true", help="no progress bar, no log")
-
-
-def _point_shadow(p):
-    p.add_argument("--shadow-weight", type=float, default=0.0,
-                   help="point-shadow weight 0..1 (default 0 = off; 0.2 = the paper's 4:1)")
-    p.add_argument("--shadow-azimuth", type=float, default=315.0,
-                   help="point-shadow azimuth, degrees clockwise from north (default 315)")
-    p.add_argument("--shadow-altitude", type=float, default=45.0,
-                   help="point-shadow altitude, degrees above the horizon (default 45)")
+    return p
 
 
 def parser():
-    """The command's arguments; the defaults are the API's (core/jobs.py's constants), so
-    that --help shows what a run uses."""
-    from .core import jobs
+    """The command's arguments, made from core/parameters.py's table: every parameter of
+    the QGIS algorithm with QGIS's default (the API's too), so that --help shows what a run
+    uses."""
     top = argparse.ArgumentParser(
         prog="skyshade", description="Terrain shading under a uniform diffuse sky (Kennelly & "
         "Stewart), the SkyShade QGIS algorithms without QGIS.",
         epilog="Exit status: 0 done, 1 failed, 2 bad arguments, 130 cancelled.")
     sub = top.add_subparsers(dest="algorithm", required=True, metavar="ALGORITHM")
-    h = sub.add_parser("horizon", help="diffuse sky shade by the horizon technique (and the "
-                       "sky-view factor, horizon angles)",
-                       description="Diffuse sky shade V by the horizon technique (skyshade:horizon).")
-    _common(h, jobs)
-    h.add_argument("--sectors", type=int, default=jobs.DEFAULT_SECTORS,
-                   help=f"azimuth sectors 4..{jobs.MAX_SECTORS} (default %(default)s)")
-    h.add_argument("--sector-value", type=int, default=0, choices=(0, 1, 2),
-                   help="0 centre ray (default), 1 mean of 4 sub-rays, 2 maximum (the paper's)")
-    h.add_argument("--radius", type=float, default=0.0,
-                   help="search radius, metres (default 0 = automatic: the far field)")
-    h.add_argument("--albedo", type=float, default=1.0, help="reflectance 0..1 (default 1)")
-    h.add_argument("--interreflection", action="store_true",
-                   help="add terrain-reflected light (Stewart and Langer)")
-    h.add_argument("--tolerance", type=float, default=jobs.DEFAULT_TOLERANCE,
-                   help="V error the automatic settings may leave, 1e-5..0.1 (default "
-                   "%(default)s)")
-    _point_shadow(h)
-    h.add_argument("--sky-view", metavar="PATH", help="also write the sky-view factor (0..1)")
-    h.add_argument("--horizons", metavar="PATH",
-                   help="also write the horizon angles, degrees, one band per sector")
-    m = sub.add_parser("multihillshade", help="diffuse sky shade by the multi-hillshade technique",
-                       description="Diffuse sky shade V2 by a weighted sum of hillshades "
-                       "(skyshade:multihillshade).")
-    _common(m, jobs)
-    m.add_argument("--samples", type=int, default=jobs.DEFAULT_SAMPLES,
-                   help="point sources, (m - 1)^2 for an even m: 9, 25, 49, 81, 121 ... "
-                   "(default %(default)s)")
-    m.add_argument("--no-shadows", action="store_true", help="no cast shadows of the sources")
-    m.add_argument("--radius", type=float, default=0.0,
-                   help="shadow search radius, metres (default 0 = automatic, exact)")
-    _point_shadow(m)
-    p = sub.add_parser("pointshade", help="hillshade with cast shadows",
-                       description="A single-sun hillshade with cast shadows (skyshade:pointshade).")
-    _common(p, jobs)
-    p.add_argument("--azimuth", type=float, default=315.0,
-                   help="light azimuth, degrees clockwise from north (default 315)")
-    p.add_argument("--altitude", type=float, default=45.0,
-                   help="light altitude, degrees above the horizon (default 45)")
-    p.add_argument("--shadow-darkening", type=float, default=jobs.PAPER_SHADOW_WEIGHT,
-                   help="fraction 0..1 by which shadows darken (default %(default)s)")
-    p.add_argument("--radius", type=float, default=0.0,
-                   help="shadow search radius, metres (default 0 = automatic, exact)")
+    _algorithm(sub, "horizon", "diffuse sky shade by the horizon technique (and the sky-view "
+               "factor, horizon angles, openness)",
+               "Diffuse sky shade V by the horizon technique (skyshade:horizon).")
+    _algorithm(sub, "multihillshade", "diffuse sky shade by the multi-hillshade technique",
+               "Diffuse sky shade V2 by a weighted sum of hillshades (skyshade:multihillshade).")
+    _algorithm(sub, "pointshade", "hillshade with cast shadows",
+               "A single-sun hillshade with cast shadows (skyshade:pointshade).")
     return top
 
 
 def _call(args, progress, executor):
-    from .core import api
-    io = dict(band=args.band, z_factor=args.z_factor, creation_options=args.co,
-              progress=progress, executor=executor, tile_size=args.tile_size, radius=args.radius)
-    shadow = {} if args.algorithm == "pointshade" else dict(
-        shadow_weight=args.shadow_weight, shadow_azimuth=args.shadow_azimuth,
-        shadow_altitude=args.shadow_altitude)
-    if args.algorithm == "horizon":
-        return api.horizon_file(args.input, args.output, sky_view=args.sky_view,
-                                horizons=args.horizons, sectors=args.sectors,
-                                sector_value=args.sector_value, albedo=args.albedo,
-                                interreflection=args.interreflection, tolerance=args.tolerance,
-                                **shadow, **io)
-    if args.algorithm == "multihillshade":
-        return api.multihillshade_file(args.input, args.output, samples=args.samples,
-                                       shadows=not args.no_shadows, **shadow, **io)
-    return api.pointshade_file(args.input, args.output, azimuth=args.azimuth,
-                               altitude=args.altitude, shadow_darkening=args.shadow_darkening,
-                               **io)
+    """The API's file function of the algorithm, every parameter passed by its keyword."""
+    from .core import api, parameters
+    kw = {spec.api: getattr(args, spec.api) for spec in parameters.parameters(args.algorithm)
+          if spec.cli and spec.cli not in ("input", "output")}
+    kw["creation_options"] = [o.strip() for v in kw.get("creation_options", ())
+                              for o in v.split("|") if o.strip()]
+    fn = getattr(api, args.algorithm + "_file")
+    return fn(args.input, args.output, progress=progress, executor=executor, **kw)
 
 
 def _executor(args):

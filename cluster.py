@@ -30,12 +30,14 @@ DASK_MISSING = ("Dask is not installed in this Python. Install it with: python -
                 "NumPy you have")
 
 
-def tile_task(job, src, tile, pyramid):
+def tile_task(job, src, tile, pyramid, albedo=None):
     """On a worker: read one tile's window (core + halo) and compute its core cells, sent
     back as float32 (what the output stores: half the bytes, the same file); ``pyramid``:
-    the tile's windows of the coarse levels (the first is made here, from ``src``)."""
+    the tile's windows of the coarse levels (the first is made here, from ``src``);
+    ``albedo``: ALBEDO_RASTER's source (core.rasters.AlbedoSource), read here too."""
     z = src.read(tile.r0, tile.r1, tile.c0, tile.c1)
-    out = jobs.compute_tile(job, tile, z, pyramid)
+    rho = None if albedo is None else albedo.read(tile.wr0, tile.wr1, tile.wc0, tile.wc1)
+    out = jobs.compute_tile(job, tile, z, pyramid, None, rho)
     return {name: [(band, np.asarray(a, dtype=np.float32)) for band, a in bands]
             for name, bands in out.items()}
 
@@ -69,7 +71,7 @@ class DaskExecutor:
             self.client = distributed.Client(self.cluster)
         self.moved = {}
 
-    def run(self, job, src, deliver, progress=None):
+    def run(self, job, src, deliver, progress=None, albedo=None):
         """Every tile of ``job`` as a task; ``deliver(tile, outputs)`` on the client, in the
         order they finish; ``progress(fraction)`` True cancels (InterruptedError).
 
@@ -92,8 +94,8 @@ class DaskExecutor:
             if pyramid is not None:
                 windows = pyramid.for_core((t.wr0, t.wr1, t.wc0, t.wc1), make=False)
                 self.moved["window_bytes"] += windows.nbytes
-            f = c.submit(tile_task, job_f, src, t, windows, key=f"skyshade-{run_id}-tile-{i}",
-                         pure=False)
+            f = c.submit(tile_task, job_f, src, t, windows, albedo,
+                         key=f"skyshade-{run_id}-tile-{i}", pure=False)
             tiles[f.key] = t
             return f
 

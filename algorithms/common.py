@@ -19,6 +19,8 @@ from qgis.core import (
     QgsProcessingAlgorithm,
     QgsProcessingException,
     QgsProcessingParameterBand,
+    QgsProcessingParameterBoolean,
+    QgsProcessingParameterEnum,
     QgsProcessingParameterFileDestination,
     QgsProcessingParameterNumber,
     QgsProcessingParameterRasterDestination,
@@ -29,8 +31,8 @@ from qgis.core import (
 from qgis.PyQt.QtCore import QUrl
 
 from ..core import _numba
+from ..core import parameters as parameters_
 from ..core import planning
-from ..core import skies
 from ..core.errors import NumbaUnavailableError
 from ..core.geometry import DEFAULT_TOLERANCE, GridGeometry
 # The planning rules' constants (TILE_SIZE's raise, memory per tile, the far field's tiles,
@@ -61,118 +63,90 @@ OUTPUT_NODATA = -9999.0
 gdal.UseExceptions()
 
 
+def definition(spec, metadata=None):
+    """The QGIS definition of a :class:`core.parameters.Parameter`: its kind, name, default
+    and range from the table, its label and help through tr(); ``metadata``: a widget."""
+    label = tr(spec.label)
+    kind = spec.kind
+    if kind == parameters_.RASTER:
+        p = QgsProcessingParameterRasterLayer(spec.name, label, optional=spec.optional)
+    elif kind == parameters_.BAND:
+        p = QgsProcessingParameterBand(spec.name, label, spec.default, parameters_.INPUT.name,
+                                       optional=spec.optional)
+    elif kind in (parameters_.NUMBER, parameters_.INTEGER):
+        number = compat.NUMBER_DOUBLE if kind == parameters_.NUMBER else compat.NUMBER_INTEGER
+        bounds = {k: v for k, v in (("minValue", spec.minimum), ("maxValue", spec.maximum))
+                  if v is not None}
+        p = QgsProcessingParameterNumber(spec.name, label, number, spec.default, **bounds)
+    elif kind == parameters_.ENUM:
+        p = QgsProcessingParameterEnum(spec.name, label, [tr(v) for v in spec.options],
+                                       defaultValue=spec.default)
+    elif kind == parameters_.BOOLEAN:
+        p = QgsProcessingParameterBoolean(spec.name, label, defaultValue=spec.default)
+    elif kind == parameters_.STRING:
+        p = QgsProcessingParameterString(spec.name, label, defaultValue=spec.default,
+                                         optional=spec.optional)
+    else:
+        p = QgsProcessingParameterRasterDestination(spec.name, label, optional=spec.optional,
+                                                    createByDefault=spec.create)
+    if metadata is not None:
+        p.setMetadata(metadata)
+    p.setHelp(spec.help_text(tr))
+    return compat.set_advanced(p) if spec.advanced else p
+
+
+def add_parameters(alg, specs, metadata=None):
+    """Add the definitions of ``specs`` (core.parameters' table), in order; ``metadata``:
+    {name: widget metadata}.  CREATION_OPTIONS gets its widget here."""
+    metadata = dict(metadata or {})
+    metadata.setdefault(CREATION_OPTIONS, compat.creation_options_widget())
+    for spec in specs:
+        alg.addParameter(definition(spec, metadata.get(spec.name)))
+
+
 def add_dem_parameters(alg):
-    p = QgsProcessingParameterRasterLayer(INPUT, tr("Elevation layer"))
-    p.setHelp(tr("A DEM (DTM or lidar DSM), heights in metres, on a north-up grid. Projected "
-                 "rasters use their cell size in metres; geographic (degree) rasters get a "
-                 "metric cell size per row."))
-    alg.addParameter(p)
-    # Optional, so that an omitted BAND means its default everywhere: QGIS 3.22 refuses a
-    # mandatory parameter left out of qgis_process or processing.run even when it has one.
-    p = QgsProcessingParameterBand(BAND, tr("Band number"), 1, INPUT, optional=True)
-    p.setHelp(tr("The band holding the heights, default 1."))
-    alg.addParameter(p)
-    z = QgsProcessingParameterNumber(
-        Z_FACTOR, tr("Z factor (vertical exaggeration)"), compat.NUMBER_DOUBLE, 1.0,
-        minValue=0.0)
-    z.setHelp(tr("Multiplies heights before anything else; > 0, default 1 (heights as they are). "
-                 "The paper used 5 for a mountain range."))
-    alg.addParameter(z)
+    """INPUT, BAND and Z_FACTOR (skyshade:settingsreport's first parameters)."""
+    add_parameters(alg, parameters_.DEM_PARAMETERS)
 
 
-def add_output_parameters(alg, description):
-    # no default rather than "": QGIS 3.40 reads a saved "" default back as none
-    opts = QgsProcessingParameterString(CREATION_OPTIONS, tr("Creation options"), defaultValue=None,
-                                        optional=True)
-    opts.setMetadata(compat.creation_options_widget())
-    opts.setHelp(tr("GDAL creation options separated by |, e.g. COMPRESS=DEFLATE|PREDICTOR=3. "
-                    "Default for GeoTIFF: COMPRESS=DEFLATE|PREDICTOR=3|TILED=YES."))
-    alg.addParameter(compat.set_advanced(opts))
-    out = QgsProcessingParameterRasterDestination(OUTPUT, description)
-    out.setHelp(tr("Float32 raster on the input's grid; nodata (-9999) where the input is nodata. "
-                   "Written under a temporary name and renamed when the run succeeds, so a failed "
-                   "run leaves the previous file. Loads with a fixed grayscale stretch, the same in "
-                   "every run (V: black 0.5 to white 1; a .qml beside a GeoTIFF keeps it)."))
-    alg.addParameter(out)
+def words(exc):
+    """The QgsProcessingException of a core.parameters rule's InputProblem, worded through
+    tr() from its templates (its English text where it has none)."""
+    if exc.code != "rule":
+        return QgsProcessingException(str(exc))
+    v = exc.values
+    return fail(exc.param, tr(v["problem"]).format(**v), tr(v["fix"]).format(**v))
 
 
-def add_tile_parameter(alg):
-    p = QgsProcessingParameterNumber(
-        TILE_SIZE, tr("Tile size (cells; 0 = whole raster)"), compat.NUMBER_INTEGER,
-        DEFAULT_TILE, minValue=0)
-    p.setHelp(tr("Rows and columns of a tile, default 1024; each tile is read with a halo as wide "
-                 "as the search radius, so tiles reproduce an untiled run. Smaller tiles use less "
-                 "memory (sizes below 4 halos, 16 cells, or a 64th of the raster are raised, "
-                 "said in the log); 0 processes the raster in one piece."))
-    alg.addParameter(compat.set_advanced(p))
-
-
-def add_point_shadow_parameters(alg):
-    """The paper's Figure 7(b)/8(b) combination: a diffuse rendering with point shadows.
-
-    Off by default, so the three knobs sit in the dialog's Advanced section."""
-    p = QgsProcessingParameterNumber(
-        SHADOW_WEIGHT, tr("Point-shadow weight (0 = off; 0.2 = the paper's 4:1)"),
-        compat.NUMBER_DOUBLE, 0.0, minValue=0.0, maxValue=1.0)
-    p.setHelp(tr("Darkens the point source's cast shadows: out = V (1 - w (1 - S)), S = 1 lit, "
-                 "0 in shadow. 0..1, default 0 (off); 0.2 is the paper's 4 : 1 (Figures 7(b), "
-                 "8(b))."))
-    alg.addParameter(compat.set_advanced(p))
-    p = QgsProcessingParameterNumber(
-        SHADOW_AZIMUTH, tr("Point-shadow azimuth (degrees clockwise from north)"),
-        compat.NUMBER_DOUBLE, 315.0, minValue=0.0, maxValue=360.0)
-    p.setHelp(tr("Direction of the point source, degrees clockwise from north, 0..360, "
-                 "default 315 (north-west). Used only when the weight is above 0."))
-    alg.addParameter(compat.set_advanced(p))
-    p = QgsProcessingParameterNumber(
-        SHADOW_ALTITUDE, tr("Point-shadow altitude (degrees above the horizon)"),
-        compat.NUMBER_DOUBLE, 45.0, minValue=0.0, maxValue=90.0)
-    p.setHelp(tr("Height of the point source above the horizon, degrees, above 0 and at most 90, "
-                 "default 45. Lower sources cast longer shadows."))
-    alg.addParameter(compat.set_advanced(p))
-
-
-SKY_HELP = tr_noop(
-    "The sky that lights the terrain (the paper's section 2.1), one line of text; default "
-    "'uniform' (the paper's uniform sky, unchanged numbers). Components joined by ';': "
-    "'uniform[:WEIGHT]'; 'overcast[:WEIGHT]', the CIE standard overcast sky (radiance "
-    "(1 + 2 sin(elevation))/3 of the zenith's: brighter overhead); "
-    "'spot:AZIMUTH,ALTITUDE,N[,WEIGHT]', a cos^N spot (azimuth 0..360 deg clockwise from north, "
-    "altitude 0..90 deg, N 1..10000: 10 is a broad glow, 400 a sun about 3 deg wide; soft "
-    "shadows); any component may end with ',rgb=R/G/B' (numbers >= 0) and then the output has "
-    "3 bands, red, green and blue. WEIGHT (>= 0, default 1) is the share of an open plain's "
-    "light, so an open horizontal plain is 1 under every sky, per band. Examples: 'overcast', "
-    "'spot:315,45,50', 'overcast:0.3;spot:315,45,50,1', "
-    "'overcast:0.2;spot:315,45,50,1,rgb=1/0.9/0.7;spot:135,30,20,0.5,rgb=0.6/0.7/1'. "
-    "Sectors across a narrow spot are subdivided (SECTORS is the base count).")
-
-
-def add_sky_parameter(alg):
-    """SKY, shared by skyshade:horizon and skyshade:multihillshade (method §2, §7)."""
-    p = QgsProcessingParameterString(SKY, tr("Sky (uniform, overcast, spots, colours)"),
-                                     defaultValue="uniform", optional=True)
-    p.setHelp(tr(SKY_HELP))
-    alg.addParameter(p)
+def read(alg, parameters, context, algorithm, name, given=None):
+    """Parameter ``name`` of ``algorithm`` read by its kind and checked by its one rule
+    (core.parameters.check; the ranges are checked by checkParameterValues)."""
+    spec = parameters_.parameter(algorithm, name)
+    reader = {parameters_.NUMBER: alg.parameterAsDouble, parameters_.INTEGER: alg.parameterAsInt,
+              parameters_.ENUM: alg.parameterAsEnum, parameters_.BOOLEAN: alg.parameterAsBoolean,
+              parameters_.STRING: alg.parameterAsString}[spec.kind]
+    try:
+        return parameters_.check(algorithm, name, reader(parameters, name, context), given,
+                                 ranges=False)
+    except planning.InputProblem as exc:
+        raise words(exc) from None
 
 
 def read_sky(alg, parameters, context):
     """The :class:`core.skies.Sky` of SKY (empty: uniform): its one rule."""
-    spec = (alg.parameterAsString(parameters, SKY, context) or "").strip() or "uniform"
     try:
-        return skies.parse_sky(spec)
-    except ValueError as exc:
-        raise fail(SKY, tr("'{spec}' is not a sky ({exc})").format(spec=spec, exc=exc),
-                   tr("Write e.g. 'uniform', 'overcast' or 'spot:315,45,50,1' (see the help "
-                      "of SKY).")) from None
+        return parameters_.sky(alg.parameterAsString(parameters, SKY, context))
+    except planning.InputProblem as exc:
+        raise words(exc) from None
 
 
 def sky_tables(sky, n_sectors):
     """The sweep's tables of ``sky`` at ``n_sectors`` (None: uniform); a sky too sharp to
     tabulate names SKY."""
     try:
-        return skies.sweep_tables(sky, n_sectors)
-    except ValueError as exc:
-        raise fail(SKY, str(exc), tr("Lower the spots' exponents N.")) from None
+        return parameters_.sky_tables(sky, n_sectors)
+    except planning.InputProblem as exc:
+        raise words(exc) from None
 
 
 BAND_COLOURS = ("red", "green", "blue")
@@ -209,47 +183,25 @@ def require(ok, param, problem, fix):
         raise fail(param, problem, fix)
 
 
-def read_point_shadow(alg, parameters, context):
+def read_point_shadow(alg, parameters, context, algorithm):
     """(azimuth, altitude) in radians and the weight; weight 0 means off.
 
-    The one rule of SHADOW_WEIGHT, SHADOW_ALTITUDE and SHADOW_AZIMUTH."""
-    w = alg.parameterAsDouble(parameters, SHADOW_WEIGHT, context)
-    require(0.0 <= w <= 1.0, SHADOW_WEIGHT, tr("{w} is outside 0..1").format(w=w),
-            tr("Give 0 (off), 0.2 (the paper's 4:1) or another fraction."))
-    alt = alg.parameterAsDouble(parameters, SHADOW_ALTITUDE, context)
-    require(not w > 0 or 0.0 < alt <= 90.0, SHADOW_ALTITUDE, tr("{alt} deg casts no usable shadow").format(
-        alt=alt),
-            tr("Give an altitude above 0 and at most 90 degrees (the paper used 45-50)."))
-    az = alg.parameterAsDouble(parameters, SHADOW_AZIMUTH, context)
-    require(0.0 <= az <= 360.0, SHADOW_AZIMUTH, tr("{az} is outside 0..360").format(az=az),
-            tr("Give degrees from north."))
+    The one rule of SHADOW_WEIGHT, SHADOW_ALTITUDE and SHADOW_AZIMUTH (core.parameters)."""
+    w = read(alg, parameters, context, algorithm, SHADOW_WEIGHT)
+    alt = read(alg, parameters, context, algorithm, SHADOW_ALTITUDE, {SHADOW_WEIGHT: w})
+    az = read(alg, parameters, context, algorithm, SHADOW_AZIMUTH)
     return math.radians(az % 360.0), math.radians(alt), w
 
 
-def read_radius(alg, parameters, context):
+def read_radius(alg, parameters, context, algorithm="horizon"):
     """RADIUS in metres (0 = automatic): its one rule."""
-    radius = alg.parameterAsDouble(parameters, RADIUS, context)
-    require(math.isfinite(radius), RADIUS, tr("{radius} m is not a finite distance").format(
-        radius=radius),
-            tr("Give 0 for the automatic radius or a distance in metres (one larger than the "
-               "raster searches it all)."))
-    require(radius >= 0, RADIUS, tr("{radius} m is negative").format(radius=radius),
-            tr("Give 0 for the automatic radius or a distance in metres."))
-    return radius
+    return read(alg, parameters, context, algorithm, RADIUS)
 
 
 def z_factor_problem(zf):
     """None, or the message for an unusable Z_FACTOR (not positive, not finite, too large)."""
-    if not math.isfinite(zf) or zf <= 0:
-        return (tr("{Z_FACTOR}: {zf} is not a usable vertical exaggeration. "
-                   "Give a positive number (1 = heights as they are).").format(
-                    Z_FACTOR=Z_FACTOR, zf=zf))
-    if zf > MAX_Z_FACTOR:
-        return (tr("{Z_FACTOR}: {zf:g} exaggerates heights beyond what can be computed (the "
-                   "slopes' squares overflow). Give at most {MAX_Z_FACTOR:g} (1 = heights as "
-                   "they are; the paper used 5).").format(
-                    Z_FACTOR=Z_FACTOR, zf=zf, MAX_Z_FACTOR=MAX_Z_FACTOR))
-    return None
+    problem = parameters_.z_factor_problem(zf)
+    return None if problem is None else str(words(problem))
 
 
 def fail(param, problem, fix):

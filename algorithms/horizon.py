@@ -4,23 +4,14 @@ from types import SimpleNamespace
 
 import numpy as np
 from osgeo import gdal
-from qgis.core import (
-    QgsProcessingException,
-    QgsProcessingParameterBoolean,
-    QgsProcessingParameterEnum,
-    QgsProcessingParameterNumber,
-    QgsProcessingParameterRasterDestination,
-    QgsProcessingParameterRasterLayer,
-)
+from qgis.core import QgsProcessingException
 
-from ..core import planning
-from ..core.geometry import DEFAULT_TOLERANCE
-from ..core.horizons import DEFAULT_SECTORS, HorizonSweep, horizon_degrees, sky_radiance
-from ..core.jobs import MAX_SECTORS
+from ..core import parameters, planning
+from ..core.horizons import HorizonSweep, horizon_degrees, sky_radiance
 from ..core.openness import OpennessSums, negative_openness_tile
 from ..core.radiance import apply_albedo
 from ..core.shadows import apply_point_shadow, point_lit_mask, shadow_radius
-from . import common, compat
+from . import common
 from .i18n import tr, tr_noop
 from .common import INPUT, OUTPUT, RADIUS, TILE_SIZE, require
 from .tiled import RasterOutput, TiledRasterAlgorithm, TilePlan
@@ -38,8 +29,7 @@ NEGATIVE_OPENNESS = "NEGATIVE_OPENNESS"
 # every raster a run can write; OUTPUT may be left out when another is asked for
 DESTINATIONS = (OUTPUT, SKY_VIEW, HORIZONS, POSITIVE_OPENNESS, NEGATIVE_OPENNESS)
 
-SECTOR_VALUES = [tr_noop("Centre ray (unbiased)"), tr_noop("Mean of 4 sub-rays"),
-                 tr_noop("Maximum of 4 sub-rays (paper; biased dark)")]
+SECTOR_VALUES = parameters.SECTOR_VALUES
 # float64 working arrays per tile cell (heights, normals, accumulators and
 # their transposed copies): the memory guard of common.plan_run
 BYTES_PER_CELL = 120
@@ -184,124 +174,31 @@ class HorizonAlgorithm(TiledRasterAlgorithm):
         )
 
     def initAlgorithm(self, config=None):  # noqa: N802
-        common.add_dem_parameters(self)
-        p = QgsProcessingParameterNumber(SECTORS, tr("Azimuth sectors"), compat.NUMBER_INTEGER,
-                                         DEFAULT_SECTORS, minValue=4, maxValue=MAX_SECTORS)
-        p.setHelp(tr("Number of azimuth sectors, 4..1024, default 48 (mean error within 0.002 "
-                     "of a dense reference on mountains and urban lidar alike); 32 is enough "
-                     "for natural terrain, 16 is a preview. Time grows in proportion."))
-        self.addParameter(p)
-        common.add_sky_parameter(self)
-        p = QgsProcessingParameterEnum(SECTOR_VALUE, tr("Horizon of a sector"),
-                                       [tr(v) for v in SECTOR_VALUES],
-                                       defaultValue=0)
-        p.setHelp(tr("0 (default): the horizon of the ray at the sector's centre, unbiased. "
-                     "1: the mean of 4 sub-rays. 2: the maximum of 4 sub-rays, as in the paper "
-                     "(biased dark: by 0.025 at 48 sectors, 0.038 at 32, on the floor of a canyon "
-                     "as deep as wide). 1 and 2 "
-                     "cost 4 sweeps per sector."))
-        self.addParameter(compat.set_advanced(p))
-        p = QgsProcessingParameterNumber(RADIUS, tr("Search radius (m; 0 = automatic)"),
-                                         compat.NUMBER_DOUBLE, 0.0, minValue=0.0)
-        p.setHelp(tr("How far to look for the horizon, metres, >= 0, default 0 = automatic from "
-                     "the scene's relief and the tolerance. A radius larger than the raster "
-                     "searches it all; a smaller one is faster but misses distant terrain."))
-        self.addParameter(compat.set_advanced(p))
-        p = QgsProcessingParameterNumber(
-            ALBEDO, tr("Albedo (0..1)"), compat.NUMBER_DOUBLE, 1.0, minValue=0.0, maxValue=1.0)
-        p.setHelp(tr("Reflectance scaling the output, 0..1, default 1."))
-        self.addParameter(p)
-        p = QgsProcessingParameterRasterLayer(
-            ALBEDO_RASTER, tr("Albedo raster (0..1, same grid; overrides the constant)"),
-            optional=True)
-        p.setHelp(tr("Optional reflectance per cell, 0..1 (values outside are clipped; nodata and "
-                     "NaN cells give nodata), on exactly the DEM's grid and CRS (Raster > Align "
-                     "rasters). Overrides the constant albedo."))
-        self.addParameter(p)
-        p = QgsProcessingParameterBoolean(
-            INTERREFLECTION, tr("Interreflection (Stewart and Langer)"), defaultValue=False)
-        p.setHelp(tr("Off (default): direct sky light only. On: light reflected by the surrounding "
-                     "terrain too, rho V / (1 - rho (1 - V)); with albedo 1 every cell becomes 1."))
-        self.addParameter(p)
-        p = QgsProcessingParameterNumber(
-            TOLERANCE, tr("Tolerance of the automatic radius (V units)"), compat.NUMBER_DOUBLE,
-            DEFAULT_TOLERANCE, minValue=1e-5, maxValue=0.1)
-        p.setHelp(tr("How much terrain beyond the automatic radius may still change V, "
-                     "0.00001..0.1, default 0.002 (half a grey level of 8 bits). Smaller is a "
-                     "larger radius."))
-        self.addParameter(compat.set_advanced(p))
-        common.add_point_shadow_parameters(self)
-        common.add_tile_parameter(self)
-        common.add_output_parameters(self, tr("Diffuse sky shade"))
-        p = self.parameterDefinition(OUTPUT)
-        p.setFlags(p.flags() | compat.FLAG_OPTIONAL)  # when another output is asked for
-        p.setCreateByDefault(True)
-        p.setHelp(p.help() + " " + tr(
-            "Optional when another output (SKY_VIEW, HORIZONS, POSITIVE_OPENNESS, "
-            "NEGATIVE_OPENNESS) is given: skipped, V and its radiance terms are not computed "
-            "(the horizons, most of the run's time, still are; help/benchmarks.md has the "
-            "saving)."))
-        p = QgsProcessingParameterRasterDestination(
-            SKY_VIEW, tr("Sky-view factor"), optional=True, createByDefault=False)
-        p.setHelp(tr("Optional: the visible fraction of the sky hemisphere, 0..1 (float32); not "
-                     "created unless a path is given."))
-        self.addParameter(p)
-        p = QgsProcessingParameterRasterDestination(
-            HORIZONS, tr("Horizon angles (degrees, one band per sector)"), optional=True,
-            createByDefault=False)
-        p.setHelp(tr("Optional: the horizon angle of each sector, degrees above the horizontal "
-                     "(band i: azimuth (i - 1/2) 360 / SECTORS); not created unless a path is "
-                     "given. Large: SECTORS bands."))
-        self.addParameter(p)
-        p = QgsProcessingParameterRasterDestination(
-            POSITIVE_OPENNESS, tr("Positive openness (degrees)"), optional=True,
-            createByDefault=False)
-        p.setHelp(tr("Optional: Yokoyama's positive openness, degrees (float32): the mean over "
-                     "the SECTORS directions of 90 minus the horizon angle within the search "
-                     "radius (Yokoyama's L; it depends on RADIUS). 90 on any open plane, less in "
-                     "valleys and pits, more than 90 on ridges and peaks (0..180). Loads black at "
-                     "60 to white at 95 (RVT's stretch); not created unless a path is given."))
-        self.addParameter(p)
-        p = QgsProcessingParameterRasterDestination(
-            NEGATIVE_OPENNESS, tr("Negative openness (degrees)"), optional=True,
-            createByDefault=False)
-        p.setHelp(tr("Optional: Yokoyama's negative openness, degrees (float32): the positive "
-                     "openness of the surface upside down (-z), i.e. 90 plus the mean lowest "
-                     "elevation angle within the search radius. 90 on any open plane, less on "
-                     "ridges and peaks, more in valleys and pits (0..180). A second sweep (about "
-                     "doubles the run time); not created unless a path is given."))
-        self.addParameter(p)
+        common.add_parameters(self, parameters.HORIZON)
 
-    def read_settings(self, parameters, context):
-        n_sectors = self.parameterAsInt(parameters, SECTORS, context)
-        require(4 <= n_sectors <= MAX_SECTORS, SECTORS,
-                tr("{n_sectors} sectors is outside 4..{MAX_SECTORS}").format(
-                    n_sectors=n_sectors, MAX_SECTORS=MAX_SECTORS),
-                tr("Use {DEFAULT_SECTORS} for general work, 32 for natural terrain.").format(
-                    DEFAULT_SECTORS=DEFAULT_SECTORS))
-        radius = common.read_radius(self, parameters, context)
-        shadow = common.read_point_shadow(self, parameters, context)
-        albedo = self.parameterAsDouble(parameters, ALBEDO, context)
-        require(0 <= albedo <= 1, ALBEDO, tr("{albedo} is outside 0..1").format(albedo=albedo),
-                tr("Give a reflectance from 0 to 1."))
-        alb = self.parameterAsRasterLayer(parameters, ALBEDO_RASTER, context)
-        problem = albedo_raster_problem(alb, self.parameterAsRasterLayer(parameters, INPUT,
+    def read_settings(self, parameters_, context):
+        def read(name, given=None):
+            return common.read(self, parameters_, context, "horizon", name, given)
+        n_sectors = read(SECTORS)
+        radius = read(RADIUS)
+        shadow = common.read_point_shadow(self, parameters_, context, "horizon")
+        albedo = read(ALBEDO)
+        alb = self.parameterAsRasterLayer(parameters_, ALBEDO_RASTER, context)
+        problem = albedo_raster_problem(alb, self.parameterAsRasterLayer(parameters_, INPUT,
                                                                           context))
         if problem:
             raise QgsProcessingException(problem)
         wanted = {name for name in DESTINATIONS
-                  if self.parameterAsOutputLayer(parameters, name, context)}
+                  if self.parameterAsOutputLayer(parameters_, name, context)}
         require(wanted, OUTPUT, tr("no output is asked for"),
                 tr("Give a file (or a temporary output) for {OUTPUT}, or for one of {others}.")
                 .format(OUTPUT=OUTPUT, others=", ".join(DESTINATIONS[1:])))
         return SimpleNamespace(
             wanted=wanted,
             n_sectors=n_sectors, radius=radius, shadow=shadow, albedo=albedo, albedo_layer=alb,
-            sky=common.read_sky(self, parameters, context),
-            sector_value=self.parameterAsEnum(parameters, SECTOR_VALUE, context),
-            tolerance=self.parameterAsDouble(parameters, TOLERANCE, context),
-            tile_size=self.parameterAsInt(parameters, TILE_SIZE, context),
-            interreflection=self.parameterAsBoolean(parameters, INTERREFLECTION, context))
+            sky=common.read_sky(self, parameters_, context),
+            sector_value=read(SECTOR_VALUE), tolerance=read(TOLERANCE),
+            tile_size=read(TILE_SIZE), interreflection=read(INTERREFLECTION))
 
     def plan(self, src, s, feedback):
         n_sectors = s.n_sectors

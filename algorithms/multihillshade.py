@@ -2,43 +2,31 @@
 import math
 from types import SimpleNamespace
 
-from qgis.core import (
-    QgsProcessingParameterBoolean,
-    QgsProcessingParameterNumber,
-)
-
+from ..core import parameters
 from ..core.multihillshade import Timing, multihillshade_tile
-from ..core.planning import lowest_shadowed_inclination, multihillshade_radius
+from ..core.planning import InputProblem, lowest_shadowed_inclination, multihillshade_radius
 from ..core.shadows import PAPER_SHADOW_WEIGHT
-from ..core.sky_weights import DEFAULT_SAMPLES, MAX_M, TABLE1_COUNTS, samples_to_m, sky_samples
-from . import common, compat
+from . import common
 from .i18n import tr, tr_noop
-from .common import OUTPUT, RADIUS, TILE_SIZE, fail
+from .common import OUTPUT, RADIUS, TILE_SIZE
 from .tiled import RasterOutput, TiledRasterAlgorithm, TilePlan, gdal_hillshade_errors
 
 SAMPLES = "SAMPLES"
 SHADOWS = "SHADOWS"
 
-MAX_SAMPLES = (MAX_M - 1) ** 2
 # float64/int working arrays per tile cell (sweep: heights, normals and their
 # transposed copies, horizon raster; GDAL's float32 copy and Byte output; the
 # uint16 ring sums; the float64 result): the memory guard below
 BYTES_PER_CELL = 160
 BYTES_PER_RING_CELL = 2
 
-COUNTS_TEXT = ", ".join(str(c) for c in TABLE1_COUNTS)
-
 
 def read_samples(n):
     """The :class:`SkySamples` of ``n`` point sources: the one rule of SAMPLES."""
     try:
-        return sky_samples(samples_to_m(n))
-    except ValueError:
-        raise fail(SAMPLES, tr("{n} sources cannot be spread evenly over the sky").format(n=n),
-                   tr("Give (m - 1)^2 sources for an even m >= 4: {COUNTS_TEXT} (the paper's "
-                      "Table 1; 121 removes most shadow artifacts, 529 also smooths flats), or "
-                      "9, 169, 289, ... up to {MAX_SAMPLES}.").format(
-                       COUNTS_TEXT=COUNTS_TEXT, MAX_SAMPLES=MAX_SAMPLES)) from None
+        return parameters.samples(n)
+    except InputProblem as exc:
+        raise common.words(exc) from None
 
 
 class MultiHillshadeAlgorithm(TiledRasterAlgorithm):
@@ -100,43 +88,18 @@ class MultiHillshadeAlgorithm(TiledRasterAlgorithm):
         )
 
     def initAlgorithm(self, config=None):  # noqa: N802
-        common.add_dem_parameters(self)
-        p = QgsProcessingParameterNumber(SAMPLES, tr("Number of point sources"), compat.NUMBER_INTEGER,
-                                         DEFAULT_SAMPLES, minValue=9, maxValue=MAX_SAMPLES)
-        p.setHelp(tr("(m - 1)^2 for an even m: {COUNTS_TEXT} (Table 1), up to {MAX_SAMPLES}; "
-                     "default {DEFAULT_SAMPLES}. 121 is the paper's 15 deg spacing; 529 for "
-                     "smooth flats. Time grows with the count.").format(
-                      COUNTS_TEXT=COUNTS_TEXT, MAX_SAMPLES=MAX_SAMPLES,
-                      DEFAULT_SAMPLES=DEFAULT_SAMPLES))
         # the dialogs offer the valid counts as a choice; the value stays the count
-        p.setMetadata({"widget_wrapper": {
-            "class": f"{__package__}.samples_widget.SamplesWidgetWrapper"}})
-        self.addParameter(p)
-        common.add_sky_parameter(self)
-        p = QgsProcessingParameterBoolean(SHADOWS, tr("Cast shadows of every source"),
-                                          defaultValue=True)
-        p.setHelp(tr("On (default): each source lights only the cells that see it. Off: the "
-                     "shading without shadowing (paper section 2), faster."))
-        self.addParameter(p)
-        common.add_point_shadow_parameters(self)
-        p = QgsProcessingParameterNumber(
-            RADIUS, tr("Shadow search radius (m; 0 = automatic, exact)"), compat.NUMBER_DOUBLE,
-            0.0, minValue=0.0)
-        p.setHelp(tr("Metres, >= 0, default 0 = automatic: relief / tan(lowest source), beyond "
-                     "which nothing can cast a shadow. A smaller radius is faster but misses "
-                     "long shadows."))
-        self.addParameter(compat.set_advanced(p))
-        common.add_tile_parameter(self)
-        common.add_output_parameters(self, tr("Diffuse sky shade (multi-hillshade)"))
+        common.add_parameters(self, parameters.MULTIHILLSHADE, {SAMPLES: {"widget_wrapper": {
+            "class": f"{__package__}.samples_widget.SamplesWidgetWrapper"}}})
 
-    def read_settings(self, parameters, context):
-        samples = read_samples(self.parameterAsInt(parameters, SAMPLES, context))
-        shadow = common.read_point_shadow(self, parameters, context)
+    def read_settings(self, parameters_, context):
+        def read(name):
+            return common.read(self, parameters_, context, "multihillshade", name)
+        samples = read_samples(self.parameterAsInt(parameters_, SAMPLES, context))
+        shadow = common.read_point_shadow(self, parameters_, context, "multihillshade")
         return SimpleNamespace(
-            samples=samples, shadow=shadow, sky=common.read_sky(self, parameters, context),
-            radius=common.read_radius(self, parameters, context),
-            shadows=self.parameterAsBoolean(parameters, SHADOWS, context),
-            tile_size=self.parameterAsInt(parameters, TILE_SIZE, context))
+            samples=samples, shadow=shadow, sky=common.read_sky(self, parameters_, context),
+            radius=read(RADIUS), shadows=read(SHADOWS), tile_size=read(TILE_SIZE))
 
     def plan(self, src, s, feedback):
         samples = s.samples

@@ -3,14 +3,11 @@ import math
 from types import SimpleNamespace
 
 import numpy as np
-from qgis.core import QgsProcessingParameterNumber
-
 from ..core.multihillshade import Timing, pointshade_tile
-from ..core import planning
-from ..core.shadows import PAPER_SHADOW_WEIGHT
-from . import common, compat
+from ..core import parameters, planning
+from . import common
 from .i18n import tr, tr_noop
-from .common import OUTPUT, RADIUS, TILE_SIZE, require
+from .common import OUTPUT, RADIUS, TILE_SIZE
 from .tiled import RasterOutput, TiledRasterAlgorithm, TilePlan, gdal_hillshade_errors
 
 AZIMUTH = "AZIMUTH"
@@ -62,49 +59,15 @@ class PointShadeAlgorithm(TiledRasterAlgorithm):
         )
 
     def initAlgorithm(self, config=None):  # noqa: N802
-        common.add_dem_parameters(self)
-        p = QgsProcessingParameterNumber(
-            AZIMUTH, tr("Azimuth of the light (degrees clockwise from north)"), compat.NUMBER_DOUBLE,
-            315.0, minValue=0.0, maxValue=360.0)
-        p.setHelp(tr("Direction the light comes from, degrees clockwise from north, 0..360, "
-                     "default 315 (north-west, the cartographic convention)."))
-        self.addParameter(p)
-        p = QgsProcessingParameterNumber(
-            ALTITUDE, tr("Altitude of the light (degrees above the horizon)"), compat.NUMBER_DOUBLE,
-            45.0, minValue=0.0, maxValue=90.0)
-        p.setHelp(tr("Height of the light above the horizon, degrees, above 0 and at most 90, "
-                     "default 45. Lower lights cast longer shadows (and take longer)."))
-        self.addParameter(p)
-        p = QgsProcessingParameterNumber(
-            SHADOW_DARKENING, tr("Shadow darkening (fraction; the paper's 0.2 = 20 %)"),
-            compat.NUMBER_DOUBLE, PAPER_SHADOW_WEIGHT, minValue=0.0, maxValue=1.0)
-        p.setHelp(tr("Cells in cast shadow are multiplied by 1 - this fraction; 0..1, default "
-                     "0.2 (the paper's 20 %). 0: no shadows (a plain hillshade), 1: black shadows."))
-        self.addParameter(p)
-        p = QgsProcessingParameterNumber(
-            RADIUS, tr("Shadow search radius (m; 0 = automatic, exact)"), compat.NUMBER_DOUBLE,
-            0.0, minValue=0.0)
-        p.setHelp(tr("Metres, >= 0, default 0 = automatic: relief / tan(altitude), beyond which "
-                     "nothing can cast a shadow. A smaller radius is faster but cuts long shadows."))
-        self.addParameter(compat.set_advanced(p))
-        common.add_tile_parameter(self)
-        common.add_output_parameters(self, tr("Hillshade with cast shadows"))
+        common.add_parameters(self, parameters.POINTSHADE)
 
-    def read_settings(self, parameters, context):
-        az = self.parameterAsDouble(parameters, AZIMUTH, context)
-        require(0.0 <= az <= 360.0, AZIMUTH, tr("{az} is outside 0..360").format(az=az),
-                tr("Give degrees clockwise from north."))
-        alt = self.parameterAsDouble(parameters, ALTITUDE, context)
-        require(0.0 < alt <= 90.0, ALTITUDE, tr("{alt} deg is not a light above the horizon").format(
-            alt=alt),
-                tr("Give an altitude above 0 and at most 90 degrees (45 is usual)."))
-        d = self.parameterAsDouble(parameters, SHADOW_DARKENING, context)
-        require(0.0 <= d <= 1.0, SHADOW_DARKENING, tr("{d} is outside 0..1").format(d=d),
-                tr("Give the fraction by which shadows are darkened (the paper's 0.2)."))
+    def read_settings(self, parameters_, context):
+        def read(name):
+            return common.read(self, parameters_, context, "pointshade", name)
+        az, alt, d = read(AZIMUTH), read(ALTITUDE), read(SHADOW_DARKENING)
         return SimpleNamespace(
-            azimuth_deg=az % 360.0, altitude_deg=alt, darkening=d,
-            radius=common.read_radius(self, parameters, context),
-            tile_size=self.parameterAsInt(parameters, TILE_SIZE, context))
+            azimuth_deg=az % 360.0, altitude_deg=alt, darkening=d, radius=read(RADIUS),
+            tile_size=read(TILE_SIZE))
 
     def plan(self, src, s, feedback):
         az, alt = math.radians(s.azimuth_deg), math.radians(s.altitude_deg)

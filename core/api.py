@@ -50,23 +50,41 @@ from typing import NamedTuple, Optional
 
 import numpy as np
 
-from . import dataarrays, jobs
+from . import dataarrays, jobs, parameters
 from .geometry import GridGeometry
 from .planning import InputProblem
-from .rasters import ArraySource, GdalSource, RasterWriter, grid_geometry, is_geographic
+from .rasters import (AlbedoSource, ArraySource, GdalSource, RasterWriter, grid_geometry,
+                      is_geographic)
 
 __all__ = ["horizon", "multihillshade", "pointshade", "horizon_file", "multihillshade_file",
            "pointshade_file", "HorizonResult", "InputProblem", "grid_for"]
 
 
-class HorizonResult(NamedTuple):
-    """Outputs of :func:`horizon`: ``v`` (rows, cols), ``sky_view`` (rows, cols) or None,
-    ``horizons`` (sectors, rows, cols, degrees; band i at azimuth (i + 1/2) 360 / sectors)
-    or None, and ``log``: the run's plan in words (radius, far field, tiles)."""
+class _HorizonFields(NamedTuple):
     v: np.ndarray
     sky_view: Optional[np.ndarray]
     horizons: Optional[np.ndarray]
     log: str
+
+
+class HorizonResult(_HorizonFields):
+    """Outputs of :func:`horizon`: ``v`` (rows, cols; (3, rows, cols) under a coloured
+    sky), ``sky_view`` (rows, cols) or None, ``horizons`` (sectors, rows, cols, degrees;
+    band i at azimuth (i + 1/2) 360 / sectors) or None, and ``log``: the run's plan in
+    words (radius, far field, tiles).  ``positive_openness`` and ``negative_openness``
+    (rows, cols, degrees) or None are attributes beside the four fields (a result still
+    unpacks into v, sky_view, horizons, log)."""
+
+    def __new__(cls, v, sky_view, horizons, log, positive_openness=None,
+                negative_openness=None):
+        self = super().__new__(cls, v, sky_view, horizons, log)
+        self.positive_openness = positive_openness
+        self.negative_openness = negative_openness
+        return self
+
+
+#: the API's keyword defaults, QGIS's (core/parameters.py)
+_H, _M, _P = (parameters.defaults(a) for a in ("horizon", "multihillshade", "pointshade"))
 
 
 def grid_for(shape, cell_size=None, geotransform=None, crs=None):
@@ -87,7 +105,7 @@ def grid_for(shape, cell_size=None, geotransform=None, crs=None):
 
 
 def _array_source(dem, cell_size, geotransform, crs, nodata, scale, offset, z_factor):
-    problem = jobs.z_factor_problem(float(z_factor))
+    problem = parameters.z_factor_problem(float(z_factor))
     if problem:
         raise problem
     z = np.asarray(dem)
@@ -113,12 +131,15 @@ def _progress_steps(job, progress):
 
 def run_tiles(job, src, deliver, progress=None, albedo=None):
     """Every tile of ``job`` in this process: read its window, compute, ``deliver(tile,
-    outputs)``; the far field's pyramid made once first."""
+    outputs)``; the far field's pyramid made once first.  ``albedo``: reflectances on the
+    DEM's grid, an array or a source read in windows (core.rasters.AlbedoSource)."""
     pyramid = jobs.make_pyramid(job, src.read)
     step, tile_done = _progress_steps(job, progress)
     for i, t in enumerate(job.plan.tiles):
         rho = None
-        if albedo is not None:
+        if hasattr(albedo, "read"):
+            rho = albedo.read(t.wr0, t.wr1, t.wc0, t.wc1)
+        elif albedo is not None:
             rho = np.clip(np.asarray(albedo, dtype=np.float64)[t.wr0:t.wr1, t.wc0:t.wc1], 0, 1)
         deliver(t, jobs.compute_tile(job, t, src.read(t.r0, t.r1, t.c0, t.c1), pyramid,
                                      step, rho))
@@ -138,32 +159,47 @@ def run_in_memory(job, src, progress=None, albedo=None):
 
 
 def horizon(dem, cell_size=None, geotransform=None, crs=None, *, nodata=None, scale=None,
-            offset=None, z_factor=1.0, sectors=jobs.DEFAULT_SECTORS, sector_value=0, radius=0.0,
-            albedo=1.0, interreflection=False, tolerance=jobs.DEFAULT_TOLERANCE,
-            shadow_weight=0.0, shadow_azimuth=315.0, shadow_altitude=45.0, sky_view=False,
-            horizons=False, tile_size=jobs.DEFAULT_TILE,
+            offset=None, z_factor=1.0, sectors=_H["sectors"], sky=_H["sky"],
+            sector_value=_H["sector_value"], radius=_H["radius"], albedo=_H["albedo"],
+            interreflection=_H["interreflection"], tolerance=_H["tolerance"],
+            shadow_weight=_H["shadow_weight"], shadow_azimuth=_H["shadow_azimuth"],
+            shadow_altitude=_H["shadow_altitude"], sky_view=False, horizons=False,
+            positive_openness=False, negative_openness=False, tile_size=_H["tile_size"],
             progress=None):
     """Diffuse sky shade by the horizon technique (skyshade:horizon; method §2-§5).
 
     dem: 2-D heights (a NumPy array or an xarray DataArray); sectors: azimuth sectors
-    4..1024 (48); sector_value: 0 centre ray, 1 mean / 2 maximum of 4 sub-rays; radius:
-    metres, 0 = automatic (far field beyond the full-resolution window), > 0 a hard cut;
-    albedo: 0..1 or an array on the DEM's grid; interreflection: Stewart and Langer;
-    tolerance: V units (0.002); shadow_*: the point shadow (weight 0 = off, azimuth and
-    altitude in degrees); sky_view, horizons: also return the sky-view factor and the
-    horizon angles; tile_size: cells (1024, 0 = one).
+    4..1024 (48); sky: SKY's text ('uniform', 'overcast', spots, colours: a coloured sky
+    gives a 3-band v); sector_value: 0 centre ray, 1 mean / 2 maximum of 4 sub-rays;
+    radius: metres, 0 = automatic (far field beyond the full-resolution window), > 0 a
+    hard cut; albedo: 0..1 or an array on the DEM's grid (ALBEDO_RASTER); interreflection:
+    Stewart and Langer; tolerance: V units (0.002); shadow_*: the point shadow (weight 0 =
+    off, azimuth and altitude in degrees); sky_view, horizons, positive_openness,
+    negative_openness: also return those outputs; tile_size: cells (1024, 0 = one).
     Returns a :class:`HorizonResult` (its fields DataArrays for a DataArray).
     """
     s = jobs.horizon_settings(sectors=sectors, sector_value=sector_value, radius=radius,
                               albedo=1.0 if np.ndim(albedo) else albedo,
                               interreflection=interreflection, tolerance=tolerance,
                               shadow_weight=shadow_weight, shadow_azimuth=shadow_azimuth,
-                              shadow_altitude=shadow_altitude, tile_size=tile_size,
-                              sky_view=sky_view, horizons=horizons)
+                              shadow_altitude=shadow_altitude, tile_size=tile_size, sky=sky,
+                              sky_view=sky_view, horizons=horizons,
+                              positive_openness=positive_openness,
+                              negative_openness=negative_openness)
     out, job = _outputs("horizon", dem, _grid_args(**locals()), s, progress,
                         albedo if np.ndim(albedo) else None)
-    return HorizonResult(out["v"][0], out["sky_view"][0] if sky_view else None,
-                         out["horizons"] if horizons else None, job.log())
+
+    def one(name, wanted=True):
+        return out[name][0] if wanted else None
+    return HorizonResult(_bands(out["v"]), one("sky_view", sky_view),
+                         out["horizons"] if horizons else None, job.log(),
+                         one("positive_openness", positive_openness),
+                         one("negative_openness", negative_openness))
+
+
+def _bands(a):
+    """A one-band output as (rows, cols), a coloured sky's as (3, rows, cols)."""
+    return a[0] if a.shape[0] == 1 else a
 
 
 def _grid_args(*, cell_size, geotransform, crs, nodata, scale, offset, z_factor, **_):
@@ -189,9 +225,9 @@ def _outputs(algorithm, dem, grid, settings, progress, albedo=None):
 
 
 def pointshade(dem, cell_size=None, geotransform=None, crs=None, *, nodata=None, scale=None,
-               offset=None, z_factor=1.0, azimuth=315.0, altitude=45.0,
-               shadow_darkening=jobs.PAPER_SHADOW_WEIGHT, radius=0.0, tile_size=jobs.DEFAULT_TILE,
-               progress=None):
+               offset=None, z_factor=1.0, azimuth=_P["azimuth"], altitude=_P["altitude"],
+               shadow_darkening=_P["shadow_darkening"], radius=_P["radius"],
+               tile_size=_P["tile_size"], progress=None):
     """Hillshade with cast shadows (skyshade:pointshade; method §8): azimuth and altitude of
     the light in degrees (315, 45), shadow_darkening 0..1 (the paper's 0.2), radius metres
     (0 = automatic, exact: relief / tan(altitude)). Returns the float32 shade (a DataArray
@@ -203,23 +239,25 @@ def pointshade(dem, cell_size=None, geotransform=None, crs=None, *, nodata=None,
 
 
 def multihillshade(dem, cell_size=None, geotransform=None, crs=None, *, nodata=None,
-                   scale=None, offset=None, z_factor=1.0, samples=jobs.DEFAULT_SAMPLES,
-                   shadows=True, shadow_weight=0.0, shadow_azimuth=315.0, shadow_altitude=45.0,
-                   radius=0.0, tile_size=jobs.DEFAULT_TILE, progress=None):
+                   scale=None, offset=None, z_factor=1.0, samples=_M["samples"], sky=_M["sky"],
+                   shadows=_M["shadows"], shadow_weight=_M["shadow_weight"],
+                   shadow_azimuth=_M["shadow_azimuth"], shadow_altitude=_M["shadow_altitude"],
+                   radius=_M["radius"], tile_size=_M["tile_size"], progress=None):
     """Diffuse sky shade by the multi-hillshade technique (skyshade:multihillshade; method
-    §7): samples (m - 1)^2 point sources (121), shadows: cast shadows of every source,
-    shadow_*: the point shadow, radius metres (0 = automatic). Returns the float32 V2 (a
-    DataArray for a DataArray)."""
+    §7): samples (m - 1)^2 point sources (121), sky: SKY's text (a coloured sky gives 3
+    bands), shadows: cast shadows of every source, shadow_*: the point shadow, radius
+    metres (0 = automatic). Returns the float32 V2 (a DataArray for a DataArray)."""
     s = jobs.multihillshade_settings(samples=samples, shadows=shadows, radius=radius,
                                      shadow_weight=shadow_weight, shadow_azimuth=shadow_azimuth,
-                                     shadow_altitude=shadow_altitude, tile_size=tile_size)
-    return _outputs("multihillshade", dem, _grid_args(**locals()), s, progress)[0]["v"][0]
+                                     shadow_altitude=shadow_altitude, tile_size=tile_size,
+                                     sky=sky)
+    return _bands(_outputs("multihillshade", dem, _grid_args(**locals()), s, progress)[0]["v"])
 
 
 # -- files -------------------------------------------------------------------------------
 
 def _file_job(algorithm, src_path, band, z_factor, settings):
-    problem = jobs.z_factor_problem(float(z_factor))
+    problem = parameters.z_factor_problem(float(z_factor))
     if problem:
         raise problem
     src = GdalSource(src_path, band, z_factor)
@@ -276,18 +314,23 @@ def write_run(job, writers, run):
         w.commit()
 
 
-def horizon_file(src_path, dst_path, *, sky_view=None, horizons=None, band=1, z_factor=1.0,
+def horizon_file(src_path, dst_path, *, sky_view=None, horizons=None, positive_openness=None,
+                 negative_openness=None, albedo_raster=None, band=1, z_factor=1.0,
                  creation_options=(), progress=None, executor=None, **settings):
     """skyshade:horizon from a raster file to GeoTIFF(s), tile by tile (each window read
-    with the far field's halo, the pyramid read once in bands): ``dst_path`` V,
-    ``sky_view`` / ``horizons`` optional paths, the other keywords as :func:`horizon`
-    (albedo a number). Written under temporary names, renamed when the run succeeds.
-    ``executor``: a :class:`skyshade.cluster.DaskExecutor` (None: this process).
+    with the far field's halo, the pyramid read once in bands): ``dst_path`` V (None: not
+    written, when another output is given), ``sky_view`` / ``horizons`` /
+    ``positive_openness`` / ``negative_openness`` optional paths, ``albedo_raster`` a
+    reflectance raster on the DEM's grid (overrides ``albedo``), the other keywords as
+    :func:`horizon` (albedo a number). Written under temporary names, renamed when the run
+    succeeds. ``executor``: a :class:`skyshade.cluster.DaskExecutor` (None: this process).
     Returns the run's log."""
-    s = jobs.horizon_settings(sky_view=bool(sky_view), horizons=bool(horizons), **settings)
+    paths = {"v": dst_path, "sky_view": sky_view, "horizons": horizons,
+             "positive_openness": positive_openness, "negative_openness": negative_openness}
+    s = jobs.horizon_settings(**{k: bool(p) for k, p in paths.items()}, **settings)
     src, job = _file_job("horizon", src_path, band, z_factor, s)
-    paths = {"v": dst_path, "sky_view": sky_view, "horizons": horizons}
-    return _run_file(job, src, paths, creation_options, progress, executor)
+    albedo = AlbedoSource(albedo_raster, src) if albedo_raster else None
+    return _run_file(job, src, paths, creation_options, progress, executor, albedo)
 
 
 def pointshade_file(src_path, dst_path, *, band=1, z_factor=1.0, creation_options=(),
@@ -307,10 +350,11 @@ def multihillshade_file(src_path, dst_path, *, band=1, z_factor=1.0, creation_op
     return _run_file(job, src, {"v": dst_path}, creation_options, progress, executor)
 
 
-def _run_file(job, src, paths, creation_options, progress, executor):
+def _run_file(job, src, paths, creation_options, progress, executor, albedo=None):
     writers = open_writers(job, src, paths, creation_options)
     if executor is None:
-        write_run(job, writers, lambda deliver: run_tiles(job, src, deliver, progress))
+        write_run(job, writers, lambda deliver: run_tiles(job, src, deliver, progress, albedo))
     else:
-        write_run(job, writers, lambda deliver: executor.run(job, src, deliver, progress))
+        write_run(job, writers, lambda deliver: executor.run(job, src, deliver, progress,
+                                                             albedo))
     return job.log()

@@ -19,7 +19,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from . import jobs
+from . import jobs, parameters
 from .planning import InputProblem
 from .rasters import to_heights
 
@@ -203,7 +203,7 @@ def lazy_outputs(job, src, albedo=None):
 def run(algorithm, dem, grid_args, settings, progress=None, albedo=None):
     """({name: DataArray (bands, y, x)}, job) of an API function on a DataArray."""
     from .api import grid_for, run_in_memory
-    problem = jobs.z_factor_problem(float(grid_args["z_factor"]))
+    problem = parameters.z_factor_problem(float(grid_args["z_factor"]))
     if problem:
         raise problem
     g = describe(dem, **{k: v for k, v in grid_args.items() if k != "z_factor"})
@@ -235,8 +235,9 @@ def _wrap(g, a, name, descriptions, settings):
     lead = "azimuth" if name == "horizons" else "band"
     coords = dict(t.coords)
     if name == "horizons":
-        n = settings["sectors"]
-        coords["azimuth"] = [(i + 0.5) * 360.0 / n for i in range(n)]
+        n, tables = settings["sectors"], settings.get("tables")
+        coords["azimuth"] = ([(i + 0.5) * 360.0 / n for i in range(n)] if tables is None
+                             else [float(np.degrees(a)) for a in tables.azimuths])
     attrs = {"long_name": descriptions[0] if len(descriptions) == 1 else name}
     if "grid_mapping" in t.attrs:
         attrs["grid_mapping"] = t.attrs["grid_mapping"]

@@ -14,20 +14,42 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
-from .horizons import DEFAULT_SECTORS, HorizonSweep, horizon_degrees, sky_radiance
+from . import parameters
+from .horizons import DEFAULT_SECTORS, HorizonSweep, horizon_degrees, sky_radiance  # noqa: F401
 from .multihillshade import multihillshade_tile, pointshade_tile
-from .geometry import DEFAULT_TOLERANCE
-from .planning import (DEFAULT_TILE, MAX_Z_FACTOR, InputProblem, lowest_shadowed_inclination,
+from .geometry import DEFAULT_TOLERANCE  # noqa: F401
+from .openness import OpennessSums, negative_openness_tile
+from .parameters import MAX_SECTORS  # noqa: F401  (the API's and the command line's name)
+from .planning import (DEFAULT_TILE, InputProblem, lowest_shadowed_inclination,  # noqa: F401
                        multihillshade_radius, plan_horizon_run, plan_shadow_run,
                        pointshade_radius, read_scene)
 from .radiance import apply_albedo
-from .sky_weights import DEFAULT_SAMPLES
-from .shadows import PAPER_SHADOW_WEIGHT, apply_point_shadow, point_lit_mask, shadow_radius
+from .sky_weights import DEFAULT_SAMPLES  # noqa: F401
+from .shadows import PAPER_SHADOW_WEIGHT, apply_point_shadow, point_lit_mask, shadow_radius  # noqa: F401
 
-MAX_SECTORS = 1024
 # working bytes per tile cell, as the QGIS algorithms count them (their memory guard)
 BYTES_PER_CELL = {"horizon": 120, "pointshade": 120, "multihillshade": 160}
 BYTES_PER_RING_CELL = 2
+# the two sums of an openness output (the sweep of -z comes after the first sweep is gone)
+OPENNESS_BYTES_PER_CELL = 16
+#: the horizon outputs a run can write (the API's names; QGIS's OUTPUT is "v")
+HORIZON_OUTPUTS = ("v", "sky_view", "horizons", "positive_openness", "negative_openness")
+BAND_COLOURS = ("red", "green", "blue")
+
+
+def band_descriptions(description, bands):
+    """One description per band: ``description`` alone, or with red, green and blue."""
+    if bands == 1:
+        return [description]
+    return [f"{description} ({c})" for c in BAND_COLOURS[:bands]]
+
+
+def sky_bands(V, bands):
+    """V as ``(bands, rows, cols)``: a uniform sky's one plane repeated for a coloured sky."""
+    V = np.asarray(V)
+    if V.ndim == 2:
+        V = np.broadcast_to(V, (bands,) + V.shape)
+    return V
 
 
 @dataclass
@@ -45,8 +67,9 @@ class Job:
     @property
     def steps(self):
         s = self.settings
-        return {"horizon": s.get("sectors", 1), "multihillshade": s.get("count", 1)}.get(
-            self.algorithm, 1)
+        if self.algorithm == "horizon":
+            return s["sweeps"] + (s["sectors"] if s.get("negative_openness") else 0)
+        return {"multihillshade": s.get("count", 1)}.get(self.algorithm, 1)
 
     def log(self):
         """What the run does, in the words of the QGIS log."""
@@ -65,19 +88,34 @@ def plan_job(algorithm, src, settings, cancelled=None):
     scene = read_scene(src.read, shape, src.geometry, cancelled=cancelled)
     s = dict(settings)
     if algorithm == "horizon":
-        sh_az, sh_alt, sh_w = s["shadow"]
-        min_r = shadow_radius(scene.relief, sh_alt) if sh_w > 0 else 0.0
-        plan = plan_horizon_run(shape, src.geometry, scene, s["radius"], s["tile_size"],
-                                s["tolerance"], BYTES_PER_CELL["horizon"], min_r)
-        az = [(i + 0.5) * 360.0 / s["sectors"] for i in range(s["sectors"])]
-        outputs = [("v", ["diffuse sky shade V"])]
-        if s.get("sky_view"):
-            outputs.append(("sky_view", ["sky-view factor"]))
-        if s.get("horizons"):
-            outputs.append(("horizons", [f"horizon at azimuth {a:.2f} deg" for a in az]))
+        plan, outputs = _plan_horizon(shape, src.geometry, scene, s)
     else:
         plan, outputs = _plan_shadows(algorithm, shape, src.geometry, scene, s)
     return Job(algorithm, s, shape, src.geometry, scene, plan, outputs)
+
+
+def _plan_horizon(shape, geometry, scene, s):
+    """The plan and outputs of skyshade:horizon, by the QGIS algorithm's rules: the point
+    shadow's exact reach only where V is asked for, the openness sums in the memory guard,
+    a sky's refined sectors (core.parameters.sky_tables)."""
+    sh_az, sh_alt, sh_w = s["shadow"]
+    min_r = shadow_radius(scene.relief, sh_alt) if sh_w > 0 and s["v"] else 0.0
+    openness = s["positive_openness"] or s["negative_openness"]
+    plan = plan_horizon_run(shape, geometry, scene, s["radius"], s["tile_size"],
+                            s["tolerance"], BYTES_PER_CELL["horizon"]
+                            + OPENNESS_BYTES_PER_CELL * bool(openness), min_r)
+    n = s["sectors"]
+    tables = parameters.sky_tables(s["sky"], n)
+    s["tables"] = tables
+    s["sweeps"] = tables.n_sectors if tables is not None else n
+    az = ([(i + 0.5) * 360.0 / n for i in range(n)] if tables is None
+          else [math.degrees(a) for a in tables.azimuths])
+    described = {"v": band_descriptions("diffuse sky shade V", s["sky"].bands),
+                 "sky_view": ["sky-view factor"],
+                 "horizons": [f"horizon at azimuth {a:.2f} deg" for a in az],
+                 "positive_openness": ["positive openness, degrees"],
+                 "negative_openness": ["negative openness, degrees"]}
+    return plan, [(name, described[name]) for name in HORIZON_OUTPUTS if s[name]]
 
 
 def _plan_shadows(algorithm, shape, geometry, scene, s):
@@ -97,7 +135,8 @@ def _plan_shadows(algorithm, shape, geometry, scene, s):
                            BYTES_PER_CELL["multihillshade"] + BYTES_PER_RING_CELL
                            * samples.n_rings, lowest is not None)
     s["shadows_on"] = lowest is not None
-    return plan, [("v", [f"diffuse sky shade V (multi-hillshade, {samples.count} sources)"])]
+    return plan, [("v", band_descriptions(f"diffuse sky shade V (multi-hillshade, "
+                                          f"{samples.count} sources)", s["sky"].bands))]
 
 
 def compute_tile(job, tile, z, pyramid=None, progress=None, albedo=None):
@@ -121,8 +160,9 @@ def compute_tile(job, tile, z, pyramid=None, progress=None, albedo=None):
     V = multihillshade_tile(z, g, s["samples"], s["shadows"], radius=p.radius,
                             curvature=curvature, point_shadow=(sh_az, sh_alt, sh_w) if sh_w > 0
                             else None, progress=progress, height_offset=job.scene.lowest,
-                            **where)
-    return {"v": [(1, V[tile.core])]}
+                            sky=s["sky"], **where)
+    V = sky_bands(V, s["sky"].bands)[(slice(None),) + tile.core]
+    return {"v": [(b + 1, V[b]) for b in range(V.shape[0])]}
 
 
 def _core_box(tile):
@@ -132,28 +172,47 @@ def _core_box(tile):
 
 
 def _horizon_tile(job, tile, z, g, where, progress, albedo):
+    """The outputs of one horizon tile, as the QGIS algorithm computes them
+    (algorithms/horizon.py ``_tile_computer``): the sweep of z (V, the sky-view factor, the
+    horizons and positive openness as asked, method §2, §2.1), then, for negative openness,
+    the sweep of -z with the first one gone, without the pyramid (method §2.1, §5.1)."""
     s, p, core = job.settings, job.plan, tile.core
+    tables = s["tables"]
+    widths = np.diff(tables.bounds) if tables is not None else None
     out = {}
-    if s.get("horizons"):
-        bands = out.setdefault("horizons", [])
+    positive = OpennessSums(z.shape) if s["positive_openness"] else None
+    bands = out.setdefault("horizons", []) if s["horizons"] else None
 
-        def sink(i, H):
+    def sink(i, H):
+        if bands is not None:
             bands.append((i + 1, horizon_degrees(H[core])))
-    else:
-        sink = None
+        if positive is not None:
+            positive.add(H, 1.0 if widths is None else widths[i])
     sweep = HorizonSweep(z, g, where["origin"], job.shape, p.radius, p.curvature,
                          far_field=where["far_field"], core=where["core"])
     V, SVF = sky_radiance(z, g, s["sectors"], s["sector_value"], horizon_sink=sink,
-                          progress=progress, sweep=sweep)
-    rho = s["albedo"] if albedo is None else albedo
-    V = apply_albedo(V[core], rho, s["interreflection"])
-    sh_az, sh_alt, sh_w = s["shadow"]
-    if sh_w > 0:
-        lit = point_lit_mask(z, g, sh_az, sh_alt, sweep=sweep)
-        V = apply_point_shadow(V, lit[core], sh_w)
-    out["v"] = [(1, V)]
-    if s.get("sky_view"):
+                          progress=progress, sweep=sweep, sky=tables, radiance=s["v"],
+                          sky_view=s["sky_view"])
+    if s["v"]:
+        V = sky_bands(V, s["sky"].bands)
+        rho = s["albedo"] if albedo is None else albedo
+        V = apply_albedo(V[(slice(None),) + core], rho, s["interreflection"])
+        sh_az, sh_alt, sh_w = s["shadow"]
+        if sh_w > 0:
+            lit = point_lit_mask(z, g, sh_az, sh_alt, sweep=sweep)
+            V = apply_point_shadow(V, lit[core], sh_w)
+        V = np.asarray(V)
+        out["v"] = ([(1, V)] if V.ndim == 2 else [(b + 1, V[b]) for b in range(V.shape[0])])
+    if s["sky_view"]:
         out["sky_view"] = [(1, SVF[core])]
+    if positive is not None:
+        out["positive_openness"] = [(1, positive.degrees()[core])]
+    del sweep, V, SVF, positive
+    if s["negative_openness"]:
+        negative = negative_openness_tile(z, g, s["sectors"], s["sector_value"], p.radius,
+                                          p.curvature, origin=where["origin"],
+                                          shape=job.shape, progress=progress)
+        out["negative_openness"] = [(1, negative[core])]
     return out
 
 
@@ -168,93 +227,60 @@ def make_pyramid(job, read, progress=None, hold_first=False):
                                hold_first=hold_first)
 
 
-def check(ok, param, problem, fix):
-    if not ok:
-        raise InputProblem(param, problem, fix)
+def _checked(algorithm, given):
+    """{name: value} of the API's keywords, each checked by its parameter's one rule
+    (core.parameters.check, ranges included: the QGIS definitions' ranges)."""
+    out = {}
+    for p in parameters.parameters(algorithm):
+        if p.api in given:
+            out[p.api] = parameters.check(algorithm, p.name, given[p.api], ranges=True)
+    return out
 
 
 def horizon_settings(*, sectors=DEFAULT_SECTORS, sector_value=0, radius=0.0, albedo=1.0,
                      interreflection=False, tolerance=DEFAULT_TOLERANCE, shadow_weight=0.0,
                      shadow_azimuth=315.0, shadow_altitude=45.0, tile_size=DEFAULT_TILE,
-                     sky_view=False, horizons=False):
-    """The checked settings of skyshade:horizon (each parameter's one rule, as in QGIS)."""
-    check(4 <= int(sectors) <= MAX_SECTORS, "SECTORS", f"{sectors} sectors is outside "
-          f"4..{MAX_SECTORS}", f"Use {DEFAULT_SECTORS} for general work, 32 for natural terrain")
-    check(int(sector_value) in (0, 1, 2), "SECTOR_VALUE", f"{sector_value} is not 0, 1 or 2",
-          "Give 0 (centre ray), 1 (mean of 4 sub-rays) or 2 (maximum of 4 sub-rays)")
-    check(0 <= float(albedo) <= 1, "ALBEDO", f"{albedo} is outside 0..1",
-          "Give a reflectance from 0 to 1")
-    check(1e-5 <= float(tolerance) <= 0.1, "TOLERANCE", f"{tolerance} is outside 0.00001..0.1",
-          "Give the V error the automatic radius may leave (default 0.002)")
-    return dict(sectors=int(sectors), sector_value=int(sector_value), radius=_radius(radius),
-                albedo=float(albedo), interreflection=bool(interreflection),
-                tolerance=float(tolerance), tile_size=_tile(tile_size), sky_view=bool(sky_view),
-                horizons=bool(horizons),
-                shadow=_shadow(shadow_weight, shadow_azimuth, shadow_altitude))
+                     sky="uniform", sky_view=False, horizons=False, positive_openness=False,
+                     negative_openness=False, v=True):
+    """The checked settings of skyshade:horizon (each parameter's one rule, as in QGIS);
+    ``sky_view`` ... ``negative_openness``, ``v``: which outputs the run makes."""
+    shadow = parameters.point_shadow("horizon", shadow_weight, shadow_azimuth, shadow_altitude)
+    c = _checked("horizon", dict(sectors=sectors, radius=radius, albedo=albedo,
+                                 sector_value=sector_value, tolerance=tolerance,
+                                 tile_size=tile_size, interreflection=interreflection))
+    wanted = dict(v=bool(v), sky_view=bool(sky_view), horizons=bool(horizons),
+                  positive_openness=bool(positive_openness),
+                  negative_openness=bool(negative_openness))
+    if not any(wanted.values()):
+        raise InputProblem("OUTPUT", "no output is asked for", "Give a file for OUTPUT, or "
+                           "for one of SKY_VIEW, HORIZONS, POSITIVE_OPENNESS, NEGATIVE_OPENNESS")
+    return dict(c, shadow=shadow, sky=parameters.sky(sky), **wanted)
 
 
 def pointshade_settings(*, azimuth=315.0, altitude=45.0, shadow_darkening=PAPER_SHADOW_WEIGHT,
                         radius=0.0, tile_size=DEFAULT_TILE):
-    check(0.0 <= float(azimuth) <= 360.0, "AZIMUTH", f"{azimuth} is outside 0..360",
-          "Give degrees clockwise from north")
-    check(0.0 < float(altitude) <= 90.0, "ALTITUDE", f"{altitude} deg is not a light above the "
-          "horizon", "Give an altitude above 0 and at most 90 degrees (45 is usual)")
-    check(0.0 <= float(shadow_darkening) <= 1.0, "SHADOW_DARKENING", f"{shadow_darkening} is "
-          "outside 0..1", "Give the fraction by which shadows are darkened (the paper's 0.2)")
-    return dict(azimuth=math.radians(float(azimuth) % 360.0), altitude=math.radians(altitude),
-                darkening=float(shadow_darkening), radius=_radius(radius),
-                tile_size=_tile(tile_size))
+    """The checked settings of skyshade:pointshade."""
+    c = _checked("pointshade", dict(azimuth=azimuth, altitude=altitude,
+                                    shadow_darkening=shadow_darkening, radius=radius,
+                                    tile_size=tile_size))
+    return dict(azimuth=math.radians(c["azimuth"] % 360.0), altitude=math.radians(c["altitude"]),
+                darkening=c["shadow_darkening"], radius=c["radius"], tile_size=c["tile_size"])
 
 
 def multihillshade_settings(*, samples=DEFAULT_SAMPLES, shadows=True, radius=0.0,
                             shadow_weight=0.0, shadow_azimuth=315.0, shadow_altitude=45.0,
-                            tile_size=DEFAULT_TILE):
-    from .sky_weights import samples_to_m, sky_samples
-    try:
-        sky = sky_samples(samples_to_m(int(samples)))
-    except ValueError:
-        raise InputProblem("SAMPLES", f"{samples} sources cannot be spread evenly over the sky",
-                           "Give (m - 1)^2 sources for an even m >= 4: 9, 25, 49, 81, 121, "
-                           "169, ... (121 removes most shadow artifacts)") from None
-    return dict(samples=sky, count=sky.count, shadows=bool(shadows), radius=_radius(radius),
-                tile_size=_tile(tile_size),
-                shadow=_shadow(shadow_weight, shadow_azimuth, shadow_altitude))
+                            tile_size=DEFAULT_TILE, sky="uniform"):
+    """The checked settings of skyshade:multihillshade."""
+    sources = parameters.samples(samples)
+    shadow = parameters.point_shadow("multihillshade", shadow_weight, shadow_azimuth,
+                                     shadow_altitude)
+    c = _checked("multihillshade", dict(shadows=shadows, radius=radius, tile_size=tile_size))
+    return dict(c, samples=sources, count=sources.count, shadow=shadow, sky=parameters.sky(sky))
 
 
-def _radius(radius):
-    radius = float(radius)
-    check(math.isfinite(radius), "RADIUS", f"{radius} m is not a finite distance",
-          "Give 0 for the automatic radius or a distance in metres")
-    check(radius >= 0, "RADIUS", f"{radius} m is negative",
-          "Give 0 for the automatic radius or a distance in metres")
-    return radius
-
-
-def _tile(tile_size):
-    check(int(tile_size) >= 0, "TILE_SIZE", f"{tile_size} is negative",
-          "Give the rows and columns of a tile (default 1024; 0 = the raster in one piece)")
-    return int(tile_size)
-
-
-def _shadow(w, az, alt):
-    w, az, alt = float(w), float(az), float(alt)
-    check(0.0 <= w <= 1.0, "SHADOW_WEIGHT", f"{w} is outside 0..1",
-          "Give 0 (off), 0.2 (the paper's 4:1) or another fraction")
-    check(not w > 0 or 0.0 < alt <= 90.0, "SHADOW_ALTITUDE", f"{alt} deg casts no usable shadow",
-          "Give an altitude above 0 and at most 90 degrees (the paper used 45-50)")
-    check(0.0 <= az <= 360.0, "SHADOW_AZIMUTH", f"{az} is outside 0..360",
-          "Give degrees from north")
-    return math.radians(az % 360.0), math.radians(alt), w
-
-
-def z_factor_problem(zf, max_z=MAX_Z_FACTOR):
-    if not math.isfinite(zf) or zf <= 0:
-        return InputProblem("Z_FACTOR", f"{zf} is not a usable vertical exaggeration",
-                            "Give a positive number (1 = heights as they are)")
-    if zf > max_z:
-        return InputProblem("Z_FACTOR", f"{zf:g} exaggerates heights beyond what can be "
-                            "computed", f"Give at most {max_z:g} (1 = heights as they are)")
-    return None
+def z_factor_problem(zf):
+    """None, or the InputProblem of an unusable Z_FACTOR (core.parameters' one rule)."""
+    return parameters.z_factor_problem(zf)
 
 
 def empty_outputs(job):

@@ -148,6 +148,79 @@ class GdalSource:
         return to_heights(raw, self.nodata, self.scale, self.offset, self.z_factor)
 
 
+def _srs(wkt):
+    from osgeo import osr
+    srs = osr.SpatialReference()
+    srs.ImportFromWkt(wkt)
+    return srs
+
+
+class AlbedoSource:
+    """ALBEDO_RASTER from a file: band 1 read on the DEM's windows as QGIS reads it
+    (algorithms/horizon.py AlbedoRaster): scale and offset, clipped to 0..1, NaN where the
+    band is nodata or not finite; on exactly the DEM's grid (size, geotransform, CRS).
+    Opened on first use, so that it pickles to a Dask worker."""
+
+    def __init__(self, path, dem):
+        self.path = str(path)
+        self._band = None
+        ds = self._open()
+        gt = ds.GetGeoTransform(can_return_null=True)
+        gt = UNGEOREFERENCED if gt is None else tuple(gt)
+        fix = "Resample it onto the DEM (gdalwarp -te ... -tr ... or Raster > Align rasters)"
+        if (ds.RasterYSize, ds.RasterXSize) != (dem.rows, dem.cols):
+            raise InputProblem("ALBEDO_RASTER", f"the albedo raster is {ds.RasterXSize} x "
+                               f"{ds.RasterYSize} cells, the DEM {dem.cols} x {dem.rows}; they "
+                               "must share one grid", fix)
+        theirs = getattr(dem, "geotransform", UNGEOREFERENCED)
+        if not np.allclose(gt, theirs, rtol=1e-9, atol=0):
+            raise InputProblem("ALBEDO_RASTER", f"the albedo raster's geotransform {gt} is not "
+                               f"the DEM's {tuple(theirs)} (another place or cell size); a "
+                               "reflectance applies only cell for cell", fix)
+        mine, wkt = ds.GetSpatialRef(), getattr(dem, "projection", "")
+        if mine is not None and wkt and not mine.IsSame(_srs(wkt)):
+            raise InputProblem("ALBEDO_RASTER", "the albedo raster is in another CRS than the "
+                               "DEM; the same numbers in another CRS are another place",
+                               "Reproject it onto the DEM's grid (gdalwarp)")
+
+    def _open(self):
+        gdal = _gdal()
+        try:
+            ds = gdal.Open(self.path, gdal.GA_ReadOnly)
+        except RuntimeError as exc:
+            raise InputProblem("ALBEDO_RASTER", f"GDAL cannot read '{self.path}' ({exc})",
+                               "Save it as a GeoTIFF and try again") from exc
+        b = ds.GetRasterBand(1)
+        self._ds, self._band = ds, b
+        self.nodata = b.GetNoDataValue()
+        self.scale = b.GetScale() or 1.0
+        self.offset = b.GetOffset() or 0.0
+        return ds
+
+    def __getstate__(self):
+        state = dict(self.__dict__)
+        state["_band"] = state["_ds"] = None
+        return state
+
+    def read(self, r0, r1, c0, c1):
+        if self._band is None:
+            self._open()
+        try:
+            raw = self._band.ReadAsArray(c0, r0, c1 - c0, r1 - r0)
+        except RuntimeError as exc:
+            raise InputProblem("ALBEDO_RASTER", f"GDAL cannot read '{self.path}' ({exc}); the "
+                               "file is truncated or damaged", "Restore it or export it again"
+                               ) from exc
+        a = raw.astype(np.float64)
+        bad = ~np.isfinite(a)
+        if self.nodata is not None and not math.isnan(self.nodata):
+            bad |= a == self.nodata
+        a = a * self.scale + self.offset
+        a = np.clip(a, 0.0, 1.0)
+        a[bad] = np.nan
+        return a
+
+
 def temporary_path(path):
     """A hidden name beside ``path`` (same extension) to write it under."""
     directory, base = os.path.split(os.path.abspath(path))

@@ -31,7 +31,9 @@ MARKERS = {"tr", "tr_noop"}
 def source_files(root=ROOT):
     """The plugin's Python files that hold user-facing strings."""
     files = sorted(glob.glob(os.path.join(root, "algorithms", "*.py")))
-    files += [os.path.join(root, f) for f in ("skyshade_provider.py", "skyshade_plugin.py")]
+    # the parameter table's labels, help and rules (translated by the QGIS glue)
+    files += [os.path.join(root, f) for f in ("core/parameters.py", "skyshade_provider.py",
+                                              "skyshade_plugin.py")]
     return [f for f in files if os.path.isfile(f)]
 
 

@@ -35,9 +35,10 @@ def _env():
     return env
 
 
-def skyshade(*args, timeout=600):
+def skyshade(*args, timeout=600, env=None):
     return subprocess.run([sys.executable, "-c", BOOT, *map(str, args)], capture_output=True,
-                          text=True, env=_env(), timeout=timeout, stdin=subprocess.DEVNULL)
+                          text=True, env=env or _env(), timeout=timeout,
+                          stdin=subprocess.DEVNULL)
 
 
 def _read(path):
@@ -53,10 +54,11 @@ def test_help_gives_units_and_defaults():
     h = skyshade("horizon", "--help")
     assert h.returncode == 0
     text = " ".join(h.stdout.split())
-    for words in ("azimuth sectors 4..1024 (default 48)", "metres (default 0 = automatic",
-                  "--sky-view PATH", "--workers N", "--scheduler ADDRESS"):
+    for words in ("azimuth sectors, 4..1024, default 48", "[SECTORS; default: 48]",
+                  "metres, >= 0, default 0 = automatic", "--sky-view PATH", "--workers N",
+                  "--scheduler ADDRESS", "--positive-openness PATH", "--sky SPEC"):
         assert words in text, words
-    assert "degrees clockwise from north (default 315)" in " ".join(
+    assert "degrees clockwise from north, 0..360, default 315" in " ".join(
         skyshade("pointshade", "--help").stdout.split())
 
 
