@@ -56,9 +56,10 @@ SHADOW_AZIMUTH = "SHADOW_AZIMUTH"
 SHADOW_ALTITUDE = "SHADOW_ALTITUDE"
 SKY = "SKY"
 
-#: nodata of every output: no output value can take it (V, sky-view factor and shading lie in
-#: [0, 1], horizons in [-90, 90] degrees), whatever the input's nodata was
-OUTPUT_NODATA = -9999.0
+#: nodata of every output (core/rasters.py's, the command line's and the API's too): no output
+#: value can take it (V, sky-view factor and shading lie in [0, 1], horizons in [-90, 90]
+#: degrees), whatever the input's nodata was
+from ..core.rasters import OUTPUT_NODATA  # noqa: E402
 
 gdal.UseExceptions()
 
@@ -149,22 +150,8 @@ def sky_tables(sky, n_sectors):
         raise words(exc) from None
 
 
-BAND_COLOURS = ("red", "green", "blue")
-
-
-def band_descriptions(description, bands):
-    """One description per band: ``description`` alone, or with red, green and blue."""
-    if bands == 1:
-        return [description]
-    return [f"{description} ({c})" for c in BAND_COLOURS[:bands]]
-
-
-def sky_bands(V, bands):
-    """V as ``(bands, rows, cols)``: a uniform sky's one plane repeated for a coloured sky."""
-    V = np.asarray(V)
-    if V.ndim == 2:
-        V = np.broadcast_to(V, (bands,) + V.shape)
-    return V
+# one description per band, a uniform sky's plane repeated for a coloured sky: core/jobs.py's
+from ..core.jobs import BAND_COLOURS, band_descriptions, sky_bands  # noqa: E402,F401
 
 
 def write_bands(out, name, V):
@@ -509,12 +496,6 @@ def far_field_pyramid(src, plan, feedback):
                              "makes its window of it from its own read.").format(
                                  mib=4 * math.prod(pyramid.level_shape(0)) / 2 ** 20))
     return pyramid
-
-
-def core_box(tile):
-    """(r0, r1, c0, c1) of a tile's core inside its read window (HorizonSweep's ``core``)."""
-    rows, cols = tile.core
-    return rows.start, rows.stop, cols.start, cols.stop
 
 
 def plan_run(src, radius, tile_size, bytes_per_cell, feedback, what=tr_noop("search"), far=None):

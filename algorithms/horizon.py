@@ -6,7 +6,7 @@ import numpy as np
 from osgeo import gdal
 from qgis.core import QgsProcessingException
 
-from ..core import parameters, planning
+from ..core import jobs, parameters, planning
 from ..core.horizons import HorizonSweep, horizon_degrees, sky_radiance
 from ..core.openness import OpennessSums, negative_openness_tile
 from ..core.radiance import apply_albedo
@@ -30,11 +30,10 @@ NEGATIVE_OPENNESS = "NEGATIVE_OPENNESS"
 DESTINATIONS = (OUTPUT, SKY_VIEW, HORIZONS, POSITIVE_OPENNESS, NEGATIVE_OPENNESS)
 
 SECTOR_VALUES = parameters.SECTOR_VALUES
-# float64 working arrays per tile cell (heights, normals, accumulators and
-# their transposed copies): the memory guard of common.plan_run
-BYTES_PER_CELL = 120
-# the two sums of an openness output (the sweep of -z comes after the first sweep is gone)
-OPENNESS_BYTES_PER_CELL = 16
+# working bytes per tile cell (the memory guard of common.plan_run): core/jobs.py's, the
+# API's and the command line's too
+BYTES_PER_CELL = jobs.BYTES_PER_CELL["horizon"]
+OPENNESS_BYTES_PER_CELL = jobs.OPENNESS_BYTES_PER_CELL
 
 
 _ALIGN = tr_noop("Resample it onto the DEM (Raster > Align rasters).")
@@ -195,13 +194,13 @@ class HorizonAlgorithm(TiledRasterAlgorithm):
                 .format(OUTPUT=OUTPUT, others=", ".join(DESTINATIONS[1:])))
         return SimpleNamespace(
             wanted=wanted,
-            n_sectors=n_sectors, radius=radius, shadow=shadow, albedo=albedo, albedo_layer=alb,
+            sectors=n_sectors, radius=radius, shadow=shadow, albedo=albedo, albedo_layer=alb,
             sky=common.read_sky(self, parameters_, context),
             sector_value=read(SECTOR_VALUE), tolerance=read(TOLERANCE),
             tile_size=read(TILE_SIZE), interreflection=read(INTERREFLECTION))
 
     def plan(self, src, s, feedback):
-        n_sectors = s.n_sectors
+        n_sectors = s.sectors
         sh_az, sh_alt, sh_w = s.shadow
         lo, hi, steep, holes = common.read_scene_statistics(src, feedback)
         if s.radius > 0:
@@ -287,8 +286,8 @@ class HorizonAlgorithm(TiledRasterAlgorithm):
 
             sweep = HorizonSweep(z, tile_g, (t.r0, t.c0), (src.rows, src.cols),
                                  sweep_radius, curvature, far_field=pyramid,
-                                 core=common.core_box(t))
-            V, SVF = sky_radiance(z, tile_g, s.n_sectors, s.sector_value, horizon_sink=sink,
+                                 core=t.core_box)
+            V, SVF = sky_radiance(z, tile_g, s.sectors, s.sector_value, horizon_sink=sink,
                                   progress=progress, sweep=sweep, sky=tables,
                                   radiance=OUTPUT in out, sky_view=SKY_VIEW in out)
             if OUTPUT in out:
@@ -307,7 +306,7 @@ class HorizonAlgorithm(TiledRasterAlgorithm):
             del sweep, V, SVF, positive
             if NEGATIVE_OPENNESS in out:
                 negative = negative_openness_tile(
-                    z, tile_g, s.n_sectors, s.sector_value, sweep_radius, curvature,
+                    z, tile_g, s.sectors, s.sector_value, sweep_radius, curvature,
                     origin=(t.r0, t.c0), shape=(src.rows, src.cols), progress=progress)
                 out.write(NEGATIVE_OPENNESS, negative[core])
 

@@ -2,7 +2,7 @@
 import math
 from types import SimpleNamespace
 
-from ..core import parameters
+from ..core import jobs, parameters
 from ..core.multihillshade import Timing, multihillshade_tile
 from ..core.planning import InputProblem, lowest_shadowed_inclination, multihillshade_radius
 from ..core.shadows import PAPER_SHADOW_WEIGHT
@@ -14,11 +14,9 @@ from .tiled import RasterOutput, TiledRasterAlgorithm, TilePlan, gdal_hillshade_
 SAMPLES = "SAMPLES"
 SHADOWS = "SHADOWS"
 
-# float64/int working arrays per tile cell (sweep: heights, normals and their
-# transposed copies, horizon raster; GDAL's float32 copy and Byte output; the
-# uint16 ring sums; the float64 result): the memory guard below
-BYTES_PER_CELL = 160
-BYTES_PER_RING_CELL = 2
+# working bytes per tile cell and per ring of sources (the memory guard below): core/jobs.py's
+BYTES_PER_CELL = jobs.BYTES_PER_CELL["multihillshade"]
+BYTES_PER_RING_CELL = jobs.BYTES_PER_RING_CELL
 
 
 def read_samples(n):
@@ -162,7 +160,7 @@ class MultiHillshadeAlgorithm(TiledRasterAlgorithm):
                                         radius=sweep_radius, curvature=curvature,
                                         point_shadow=point, progress=progress, timing=timing,
                                         height_offset=src.lowest, sky=s.sky, far_field=pyramid,
-                                        core=common.core_box(t))
+                                        core=t.core_box)
             common.write_bands(out, OUTPUT, common.sky_bands(V, s.sky.bands)[(slice(None),)
                                                                              + t.core])
 

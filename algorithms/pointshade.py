@@ -4,7 +4,7 @@ from types import SimpleNamespace
 
 import numpy as np
 from ..core.multihillshade import Timing, pointshade_tile
-from ..core import parameters, planning
+from ..core import jobs, parameters, planning
 from . import common
 from .i18n import tr, tr_noop
 from .common import OUTPUT, RADIUS, TILE_SIZE
@@ -14,7 +14,7 @@ AZIMUTH = "AZIMUTH"
 ALTITUDE = "ALTITUDE"
 SHADOW_DARKENING = "SHADOW_DARKENING"
 
-BYTES_PER_CELL = 120
+BYTES_PER_CELL = jobs.BYTES_PER_CELL["pointshade"]   # core/jobs.py's
 
 
 class PointShadeAlgorithm(TiledRasterAlgorithm):
@@ -97,7 +97,7 @@ class PointShadeAlgorithm(TiledRasterAlgorithm):
                                          shape=(src.rows, src.cols), radius=sweep_radius,
                                          curvature=curvature, timing=timing,
                                          height_offset=src.lowest, far_field=pyramid,
-                                         core=common.core_box(t))
+                                         core=t.core_box)
             if lit is not None:
                 shaded[0] += int(np.count_nonzero(~lit[t.core] & np.isfinite(z[t.core])))
             out.write(OUTPUT, G[t.core])

@@ -27,7 +27,10 @@ from .radiance import apply_albedo
 from .sky_weights import DEFAULT_SAMPLES  # noqa: F401
 from .shadows import PAPER_SHADOW_WEIGHT, apply_point_shadow, point_lit_mask, shadow_radius  # noqa: F401
 
-# working bytes per tile cell, as the QGIS algorithms count them (their memory guard)
+# working bytes per tile cell, the memory guard of every face (the QGIS algorithms import
+# them): float64 heights, normals, accumulators and the sweep's oriented crops (horizon,
+# pointshade); the sweep, GDAL's float32 copy and Byte output, the float64 result
+# (multihillshade), and its uint16 sums per ring of sources
 BYTES_PER_CELL = {"horizon": 120, "pointshade": 120, "multihillshade": 160}
 BYTES_PER_RING_CELL = 2
 # the two sums of an openness output (the sweep of -z comes after the first sweep is gone)
@@ -147,7 +150,7 @@ def compute_tile(job, tile, z, pyramid=None, progress=None, albedo=None):
     s, p = job.settings, job.plan
     pyramid = pyramid if p.far is not None else None
     where = dict(origin=(tile.r0, tile.c0), shape=job.shape, far_field=pyramid,
-                 core=_core_box(tile))
+                 core=tile.core_box)
     if job.algorithm == "horizon":
         return _horizon_tile(job, tile, z, g, where, progress, albedo)
     curvature = p.curvature and s["shadows_on"]
@@ -163,12 +166,6 @@ def compute_tile(job, tile, z, pyramid=None, progress=None, albedo=None):
                             sky=s["sky"], **where)
     V = sky_bands(V, s["sky"].bands)[(slice(None),) + tile.core]
     return {"v": [(b + 1, V[b]) for b in range(V.shape[0])]}
-
-
-def _core_box(tile):
-    """(r0, r1, c0, c1) of a tile's core inside its window (the sweeps' ``core`` crop)."""
-    rows, cols = tile.core
-    return rows.start, rows.stop, cols.start, cols.stop
 
 
 def _horizon_tile(job, tile, z, g, where, progress, albedo):
@@ -276,11 +273,6 @@ def multihillshade_settings(*, samples=DEFAULT_SAMPLES, shadows=True, radius=0.0
                                      shadow_altitude)
     c = _checked("multihillshade", dict(shadows=shadows, radius=radius, tile_size=tile_size))
     return dict(c, samples=sources, count=sources.count, shadow=shadow, sky=parameters.sky(sky))
-
-
-def z_factor_problem(zf):
-    """None, or the InputProblem of an unusable Z_FACTOR (core.parameters' one rule)."""
-    return parameters.z_factor_problem(zf)
 
 
 def empty_outputs(job):

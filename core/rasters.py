@@ -12,7 +12,7 @@ import numpy as np
 from .geometry import GridGeometry
 from .planning import InputProblem
 
-#: The outputs' nodata, which no output value can take (as in QGIS, algorithms/common.py).
+#: The outputs' nodata, which no output value can take (the QGIS glue's too).
 OUTPUT_NODATA = -9999.0
 #: QGIS's convention for a raster without georeferencing: row 0 on top, 1 unit per cell.
 UNGEOREFERENCED = (0.0, 1.0, 0.0, 0.0, 0.0, -1.0)

@@ -29,6 +29,11 @@ class Tile:
         return (slice(self.wr0 - self.r0, self.wr1 - self.r0),
                 slice(self.wc0 - self.c0, self.wc1 - self.c0))
 
+    @property
+    def core_box(self):
+        """(r0, r1, c0, c1) of the core inside the read window (the sweeps' ``core`` crop)."""
+        return (self.wr0 - self.r0, self.wr1 - self.r0, self.wc0 - self.c0, self.wc1 - self.c0)
+
 
 def plan_tiles(nrows, ncols, tile_size, halo_rows, halo_cols):
     """Cover the raster with cores of at most ``tile_size`` cells a side.
