@@ -165,7 +165,7 @@ def horizon(dem, cell_size=None, geotransform=None, crs=None, *, nodata=None, sc
             shadow_weight=_H["shadow_weight"], shadow_azimuth=_H["shadow_azimuth"],
             shadow_altitude=_H["shadow_altitude"], sky_view=False, horizons=False,
             positive_openness=False, negative_openness=False, tile_size=_H["tile_size"],
-            progress=None):
+            albedo_raster=None, progress=None):
     """Diffuse sky shade by the horizon technique (skyshade:horizon; method §2-§5).
 
     dem: 2-D heights (a NumPy array or an xarray DataArray); sectors: azimuth sectors
@@ -175,9 +175,12 @@ def horizon(dem, cell_size=None, geotransform=None, crs=None, *, nodata=None, sc
     hard cut; albedo: 0..1 or an array on the DEM's grid (ALBEDO_RASTER); interreflection:
     Stewart and Langer; tolerance: V units (0.002); shadow_*: the point shadow (weight 0 =
     off, azimuth and altitude in degrees); sky_view, horizons, positive_openness,
-    negative_openness: also return those outputs; tile_size: cells (1024, 0 = one).
+    negative_openness: also return those outputs; tile_size: cells (1024, 0 = one);
+    albedo_raster: reflectances on the DEM's grid (an array; the same as an array albedo).
     Returns a :class:`HorizonResult` (its fields DataArrays for a DataArray).
     """
+    if albedo_raster is not None:
+        albedo = albedo_raster
     s = jobs.horizon_settings(sectors=sectors, sector_value=sector_value, radius=radius,
                               albedo=1.0 if np.ndim(albedo) else albedo,
                               interreflection=interreflection, tolerance=tolerance,

@@ -181,6 +181,10 @@ def test_api_openness_and_coloured_sky():
     m = api.multihillshade(z, cell_size=1.0, samples=25, sky="uniform;spot:135,30,20,1,"
                            "rgb=0.6/0.7/1")
     assert m.shape == (3, 40, 50)
+    rho = np.random.default_rng(5).uniform(0, 1, z.shape)
+    a = api.horizon(z, cell_size=1.0, sectors=8, albedo_raster=rho)
+    np.testing.assert_array_equal(a.v, api.horizon(z, cell_size=1.0, sectors=8, albedo=rho).v)
+    assert not np.array_equal(a.v, api.horizon(z, cell_size=1.0, sectors=8).v)
 
 
 def test_rules_are_one_for_api_and_cli(tmp_path):
