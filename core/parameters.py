@@ -413,10 +413,17 @@ def check(algorithm, name, value, given=None, ranges=True):
     parsed (:func:`sky`)."""
     p = parameter(algorithm, name)
     if p.kind in (NUMBER, INTEGER, ENUM):
-        problem = range_problem(p, value) if ranges and not _finite(value) else None
-        if problem is not None:
-            raise problem
-        value = float(value) if p.kind == NUMBER else int(value)
+        try:
+            number = float(value)
+        except (TypeError, ValueError):
+            raise range_problem(p, value) from None
+        if p.kind == NUMBER:
+            value = number
+        elif math.isfinite(number):
+            value = int(value)
+        else:
+            raise range_problem(p, value) or InputProblem(
+                p.name, f"{value} is not a whole number", f"Give a whole number ({p.label}).")
     elif p.kind == BOOLEAN:
         value = bool(value)
     problem = _rule(name, value, given or {})
@@ -425,13 +432,6 @@ def check(algorithm, name, value, given=None, ranges=True):
     if problem is not None:
         raise problem
     return value
-
-
-def _finite(value):
-    try:
-        return math.isfinite(float(value))
-    except (TypeError, ValueError):
-        return False
 
 
 def samples(n):

@@ -200,3 +200,25 @@ def test_rules_are_one_for_api_and_cli(tmp_path):
     p = skyshade("horizon", DELFT, "--sectors", "8")
     assert p.returncode == 2 and "OUTPUT: no output is asked for" in p.stderr
     assert list(tmp_path.iterdir()) == []
+
+
+@pytest.mark.parametrize("name, kwargs, words", [
+    # the words tests/test_failure_regimes.py expects from QGIS for the same values
+    ("horizon", dict(tile_size=-1), "TILE_SIZE: -1 is out of range. Give a value of at least 0"),
+    ("horizon", dict(tolerance=0.0), "TOLERANCE: 0 is out of range. Give a value from 1e-05 to 0.1"),
+    ("horizon", dict(sector_value=7), "SECTOR_VALUE: '7' is not one of the choices. Give the "
+                                      "index of one: 0 = Centre ray"),
+    ("horizon", dict(albedo=1.5), "ALBEDO: 1.5 is outside 0..1"),
+    ("horizon", dict(radius=float("nan")), "RADIUS: nan m is not a finite distance"),
+    ("multihillshade", dict(shadow_weight=2.0), "SHADOW_WEIGHT: 2.0 is outside 0..1"),
+    ("multihillshade", dict(samples=100), "SAMPLES: 100 sources cannot be spread evenly"),
+    ("pointshade", dict(altitude=0.0), "ALTITUDE: 0.0 deg is not a light above the horizon"),
+    ("pointshade", dict(azimuth=400.0), "AZIMUTH: 400.0 is outside 0..360"),
+    ("pointshade", dict(shadow_darkening=-0.1), "SHADOW_DARKENING: -0.1 is outside 0..1"),
+    ("pointshade", dict(z_factor=-2.0), "Z_FACTOR: -2.0 is not a usable vertical exaggeration"),
+])
+def test_api_refuses_in_qgis_words(name, kwargs, words):
+    from skyshade.core.planning import InputProblem
+    with pytest.raises(InputProblem) as e:
+        getattr(api, name)(np.zeros((10, 10)), cell_size=1.0, **kwargs)
+    assert str(e.value).startswith(words), str(e.value)
