@@ -1,7 +1,9 @@
 # SkyShade developer targets. Every target installs what it needs (Debian 12 / QGIS 3.22):
 #   make venv    apt packages when missing, then .venv (Numba, pytest, pytest-qgis)
 #   make demo    render data/ DEMs with every skyshade algorithm -> build/demo/
-#   make test    the test suite (pytest + pytest-qgis, offscreen); PYTEST_ARGS="-m 'not slow'"
+#   make test    the test suite without the slow cases (every behaviour; minutes); PYTEST_ARGS="-k ..."
+#   make test-slow  only the slow cases (scale, cluster, cold compilation, installs; what make test leaves)
+#   make test-all   everything in one run (= make test + make test-slow; CI runs those two)
 #   make test-matrix  the suite on QGIS 3.22 (host), 3.40 and 3.44 (Debian roots) -> README table
 #   make bench   timings (qgis_process, core), time-vs-error chart with peers, paper figures -> help/
 #   make screenshots  dialogs and styled outputs from QGIS under Xvfb -> help/images/
@@ -62,11 +64,11 @@ if [ -n "$$missing" ]; then \
 fi
 endef
 
-.PHONY: help venv demo test test-fast test-matrix bench zip deploy clean distclean \
+.PHONY: help venv demo test test-fast test-slow test-all test-matrix bench zip deploy clean distclean \
         readme-image screenshots model translations
 
 help:
-	@sed -n '2,13p' $(ROOT)/Makefile | sed 's/^# \{0,1\}//'
+	@sed -n '2,15p' $(ROOT)/Makefile | sed 's/^# \{0,1\}//'
 
 venv: $(STAMP)
 
@@ -85,11 +87,19 @@ $(STAMP): $(ROOT)/Makefile
 demo: $(STAMP)
 	$(VENV_PYTHON) $(ROOT)/scripts/demo.py
 
+# `make test` deselects the tests marked slow (pytest.ini: over 10 s each: the scale and cluster
+# runs, cold Numba compilation, pip installs); `make test-slow` runs just those, so that the two
+# together are `make test-all`, the whole suite. CI (.ci/run) runs both, then the matrix.
 test: $(STAMP)
-	cd $(ROOT) && $(VENV_PYTHON) -m pytest $(PYTEST_ARGS)
+	cd $(ROOT) && $(VENV_PYTHON) -m pytest -m "not slow" $(PYTEST_ARGS)
 
-test-fast: PYTEST_ARGS := -m "not slow"
 test-fast: test
+
+test-slow: $(STAMP)
+	cd $(ROOT) && $(VENV_PYTHON) -m pytest -m slow $(PYTEST_ARGS)
+
+test-all: $(STAMP)
+	cd $(ROOT) && $(VENV_PYTHON) -m pytest $(PYTEST_ARGS)
 
 # The suite on the host's QGIS and in a Debian root per MATRIX_SUITES (built inside build/roots
 # on first use; needs root or sudo for debootstrap, mount and chroot), then the versions table
