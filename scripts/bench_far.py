@@ -139,20 +139,32 @@ def table(results, accuracy):
     return lines
 
 
+def help_html(lines):
+    """The help page's block: each run of table lines its own <table> (the size table, then the
+    accuracy table), then the other lines as preformatted text."""
+    tables, current = [], []
+    for line in lines + [""]:
+        if line.startswith("|"):
+            if not line.startswith("|---"):
+                current.append([c.strip() for c in line.strip().strip("|").split("|")])
+        elif current:
+            tables.append(current)
+            current = []
+    rest = [line.replace("&", "&amp;").replace("<", "&lt;") for line in lines
+            if not line.startswith("|") and not line.startswith("```")]
+    return "".join("<table>\n" + "\n".join(
+        "<tr>" + "".join(f"<{t}>{c}</{t}>" for c in r) + "</tr>"
+        for r, t in zip(rows, ["th"] + ["td"] * len(rows))) + "\n</table>\n" for rows in tables
+    ) + "<pre>" + "\n".join(rest).strip() + "</pre>"
+
+
 def write_help(lines):
     with open(TABLE_MD, "w", encoding="utf-8") as f:
         f.write(f"# Far field: size against time, memory and error\n\nWritten by "
                 f"`make bench` (scripts/bench_far.py) on {time.strftime('%Y-%m-%d')}, "
                 f"{os.cpu_count()} cores, load {os.getloadavg()[0]:.1f} at the end.\n\n"
                 + "\n".join(lines) + "\n")
-    rows = [[c.strip() for c in line.strip("|").split("|")] for line in lines
-            if line.startswith("|") and not line.startswith("|---")]
-    rest = [line.replace("&", "&amp;").replace("<", "&lt;") for line in lines
-            if not line.startswith("|") and not line.startswith("```")]
-    html = ("<table>\n" + "\n".join(
-        "<tr>" + "".join(f"<{t}>{c}</{t}>" for c in r) + "</tr>"
-        for r, t in zip(rows, ["th"] + ["td"] * len(rows))) + "\n</table>\n<pre>"
-        + "\n".join(rest).strip() + "</pre>")
+    html = help_html(lines)
     with open(HELP_HTML, encoding="utf-8") as f:
         text = f.read()
     if BEGIN in text and END in text:

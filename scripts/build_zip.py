@@ -11,7 +11,9 @@ Of help/, only what the help pages show ships: the HTML pages and the files they
 (images, the example model, the benchmark table), followed from page to page. A Markdown page
 they link (help/tradeoff.md, written by `make bench`) ships rendered as HTML (tradeoff.html;
 the links to it rewritten) with the images it embeds; what it only links and no page shows
-(the paper's single panels) points to the repository instead of shipping. Only the standard
+(the paper's single panels) points to the repository instead of shipping. README.md ships with
+every file it shows or links under help/ (its Markdown pages rendered, the links rewritten to
+them), so that no link of the README inside the zip points at a missing file. Only the standard
 library is used.
 """
 import argparse
@@ -100,6 +102,9 @@ def _candidates(root, tracked_only):
 _REF = re.compile(r'(?:src|href)\s*=\s*"([^"]+)"')
 _MD_IMG = re.compile(r"!\[[^\]]*\]\(([^)\s]+)\)")
 _MD_LINK = re.compile(r"(?<!!)\[[^\]]+\]\(([^)\s]+)\)")
+_MD_ANY = re.compile(r"(\]\()([^)\s]+)(\))")
+# Markdown pages outside help/ that ship as they are, but with their links followed and rewritten
+ROOT_PAGES = ["README.md"]
 
 
 def _local(ref):
@@ -124,13 +129,16 @@ def help_contents(root, candidates):
     """{path in the plugin: bytes} for help/: the pages and what they show (module doc)."""
     available = {f for f in candidates if f.startswith("help/")}
     pages = sorted(f for f in available if f.endswith(".html"))
-    shipped, markdown, queue = set(pages), set(), list(pages)
+    roots = [f for f in ROOT_PAGES if f in candidates]
+    shipped, markdown, queue = set(pages), set(), list(pages) + roots
     while queue:
         rel = queue.pop()
         base = posixpath.dirname(rel)
         with open(os.path.join(root, rel), encoding="utf-8") as f:
             text = f.read()
-        if rel.endswith(".md"):  # a rendered page ships what it shows and the pages it links
+        if rel in roots:  # the README: everything it shows or links
+            refs = [m.group(2) for m in _MD_ANY.finditer(text)] + _REF.findall(text)
+        elif rel.endswith(".md"):  # a rendered page ships what it shows and the pages it links
             refs = _MD_IMG.findall(text) + _REF.findall(text) + [
                 r for r in _MD_LINK.findall(text) if r.split("#")[0].endswith((".md", ".html"))]
         else:
@@ -178,6 +186,12 @@ def help_contents(root, candidates):
             page = md_to_html.render(f.read(), url=relink(base),
                                      raw_html=lambda block, b=base: relink_html(block, b))
         out[_rendered_name(rel)] = page.encode("utf-8")
+    for rel in roots:
+        url = relink(posixpath.dirname(rel))
+        with open(os.path.join(root, rel), encoding="utf-8") as f:
+            text = f.read()
+        text = _MD_ANY.sub(lambda m: m.group(1) + url(m.group(2)) + m.group(3), text)
+        out[rel] = relink_html(text, posixpath.dirname(rel)).encode("utf-8")
     return out
 
 

@@ -261,15 +261,17 @@ def _inline_html(text):
 
 
 def md_table_html(md):
-    """A pipe table (as written above) as an HTML table."""
-    rows = [ln.strip().strip("|").split(" | ") for ln in md.splitlines() if ln.startswith("|")]
+    """A pipe table (as written above) as an HTML table (cells split at unescaped pipes, so
+    empty cells stay cells)."""
+    rows = [[c.strip().replace("\\|", "|") for c in re.split(r"(?<!\\)\|", ln.strip()[1:-1])]
+            for ln in md.splitlines() if ln.startswith("|")]
     if len(rows) < 2:
         return ""
     head, body = rows[0], rows[2:]
     out = ['<table class="tradeoff">',
-           "<tr>" + "".join(f"<th>{_inline_html(c.strip())}</th>" for c in head) + "</tr>"]
+           "<tr>" + "".join(f"<th>{_inline_html(c)}</th>" for c in head) + "</tr>"]
     for r in body:
-        out.append("<tr>" + "".join(f"<td>{_inline_html(c.strip())}</td>" for c in r) + "</tr>")
+        out.append("<tr>" + "".join(f"<td>{_inline_html(c)}</td>" for c in r) + "</tr>")
     out.append("</table>")
     return "\n".join(out)
 
