@@ -38,6 +38,11 @@ class SkyShadePlugin:
         self.provider = None
         # before any algorithm is created: names, labels and help are translated at creation
         self.translator = load_translator()
+        # Numba installed by skyshade:installnumba lives in the profile's own folder
+        from .algorithms.installnumba import deps_folder
+        from .core.numba_install import add_to_path
+        add_to_path(deps_folder())
+        self.numba_message = None
 
     def initProcessing(self):  # noqa: N802
         if self.provider is not None:
@@ -49,6 +54,35 @@ class SkyShadePlugin:
 
     def initGui(self):  # noqa: N802
         self.initProcessing()
+        self.offer_numba()
+
+    def offer_numba(self):
+        """Desktop only: where Numba does not import, a message bar offers to install it."""
+        from .algorithms.installnumba import ALGORITHM_ID, import_numba, numba_missing_hint
+        from .algorithms.i18n import tr
+
+        if self.iface is None or import_numba() is not None:
+            return None
+        from qgis.core import Qgis
+        from qgis.PyQt.QtWidgets import QPushButton
+
+        bar = self.iface.messageBar()
+        item = bar.createMessage(
+            "SkyShade", tr("needs Numba, which the Python running QGIS lacks: {hint}.").format(
+                hint=numba_missing_hint()))
+        button = QPushButton(tr("Install Numba"))
+
+        def install():
+            import processing
+            processing.execAlgorithmDialog(ALGORITHM_ID, {})
+            if import_numba() is not None:
+                bar.popWidget(item)
+
+        button.clicked.connect(install)
+        item.layout().addWidget(button)
+        bar.pushWidget(item, Qgis.MessageLevel.Warning)
+        self.numba_message = item
+        return item
 
     def unload(self):
         if self.provider is not None:

@@ -258,12 +258,21 @@ def fail(param, problem, fix):
         param=param, problem=problem, fix=fix))
 
 
-def require_kernels(name="_horizon_kernels"):
-    """Import the Numba kernels or raise an actionable QgsProcessingException."""
+def require_kernels(name="_horizon_kernels", feedback=None):
+    """Import the Numba kernels or raise an actionable QgsProcessingException. With a feedback,
+    the install instructions go to its log once and the exception (which QGIS repeats in its
+    log) is one line naming the installer."""
     try:
         return _numba.kernels(name)
     except NumbaUnavailableError as exc:
-        raise QgsProcessingException(str(exc)) from exc
+        if feedback is None:
+            raise QgsProcessingException(str(exc)) from exc
+        feedback.pushInfo(str(exc))
+        from .installnumba import numba_missing_hint
+        raise QgsProcessingException(tr(
+            "SkyShade needs Numba, which does not import here ({cause}): {hint}. How to "
+            "install it elsewhere: above.").format(cause=exc.__cause__, hint=numba_missing_hint())
+        ) from exc
 
 
 def configure_threads(context, feedback):
@@ -1156,7 +1165,7 @@ class SkyShadeAlgorithm(QgsProcessingAlgorithm):
     def processAlgorithm(self, parameters, context, feedback):  # noqa: N802
         """What every SkyShade run does first, then :meth:`process_dem` with the opened DEM."""
         with bounded_gdal_cache():
-            kernels = require_kernels()
+            kernels = require_kernels(feedback=feedback)
             configure_threads(context, feedback)
             announce_compile(feedback, kernels)
             src = DemSource(self, parameters, context, feedback)

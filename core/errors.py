@@ -1,15 +1,19 @@
 """Errors raised by the SkyShade core (no QGIS import here)."""
 
 NUMBA_INSTALL_HELP = (
-    "SkyShade needs the Python package 'numba' in the Python that runs QGIS. "
-    "Install it without replacing QGIS's NumPy:\n"
-    "  Windows (OSGeo4W / QGIS installer): open the OSGeo4W Shell and run  "
+    "SkyShade needs the Python package 'numba' in the Python that runs QGIS. Install it "
+    "without replacing QGIS's NumPy:\n"
+    "  Debian 12 and 13, Ubuntu: sudo apt install python3-numba  (the distribution's Numba, "
+    "built for its NumPy; then restart QGIS)\n"
+    "  Any system, from QGIS: Processing > Toolbox > SkyShade > Install Numba for SkyShade, or "
+    "qgis_process run skyshade:installnumba  (pip puts Numba into a folder of the QGIS "
+    "profile, python/skyshade-deps; no restart)\n"
+    "  By hand, Windows (OSGeo4W / QGIS installer): open the OSGeo4W Shell and run  "
     "python -m pip install numba\n"
-    "  macOS (QGIS.app): /Applications/QGIS.app/Contents/MacOS/bin/python3 -m pip install --user numba\n"
-    "  Debian/Ubuntu: sudo apt install python3-numba  (or: python3 -m pip install --user numba "
-    "\"numpy==$(python3 -c 'import numpy; print(numpy.__version__)')\")\n"
+    "  By hand, macOS (QGIS.app): /Applications/QGIS.app/Contents/MacOS/bin/python3 -m pip "
+    "install --user numba\n"
     "  conda: conda install -c conda-forge numba\n"
-    "then restart QGIS."
+    "After apt, pip or conda by hand, restart QGIS."
 )
 
 

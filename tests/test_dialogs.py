@@ -17,6 +17,7 @@ from test_plugin import expected_algorithms
 # generic dialog test below
 SHADERS = [n for n in ("horizon", "multihillshade", "pointshade") if n in expected_algorithms()]
 GROUP, GROUP_ID = "Terrain shading", "terrainshading"
+SETUP_GROUP = ("Setup", "setup")  # skyshade:installnumba, which takes no DEM
 
 
 @pytest.fixture(scope="module")
@@ -100,7 +101,8 @@ def test_every_algorithm_has_a_dialog_with_a_widget_per_parameter(gui, skyshade_
             names = [p.name() for p in alg.parameterDefinitions()]
             missing = [n for n in names if n not in wrappers]
             assert not missing, f"{alg_id}: no widget for {missing}"
-            assert alg.group() == GROUP and alg.groupId() == GROUP_ID, alg_id
+            expected = SETUP_GROUP if alg_id == "skyshade:installnumba" else (GROUP, GROUP_ID)
+            assert (alg.group(), alg.groupId()) == expected, alg_id
             assert alg.shortHelpString().strip(), alg_id
             assert alg.helpUrl().startswith("file:"), alg_id
         finally:

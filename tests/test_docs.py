@@ -254,3 +254,17 @@ def test_example_outputs_are_git_ignored():
         pytest.skip("not a git checkout")
     assert [w for w in sorted(written) if not _git_ignored(w)] == []
     assert not _git_ignored("data/delft_ahn3_dsm_1m.tif")
+
+
+@pytest.mark.parametrize("rel", ["README.md", "help/index.html", "metadata.txt",
+                                 "core/errors.py"])
+def test_numba_instructions_work_on_debian_12(rel):
+    """PEP 668: Debian 12's pip refuses `pip install --user` into the system Python; the
+    instructions give the distribution's package first, then the plugin's installer."""
+    text = (ROOT / rel).read_text(encoding="utf-8")
+    assert not re.search(r"(?<![/\w])python3 -m pip install --user numba", text), rel
+    if rel == "README.md":
+        text = text[text.index("## Installing"):]
+    apt = text.find("apt install python3-numba")
+    installer = max(text.find("skyshade:installnumba"), text.find("Install Numba for SkyShade"))
+    assert 0 <= apt < installer, rel

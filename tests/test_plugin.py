@@ -23,7 +23,10 @@ ALGORITHMS = {
     "multihillshade": ("algorithms/multihillshade.py", "Diffuse sky shade (multi-hillshade)"),
     "pointshade": ("algorithms/pointshade.py", "Hillshade with cast shadows"),
     "settingsreport": ("algorithms/settingsreport.py", "Sky shade settings report"),
+    "installnumba": ("algorithms/installnumba.py", "Install Numba for SkyShade"),
 }
+# algorithms that take no DEM (setup tools): no INPUT / BAND, their own outputs
+TOOLS = {"installnumba": "NUMBA_VERSION"}
 
 
 def expected_algorithms():
@@ -177,6 +180,10 @@ def test_every_algorithm_is_well_formed(loaded):
         instance = alg.createInstance()
         assert isinstance(instance, QgsProcessingAlgorithm) and type(instance) is type(alg)
         params = {p.name(): p for p in alg.parameterDefinitions()}
+        outputs = {o.name() for o in alg.outputDefinitions()}
+        if name in TOOLS:
+            assert TOOLS[name] in outputs
+            continue
         for required in ("INPUT", "BAND"):
             assert required in params, f"{name} lacks {required}"
         # rasters come out as OUTPUT; a report as OUTPUT_HTML (QGIS's naming for HTML reports)
@@ -185,5 +192,4 @@ def test_every_algorithm_is_well_formed(loaded):
         assert params["BAND"].parentLayerParameterName() == "INPUT"
         for pname in params:
             assert re.fullmatch(r"[A-Z][A-Z0-9_]*", pname), f"{name}: parameter {pname}"
-        outputs = {o.name() for o in alg.outputDefinitions()}
         assert main_output in outputs
