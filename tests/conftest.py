@@ -36,10 +36,11 @@ BIG_TUJUNGA = DATA / "bigtujunga_srtm1_utm11n_30m.tif"
 os.environ.setdefault("NUMBA_CACHE_DIR", str(ROOT / "build" / "numba-cache"))
 
 
-def run_readme_example(marker, tmp_path):
+def run_readme_example(marker, tmp_path, python=None):
     """The README's Python block between ``<!-- marker -->`` lines, run in a fresh interpreter
-    in ``tmp_path`` (with the Delft DEM under data/ and the checkout as package skyshade);
-    returns the CompletedProcess."""
+    in ``tmp_path`` (with the Delft DEM under data/ and the checkout as package skyshade; with
+    ``python``, that interpreter and the skyshade installed there); returns the
+    CompletedProcess."""
     import re
     import shutil
     import subprocess
@@ -49,10 +50,10 @@ def run_readme_example(marker, tmp_path):
     (tmp_path / "data").mkdir()
     shutil.copy(DELFT, tmp_path / "data" / DELFT.name)
     tests = os.path.dirname(os.path.abspath(__file__))
-    boot = f"import sys; sys.path.insert(0, {tests!r}); import _pkg\n"
+    boot = "" if python else f"import sys; sys.path.insert(0, {tests!r}); import _pkg\n"
     env = dict(os.environ)
     env.setdefault("NUMBA_CACHE_DIR", str(ROOT / "build" / "numba-cache"))
-    return subprocess.run([sys.executable, "-c", boot + code], cwd=tmp_path,
+    return subprocess.run([python or sys.executable, "-c", boot + code], cwd=tmp_path,
                           capture_output=True, text=True, env=env, timeout=600)
 
 
