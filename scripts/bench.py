@@ -181,6 +181,9 @@ def main(argv=None):
     if not opts.no_tradeoff and os.environ.get("SKYSHADE_BENCH_TRADEOFF", "1") != "0":
         import tradeoff
         tradeoff.run_tradeoff(tradeoff.HELP, peers=not opts.no_peers)
+        # the CSV's errors that sentences quote (<!--tn:KEY--> markers) -> README, help/
+        import tradeoff_quotes
+        tradeoff_quotes.main([])
     if not opts.no_figures and os.environ.get("SKYSHADE_BENCH_FIGURES", "1") != "0":
         import paper_figures
         fig_rows = paper_figures.make_figures(env=bench_env())
