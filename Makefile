@@ -134,10 +134,13 @@ deploy:
 	@$(call apt_install,python3 git)
 	$(SYS_PYTHON) $(ROOT)/scripts/build_zip.py --deploy "$(QGIS_PLUGINS_DIR)"
 
-# The README's picture, from the demo's Big Tujunga rendering.
+# The README's pictures, from the demo's Big Tujunga rendering: as QGIS draws it (the .qml's
+# fixed stretch, nodata transparent) and the percentile contrast stretch.
 readme-image: demo
 	mkdir -p $(ROOT)/help/images
 	cp $(BUILD)/demo/bigtujunga_srtm1_utm11n_30m_horizon.png $(ROOT)/help/images/bigtujunga_horizon.png
+	cp $(BUILD)/demo/bigtujunga_srtm1_utm11n_30m_horizon_contrast.png \
+	  $(ROOT)/help/images/bigtujunga_horizon_contrast.png
 
 clean:
 	@if [ -d $(BUILD)/roots ]; then for r in $(BUILD)/roots/*/; do \

@@ -2,8 +2,11 @@
 
 Every algorithm that ``qgis_process list`` shows under ``skyshade:`` is run on each DEM with
 INPUT, BAND=1 and its main raster output (and no other parameter, so each runs on its defaults);
-the GeoTIFFs and 8-bit PNG previews go to build/demo/ and their paths are printed.
-Exits non-zero if any run fails.
+the GeoTIFFs and 8-bit PNG previews go to build/demo/ and their paths are printed. A preview
+``<dem>_<algorithm>.png`` is drawn as QGIS draws the output: the same fixed stretch as the
+``.qml`` beside it (algorithms/styling.py: V 0.5 black to 1 white, the hillshade 0 to 1) and
+nodata transparent; ``<dem>_<algorithm>_contrast.png`` stretches the 1st to 99th percentile
+instead, to show detail the fixed stretch keeps pale. Exits non-zero if any run fails.
 """
 import argparse
 import os
@@ -16,6 +19,10 @@ from osgeo import gdal
 
 sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
 import qgisenv  # noqa: E402
+
+sys.path.insert(0, os.path.join(qgisenv.ROOT, "tests"))
+import _pkg  # noqa: E402,F401  (the checkout as package "skyshade")
+from skyshade.algorithms.styling import stretch_for  # noqa: E402
 
 ROOT = qgisenv.ROOT
 DEMS = ["data/bigtujunga_srtm1_utm11n_30m.tif", "data/delft_ahn3_dsm_1m.tif"]
@@ -66,8 +73,11 @@ def main_output(args):
     return "OUTPUT_HTML" if "OUTPUT_HTML" in args else None
 
 
-def png_preview(tif, png, lo_pct=1.0, hi_pct=99.0):
-    """8-bit grayscale PNG, stretched between two percentiles; nodata is black."""
+def png_preview(tif, png, stretch=None, lo_pct=1.0, hi_pct=99.0):
+    """8-bit gray + alpha PNG of band 1: ``stretch`` = (value drawn black-or-white first,
+    value at the other end, "black-to-white" or "white-to-black"), as QGIS draws the layer
+    styled by algorithms/styling.py; None stretches the lo_pct..hi_pct percentiles. Nodata
+    is transparent (alpha 0), as in QGIS, not black."""
     ds = gdal.Open(tif)
     band = ds.GetRasterBand(1)
     a = band.ReadAsArray().astype(np.float64)
@@ -75,15 +85,30 @@ def png_preview(tif, png, lo_pct=1.0, hi_pct=99.0):
     ok = np.isfinite(a) if nd is None else np.isfinite(a) & (a != nd)
     if not ok.any():
         raise RuntimeError(f"{tif} holds only nodata")
-    lo, hi = np.percentile(a[ok], [lo_pct, hi_pct])
+    if stretch is None:
+        lo, hi = np.percentile(a[ok], [lo_pct, hi_pct])
+        reverse = False
+    else:
+        lo, hi, gradient = stretch
+        reverse = gradient == "white-to-black"
     if not hi > lo:
         hi = lo + 1e-9
-    b = np.zeros(a.shape, np.uint8)
-    b[ok] = np.round(1 + 254 * np.clip((a[ok] - lo) / (hi - lo), 0, 1)).astype(np.uint8)
-    mem = gdal.GetDriverByName("MEM").Create("", a.shape[1], a.shape[0], 1, gdal.GDT_Byte)
-    mem.GetRasterBand(1).WriteArray(b)
+    t = np.clip((a[ok] - lo) / (hi - lo), 0, 1)
+    gray = np.zeros(a.shape, np.uint8)
+    gray[ok] = np.round(255 * (1 - t if reverse else t)).astype(np.uint8)
+    alpha = np.where(ok, 255, 0).astype(np.uint8)
+    mem = gdal.GetDriverByName("MEM").Create("", a.shape[1], a.shape[0], 2, gdal.GDT_Byte)
+    mem.GetRasterBand(1).WriteArray(gray)
+    mem.GetRasterBand(2).WriteArray(alpha)
+    mem.GetRasterBand(2).SetColorInterpretation(gdal.GCI_AlphaBand)
     gdal.GetDriverByName("PNG").CreateCopy(png, mem)
     return png
+
+
+def previews(tif, algorithm, out_stem, param="OUTPUT"):
+    """The QGIS-like preview (out_stem.png) and the contrast stretch (out_stem_contrast.png)."""
+    return [png_preview(tif, out_stem + ".png", stretch_for(algorithm, param)),
+            png_preview(tif, out_stem + "_contrast.png")]
 
 
 def main(argv=None):
@@ -124,7 +149,8 @@ def main(argv=None):
                 continue
             written.append(tif)
             if not report:
-                written.append(png_preview(tif, os.path.join(opts.out, f"{stem}_{short}.png")))
+                written += previews(tif, short, os.path.join(opts.out, f"{stem}_{short}"),
+                                    out_name)
             print(f"{alg_id:28s} {os.path.basename(dem_path):36s} {dt:6.1f} s")
     print("\nWritten:")
     for path in written:
