@@ -16,6 +16,7 @@ from qgis.core import (
 from ..core.geometry import DEFAULT_TOLERANCE
 from ..core.settings_eval import (
     HORIZON_SECTORS, P99_FACTOR, SCORED_CELLS, evaluate, pareto, recommend,
+    whole_raster_seconds,
 )
 from ..core.sky_weights import TABLE1_COUNTS
 from . import common, compat
@@ -32,6 +33,7 @@ AUTO_RADIUS = "AUTO_RADIUS"
 
 
 def chart_png(trials, target, full_cells, sample_cells):
+    # sample_cells: the cells the trials ran on (the sample with its context)
     """Time (scaled to the full raster) against mean error, Pareto front marked; None without matplotlib."""
     try:
         import matplotlib
@@ -66,7 +68,6 @@ def chart_png(trials, target, full_cells, sample_cells):
 
 
 def report_html(name, trials, info, best, target, full_cells, png):
-    scale = full_cells / max(1, info["cells"])
     r0, c0, h, w = info["window"]
     rows = []
     front = {id(t) for t in pareto(trials)}
@@ -74,7 +75,7 @@ def report_html(name, trials, info, best, target, full_cells, png):
         mark = " <b>recommended</b>" if t is best else ""
         rows.append(
             f"<tr><td>{html.escape(t.label)}{mark}</td><td>{t.seconds:.3f}</td>"
-            f"<td>{t.seconds * scale:.1f}</td><td>{t.mean_error:.4f}</td>"
+            f"<td>{whole_raster_seconds(t, info, full_cells):.1f}</td><td>{t.mean_error:.4f}</td>"
             f"<td>{t.p99_error:.4f}</td><td>{'yes' if t.meets(target) else 'no'}</td>"
             f"<td>{'yes' if id(t) in front else ''}</td></tr>")
     if best is None:
@@ -94,7 +95,12 @@ def report_html(name, trials, info, best, target, full_cells, png):
                       best_p99_error=best.p99_error))
     img = f'<p><img src="data:image/png;base64,{png}" alt="time against error"></p>' if png else (
         "<p>(matplotlib is not available: chart omitted)</p>")
-    radius = info["radius"]
+    if info.get("whole_raster"):
+        radius_text = tr("the whole raster (the automatic radius, {radius:,.0f} m, reaches beyond "
+                         "the raster's diagonal, {diagonal:,.0f} m)").format(
+                          radius=info["radius"], diagonal=info["diagonal"])
+    else:
+        radius_text = tr("{radius:,.0f} m").format(radius=info["radius"])
     return f"""<!DOCTYPE html>
 <html><head><meta charset="utf-8"><title>Sky shade settings report: {html.escape(name)}</title>
 <style>body{{font-family:sans-serif;max-width:52em}} td,th{{padding:2px 8px;text-align:right}}
@@ -105,7 +111,7 @@ td:first-child{{text-align:left}} table{{border-collapse:collapse}} tr:nth-child
 whose relief is the upper quartile of all windows), with {info['context_cells']:,} cells of
 context. Relief {info['relief']:.1f} m, steepest facet {info['steepest_deg']:.1f} deg.</p>
 <p>Automatic search radius (the plugin's help/method.html section 5: terrain farther away
-cannot change V by more than the tolerance): {radius:,.0f} m.</p>
+cannot change V by more than the tolerance): {radius_text}.</p>
 <h2>Recommendation for a mean error of {target:g} (99th percentile at most {P99_FACTOR * target:g})</h2>
 <p>{advice}</p>
 {img}
@@ -114,8 +120,9 @@ cannot change V by more than the tolerance): {radius:,.0f} m.</p>
 their exact V: each cell's own rays marched exactly over the grid-line surface the plugin models
 (help/method.html section 3) at {info['reference_azimuths']} azimuths, with the same normals and
 sky integral (section 2), so an error is the setting's whole error, the horizon technique's own
-bias included ({info['reference_seconds']:.1f} s on the sample). Times on the sample on this
-machine; the estimate for the whole raster scales them by cell count.</p>
+bias included ({info['reference_seconds']:.1f} s on the sample). Times on the sample with its
+context ({info['context_cells']:,} cells) on this machine; the estimate for the whole raster
+scales them by cell count.</p>
 <table><tr><th>setting</th><th>s (sample)</th><th>s (whole, est.)</th><th>mean |error|</th>
 <th>99th pct</th><th>meets target</th><th>Pareto</th></tr>
 {''.join(rows)}
@@ -227,14 +234,14 @@ class SettingsReportAlgorithm(SkyShadeAlgorithm):
                                   label=t.label, seconds=t.seconds, mean_error=t.mean_error,
                                   p99_error=t.p99_error))
         full = src.rows * src.cols
-        png = chart_png(trials, target, full, info["cells"])
+        png = chart_png(trials, target, full, info["context_cells"])
         out = self.parameterAsFileOutput(parameters, OUTPUT_HTML, context)
         common.write_text_safely(
             out, report_html(src.layer.name(), trials, info, best, target, full, png))
         feedback.pushInfo(tr("Recommended: {recommended}; "
                              "automatic radius {auto_radius:.0f} m. Done in {clock}.").format(
                               recommended=best.label if best else tr("none meets the target"),
-                              auto_radius=info['radius'], clock=clock))
+                              auto_radius=info['radius_used'], clock=clock))
         return {OUTPUT_HTML: out, RECOMMENDED: best.setting if best else None,
                 RECOMMENDED_METHOD: best.method if best else "",
-                AUTO_RADIUS: info["radius"]}
+                AUTO_RADIUS: info["radius_used"]}

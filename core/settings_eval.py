@@ -166,12 +166,22 @@ def evaluate(z, geometry, target, tolerance=0.002, sample_size=200, *, margin=No
     ref_seconds = time.perf_counter() - t0
     tick()
     trials = _run_trials(zc, gc, scored, ref, sectors, sources, tick)
+    # the farthest any horizon can reach: the raster's diagonal (core/planning.py's extent)
+    diagonal = math.hypot(z.shape[1] * float(geometry.dx_rows.max()), z.shape[0] * geometry.dy)
     info = {"window": (r0, c0, h, w), "context": (R0, R1, C0, C1), "radius": radius,
+            "diagonal": diagonal, "whole_raster": not 0 < radius < diagonal,
+            "radius_used": min(radius, diagonal) if radius > 0 else diagonal,
             "relief": hi - lo, "steepest_deg": math.degrees(steep),
             "reference_seconds": ref_seconds, "cells": int(mask.sum()),
             "context_cells": int(zc.size), "scored_cells": int(scored[0].size),
             "scored": (scored[0] + R0, scored[1] + C0), "reference_azimuths": int(azimuths)}
     return trials, info
+
+
+def whole_raster_seconds(trial, info, full_cells):
+    """A trial's time scaled to ``full_cells``: the trial ran on the sample with its context
+    (``info["context_cells"]`` cells), and a sweep's time grows with the cells it covers."""
+    return trial.seconds * full_cells / max(1, info["context_cells"])
 
 
 def recommend(trials, target):

@@ -126,3 +126,28 @@ def test_recommendation_meets_its_target_against_the_exact_march(dem):
           f"on {rows.size} other cells against tests/reference.py: {mean:.4f} / {p99:.4f}")
     assert rows.size >= 100
     assert mean <= TARGET and p99 <= P99_FACTOR * TARGET, (best.label, mean, p99)
+
+
+def test_report_radius_never_exceeds_the_diagonal_and_time_scales_by_the_cells_timed():
+    """A steep, high relief on a small raster: the automatic radius (relief over the tolerance
+    angle) is far beyond the raster, so the report says 'the whole raster' and returns the
+    diagonal; the whole-raster estimate scales the trials by the cells they ran on (the sample
+    with its context), not by the sample alone (4x too much on Big Tujunga)."""
+    from skyshade.algorithms.settingsreport import report_html
+    from skyshade.core.settings_eval import whole_raster_seconds
+    n = 48
+    y, x = np.mgrid[0:n, 0:n]
+    z = 400.0 * np.exp(-((x - 20.0) ** 2 + (y - 24.0) ** 2) / 40.0)
+    g = GridGeometry.projected(n, 30.0, 30.0)
+    trials, info = evaluate(z, g, 0.002, sample_size=24, sectors=(8,), sources=(25,),
+                            cells=50, azimuths=32)
+    diagonal = np.hypot(n * 30.0, n * 30.0)
+    assert info["radius"] > diagonal and info["whole_raster"]
+    assert info["radius_used"] == pytest.approx(diagonal)
+    assert info["context_cells"] > info["cells"]
+    t = trials[0]
+    assert whole_raster_seconds(t, info, 4 * info["context_cells"]) == pytest.approx(
+        4 * t.seconds)
+    text = report_html("x", trials, info, None, 0.002, n * n, None)
+    assert "the whole raster" in text and f"{info['radius']:,.0f} m" in text
+    assert f"{whole_raster_seconds(t, info, n * n):.1f}</td>" in text
