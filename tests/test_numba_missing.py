@@ -224,7 +224,7 @@ def _system_qgis_env(base):
 
 
 @pytest.mark.slow
-def test_qgis_without_numba_installs_it_then_runs_horizon(tmp_path):
+def test_qgis_without_numba_installs_it_then_runs_horizon(plugin_dir_env, tmp_path):
     """A QGIS whose Python has no Numba: horizon says how to get it; skyshade:installnumba
     (pip from PyPI) puts Numba and llvmlite, not NumPy, into the profile's skyshade-deps; the
     next qgis_process finds it there and horizon runs."""
@@ -237,6 +237,11 @@ def test_qgis_without_numba_installs_it_then_runs_horizon(tmp_path):
     out = tmp_path / "v.tif"
     args = ["run", "skyshade:horizon", f"--INPUT={DELFT}", "--BAND=1", "--SECTORS=8",
             f"--OUTPUT={out}"]
+    # the kernels compiled once into Numba's cache by the venv's Numba (the same release, the
+    # same plugin path), so that the run after the install loads them instead of compiling
+    warm = run_qgis_process(args[:-1] + [f"--OUTPUT={tmp_path / 'warm.tif'}"], plugin_dir_env,
+                            timeout=1800)
+    assert warm.returncode == 0, warm.stdout[-2000:] + warm.stderr[-2000:]
     before = run_qgis_process(args, env)
     assert before.returncode > 0 and "skyshade:installnumba" in before.stdout + before.stderr
     proc = run_qgis_process(["--json", "run", "skyshade:installnumba"], env, timeout=900)
