@@ -524,7 +524,8 @@ def test_sectors_outside_4_to_1024_are_refused(tmp_path, dem, sectors):
     assert "Use 48 for general work" in msg
 
 
-@pytest.mark.parametrize("sectors", [4, 5, 7, 33, 1024])
+# 1024 sectors (the upper bound) sweeps 1024 times: 10-20 s of CPU, so it runs in make test-slow
+@pytest.mark.parametrize("sectors", [4, 5, 7, 33, pytest.param(1024, marks=pytest.mark.slow)])
 def test_sectors_odd_and_extreme_run(tmp_path, dem, sectors):
     """Any count in 4..1024 runs; on an open plane (slope 21.3 deg) the error is the
     azimuth quadrature's alone: 3.7e-4 at 4 sectors, 6.5e-4 at 5, 5.6e-4 at 7, 4.1e-6 at
