@@ -180,8 +180,15 @@ def test_help_ships_only_what_its_pages_show(plugin_zip):
             target = posixpath.normpath(posixpath.join(posixpath.dirname(page), ref))
             assert target in files, f"{page} links {ref}, which is not in the zip"
             referenced.add(target)
+    # the README ships too, with every help file it shows or links (scripts/build_zip.py)
+    readme = zf.read("skyshade/README.md").decode("utf-8")
+    for ref in re.findall(r"\]\(([^)\s]+)\)", readme):
+        ref = ref.split("#")[0]
+        if ref.startswith("help/"):
+            assert ref in files, f"README.md links {ref}, which is not in the zip"
+            referenced.add(ref)
     unshown = files - pages - referenced
-    assert not unshown, f"shipped but shown by no help page: {sorted(unshown)}"
+    assert not unshown, f"shipped but shown by no help page nor the README: {sorted(unshown)}"
     # the paper's single panels are linked from the trade-off page only: not shipped
     assert "help/images/fig7_a_diffuse.png" not in files
 
