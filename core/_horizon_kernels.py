@@ -10,10 +10,14 @@ factor alone and openness (``horizon_sums``) and Horn's gradient (``gradient``).
 """
 import numba  # noqa: F401  (first: without Numba this module fails to import, as it must)
 
+from ._numba import AnyLayout
 from .kernels.gradient import horn_gradient, steepest_facet  # noqa: F401
 from .kernels.horizon_sums import openness_from_tan, sine_from_tan  # noqa: F401
 from .kernels.near_field import near_field  # noqa: F401
 from .kernels.radiance import radiance_from_tan  # noqa: F401
 from .kernels.sky_tables import radiance_from_tables  # noqa: F401
-from .kernels.sweep import sweep  # noqa: F401
+from .kernels.sweep import sweep as _sweep
 from .kernels.far_field import block_extremes, carry_down, carry_level, far_vertices  # noqa: F401
+
+# one specialisation for every orientation's views (C, transposed, flipped, cropped)
+sweep = AnyLayout(_sweep)

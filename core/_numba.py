@@ -42,6 +42,48 @@ def set_threads(n):
     numba.set_num_threads(n)
 
 
+def _layout_free(ty):
+    """``ty`` with every array of two or more dimensions (also inside named tuples and
+    tuples) typed as layout 'A' (any strides)."""
+    from numba.core import types
+    if isinstance(ty, types.Array):
+        return ty.copy(layout="A") if ty.ndim >= 2 and ty.layout != "A" else ty
+    if isinstance(ty, types.NamedUniTuple):
+        return types.NamedUniTuple(_layout_free(ty.dtype), ty.count, ty.instance_class)
+    if isinstance(ty, types.NamedTuple):
+        return types.NamedTuple([_layout_free(t) for t in ty.types], ty.instance_class)
+    if isinstance(ty, types.UniTuple):
+        return types.UniTuple(_layout_free(ty.dtype), ty.count)
+    if isinstance(ty, types.Tuple):
+        return types.Tuple([_layout_free(t) for t in ty.types])
+    return ty
+
+
+class AnyLayout:
+    """A Numba kernel called with its 2-D arrays typed as layout 'A', so that the oriented
+    views one sweep direction passes (C-ordered, transposed, flipped, cropped) share one
+    compiled specialisation instead of compiling one each (with every kernel it calls):
+    a first run compiles it once.  Only for kernels whose 2-D arrays are not read in
+    vectorised loops (an 'A' array's strides are read at run time).  ``signatures`` (and
+    every other attribute) are the dispatcher's."""
+
+    def __init__(self, dispatcher):
+        self.dispatcher = dispatcher
+        self._entries = {}
+
+    def __call__(self, *args):
+        import numba
+        sig = tuple(_layout_free(numba.typeof(a)) for a in args)
+        entry = self._entries.get(sig)
+        if entry is None:
+            # compiled, or loaded from the cache, once per signature
+            entry = self._entries[sig] = self.dispatcher.compile(sig)
+        return entry(*args)
+
+    def __getattr__(self, name):
+        return getattr(self.dispatcher, name)
+
+
 def is_compiled(func):
     """True when a dispatcher already holds a compiled signature (cached or JIT)."""
     try:
