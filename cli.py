@@ -162,12 +162,14 @@ class _usage(Exception):
 
 def main(argv=None):
     args = parser().parse_args(argv)
+    from .core import _numba
     from .core.planning import InputProblem
     bar = None if args.quiet else ProgressBar()
     executor = None
     try:
         executor = _executor(args)
-        log = _call(args, bar, executor)
+        with _numba.CompileWatch(None if args.quiet else lambda: _say_compiling(args, bar)):
+            log = _call(args, bar, executor)
     except (InputProblem, _usage) as exc:
         _finish(bar, executor)
         print(f"skyshade {args.algorithm}: {exc}", file=sys.stderr)
@@ -185,6 +187,15 @@ def main(argv=None):
     if not args.quiet:
         print(log, file=sys.stderr)
     return EXIT_OK
+
+
+def _say_compiling(args, bar):
+    """One stderr line when Numba begins compiling (a first run: an empty cache); the log
+    printed at the end says how long it took."""
+    if bar is not None and bar.tty and bar.shown >= 0:
+        sys.stderr.write("\n")
+    print(f"skyshade {args.algorithm}: Numba kernels: compiling, first run only...",
+          file=sys.stderr, flush=True)
 
 
 def _finish(bar, executor):

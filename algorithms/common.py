@@ -1112,8 +1112,15 @@ def announce_compile(feedback, kernel_module):
     """Say so when the kernels are not yet loaded in this process (first run compiles)."""
     if not _numba.is_compiled(kernel_module.sweep):
         feedback.pushInfo(tr("First run in this QGIS session: loading the Numba kernels "
-                             "(compiling them takes up to a minute the very first time; "
-                             "they are cached afterwards)."))
+                             "(from Numba's cache; compiled where it has none, on the first "
+                             "run only)."))
+
+
+def say_compiling(feedback):
+    """Log and progress text when Numba begins compiling (an empty cache: the first run)."""
+    text = tr("Numba kernels: compiling, first run only…")
+    feedback.pushInfo(text)
+    feedback.setProgressText(text)
 
 
 class SkyShadeAlgorithm(QgsProcessingAlgorithm):
@@ -1159,20 +1166,26 @@ class SkyShadeAlgorithm(QgsProcessingAlgorithm):
             kernels = require_kernels()
             configure_threads(context, feedback)
             announce_compile(feedback, kernels)
-            src = DemSource(self, parameters, context, feedback)
-            try:
-                return self.process_dem(src, parameters, context, feedback)
-            except BaseException as exc:
-                # outputs the failing run had not closed: their temporary files go
-                UNFINISHED.discard_all(owner=src)
-                folder = _numba.damaged_cache(exc) if isinstance(exc, Exception) else None
-                if folder is not None:
-                    raise QgsProcessingException(
-                        tr("Numba's cache of the compiled SkyShade kernels is damaged ({exc!r}). "
-                           "Delete the folder '{folder}' (or the files in it) and run again: the "
-                           "kernels are then compiled afresh (about a minute, once).").format(
-                            exc=exc, folder=folder)) from exc
-                raise
+            with _numba.CompileWatch(lambda: say_compiling(feedback)) as watch:
+                src = DemSource(self, parameters, context, feedback)
+                try:
+                    outputs = self.process_dem(src, parameters, context, feedback)
+                except BaseException as exc:
+                    # outputs the failing run had not closed: their temporary files go
+                    UNFINISHED.discard_all(owner=src)
+                    folder = _numba.damaged_cache(exc) if isinstance(exc, Exception) else None
+                    if folder is not None:
+                        raise QgsProcessingException(
+                            tr("Numba's cache of the compiled SkyShade kernels is damaged "
+                               "({exc!r}). Delete the folder '{folder}' (or the files in it) "
+                               "and run again: the kernels are then compiled afresh (once)."
+                               ).format(exc=exc, folder=folder)) from exc
+                    raise
+            if watch.compiled:
+                feedback.pushInfo(tr("Numba kernels: compiling, first run only, took "
+                                     "{seconds:.1f} s (they are cached: later runs do not "
+                                     "compile).").format(seconds=watch.seconds))
+            return outputs
 
     def process_dem(self, src, parameters, context, feedback):
         raise NotImplementedError

@@ -12,6 +12,10 @@ from .errors import NumbaUnavailableError
 _lock = threading.Lock()
 _loaded = {}
 
+# What the log and the progress text say while, and after, Numba compiles a kernel (once:
+# later runs read it from Numba's cache).
+COMPILING = "compiling, first run only"
+
 # One process-wide lock: Numba's default threading layers abort the process if
 # two parallel kernels are entered at once (batch mode, models).
 KERNEL_LOCK = threading.RLock()
@@ -30,7 +34,96 @@ def kernels(name):
         except Exception as exc:  # ImportError, or numba failing to initialise
             raise NumbaUnavailableError(exc) from exc
         _loaded[name] = mod
+        _CLOCK.install()
         return mod
+
+
+class _CompileClock:
+    """Seconds Numba has spent compiling in this process (its "numba:compile" events; a
+    kernel read from the cache sends none), and who wants to hear that a compile begins."""
+
+    def __init__(self):
+        self.seconds = 0.0
+        self.depth = 0
+        self.started = 0.0
+        self.watchers = []
+        self.installed = False
+
+    def install(self):
+        if self.installed:
+            return
+        from numba.core import event
+
+        clock = self
+
+        class Listener(event.Listener):
+            def on_start(self, ev):
+                clock.begin()
+
+            def on_end(self, ev):
+                clock.end()
+
+        event.register("numba:compile", Listener())
+        self.installed = True
+
+    def begin(self):
+        import time
+        self.depth += 1
+        if self.depth == 1:   # a kernel, not one that it calls (compiled inside it)
+            self.started = time.perf_counter()
+            for w in list(self.watchers):
+                w.begun()
+
+    def end(self):
+        import time
+        self.depth -= 1
+        if self.depth == 0:
+            self.seconds += time.perf_counter() - self.started
+
+
+_CLOCK = _CompileClock()
+
+
+def compile_seconds():
+    """Seconds Numba has spent compiling SkyShade's (or any) kernels in this process so far."""
+    return _CLOCK.seconds
+
+
+class CompileWatch:
+    """``with CompileWatch(on_start) as w:`` ... ``w.seconds``: the seconds Numba compiled
+    inside the block; ``on_start()`` is called when the first compile in it begins (a
+    first run, with an empty cache), to say why the run waits."""
+
+    def __init__(self, on_start=None):
+        self.on_start = on_start
+        self.seconds = 0.0
+        self.compiled = False
+        self._from = 0.0
+
+    def begun(self):
+        if not self.compiled:
+            self.compiled = True
+            if self.on_start is not None:
+                self.on_start()
+
+    def __enter__(self):
+        import sys
+        if "numba" in sys.modules:   # else kernels() installs the clock when it imports numba
+            _CLOCK.install()
+        self._from = _CLOCK.seconds
+        _CLOCK.watchers.append(self)
+        return self
+
+    def __exit__(self, *exc):
+        _CLOCK.watchers.remove(self)
+        self.seconds = _CLOCK.seconds - self._from
+        return False
+
+
+def compile_note(seconds):
+    """The log's line after a run that compiled kernels for ``seconds``."""
+    return (f"Numba kernels: {COMPILING}, took {seconds:.1f} s (they are cached: later runs "
+            "do not compile).")
 
 
 def set_threads(n):

@@ -14,6 +14,7 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
+from ._numba import compile_note, compile_seconds
 from .horizons import DEFAULT_SECTORS, HorizonSweep, horizon_degrees, sky_radiance
 from .multihillshade import multihillshade_tile, pointshade_tile
 from .geometry import DEFAULT_TOLERANCE
@@ -41,6 +42,9 @@ class Job:
     scene: object
     plan: object
     outputs: list = field(default_factory=list)   # [(name, [band descriptions])]
+    # Numba's compile seconds in this process when the job was planned (its log says what
+    # the run compiled since: a first run's)
+    compiled_from: float = None
 
     @property
     def steps(self):
@@ -55,12 +59,15 @@ class Job:
         lines = list(p.notes) + [f"{len(p.tiles)} tile(s), halo {p.halo[0]} x {p.halo[1]} cells; "
                                  f"sweep radius {radius}; earth curvature "
                                  f"{'on' if p.curvature else 'off'}."]
+        if self.compiled_from is not None and compile_seconds() > self.compiled_from:
+            lines.append(compile_note(compile_seconds() - self.compiled_from))
         return "\n".join(lines)
 
 
 def plan_job(algorithm, src, settings, cancelled=None):
     """The :class:`Job` of ``algorithm`` on a source (``rows``, ``cols``, ``geometry``,
     ``read``) with checked settings: scene statistics read in bands, then the plan."""
+    compiled_from = compile_seconds()
     shape = (src.rows, src.cols)
     scene = read_scene(src.read, shape, src.geometry, cancelled=cancelled)
     s = dict(settings)
@@ -77,7 +84,7 @@ def plan_job(algorithm, src, settings, cancelled=None):
             outputs.append(("horizons", [f"horizon at azimuth {a:.2f} deg" for a in az]))
     else:
         plan, outputs = _plan_shadows(algorithm, shape, src.geometry, scene, s)
-    return Job(algorithm, s, shape, src.geometry, scene, plan, outputs)
+    return Job(algorithm, s, shape, src.geometry, scene, plan, outputs, compiled_from)
 
 
 def _plan_shadows(algorithm, shape, geometry, scene, s):

@@ -129,7 +129,7 @@ class Compiles(event.Listener):
         d = ev.data["dispatcher"]
         name = f"{d.py_func.__module__.split('.')[-1]}.{d.py_func.__name__}"
         self.stack.append([name, time.process_time(), 0.0])
-        self.sigs.setdefault(name, []).append(", ".join(str(a) for a in ev.data["args"]))
+        self.sigs.setdefault(name, []).append([str(a) for a in ev.data["args"]])
     def on_end(self, ev):
         name, t0, inner = self.stack.pop()
         total = time.process_time() - t0
@@ -148,12 +148,13 @@ print(f"run: {total:.1f} s CPU, of which compiling {sum(rec.own.values()):.1f} s
 print(f"{'dispatcher':42s} {'specialisations':>15s} {'own compile CPU s':>18s}")
 for name, own in sorted(rec.own.items(), key=lambda kv: -kv[1]):
     print(f"{name:42s} {rec.count[name]:15d} {own:18.2f}")
-if "-v" in sys.argv:
+if "-v" in sys.argv:   # the arguments in which a kernel's specialisations differ
     for name, sigs in rec.sigs.items():
         if len(sigs) > 1:
             print(name)
             for s in sigs:
-                print("   ", s[:400])
+                print("   ", "; ".join(f"arg {i}: {a}" for i, a in enumerate(s)
+                                     if len({str(t[i:i + 1]) for t in sigs}) > 1)[:300])
 """
 
 
