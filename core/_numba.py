@@ -12,6 +12,10 @@ from .errors import NumbaUnavailableError
 _lock = threading.Lock()
 _loaded = {}
 
+# What the log and the progress text say while, and after, Numba compiles a kernel (once:
+# later runs read it from Numba's cache).
+COMPILING = "compiling, first run only"
+
 # One process-wide lock: Numba's default threading layers abort the process if
 # two parallel kernels are entered at once (batch mode, models).
 KERNEL_LOCK = threading.RLock()
@@ -30,7 +34,96 @@ def kernels(name):
         except Exception as exc:  # ImportError, or numba failing to initialise
             raise NumbaUnavailableError(exc) from exc
         _loaded[name] = mod
+        _CLOCK.install()
         return mod
+
+
+class _CompileClock:
+    """Seconds Numba has spent compiling in this process (its "numba:compile" events; a
+    kernel read from the cache sends none), and who wants to hear that a compile begins."""
+
+    def __init__(self):
+        self.seconds = 0.0
+        self.depth = 0
+        self.started = 0.0
+        self.watchers = []
+        self.installed = False
+
+    def install(self):
+        if self.installed:
+            return
+        from numba.core import event
+
+        clock = self
+
+        class Listener(event.Listener):
+            def on_start(self, ev):
+                clock.begin()
+
+            def on_end(self, ev):
+                clock.end()
+
+        event.register("numba:compile", Listener())
+        self.installed = True
+
+    def begin(self):
+        import time
+        self.depth += 1
+        if self.depth == 1:   # a kernel, not one that it calls (compiled inside it)
+            self.started = time.perf_counter()
+            for w in list(self.watchers):
+                w.begun()
+
+    def end(self):
+        import time
+        self.depth -= 1
+        if self.depth == 0:
+            self.seconds += time.perf_counter() - self.started
+
+
+_CLOCK = _CompileClock()
+
+
+def compile_seconds():
+    """Seconds Numba has spent compiling SkyShade's (or any) kernels in this process so far."""
+    return _CLOCK.seconds
+
+
+class CompileWatch:
+    """``with CompileWatch(on_start) as w:`` ... ``w.seconds``: the seconds Numba compiled
+    inside the block; ``on_start()`` is called when the first compile in it begins (a
+    first run, with an empty cache), to say why the run waits."""
+
+    def __init__(self, on_start=None):
+        self.on_start = on_start
+        self.seconds = 0.0
+        self.compiled = False
+        self._from = 0.0
+
+    def begun(self):
+        if not self.compiled:
+            self.compiled = True
+            if self.on_start is not None:
+                self.on_start()
+
+    def __enter__(self):
+        import sys
+        if "numba" in sys.modules:   # else kernels() installs the clock when it imports numba
+            _CLOCK.install()
+        self._from = _CLOCK.seconds
+        _CLOCK.watchers.append(self)
+        return self
+
+    def __exit__(self, *exc):
+        _CLOCK.watchers.remove(self)
+        self.seconds = _CLOCK.seconds - self._from
+        return False
+
+
+def compile_note(seconds):
+    """The log's line after a run that compiled kernels for ``seconds``."""
+    return (f"Numba kernels: {COMPILING}, took {seconds:.1f} s (they are cached: later runs "
+            "do not compile).")
 
 
 def set_threads(n):
@@ -40,6 +133,48 @@ def set_threads(n):
     import numba
     n = max(1, min(int(n), numba.config.NUMBA_NUM_THREADS))
     numba.set_num_threads(n)
+
+
+def _layout_free(ty):
+    """``ty`` with every array of two or more dimensions (also inside named tuples and
+    tuples) typed as layout 'A' (any strides)."""
+    from numba.core import types
+    if isinstance(ty, types.Array):
+        return ty.copy(layout="A") if ty.ndim >= 2 and ty.layout != "A" else ty
+    if isinstance(ty, types.NamedUniTuple):
+        return types.NamedUniTuple(_layout_free(ty.dtype), ty.count, ty.instance_class)
+    if isinstance(ty, types.NamedTuple):
+        return types.NamedTuple([_layout_free(t) for t in ty.types], ty.instance_class)
+    if isinstance(ty, types.UniTuple):
+        return types.UniTuple(_layout_free(ty.dtype), ty.count)
+    if isinstance(ty, types.Tuple):
+        return types.Tuple([_layout_free(t) for t in ty.types])
+    return ty
+
+
+class AnyLayout:
+    """A Numba kernel called with its 2-D arrays typed as layout 'A', so that the oriented
+    views one sweep direction passes (C-ordered, transposed, flipped, cropped) share one
+    compiled specialisation instead of compiling one each (with every kernel it calls):
+    a first run compiles it once.  Only for kernels whose 2-D arrays are not read in
+    vectorised loops (an 'A' array's strides are read at run time).  ``signatures`` (and
+    every other attribute) are the dispatcher's."""
+
+    def __init__(self, dispatcher):
+        self.dispatcher = dispatcher
+        self._entries = {}
+
+    def __call__(self, *args):
+        import numba
+        sig = tuple(_layout_free(numba.typeof(a)) for a in args)
+        entry = self._entries.get(sig)
+        if entry is None:
+            # compiled, or loaded from the cache, once per signature
+            entry = self._entries[sig] = self.dispatcher.compile(sig)
+        return entry(*args)
+
+    def __getattr__(self, name):
+        return getattr(self.dispatcher, name)
 
 
 def is_compiled(func):
