@@ -3,10 +3,10 @@
 Outputs: horizon tangents at several azimuths and sky_radiance's V and SVF, on random tiles
 (nodata, geographic rows, curvature, radii 0 and finite, shapes 1 x 1 to 70 x 70, the three
 sector values, tiles of a bigger raster) and on every shipped DEM in data/ (48 sectors, radius 0
-and a finite one).  Speed: core ns per cell and direction, 1000 x 1000 fractal at 32 sectors,
-unlimited and finite radius, old and new runs interleaved, best of N each.
+and a finite one).  Speed: core ns per cell and direction, 1000 x 1000 fractal (or --sizes) at 32 sectors,
+unlimited and finite radius, old and new runs interleaved, best of N each by wall and CPU time.
 
-    python scripts/ab_core.py [--base REV] [--tiles 300] [--dems] [--speed N]
+    python scripts/ab_core.py [--base REV] [--tiles 300] [--dems] [--speed N] [--sizes 500 2000]
 
 The base's core is exported (``git archive``) to a temporary folder and imported as the
 package ``oldcore`` beside this checkout's ``skyshade.core``.
@@ -42,18 +42,30 @@ STALE = ("    up[last + 1:] = np.nan\n    dn[last + 1:] = np.nan\n",
 
 def load_old(base, name="oldcore", fix_stale=False):
     """The base commit's core as the package ``name``."""
-    folder = pathlib.Path(tempfile.mkdtemp(prefix="ab_core_"))
-    tar = subprocess.run(["git", "-C", str(ROOT), "archive", base, "core"], check=True,
-                         capture_output=True).stdout
-    subprocess.run(["tar", "-x", "-C", str(folder)], input=tar, check=True)
-    (folder / "core").rename(folder / name)
-    if fix_stale:
+    # one folder per commit and name, kept: git archive gives the files the commit's time, so
+    # Numba's cache of the base's kernels (keyed by path and time) serves the next run too
+    sha = subprocess.run(["git", "-C", str(ROOT), "rev-parse", base], check=True,
+                         capture_output=True, text=True).stdout.strip()
+    folder = pathlib.Path(tempfile.gettempdir()) / f"ab_core_{sha[:12]}_{name}"
+    if not (folder / name).is_dir():
+        work = pathlib.Path(tempfile.mkdtemp(prefix="ab_core_"))
+        tar = subprocess.run(["git", "-C", str(ROOT), "archive", base, "core"], check=True,
+                             capture_output=True).stdout
+        subprocess.run(["tar", "-x", "-C", str(work)], input=tar, check=True)
+        (work / "core").rename(work / name)
+        folder.mkdir(exist_ok=True)
+        (work / name).rename(folder / name)
+    if fix_stale and has_stale(folder / name):
         kernels = folder / name / "_horizon_kernels.py"
-        text = kernels.read_text()
-        assert text.count(STALE[0]) == 1, "the base has no such line to fix"
-        kernels.write_text(text.replace(*STALE))
+        kernels.write_text(kernels.read_text().replace(*STALE))
     sys.path.insert(0, str(folder))
     return importlib.import_module(f"{name}.horizons")
+
+
+def has_stale(package):
+    """Whether a base's core still has the stale line that ``load_old(fix_stale=True)`` fixes."""
+    kernels = package / "_horizon_kernels.py"
+    return kernels.is_file() and kernels.read_text().count(STALE[0]) == 1
 
 
 class Diff:
@@ -166,21 +178,29 @@ def compare_dems(bases):
 
 
 def speed(old, repeats, n=1000, sectors=32):
+    """Interleaved old / new runs, best of ``repeats`` each, by wall and by CPU time (all
+    threads: less sensitive to a loaded machine), with the load average."""
     z = spectral_fractal(n, n, seed=1)
     g = GridGeometry.projected(n, 30.0, 30.0)
     out = []
     for radius in (0.0, 3000.0):
         for mod in (old, new):
             mod.sky_radiance(z[:64, :64], g.rows(0, 64), 4, radius=radius)  # compile / load cache
-        best = {"old": math.inf, "new": math.inf}
+        best = {(k, c): math.inf for k in ("old", "new") for c in ("wall", "cpu")}
+        load = os.getloadavg()[0]
         for _ in range(repeats):
             for name, mod in (("old", old), ("new", new)):
-                t0 = time.perf_counter()
+                t0, c0 = time.perf_counter(), time.process_time()
                 mod.sky_radiance(z, g, sectors, radius=radius)
-                best[name] = min(best[name], time.perf_counter() - t0)
+                best[name, "wall"] = min(best[name, "wall"], time.perf_counter() - t0)
+                best[name, "cpu"] = min(best[name, "cpu"], time.process_time() - c0)
         ns = {k: v / (n * n * sectors) * 1e9 for k, v in best.items()}
-        out.append(f"radius {radius:.0f} m: old {ns['old']:.2f} ns, new {ns['new']:.2f} ns per cell "
-                   f"and direction (new/old {ns['new'] / ns['old']:.3f}, best of {repeats})")
+        out.append(f"{n} x {n}, radius {radius:.0f} m: wall old {ns['old', 'wall']:.2f} ns, new "
+                   f"{ns['new', 'wall']:.2f} ns per cell and direction (new/old "
+                   f"{ns['new', 'wall'] / ns['old', 'wall']:.3f}); CPU old {ns['old', 'cpu']:.2f} "
+                   f"ns, new {ns['new', 'cpu']:.2f} ns (new/old "
+                   f"{ns['new', 'cpu'] / ns['old', 'cpu']:.3f}); best of {repeats}, load "
+                   f"{load:.1f} to {os.getloadavg()[0]:.1f}")
     return out
 
 
@@ -190,9 +210,14 @@ def main():
     ap.add_argument("--tiles", type=int, default=300)
     ap.add_argument("--dems", action="store_true")
     ap.add_argument("--speed", type=int, default=0, help="repeats of the speed A/B (0: none)")
+    ap.add_argument("--sizes", type=int, nargs="+", default=[1000],
+                    help="rows = columns of the speed A/B's fractal")
     a = ap.parse_args()
     old = load_old(a.base)
-    bases = {f"{a.base}+fix": load_old(a.base, "oldfix", fix_stale=True), a.base: old}
+    bases = {a.base: old}
+    if has_stale(pathlib.Path(old.__file__).parent):
+        # the base with only its stale line fixed first (a base after the fix has none)
+        bases = {f"{a.base}+fix": load_old(a.base, "oldfix", fix_stale=True), a.base: old}
     print(f"threads: {os.environ.get('NUMBA_NUM_THREADS', 'default')}")
     if a.tiles:
         for (name, out), d in compare_tiles(bases, a.tiles).items():
@@ -200,7 +225,8 @@ def main():
     if a.dems:
         print("\n".join(compare_dems(bases)))
     if a.speed:
-        print("\n".join(speed(old, a.speed)))
+        for n in a.sizes:
+            print("\n".join(speed(old, a.speed, n)), flush=True)
 
 
 if __name__ == "__main__":

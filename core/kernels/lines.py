@@ -83,20 +83,34 @@ def column_samples(d, k, c, t):
     at position pos (in columns) and distance t_row, and the column crossing
     at distance t; heights u are reduced by the curvature drop.  u is NaN
     where unknown (nodata on both ends) and u_row also where there is no
-    row crossing.
+    row crossing.  (:func:`samples_at` with the records taken apart.)
     """
-    heights = d.surface.heights
-    inv_re = d.surface.inv_re
     columns = d.columns
-    r0 = k + columns.row[c]
-    w = columns.frac[c]
+    return samples_at(d.surface.heights, d.surface.inv_re, columns.row, columns.frac,
+                      columns.crossing, columns.crosses, d.steps.along_row, d.steps.along_col,
+                      k, c, t)
+
+
+@njit(cache=True, nogil=True, inline="always")
+def step_at(row, frac, along_row, along_col, k, c):
+    """:func:`column_step` from the record's arrays themselves."""
+    return along_row[k + row[c] + (1 if frac[c] >= 0.5 else 0)] * along_col[c]
+
+
+@njit(cache=True, nogil=True, inline="always")
+def samples_at(heights, inv_re, row, frac, crossing, crosses, along_row, along_col, k, c, t):
+    """:func:`column_samples` from the records' arrays themselves: the sweeps' inner
+    loops take the records apart once per line (a record's member read inside a loop
+    costs a reference count, an atomic shared by the threads)."""
+    r0 = k + row[c]
+    w = frac[c]
     za = heights[r0, c]
     z = za if w == 0.0 else grid_line_height(za, heights[r0 + 1, c], w)
     u_col = curved(z, t, inv_re)
-    if not columns.crosses[c] or r0 + 1 > heights.shape[0] - 1:
+    if not crosses[c] or r0 + 1 > heights.shape[0] - 1:
         return float(c), t, np.nan, u_col
-    f = columns.crossing[c]
-    te = t + f * column_step(k, c, columns, d.steps)
+    f = crossing[c]
+    te = t + f * step_at(row, frac, along_row, along_col, k, c)
     ze = grid_line_height(heights[r0 + 1, c], heights[r0 + 1, c + 1], f)
     return c + f, te, curved(ze, te, inv_re), u_col
 
@@ -111,13 +125,19 @@ def query_heights(d, k, c, t):
     line's height, so planes stay exact; at a one-cell pit or mast it stays
     the cell's height.  On a cell centre (frac 0) that cell is above the
     line and the one a row lower below it.  Reduced by the curvature drop.
+    (:func:`queries_at` with the records taken apart.)
     """
-    heights = d.surface.heights
-    gradient = d.surface.gradient
-    r0 = k + d.columns.row[c]
-    w = d.columns.frac[c]
-    step = d.steps.across[c]
-    drop = 0.5 * t * t * d.surface.inv_re
+    return queries_at(d.surface.heights, d.surface.gradient, d.surface.inv_re, d.columns.row,
+                      d.columns.frac, d.steps.across, k, c, t)
+
+
+@njit(cache=True, nogil=True, inline="always")
+def queries_at(heights, gradient, inv_re, row, frac, across, k, c, t):
+    """:func:`query_heights` from the records' arrays themselves (see :func:`samples_at`)."""
+    r0 = k + row[c]
+    w = frac[c]
+    step = across[c]
+    drop = 0.5 * t * t * inv_re
     za = heights[r0, c]
     if w == 0.0:
         up = za - drop

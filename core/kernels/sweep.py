@@ -33,7 +33,7 @@ from ..tolerances import BEFORE_EVERY_COLUMN, ON_GRID_LINE
 from .blend import put_cell
 from .hull import Hull, push_far, push_near, tangent
 from .lines import (cell_columns, column_samples, column_step, line_columns, line_samples,
-                    query_heights)
+                    queries_at, query_heights, samples_at, step_at)
 from .records import Ahead, Answers, LinePair, LineSamples, Tangents
 
 
@@ -110,6 +110,11 @@ def _sweep_line_unlimited(d, pair, hull):
     first, last, cq, tq = _begin_line(d, pair)
     if first > last:
         return
+    # the records taken apart once a line (see lines.samples_at)
+    heights, gradient, inv_re = d.surface
+    row, frac, crossing, crosses, cell_row, cell_frac = d.columns
+    along_row, along_col, across = d.steps
+    k, serves, up_out, prev_up, tangents = pair
     near = d.lines.near
     hull_t, hull_u = hull
     top = 0
@@ -117,22 +122,24 @@ def _sweep_line_unlimited(d, pair, hull):
     idn = 0
     t = 0.0
     for c in range(last, first - 1, -1):
-        pos, t_row, u_row, u_col = column_samples(d, pair.k, c, t)
+        pos, t_row, u_row, u_col = samples_at(heights, inv_re, row, frac, crossing, crosses,
+                                              along_row, along_col, k, c, t)
         if not math.isnan(u_row):
             top = push_near(hull_t, hull_u, top, t_row, u_row)
         if not math.isnan(u_col):
             top = push_near(hull_t, hull_u, top, t, u_col)
         if cq >= first and cq == c - near:
-            up, down = query_heights(d, pair.k, cq, tq)
-            pair.up[cq], iu = tangent(hull_t, hull_u, top, iu, tq, up, d.surface.inv_re)
-            if pair.serves:
-                h_down, idn = tangent(hull_t, hull_u, top, idn, tq, down, d.surface.inv_re)
-                _serve_cell(d, pair, cq, h_down, down)
+            up, down = queries_at(heights, gradient, inv_re, row, frac, across, k, cq, tq)
+            up_out[cq], iu = tangent(hull_t, hull_u, top, iu, tq, up, inv_re)
+            if serves:
+                h_down, idn = tangent(hull_t, hull_u, top, idn, tq, down, inv_re)
+                put_cell(tangents, k - 1 + cell_row[cq], cq, prev_up[cq], h_down, down,
+                         cell_frac[cq])
             cq -= 1
             if cq >= first:
-                tq -= column_step(pair.k, cq, d.columns, d.steps)
+                tq -= step_at(row, frac, along_row, along_col, k, cq)
         if c > first:
-            t -= column_step(pair.k, c - 1, d.columns, d.steps)
+            t -= step_at(row, frac, along_row, along_col, k, c - 1)
 
 
 @njit(cache=True, nogil=True, inline="always")
@@ -218,7 +225,11 @@ def _sweep_line_windowed(d, pair, hull, ahead, answers):
     if first > last:
         return
     near, length, origin = d.lines.near, d.lines.window - d.lines.near, d.lines.block_origin
-    inv_re = d.surface.inv_re
+    # the records taken apart once a line (see lines.samples_at)
+    heights, gradient, inv_re = d.surface
+    row, frac, crossing, crosses, cell_row, cell_frac = d.columns
+    along_row, along_col, across = d.steps
+    k = pair.k
     hull_t, hull_u = hull
     s_pos, s_t, s_u = ahead.pos, ahead.t, ahead.u
     a_t, a_up, a_down, a_hup, a_hdown = answers
@@ -235,7 +246,8 @@ def _sweep_line_windowed(d, pair, hull, ahead, answers):
             behind = (start, n, umax)
             asked = cq
             start, umax, top = n, -np.inf, 0
-        pos, t_row, u_row, u_col = column_samples(d, pair.k, c, t)
+        pos, t_row, u_row, u_col = samples_at(heights, inv_re, row, frac, crossing, crosses,
+                                              along_row, along_col, k, c, t)
         if not math.isnan(u_row):
             top = push_near(hull_t, hull_u, top, t_row, u_row)
             s_pos[n], s_t[n], s_u[n] = pos, t_row, u_row
@@ -247,15 +259,15 @@ def _sweep_line_windowed(d, pair, hull, ahead, answers):
             n += 1
             umax = max(umax, u_col)
         if cq >= first and cq == c - near:
-            up, down = query_heights(d, pair.k, cq, tq)
+            up, down = queries_at(heights, gradient, inv_re, row, frac, across, k, cq, tq)
             a_t[cq], a_up[cq], a_down[cq] = tq, up, down
             a_hup[cq], iu = tangent(hull_t, hull_u, top, iu, tq, up, inv_re)
             a_hdown[cq], idn = tangent(hull_t, hull_u, top, idn, tq, down, inv_re)
             cq -= 1
             if cq >= first:
-                tq -= column_step(pair.k, cq, d.columns, d.steps)
+                tq -= step_at(row, frac, along_row, along_col, k, cq)
         if c > first:
-            t -= column_step(pair.k, c - 1, d.columns, d.steps)
+            t -= step_at(row, frac, along_row, along_col, k, c - 1)
     _finish_block(d, pair, ahead, answers, (cq + 1, asked), behind)
 
 

@@ -1,0 +1,113 @@
+"""Where one ``sky_radiance`` call spends its time, per kernel (method.html section 4.7).
+
+Spectral fractal (tests/synthetic.py, 30 m cells, 1,500 m relief), 32 sectors, the unlimited
+radius and the automatic one (core.geometry.automatic_radius of the scene, with the earth
+curvature where core.geometry.curvature_matters says so: the windowed sweep), one tile,
+in-process after compilation.  Each kernel of ``core._horizon_kernels`` is timed from Python
+(wall and CPU time of the process, all threads); "Python" is the rest of the call.  The best
+of N repeats (by the call's CPU time) is printed as an HTML table row and a text line.
+
+    python scripts/profile_core.py [--sizes 500 2000] [--repeats 3] [--sectors 32]
+"""
+import argparse
+import math
+import os
+import pathlib
+import sys
+import time
+
+import numpy as np
+
+HERE = pathlib.Path(__file__).resolve().parent
+sys.path.insert(0, str(HERE.parent / "tests"))
+import _pkg  # noqa: E402,F401
+from skyshade.core import horizons  # noqa: E402
+from skyshade.core._numba import kernels  # noqa: E402
+from skyshade.core.geometry import GridGeometry, automatic_radius, curvature_matters  # noqa: E402
+from synthetic import spectral_fractal  # noqa: E402
+
+TIMED = ("sweep", "near_field", "radiance_from_tan", "horn_gradient")
+
+
+class Timer:
+    """Wraps the timed kernels of the kernel module; sums their wall and CPU time."""
+
+    def __init__(self, K):
+        self.K = K
+        self.wall = dict.fromkeys(TIMED, 0.0)
+        self.cpu = dict.fromkeys(TIMED, 0.0)
+        self.orig = {name: getattr(K, name) for name in TIMED}
+
+    def __enter__(self):
+        for name in TIMED:
+            setattr(self.K, name, self._wrap(name, self.orig[name]))
+        return self
+
+    def __exit__(self, *exc):
+        for name in TIMED:
+            setattr(self.K, name, self.orig[name])
+
+    def _wrap(self, name, f):
+        def timed(*args):
+            w, c = time.perf_counter(), time.process_time()
+            out = f(*args)
+            self.wall[name] += time.perf_counter() - w
+            self.cpu[name] += time.process_time() - c
+            return out
+        return timed
+
+
+def profile(n, sectors, radius_kind, repeats):
+    z = spectral_fractal(n, n, seed=1, relief=1500.0)
+    g = GridGeometry.projected(n, 30.0, 30.0)
+    lo, hi, steep = horizons.scene_statistics(z, g)
+    if radius_kind == "unlimited":
+        radius, curvature = 0.0, False
+    else:
+        radius = automatic_radius(hi - lo, steep)
+        extent = math.hypot(n * 30.0, n * 30.0)
+        radius = 0.0 if radius >= extent else radius
+        curvature = curvature_matters(radius if radius > 0 else extent)
+    K = kernels("_horizon_kernels")
+    horizons.sky_radiance(z[:64, :64], g.rows(0, 64), 4, radius=radius, curvature=curvature)
+    best = None
+    for _ in range(repeats):
+        with Timer(K) as t:
+            w, c = time.perf_counter(), time.process_time()
+            horizons.sky_radiance(z, g, sectors, radius=radius, curvature=curvature)
+            wall, cpu = time.perf_counter() - w, time.process_time() - c
+        if best is None or cpu < best[1]:
+            best = (wall, cpu, dict(t.wall), dict(t.cpu))
+    return radius, curvature, best
+
+
+def main():
+    ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    ap.add_argument("--sizes", type=int, nargs="+", default=[500, 2000])
+    ap.add_argument("--repeats", type=int, default=3)
+    ap.add_argument("--sectors", type=int, default=32)
+    a = ap.parse_args()
+    import numba
+    print(f"threads {numba.get_num_threads()}, load {os.getloadavg()[0]:.2f} "
+          f"{os.getloadavg()[1]:.2f} {os.getloadavg()[2]:.2f}")
+    rows = []
+    for n in a.sizes:
+        for kind in ("unlimited", "automatic"):
+            radius, curv, (wall, cpu, kw, kc) = profile(n, a.sectors, kind, a.repeats)
+            per = n * n * a.sectors
+            rest = cpu - sum(kc.values())
+            shares = [kc[k] / cpu for k in TIMED] + [rest / cpu]
+            label = (f"{n:,}^2, {kind}" + (f" ({radius:,.0f} m{', curvature' if curv else ''})"
+                                           if radius > 0 else ""))
+            print(f"{label}: wall {wall:.3f} s, CPU {cpu:.3f} s = {cpu / per * 1e9:.1f} ns CPU per "
+                  f"cell and direction; " + ", ".join(
+                      f"{k} {s:.0%} (CPU {kc[k]:.3f} s, wall {kw[k]:.3f} s)"
+                      for k, s in zip(TIMED, shares)) + f", Python and the rest {shares[-1]:.0%}")
+            rows.append(f"<tr><td>{label}</td><td>{wall:.3f} s</td><td>{cpu:.3f} s</td>"
+                        f"<td>{cpu / per * 1e9:.1f} ns</td>"
+                        + "".join(f"<td>{s:.0%}</td>" for s in shares) + "</tr>")
+    print("\n".join(rows))
+
+
+if __name__ == "__main__":
+    main()
