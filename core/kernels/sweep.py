@@ -32,7 +32,7 @@ from ..direction import Columns, Direction, Lines, Steps, Surface
 from ..tolerances import BEFORE_EVERY_COLUMN, ON_GRID_LINE
 from .blend import put_cell
 from .hull import Hull, push_far, push_near, tangent
-from .lines import (cell_columns, column_samples, column_step, line_columns, line_samples,
+from .lines import (cell_columns, column_step, line_columns, line_samples,
                     queries_at, query_heights, samples_at, step_at)
 from .records import Ahead, Answers, LinePair, LineSamples, Tangents
 
