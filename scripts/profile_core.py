@@ -102,7 +102,8 @@ def main():
             print(f"{label}: wall {wall:.3f} s, CPU {cpu:.3f} s = {cpu / per * 1e9:.1f} ns CPU per "
                   f"cell and direction; " + ", ".join(
                       f"{k} {s:.0%} (CPU {kc[k]:.3f} s, wall {kw[k]:.3f} s)"
-                      for k, s in zip(TIMED, shares)) + f", Python and the rest {shares[-1]:.0%}")
+                      for k, s in zip(TIMED, shares)) + f", Python and the rest {shares[-1]:.0%}",
+                  flush=True)
             rows.append(f"<tr><td>{label}</td><td>{wall:.3f} s</td><td>{cpu:.3f} s</td>"
                         f"<td>{cpu / per * 1e9:.1f} ns</td>"
                         + "".join(f"<td>{s:.0%}</td>" for s in shares) + "</tr>")
