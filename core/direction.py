@@ -254,15 +254,18 @@ class DirectionPlan:
     near: NearPattern     # offsets in the tile's own frame
 
 
-def plan_direction(phi, geometry, tile_shape, origin=(0, 0), shape=None, radius=0.0):
+def plan_direction(phi, geometry, tile_shape, origin=(0, 0), shape=None, radius=0.0,
+                   near_columns=None):
     """Plan the sweep of azimuth phi over a tile of ``tile_shape`` at ``origin`` of a
-    raster of ``shape`` (default: the tile), with a search radius in metres (0: unlimited)."""
+    raster of ``shape`` (default: the tile), with a search radius in metres (0: unlimited)
+    and a near field of ``near_columns`` columns (None: NEAR_COLUMNS, method §4.4)."""
     o = Orientation(phi, geometry.dx_ref, geometry.dy)
     shape = tuple(tile_shape) if shape is None else tuple(shape)
     phase, first, count, block_origin = line_range(o, tile_shape, origin, shape)
     step, ray_step, h_ref = steps(o, geometry, tile_shape)
     window = window_columns(radius, h_ref)
-    near = min(NEAR_COLUMNS, window) if window > 0 else NEAR_COLUMNS
+    near = NEAR_COLUMNS if near_columns is None else int(near_columns)
+    near = min(near, window) if window > 0 else near
     gradient, sign = gradient_across(o)
     nr0, nc0, nr1, nc1, nw, nf2, nif = near_pattern(o.s, near)
     nr0, nc0 = o.offsets(nr0, nc0)

@@ -19,6 +19,7 @@ from .direction import (  # noqa: F401  (NEAR_COLUMNS, SUB_RAYS, near_pattern: t
     sector_azimuths, sub_ray_azimuths)
 from .geometry import EARTH_RADIUS
 from .radiance import Normals, SkySums
+from .refine import sweep_needs
 
 SECTOR_CENTRE, SECTOR_MEAN, SECTOR_MAX = 0, 1, 2
 # Sectors by default: the fewest (multiple of 8) that meet mean |dV| <= 0.002
@@ -67,6 +68,8 @@ class HorizonSweep:
             self.radius = float(far_field.plan.near_radius)
         self.inv_re = 1.0 / EARTH_RADIUS if curvature else 0.0
         self.valid = ~np.isnan(self.z)
+        # the near field's columns and the rays a sector a tile with walls needs (method §4.7)
+        self.near_columns, self.sub_rays = sweep_needs(self.z, geometry, core)
         self.has_nan = not bool(self.valid.all())
         N, M = self.z.shape
         self.P = np.empty((N, M))
@@ -141,7 +144,7 @@ class HorizonSweep:
         orientation.
         """
         plan = plan_direction(phi, self.geometry, self.z.shape, self.origin, self.shape,
-                              self.radius)
+                              self.radius, self.near_columns)
         o = plan.orientation
         crop = None if self.core is None else crop_to_core(plan, self.z.shape, self.core)
         if crop is None:
@@ -283,6 +286,8 @@ def sky_radiance(z, geometry, n_sectors=DEFAULT_SECTORS, sector_value=SECTOR_CEN
     else:
         phis = sector_azimuths(n_sectors)
     total = len(phis)
+    # a tile with walls: more rays a sector for V and SVF (method §4.7)
+    sub = sweep.sub_rays if sector_value == SECTOR_CENTRE and (radiance or sky_view) else 1
     # sectors of one octant share an orientation, so the oriented heights are made once
     g = sweep.geometry
     order = sorted(range(total), key=lambda i: Orientation(phis[i], g.dx_ref, g.dy).key)
@@ -291,13 +296,22 @@ def sky_radiance(z, geometry, n_sectors=DEFAULT_SECTORS, sector_value=SECTOR_CEN
             w, width = 1.0 / n_sectors, n_sectors
         else:
             w, width = weights[i], spread[i]
+        w_ray = w / sub
         if radiance:
-            H = sweep.add_sector(phis[i], w, sector_value, width,
+            H = sweep.add_sector(phis[i], w_ray, sector_value, width,
                                  sector=None if sky is None else i)
         else:
             H = sweep.sector_tan(phis[i], sector_value, width)
             if sky_view:
-                sweep.add_sky_view_from_tan(H, w)
+                sweep.add_sky_view_from_tan(H, w_ray)
+        for j, phi_j in enumerate(sub_ray_azimuths(phis[i], width, sub) if sub > 1 else ()):
+            if j == sub // 2:
+                continue  # the centre ray, counted above
+            H_j = sweep.horizon_tan(phi_j)
+            if radiance:
+                sweep.add_radiance_from_tan(H_j, phi_j, w_ray, sector=None if sky is None else i)
+            else:
+                sweep.add_sky_view_from_tan(H_j, w_ray)
         if horizon_sink is not None:
             horizon_sink(i, H)
         if progress is not None and progress(done + 1, total):
