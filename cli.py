@@ -101,6 +101,9 @@ def parser():
     h.add_argument("--sky-view", metavar="PATH", help="also write the sky-view factor (0..1)")
     h.add_argument("--horizons", metavar="PATH",
                    help="also write the horizon angles, degrees, one band per sector")
+    h.add_argument("--sky-view-cosine", metavar="PATH",
+                   help="also write the cosine-weighted sky-view factor of a horizontal "
+                   "surface (0..1; UMEP's and SOLWEIG's SVF)")
     m = sub.add_parser("multihillshade", help="diffuse sky shade by the multi-hillshade technique",
                        description="Diffuse sky shade V2 by a weighted sum of hillshades "
                        "(skyshade:multihillshade).")
@@ -135,7 +138,8 @@ def _call(args, progress, executor):
         shadow_altitude=args.shadow_altitude)
     if args.algorithm == "horizon":
         return api.horizon_file(args.input, args.output, sky_view=args.sky_view,
-                                horizons=args.horizons, sectors=args.sectors,
+                                horizons=args.horizons, sky_view_cosine=args.sky_view_cosine,
+                                sectors=args.sectors,
                                 sector_value=args.sector_value, albedo=args.albedo,
                                 interreflection=args.interreflection, tolerance=args.tolerance,
                                 **shadow, **io)

@@ -20,6 +20,7 @@ from ..core.jobs import MAX_SECTORS
 from ..core.openness import OpennessSums, negative_openness_tile
 from ..core.radiance import apply_albedo
 from ..core.shadows import apply_point_shadow, point_lit_mask, shadow_radius
+from ..core.sky_view import CosineSkyViewSums
 from . import common, compat
 from .i18n import tr, tr_noop
 from .common import INPUT, OUTPUT, RADIUS, TILE_SIZE, require
@@ -32,11 +33,13 @@ ALBEDO_RASTER = "ALBEDO_RASTER"
 INTERREFLECTION = "INTERREFLECTION"
 TOLERANCE = "TOLERANCE"
 SKY_VIEW = "SKY_VIEW"
+SKY_VIEW_COSINE = "SKY_VIEW_COSINE"
 HORIZONS = "HORIZONS"
 POSITIVE_OPENNESS = "POSITIVE_OPENNESS"
 NEGATIVE_OPENNESS = "NEGATIVE_OPENNESS"
 # every raster a run can write; OUTPUT may be left out when another is asked for
-DESTINATIONS = (OUTPUT, SKY_VIEW, HORIZONS, POSITIVE_OPENNESS, NEGATIVE_OPENNESS)
+DESTINATIONS = (OUTPUT, SKY_VIEW, HORIZONS, POSITIVE_OPENNESS, NEGATIVE_OPENNESS,
+                SKY_VIEW_COSINE)
 
 SECTOR_VALUES = [tr_noop("Centre ray (unbiased)"), tr_noop("Mean of 4 sub-rays"),
                  tr_noop("Maximum of 4 sub-rays (paper; biased dark)")]
@@ -238,13 +241,23 @@ class HorizonAlgorithm(TiledRasterAlgorithm):
         p.setCreateByDefault(True)
         p.setHelp(p.help() + " " + tr(
             "Optional when another output (SKY_VIEW, HORIZONS, POSITIVE_OPENNESS, "
-            "NEGATIVE_OPENNESS) is given: skipped, V and its radiance terms are not computed "
+            "NEGATIVE_OPENNESS, SKY_VIEW_COSINE) is given: skipped, V and its radiance terms are not computed "
             "(the horizons, most of the run's time, still are; help/benchmarks.md has the "
             "saving)."))
         p = QgsProcessingParameterRasterDestination(
             SKY_VIEW, tr("Sky-view factor"), optional=True, createByDefault=False)
         p.setHelp(tr("Optional: the visible fraction of the sky hemisphere, 0..1 (float32); not "
                      "created unless a path is given."))
+        self.addParameter(p)
+        p = QgsProcessingParameterRasterDestination(
+            SKY_VIEW_COSINE, tr("Sky-view factor, cosine-weighted (horizontal surface)"),
+            optional=True, createByDefault=False)
+        p.setHelp(tr("Optional: the cosine-weighted sky-view factor of a horizontal surface, "
+                     "0..1 (float32): the share of a uniform sky's diffuse light that a level "
+                     "receiver gets, (1/2 pi) int cos^2(max(horizon, 0)) dphi (the SVF of urban "
+                     "climate models: UMEP, SOLWEIG; Oke's canyon formula). 1 on an open plain, "
+                     "0.447 on the floor of a long street canyon as deep as wide. Not created "
+                     "unless a path is given."))
         self.addParameter(p)
         p = QgsProcessingParameterRasterDestination(
             HORIZONS, tr("Horizon angles (degrees, one band per sector)"), optional=True,
@@ -359,7 +372,9 @@ class HorizonAlgorithm(TiledRasterAlgorithm):
             RasterOutput(POSITIVE_OPENNESS, tr("Positive openness (horizon)"),
                          ["positive openness, degrees"], True),
             RasterOutput(NEGATIVE_OPENNESS, tr("Negative openness (horizon)"),
-                         ["negative openness, degrees"], True)]
+                         ["negative openness, degrees"], True),
+            RasterOutput(SKY_VIEW_COSINE, tr("Sky-view factor, cosine-weighted (horizon)"),
+                         ["cosine-weighted sky-view factor"], True)]
         return TilePlan(tiles, outputs, compute, steps=steps, done=tr(", {n_sectors} sectors").format(
             n_sectors=n_sectors))
 
@@ -381,12 +396,15 @@ class HorizonAlgorithm(TiledRasterAlgorithm):
             core = t.core
             tile_g = g.rows(t.r0, t.r1)
             positive = OpennessSums(z.shape) if POSITIVE_OPENNESS in out else None
+            cosine = CosineSkyViewSums(z.shape) if SKY_VIEW_COSINE in out else None
 
             def sink(i, H):
                 if HORIZONS in out:
                     out.write(HORIZONS, horizon_degrees(H[core]), band=i + 1)
                 if positive is not None:
                     positive.add(H, 1.0 if widths is None else widths[i])
+                if cosine is not None:
+                    cosine.add(H, 1.0 if widths is None else widths[i])
 
             sweep = HorizonSweep(z, tile_g, (t.r0, t.c0), (src.rows, src.cols),
                                  sweep_radius, curvature, far_field=pyramid,
@@ -407,7 +425,9 @@ class HorizonAlgorithm(TiledRasterAlgorithm):
                 out.write(SKY_VIEW, SVF[core])
             if positive is not None:
                 out.write(POSITIVE_OPENNESS, positive.degrees()[core])
-            del sweep, V, SVF, positive
+            if cosine is not None:
+                out.write(SKY_VIEW_COSINE, cosine.value()[core])
+            del sweep, V, SVF, positive, cosine
             if NEGATIVE_OPENNESS in out:
                 negative = negative_openness_tile(
                     z, tile_g, s.n_sectors, s.sector_value, sweep_radius, curvature,

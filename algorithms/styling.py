@@ -13,7 +13,8 @@ Two mechanisms, as QGIS offers them:
 The stretch is fixed, the same in every run, so that the tiles of a mosaic and two runs over one
 area print alike (a per-output percentile cut would map Luxembourg's V of 0.995 to black):
 
-* V (horizon and multi-hillshade) and the sky-view factor: black at 0.5, white at 1. V = 1 on an
+* V (horizon and multi-hillshade) and the sky-view factors (SKY_VIEW, SKY_VIEW_COSINE): black
+  at 0.5, white at 1. V = 1 on an
   open plain and (1 + cos slope) / 2 on an open plane, so 0.5 is a vertical wall under open sky;
   only the floors of deep canyons fall below it (method §1, §2);
 * the hillshade with cast shadows: black at 0 (in shadow or facing away), white at 1 (lit
@@ -64,7 +65,8 @@ HORIZON_STRETCH = (0.0, 45.0, "white-to-black")
 OPENNESS_STRETCH = (60.0, 95.0, "black-to-white")
 #: output parameter name -> stretch; OUTPUT of skyshade:pointshade is the hillshade
 STRETCHES = {"OUTPUT": V_STRETCH, "SKY_VIEW": V_STRETCH, "HORIZONS": HORIZON_STRETCH,
-             "POSITIVE_OPENNESS": OPENNESS_STRETCH, "NEGATIVE_OPENNESS": OPENNESS_STRETCH}
+             "POSITIVE_OPENNESS": OPENNESS_STRETCH, "NEGATIVE_OPENNESS": OPENNESS_STRETCH,
+             "SKY_VIEW_COSINE": V_STRETCH}
 ALGORITHM_STRETCHES = {("pointshade", "OUTPUT"): SHADE_STRETCH}
 
 #: the custom property that marks a .qml as SkyShade's (so that it may be replaced)

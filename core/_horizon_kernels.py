@@ -6,12 +6,13 @@ surface along a line (``lines``), the convex hull (``hull``), the two query
 strategies of the sweep (``sweep``), the blend between lines (``blend``),
 the near field (``near_field``), the sector radiance (``radiance``; a non-uniform
 sky's from its tables, ``sky_tables``), the other per-sector sums: the sky-view
-factor alone and openness (``horizon_sums``) and Horn's gradient (``gradient``).
+factor alone, the cosine-weighted sky-view factor and openness (``horizon_sums``) and
+Horn's gradient (``gradient``).
 """
 import numba  # noqa: F401  (first: without Numba this module fails to import, as it must)
 
 from .kernels.gradient import horn_gradient, steepest_facet  # noqa: F401
-from .kernels.horizon_sums import openness_from_tan, sine_from_tan  # noqa: F401
+from .kernels.horizon_sums import cosine_from_tan, openness_from_tan, sine_from_tan  # noqa: F401
 from .kernels.near_field import near_field  # noqa: F401
 from .kernels.radiance import radiance_from_tan  # noqa: F401
 from .kernels.sky_tables import radiance_from_tables  # noqa: F401

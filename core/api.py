@@ -62,11 +62,14 @@ __all__ = ["horizon", "multihillshade", "pointshade", "horizon_file", "multihill
 class HorizonResult(NamedTuple):
     """Outputs of :func:`horizon`: ``v`` (rows, cols), ``sky_view`` (rows, cols) or None,
     ``horizons`` (sectors, rows, cols, degrees; band i at azimuth (i + 1/2) 360 / sectors)
-    or None, and ``log``: the run's plan in words (radius, far field, tiles)."""
+    or None, ``log``: the run's plan in words (radius, far field, tiles), and
+    ``sky_view_cosine`` (rows, cols) or None: the cosine-weighted sky-view factor of a
+    horizontal surface (last, so that the first four unpack as before)."""
     v: np.ndarray
     sky_view: Optional[np.ndarray]
     horizons: Optional[np.ndarray]
     log: str
+    sky_view_cosine: Optional[np.ndarray] = None
 
 
 def grid_for(shape, cell_size=None, geotransform=None, crs=None):
@@ -142,7 +145,7 @@ def horizon(dem, cell_size=None, geotransform=None, crs=None, *, nodata=None, sc
             albedo=1.0, interreflection=False, tolerance=jobs.DEFAULT_TOLERANCE,
             shadow_weight=0.0, shadow_azimuth=315.0, shadow_altitude=45.0, sky_view=False,
             horizons=False, tile_size=jobs.DEFAULT_TILE,
-            progress=None):
+            progress=None, sky_view_cosine=False):
     """Diffuse sky shade by the horizon technique (skyshade:horizon; method §2-§5).
 
     dem: 2-D heights (a NumPy array or an xarray DataArray); sectors: azimuth sectors
@@ -151,7 +154,8 @@ def horizon(dem, cell_size=None, geotransform=None, crs=None, *, nodata=None, sc
     albedo: 0..1 or an array on the DEM's grid; interreflection: Stewart and Langer;
     tolerance: V units (0.002); shadow_*: the point shadow (weight 0 = off, azimuth and
     altitude in degrees); sky_view, horizons: also return the sky-view factor and the
-    horizon angles; tile_size: cells (1024, 0 = one).
+    horizon angles; tile_size: cells (1024, 0 = one); sky_view_cosine: also return the
+    cosine-weighted sky-view factor of a horizontal surface (method §2.2).
     Returns a :class:`HorizonResult` (its fields DataArrays for a DataArray).
     """
     s = jobs.horizon_settings(sectors=sectors, sector_value=sector_value, radius=radius,
@@ -159,11 +163,13 @@ def horizon(dem, cell_size=None, geotransform=None, crs=None, *, nodata=None, sc
                               interreflection=interreflection, tolerance=tolerance,
                               shadow_weight=shadow_weight, shadow_azimuth=shadow_azimuth,
                               shadow_altitude=shadow_altitude, tile_size=tile_size,
-                              sky_view=sky_view, horizons=horizons)
+                              sky_view=sky_view, horizons=horizons,
+                              sky_view_cosine=sky_view_cosine)
     out, job = _outputs("horizon", dem, _grid_args(**locals()), s, progress,
                         albedo if np.ndim(albedo) else None)
     return HorizonResult(out["v"][0], out["sky_view"][0] if sky_view else None,
-                         out["horizons"] if horizons else None, job.log())
+                         out["horizons"] if horizons else None, job.log(),
+                         out["sky_view_cosine"][0] if sky_view_cosine else None)
 
 
 def _grid_args(*, cell_size, geotransform, crs, nodata, scale, offset, z_factor, **_):
@@ -277,16 +283,19 @@ def write_run(job, writers, run):
 
 
 def horizon_file(src_path, dst_path, *, sky_view=None, horizons=None, band=1, z_factor=1.0,
-                 creation_options=(), progress=None, executor=None, **settings):
+                 creation_options=(), progress=None, executor=None, sky_view_cosine=None,
+                 **settings):
     """skyshade:horizon from a raster file to GeoTIFF(s), tile by tile (each window read
     with the far field's halo, the pyramid read once in bands): ``dst_path`` V,
-    ``sky_view`` / ``horizons`` optional paths, the other keywords as :func:`horizon`
+    ``sky_view`` / ``horizons`` / ``sky_view_cosine`` optional paths, the other keywords as :func:`horizon`
     (albedo a number). Written under temporary names, renamed when the run succeeds.
     ``executor``: a :class:`skyshade.cluster.DaskExecutor` (None: this process).
     Returns the run's log."""
-    s = jobs.horizon_settings(sky_view=bool(sky_view), horizons=bool(horizons), **settings)
+    s = jobs.horizon_settings(sky_view=bool(sky_view), horizons=bool(horizons),
+                              sky_view_cosine=bool(sky_view_cosine), **settings)
     src, job = _file_job("horizon", src_path, band, z_factor, s)
-    paths = {"v": dst_path, "sky_view": sky_view, "horizons": horizons}
+    paths = {"v": dst_path, "sky_view": sky_view, "horizons": horizons,
+             "sky_view_cosine": sky_view_cosine}
     return _run_file(job, src, paths, creation_options, progress, executor)
 
 

@@ -21,6 +21,7 @@ from .planning import (DEFAULT_TILE, MAX_Z_FACTOR, InputProblem, lowest_shadowed
                        multihillshade_radius, plan_horizon_run, plan_shadow_run,
                        pointshade_radius, read_scene)
 from .radiance import apply_albedo
+from .sky_view import CosineSkyViewSums
 from .sky_weights import DEFAULT_SAMPLES
 from .shadows import PAPER_SHADOW_WEIGHT, apply_point_shadow, point_lit_mask, shadow_radius
 
@@ -75,6 +76,8 @@ def plan_job(algorithm, src, settings, cancelled=None):
             outputs.append(("sky_view", ["sky-view factor"]))
         if s.get("horizons"):
             outputs.append(("horizons", [f"horizon at azimuth {a:.2f} deg" for a in az]))
+        if s.get("sky_view_cosine"):
+            outputs.append(("sky_view_cosine", ["cosine-weighted sky-view factor"]))
     else:
         plan, outputs = _plan_shadows(algorithm, shape, src.geometry, scene, s)
     return Job(algorithm, s, shape, src.geometry, scene, plan, outputs)
@@ -134,12 +137,15 @@ def _core_box(tile):
 def _horizon_tile(job, tile, z, g, where, progress, albedo):
     s, p, core = job.settings, job.plan, tile.core
     out = {}
-    if s.get("horizons"):
-        bands = out.setdefault("horizons", [])
+    bands = out.setdefault("horizons", []) if s.get("horizons") else None
+    cosine = CosineSkyViewSums(z.shape) if s.get("sky_view_cosine") else None
 
-        def sink(i, H):
+    def sink(i, H):
+        if bands is not None:
             bands.append((i + 1, horizon_degrees(H[core])))
-    else:
+        if cosine is not None:
+            cosine.add(H)
+    if bands is None and cosine is None:
         sink = None
     sweep = HorizonSweep(z, g, where["origin"], job.shape, p.radius, p.curvature,
                          far_field=where["far_field"], core=where["core"])
@@ -154,6 +160,8 @@ def _horizon_tile(job, tile, z, g, where, progress, albedo):
     out["v"] = [(1, V)]
     if s.get("sky_view"):
         out["sky_view"] = [(1, SVF[core])]
+    if cosine is not None:
+        out["sky_view_cosine"] = [(1, cosine.value()[core])]
     return out
 
 
@@ -176,7 +184,7 @@ def check(ok, param, problem, fix):
 def horizon_settings(*, sectors=DEFAULT_SECTORS, sector_value=0, radius=0.0, albedo=1.0,
                      interreflection=False, tolerance=DEFAULT_TOLERANCE, shadow_weight=0.0,
                      shadow_azimuth=315.0, shadow_altitude=45.0, tile_size=DEFAULT_TILE,
-                     sky_view=False, horizons=False):
+                     sky_view=False, horizons=False, sky_view_cosine=False):
     """The checked settings of skyshade:horizon (each parameter's one rule, as in QGIS)."""
     check(4 <= int(sectors) <= MAX_SECTORS, "SECTORS", f"{sectors} sectors is outside "
           f"4..{MAX_SECTORS}", f"Use {DEFAULT_SECTORS} for general work, 32 for natural terrain")
@@ -189,7 +197,7 @@ def horizon_settings(*, sectors=DEFAULT_SECTORS, sector_value=0, radius=0.0, alb
     return dict(sectors=int(sectors), sector_value=int(sector_value), radius=_radius(radius),
                 albedo=float(albedo), interreflection=bool(interreflection),
                 tolerance=float(tolerance), tile_size=_tile(tile_size), sky_view=bool(sky_view),
-                horizons=bool(horizons),
+                horizons=bool(horizons), sky_view_cosine=bool(sky_view_cosine),
                 shadow=_shadow(shadow_weight, shadow_azimuth, shadow_altitude))
 
 

@@ -45,3 +45,21 @@ def openness_from_tan(H, weight, sums):
                 a_row[c] += weight * (atan_pos(h) if h >= 0.0 else -atan_pos(-h))
             else:
                 u_row[c] += weight
+
+
+@njit(cache=True, parallel=True, error_model="numpy")
+def cosine_from_tan(H, weight, cos2):
+    """``cos2 += weight cos^2(max(Theta, 0))`` = ``weight / (1 + max(tan Theta, 0)^2)``: the
+    cosine-weighted sky-view factor's sum (method §2.2).  ``-inf`` (nothing ahead) counts as a
+    level horizon (1), ``+inf`` (a vertical wall) as 0, NaN (nodata) makes the cell NaN."""
+    n_rows, n_cols = H.shape
+    for r in prange(n_rows):
+        h_row = H[r]
+        s_row = cos2[r]
+        for c in range(n_cols):
+            h = h_row[c]
+            if h != h:
+                s_row[c] = math.nan
+                continue
+            h = h if h > 0.0 else 0.0
+            s_row[c] += weight / (1.0 + h * h)
