@@ -9,9 +9,10 @@ load) and ``compat`` (QGIS 3.22 to 4).
 
 def all_algorithms():
     from .horizon import HorizonAlgorithm
+    from .horizonprofile import HorizonProfileAlgorithm
     from .multihillshade import MultiHillshadeAlgorithm
     from .pointshade import PointShadeAlgorithm
     from .settingsreport import SettingsReportAlgorithm
 
     return [HorizonAlgorithm(), MultiHillshadeAlgorithm(), PointShadeAlgorithm(),
-            SettingsReportAlgorithm()]
+            SettingsReportAlgorithm(), HorizonProfileAlgorithm()]

@@ -90,3 +90,32 @@ def model_output_parameter(model, child_id, output_name):
                 (child_id, output_name):
             return d.name()
     return f"{child_id}:{output_name}"
+
+
+def _source_and_field_types():
+    from qgis.core import QgsProcessing, QgsWkbTypes
+    from qgis.PyQt.QtCore import QMetaType, QVariant
+
+    point = _pick("ProcessingSourceType", "VectorPoint",
+                  getattr(QgsProcessing, "TypeVectorPoint", None))
+    table = _pick("ProcessingSourceType", "Vector", getattr(QgsProcessing, "TypeVector", None))
+    no_geometry = _pick("WkbType", "NoGeometry", getattr(QgsWkbTypes, "NoGeometry", None))
+    # QgsField takes QMetaType.Type from 3.38 on (QVariant's types are deprecated there)
+    if qgis_version_int() >= 33800 and hasattr(QMetaType, "Type"):
+        kinds = {"int": QMetaType.Type.Int, "double": QMetaType.Type.Double,
+                 "long": QMetaType.Type.LongLong}
+    else:
+        kinds = {"int": QVariant.Int, "double": QVariant.Double, "long": QVariant.LongLong}
+    return point, table, no_geometry, kinds
+
+
+#: point layers (a source's type), a table without geometry (a sink's), its WKB type, and
+#: QgsField's type of "int", "double", "long"
+SOURCE_POINT, SINK_TABLE, NO_GEOMETRY, FIELD_TYPES = _source_and_field_types()
+
+
+def field(name, kind):
+    """A QgsField of ``kind`` ("int", "double", "long") on every supported QGIS."""
+    from qgis.core import QgsField
+
+    return QgsField(name, FIELD_TYPES[kind])

@@ -171,15 +171,26 @@ def _march(z, dx_rows, dy, zmax, r, c, phi, march):
     """Horizon tangent of cell (r, c) at azimuth ``phi``: the ray run square by
     square (method §3) to the raster's edge or ``march.max_dist`` metres, stopped
     once even the highest height ``zmax`` could no longer raise the horizon."""
+    return _march_far(z, dx_rows, dy, zmax, r, c, phi, march)[0]
+
+
+@njit(cache=True, nogil=True, inline="always")
+def _march_far(z, dx_rows, dy, zmax, r, c, phi, march):
+    """(horizon tangent, distance in metres to the point that sets it) of :func:`_march`.
+    With ``grid_only`` every raise of the horizon is at a segment's far end (a grid-line
+    crossing), so the distance is exact there; over the whole bilinear surface it is that
+    of the far end of the grid square holding the maximum.  NaN distance where the tangent
+    is -inf (nothing ahead) or NaN (nodata)."""
     n, m = z.shape
     z0 = z[r, c]
     if math.isnan(z0):
-        return np.nan
+        return np.nan, np.nan
     vr, vc = _direction(phi, dy, dx_rows[r])
     max_dist = march.max_dist
     lam = 0.0
     t = 0.0
     best = -np.inf
+    where = np.nan
     while True:
         fr = r + lam * vr
         fc = c + lam * vc
@@ -199,12 +210,15 @@ def _march(z, dx_rows, dy, zmax, r, c, phi, march):
         if max_dist > 0.0 and t + kappa * mu_out >= max_dist:
             mu_out = (max_dist - t) / kappa
             last = True
-        best = _square_max(z, i0, j0, (fr, fc, vr, vc), (t, kappa, mu_out), z0, march, best)
+        raised = _square_max(z, i0, j0, (fr, fc, vr, vc), (t, kappa, mu_out), z0, march, best)
+        if raised > best:
+            best = raised
+            where = t + kappa * mu_out
         t += kappa * mu_out
         lam += mu_out
         if last:
             break
-    return best
+    return best, where
 
 
 @njit(cache=True, parallel=True)
@@ -228,3 +242,18 @@ def exact_horizon_tan(surface, rays, march, out):
         ci = i // naz
         ai = i - ci * naz
         out[ci, ai] = _march(z, dx_rows, dy, zmax, rows[ci], cols[ci], phis[ai], march)
+
+
+@njit(cache=True, parallel=True)
+def exact_horizon_tan_distance(surface, rays, march, out, distance):
+    """:func:`exact_horizon_tan` and, in ``distance[i, a]``, the metres along the ray to the
+    point that sets each horizon (:func:`_march_far`)."""
+    z, dx_rows, dy, zmax = surface
+    rows, cols, phis = rays
+    naz = phis.shape[0]
+    for i in prange(rows.shape[0] * naz):
+        ci = i // naz
+        ai = i - ci * naz
+        tan, where = _march_far(z, dx_rows, dy, zmax, rows[ci], cols[ci], phis[ai], march)
+        out[ci, ai] = tan
+        distance[ci, ai] = where

@@ -23,6 +23,7 @@ ALGORITHMS = {
     "multihillshade": ("algorithms/multihillshade.py", "Diffuse sky shade (multi-hillshade)"),
     "pointshade": ("algorithms/pointshade.py", "Hillshade with cast shadows"),
     "settingsreport": ("algorithms/settingsreport.py", "Sky shade settings report"),
+    "horizonprofile": ("algorithms/horizonprofile.py", "Horizon profile at points"),
 }
 
 
