@@ -11,6 +11,7 @@ from ..core.horizons import HorizonSweep, horizon_degrees, sky_radiance
 from ..core.openness import OpennessSums, negative_openness_tile
 from ..core.radiance import apply_albedo
 from ..core.shadows import apply_point_shadow, point_lit_mask, shadow_radius
+from ..core.sky_view import CosineSkyViewSums
 from . import common
 from .i18n import tr, tr_noop
 from .common import INPUT, OUTPUT, RADIUS, TILE_SIZE, require
@@ -23,11 +24,13 @@ ALBEDO_RASTER = "ALBEDO_RASTER"
 INTERREFLECTION = "INTERREFLECTION"
 TOLERANCE = "TOLERANCE"
 SKY_VIEW = "SKY_VIEW"
+SKY_VIEW_COSINE = "SKY_VIEW_COSINE"
 HORIZONS = "HORIZONS"
 POSITIVE_OPENNESS = "POSITIVE_OPENNESS"
 NEGATIVE_OPENNESS = "NEGATIVE_OPENNESS"
 # every raster a run can write; OUTPUT may be left out when another is asked for
-DESTINATIONS = (OUTPUT, SKY_VIEW, HORIZONS, POSITIVE_OPENNESS, NEGATIVE_OPENNESS)
+DESTINATIONS = (OUTPUT, SKY_VIEW, HORIZONS, POSITIVE_OPENNESS, NEGATIVE_OPENNESS,
+                SKY_VIEW_COSINE)
 
 SECTOR_VALUES = parameters.SECTOR_VALUES
 # working bytes per tile cell (the memory guard of common.plan_run): core/jobs.py's, the
@@ -144,7 +147,8 @@ class HorizonAlgorithm(TiledRasterAlgorithm):
                "radiance of the visible sky is summed in closed form. Output V (float32): 1 on an "
                "open horizontal plain, (1 + cos slope)/2 on an open plane, lower where terrain "
                "hides the sky. Optional outputs: the sky-view factor (visible fraction of the "
-               "sky, 0..1), the horizon angle of each sector (degrees, one band per sector), "
+               "sky, 0..1), the cosine-weighted sky-view factor of a horizontal surface "
+               "(SKY_VIEW_COSINE, UMEP's and SOLWEIG's SVF), the horizon angle of each sector (degrees, one band per sector), "
                "and positive and negative openness (Yokoyama et al. 2002: the mean over the "
                "sectors of 90 degrees minus the horizon angle, of the surface and of the surface "
                "upside down, within the search radius, which they depend on; negative openness "
@@ -255,7 +259,9 @@ class HorizonAlgorithm(TiledRasterAlgorithm):
             RasterOutput(POSITIVE_OPENNESS, tr("Positive openness (horizon)"),
                          ["positive openness, degrees"], True),
             RasterOutput(NEGATIVE_OPENNESS, tr("Negative openness (horizon)"),
-                         ["negative openness, degrees"], True)]
+                         ["negative openness, degrees"], True),
+            RasterOutput(SKY_VIEW_COSINE, tr("Sky-view factor, cosine-weighted (horizon)"),
+                         ["cosine-weighted sky-view factor"], True)]
         return TilePlan(tiles, outputs, compute, steps=steps, done=tr(", {n_sectors} sectors").format(
             n_sectors=n_sectors))
 
@@ -277,12 +283,15 @@ class HorizonAlgorithm(TiledRasterAlgorithm):
             core = t.core
             tile_g = g.rows(t.r0, t.r1)
             positive = OpennessSums(z.shape) if POSITIVE_OPENNESS in out else None
+            cosine = CosineSkyViewSums(z.shape) if SKY_VIEW_COSINE in out else None
 
             def sink(i, H):
                 if HORIZONS in out:
                     out.write(HORIZONS, horizon_degrees(H[core]), band=i + 1)
                 if positive is not None:
                     positive.add(H, 1.0 if widths is None else widths[i])
+                if cosine is not None:
+                    cosine.add(H, 1.0 if widths is None else widths[i])
 
             sweep = HorizonSweep(z, tile_g, (t.r0, t.c0), (src.rows, src.cols),
                                  sweep_radius, curvature, far_field=pyramid,
@@ -303,7 +312,9 @@ class HorizonAlgorithm(TiledRasterAlgorithm):
                 out.write(SKY_VIEW, SVF[core])
             if positive is not None:
                 out.write(POSITIVE_OPENNESS, positive.degrees()[core])
-            del sweep, V, SVF, positive
+            if cosine is not None:
+                out.write(SKY_VIEW_COSINE, cosine.value()[core])
+            del sweep, V, SVF, positive, cosine
             if NEGATIVE_OPENNESS in out:
                 negative = negative_openness_tile(
                     z, tile_g, s.sectors, s.sector_value, sweep_radius, curvature,

@@ -72,14 +72,16 @@ class HorizonResult(_HorizonFields):
     sky), ``sky_view`` (rows, cols) or None, ``horizons`` (sectors, rows, cols, degrees;
     band i at azimuth (i + 1/2) 360 / sectors) or None, and ``log``: the run's plan in
     words (radius, far field, tiles).  ``positive_openness`` and ``negative_openness``
-    (rows, cols, degrees) or None are attributes beside the four fields (a result still
-    unpacks into v, sky_view, horizons, log)."""
+    (rows, cols, degrees) and ``sky_view_cosine`` (rows, cols: the cosine-weighted sky-view
+    factor of a horizontal surface) or None are attributes beside the four fields (a result
+    still unpacks into v, sky_view, horizons, log)."""
 
     def __new__(cls, v, sky_view, horizons, log, positive_openness=None,
-                negative_openness=None):
+                negative_openness=None, sky_view_cosine=None):
         self = super().__new__(cls, v, sky_view, horizons, log)
         self.positive_openness = positive_openness
         self.negative_openness = negative_openness
+        self.sky_view_cosine = sky_view_cosine
         return self
 
 
@@ -165,7 +167,7 @@ def horizon(dem, cell_size=None, geotransform=None, crs=None, *, nodata=None, sc
             shadow_weight=_H["shadow_weight"], shadow_azimuth=_H["shadow_azimuth"],
             shadow_altitude=_H["shadow_altitude"], sky_view=False, horizons=False,
             positive_openness=False, negative_openness=False, tile_size=_H["tile_size"],
-            albedo_raster=None, progress=None):
+            albedo_raster=None, progress=None, sky_view_cosine=False):
     """Diffuse sky shade by the horizon technique (skyshade:horizon; method §2-§5).
 
     dem: 2-D heights (a NumPy array or an xarray DataArray); sectors: azimuth sectors
@@ -176,7 +178,9 @@ def horizon(dem, cell_size=None, geotransform=None, crs=None, *, nodata=None, sc
     Stewart and Langer; tolerance: V units (0.002); shadow_*: the point shadow (weight 0 =
     off, azimuth and altitude in degrees); sky_view, horizons, positive_openness,
     negative_openness: also return those outputs; tile_size: cells (1024, 0 = one);
-    albedo_raster: reflectances on the DEM's grid (an array; the same as an array albedo).
+    albedo_raster: reflectances on the DEM's grid (an array; the same as an array albedo);
+    sky_view_cosine: also return the cosine-weighted sky-view factor of a horizontal
+    surface (method §2.2).
     Returns a :class:`HorizonResult` (its fields DataArrays for a DataArray).
     """
     if albedo_raster is not None:
@@ -188,7 +192,8 @@ def horizon(dem, cell_size=None, geotransform=None, crs=None, *, nodata=None, sc
                               shadow_altitude=shadow_altitude, tile_size=tile_size, sky=sky,
                               sky_view=sky_view, horizons=horizons,
                               positive_openness=positive_openness,
-                              negative_openness=negative_openness)
+                              negative_openness=negative_openness,
+                              sky_view_cosine=sky_view_cosine)
     out, job = _outputs("horizon", dem, _grid_args(**locals()), s, progress,
                         albedo if np.ndim(albedo) else None)
 
@@ -197,7 +202,8 @@ def horizon(dem, cell_size=None, geotransform=None, crs=None, *, nodata=None, sc
     return HorizonResult(_bands(out["v"]), one("sky_view", sky_view),
                          out["horizons"] if horizons else None, job.log(),
                          one("positive_openness", positive_openness),
-                         one("negative_openness", negative_openness))
+                         one("negative_openness", negative_openness),
+                         one("sky_view_cosine", sky_view_cosine))
 
 
 def _bands(a):
@@ -318,18 +324,19 @@ def write_run(job, writers, run):
 
 
 def horizon_file(src_path, dst_path, *, sky_view=None, horizons=None, positive_openness=None,
-                 negative_openness=None, albedo_raster=None, band=1, z_factor=1.0,
+                 negative_openness=None, sky_view_cosine=None, albedo_raster=None, band=1, z_factor=1.0,
                  creation_options=(), progress=None, executor=None, **settings):
     """skyshade:horizon from a raster file to GeoTIFF(s), tile by tile (each window read
     with the far field's halo, the pyramid read once in bands): ``dst_path`` V (None: not
     written, when another output is given), ``sky_view`` / ``horizons`` /
-    ``positive_openness`` / ``negative_openness`` optional paths, ``albedo_raster`` a
+    ``positive_openness`` / ``negative_openness`` / ``sky_view_cosine`` optional paths, ``albedo_raster`` a
     reflectance raster on the DEM's grid (overrides ``albedo``), the other keywords as
     :func:`horizon` (albedo a number). Written under temporary names, renamed when the run
     succeeds. ``executor``: a :class:`skyshade.cluster.DaskExecutor` (None: this process).
     Returns the run's log."""
     paths = {"v": dst_path, "sky_view": sky_view, "horizons": horizons,
-             "positive_openness": positive_openness, "negative_openness": negative_openness}
+             "positive_openness": positive_openness, "negative_openness": negative_openness,
+             "sky_view_cosine": sky_view_cosine}
     s = jobs.horizon_settings(**{k: bool(p) for k, p in paths.items()}, **settings)
     src, job = _file_job("horizon", src_path, band, z_factor, s)
     albedo = AlbedoSource(albedo_raster, src) if albedo_raster else None

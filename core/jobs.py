@@ -25,6 +25,7 @@ from .planning import (DEFAULT_TILE, InputProblem, lowest_shadowed_inclination, 
                        multihillshade_radius, plan_horizon_run, plan_shadow_run,
                        pointshade_radius, read_scene)
 from .radiance import apply_albedo
+from .sky_view import CosineSkyViewSums
 from .sky_weights import DEFAULT_SAMPLES  # noqa: F401
 from .shadows import PAPER_SHADOW_WEIGHT, apply_point_shadow, point_lit_mask, shadow_radius  # noqa: F401
 
@@ -37,7 +38,8 @@ BYTES_PER_RING_CELL = 2
 # the two sums of an openness output (the sweep of -z comes after the first sweep is gone)
 OPENNESS_BYTES_PER_CELL = 16
 #: the horizon outputs a run can write (the API's names; QGIS's OUTPUT is "v")
-HORIZON_OUTPUTS = ("v", "sky_view", "horizons", "positive_openness", "negative_openness")
+HORIZON_OUTPUTS = ("v", "sky_view", "horizons", "positive_openness", "negative_openness",
+                   "sky_view_cosine")
 BAND_COLOURS = ("red", "green", "blue")
 
 
@@ -124,7 +126,8 @@ def _plan_horizon(shape, geometry, scene, s):
                  "sky_view": ["sky-view factor"],
                  "horizons": [f"horizon at azimuth {a:.2f} deg" for a in az],
                  "positive_openness": ["positive openness, degrees"],
-                 "negative_openness": ["negative openness, degrees"]}
+                 "negative_openness": ["negative openness, degrees"],
+                 "sky_view_cosine": ["cosine-weighted sky-view factor"]}
     return plan, [(name, described[name]) for name in HORIZON_OUTPUTS if s[name]]
 
 
@@ -186,12 +189,15 @@ def _horizon_tile(job, tile, z, g, where, progress, albedo):
     out = {}
     positive = OpennessSums(z.shape) if s["positive_openness"] else None
     bands = out.setdefault("horizons", []) if s["horizons"] else None
+    cosine = CosineSkyViewSums(z.shape) if s["sky_view_cosine"] else None
 
     def sink(i, H):
         if bands is not None:
             bands.append((i + 1, horizon_degrees(H[core])))
         if positive is not None:
             positive.add(H, 1.0 if widths is None else widths[i])
+        if cosine is not None:
+            cosine.add(H, 1.0 if widths is None else widths[i])
     sweep = HorizonSweep(z, g, where["origin"], job.shape, p.radius, p.curvature,
                          far_field=where["far_field"], core=where["core"])
     V, SVF = sky_radiance(z, g, s["sectors"], s["sector_value"], horizon_sink=sink,
@@ -209,9 +215,11 @@ def _horizon_tile(job, tile, z, g, where, progress, albedo):
         out["v"] = ([(1, V)] if V.ndim == 2 else [(b + 1, V[b]) for b in range(V.shape[0])])
     if s["sky_view"]:
         out["sky_view"] = [(1, SVF[core])]
+    if cosine is not None:
+        out["sky_view_cosine"] = [(1, cosine.value()[core])]
     if positive is not None:
         out["positive_openness"] = [(1, positive.degrees()[core])]
-    del sweep, V, SVF, positive
+    del sweep, V, SVF, positive, cosine
     if s["negative_openness"]:
         negative = negative_openness_tile(z, g, s["sectors"], s["sector_value"], p.radius,
                                           p.curvature, origin=where["origin"],
@@ -245,7 +253,7 @@ def horizon_settings(*, sectors=DEFAULT_SECTORS, sector_value=0, radius=0.0, alb
                      interreflection=False, tolerance=DEFAULT_TOLERANCE, shadow_weight=0.0,
                      shadow_azimuth=315.0, shadow_altitude=45.0, tile_size=DEFAULT_TILE,
                      sky="uniform", sky_view=False, horizons=False, positive_openness=False,
-                     negative_openness=False, v=True):
+                     negative_openness=False, sky_view_cosine=False, v=True):
     """The checked settings of skyshade:horizon (each parameter's one rule, as in QGIS);
     ``sky_view`` ... ``negative_openness``, ``v``: which outputs the run makes."""
     shadow = parameters.point_shadow("horizon", shadow_weight, shadow_azimuth, shadow_altitude)
@@ -254,10 +262,12 @@ def horizon_settings(*, sectors=DEFAULT_SECTORS, sector_value=0, radius=0.0, alb
                                  tile_size=tile_size, interreflection=interreflection))
     wanted = dict(v=bool(v), sky_view=bool(sky_view), horizons=bool(horizons),
                   positive_openness=bool(positive_openness),
-                  negative_openness=bool(negative_openness))
+                  negative_openness=bool(negative_openness),
+                  sky_view_cosine=bool(sky_view_cosine))
     if not any(wanted.values()):
         raise InputProblem("OUTPUT", "no output is asked for", "Give a file for OUTPUT, or "
-                           "for one of SKY_VIEW, HORIZONS, POSITIVE_OPENNESS, NEGATIVE_OPENNESS")
+                           "for one of SKY_VIEW, HORIZONS, POSITIVE_OPENNESS, NEGATIVE_OPENNESS, "
+                           "SKY_VIEW_COSINE")
     return dict(c, shadow=shadow, sky=parameters.sky(sky), **wanted)
 
 

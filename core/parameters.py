@@ -199,13 +199,22 @@ HORIZON = (
     *POINT_SHADOW, TILE_SIZE, CREATION_OPTIONS,
     replace(OUTPUT, help=OUTPUT.help + (tr_noop(
         "Optional when another output (SKY_VIEW, HORIZONS, POSITIVE_OPENNESS, "
-        "NEGATIVE_OPENNESS) is given: skipped, V and its radiance terms are not computed "
+        "NEGATIVE_OPENNESS, SKY_VIEW_COSINE) is given: skipped, V and its radiance terms are not computed "
         "(the horizons, most of the run's time, still are; help/benchmarks.md has the "
         "saving)."),), optional=True),
     _p("SKY_VIEW", RASTER_OUT, tr_noop("Sky-view factor"), tr_noop(
         "Optional: the visible fraction of the sky hemisphere, 0..1 (float32); not "
         "created unless a path is given."), optional=True, cli="--sky-view", api="sky_view",
        metavar="PATH"),
+    _p("SKY_VIEW_COSINE", RASTER_OUT, tr_noop(
+        "Sky-view factor, cosine-weighted (horizontal surface)"), tr_noop(
+        "Optional: the cosine-weighted sky-view factor of a horizontal surface, "
+        "0..1 (float32): the share of a uniform sky's diffuse light that a level "
+        "receiver gets, (1/2 pi) int cos^2(max(horizon, 0)) dphi (the SVF of urban "
+        "climate models: UMEP, SOLWEIG; Oke's canyon formula). 1 on an open plain, "
+        "0.447 on the floor of a long street canyon as deep as wide. Not created "
+        "unless a path is given."), optional=True, cli="--sky-view-cosine",
+       api="sky_view_cosine", metavar="PATH"),
     _p("HORIZONS", RASTER_OUT, tr_noop("Horizon angles (degrees, one band per sector)"), tr_noop(
         "Optional: the horizon angle of each sector, degrees above the horizontal "
         "(band i: azimuth (i - 1/2) 360 / SECTORS); not created unless a path is "

@@ -24,6 +24,7 @@ ALGORITHMS = {
     "pointshade": ("algorithms/pointshade.py", "Hillshade with cast shadows"),
     "settingsreport": ("algorithms/settingsreport.py", "Sky shade settings report"),
     "installnumba": ("algorithms/installnumba.py", "Install Numba for SkyShade"),
+    "horizonprofile": ("algorithms/horizonprofile.py", "Horizon profile at points"),
 }
 # algorithms that take no DEM (setup tools): no INPUT / BAND, their own outputs
 TOOLS = {"installnumba": "NUMBA_VERSION"}
