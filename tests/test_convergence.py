@@ -70,7 +70,10 @@ def _max_error(V, case):
     return float(np.abs(V[rows, cols] - exp).max())
 
 
-@pytest.mark.parametrize("name", CASES)
+# the convergence study over every sector count: the plane in make test, the steeper scenes
+# (3-6 s of CPU each) in make test-slow
+@pytest.mark.parametrize("name", [n if n == "plane" else pytest.param(n, marks=pytest.mark.slow)
+                                  for n in CASES])
 def test_error_against_sectors(name):
     case = CASES[name]()
     errors = {}
