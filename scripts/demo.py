@@ -26,6 +26,7 @@ from skyshade.algorithms.styling import stretch_for  # noqa: E402
 
 ROOT = qgisenv.ROOT
 DEMS = ["data/bigtujunga_srtm1_utm11n_30m.tif", "data/delft_ahn3_dsm_1m.tif"]
+SETUP_ALGORITHMS = {"skyshade:installnumba"}
 
 gdal.UseExceptions()
 gdal.SetConfigOption("GDAL_PAM_ENABLED", "NO")  # no .aux.xml beside the previews
@@ -125,6 +126,8 @@ def main(argv=None):
     print("SkyShade algorithms: " + ", ".join(f"{i} ({n})" for i, n in algs))
     failures, written = [], []
     for alg_id, _name in algs:
+        if alg_id in SETUP_ALGORITHMS:
+            continue  # takes no DEM (installs Numba)
         args = algorithm_arguments(alg_id, env)
         out_name = main_output(args)
         if "INPUT" not in args or out_name is None:
