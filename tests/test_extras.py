@@ -63,3 +63,11 @@ def test_pip_install_extras_then_the_readme_xarray_example(tmp_path):
     assert "chunks; mean sky-view factor" in p.stdout
     assert (work / "delft_v_xarray.tif").exists()
     assert sys.executable != python
+
+
+def test_xarray_extra_keeps_debians_xarray():
+    """Debian 12's python3-xarray reports version 999: a floor such as xarray>=2022.6 makes pip
+    replace it (and pandas 1.5 and NumPy 1.24 with it); the extra names xarray bare."""
+    reqs = extras()["xarray"]
+    assert "xarray" in reqs
+    assert not [r for r in reqs if r.startswith("xarray") and r != "xarray"]
