@@ -101,6 +101,8 @@ def _synthetic(path, n, cell=1.0, relief=300.0):
     return path
 
 
+# starts a Dask cluster (worker processes): make test-slow
+@pytest.mark.slow
 def test_scheduler_equals_qgis_on_a_shipped_dem(skyshade_provider, cluster, tmp_path):
     """Delft with a 30 m radius: 4 tiles on the two workers, bit-identical to processing.run."""
     import processing
@@ -118,6 +120,8 @@ def test_scheduler_equals_qgis_on_a_shipped_dem(skyshade_provider, cluster, tmp_
     assert np.array_equal(_read(tmp_path / "qs.tif"), _read(tmp_path / "ds.tif"))
 
 
+# starts a Dask cluster (worker processes): make test-slow
+@pytest.mark.slow
 def test_cancel_leaves_nothing(cluster, tmp_path):
     out = tmp_path / "out"
     out.mkdir()
@@ -131,6 +135,8 @@ def test_cancel_leaves_nothing(cluster, tmp_path):
     assert list(out.iterdir()) == []
 
 
+# starts a Dask cluster (worker processes): make test-slow
+@pytest.mark.slow
 def test_local_cluster_from_the_command_line(tmp_path):
     from test_cli import BOOT
     p = subprocess.run([sys.executable, "-c", BOOT, "horizon", str(DELFT), str(tmp_path / "w.tif"),
