@@ -1117,10 +1117,9 @@ def announce_compile(feedback, kernel_module):
 
 
 def say_compiling(feedback):
-    """Log and progress text when Numba begins compiling (an empty cache: the first run)."""
-    text = tr("Numba kernels: compiling, first run only…")
-    feedback.pushInfo(text)
-    feedback.setProgressText(text)
+    """Progress text (which the log shows too) when Numba begins compiling (an empty cache:
+    the first run)."""
+    feedback.setProgressText(tr("Numba kernels: compiling, first run only…"))
 
 
 class SkyShadeAlgorithm(QgsProcessingAlgorithm):
