@@ -7,13 +7,18 @@
     skyshade horizon big.vrt v.tif --scheduler tcp://HOST:8786
 
 Exit status: 0 done, 1 failed, 2 bad arguments (the message names the parameter and the
-fix, as in QGIS), 130 cancelled (Ctrl-C). A failed or cancelled run leaves no output.
+fix, as in QGIS), 130 cancelled (Ctrl-C), 143 terminated (SIGTERM). An existing output file
+is replaced when the run succeeds; a failed, cancelled or terminated run leaves no output
+(and the previous file, if there was one, as it was).
 """
 import argparse
+import contextlib
+import signal
 import sys
 import time
 
 EXIT_OK, EXIT_FAILED, EXIT_USAGE, EXIT_CANCELLED = 0, 1, 2, 130
+EXIT_TERMINATED = 128 + signal.SIGTERM
 
 
 class ProgressBar:
@@ -47,7 +52,8 @@ class ProgressBar:
 def _common(p, jobs):
     p.add_argument("input", help="the DEM: any raster GDAL reads (GeoTIFF, VRT ...), heights in "
                    "metres on a north-up grid")
-    p.add_argument("output", help="the output GeoTIFF (float32, nodata -9999)")
+    p.add_argument("output", help="the output GeoTIFF (float32, nodata -9999); an existing "
+                   "file is replaced")
     p.add_argument("--band", type=int, default=1, help="band holding the heights (default 1)")
     p.add_argument("--z-factor", type=float, default=1.0,
                    help="vertical exaggeration, > 0 (default 1: heights as they are)")
@@ -79,7 +85,8 @@ def parser():
     top = argparse.ArgumentParser(
         prog="skyshade", description="Terrain shading under a uniform diffuse sky (Kennelly & "
         "Stewart), the SkyShade QGIS algorithms without QGIS.",
-        epilog="Exit status: 0 done, 1 failed, 2 bad arguments, 130 cancelled.")
+        epilog="Exit status: 0 done, 1 failed, 2 bad arguments, 130 cancelled, 143 "
+        "terminated. Existing output files are replaced.")
     sub = top.add_subparsers(dest="algorithm", required=True, metavar="ALGORITHM")
     h = sub.add_parser("horizon", help="diffuse sky shade by the horizon technique (and the "
                        "sky-view factor, horizon angles)",
@@ -123,6 +130,8 @@ def parser():
                    help="fraction 0..1 by which shadows darken (default %(default)s)")
     p.add_argument("--radius", type=float, default=0.0,
                    help="shadow search radius, metres (default 0 = automatic, exact)")
+    for q in (top, *sub.choices.values()):
+        q.allow_abbrev = False   # --sky must never be taken for --sky-view
     return top
 
 
@@ -160,38 +169,70 @@ class _usage(Exception):
     pass
 
 
+class _Terminated(BaseException):
+    """SIGTERM, raised in the main thread so that the run unwinds: temporary files deleted,
+    the Dask cluster closed."""
+
+
+def _on_sigterm(signum, frame):
+    raise _Terminated()
+
+
 def main(argv=None):
     args = parser().parse_args(argv)
     from .core.planning import InputProblem
     bar = None if args.quiet else ProgressBar()
     executor = None
+    previous = _install(signal.SIGTERM, _on_sigterm)
     try:
         executor = _executor(args)
         log = _call(args, bar, executor)
     except (InputProblem, _usage) as exc:
-        _finish(bar, executor)
-        print(f"skyshade {args.algorithm}: {exc}", file=sys.stderr)
-        return EXIT_USAGE
+        return _fail(args, bar, executor, EXIT_USAGE, _one_line(exc))
     except (KeyboardInterrupt, InterruptedError):
-        _finish(bar, executor)
-        print(f"skyshade {args.algorithm}: cancelled; no output was written.", file=sys.stderr)
-        return EXIT_CANCELLED
+        return _fail(args, bar, executor, EXIT_CANCELLED, "cancelled; no output was written.")
+    except _Terminated:
+        return _fail(args, bar, executor, EXIT_TERMINATED, "terminated; no output was written.")
+    except OSError as exc:   # a full disk, a folder that went away
+        return _fail(args, bar, executor, EXIT_FAILED,
+                     f"failed: {_one_line(exc)}; no output was written.")
     except Exception as exc:  # noqa: BLE001  (any failure: a message and status 1)
-        _finish(bar, executor)
-        print(f"skyshade {args.algorithm}: failed: {type(exc).__name__}: {exc}; no output was "
-              "written.", file=sys.stderr)
-        return EXIT_FAILED
+        return _fail(args, bar, executor, EXIT_FAILED, f"failed: {type(exc).__name__}: "
+                     f"{_one_line(exc)}; no output was written.")
+    finally:
+        _install(signal.SIGTERM, previous)
     _finish(bar, executor)
     if not args.quiet:
         print(log, file=sys.stderr)
     return EXIT_OK
 
 
+def _install(signum, handler):
+    """Set a signal handler from the main thread; the previous one (None elsewhere)."""
+    if handler is None:
+        return None
+    with contextlib.suppress(ValueError, OSError, TypeError):
+        return signal.signal(signum, handler)
+    return None
+
+
+def _one_line(exc, limit=2000):
+    text = " ".join(str(exc).split())
+    return text if len(text) <= limit else text[:limit - 5] + " ..."
+
+
+def _fail(args, bar, executor, status, message):
+    _finish(bar, executor)
+    print(f"skyshade {args.algorithm}: {message}", file=sys.stderr)
+    return status
+
+
 def _finish(bar, executor):
     if bar is not None:
         bar.close()
     if executor is not None:
-        executor.close()
+        with contextlib.suppress(Exception):
+            executor.close()
 
 
 if __name__ == "__main__":

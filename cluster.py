@@ -16,7 +16,12 @@ tasks recomputed by Dask, a tile is written once, and a failed or cancelled run 
 temporary file.  Memory per worker: one tile and its windows of the levels, bounded by the
 tile size and K, not by the raster.
 """
+import contextlib
 import secrets
+import signal
+import socket
+import struct
+import threading
 
 import numpy as np
 
@@ -44,7 +49,7 @@ class DaskExecutor:
     """Runs a job's tiles on a Dask cluster: ``workers`` local worker processes (a
     LocalCluster, one thread each) or an existing ``scheduler`` address."""
 
-    def __init__(self, workers=0, scheduler=None, client=None, timeout=30):
+    def __init__(self, workers=0, scheduler=None, client=None, timeout=10):
         try:
             from dask import distributed
         except ImportError as exc:
@@ -55,17 +60,22 @@ class DaskExecutor:
         if client is not None:
             self.client = client
         elif scheduler:
+            check_scheduler(scheduler, timeout)
             try:
                 self.client = distributed.Client(scheduler, timeout=timeout)
-            except OSError as exc:
+            except (OSError, ValueError, TypeError) as exc:
                 raise InputProblem("--scheduler", f"no Dask scheduler answers at '{scheduler}' "
                                    f"({exc})", "Start one (dask scheduler) or give its "
-                                   "address, e.g. tcp://HOST:8786") from exc
+                                   "address, e.g. tcp://HOST:8786") from None
         else:
             if int(workers) < 1:
                 raise InputProblem("--workers", f"{workers} workers", "Give 1 or more")
-            self.cluster = distributed.LocalCluster(n_workers=int(workers), threads_per_worker=1,
-                                                    processes=True, dashboard_address=None)
+            # the workers ignore Ctrl-C (the terminal sends it to them too): the client
+            # cancels the run and closes them, without a traceback from each
+            with _sigint_ignored():
+                self.cluster = distributed.LocalCluster(
+                    n_workers=int(workers), threads_per_worker=1, processes=True,
+                    dashboard_address=None)
             self.client = distributed.Client(self.cluster)
         self.moved = {}
 
@@ -123,3 +133,61 @@ class DaskExecutor:
             self.client.close()
         if self.cluster is not None:
             self.cluster.close()
+
+
+@contextlib.contextmanager
+def _sigint_ignored():
+    """SIGINT ignored while processes are started (they keep it ignored: Python leaves an
+    ignored SIGINT so), restored after; a no-op outside the main thread."""
+    if threading.current_thread() is not threading.main_thread():
+        yield
+        return
+    previous = signal.signal(signal.SIGINT, signal.SIG_IGN)
+    try:
+        yield
+    finally:
+        signal.signal(signal.SIGINT, previous)
+
+
+def check_scheduler(address, timeout=30):
+    """Refuse (InputProblem naming --scheduler) within ``timeout`` seconds an address that
+    is not one, where nothing listens, or where what answers is not a Dask scheduler (an
+    HTTP server waits for a request, an ssh server sends a banner: Dask's client would wait
+    for minutes or try to allocate exabytes). A TCP scheduler sends its handshake first:
+    an 8-byte frame length, then that many bytes."""
+    from distributed.comm.addressing import parse_address, parse_host_port
+    try:
+        scheme, location = parse_address(str(address))
+        if scheme in ("http", "https"):
+            raise ValueError(f"{scheme}:// is a web page (the dashboard?), not Dask's protocol")
+        if scheme not in ("tcp", "tls"):
+            return  # other transports (inproc, ucx, ws): left to Dask
+        host, port = parse_host_port(location)
+    except (ValueError, TypeError) as exc:
+        raise InputProblem("--scheduler", f"'{address}' is not a scheduler address ({exc})",
+                           "Give it as tcp://HOST:PORT, e.g. tcp://10.0.0.5:8786") from None
+    fix = "Give the address the scheduler prints (dask scheduler: 'Scheduler at tcp://...')"
+    try:
+        sock = socket.create_connection((host, int(port)), timeout=timeout)
+    except OSError as exc:
+        raise InputProblem("--scheduler", f"no Dask scheduler answers at '{address}' ({exc})",
+                           "Start one (dask scheduler) or " + fix[0].lower() + fix[1:]) from None
+    with sock:
+        if scheme == "tls":
+            return  # the TLS handshake comes first: left to Dask
+        try:
+            head = b""
+            while len(head) < 8:
+                chunk = sock.recv(8 - len(head))
+                if not chunk:
+                    break
+                head += chunk
+        except OSError:   # socket.timeout included
+            head = None
+    if head is None:
+        raise InputProblem("--scheduler", f"'{address}' accepts connections but sent nothing "
+                           f"in {timeout:g} s: not a Dask scheduler (a web server, the "
+                           "dashboard's port?)", fix)
+    if len(head) < 8 or not 0 < struct.unpack("<Q", head)[0] < 2**26:
+        raise InputProblem("--scheduler", f"'{address}' answers, but not as a Dask scheduler "
+                           f"(it sent {head[:8]!r})", fix)

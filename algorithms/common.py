@@ -4,13 +4,10 @@ The parameter names are the ones QGIS's own terrain algorithms use (INPUT,
 BAND, Z_FACTOR, CREATION_OPTIONS, OUTPUT) and are defined here once.
 """
 import contextlib
-import errno
 import math
 import os
 import secrets
-import signal
 import sys
-import threading
 import time
 
 import numpy as np
@@ -39,6 +36,11 @@ from ..core.geometry import DEFAULT_TOLERANCE, GridGeometry
 # (SKYSHADE_FAR_FIELD_MIN_CELLS overrides it).
 from ..core.planning import (  # noqa: F401
     DEFAULT_TILE, FAR_TILE_BYTES, MAX_HEIGHT, MAX_TILES, MAX_Z_FACTOR, MEMORY_LIMIT, MIN_TILE)
+# outputs checked and written with the same code on every face (core/outputs.py)
+from ..core.outputs import (  # noqa: F401
+    TEMP_MARK, UNFINISHED, can_create_in, creation_problem, gdal_errors_quiet, gdal_file_list,
+    input_collision, output_collision, remove_stale_temporaries, suppress_flush, temporary_files,
+    temporary_path, temporary_prefix, written_paths)
 from . import compat
 from .i18n import CONTEXT, tr, tr_noop
 
@@ -346,15 +348,6 @@ def grid_problem(gt, rows, geographic):
     return None
 
 
-def _norm(path):
-    return os.path.normcase(os.path.realpath(os.path.abspath(path)))
-
-
-def written_paths(path):
-    """Every file a run writes for one output path: the file, its .qml style, its .aux.xml."""
-    return [path, os.path.splitext(path)[0] + ".qml", path + ".aux.xml"]
-
-
 def _destination_path(alg, parameters, context, definition):
     name = definition.name()
     if parameters.get(name) in (None, ""):
@@ -380,20 +373,8 @@ def _read_paths(alg, parameters, context):
         if layer is None:
             continue
         src = layer.source().split("|")[0]
-        files = [src]
-        with contextlib.suppress(RuntimeError, AttributeError):
-            files += gdal.Open(src, gdal.GA_ReadOnly).GetFileList() or []
-        found += [(d.name(), f) for f in files]
+        found += [(d.name(), f) for f in gdal_file_list(src)]
     return found
-
-
-def _same_file(a, b):
-    if _norm(a) == _norm(b):
-        return True
-    try:
-        return os.path.samefile(a, b)
-    except OSError:
-        return False
 
 
 def writable_raster_extensions():
@@ -421,33 +402,6 @@ def _writable_driver(ext):
     return driver
 
 
-def _can_create_in(directory, out):
-    """Whether a file can be created in ``directory`` (tried: os.access says yes to root on
-    a read-only folder, and to every folder of /proc).
-
-    Tried with an unnamed file (Linux's O_TMPFILE) where the file system has them, so that a
-    run killed right here leaves nothing; else with a file named as a temporary of ``out``,
-    which the next run writing ``out`` removes (:func:`remove_stale_temporaries`)."""
-    if not os.access(directory, os.W_OK):
-        return False
-    if hasattr(os, "O_TMPFILE"):
-        try:
-            os.close(os.open(directory, os.O_TMPFILE | os.O_WRONLY, 0o600))
-            return True
-        except OSError as exc:
-            if exc.errno not in (errno.EOPNOTSUPP, errno.EISDIR, errno.EINVAL):
-                return False  # refused (read-only, permissions, full): not writable
-    probe = temporary_path(out, "-folder")
-    try:
-        with open(probe, "w"):
-            pass
-    except OSError:
-        return False
-    with contextlib.suppress(OSError):
-        os.remove(probe)
-    return True
-
-
 def check_output_path(alg, parameters, context, name=OUTPUT):
     """(ok, message) for one destination parameter, checked before anything is computed.
 
@@ -471,7 +425,7 @@ def check_output_path(alg, parameters, context, name=OUTPUT):
         what = tr("is a file, not a folder") if os.path.exists(directory) else tr("does not exist")
         return False, (tr("{name}: the folder '{directory}' {what}. Create the folder or "
                           "choose another one.").format(name=name, directory=directory, what=what))
-    if not _can_create_in(directory, out):
+    if not can_create_in(directory, out):
         return False, (tr("{name}: the folder '{directory}' is not writable. Choose a "
                           "folder you can write to.").format(name=name, directory=directory))
     if os.path.exists(out) and not os.access(out, os.W_OK):
@@ -486,32 +440,33 @@ def check_output_path(alg, parameters, context, name=OUTPUT):
                            name=name, ext=ext,
                            extensions=', '.join('.' + e for e in writable_raster_extensions())))
     mine = written_paths(out) if raster else [out]
-    for param, read in _read_paths(alg, parameters, context):
-        for w in mine:
-            if _same_file(w, read):
-                what = (tr("the output path is the input raster itself") if w == out else
-                        tr("writing '{file}' would overwrite '{read}'").format(
-                            file=os.path.basename(w), read=read))
-                return False, (tr("{name}: {what}, which the run reads as {param}. Choose "
-                                  "another file name; SkyShade never modifies its input.").format(
-                                   name=name, what=what, param=param))
+    hit = input_collision(mine, _read_paths(alg, parameters, context))
+    if hit:
+        w, read, param = hit
+        what = (tr("the output path is the input raster itself") if w == out else
+                tr("writing '{file}' would overwrite '{read}'").format(
+                    file=os.path.basename(w), read=read))
+        return False, (tr("{name}: {what}, which the run reads as {param}. Choose "
+                          "another file name; SkyShade never modifies its input.").format(
+                           name=name, what=what, param=param))
+    others = []
     for d in alg.destinationParameterDefinitions():
         if d.name() == name:
             continue
         other = _destination_path(alg, parameters, context, d)
-        if not other:
-            continue
-        theirs = (written_paths(other)
-                  if isinstance(d, QgsProcessingParameterRasterDestination) else [other])
-        for w in mine:
-            for t in theirs:
-                if _norm(w) == _norm(t):
-                    what = (tr("the same file") if w == out and t == other else
-                            tr("the same style or statistics file '{file}'").format(
-                                file=os.path.basename(w)))
-                    return False, (tr("{name} and {other} would both write {what}. Give "
-                                      "each output its own file name (not differing only in "
-                                      ".tif/.tiff).").format(name=name, other=d.name(), what=what))
+        if other:
+            others.append((d.name(), written_paths(other) if isinstance(
+                d, QgsProcessingParameterRasterDestination) else [other]))
+    hit = output_collision(mine, others)
+    if hit:
+        w, t, other_name = hit
+        other = dict(others)[other_name][0]
+        what = (tr("the same file") if w == out and t == other else
+                tr("the same style or statistics file '{file}'").format(
+                    file=os.path.basename(w)))
+        return False, (tr("{name} and {other} would both write {what}. Give "
+                          "each output its own file name (not differing only in "
+                          ".tif/.tiff).").format(name=name, other=other_name, what=what))
     return True, ""
 
 
@@ -739,123 +694,6 @@ class DemSource:
         return OUTPUT_NODATA
 
 
-TEMP_MARK = ".skyshade-tmp-"
-
-
-def temporary_prefix(path, token):
-    """The start of every temporary name for ``path``: hidden, marked with this process's id
-    (so that a later run can tell a killed run's leftover from a live one) and a token."""
-    directory, base = os.path.split(os.path.abspath(path))
-    return os.path.join(directory, f".{os.path.splitext(base)[0]}{TEMP_MARK}{os.getpid()}-"
-                                   f"{token}")
-
-
-def temporary_path(path, tag="", token=None):
-    """A name beside ``path`` for writing it, with the same extension."""
-    token = token or secrets.token_hex(4)
-    return temporary_prefix(path, token) + tag + os.path.splitext(path)[1]
-
-
-def remove_stale_temporaries(path):
-    """Delete the temporary files a killed run (SIGKILL, power cut) left beside ``path``:
-    those whose process no longer exists. A live run's files are left alone."""
-    directory, base = os.path.split(os.path.abspath(path))
-    prefix = "." + os.path.splitext(base)[0] + TEMP_MARK
-    with contextlib.suppress(OSError):
-        for name in os.listdir(directory):
-            if not name.startswith(prefix):
-                continue
-            try:
-                pid = int(name[len(prefix):].split("-")[0])
-            except ValueError:
-                continue
-            if pid == os.getpid() or _process_alive(pid):
-                continue
-            with contextlib.suppress(OSError):
-                os.remove(os.path.join(directory, name))
-
-
-def _process_alive(pid):
-    if os.name != "posix":
-        return True  # no cheap check: leave it (the name never collides with a new run's)
-    try:
-        os.kill(pid, 0)
-    except ProcessLookupError:
-        return False
-    except OSError:
-        return True
-    return True
-
-
-class _Unfinished:
-    """The temporary files of outputs being written, and a SIGTERM handler that deletes them.
-
-    SIGTERM (a batch system's or a user's kill) would end the process at once and leave the
-    temporary file; the handler removes them, then lets the signal do what it did before.
-    SIGKILL cannot be caught: its leftover is removed by the next run writing there
-    (:func:`remove_stale_temporaries`). Handlers can only be set from the main thread
-    (qgis_process, scripts); QGIS's desktop runs algorithms in worker threads, where a
-    SIGTERM ends QGIS itself."""
-
-    def __init__(self):
-        self.lock = threading.Lock()
-        self.outputs = set()
-        self.previous = None
-        self.installed = False
-
-    def add(self, output):
-        with self.lock:
-            self.outputs.add(output)
-            if not self.installed and threading.current_thread() is threading.main_thread():
-                with contextlib.suppress(ValueError, OSError, AttributeError):
-                    self.previous = signal.signal(signal.SIGTERM, self._on_sigterm)
-                    self.installed = True
-
-    def remove(self, output):
-        with self.lock:
-            self.outputs.discard(output)
-            if not self.outputs and self.installed and \
-                    threading.current_thread() is threading.main_thread():
-                with contextlib.suppress(ValueError, OSError, TypeError):
-                    signal.signal(signal.SIGTERM, self.previous or signal.SIG_DFL)
-                self.installed = False
-
-    def discard_all(self, owner):
-        for o in list(self.outputs):
-            if o.owner is owner:
-                with contextlib.suppress(Exception):
-                    o.discard()
-
-    def _on_sigterm(self, signum, frame):
-        for o in list(self.outputs):
-            for f in o.temporary_files():
-                with contextlib.suppress(OSError):
-                    os.remove(f)
-        previous = self.previous
-        self.installed = False
-        if callable(previous):
-            previous(signum, frame)
-            return
-        signal.signal(signal.SIGTERM, previous if previous is not None else signal.SIG_DFL)
-        os.kill(os.getpid(), signal.SIGTERM)
-
-
-UNFINISHED = _Unfinished()
-
-
-@contextlib.contextmanager
-def _gdal_errors_quiet():
-    """Closing a dataset whose flush failed raises again in its destructor ("Exception
-    ignored"): close it with GDAL's exceptions and messages off."""
-    gdal.PushErrorHandler("CPLQuietErrorHandler")
-    gdal.DontUseExceptions()
-    try:
-        yield
-    finally:
-        gdal.UseExceptions()
-        gdal.PopErrorHandler()
-
-
 class OutputRaster:
     """A float32 raster on the input's grid, written tile by tile through GDAL.
 
@@ -922,37 +760,8 @@ class OutputRaster:
         options GDAL accepts at creation but fails on when writing (COMPRESS=JPEG on
         Float32; a 7-pixel block) are refused before anything is computed."""
         probe = temporary_path(self.path, "-probe", self.token)
-        rows, cols = min(src.rows, 64), min(src.cols, 64)
-        problem = None
-        # GDAL's exceptions off: a Create that fails half-way would otherwise raise again
-        # from the half-made dataset's destructor ("Exception ignored in delete_Dataset")
-        with _gdal_errors_quiet():
-            gdal.ErrorReset()
-            ds = driver.Create(probe, cols, rows, min(n_bands, 2), gdal.GDT_Float32, opts)
-            if ds is None or gdal.GetLastErrorType() >= gdal.CE_Failure:
-                problem = gdal.GetLastErrorMsg() or "the driver refused to create it"
-            else:
-                for i in range(ds.RasterCount):
-                    ds.GetRasterBand(i + 1).SetNoDataValue(self.nodata)
-                    ds.GetRasterBand(i + 1).WriteArray(np.full((rows, cols), 0.5, np.float32))
-                ds.FlushCache()
-                if gdal.GetLastErrorType() >= gdal.CE_Failure:
-                    problem = gdal.GetLastErrorMsg()
-            ds = None
-            if problem is None:
-                if gdal.GetLastErrorType() >= gdal.CE_Failure:
-                    problem = gdal.GetLastErrorMsg()
-                else:
-                    back = gdal.Open(probe)
-                    a = None if back is None else back.GetRasterBand(1).ReadAsArray()
-                    back = None
-                    if a is None or not np.allclose(a, 0.5):
-                        problem = tr("the values written do not read back")
-            with contextlib.suppress(Exception):
-                driver.Delete(probe)
-        for f in (probe, probe + ".aux.xml"):
-            with contextlib.suppress(OSError):
-                os.remove(f)
+        problem = creation_problem(driver, opts, probe, src.rows, src.cols, n_bands,
+                                   self.nodata)
         if problem is not None:
             raise fail(CREATION_OPTIONS, tr("GDAL's {driver} driver cannot write a "
                        "Float32 raster with '{options}' ({problem})").format(
@@ -968,13 +777,7 @@ class OutputRaster:
 
     def temporary_files(self):
         """This process's temporary files for the destination (the probe's included)."""
-        prefix = temporary_prefix(self.path, self.token)
-        directory, start = os.path.split(prefix)
-        try:
-            return [os.path.join(directory, n) for n in os.listdir(directory)
-                    if n.startswith(start)]
-        except OSError:
-            return [self.tmp_path]
+        return temporary_files(self.path, self.token) or [self.tmp_path]
 
     def close(self):
         """Finish the file: renamed onto the destination, unless the run is failing (an
@@ -1013,7 +816,7 @@ class OutputRaster:
             os.replace(self.tmp_path, self.path)  # atomic
         else:
             if os.path.exists(self.path):
-                with _gdal_errors_quiet():
+                with gdal_errors_quiet():
                     self.driver.Delete(self.path)
             self.driver.Rename(self.path, self.tmp_path)
         if os.path.exists(self.tmp_path + ".aux.xml"):
@@ -1026,10 +829,10 @@ class OutputRaster:
         ds, self.ds = self.ds, None
         if ds is not None:
             suppress_flush(ds)
-            with _gdal_errors_quiet():
+            with gdal_errors_quiet():
                 ds = None
         if os.path.exists(self.tmp_path):
-            with _gdal_errors_quiet():
+            with gdal_errors_quiet():
                 self.driver.Delete(self.tmp_path)
         for f in self.temporary_files():
             with contextlib.suppress(OSError):
@@ -1051,40 +854,6 @@ def write_text_safely(path, text):
             os.remove(tmp)
         raise QgsProcessingException(tr("Cannot write '{path}' ({exc}). Choose a folder you "
                                         "can write to.").format(path=path, exc=exc)) from exc
-
-
-def suppress_flush(ds):
-    """Tell GDAL not to write a dataset's cached blocks when it is closed (it is about to be
-    deleted): GDALDataset::MarkSuppressOnClose, which GTiff honours by skipping its flush.
-    Cancelling an 8..1024-band HORIZONS output would otherwise compress every band first
-    (0.8 s for 64 bands of 400 x 400). Not in GDAL 3.6's Python API: called through ctypes
-    where the library exports it; without it the flush happens, which is only slower."""
-    global _suppress
-    if _suppress is None:
-        _suppress = False
-        with contextlib.suppress(Exception):
-            import ctypes
-            import ctypes.util
-
-            lib = ctypes.CDLL(_gdal_library())
-            fn = getattr(lib, "GDALDatasetMarkSuppressOnClose", None)
-            if fn is None:
-                fn = getattr(lib, "_ZN11GDALDataset19MarkSuppressOnCloseEv")
-            fn.argtypes = [ctypes.c_void_p]
-            fn.restype = None
-            _suppress = fn
-    if _suppress:
-        with contextlib.suppress(Exception):
-            _suppress(int(ds.this))
-
-
-_suppress = None
-
-
-def _gdal_library():
-    import osgeo._gdal as g
-
-    return g.__file__
 
 
 @contextlib.contextmanager

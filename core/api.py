@@ -45,15 +45,17 @@ array as NumPy (tests/test_api_xarray.py)::
     v, svf = dask.compute(r.v, r.sky_view)                # tile by tile
     v.rio.to_raster("v.tif")
 """
+import numbers
 import os
 from typing import NamedTuple, Optional
 
 import numpy as np
 
-from . import dataarrays, jobs
+from . import dataarrays, jobs, outputs
 from .geometry import GridGeometry
 from .planning import InputProblem
-from .rasters import ArraySource, GdalSource, RasterWriter, grid_geometry, is_geographic
+from .rasters import (ArraySource, GdalSource, RasterWriter, check_destination, grid_geometry,
+                      is_geographic)
 
 __all__ = ["horizon", "multihillshade", "pointshade", "horizon_file", "multihillshade_file",
            "pointshade_file", "HorizonResult", "InputProblem", "grid_for"]
@@ -69,28 +71,126 @@ class HorizonResult(NamedTuple):
     log: str
 
 
+#: The largest cell size the API takes, metres (the Earth's diameter: beyond it no terrain)
+MAX_CELL_SIZE = 1.3e7
+
+
 def grid_for(shape, cell_size=None, geotransform=None, crs=None):
     """The GridGeometry of an array: from ``cell_size`` (metres; a number or (dx, dy)) or
-    from ``geotransform`` and ``crs`` (geographic: degrees, metric sizes per row)."""
+    from ``geotransform`` and ``crs`` (geographic: degrees, metric sizes per row); a CRS
+    GDAL cannot parse is refused, not taken as metres."""
     rows = int(shape[0])
+    geographic = is_geographic(crs)   # parsed (or refused) whichever grid is given
     if geotransform is not None:
-        return grid_geometry(geotransform, rows, is_geographic(crs))
+        gt = _numbers("GEOTRANSFORM", geotransform, 6, "GDAL's six numbers (x0, dx, 0, y0, 0, "
+                      "-dy)")
+        g = grid_geometry(gt, rows, geographic)
+        if not geographic and max(abs(gt[1]), abs(gt[5])) > MAX_CELL_SIZE:
+            raise InputProblem("GEOTRANSFORM", f"cells of {max(abs(gt[1]), abs(gt[5])):g} m",
+                               f"Give cell sizes in metres, at most {MAX_CELL_SIZE:g}")
+        return g
     if cell_size is None:
         raise InputProblem("CELL_SIZE", "neither cell_size nor geotransform is given",
                            "Give cell_size in metres (e.g. 1.0 or (dx, dy)) or a GDAL "
                            "geotransform with its crs")
-    dx, dy = (cell_size, cell_size) if np.ndim(cell_size) == 0 else tuple(cell_size)
-    if not (np.isfinite(dx) and np.isfinite(dy) and dx > 0 and dy > 0):
-        raise InputProblem("CELL_SIZE", f"{cell_size} is not a positive cell size",
-                           "Give the cell size in metres, > 0")
-    return GridGeometry.projected(rows, float(dx), float(dy))
+    sizes = (cell_size, cell_size) if np.ndim(cell_size) == 0 else cell_size
+    dx, dy = _numbers("CELL_SIZE", sizes, 2, "one number or (dx, dy), metres", cell_size)
+    if not (dx > 0 and dy > 0 and max(dx, dy) <= MAX_CELL_SIZE):
+        raise InputProblem("CELL_SIZE", f"{cell_size} is not a positive cell size up to "
+                           f"{MAX_CELL_SIZE:g} m", "Give the cell size in metres, > 0")
+    return GridGeometry.projected(rows, dx, dy)
+
+
+def _is_number(v):
+    return isinstance(v, (numbers.Real, np.number)) and not isinstance(v, (str, bytes)) and \
+        np.ndim(v) == 0
+
+
+def _numbers(name, values, count, what, shown=None):
+    """``values`` as ``count`` finite floats, else InputProblem naming ``name``."""
+    try:
+        items = list(values) if not isinstance(values, (str, bytes)) else None
+    except TypeError:
+        items = None
+    if items is None or len(items) != count or not all(_is_number(v) for v in items) or \
+            not all(np.isfinite(float(v)) for v in items):
+        raise InputProblem(name, f"{_short(values if shown is None else shown)} is not {what}",
+                           f"Give {count} finite number{'s' if count > 1 else ''}")
+    return tuple(float(v) for v in items)
+
+
+def _short(value, limit=80):
+    text = repr(value)
+    return text if len(text) <= limit else text[:limit - 4] + " ..."
+
+
+#: The API's numeric keywords and the parameter each is (QGIS's name); whole numbers first
+_WHOLE = {"sectors": "SECTORS", "sector_value": "SECTOR_VALUE", "samples": "SAMPLES",
+          "tile_size": "TILE_SIZE", "band": "BAND"}
+_REAL = {"radius": "RADIUS", "tolerance": "TOLERANCE", "z_factor": "Z_FACTOR",
+         "shadow_weight": "SHADOW_WEIGHT", "shadow_azimuth": "SHADOW_AZIMUTH",
+         "shadow_altitude": "SHADOW_ALTITUDE", "azimuth": "AZIMUTH", "altitude": "ALTITUDE",
+         "shadow_darkening": "SHADOW_DARKENING", "albedo": "ALBEDO"}
+_OPTIONAL = {"nodata": "NODATA", "scale": "SCALE", "offset": "OFFSET"}
+
+
+def check_arguments(values):
+    """InputProblem, naming the parameter, for a keyword of the wrong type: a string, None
+    or an array where a number is wanted, a fraction where a whole number is; ``scale``
+    0 or not finite, ``offset`` not finite (the ranges are jobs' settings' checks)."""
+    for key, v in values.items():
+        name = _WHOLE.get(key) or _REAL.get(key) or _OPTIONAL.get(key)
+        if name is None or (key in _OPTIONAL and v is None):
+            continue
+        if key == "albedo" and np.ndim(v) and not isinstance(v, (str, bytes)):
+            continue   # a reflectance array: checked on the DEM's grid
+        if not _is_number(v) or (key in _WHOLE and float(v) != int(v)):
+            kind = "a whole number" if key in _WHOLE else "a number"
+            raise InputProblem(name, f"{key}={_short(v)} is not {kind}", f"Give {kind}")
+    for key in ("scale", "offset"):
+        v = values.get(key)
+        if v is not None and (not np.isfinite(float(v)) or (key == "scale" and v == 0)):
+            raise InputProblem(key.upper(), f"{key}={v!r} would make every height "
+                               f"{'0' if v == 0 else 'not finite'}",
+                               f"Give a finite {key}" + (", not 0 (1 for heights as stored)"
+                                                         if key == "scale" else ""))
+
+
+def albedo_problem(albedo):
+    """InputProblem for a reflectance array with a value outside 0..1 (NaN: none there)."""
+    a = np.asarray(albedo, dtype=np.float64)
+    bad = np.isfinite(a) & ((a < 0) | (a > 1)) | np.isinf(a)
+    if bad.any():
+        return InputProblem("ALBEDO_RASTER", f"the albedo array holds {np.nanmin(a):g}.."
+                            f"{np.nanmax(a):g}, outside 0..1",
+                            "Give reflectances from 0 to 1 (NaN where unknown)")
+    return None
+
+
+def _heights_array(dem):
+    """The DEM as a 2-D numeric array; a masked array's mask taken as nodata (NaN)."""
+    if np.ma.isMaskedArray(dem):
+        dem = np.ma.filled(np.ma.asarray(dem).astype(np.float64), np.nan)
+    try:
+        z = np.asarray(dem)
+    except (TypeError, ValueError) as exc:
+        raise InputProblem("INPUT", f"the DEM is not an array of numbers ({exc})",
+                           "Give a 2-D array of heights (rows, columns)") from None
+    if z.ndim != 2 or min(z.shape) < 1:
+        raise InputProblem("INPUT", f"the DEM is an array of shape {z.shape}",
+                           "Give a 2-D array of heights (rows, columns)")
+    if not (np.issubdtype(z.dtype, np.number) or z.dtype == bool) or \
+            np.issubdtype(z.dtype, np.complexfloating):
+        raise InputProblem("INPUT", f"the DEM's values are of type {z.dtype}",
+                           "Give heights as numbers (float or integer)")
+    return z
 
 
 def _array_source(dem, cell_size, geotransform, crs, nodata, scale, offset, z_factor):
     problem = jobs.z_factor_problem(float(z_factor))
     if problem:
         raise problem
-    z = np.asarray(dem)
+    z = _heights_array(dem)
     g = grid_for(z.shape, cell_size, geotransform, crs)
     return ArraySource(z, g, nodata, scale, offset, z_factor)
 
@@ -154,6 +254,7 @@ def horizon(dem, cell_size=None, geotransform=None, crs=None, *, nodata=None, sc
     horizon angles; tile_size: cells (1024, 0 = one).
     Returns a :class:`HorizonResult` (its fields DataArrays for a DataArray).
     """
+    check_arguments(locals())
     s = jobs.horizon_settings(sectors=sectors, sector_value=sector_value, radius=radius,
                               albedo=1.0 if np.ndim(albedo) else albedo,
                               interreflection=interreflection, tolerance=tolerance,
@@ -180,6 +281,9 @@ def _outputs(algorithm, dem, grid, settings, progress, albedo=None):
                 offset=0.0 if grid["offset"] is None else grid["offset"])
     src = _array_source(dem, **grid)
     if albedo is not None:
+        problem = albedo_problem(albedo)
+        if problem:
+            raise problem
         albedo = np.asarray(albedo, dtype=np.float64)
         if albedo.shape != (src.rows, src.cols):
             raise InputProblem("ALBEDO_RASTER", f"the albedo array is {albedo.shape}, the DEM "
@@ -196,6 +300,7 @@ def pointshade(dem, cell_size=None, geotransform=None, crs=None, *, nodata=None,
     the light in degrees (315, 45), shadow_darkening 0..1 (the paper's 0.2), radius metres
     (0 = automatic, exact: relief / tan(altitude)). Returns the float32 shade (a DataArray
     for a DataArray)."""
+    check_arguments(locals())
     s = jobs.pointshade_settings(azimuth=azimuth, altitude=altitude,
                                  shadow_darkening=shadow_darkening, radius=radius,
                                  tile_size=tile_size)
@@ -210,6 +315,7 @@ def multihillshade(dem, cell_size=None, geotransform=None, crs=None, *, nodata=N
     §7): samples (m - 1)^2 point sources (121), shadows: cast shadows of every source,
     shadow_*: the point shadow, radius metres (0 = automatic). Returns the float32 V2 (a
     DataArray for a DataArray)."""
+    check_arguments(locals())
     s = jobs.multihillshade_settings(samples=samples, shadows=shadows, radius=radius,
                                      shadow_weight=shadow_weight, shadow_azimuth=shadow_azimuth,
                                      shadow_altitude=shadow_altitude, tile_size=tile_size)
@@ -227,13 +333,15 @@ def _file_job(algorithm, src_path, band, z_factor, settings):
 
 
 def open_writers(job, src, paths, creation_options=()):
-    """{name: RasterWriter} for the outputs given a path (the others are not made)."""
+    """{name: RasterWriter} for the outputs given a path (the others are not made), once
+    every output is checked against the input and the others (:func:`check_outputs`)."""
+    wanted = {name: paths[name] for name, _ in job.outputs if paths.get(name)}
+    check_outputs(wanted, src.path)
     writers = {}
     try:
         for name, descriptions in job.outputs:
-            if paths.get(name):
-                check_output(paths[name], src.path)
-                writers[name] = RasterWriter(paths[name], src, descriptions, creation_options)
+            if name in wanted:
+                writers[name] = RasterWriter(wanted[name], src, descriptions, creation_options)
     except BaseException:
         for w in writers.values():
             w.discard()
@@ -241,13 +349,48 @@ def open_writers(job, src, paths, creation_options=()):
     return writers
 
 
-def check_output(path, src_path):
+#: The outputs' parameter names, as in QGIS (the CLI's options: --sky-view, --horizons)
+OUTPUT_NAMES = {"v": "OUTPUT", "sky_view": "SKY_VIEW", "horizons": "HORIZONS"}
+
+
+def check_outputs(paths, src_path):
+    """Refuse (InputProblem) outputs that would overwrite what the run reads or each other,
+    as the QGIS algorithms do (core/outputs.py): each of ``paths`` ({name: path}) with its
+    .aux.xml against the input and every file GDAL reads for it (a VRT's sources; links
+    resolved), and against the other outputs; then each one's folder and format."""
+    reads = [("INPUT", f) for f in outputs.gdal_file_list(str(src_path))]
+    for name, path in paths.items():
+        check_output(path, src_path, OUTPUT_NAMES.get(name, name.upper()))
+    for name, path in paths.items():
+        param = OUTPUT_NAMES.get(name, name.upper())
+        mine = [path, path + ".aux.xml"]
+        hit = outputs.input_collision(mine, reads)
+        if hit:
+            w, read, _ = hit
+            what = ("the output path is the input raster itself" if w == path and
+                    outputs.same_file(read, src_path) else
+                    f"writing '{os.path.basename(w)}' would overwrite '{read}'")
+            raise InputProblem(param, f"{what}, which the run reads as INPUT",
+                               "Choose another file name; SkyShade never modifies its input")
+        others = [(OUTPUT_NAMES.get(n, n.upper()), [p, p + ".aux.xml"])
+                  for n, p in paths.items() if n != name]
+        hit = outputs.output_collision(mine, others)
+        if hit:
+            raise InputProblem(param, f"{param} and {hit[2]} would both write the same file "
+                               f"'{hit[1]}'", "Give each output its own file name")
+        check_destination(path)
+
+
+def check_output(path, src_path, name="OUTPUT"):
+    if os.path.isdir(path):
+        raise InputProblem(name, f"'{path}' is a folder",
+                           f"Give a file name, e.g. {os.path.join(path, 'skyshade.tif')}")
     ext = os.path.splitext(path)[1].lower()
     if ext not in (".tif", ".tiff"):
-        raise InputProblem("OUTPUT", f"SkyShade writes GeoTIFF tile by tile, not '{ext}'",
+        raise InputProblem(name, f"SkyShade writes GeoTIFF tile by tile, not '{ext}'",
                            "Save as .tif (GeoTIFF; COG: gdal_translate -of COG afterwards)")
-    if os.path.abspath(path) == os.path.abspath(src_path):
-        raise InputProblem("OUTPUT", "the output would overwrite the input DEM",
+    if outputs.same_file(path, src_path):
+        raise InputProblem(name, "the output would overwrite the input DEM",
                            "Choose another file name")
 
 
@@ -268,11 +411,13 @@ def write_run(job, writers, run):
         run(deliver)
         if len(written) != len(job.plan.tiles):
             raise RuntimeError(f"{len(job.plan.tiles) - len(written)} tile(s) missing")
+        for w in writers.values():   # every file complete (a full disk fails here) ...
+            w.finish()
     except BaseException:
         for w in writers.values():
             w.discard()
         raise
-    for w in writers.values():
+    for w in writers.values():       # ... before any is renamed onto its destination
         w.commit()
 
 
@@ -281,9 +426,13 @@ def horizon_file(src_path, dst_path, *, sky_view=None, horizons=None, band=1, z_
     """skyshade:horizon from a raster file to GeoTIFF(s), tile by tile (each window read
     with the far field's halo, the pyramid read once in bands): ``dst_path`` V,
     ``sky_view`` / ``horizons`` optional paths, the other keywords as :func:`horizon`
-    (albedo a number). Written under temporary names, renamed when the run succeeds.
-    ``executor``: a :class:`skyshade.cluster.DaskExecutor` (None: this process).
+    (albedo a number). Written under temporary names, renamed when the run succeeds: an
+    existing file at a destination is then replaced (a failed or cancelled run leaves it as
+    it was). Refused (InputProblem): a destination that is a file the run reads (the DEM,
+    a VRT's source, through links) or that another output writes. ``executor``: a
+    :class:`skyshade.cluster.DaskExecutor` (None: this process).
     Returns the run's log."""
+    check_arguments(dict(settings, band=band, z_factor=z_factor))
     s = jobs.horizon_settings(sky_view=bool(sky_view), horizons=bool(horizons), **settings)
     src, job = _file_job("horizon", src_path, band, z_factor, s)
     paths = {"v": dst_path, "sky_view": sky_view, "horizons": horizons}
@@ -292,7 +441,9 @@ def horizon_file(src_path, dst_path, *, sky_view=None, horizons=None, band=1, z_
 
 def pointshade_file(src_path, dst_path, *, band=1, z_factor=1.0, creation_options=(),
                     progress=None, executor=None, **settings):
-    """skyshade:pointshade from a raster file to a GeoTIFF (keywords as :func:`pointshade`)."""
+    """skyshade:pointshade from a raster file to a GeoTIFF (keywords as :func:`pointshade`;
+    an existing file at ``dst_path`` is replaced, as by :func:`horizon_file`)."""
+    check_arguments(dict(settings, band=band, z_factor=z_factor))
     src, job = _file_job("pointshade", src_path, band, z_factor,
                          jobs.pointshade_settings(**settings))
     return _run_file(job, src, {"v": dst_path}, creation_options, progress, executor)
@@ -301,7 +452,9 @@ def pointshade_file(src_path, dst_path, *, band=1, z_factor=1.0, creation_option
 def multihillshade_file(src_path, dst_path, *, band=1, z_factor=1.0, creation_options=(),
                         progress=None, executor=None, **settings):
     """skyshade:multihillshade from a raster file to a GeoTIFF (keywords as
-    :func:`multihillshade`)."""
+    :func:`multihillshade`; an existing file at ``dst_path`` is replaced, as by
+    :func:`horizon_file`)."""
+    check_arguments(dict(settings, band=band, z_factor=z_factor))
     src, job = _file_job("multihillshade", src_path, band, z_factor,
                          jobs.multihillshade_settings(**settings))
     return _run_file(job, src, {"v": dst_path}, creation_options, progress, executor)

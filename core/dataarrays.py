@@ -221,6 +221,11 @@ def _albedo(albedo, g, src):
         return None
     a = albedo.data if is_dataarray(albedo) else albedo
     a = a if _is_dask(a) else np.asarray(a, dtype=np.float64)
+    if not _is_dask(a):
+        from .api import albedo_problem
+        problem = albedo_problem(a)
+        if problem:
+            raise problem
     if tuple(a.shape) != (src.rows, src.cols):
         raise InputProblem("ALBEDO_RASTER", f"the albedo array is {tuple(a.shape)}, the DEM "
                            f"{(src.rows, src.cols)}", "Give reflectances on the DEM's grid")

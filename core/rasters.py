@@ -3,12 +3,14 @@ reads it (scale and offset, nodata, Z factor), and a float32 output written tile
 under a temporary name and renamed onto its destination only when the run succeeds.
 GDAL is imported here and in no other module of the API.
 """
+import contextlib
 import math
 import os
 import secrets
 
 import numpy as np
 
+from . import outputs
 from .geometry import GridGeometry
 from .planning import InputProblem
 
@@ -17,7 +19,7 @@ OUTPUT_NODATA = -9999.0
 #: QGIS's convention for a raster without georeferencing: row 0 on top, 1 unit per cell.
 UNGEOREFERENCED = (0.0, 1.0, 0.0, 0.0, 0.0, -1.0)
 #: Marks temporary outputs, as QGIS's runs do (".name.skyshade-tmp-PID-TOKEN.tif").
-TEMP_MARK = ".skyshade-tmp-"
+TEMP_MARK = outputs.TEMP_MARK
 
 
 def _gdal():
@@ -63,18 +65,24 @@ def grid_geometry(geotransform, rows, geographic):
 
 
 def is_geographic(crs):
-    """Whether a CRS (WKT, "EPSG:4326", PROJ string or osr.SpatialReference) is geographic."""
+    """Whether a CRS (WKT, "EPSG:4326", PROJ string or osr.SpatialReference) is geographic;
+    one GDAL cannot parse (a code it does not know, a typo) is refused, naming CRS."""
     if crs is None or crs == "":
         return False
     from osgeo import osr
     if isinstance(crs, osr.SpatialReference):
         return bool(crs.IsGeographic())
     srs = osr.SpatialReference()
+    text = crs if isinstance(crs, str) else str(crs)
     try:
-        srs.SetFromUserInput(str(crs))
+        failed = srs.SetFromUserInput(text) != 0
+        detail = "not understood"
     except RuntimeError as exc:
-        raise InputProblem("CRS", f"'{crs}' is not a CRS GDAL knows ({exc})",
-                           "Give an EPSG code such as 'EPSG:25832' or a WKT string") from exc
+        failed, detail = True, " ".join(str(exc).split())[:200]
+    if failed or not (srs.IsGeographic() or srs.IsProjected() or srs.IsLocal()):
+        shown = text if len(text) <= 80 else text[:76] + " ..."
+        raise InputProblem("CRS", f"'{shown}' is not a CRS GDAL knows ({detail})",
+                           "Give an EPSG code such as 'EPSG:25832' or a WKT string")
     return bool(srs.IsGeographic())
 
 
@@ -96,12 +104,23 @@ class ArraySource:
                           self.z_factor)
 
 
+def absolute_source(path):
+    """``path`` made absolute where it names a local file (a GDAL connection string, a
+    /vsi path or a URL is kept as given)."""
+    path = os.fspath(path) if isinstance(path, os.PathLike) else str(path)
+    if not os.path.isabs(path) and os.path.exists(path):
+        return os.path.abspath(path)
+    return path
+
+
 class GdalSource:
     """A DEM band of a file GDAL reads, opened on first use (so that it pickles: a Dask
     worker opens its own copy and reads its own windows)."""
 
     def __init__(self, path, band=1, z_factor=1.0):
-        self.path, self.band_index, self.z_factor = str(path), int(band), float(z_factor)
+        # absolute: a Dask worker started in another folder opens the same file
+        self.path, self.band_index, self.z_factor = absolute_source(path), int(band), float(
+            z_factor)
         self._band = None
         ds = self._open()
         self.rows, self.cols = ds.RasterYSize, ds.RasterXSize
@@ -148,24 +167,17 @@ class GdalSource:
         return to_heights(raw, self.nodata, self.scale, self.offset, self.z_factor)
 
 
-def temporary_path(path):
-    """A hidden name beside ``path`` (same extension) to write it under."""
-    directory, base = os.path.split(os.path.abspath(path))
-    stem, ext = os.path.splitext(base)
-    return os.path.join(directory, f".{stem}{TEMP_MARK}{os.getpid()}-{secrets.token_hex(4)}{ext}")
-
-
 class RasterWriter:
-    """A float32 GeoTIFF on the source's grid, written by windows into a temporary file;
-    :meth:`commit` renames it onto ``path``, :meth:`discard` deletes it (a failed or
+    """A float32 GeoTIFF on the source's grid, written by windows into a temporary file
+    beside ``path`` (core/outputs.py: removed on SIGTERM; a killed run's leftovers removed
+    here first). The creation options are tried on a small raster before anything is
+    computed. :meth:`finish` completes the temporary file, :meth:`commit` renames it onto
+    ``path`` (an existing file there is replaced), :meth:`discard` deletes it (a failed or
     cancelled run leaves nothing). NaN and infinities are written as OUTPUT_NODATA."""
 
     def __init__(self, path, src, descriptions, creation_options=()):
         gdal = _gdal()
-        directory = os.path.dirname(os.path.abspath(path))
-        if not os.path.isdir(directory) or not os.access(directory, os.W_OK):
-            raise InputProblem("OUTPUT", f"cannot write into '{directory}'",
-                               "Choose a folder you can write to")
+        check_destination(path)
         opts = list(creation_options)
         if not any(o.upper().startswith("COMPRESS") for o in opts):
             opts += ["COMPRESS=DEFLATE", "PREDICTOR=3"]
@@ -173,32 +185,104 @@ class RasterWriter:
             opts += ["TILED=YES"]
         if len(descriptions) * src.rows * src.cols * 4 > 3.5e9:
             opts += ["BIGTIFF=IF_SAFER"]
-        self.path, self.tmp_path = path, temporary_path(path)
-        self.ds = gdal.GetDriverByName("GTiff").Create(self.tmp_path, src.cols, src.rows,
-                                                       len(descriptions), gdal.GDT_Float32, opts)
-        self.ds.SetGeoTransform(getattr(src, "geotransform", UNGEOREFERENCED))
-        if getattr(src, "projection", ""):
-            self.ds.SetProjection(src.projection)
-        for i, d in enumerate(descriptions):
-            b = self.ds.GetRasterBand(i + 1)
-            b.SetNoDataValue(OUTPUT_NODATA)
-            b.SetDescription(d)
+        driver = gdal.GetDriverByName("GTiff")
+        self.path, self.ds, self.done, self.owner = path, None, False, None
+        outputs.remove_stale_temporaries(path)
+        self.token = secrets.token_hex(4)
+        self.tmp_path = outputs.temporary_path(path, token=self.token)
+        outputs.UNFINISHED.add(self)  # from here on a SIGTERM deletes this process's files
+        try:
+            problem = outputs.creation_problem(
+                driver, opts, outputs.temporary_path(path, "-probe", self.token), src.rows,
+                src.cols, len(descriptions), OUTPUT_NODATA)
+            if problem is not None:
+                raise InputProblem("CREATION_OPTIONS", f"GDAL's GTiff driver cannot write a "
+                                   f"Float32 raster with '{'|'.join(opts)}' ({problem})",
+                                   "Remove or correct the option (block sizes must be multiples "
+                                   "of 16; JPEG holds only 8/12-bit bands: use COMPRESS=DEFLATE "
+                                   "or LZW). Nothing was written")
+            self.ds = driver.Create(self.tmp_path, src.cols, src.rows, len(descriptions),
+                                    gdal.GDT_Float32, opts)
+            self.ds.SetGeoTransform(getattr(src, "geotransform", UNGEOREFERENCED))
+            if getattr(src, "projection", ""):
+                self.ds.SetProjection(src.projection)
+            for i, d in enumerate(descriptions):
+                b = self.ds.GetRasterBand(i + 1)
+                b.SetNoDataValue(OUTPUT_NODATA)
+                b.SetDescription(d)
+        except RuntimeError as exc:
+            self.discard()
+            raise OSError(f"cannot create '{path}' ({exc}). Check the folder, the free space "
+                          "and the creation options") from None
+        except BaseException:
+            self.discard()
+            raise
 
     def write(self, band, array, r0, c0):
         a = np.asarray(array, dtype=np.float32)
         a = np.where(np.isfinite(a), a, np.float32(OUTPUT_NODATA)).astype(np.float32)
-        self.ds.GetRasterBand(band).WriteArray(a, c0, r0)
+        try:
+            self.ds.GetRasterBand(band).WriteArray(a, c0, r0)
+        except RuntimeError as exc:
+            raise OSError(f"cannot write '{self.path}' ({exc}). Check the free space") from None
+
+    def temporary_files(self):
+        """This process's temporary files for the destination (the probe's included)."""
+        return outputs.temporary_files(self.path, self.token) or [self.tmp_path]
+
+    def finish(self):
+        """Write the temporary file out and close it (a full disk raises OSError here)."""
+        ds, self.ds = self.ds, None
+        if ds is None:
+            return
+        gdal = _gdal()
+        with outputs.gdal_errors_quiet():
+            gdal.ErrorReset()
+            ds.FlushCache()
+            failed = gdal.GetLastErrorType() >= gdal.CE_Failure
+            message = gdal.GetLastErrorMsg()
+            ds = None
+            failed = failed or gdal.GetLastErrorType() >= gdal.CE_Failure
+            message = message or gdal.GetLastErrorMsg()
+        if failed:
+            raise OSError(f"cannot write '{self.path}' ({message}). Check the free space")
 
     def commit(self):
-        self.ds.FlushCache()
-        self.ds = None
+        """Rename the finished temporary file onto the destination."""
+        self.finish()
         os.replace(self.tmp_path, self.path)
         for leftover in (self.path + ".aux.xml",):
             if os.path.exists(leftover):
                 os.remove(leftover)
+        self.done = True
+        outputs.UNFINISHED.remove(self)
 
     def discard(self):
-        self.ds = None
-        for p in (self.tmp_path, self.tmp_path + ".aux.xml"):
-            if os.path.exists(p):
+        """Close and delete the temporary file; the destination keeps what it held."""
+        if self.done:
+            return
+        ds, self.ds = self.ds, None
+        if ds is not None:
+            outputs.suppress_flush(ds)
+            with outputs.gdal_errors_quiet():
+                ds = None
+        for p in {self.tmp_path, self.tmp_path + ".aux.xml", *self.temporary_files()}:
+            with contextlib.suppress(OSError):
                 os.remove(p)
+        self.done = True
+        outputs.UNFINISHED.remove(self)
+
+
+def check_destination(path):
+    """An output path a file can be written to (the folder exists and takes files, the path
+    is not a folder), else InputProblem naming OUTPUT."""
+    directory = os.path.dirname(os.path.abspath(path))
+    if os.path.isdir(path):
+        raise InputProblem("OUTPUT", f"'{path}' is a folder",
+                           f"Give a file name, e.g. {os.path.join(path, 'skyshade.tif')}")
+    if not outputs.can_create_in(directory, path):
+        raise InputProblem("OUTPUT", f"cannot write into '{directory}'",
+                           "Choose a folder you can write to")
+    if os.path.exists(path) and not os.access(path, os.W_OK):
+        raise InputProblem("OUTPUT", f"'{path}' exists and cannot be overwritten",
+                           "Choose another file name")
