@@ -201,7 +201,12 @@ def main(argv=None):
                      f"{_one_line(exc)}; no output was written.")
     finally:
         _install(signal.SIGTERM, previous)
-    _finish(bar, executor)
+    try:
+        _finish(bar, executor)
+    except KeyboardInterrupt:   # Ctrl-C while the Dask cluster closes: the outputs are done
+        print(f"skyshade {args.algorithm}: interrupted while closing the Dask cluster; the "
+              "outputs were written.", file=sys.stderr)
+        return EXIT_CANCELLED
     if not args.quiet:
         print(log, file=sys.stderr)
     return EXIT_OK

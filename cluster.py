@@ -17,6 +17,7 @@ temporary file.  Memory per worker: one tile and its windows of the levels, boun
 tile size and K, not by the raster.
 """
 import contextlib
+import logging
 import secrets
 import signal
 import socket
@@ -71,11 +72,12 @@ class DaskExecutor:
             if int(workers) < 1:
                 raise InputProblem("--workers", f"{workers} workers", "Give 1 or more")
             # the workers ignore Ctrl-C (the terminal sends it to them too): the client
-            # cancels the run and closes them, without a traceback from each
+            # cancels the run and closes them, without a traceback from each; their logs
+            # are silenced (a task's failure still reaches the client, as its exception)
             with _sigint_ignored():
                 self.cluster = distributed.LocalCluster(
                     n_workers=int(workers), threads_per_worker=1, processes=True,
-                    dashboard_address=None)
+                    dashboard_address=None, silence_logs=logging.CRITICAL)
             self.client = distributed.Client(self.cluster)
         self.moved = {}
 

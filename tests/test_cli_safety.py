@@ -5,6 +5,7 @@ committed together or none), one clear line for every refusal, and no hangs on a
 --scheduler that is not a Dask scheduler."""
 import hashlib
 import http.server
+import json
 import os
 import resource
 import signal
@@ -19,7 +20,7 @@ import pytest
 from osgeo import gdal
 
 from conftest import DELFT
-from test_cli import BOOT, _env, skyshade
+from test_cli import BOOT, TESTS, _env, skyshade
 
 gdal.UseExceptions()
 FAST = ["--sectors", "8", "-q"]
@@ -263,17 +264,30 @@ def test_scheduler_that_is_not_dask_is_refused_in_bounded_time(folder, kind, wor
     assert list(n for n in os.listdir(folder) if n != "dem.tif") == []
 
 
+def _dask_env():
+    """The workers import the repository as ``skyshade`` by preloading tests/_pkg.py (as in
+    tests/test_cluster.py)."""
+    env = _env()
+    env["DASK_DISTRIBUTED__WORKER__PRELOAD"] = json.dumps(["_pkg"])
+    env["PYTHONPATH"] = os.pathsep.join(
+        [str(TESTS)] + [p for p in env.get("PYTHONPATH", "").split(os.pathsep) if p])
+    env["NUMBA_NUM_THREADS"] = "1"
+    return env
+
+
 @pytest.mark.slow
 def test_ctrl_c_with_workers_exits_130_without_a_worker_traceback(folder):
     """The terminal sends SIGINT to the whole process group: the workers ignore it and the
     client cancels the run."""
     proc = subprocess.Popen([sys.executable, "-c", BOOT, "horizon", str(folder / "dem.tif"),
-                             str(folder / "v.tif"), "--sectors", "1024", "--tile-size", "64",
-                             "--workers", "2"],
-                            stderr=subprocess.PIPE, text=True, env=_env(),
+                             str(folder / "v.tif"), "--sectors", "1024", "--tile-size", "32",
+                             "--radius", "30", "--workers", "2"],
+                            stderr=subprocess.PIPE, text=True, env=_dask_env(),
                             start_new_session=True)
-    first = proc.stderr.readline()
-    assert first.startswith("["), first
+    first = ""
+    while not first.startswith("["):               # Dask's own notes may come first
+        first = proc.stderr.readline()
+        assert first, "the run ended before it began"
     time.sleep(1.0)
     os.killpg(proc.pid, signal.SIGINT)             # as Ctrl-C in a terminal does
     rest = proc.stderr.read()
