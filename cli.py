@@ -192,7 +192,8 @@ def main(argv=None):
     except (KeyboardInterrupt, InterruptedError):
         return _fail(args, bar, executor, EXIT_CANCELLED, "cancelled; no output was written.")
     except _Terminated:
-        return _fail(args, bar, executor, EXIT_TERMINATED, "terminated; no output was written.")
+        return _fail(args, bar, executor, EXIT_TERMINATED, "terminated; no incomplete output "
+                     "was left (an existing file keeps its previous contents).")
     except OSError as exc:   # a full disk, a folder that went away
         return _fail(args, bar, executor, EXIT_FAILED,
                      f"failed: {_one_line(exc)}; no output was written.")

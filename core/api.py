@@ -417,8 +417,9 @@ def write_run(job, writers, run):
         for w in writers.values():
             w.discard()
         raise
-    for w in writers.values():       # ... before any is renamed onto its destination
-        w.commit()
+    with outputs.UNFINISHED.deferred():   # ... before any is renamed onto its destination,
+        for w in writers.values():          # a SIGTERM answered after the last
+            w.commit()
 
 
 def horizon_file(src_path, dst_path, *, sky_view=None, horizons=None, band=1, z_factor=1.0,

@@ -188,6 +188,21 @@ class Unfinished:
         self.outputs = set()
         self.previous = None
         self.installed = False
+        self.deferring = False
+        self.pending = False
+
+    @contextlib.contextmanager
+    def deferred(self):
+        """SIGTERM held back while several outputs are renamed onto their destinations (all
+        of them or none), then answered."""
+        self.deferring, self.pending = True, False
+        try:
+            yield
+        finally:
+            self.deferring = False
+            if self.pending:
+                self.pending = False
+                os.kill(os.getpid(), signal.SIGTERM)
 
     def add(self, output):
         with self.lock:
@@ -213,6 +228,9 @@ class Unfinished:
                     o.discard()
 
     def _on_sigterm(self, signum, frame):
+        if self.deferring:
+            self.pending = True
+            return
         for o in list(self.outputs):
             for f in o.temporary_files():
                 with contextlib.suppress(OSError):

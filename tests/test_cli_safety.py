@@ -170,7 +170,7 @@ def test_sigterm_mid_run_leaves_the_previous_files_and_no_temporary(folder):
     proc.send_signal(signal.SIGTERM)
     rest = proc.stderr.read()
     assert proc.wait(timeout=300) == 128 + signal.SIGTERM, rest
-    assert "terminated; no output was written" in rest
+    assert "terminated; no incomplete output was left" in rest
     assert "Traceback" not in rest
     assert _snapshot(folder) == before
     assert _leftovers(folder) == []

@@ -181,3 +181,69 @@ def test_damaged_numba_cache_names_the_folder_to_delete(tmp_path):
     assert "Numba's cache of the compiled SkyShade kernels is damaged" in text
     assert f"Delete the folder '{damaged}" in text
     assert not os.path.exists(tmp_path / "v.tif")
+
+
+@pytest.mark.slow
+def test_killed_command_line_runs_leave_the_previous_files_or_complete_ones(tmp_path):
+    """The ``skyshade`` command (cli.py, core/rasters.py's writer) killed at random moments,
+    with two outputs: each destination holds its previous file or the complete new one, the
+    two never mixed (both previous or both new: committed together); after SIGTERM no
+    temporary file and exit 143 (or 0: finished first); the next run removes what a SIGKILL
+    left."""
+    from test_cli import BOOT
+
+    dem = _dem(tmp_path / "dem.tif")
+    out = tmp_path / "out"
+    out.mkdir()
+    v, s = out / "v.tif", out / "s.tif"
+    env = dict(os.environ)
+    env.setdefault("NUMBA_CACHE_DIR", os.path.join(ROOT, "build", "numba-cache"))
+
+    def command(sectors, dst_v=v, dst_s=s):
+        return [sys.executable, "-c", BOOT, "horizon", dem, str(dst_v), "--sky-view", str(dst_s),
+                "--sectors", str(sectors), "--tile-size", "48", "--radius", "200", "-q"]
+
+    def run(sectors, **kw):
+        p = subprocess.run(command(sectors, **kw), capture_output=True, text=True, env=env,
+                           timeout=600)
+        assert p.returncode == 0, p.stderr[-3000:]
+
+    run(8)
+    previous = (_digest(v), _digest(s))
+    t0 = time.time()
+    run(16, dst_v=tmp_path / "ev.tif", dst_s=tmp_path / "es.tif")
+    t_run = time.time() - t0
+    expected = (_band(tmp_path / "ev.tif"), _band(tmp_path / "es.tif"))
+
+    rng = random.Random(25)
+    kills = [signal.SIGTERM, signal.SIGKILL] * 5
+    rng.shuffle(kills)
+    outcomes = {"previous": 0, "complete": 0}
+    for sig in kills:
+        proc = subprocess.Popen(command(16), stdout=subprocess.DEVNULL, stderr=subprocess.PIPE,
+                                text=True, env=env)
+        time.sleep(rng.uniform(0.2, 1.2) * t_run)
+        proc.send_signal(sig)
+        err = proc.communicate(timeout=300)[1]
+        allowed = (0, -sig) if sig == signal.SIGKILL else (0, 128 + sig, -sig)  # -sig: early
+        assert proc.returncode in allowed, (sig, proc.returncode, err[-2000:])
+        assert "Traceback" not in err and "Exception ignored" not in err, err[-2000:]
+        now = (_digest(v), _digest(s))
+        if now == previous:
+            outcomes["previous"] += 1
+        else:
+            assert now[0] != previous[0] and now[1] != previous[1], "one output committed alone"
+            assert np.array_equal(_band(v), expected[0]), f"damaged V after {sig!r}"
+            assert np.array_equal(_band(s), expected[1]), f"damaged sky view after {sig!r}"
+            outcomes["complete"] += 1
+            run(8)                         # the previous files again, for the next kill
+            previous = (_digest(v), _digest(s))
+        mine = [n for n in _temporaries(out) if f"-tmp-{proc.pid}-" in n]
+        if sig == signal.SIGTERM:
+            assert mine == [], mine
+        else:
+            assert len(mine) <= 4, mine     # the two outputs (and their probes) at most
+    run(16)
+    assert np.array_equal(_band(v), expected[0]) and np.array_equal(_band(s), expected[1])
+    assert _temporaries(out) == []
+    assert sum(outcomes.values()) == len(kills)
