@@ -180,6 +180,7 @@ def test_sigterm_mid_run_leaves_the_previous_files_and_no_temporary(folder):
 
 @pytest.mark.parametrize("args", [["--sky-v", "s.tif"], ["--sect", "8"], ["--tile", "64"]])
 def test_no_prefix_matching(folder, args):
+    args = [folder / a if a.endswith(".tif") else a for a in args]
     p = skyshade("horizon", folder / "dem.tif", folder / "v.tif", *args)
     assert p.returncode == 2
     assert "unrecognized arguments" in p.stderr
@@ -261,6 +262,7 @@ def test_scheduler_that_is_not_dask_is_refused_in_bounded_time(folder, kind, wor
     line = _one_line_error(p)
     assert "--scheduler:" in line and words in line
     assert "MemoryError" not in line
+    assert "Timed out" not in line      # a closed port: refused at once, not after 30 s
     assert list(n for n in os.listdir(folder) if n != "dem.tif") == []
 
 
