@@ -247,3 +247,34 @@ def test_killed_command_line_runs_leave_the_previous_files_or_complete_ones(tmp_
     assert np.array_equal(_band(v), expected[0]) and np.array_equal(_band(s), expected[1])
     assert _temporaries(out) == []
     assert sum(outcomes.values()) == len(kills)
+
+
+@pytest.mark.slow
+def test_sigterm_to_pointshade_through_qgis_leaves_no_temporary(tmp_path):
+    """Issue 25: a SIGTERM to a pointshade run through QGIS left a '.sun_nc...' temporary.
+    Every temporary a run makes (the output's, its creation-options probe's, the folder
+    probe's) is this process's and is deleted by the handler; what a SIGKILL leaves goes
+    with the next run."""
+    dem = _dem(tmp_path / "dem.tif", 240)
+    out = tmp_path / "out" / "sun_nc.tif"
+    out.parent.mkdir()
+    params = {"INPUT": dem, "BAND": 1, "AZIMUTH": 300.0, "ALTITUDE": 20.0, "TILE_SIZE": 48,
+              "OUTPUT": str(out)}
+    script = tmp_path / "child.py"
+    script.write_text(CHILD.format(tests=TESTS, params=params).replace(
+        '"skyshade:horizon"', '"skyshade:pointshade"'))
+    env = dict(os.environ, QT_QPA_PLATFORM="offscreen")
+    env.setdefault("NUMBA_CACHE_DIR", os.path.join(ROOT, "build", "numba-cache"))
+    rng = random.Random(7)
+    for _ in range(4):
+        proc = subprocess.Popen([sys.executable, str(script)], stdout=subprocess.PIPE,
+                                stderr=subprocess.PIPE, text=True, env=env, cwd=str(tmp_path))
+        _wait_for(proc, "READY")
+        time.sleep(rng.uniform(0.0, 2.0))
+        proc.send_signal(signal.SIGTERM)
+        proc.wait(120)
+        proc.stdout.close()
+        proc.stderr.close()
+        assert proc.returncode in (-signal.SIGTERM, 0), proc.returncode
+        assert [n for n in _temporaries(out.parent) if f"-tmp-{proc.pid}-" in n] == []
+    assert _temporaries(out.parent) == []
