@@ -7,13 +7,18 @@
     skyshade horizon big.vrt v.tif --scheduler tcp://HOST:8786
 
 Exit status: 0 done, 1 failed, 2 bad arguments (the message names the parameter and the
-fix, as in QGIS), 130 cancelled (Ctrl-C). A failed or cancelled run leaves no output.
+fix, as in QGIS), 130 cancelled (Ctrl-C), 143 terminated (SIGTERM). An existing output file
+is replaced when the run succeeds; a failed, cancelled or terminated run leaves no output
+(and the previous file, if there was one, as it was).
 """
 import argparse
+import contextlib
+import signal
 import sys
 import time
 
 EXIT_OK, EXIT_FAILED, EXIT_USAGE, EXIT_CANCELLED = 0, 1, 2, 130
+EXIT_TERMINATED = 128 + signal.SIGTERM
 
 
 class ProgressBar:
@@ -113,7 +118,8 @@ def parser():
     top = argparse.ArgumentParser(
         prog="skyshade", description="Terrain shading under a uniform diffuse sky (Kennelly & "
         "Stewart), the SkyShade QGIS algorithms without QGIS.",
-        epilog="Exit status: 0 done, 1 failed, 2 bad arguments, 130 cancelled.")
+        epilog="Exit status: 0 done, 1 failed, 2 bad arguments, 130 cancelled, 143 "
+        "terminated. Existing output files are replaced.")
     sub = top.add_subparsers(dest="algorithm", required=True, metavar="ALGORITHM")
     _algorithm(sub, "horizon", "diffuse sky shade by the horizon technique (and the sky-view "
                "factor, horizon angles, openness)",
@@ -122,6 +128,8 @@ def parser():
                "Diffuse sky shade V2 by a weighted sum of hillshades (skyshade:multihillshade).")
     _algorithm(sub, "pointshade", "hillshade with cast shadows",
                "A single-sun hillshade with cast shadows (skyshade:pointshade).")
+    for q in (top, *sub.choices.values()):
+        q.allow_abbrev = False   # --sky must never be taken for --sky-view
     return top
 
 
@@ -149,30 +157,47 @@ class _usage(Exception):
     pass
 
 
+class _Terminated(BaseException):
+    """SIGTERM, raised in the main thread so that the run unwinds: temporary files deleted,
+    the Dask cluster closed."""
+
+
+def _on_sigterm(signum, frame):
+    raise _Terminated()
+
+
 def main(argv=None):
     args = parser().parse_args(argv)
     from .core import _numba
     from .core.planning import InputProblem
     bar = None if args.quiet else ProgressBar()
     executor = None
+    previous = _install(signal.SIGTERM, _on_sigterm)
     try:
         executor = _executor(args)
         with _numba.CompileWatch(None if args.quiet else lambda: _say_compiling(args, bar)):
             log = _call(args, bar, executor)
     except (InputProblem, _usage) as exc:
-        _finish(bar, executor)
-        print(f"skyshade {args.algorithm}: {exc}", file=sys.stderr)
-        return EXIT_USAGE
+        return _fail(args, bar, executor, EXIT_USAGE, _one_line(exc))
     except (KeyboardInterrupt, InterruptedError):
-        _finish(bar, executor)
-        print(f"skyshade {args.algorithm}: cancelled; no output was written.", file=sys.stderr)
-        return EXIT_CANCELLED
+        return _fail(args, bar, executor, EXIT_CANCELLED, "cancelled; no output was written.")
+    except _Terminated:
+        return _fail(args, bar, executor, EXIT_TERMINATED, "terminated; no incomplete output "
+                     "was left (an existing file keeps its previous contents).")
+    except OSError as exc:   # a full disk, a folder that went away
+        return _fail(args, bar, executor, EXIT_FAILED,
+                     f"failed: {_one_line(exc)}; no output was written.")
     except Exception as exc:  # noqa: BLE001  (any failure: a message and status 1)
+        return _fail(args, bar, executor, EXIT_FAILED, f"failed: {type(exc).__name__}: "
+                     f"{_one_line(exc)}; no output was written.")
+    finally:
+        _install(signal.SIGTERM, previous)
+    try:
         _finish(bar, executor)
-        print(f"skyshade {args.algorithm}: failed: {type(exc).__name__}: {exc}; no output was "
-              "written.", file=sys.stderr)
-        return EXIT_FAILED
-    _finish(bar, executor)
+    except KeyboardInterrupt:   # Ctrl-C while the Dask cluster closes: the outputs are done
+        print(f"skyshade {args.algorithm}: interrupted while closing the Dask cluster; the "
+              "outputs were written.", file=sys.stderr)
+        return EXIT_CANCELLED
     if not args.quiet:
         print(log, file=sys.stderr)
     return EXIT_OK
@@ -187,11 +212,32 @@ def _say_compiling(args, bar):
           file=sys.stderr, flush=True)
 
 
+def _install(signum, handler):
+    """Set a signal handler from the main thread; the previous one (None elsewhere)."""
+    if handler is None:
+        return None
+    with contextlib.suppress(ValueError, OSError, TypeError):
+        return signal.signal(signum, handler)
+    return None
+
+
+def _one_line(exc, limit=2000):
+    text = " ".join(str(exc).split())
+    return text if len(text) <= limit else text[:limit - 5] + " ..."
+
+
+def _fail(args, bar, executor, status, message):
+    _finish(bar, executor)
+    print(f"skyshade {args.algorithm}: {message}", file=sys.stderr)
+    return status
+
+
 def _finish(bar, executor):
     if bar is not None:
         bar.close()
     if executor is not None:
-        executor.close()
+        with contextlib.suppress(Exception):
+            executor.close()
 
 
 if __name__ == "__main__":
