@@ -70,7 +70,9 @@ def _option(p, algorithm, spec):
     is QGIS's, followed by its QGIS name and default ("[SECTORS; default: 48]")."""
     from .core import parameters as P
     note = (" On the command line repeatable: each --co NAME=VALUE, or several joined by |."
-            if spec.name == "CREATION_OPTIONS" else "")
+            if spec.name == "CREATION_OPTIONS" else
+            " If it exists, an existing file is replaced when the run succeeds."
+            if spec.is_output else "")
     text = f"{spec.help_text()}{note} [{spec.name}; default: {shown(spec)}]".replace("%", "%%")
     if spec.cli in ("input", "output"):
         nargs = "?" if spec.optional else None
@@ -89,7 +91,7 @@ def _option(p, algorithm, spec):
         kw["help"] = text.replace(f"[{spec.name};", "[" + ", ".join(
             f"{i} = {o}" for i, o in enumerate(spec.options)) + f"; {spec.name};")
     else:
-        kw["type"] = {P.NUMBER: float, P.INTEGER: int}.get(spec.kind, str)
+        kw["type"] = {P.NUMBER: float, P.INTEGER: int, P.BAND: int}.get(spec.kind, str)
     p.add_argument(spec.cli, **kw)
 
 
