@@ -24,7 +24,8 @@ from .refine import sweep_needs
 SECTOR_CENTRE, SECTOR_MEAN, SECTOR_MAX = 0, 1, 2
 # Sectors by default: the fewest (multiple of 8) that meet mean |dV| <= 0.002
 # and p99 <= 0.01 on all the shipped DEMs; at 32 the azimuth quadrature alone
-# misses the mean on the Delft lidar (0.0021), at 48 ours gives 0.0014/0.0077.
+# misses the mean on the Delft lidar (0.0021), at 48 ours gave 0.0014/0.0077 and, with
+# a wall tile's longer near field and 3 rays a sector (method §4.7), 0.00032/0.0011.
 DEFAULT_SECTORS = 48
 
 

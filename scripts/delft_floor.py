@@ -1,6 +1,6 @@
 """Where the horizon sweep's error floor on the Delft lidar comes from (method.html §4.7).
 
-Usage:  python scripts/delft_floor.py [decompose] [closed] [table] [time]
+Usage:  python scripts/delft_floor.py [decompose] [closed] [table] [time] [outlier]
 
 decompose  Delft 1 m DSM, the 300 cells of tests/test_reference_accuracy.py against
            the tests' independent reference (tests/reference.py, grid-line surface,
@@ -14,6 +14,8 @@ closed     the closed-form canyon, pit and wall of tests/test_convergence.py: ma
 table      mean and p99 of |dV| against SECTORS (16 .. 384), Delft and Big Tujunga.
 time       Big Tujunga at the defaults, the sweep as before and now, interleaved
            (process CPU seconds).
+outlier    (also after decompose) the worst Delft cell at 48 sectors: the core's and the
+           reference's Horn normals there, and V from the core's exact march.
 
 Prints HTML table rows (pasted into help/method.html §4.7).
 """
@@ -153,5 +155,6 @@ def timing(repeats=3):
 if __name__ == "__main__":
     todo = sys.argv[1:] or ["decompose", "closed", "table", "time"]
     for what in todo:
-        {"decompose": decompose, "closed": closed, "table": table, "time": timing}[what]()
+        {"decompose": decompose, "closed": closed, "table": table, "time": timing,
+         "outlier": lambda: outlier(*dem("delft_ahn3_dsm_1m.tif"))}[what]()
         sys.stdout.flush()

@@ -30,6 +30,7 @@ import synthetic as S  # noqa: E402
 
 from skyshade.core.geometry import GridGeometry  # noqa: E402
 from skyshade.core.horizons import DEFAULT_SECTORS, HorizonSweep, sky_radiance  # noqa: E402
+from skyshade.core.refine import sweep_needs  # noqa: E402
 
 TOL_PLANE = 1e-6
 TOL = 2e-3
@@ -216,9 +217,16 @@ def test_closed_form_sampled(name):
     V, _ = computed(name)
     z, g, pts = case
     p, q = ref.horn_gradient(z, g.dx_rows, g.dy)
-    exp = [(r, c, S.sampled_v(case, r, c, p[r, c], q[r, c])) for r, c, _ in pts]
+    n = _core_rays(z, g)
+    exp = [(r, c, S.sampled_v(case, r, c, p[r, c], q[r, c], n)) for r, c, _ in pts]
     err, worst = _errors(V, exp)
     assert np.abs(err).max() <= TOL, _report(name, "V (sampled)", err, worst)
+
+
+def _core_rays(z, g):
+    """The core's rays at the defaults: DEFAULT_SECTORS, times the rays a sector of a
+    scene with walls (method.html §4.7), which are the centres of that many sectors."""
+    return DEFAULT_SECTORS * sweep_needs(z, g)[1]
 
 
 @pytest.mark.parametrize("name", _params(CASES, "SVF"))
@@ -228,7 +236,8 @@ def test_closed_form_svf(name):
     by up to 5e-3 on a canyon, as sin(atan(k |sin psi|)) has a kink on the axis)."""
     case = built(name)
     _, SVF = computed(name)
-    exp = [(r, c, S.sampled_svf(case, r, c)) for r, c, _ in case.points]
+    exp = [(r, c, S.sampled_svf(case, r, c, _core_rays(case.z, case.geometry)))
+           for r, c, _ in case.points]
     err, worst = _errors(SVF, exp)
     assert np.abs(err).max() <= TOL, _report(name, "SVF (sampled)", err, worst)
 
