@@ -4,17 +4,19 @@ Figures measured when written (QGIS 3.22, GDAL 3.6.2; max |V - closed form| over
 case's test points, tests/synthetic.py), asserted with margin below and tabulated in
 help/failure-regimes.html:
 
-horizon technique, error against SECTORS (centre rays)
+horizon technique, error against SECTORS (centre rays; 3 rays a sector and a 64-column near
+field on a scene with walls, method.html §4.7: the canyon, pit and wall here)
     Ns            4        8        16       32       64       128
     plane 30 deg  2.7e-4   3.1e-6   3e-11    5e-15    1e-14    8e-15
-    canyon H/W=1  0.11     0.030    3.8e-3   1.2e-3   1.0e-3   9.9e-4
-    pit D/R=1/4   2.7e-3   1.0e-3   1.8e-3   7.4e-4   8.9e-4   8.0e-4
-    wall 100 m    0.067    0.035    0.017    8.8e-3   4.1e-3   8.0e-4
+    canyon H/W=1  8.3e-3   2.4e-4   1.1e-5   8.6e-6   5.7e-6   8.7e-6
+    pit D/R=1/4   9.7e-4   6.3e-4   1.0e-3   7.4e-4   7.5e-4   7.2e-4
+    wall 100 m    0.023    0.012    5.7e-3   1.7e-3   3.6e-4   2.2e-4
   The quadrature error falls fast where the horizon is smooth in azimuth (planes: exact
   from 16); near a wall the horizon rises to 89 deg over a few degrees of azimuth, so it
-  falls only as ~1/Ns until Ns resolves it.  The pit levels off at 7e-4 and the canyon
-  at 1e-3: raster geometry (the pit's staircase rim) and the interpolation between sweep
-  lines, not the sectors.
+  falls only as ~1/Ns until Ns resolves it.  The pit levels off at 7e-4 (raster geometry:
+  its staircase rim) and the canyon at 1e-5; before method §4.7 (8 columns, one ray) the
+  canyon levelled off at 1e-3 (0.11, 0.030, 3.8e-3, 1.2e-3, 1.0e-3, 9.9e-4), the blend
+  between sweep lines.
 
 multi-hillshade, error against SAMPLES (shadows on)
     N             25       49       121      529
@@ -59,9 +61,9 @@ CASES = {
 # interpolation is being refined: the canyon's 32-sector figure moved 3.4e-4 -> 1.2e-3)
 SECTOR_ERRORS = {
     "plane": {4: 2.7e-4, 8: 3.1e-6, 16: 3.2e-11, 32: 5.1e-15, 64: 1.2e-14, 128: 8.3e-15},
-    "canyon": {4: 0.11, 8: 0.030, 16: 3.8e-3, 32: 1.2e-3, 64: 1.0e-3, 128: 9.9e-4},
-    "pit": {4: 2.7e-3, 8: 1.0e-3, 16: 1.8e-3, 32: 7.4e-4, 64: 8.9e-4, 128: 8.0e-4},
-    "wall": {4: 0.067, 8: 0.035, 16: 0.017, 32: 8.8e-3, 64: 4.1e-3, 128: 8.0e-4},
+    "canyon": {4: 8.3e-3, 8: 2.4e-4, 16: 1.1e-5, 32: 8.6e-6, 64: 5.7e-6, 128: 8.7e-6},
+    "pit": {4: 9.7e-4, 8: 6.3e-4, 16: 1.0e-3, 32: 7.4e-4, 64: 7.5e-4, 128: 7.2e-4},
+    "wall": {4: 0.023, 8: 0.012, 16: 5.7e-3, 32: 1.7e-3, 64: 3.6e-4, 128: 2.2e-4},
 }
 
 
@@ -83,8 +85,10 @@ def test_error_against_sectors(name):
         table = SECTOR_ERRORS[name][ns]
         assert e <= max(1.5 * table, table + 1e-3 if table > 1e-6 else 1e-9), (ns, e)
     # where the sectors are the error, more sectors help
-    if name in ("canyon", "wall"):
+    if name == "wall":
         assert errors[128] < errors[32] < errors[8] < errors[4]
+    if name == "canyon":  # then level at 1e-5, the raster's geometry (was 1e-3, method §4.7)
+        assert errors[16] < errors[8] < errors[4] and max(errors[n] for n in (32, 64, 128)) < 1e-4
     if name == "plane":
         assert errors[16] < 1e-9  # exact once Ns resolves the plane's azimuth dependence
 
