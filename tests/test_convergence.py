@@ -40,7 +40,9 @@ import pytest
 import synthetic as S
 from skyshade.core.multihillshade import multihillshade_tile
 from skyshade.core.geometry import automatic_radius
+from skyshade.core import horizons
 from skyshade.core.horizons import scene_statistics, sky_radiance
+from skyshade.core.refine import sweep_needs
 from skyshade.core.sky_weights import sky_samples_for_count
 
 SECTORS = (4, 8, 16, 32, 64, 128)
@@ -138,7 +140,7 @@ def _edge_profile(full, crop, off):
 
 
 @pytest.mark.parametrize("relief", [100.0, 400.0])
-def test_edge_band_with_an_explicit_radius_is_exactly_the_radius(relief):
+def test_edge_band_with_an_explicit_radius_is_exactly_the_radius(relief, monkeypatch):
     """With RADIUS r a crop of a raster equals the whole raster (same r, same sweep lines)
     exactly beyond r + 1 cell of the crop's edges; inside that band it is only ever too
     bright (terrain beyond the edge is taken as open sky).  Measured on a fractal DEM
@@ -146,6 +148,10 @@ def test_edge_band_with_an_explicit_radius_is_exactly_the_radius(relief):
     bright on the edge cells, falling to 0 at 20 cells."""
     z, g = S.fractal_dem(160, 160, relief=relief, cell=10.0, seed=11)
     r = 200.0
+    # the same sampling for crop and whole (at relief 400 m the fractal has facets steeper
+    # than core.refine's walls outside the crop: a tile's choice, method §4.7, is its own)
+    need = sweep_needs(z, g)
+    monkeypatch.setattr(horizons, "sweep_needs", lambda *a, **k: need)
     full, _ = sky_radiance(z, g, 16, radius=r)
     off = 40
     crop, _ = sky_radiance(z[off:-off, off:-off], g.rows(off, 160 - off), 16, radius=r,

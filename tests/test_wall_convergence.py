@@ -77,7 +77,9 @@ def test_walls_found_only_where_they_stand():
     z[20:30, 25:35] = 12.0
     g = GridGeometry.projected(60, 1.0, -1.0)
     mask = wall_cells(z, g, reach=4)
-    assert mask[20, 25] and mask[16, 30] and not mask[15, 30] and not mask[50, 50]
+    # the step's both sides are walls (rows 19 and 20), and the cells within 4 of them
+    assert mask[20, 25] and mask[19, 30] and mask[15, 30] and not mask[14, 30]
+    assert not mask[50, 50]
     assert sweep_needs(z, g) == (WALL_NEAR_COLUMNS, SUB_RAYS)
     assert sweep_needs(z, g, core=(50, 60, 50, 60)) == (NEAR_COLUMNS, 1)
     zf, gf = S.fractal_dem(128, 128, cell=30.0, seed=5, beta=3.6, relief=600.0)
