@@ -24,7 +24,8 @@ from .refine import sweep_needs
 SECTOR_CENTRE, SECTOR_MEAN, SECTOR_MAX = 0, 1, 2
 # Sectors by default: the fewest (multiple of 8) that meet mean |dV| <= 0.002
 # and p99 <= 0.01 on all the shipped DEMs; at 32 the azimuth quadrature alone
-# misses the mean on the Delft lidar (0.0021), at 48 ours gives 0.0014/0.0077.
+# misses the mean on the Delft lidar (0.0021), at 48 ours gave 0.0014/0.0077 and, with
+# a wall tile's longer near field and 3 rays a sector (method §4.8), 0.00032/0.0011.
 DEFAULT_SECTORS = 48
 
 
@@ -68,7 +69,7 @@ class HorizonSweep:
             self.radius = float(far_field.plan.near_radius)
         self.inv_re = 1.0 / EARTH_RADIUS if curvature else 0.0
         self.valid = ~np.isnan(self.z)
-        # the near field's columns and the rays a sector a tile with walls needs (method §4.7)
+        # the near field's columns and the rays a sector a tile with walls needs (method §4.8)
         self.near_columns, self.sub_rays = sweep_needs(self.z, geometry, core)
         self.has_nan = not bool(self.valid.all())
         N, M = self.z.shape
@@ -286,7 +287,7 @@ def sky_radiance(z, geometry, n_sectors=DEFAULT_SECTORS, sector_value=SECTOR_CEN
     else:
         phis = sector_azimuths(n_sectors)
     total = len(phis)
-    # a tile with walls: more rays a sector for V and SVF (method §4.7)
+    # a tile with walls: more rays a sector for V and SVF (method §4.8)
     sub = sweep.sub_rays if sector_value == SECTOR_CENTRE and (radiance or sky_view) else 1
     # sectors of one octant share an orientation, so the oriented heights are made once
     g = sweep.geometry

@@ -1,11 +1,11 @@
-"""What a tile with walls needs of the sweep (method.html section 4.7).
+"""What a tile with walls needs of the sweep (method.html section 4.8).
 
 The sweep (method §4) models the grid-line surface with lines a cell apart,
 blended (§4.5), beyond a near field of NEAR_COLUMNS columns (§4.4); with one
 ray per sector the azimuth quadrature of §2 adds its own error.  On natural
 terrain both are far below the tolerance; beside walls (a height step of many
 cell sizes between neighbours: buildings on a lidar DSM, quarry faces) they
-are not, and more sectors do not remove the blend's part (method §4.7 has the
+are not, and more sectors do not remove the blend's part (method §4.8 has the
 measured split).  A tile whose core holds a wall is swept with a near field of
 WALL_NEAR_COLUMNS columns (each cell's own ray, exact on the grid-line surface)
 and SUB_RAYS rays a sector for V and the sky-view factor; any other tile is
