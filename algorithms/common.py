@@ -161,9 +161,24 @@ def read_sky(alg, parameters, context):
     try:
         return skies.parse_sky(spec)
     except ValueError as exc:
-        raise fail(SKY, tr("'{spec}' is not a sky ({exc})").format(spec=spec, exc=exc),
+        raise fail(SKY, tr("{spec} is not a sky ({exc})").format(spec=skies.quote(spec),
+                                                                  exc=exc),
                    tr("Write e.g. 'uniform', 'overcast' or 'spot:315,45,50,1' (see the help "
                       "of SKY).")) from None
+
+
+def check_sky_cost(sky, n_sectors=None, samples=None):
+    """Refuse, naming SKY and what it would cost, a sky whose sector tables (at
+    ``n_sectors``) or multi-hillshade weights (over ``samples``) cost more than a run
+    allows (core.skies.check_sky_cost, check_weights_cost): before any heavy work."""
+    try:
+        if n_sectors is not None:
+            skies.check_sky_cost(sky, n_sectors)
+        if samples is not None:
+            skies.check_weights_cost(sky, samples)
+    except skies.SkyCostError as exc:
+        raise fail(SKY, exc.problem, tr("Give fewer spots or wider ones (a lower N), or "
+                                        "fewer SECTORS.")) from None
 
 
 def sky_tables(sky, n_sectors):
@@ -171,8 +186,13 @@ def sky_tables(sky, n_sectors):
     tabulate names SKY."""
     try:
         return skies.sweep_tables(sky, n_sectors)
+    except skies.SkyCostError as exc:
+        raise fail(SKY, exc.problem, tr("Give fewer spots or wider ones (a lower N), or "
+                                        "fewer SECTORS.")) from None
     except ValueError as exc:
-        raise fail(SKY, str(exc), tr("Lower the spots' exponents N.")) from None
+        raise fail(SKY, str(exc), tr("Lower the spots' exponents N.")
+                   if any(c.kind == "spot" for c in sky.components)
+                   else tr("See the help of SKY.")) from None
 
 
 BAND_COLOURS = ("red", "green", "blue")

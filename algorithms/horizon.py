@@ -13,7 +13,7 @@ from qgis.core import (
     QgsProcessingParameterRasterLayer,
 )
 
-from ..core import planning
+from ..core import planning, skies
 from ..core.geometry import DEFAULT_TOLERANCE
 from ..core.horizons import DEFAULT_SECTORS, HorizonSweep, horizon_degrees, sky_radiance
 from ..core.jobs import MAX_SECTORS
@@ -294,10 +294,12 @@ class HorizonAlgorithm(TiledRasterAlgorithm):
         require(wanted, OUTPUT, tr("no output is asked for"),
                 tr("Give a file (or a temporary output) for {OUTPUT}, or for one of {others}.")
                 .format(OUTPUT=OUTPUT, others=", ".join(DESTINATIONS[1:])))
+        sky = common.read_sky(self, parameters, context)
+        common.check_sky_cost(sky, n_sectors=n_sectors)
         return SimpleNamespace(
             wanted=wanted,
             n_sectors=n_sectors, radius=radius, shadow=shadow, albedo=albedo, albedo_layer=alb,
-            sky=common.read_sky(self, parameters, context),
+            sky=sky,
             sector_value=self.parameterAsEnum(parameters, SECTOR_VALUE, context),
             tolerance=self.parameterAsDouble(parameters, TOLERANCE, context),
             tile_size=self.parameterAsInt(parameters, TILE_SIZE, context),
@@ -344,12 +346,20 @@ class HorizonAlgorithm(TiledRasterAlgorithm):
             feedback.pushInfo(tr("Sky: {spec}; {sweeps} sectors swept ({n_sectors} refined "
                                  "across narrow spots).").format(spec=s.sky.spec(), sweeps=sweeps,
                                                                  n_sectors=n_sectors))
+        # HORIZONS and POSITIVE_OPENNESS are the terrain's own SECTORS equal sectors under
+        # every sky (method §2.1): those a sky's refinement cut are swept again
+        terrain = (skies.equal_sectors(tables, n_sectors)
+                   if tables is not None and s.wanted & {HORIZONS, POSITIVE_OPENNESS} else None)
+        resweep = 0 if terrain is None else int((terrain < 0).sum())
+        if resweep:
+            feedback.pushInfo(tr("Horizons and openness from the {n_sectors} equal sectors: "
+                                 "{resweep} of them swept again (the sky's refinement cut "
+                                 "them).").format(n_sectors=n_sectors, resweep=resweep))
         compute = self._tile_computer(src, s, (sweep_radius, curvature, pyramid), alb_raster,
-                                      tables)
-        steps = sweeps + (n_sectors if NEGATIVE_OPENNESS in s.wanted else 0)
+                                      (tables, terrain))
+        steps = sweeps + resweep + (n_sectors if NEGATIVE_OPENNESS in s.wanted else 0)
 
-        azimuths = ([(i + 0.5) * 360.0 / n_sectors for i in range(n_sectors)] if tables is None
-                    else [math.degrees(a) for a in tables.azimuths])
+        azimuths = [(i + 0.5) * 360.0 / n_sectors for i in range(n_sectors)]
         outputs = [
             RasterOutput(OUTPUT, tr("Diffuse sky shade (horizon)"),
                          common.band_descriptions("diffuse sky shade V", s.sky.bands), True),
@@ -374,19 +384,29 @@ class HorizonAlgorithm(TiledRasterAlgorithm):
         g = src.geometry
         sh_az, sh_alt, sh_w = s.shadow
         sweep_radius, curvature, pyramid = reach
-        # positive openness weighs each sector by its width (a sky's refined sectors differ)
-        widths = np.diff(tables.bounds) if tables is not None else None
+        tables, terrain = tables
+        # the sky's sector of each equal sector it kept (the others are swept again below)
+        kept = {} if terrain is None else {int(j): i for i, j in enumerate(terrain) if j >= 0}
+        centres = skies.equal_centres(s.n_sectors)
 
         def compute(t, z, progress, out):
             core = t.core
             tile_g = g.rows(t.r0, t.r1)
-            positive = OpennessSums(z.shape) if POSITIVE_OPENNESS in out else None
+            positive = (OpennessSums(z.shape, valid=np.isfinite(z))
+                        if POSITIVE_OPENNESS in out else None)
 
-            def sink(i, H):
+            def terrain_sink(i, H):
                 if HORIZONS in out:
                     out.write(HORIZONS, horizon_degrees(H[core]), band=i + 1)
                 if positive is not None:
-                    positive.add(H, 1.0 if widths is None else widths[i])
+                    positive.add(H)
+
+            if tables is None:
+                sink = terrain_sink
+            else:
+                def sink(j, H):
+                    if j in kept:
+                        terrain_sink(kept[j], H)
 
             sweep = HorizonSweep(z, tile_g, (t.r0, t.c0), (src.rows, src.cols),
                                  sweep_radius, curvature, far_field=pyramid,
@@ -394,6 +414,12 @@ class HorizonAlgorithm(TiledRasterAlgorithm):
             V, SVF = sky_radiance(z, tile_g, s.n_sectors, s.sector_value, horizon_sink=sink,
                                   progress=progress, sweep=sweep, sky=tables,
                                   radiance=OUTPUT in out, sky_view=SKY_VIEW in out)
+            if terrain is not None and (HORIZONS in out or positive is not None):
+                for i in np.flatnonzero(terrain < 0):
+                    terrain_sink(int(i), sweep.sector_tan(centres[i], s.sector_value,
+                                                          s.n_sectors))
+                    if progress is not None and progress(0, 0):
+                        raise InterruptedError("cancelled")
             if OUTPUT in out:
                 V = common.sky_bands(V, s.sky.bands)
                 rho = (alb_raster.read(t.wr0, t.wr1, t.wc0, t.wc1) if alb_raster is not None

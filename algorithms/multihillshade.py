@@ -132,8 +132,10 @@ class MultiHillshadeAlgorithm(TiledRasterAlgorithm):
     def read_settings(self, parameters, context):
         samples = read_samples(self.parameterAsInt(parameters, SAMPLES, context))
         shadow = common.read_point_shadow(self, parameters, context)
+        sky = common.read_sky(self, parameters, context)
+        common.check_sky_cost(sky, samples=samples)
         return SimpleNamespace(
-            samples=samples, shadow=shadow, sky=common.read_sky(self, parameters, context),
+            samples=samples, shadow=shadow, sky=sky,
             radius=common.read_radius(self, parameters, context),
             shadows=self.parameterAsBoolean(parameters, SHADOWS, context),
             tile_size=self.parameterAsInt(parameters, TILE_SIZE, context))

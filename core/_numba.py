@@ -23,6 +23,8 @@ def kernels(name):
         mod = _loaded.get(name)
         if mod is not None:
             return mod
+        if not _loaded:
+            key_cache_dir()
         try:
             mod = importlib.import_module(f"{__package__}.{name}")
         except NumbaUnavailableError:
@@ -69,3 +71,57 @@ def damaged_cache(exc):
         import numba
         found = numba.config.CACHE_DIR or os.path.join(os.path.dirname(__file__), "__pycache__")
     return found
+
+
+def cache_folder(core_dir=None):
+    """``skyshade-<version>-<hash>``: the folder of Numba's cache for this plugin version
+    (metadata.txt) and these sources (every .py of core/ and core/kernels/, whose records
+    and tuples the cached kernels hold)."""
+    import hashlib
+    import os
+
+    core_dir = core_dir or os.path.dirname(os.path.abspath(__file__))
+    digest = hashlib.sha1()
+    for folder in (core_dir, os.path.join(core_dir, "kernels")):
+        for name in sorted(os.listdir(folder)):
+            if name.endswith(".py"):
+                digest.update(name.encode() + b"\0")
+                with open(os.path.join(folder, name), "rb") as f:
+                    digest.update(f.read())
+    version = "dev"
+    try:
+        with open(os.path.join(os.path.dirname(core_dir), "metadata.txt"), encoding="utf-8") as f:
+            for line in f:
+                if line.startswith("version="):
+                    version = line.split("=", 1)[1].strip() or version
+                    break
+    except OSError:
+        pass
+    return f"skyshade-{version}-{digest.hexdigest()[:12]}"
+
+
+def key_cache_dir():
+    """Point Numba's on-disk cache at :func:`cache_folder` under NUMBA_CACHE_DIR (or under
+    core/__pycache__, where Numba writes it otherwise); returns that path.
+
+    Numba checks only a cached kernel's own source file, so after an in-place plugin
+    update a kernel whose file had not changed was loaded with the records of the old
+    sources (``AttributeError: Can't get attribute 'FarQuery'``): now every version and
+    every change of the sources has a cache of its own.  Called before the first kernel
+    module is imported; sets NUMBA_CACHE_DIR too, so that child processes (Dask workers,
+    qgis_process) use the same folder (a keyed folder is not keyed again)."""
+    import os
+    import sys
+
+    folder = cache_folder()
+    base = os.environ.get("NUMBA_CACHE_DIR") or os.path.join(
+        os.path.dirname(os.path.abspath(__file__)), "__pycache__")
+    base = os.path.normpath(base)
+    if os.path.basename(base).startswith("skyshade-"):   # a keyed folder, handed down
+        base = os.path.dirname(base)
+    path = os.path.join(base, folder)
+    os.environ["NUMBA_CACHE_DIR"] = path
+    numba = sys.modules.get("numba")
+    if numba is not None:
+        numba.config.CACHE_DIR = path
+    return path

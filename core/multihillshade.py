@@ -7,6 +7,7 @@ equation 2.  Used by ``skyshade:multihillshade``, ``skyshade:pointshade`` and
 ``scripts/bench_multihillshade.py``.  Memory: a few tile-sized arrays; the N
 renderings are summed as they are made, never held.
 """
+import functools
 import math
 import time
 
@@ -121,15 +122,24 @@ def _sky_source_weights(sky, samples):
 
 
 def _sky_sum(samples, W, shadows, tile, timing, progress, t):
-    """``V2_b = sum_j W_bj G_j vis_j / sum_j W_bj sin(theta_j)`` (method §7); returns (V, done).
+    """``V2_b = sum_j W_bj G_j vis_j / sum_j W_bj G_j(plain)`` (method §7); returns (V, done).
 
     Float sums per band (the weights vary along a ring); a source of weight 0 in
     every band (far from a narrow spot) is not rendered, an azimuth with none
     is not swept.  No clip at 1: a slope facing a spot is brighter than a plain.
+    The divisor is the sum itself on an open horizontal plain, ``G_j(plain)`` the
+    Byte GDAL gives a flat cell under source j (``sin(theta_j)`` to +-1/508, decoded),
+    added in the same order, so that a plain is exactly 1 in every band: with
+    ``sin(theta_j)`` the Bytes' rounding left a plain at 0.9989 to 1.0022 under
+    skies whose weight sits on a few sources.
     """
     sweep, hs, valid = tile
     n_rings, naz = samples.n_rings, samples.n_azimuths
+    if not np.all(np.isfinite(W)):
+        raise ValueError("the sky's source weights are not finite numbers; check its "
+                         "weights and rgb values")
     acc = np.zeros((W.shape[0],) + valid.shape)
+    plain = np.zeros(W.shape[0])
     done = 0
     for j, phi in enumerate(samples.azimuths):
         cols = [k * naz + j for k in range(n_rings)]
@@ -144,14 +154,29 @@ def _sky_sum(samples, W, shadows, tile, timing, progress, t):
                              masks[k], timing, t)
                 t = time.perf_counter()
                 acc += W[:, col, None, None] * G[None]
+                plain += W[:, col] * _plain_shade(math.degrees(phi),
+                                                  math.degrees(samples.ring_inclinations[k]))
                 t = timing.add("accumulate", t)
             done = _source_done(done, samples.count, timing, progress)
     acc += W[:, -1, None, None] * _decoded(hs, 0.0, 90.0, None, timing, t)[None]
+    plain += W[:, -1] * _plain_shade(0.0, 90.0)
     t = time.perf_counter()
-    V = acc / (W @ np.sin(samples.sources()[:, 1]))[:, None, None]
+    V = acc / plain[:, None, None]
     V[:, ~valid] = np.nan
     timing.add("accumulate", t)
     return (V[0] if V.shape[0] == 1 else V), done
+
+
+@functools.lru_cache(maxsize=None)
+def _plain_shade(azimuth_deg, altitude_deg):
+    """The decoded Byte GDAL's hillshade gives a flat cell under one source (sin(altitude)
+    rounded as every Byte is), as :func:`_decoded` decodes it."""
+    class _Unit:
+        dx_rows = np.ones(5)
+        dy = 1.0
+
+    B = TileHillshader(np.zeros((5, 5)), _Unit).shade_bytes(azimuth_deg, altitude_deg)
+    return (float(B[2, 2]) - 1.0) / 254.0
 
 
 def _decoded(hs, azimuth_deg, altitude_deg, lit, timing, t):

@@ -24,9 +24,13 @@ Horizons come as the sweep gives them (method section 1): tangents
 sweep's grid happens only where the raster (or the tile's halo) ends: the
 first sample along every direction is at most one cell away.  Such a
 direction has no horizon, so by default (``unknown="exclude"``) it is left out
-of the mean and the cell's openness is the mean over its known directions
-(NaN if it has none); ``unknown="horizontal"`` counts it as a flat
-continuation (beta = 0, 90 degrees), as the radiance does (``max(H, 0)``).
+of the mean and the cell's openness is the mean over its known directions;
+``unknown="horizontal"`` counts it as a flat continuation (beta = 0, 90
+degrees), as the radiance does (``max(H, 0)``).  A cell that knows no
+direction at all -- every cell of a raster one row or one column wide (no
+sector runs exactly along it, and the sweep samples between rows), or one
+walled in by nodata -- is 90 in both modes: the open plane the radiance sees
+there (V finite), not nodata.
 RVT (rvt-py 2.2.3's ``sky_view_factor(compute_opns=True)``) starts each
 direction's maximum at a tangent of -1000 (beta = -89.94 degrees), so a
 direction with no sample would count as nearly 90 + 90 degrees open; it never
@@ -56,7 +60,7 @@ def openness(H, unknown="exclude", weights=None):
 
     ``mean_i (90 - degrees(atan H_i))`` over the sectors; NaN where any sector is
     NaN (nodata).  ``unknown``: what a ``-inf`` direction (nothing ahead) counts
-    as, see the module docstring.  ``weights``: per-sector weights for unequal
+    as, see the module docstring (a cell with no known direction is 90).  ``weights``: per-sector weights for unequal
     sectors (``SectorTables.weights``; None: equal).
     """
     if unknown not in UNKNOWN_MODES:
@@ -81,7 +85,7 @@ def openness(H, unknown="exclude", weights=None):
         n = (w * known).sum(axis=0)
         with np.errstate(invalid="ignore", divide="ignore"):
             out = 90.0 - (w * np.where(known, beta, 0.0)).sum(axis=0) / n
-        out = np.where(n > 0, out, np.nan)
+        out = np.where(n > 0, out, 90.0)
     return np.where(nodata, np.nan, out)
 
 
@@ -107,15 +111,17 @@ class OpennessSums:
     and its width (any unit; 1 for equal sectors, the widths of a sky's refined sectors
     otherwise); :meth:`degrees` is then :func:`openness` of the stacked sectors with
     ``unknown="exclude"`` and those widths as weights: the mean of ``90 - beta`` over each
-    cell's known directions, NaN at nodata and where no direction is known.
+    cell's known directions, NaN at nodata; where no direction is known, 90 at the cells
+    of ``valid`` (the tile's finite heights; None: NaN there too, as nodata).
     Two tile-sized arrays, whatever the number of sectors.
     """
 
-    def __init__(self, shape):
+    def __init__(self, shape, valid=None):
         self.K = kernels("_horizon_kernels")
         self.angle = np.zeros(shape)     # sum of the known horizon angles, radians
         self.unknown = np.zeros(shape)   # directions with nothing known (edge, nodata)
         self.sectors = 0
+        self.valid = None if valid is None else np.asarray(valid, dtype=bool)
 
     def add(self, H, weight=1.0):
         with KERNEL_LOCK:
@@ -127,7 +133,8 @@ class OpennessSums:
         count = self.sectors - self.unknown
         known = count > 0
         mean = np.divide(self.angle, count, out=np.zeros_like(self.angle), where=known)
-        return np.where(known, 90.0 - np.degrees(mean), np.nan)
+        none = np.nan if self.valid is None else np.where(self.valid, 90.0, np.nan)
+        return np.where(known, 90.0 - np.degrees(mean), none)
 
 
 def inverted_sweep(z, geometry, origin=(0, 0), shape=None, radius=0.0, curvature=False):
@@ -148,7 +155,7 @@ def negative_openness_tile(z, geometry, n_sectors, sector_value=0, radius=0.0, c
     sweep of z, summed by :class:`OpennessSums`.  ``progress`` as in
     ``core.horizons.sky_radiance`` (called once per sector)."""
     sweep = inverted_sweep(z, geometry, origin, shape, radius, curvature)
-    sums = OpennessSums(sweep.z.shape)
+    sums = OpennessSums(sweep.z.shape, valid=sweep.valid)
     sky_radiance(sweep.z, geometry, n_sectors, sector_value, horizon_sink=lambda i, H: sums.add(H),
                  progress=progress, sweep=sweep, radiance=False, sky_view=False)
     return sums.degrees()

@@ -95,7 +95,7 @@ the same sky with :func:`source_weights`.
 Pure NumPy: no QGIS, GDAL or Numba import.
 """
 import math
-from dataclasses import dataclass, field
+from dataclasses import dataclass, field, replace
 
 import numpy as np
 
@@ -109,6 +109,16 @@ SLOPE_EXACT, SLOPE_CENTRE = "exact", "centre"
 #: Spots narrower than this many source spacings are split between sources (source_weights).
 SPLIT_BELOW = 0.45
 MAX_ANGLES = 32768
+#: Most sectors the refinement across narrow spots may add to SECTORS (or SECTORS itself,
+#: when larger): each is one more horizon sweep of the raster (one n = 400 spot adds 18 at
+#: 48 sectors; 100 spots of n = 10000 would add 1,129).
+MAX_REFINED_EXTRA = 512
+#: Most bytes of a sky's sector tables while they are made (float64, on the grid twice as
+#: fine that measures their error): one n = 10000 spot at 48 sectors needs 74 MB.
+MAX_TABLE_BYTES = 768 * 2 ** 20
+#: Most quadrature points of the multi-hillshade weights of a sky (its spots' shares of the
+#: sources, method section 7): about 0.4 microseconds each, so about 40 s at most.
+MAX_WEIGHT_POINTS = 100_000_000
 _GL_THETA = 4
 _GL_PHI = 6
 
@@ -116,6 +126,18 @@ SPEC_HELP = ("a sky is 'uniform', 'overcast', or spots 'spot:AZIMUTH,ALTITUDE,N,
              "(degrees; cos^N falloff; WEIGHT the share of an open plain's light), several "
              "joined by ';', each optionally coloured with ',rgb=R/G/B', e.g. "
              "'overcast:0.3;spot:315,45,50,1,rgb=1/0.9/0.7'")
+
+
+#: Most characters of a user's text a message quotes (a 100,000-character spec is not echoed).
+QUOTE_CHARS = 80
+
+
+def quote(text, limit=QUOTE_CHARS):
+    """``repr(text)`` of at most ``limit`` characters of it, saying how long the rest is."""
+    text = str(text)
+    if len(text) <= limit:
+        return repr(text)
+    return f"{text[:limit]!r}... ({len(text):,} characters)"
 
 
 # --------------------------------------------------------------------------- sky components
@@ -224,7 +246,14 @@ class Sky:
         if not self.components:
             raise ValueError("a sky needs at least one component; " + SPEC_HELP)
         w = self.weights()
-        if np.any(w.sum(axis=0) <= 0):
+        with np.errstate(over="ignore", invalid="ignore"):
+            total = w.sum(axis=0)
+        if not (np.all(np.isfinite(w)) and np.all(np.isfinite(total))):
+            raise ValueError("the weights (times their rgb values) add up to more than a "
+                             "floating-point number holds; weights are shares of the light, "
+                             "only their ratios count: write them on a smaller scale, e.g. "
+                             "'overcast:1;uniform:1' rather than 'overcast:1e308;uniform:1e308'")
+        if np.any(total <= 0):
             raise ValueError("every band needs a positive total weight (all weights or rgb "
                              "values of a band are 0); " + SPEC_HELP)
         object.__setattr__(self, "_responses",
@@ -296,7 +325,8 @@ def spots(items, base=None, base_weight=0.0):
     for it in items:
         it = tuple(it)
         if len(it) not in (4, 5):
-            raise ValueError(f"a spot is (azimuth, altitude, n, weight[, (r, g, b)]), not {it!r}")
+            raise ValueError(f"a spot is (azimuth, altitude, n, weight[, (r, g, b)]), "
+                             f"not {quote(it)}")
         comps.append(_spot_c(*it))
     return Sky(tuple(comps))
 
@@ -354,7 +384,7 @@ def parse_sky(spec):
     comps = []
     items = [s.strip() for s in spec.strip().strip(";").split(";")]
     for pos, item in enumerate(items, 1):
-        where = f"sky item {pos} ({item!r})"
+        where = f"sky item {pos} ({quote(item)})"
         if not item:
             raise ValueError(f"{where}: empty item (two ';' in a row); " + SPEC_HELP)
         kind, nums, rgb = _tokenize_item(item, where)
@@ -371,9 +401,13 @@ def parse_sky(spec):
 
 
 def _tokenize_item(item, where):
-    """One sky item ``KIND[:N,N,...][,rgb=R/G/B]`` split into (kind, numbers, rgb or None)."""
-    kind, _, rest = item.partition(":")
-    kind = kind.strip().lower()
+    """One sky item ``KIND[:N,N,...][,rgb=R/G/B]`` split into (kind, numbers, rgb or None).
+
+    The kind ends at the first ``:`` or ``,``: ``overcast,rgb=1/0.9/0.7`` (no weight) is
+    ``overcast:1,rgb=1/0.9/0.7``, as the help's "any component may end with ,rgb=R/G/B" says.
+    """
+    cut = min((i for i in (item.find(":"), item.find(",")) if i >= 0), default=len(item))
+    kind, rest = item[:cut].strip().lower(), item[cut + 1:]
     args = [a.strip() for a in rest.split(",")] if rest.strip() else []
     rgb = None
     nums = []
@@ -387,14 +421,14 @@ def _tokenize_item(item, where):
                 rgb = tuple(float(v) for v in parts)
             except ValueError:
                 raise ValueError(f"{where}: rgb=R/G/B needs three numbers, "
-                                 f"not {val!r}") from None
+                                 f"not {quote(val)}") from None
         elif rgb is not None:
             raise ValueError(f"{where}: rgb=R/G/B must come last")
         else:
             try:
                 nums.append(float(a))
             except ValueError:
-                raise ValueError(f"{where}: {a!r} is not a number; " + SPEC_HELP) from None
+                raise ValueError(f"{where}: {quote(a)} is not a number; " + SPEC_HELP) from None
     return kind, nums, rgb
 
 
@@ -413,7 +447,7 @@ def _parse_component(kind, nums, rgb, where):
             raise ValueError(f"{where}: a spot needs AZIMUTH,ALTITUDE,N[,WEIGHT], e.g. "
                              f"spot:315,45,50,1 (got {len(nums)} numbers)")
         return _spot_c(*nums, rgb=rgb)
-    raise ValueError(f"{where}: unknown kind {kind!r}; " + SPEC_HELP)
+    raise ValueError(f"{where}: unknown kind {quote(kind)}; " + SPEC_HELP)
 
 
 # --------------------------------------------------------------------------- quadrature
@@ -431,7 +465,7 @@ def _composite(lo, hi, nsub, npt):
     return (edges[:-1, None] + h * x).ravel(), (h * w).ravel()
 
 
-def _raw_tables(comp, n_sectors, n_angles, refine=1, edges=None):
+def _raw_tables(comp, n_sectors, n_angles, refine=1, edges=None, sparse=False):
     """Unnormalised ``(Ns, n + 1, 3)`` tables (A, Bs, Bc) of one component (module docstring).
 
     The theta integral runs over each grid interval [T_k, T_k+1] by Gauss-Legendre
@@ -440,7 +474,10 @@ def _raw_tables(comp, n_sectors, n_angles, refine=1, edges=None):
     each sector likewise.  ``refine`` multiplies both subdivisions (convergence
     checks); ``edges`` (increasing, 0 to pi/2) replaces the uniform grid of
     angles.  ``n_sectors``: a count (equal sectors from azimuth 0) or the
-    ``Ns + 1`` azimuth bounds of the sectors.
+    ``Ns + 1`` azimuth bounds of the sectors.  ``sparse``: return ``(sectors, tables)``,
+    the indices of the sectors the component lights and their tables only (a narrow spot
+    lights a few of many: the sky's tables are then made in time and memory per spot
+    that do not grow with the other spots' sectors).
     """
     bounds = _sector_bounds(n_sectors)
     n_sectors = len(bounds) - 1
@@ -460,7 +497,11 @@ def _raw_tables(comp, n_sectors, n_angles, refine=1, edges=None):
     st, ct = np.sin(theta), np.cos(theta)
     f_a = wth * st * ct
     f_b = wth * ct * ct
-    out = np.zeros((n_sectors, n + 1, 3))
+    if comp.kind == "spot":
+        lit = [i for i in range(n_sectors) if not _spot_negligible(comp, bounds[i], bounds[i + 1])]
+    else:
+        lit = list(range(n_sectors))
+    out = np.zeros((len(lit), n + 1, 3))
     keep = slice(None)
     if comp.azimuthal:
         if comp.kind == "spot":
@@ -468,15 +509,13 @@ def _raw_tables(comp, n_sectors, n_angles, refine=1, edges=None):
             g_max = math.acos(_spot_floor(comp))
             keep = np.nonzero((edges[1:] >= comp.altitude - g_max)
                               & (edges[:-1] <= comp.altitude + g_max))[0]
-    for i in range(n_sectors):
+    for row, i in enumerate(lit):
         lo, hi = bounds[i], bounds[i + 1]
         D = hi - lo
         sub_p = max(1, math.ceil(refine * 3.0 * D / width)) if comp.azimuthal else 1
         ph, wp = _composite(lo, hi, sub_p, _GL_PHI)
         W = np.stack([wp, wp * np.sin(ph), wp * np.cos(ph)], axis=1)      # (nphi, 3)
         if comp.azimuthal:
-            if comp.kind == "spot" and _spot_negligible(comp, lo, hi):
-                continue
             M = np.zeros(theta.shape + (3,))
             th = theta[keep]
             L = comp.radiance(th.reshape(-1, 1), ph[None, :])               # (rows*S, nphi)
@@ -485,8 +524,12 @@ def _raw_tables(comp, n_sectors, n_angles, refine=1, edges=None):
             M = comp.radiance(theta, 0.0)[..., None] * W.sum(axis=0)       # (n, S, 3)
         I = np.stack([(M[..., 0] * f_a).sum(1), (M[..., 1] * f_b).sum(1),
                       (M[..., 2] * f_b).sum(1)], axis=1)                 # per interval
-        out[i, :-1] = np.cumsum(I[::-1], axis=0)[::-1] * (2.0 / D)
-    return out
+        out[row, :-1] = np.cumsum(I[::-1], axis=0)[::-1] * (2.0 / D)
+    if sparse:
+        return np.array(lit, dtype=np.int64), out
+    full = np.zeros((n_sectors, n + 1, 3))
+    full[lit] = out
+    return full
 
 
 def _sector_bounds(sectors):
@@ -575,8 +618,8 @@ def _combined(sky, bounds, edges, refine=1):
     mix = sky.mix()
     out = np.zeros((len(bounds) - 1, sky.bands, len(edges), 3))
     for comp, f in zip(sky.components, mix):
-        raw = _raw_tables(comp, bounds, None, refine, edges)
-        out += f[None, :, None, None] * raw[:, None]
+        lit, raw = _raw_tables(comp, bounds, None, refine, edges, sparse=True)
+        out[lit] += f[None, :, None, None] * raw[:, None]
     # the plain's V is sum_i w_i A_i(0); the components' P_c make it 1 to the
     # quadrature's accuracy (about 1e-12), rescaled so that it is 1 to rounding
     w = np.diff(bounds) / (2.0 * math.pi)
@@ -641,14 +684,18 @@ def sector_tables(sky, n_sectors, n_angles=None, tol=DEFAULT_TOL, slope=SLOPE_EX
     else:
         n = MIN_ANGLES
         while True:
+            _check_table_bytes(sky, len(bounds) - 1, n)
             fine = _combined(sky, bounds, grid_angles(2 * n))
             err = interpolation_error(fine, weights)
             if err <= tol:
                 break
+            if not math.isfinite(err):
+                raise ValueError(f"the sky {quote(sky.spec())} gives tables that are not "
+                                 "finite numbers; check its weights and rgb values")
             # the error falls as the square of the spacing; aim there, then check again
             grow = 2 ** max(1, math.ceil(math.log2(math.sqrt(err / tol) * 1.05)))
             if n >= MAX_ANGLES:
-                raise ValueError(f"the sky {sky.spec()!r} needs more than {MAX_ANGLES} horizon "
+                raise ValueError(f"the sky {quote(sky.spec())} needs more than {MAX_ANGLES} horizon "
                                  f"angles for an interpolation error below {tol:g} "
                                  f"(reached {err:.2g}); lower its exponents N")
             n = min(n * grow, MAX_ANGLES)
@@ -695,8 +742,174 @@ def refined_sector_bounds(sky, n_sectors, per_width=2.0):
                 parts[i] = max(parts[i], math.ceil((hi - lo) / target))
     out = [base[0]]
     for (lo, hi), m in zip(zip(base[:-1], base[1:]), parts):
-        out.extend(lo + (hi - lo) * np.arange(1, m + 1) / m)
+        out.extend(lo + (hi - lo) * np.arange(1, m) / m)
+        out.append(hi)      # the equal sectors' own bounds, exactly (equal_sectors)
     return np.array(out)
+
+
+def equal_sectors(tables, n_sectors):
+    """For each of ``n_sectors`` equal sectors, the index of the same sector in ``tables``
+    (same bounds and centre, bit for bit), or -1 where the sky's refinement cut it.
+
+    The terrain's own outputs (HORIZONS, openness: method section 2.1) are those of the
+    equal sectors whatever the sky: the sectors a sky kept are reused, the cut ones swept
+    again at their centres (:func:`equal_centres`).
+    """
+    n = int(n_sectors)
+    base = _sector_bounds(n)
+    centres = equal_centres(n)
+    out = np.full(n, -1, dtype=np.int64)
+    b = tables.bounds
+    j = np.searchsorted(b, base[:-1])
+    for i in range(n):
+        k = j[i]
+        if (k + 1 < len(b) and b[k] == base[i] and b[k + 1] == base[i + 1]
+                and tables.azimuths[k] == centres[i]):
+            out[i] = k
+    return out
+
+
+def equal_centres(n_sectors):
+    """The centres ``(i + 1/2) 2 pi / Ns`` of equal sectors (as the sweep has them)."""
+    return (np.arange(int(n_sectors)) + 0.5) * (2.0 * math.pi / int(n_sectors))
+
+
+class SkyCostError(ValueError):
+    """A sky that would cost more than a run allows (:func:`check_sky_cost`): ``problem``
+    says what it would cost, ``fix`` what to change; ``str()`` is both."""
+
+    def __init__(self, problem, fix):
+        super().__init__(f"{problem}; {fix}")
+        self.problem, self.fix = problem, fix
+
+
+@dataclass(frozen=True)
+class SkyCost:
+    """What the sweep's tables of a sky cost, known before they are made (:func:`sky_cost`).
+
+    ``sectors``: the sectors swept (``base`` refined across the narrow spots);
+    ``angles``: the intervals the tables are expected to need (:func:`estimated_angles`);
+    ``bands``: the sky's; ``table_bytes``: the tables on the grid twice as fine, the peak
+    of their making.
+    """
+
+    sectors: int
+    base: int
+    angles: int
+    bands: int
+    spots: int
+
+    @property
+    def table_bytes(self):
+        return _table_bytes(self.sectors, self.bands, self.angles)
+
+    def describe(self):
+        return (f"{self.sectors:,} sectors swept ({self.base} refined across "
+                f"{self.spots} spot(s)) and sector tables of about "
+                f"{self.table_bytes / 2 ** 20:,.0f} MB ({self.sectors:,} sectors x "
+                f"{2 * self.angles + 1:,} angles x {self.bands} band(s))")
+
+
+def _table_bytes(sectors, bands, angles):
+    return sectors * bands * (2 * angles + 1) * 3 * 8
+
+
+def estimated_angles(sky):
+    """The intervals of ``u`` the tables of ``sky`` should need for ``DEFAULT_TOL``.
+
+    A power of two from the narrowest spot's width ``w = 1/sqrt(n + 1)``, about ``140 / w``
+    (measured at 48 sectors: n = 50: 1024, n = 400: 4096, n = 10000: 16384; the
+    overcast sky 512).  An estimate: :func:`sector_tables` measures the error itself and
+    checks the bytes of every grid it tries (:data:`MAX_TABLE_BYTES`).
+    """
+    widths = [c.width for c in sky.components if c.kind == "spot"]
+    if not widths:
+        return 2 * MIN_ANGLES
+    n = 2 ** math.ceil(math.log2(140.0 / min(widths)))
+    return int(min(max(n, MIN_ANGLES), MAX_ANGLES))
+
+
+def sky_cost(sky, n_sectors):
+    """The :class:`SkyCost` of the sweep's tables of ``sky`` at ``n_sectors`` (cheap: the
+    refined bounds only, no integral)."""
+    if isinstance(sky, str):
+        sky = parse_sky(sky)
+    spots_ = sum(c.kind == "spot" for c in sky.components)
+    if sky.is_uniform:
+        sectors = int(n_sectors)
+    elif spots_:
+        sectors = len(refined_sector_bounds(sky, n_sectors)) - 1
+    else:
+        sectors = int(n_sectors)
+    return SkyCost(sectors, int(n_sectors), estimated_angles(sky), sky.bands, spots_)
+
+
+_COST_FIX = ("give fewer spots, wider ones (a lower N: 400 is a sun about 3 degrees wide), "
+             "or fewer SECTORS")
+
+
+def check_sky_cost(sky, n_sectors):
+    """Raise :class:`SkyCostError` when the sweep of ``sky`` at ``n_sectors`` would sweep more
+    than :func:`max_sky_sectors` sectors or make more than :data:`MAX_TABLE_BYTES` of
+    tables; returns the :class:`SkyCost` otherwise.  Cheap: before any table is made."""
+    if isinstance(sky, str):
+        sky = parse_sky(sky)
+    cost = sky_cost(sky, n_sectors)
+    if sky.is_uniform:
+        return cost
+    most = max_sky_sectors(n_sectors)
+    if cost.sectors > most or cost.table_bytes > MAX_TABLE_BYTES:
+        raise SkyCostError(f"this sky would cost {cost.describe()}; at most {most:,} "
+                           f"sectors and {MAX_TABLE_BYTES / 2 ** 20:,.0f} MB are allowed",
+                           _COST_FIX)
+    return cost
+
+
+def max_sky_sectors(n_sectors):
+    """Most sectors a sky may sweep at ``n_sectors``: ``n_sectors + max(n_sectors,
+    MAX_REFINED_EXTRA)`` (the refinement at most doubles a large count)."""
+    return int(n_sectors) + max(int(n_sectors), MAX_REFINED_EXTRA)
+
+
+def _check_table_bytes(sky, sectors, n):
+    """The guard of every grid :func:`sector_tables` tries (the estimate may be low)."""
+    need = _table_bytes(sectors, sky.bands, n)
+    if need > MAX_TABLE_BYTES:
+        raise SkyCostError(f"this sky's tables would need {need / 2 ** 20:,.0f} MB "
+                           f"({sectors:,} sectors x {2 * n + 1:,} angles x {sky.bands} "
+                           f"band(s)); at most {MAX_TABLE_BYTES / 2 ** 20:,.0f} MB are "
+                           "allowed", _COST_FIX)
+
+
+def weights_cost(sky, samples):
+    """Quadrature points :func:`source_weights` spends on ``sky`` over ``samples``."""
+    if isinstance(sky, str):
+        sky = parse_sky(sky)
+    K, naz, a = samples.n_rings, samples.n_azimuths, samples.spacing
+    points = 0
+    for comp in sky.components:
+        if comp.kind == "uniform":
+            continue
+        if comp.kind == "spot" and comp.width < SPLIT_BELOW * samples.spacing:
+            nsub = max(1, math.ceil(2.0 * a / comp.width))
+            points += (K + 1) * nsub * 4 * naz * nsub * 4
+        else:
+            nsub = max(2, math.ceil(4.0 * a / comp.width))
+            points += K * naz * (6 * nsub) ** 2 + 6 * nsub * max(8, 4 * nsub) * 6
+    return points
+
+
+def check_weights_cost(sky, samples):
+    """Raise :class:`SkyCostError` when :func:`source_weights` would spend more than
+    :data:`MAX_WEIGHT_POINTS` quadrature points; returns the count otherwise."""
+    points = weights_cost(sky, samples)
+    if points > MAX_WEIGHT_POINTS:
+        spots_ = sum(c.kind == "spot" for c in sky.components)
+        raise SkyCostError(f"this sky's source weights would cost {points:,} quadrature "
+                           f"points ({spots_} spot(s) over {samples.count} sources); at "
+                           f"most {MAX_WEIGHT_POINTS:,} are allowed",
+                           "give fewer spots or wider ones (a lower N)")
+    return points
 
 
 def sweep_tables(sky, n_sectors):
@@ -714,9 +927,20 @@ def sweep_tables(sky, n_sectors):
         sky = parse_sky(sky)
     if sky.is_uniform:
         return None
+    check_sky_cost(sky, n_sectors)
     if any(c.kind == "spot" for c in sky.components):
-        return sector_tables(sky, refined_sector_bounds(sky, n_sectors))
-    return sector_tables(sky, n_sectors)
+        tables = sector_tables(sky, refined_sector_bounds(sky, n_sectors))
+    else:
+        tables = sector_tables(sky, n_sectors)
+    # the sectors the refinement kept swept at the equal sectors' centres, bit for bit
+    base = _sector_bounds(n_sectors)
+    az = tables.azimuths.copy()
+    k = np.searchsorted(tables.bounds, base[:-1])
+    kept = (k + 1 < len(tables.bounds))
+    kept[kept] &= ((tables.bounds[k[kept]] == base[:-1][kept])
+                   & (tables.bounds[k[kept] + 1] == base[1:][kept]))
+    az[k[kept]] = equal_centres(n_sectors)[kept]
+    return replace(tables, azimuths=az)
 
 
 def uniform_closed_form(T, n_sectors):
@@ -816,6 +1040,7 @@ def source_weights(sky, samples):
     """
     if isinstance(sky, str):
         sky = parse_sky(sky)
+    check_weights_cost(sky, samples)
     src = samples.sources()
     out = np.zeros((sky.bands, len(src)))
     for comp, f in zip(sky.components, sky.mix()):
