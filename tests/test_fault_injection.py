@@ -160,7 +160,9 @@ def test_killed_runs_leave_the_previous_file_or_a_complete_one(tmp_path):
 def test_damaged_numba_cache_names_the_folder_to_delete(tmp_path):
     # the cache this run uses (make test: build/numba-cache; a matrix root has its own)
     cache = os.environ.get("NUMBA_CACHE_DIR") or os.path.join(ROOT, "build", "numba-cache")
-    if not os.path.isdir(cache) or not any(n.startswith("core_") for n in os.listdir(cache)):
+    # (kernels cache under a folder per plugin version and sources: core/_numba.key_cache_dir)
+    if not os.path.isdir(cache) or not any(n.startswith("core_") for _, dirs, _ in os.walk(cache)
+                                           for n in dirs):
         pytest.skip("no compiled kernels cached yet")
     damaged = tmp_path / "numba-cache"
     shutil.copytree(cache, damaged)
