@@ -178,7 +178,8 @@ def check_sky_cost(sky, n_sectors=None, samples=None):
             skies.check_weights_cost(sky, samples)
     except skies.SkyCostError as exc:
         raise fail(SKY, exc.problem, tr("Give fewer spots or wider ones (a lower N), or "
-                                        "fewer SECTORS.")) from None
+                                        "fewer SECTORS.") if n_sectors is not None else
+                   tr("Give fewer spots or wider ones (a lower N).")) from None
 
 
 def sky_tables(sky, n_sectors):

@@ -60,7 +60,8 @@ def openness(H, unknown="exclude", weights=None):
 
     ``mean_i (90 - degrees(atan H_i))`` over the sectors; NaN where any sector is
     NaN (nodata).  ``unknown``: what a ``-inf`` direction (nothing ahead) counts
-    as, see the module docstring (a cell with no known direction is 90).  ``weights``: per-sector weights for unequal
+    as, see the module docstring (a cell with no known direction is 90).
+    ``weights``: per-sector weights for unequal
     sectors (``SectorTables.weights``; None: equal).
     """
     if unknown not in UNKNOWN_MODES:

@@ -695,8 +695,8 @@ def sector_tables(sky, n_sectors, n_angles=None, tol=DEFAULT_TOL, slope=SLOPE_EX
             # the error falls as the square of the spacing; aim there, then check again
             grow = 2 ** max(1, math.ceil(math.log2(math.sqrt(err / tol) * 1.05)))
             if n >= MAX_ANGLES:
-                raise ValueError(f"the sky {quote(sky.spec())} needs more than {MAX_ANGLES} horizon "
-                                 f"angles for an interpolation error below {tol:g} "
+                raise ValueError(f"the sky {quote(sky.spec())} needs more than {MAX_ANGLES} "
+                                 f"horizon angles for an interpolation error below {tol:g} "
                                  f"(reached {err:.2g}); lower its exponents N")
             n = min(n * grow, MAX_ANGLES)
     values = np.ascontiguousarray(fine[:, :, ::2])

@@ -137,7 +137,8 @@ def test_minus_inf_and_nan():
     ex = openness(H)
     hz = openness(H, unknown="horizontal")
     assert ex[0, 0] == 90.0 and hz[0, 0] == 90.0
-    assert np.isnan(ex[0, 1]) and hz[0, 1] == 90.0
+    # no direction known (a one-row raster's cells): the open plane V sees there (issue 25)
+    assert ex[0, 1] == 90.0 and hz[0, 1] == 90.0
     assert ex[0, 2] == 45.0 and abs(hz[0, 2] - (90.0 - 3 * 45.0 / 4)) < 1e-12
     assert np.isnan(ex[1, 0]) and np.isnan(hz[1, 0])
     assert ex[1, 1] == 135.0
