@@ -175,8 +175,9 @@ def test_the_two_techniques_agree_under_every_sky(skyshade_provider, tmp_path):
 
 
 def test_sky_with_point_shadow_horizons_and_sky_view(skyshade_provider, tmp_path):
-    """A refined spot sky: HORIZONS has a band per swept sector, SKY_VIEW is the sky's alone,
-    the point shadow and the albedo apply to every band."""
+    """A refined spot sky: HORIZONS has the terrain's SECTORS bands (issue 25: not one per
+    swept sector), SKY_VIEW is the sky's alone, the point shadow and the albedo apply to every
+    band."""
     from skyshade.core.skies import sweep_tables
 
     dem = crop("bigtujunga", tmp_path)
@@ -187,8 +188,8 @@ def test_sky_with_point_shadow_horizons_and_sky_view(skyshade_provider, tmp_path
                SHADOW_WEIGHT=0.2, SHADOW_ALTITUDE=15, SKY_VIEW=str(tmp_path / "svf.tif"),
                HORIZONS=str(tmp_path / "hz.tif"))
     H, names = read_bands(tmp_path / "hz.tif")
-    assert H.shape[0] == tables.n_sectors
-    assert names[0].startswith(f"horizon at azimuth {np.degrees(tables.azimuths[0]):.2f}")
+    assert H.shape[0] == 16
+    assert names == [f"horizon at azimuth {(i + 0.5) * 360.0 / 16:.2f} deg" for i in range(16)]
     svf, _ = read_bands(tmp_path / "svf.tif")
     svf0, _ = read_bands(run("horizon", dem, tmp_path / "u.tif", SECTORS=16,
                              SKY_VIEW=str(tmp_path / "svf0.tif")) and tmp_path / "svf0.tif")
