@@ -143,6 +143,16 @@ def read_sky(alg, parameters, context):
         raise words(exc) from None
 
 
+def check_sky_cost(sky, n_sectors=None, samples=None):
+    """Refuse, naming SKY and what it would cost, a sky whose sector tables (at
+    ``n_sectors``) or multi-hillshade weights (over ``samples``) cost more than a run
+    allows (core.parameters.sky_cost): before any heavy work."""
+    try:
+        parameters_.sky_cost(sky, n_sectors, samples)
+    except planning.InputProblem as exc:
+        raise words(exc) from None
+
+
 def sky_tables(sky, n_sectors):
     """The sweep's tables of ``sky`` at ``n_sectors`` (None: uniform); a sky too sharp to
     tabulate names SKY."""

@@ -6,7 +6,7 @@ import numpy as np
 from osgeo import gdal
 from qgis.core import QgsProcessingException
 
-from ..core import jobs, parameters, planning
+from ..core import jobs, parameters, planning, skies
 from ..core.horizons import HorizonSweep, horizon_degrees, sky_radiance
 from ..core.openness import OpennessSums, negative_openness_tile
 from ..core.radiance import apply_albedo
@@ -196,10 +196,12 @@ class HorizonAlgorithm(TiledRasterAlgorithm):
         require(wanted, OUTPUT, tr("no output is asked for"),
                 tr("Give a file (or a temporary output) for {OUTPUT}, or for one of {others}.")
                 .format(OUTPUT=OUTPUT, others=", ".join(DESTINATIONS[1:])))
+        sky = common.read_sky(self, parameters_, context)
+        common.check_sky_cost(sky, n_sectors=n_sectors)
         return SimpleNamespace(
             wanted=wanted,
             sectors=n_sectors, radius=radius, shadow=shadow, albedo=albedo, albedo_layer=alb,
-            sky=common.read_sky(self, parameters_, context),
+            sky=sky,
             sector_value=read(SECTOR_VALUE), tolerance=read(TOLERANCE),
             tile_size=read(TILE_SIZE), interreflection=read(INTERREFLECTION))
 
@@ -244,12 +246,21 @@ class HorizonAlgorithm(TiledRasterAlgorithm):
             feedback.pushInfo(tr("Sky: {spec}; {sweeps} sectors swept ({n_sectors} refined "
                                  "across narrow spots).").format(spec=s.sky.spec(), sweeps=sweeps,
                                                                  n_sectors=n_sectors))
+        # HORIZONS and POSITIVE_OPENNESS are the terrain's own SECTORS equal sectors under
+        # every sky (method §2.1): those a sky's refinement cut are swept again
+        terrain = (skies.equal_sectors(tables, n_sectors)
+                   if tables is not None and s.wanted & {HORIZONS, POSITIVE_OPENNESS, SKY_VIEW_COSINE}
+                   else None)
+        resweep = 0 if terrain is None else int((terrain < 0).sum())
+        if resweep:
+            feedback.pushInfo(tr("Horizons and openness from the {n_sectors} equal sectors: "
+                                 "{resweep} of them swept again (the sky's refinement cut "
+                                 "them).").format(n_sectors=n_sectors, resweep=resweep))
         compute = self._tile_computer(src, s, (sweep_radius, curvature, pyramid), alb_raster,
-                                      tables)
-        steps = sweeps + (n_sectors if NEGATIVE_OPENNESS in s.wanted else 0)
+                                      (tables, terrain))
+        steps = sweeps + resweep + (n_sectors if NEGATIVE_OPENNESS in s.wanted else 0)
 
-        azimuths = ([(i + 0.5) * 360.0 / n_sectors for i in range(n_sectors)] if tables is None
-                    else [math.degrees(a) for a in tables.azimuths])
+        azimuths = [(i + 0.5) * 360.0 / n_sectors for i in range(n_sectors)]
         outputs = [
             RasterOutput(OUTPUT, tr("Diffuse sky shade (horizon)"),
                          common.band_descriptions("diffuse sky shade V", s.sky.bands), True),
@@ -276,22 +287,32 @@ class HorizonAlgorithm(TiledRasterAlgorithm):
         g = src.geometry
         sh_az, sh_alt, sh_w = s.shadow
         sweep_radius, curvature, pyramid = reach
-        # positive openness weighs each sector by its width (a sky's refined sectors differ)
-        widths = np.diff(tables.bounds) if tables is not None else None
+        tables, terrain = tables
+        # the sky's sector of each equal sector it kept (the others are swept again below)
+        kept = {} if terrain is None else {int(j): i for i, j in enumerate(terrain) if j >= 0}
+        centres = skies.equal_centres(s.sectors)
 
         def compute(t, z, progress, out):
             core = t.core
             tile_g = g.rows(t.r0, t.r1)
-            positive = OpennessSums(z.shape) if POSITIVE_OPENNESS in out else None
+            positive = (OpennessSums(z.shape, valid=np.isfinite(z))
+                        if POSITIVE_OPENNESS in out else None)
             cosine = CosineSkyViewSums(z.shape) if SKY_VIEW_COSINE in out else None
 
-            def sink(i, H):
+            def terrain_sink(i, H):
                 if HORIZONS in out:
                     out.write(HORIZONS, horizon_degrees(H[core]), band=i + 1)
                 if positive is not None:
-                    positive.add(H, 1.0 if widths is None else widths[i])
+                    positive.add(H)
                 if cosine is not None:
-                    cosine.add(H, 1.0 if widths is None else widths[i])
+                    cosine.add(H)
+
+            if tables is None:
+                sink = terrain_sink
+            else:
+                def sink(j, H):
+                    if j in kept:
+                        terrain_sink(kept[j], H)
 
             sweep = HorizonSweep(z, tile_g, (t.r0, t.c0), (src.rows, src.cols),
                                  sweep_radius, curvature, far_field=pyramid,
@@ -299,6 +320,13 @@ class HorizonAlgorithm(TiledRasterAlgorithm):
             V, SVF = sky_radiance(z, tile_g, s.sectors, s.sector_value, horizon_sink=sink,
                                   progress=progress, sweep=sweep, sky=tables,
                                   radiance=OUTPUT in out, sky_view=SKY_VIEW in out)
+            if terrain is not None and (HORIZONS in out or positive is not None
+                                        or cosine is not None):
+                for i in np.flatnonzero(terrain < 0):
+                    terrain_sink(int(i), sweep.sector_tan(centres[i], s.sector_value,
+                                                          s.sectors))
+                    if progress is not None and progress(0, 0):
+                        raise InterruptedError("cancelled")
             if OUTPUT in out:
                 V = common.sky_bands(V, s.sky.bands)
                 rho = (alb_raster.read(t.wr0, t.wr1, t.wc0, t.wc1) if alb_raster is not None

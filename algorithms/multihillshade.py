@@ -95,8 +95,10 @@ class MultiHillshadeAlgorithm(TiledRasterAlgorithm):
             return common.read(self, parameters_, context, "multihillshade", name)
         samples = read_samples(self.parameterAsInt(parameters_, SAMPLES, context))
         shadow = common.read_point_shadow(self, parameters_, context, "multihillshade")
+        sky = common.read_sky(self, parameters_, context)
+        common.check_sky_cost(sky, samples=samples)
         return SimpleNamespace(
-            samples=samples, shadow=shadow, sky=common.read_sky(self, parameters_, context),
+            samples=samples, shadow=shadow, sky=sky,
             radius=read(RADIUS), shadows=read(SHADOWS), tile_size=read(TILE_SIZE))
 
     def plan(self, src, s, feedback):

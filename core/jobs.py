@@ -14,7 +14,7 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
-from . import parameters
+from . import parameters, skies
 from ._numba import compile_note, compile_seconds
 from .horizons import DEFAULT_SECTORS, HorizonSweep, horizon_degrees, sky_radiance  # noqa: F401
 from .multihillshade import multihillshade_tile, pointshade_tile
@@ -119,9 +119,13 @@ def _plan_horizon(shape, geometry, scene, s):
     n = s["sectors"]
     tables = parameters.sky_tables(s["sky"], n)
     s["tables"] = tables
+    # HORIZONS, POSITIVE_OPENNESS and SKY_VIEW_COSINE are the terrain's own SECTORS equal
+    # sectors under every sky (method §2.1): those a sky's refinement cut are swept again
+    terrain_wanted = s["horizons"] or s["positive_openness"] or s["sky_view_cosine"]
+    s["terrain"] = (skies.equal_sectors(tables, n) if tables is not None and terrain_wanted
+                    else None)
     s["sweeps"] = tables.n_sectors if tables is not None else n
-    az = ([(i + 0.5) * 360.0 / n for i in range(n)] if tables is None
-          else [math.degrees(a) for a in tables.azimuths])
+    az = [(i + 0.5) * 360.0 / n for i in range(n)]
     described = {"v": band_descriptions("diffuse sky shade V", s["sky"].bands),
                  "sky_view": ["sky-view factor"],
                  "horizons": [f"horizon at azimuth {a:.2f} deg" for a in az],
@@ -185,24 +189,40 @@ def _horizon_tile(job, tile, z, g, where, progress, albedo):
     the sweep of -z with the first one gone, without the pyramid (method §2.1, §5.1)."""
     s, p, core = job.settings, job.plan, tile.core
     tables = s["tables"]
-    widths = np.diff(tables.bounds) if tables is not None else None
+    terrain = s["terrain"]
+    # the sky's sector of each equal sector it kept (the others are swept again below)
+    kept = {} if terrain is None else {int(j): i for i, j in enumerate(terrain) if j >= 0}
     out = {}
-    positive = OpennessSums(z.shape) if s["positive_openness"] else None
+    positive = (OpennessSums(z.shape, valid=np.isfinite(z)) if s["positive_openness"]
+                else None)
     bands = out.setdefault("horizons", []) if s["horizons"] else None
     cosine = CosineSkyViewSums(z.shape) if s["sky_view_cosine"] else None
 
-    def sink(i, H):
+    def terrain_sink(i, H):
         if bands is not None:
             bands.append((i + 1, horizon_degrees(H[core])))
         if positive is not None:
-            positive.add(H, 1.0 if widths is None else widths[i])
+            positive.add(H)
         if cosine is not None:
-            cosine.add(H, 1.0 if widths is None else widths[i])
+            cosine.add(H)
+
+    def sink(j, H):
+        if tables is None:
+            terrain_sink(j, H)
+        elif j in kept:
+            terrain_sink(kept[j], H)
     sweep = HorizonSweep(z, g, where["origin"], job.shape, p.radius, p.curvature,
                          far_field=where["far_field"], core=where["core"])
     V, SVF = sky_radiance(z, g, s["sectors"], s["sector_value"], horizon_sink=sink,
                           progress=progress, sweep=sweep, sky=tables, radiance=s["v"],
                           sky_view=s["sky_view"])
+    if terrain is not None and (bands is not None or positive is not None
+                                or cosine is not None):
+        centres = skies.equal_centres(s["sectors"])
+        for i in np.flatnonzero(terrain < 0):
+            terrain_sink(int(i), sweep.sector_tan(centres[i], s["sector_value"], s["sectors"]))
+            if progress is not None and progress(0, 0):
+                raise InterruptedError("cancelled")
     if s["v"]:
         V = sky_bands(V, s["sky"].bands)
         rho = s["albedo"] if albedo is None else albedo
@@ -268,7 +288,9 @@ def horizon_settings(*, sectors=DEFAULT_SECTORS, sector_value=0, radius=0.0, alb
         raise InputProblem("OUTPUT", "no output is asked for", "Give a file for OUTPUT, or "
                            "for one of SKY_VIEW, HORIZONS, POSITIVE_OPENNESS, NEGATIVE_OPENNESS, "
                            "SKY_VIEW_COSINE")
-    return dict(c, shadow=shadow, sky=parameters.sky(sky), **wanted)
+    sky_ = parameters.sky(sky)
+    parameters.sky_cost(sky_, n_sectors=c["sectors"])
+    return dict(c, shadow=shadow, sky=sky_, **wanted)
 
 
 def pointshade_settings(*, azimuth=315.0, altitude=45.0, shadow_darkening=PAPER_SHADOW_WEIGHT,
@@ -289,7 +311,9 @@ def multihillshade_settings(*, samples=DEFAULT_SAMPLES, shadows=True, radius=0.0
     shadow = parameters.point_shadow("multihillshade", shadow_weight, shadow_azimuth,
                                      shadow_altitude)
     c = _checked("multihillshade", dict(shadows=shadows, radius=radius, tile_size=tile_size))
-    return dict(c, samples=sources, count=sources.count, shadow=shadow, sky=parameters.sky(sky))
+    sky_ = parameters.sky(sky)
+    parameters.sky_cost(sky_, samples=sources.count)
+    return dict(c, samples=sources, count=sources.count, shadow=shadow, sky=sky_)
 
 
 def empty_outputs(job):

@@ -457,26 +457,50 @@ def samples(n):
 
 
 def sky(spec):
-    """The :class:`core.skies.Sky` of SKY (empty or None: uniform): its one rule."""
-    from .skies import parse_sky
+    """The :class:`core.skies.Sky` of SKY (empty or None: uniform): its one rule (the
+    message quotes at most core.skies.QUOTE_CHARS characters of a bad spec)."""
+    from .skies import parse_sky, quote
     spec = (spec or "").strip() or "uniform"
     try:
         return parse_sky(spec)
     except ValueError as exc:
-        raise _problem("SKY", tr_noop("'{spec}' is not a sky ({exc})"), tr_noop(
+        raise _problem("SKY", tr_noop("{spec} is not a sky ({exc})"), tr_noop(
             "Write e.g. 'uniform', 'overcast' or 'spot:315,45,50,1' (see the help of SKY)."),
-            spec=spec, exc=exc) from None
+            spec=quote(spec), exc=exc) from None
+
+
+#: the fixes of a sky that costs too much (core.skies.SkyCostError)
+_COSTLY_SKY = tr_noop("Give fewer spots or wider ones (a lower N), or fewer SECTORS.")
+_COSTLY_WEIGHTS = tr_noop("Give fewer spots or wider ones (a lower N).")
+
+
+def sky_cost(sky_, n_sectors=None, samples=None):
+    """Refuse, naming SKY with what it would cost, a sky whose sector tables (at
+    ``n_sectors``) or multi-hillshade weights (over ``samples`` sources) cost more than a
+    run allows (core.skies.check_sky_cost, check_weights_cost): before any heavy work."""
+    from .skies import SkyCostError, check_sky_cost, check_weights_cost
+    try:
+        if n_sectors is not None:
+            check_sky_cost(sky_, n_sectors)
+        if samples is not None:
+            check_weights_cost(sky_, samples)
+    except SkyCostError as exc:
+        raise _problem("SKY", "{cost}", _COSTLY_SKY if n_sectors is not None
+                       else _COSTLY_WEIGHTS, cost=exc.problem) from None
 
 
 def sky_tables(sky_, n_sectors):
-    """The sweep's tables of a sky at ``n_sectors`` (None: uniform); a sky too sharp to
-    tabulate names SKY."""
-    from .skies import sweep_tables
+    """The sweep's tables of a sky at ``n_sectors`` (None: uniform); a sky too sharp or too
+    costly to tabulate names SKY."""
+    from .skies import SkyCostError, sweep_tables
     try:
         return sweep_tables(sky_, n_sectors)
+    except SkyCostError as exc:
+        raise _problem("SKY", "{cost}", _COSTLY_SKY, cost=exc.problem) from None
     except ValueError as exc:
-        raise _problem("SKY", "{exc}", tr_noop("Lower the spots' exponents N."),
-                       exc=exc) from None
+        spots = any(c.kind == "spot" for c in sky_.components)
+        raise _problem("SKY", "{exc}", tr_noop("Lower the spots' exponents N.") if spots
+                       else tr_noop("See the help of SKY."), exc=exc) from None
 
 
 def point_shadow(algorithm, weight, azimuth, altitude):
