@@ -119,3 +119,12 @@ def field(name, kind):
     from qgis.core import QgsField
 
     return QgsField(name, FIELD_TYPES[kind])
+
+
+def fast_insert():
+    """QgsFeatureSink's FastInsert flag: scoped (Flag.FastInsert) where PyQt has it (Qt6,
+    QGIS 4), the plain name on QGIS 3 (which accepts both from 3.22 on)."""
+    from qgis.core import QgsFeatureSink
+    flag = getattr(QgsFeatureSink, "Flag", None)
+    return getattr(flag, "FastInsert", None) or getattr(QgsFeatureSink, "FastInsert")
+

@@ -10,7 +10,6 @@ from qgis.core import (
     QgsCoordinateTransform,
     QgsCsException,
     QgsFeature,
-    QgsFeatureSink,
     QgsFields,
     QgsProcessingException,
     QgsProcessingParameterFeatureSink,
@@ -163,7 +162,7 @@ class HorizonProfileAlgorithm(SkyShadeAlgorithm):
             for a, e, d in zip(p.azimuth, elevation, distance):
                 f = QgsFeature(fields)
                 f.setAttributes([int(fid), float(a), _value(e), _value(d), int(part)])
-                sink.addFeature(f, QgsFeatureSink.FastInsert)
+                sink.addFeature(f, compat.fast_insert())
             profiles.append((fid, part, p.azimuth, elevation, distance))
             feedback.setProgress(100.0 * (k + 1) / max(1, len(points)))
         if skipped:

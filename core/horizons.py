@@ -318,6 +318,8 @@ def sky_radiance(z, geometry, n_sectors=DEFAULT_SECTORS, sector_value=SECTOR_CEN
         if progress is not None and progress(done + 1, total):
             raise InterruptedError("cancelled")
     V, SV = sweep.radiance()
+    if radiance and sub > 1:
+        np.minimum(V, 1.0, out=V)  # a wall tile's sub-ray weights sum to 1 within rounding
     return (V if radiance else None), (np.subtract(1.0, SV, out=SV) if radiance or sky_view
                                        else None)
 

@@ -312,7 +312,7 @@ def multihillshade_settings(*, samples=DEFAULT_SAMPLES, shadows=True, radius=0.0
                                      shadow_altitude)
     c = _checked("multihillshade", dict(shadows=shadows, radius=radius, tile_size=tile_size))
     sky_ = parameters.sky(sky)
-    parameters.sky_cost(sky_, samples=sources.count)
+    parameters.sky_cost(sky_, samples=sources)
     return dict(c, samples=sources, count=sources.count, shadow=shadow, sky=sky_)
 
 

@@ -34,8 +34,8 @@ def code_without_strings_and_comments(source):
             out.append("\n" * (srow - last_line))
             last_col = 0
         out.append(" " * max(0, scol - last_col))
-        if kind == tokenize.COMMENT:
-            text = ""
+        if kind in (tokenize.COMMENT, tokenize.NL, tokenize.NEWLINE):
+            text = ""   # a line end is made by the next token's row (above)
         elif kind == tokenize.STRING or kind == getattr(tokenize, "FSTRING_MIDDLE", -1):
             text = '""' + "\n" * text.count("\n")
         out.append(text)
@@ -76,8 +76,12 @@ COMPILED = [(name, re.compile(rx, re.M), fix) for name, rx, fix in RULES]
 # The plugin ships these; scripts/ run on developer machines (3.22 here, 3.44 / 4.x elsewhere).
 # scripts/screenshots.py runs inside QGIS and may use the Processing plugin's GUI (that is what
 # it photographs); tests/ use it too and are not scanned.
+# algorithms/compat.py is the one place for version differences: its QGIS < 3.38 branch
+# names QgsField's types by QVariant's (unscoped) enum, as those versions require.
 ALLOWED = {("scripts/screenshots.py", "Processing plugin internals in the plugin"),
-           ("scripts/make_model.py", "Processing plugin internals in the plugin")}
+           ("scripts/make_model.py", "Processing plugin internals in the plugin"),
+           ("algorithms/compat.py", "QVariant type enum"),
+           ("algorithms/compat.py", "unscoped enum of a Qt or QGIS class")}
 
 
 def scanned_files():

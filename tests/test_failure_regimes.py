@@ -39,6 +39,7 @@ from mh_helpers import read
 from skyshade.core.gdal_hillshade import QUANTUM
 from skyshade.core.geometry import GridGeometry
 from skyshade.core.horizons import sky_radiance
+from skyshade.core.refine import sweep_needs
 from skyshade.core.sky_weights import sky_samples_for_count
 from feedbacks import LogFeedback
 
@@ -335,11 +336,13 @@ def test_vertical_wall_closed_form(tmp_path):
     Vp, _ = run("pointshade", path, tmp_path / "p.tif", AZIMUTH=90.0, ALTITUDE=30.0)
     assert_sane(Vp, case.z)
     sub = slice(None, None, 5)  # one of the 5 along-axis repeats of every profile point
-    Vr, _ = ref.dense_radiance(case.z, case.geometry, rows[sub], cols[sub], n_az=32)
+    # the core's rays: 32 sectors, times a wall scene's rays a sector (method.html §4.8)
+    n_az = 32 * sweep_needs(case.z, case.geometry)[1]
+    Vr, _ = ref.dense_radiance(case.z, case.geometry, rows[sub], cols[sub], n_az=n_az)
     print(f"\nwall: horizon max |err| {err.max():.2e} (exact horizons at the same azimuths "
           f"{np.abs(Vr - exp[sub]).max():.2e}), multi-hillshade 121 {err_m.max():.4f}")
     assert np.abs(V[rows[sub], cols[sub]] - Vr).max() < 3e-4  # the sweep is exact
-    assert 0.006 < err.max() < 0.01
+    assert err.max() < 0.01   # 8.8e-3 at one ray a sector, 1.7e-3 at the wall's 3 (§4.8)
     assert 0.04 < err_m.max() < 0.07
     # the foot of the wall lies in the wall's shadow for a low eastern sun
     foot = (case.z.shape[0] // 2, 25)
@@ -348,9 +351,9 @@ def test_vertical_wall_closed_form(tmp_path):
 
 def test_one_cell_mast_breaks_into_spokes():
     """method.html §5: a one-cell mast is seen from every cell only near it; farther out the
-    Ns sector rays pass beside it and it shows as Ns spokes ("stars").  Measured: seen
-    from every cell out to FULL[Ns] cells, of the order of 0.5 / tan(pi / Ns) (2.5, 5.1
-    and 10.2 cells at 16, 32, 64 sectors); at 4 x that distance only a fraction of the
+    rays pass beside it and it shows as spokes, one a ray ("stars").  Measured: seen
+    from every cell out to FULL[Ns] cells, of the order of 0.5 / tan(pi / rays) (3.8, 7.6
+    and 15.3 cells at 8, 16, 32 sectors of 3 rays each: a mast is a wall, method.html §4.8); at 4 x that distance only a fraction of the
     cells see it (printed)."""
     n, c = 161, 80
     z = np.zeros((n, n))
@@ -358,11 +361,12 @@ def test_one_cell_mast_breaks_into_spokes():
     g = GridGeometry.projected(n, 1.0, 1.0)
     rr, cc = np.mgrid[0:n, 0:n]
     dist = np.hypot(rr - c, cc - c)
-    for ns in (16, 32, 64):
+    for ns in (8, 16, 32):   # 24, 48, 96 rays: 4 x d* stays inside the raster
         V, svf = sky_radiance(z, g, ns)
         assert np.all((V >= 0) & (V <= 1))
         seen = svf < 1 - 1e-12
-        d_star = 0.5 / math.tan(math.pi / ns)
+        rays = ns * sweep_needs(z, g)[1]   # a mast is a wall: 3 rays a sector (method §4.8)
+        d_star = 0.5 / math.tan(math.pi / rays)
         full = max(d for d in range(1, 79) if seen[np.abs(dist - d) < 0.5].all())
         far = seen[np.abs(dist - round(4 * d_star)) < 0.5].mean()
         print(f"\n{ns} sectors: 0.5/tan(pi/Ns) = {d_star:.1f} cells, mast seen from every "
@@ -393,7 +397,9 @@ def test_urban_canyon_deeper_than_the_zenith_cap(tmp_path):
     s = sky_samples_for_count(121)
     bound = 2 * (1 - math.cos(s.spacing))
     sub = slice(None, None, 5)
-    Vr, _ = ref.dense_radiance(case.z, case.geometry, rows[sub], cols[sub], n_az=32)
+    # the core's rays: 32 sectors, times a wall scene's rays a sector (method.html §4.8)
+    n_az = 32 * sweep_needs(case.z, case.geometry)[1]
+    Vr, _ = ref.dense_radiance(case.z, case.geometry, rows[sub], cols[sub], n_az=n_az)
     print(f"\ncanyon H/W=4: horizon max |err| {np.abs(err).max():.2e} (exact horizons at "
           f"the same azimuths {np.abs(Vr - exp[sub]).max():.2e}); multi-hillshade 121 "
           f"floor excess {excess.min():.4f}..{excess.max():.4f} (bound {bound:.4f})")

@@ -12,6 +12,7 @@ Settings: derandomize=True (the same examples every run, so CI is stable), deadl
 runs in about a minute on 2 cores).
 """
 import math
+from unittest import mock
 
 import numpy as np
 import pytest
@@ -21,7 +22,9 @@ from hypothesis import strategies as st
 from skyshade.core.gdal_hillshade import QUANTUM
 from skyshade.core.multihillshade import multihillshade_tile, pointshade_tile
 from skyshade.core.geometry import GridGeometry
+from skyshade.core import horizons
 from skyshade.core.horizons import SECTOR_CENTRE, SECTOR_MAX, SECTOR_MEAN, sky_radiance
+from skyshade.core.refine import sweep_needs
 from skyshade.core.sky_weights import sky_samples_for_count
 
 SETTINGS = dict(deadline=None, derandomize=True, database=None,
@@ -121,8 +124,12 @@ def test_raising_terrain_never_brightens(dem, seed, lift):
     raised = rng.random(z.shape) < 0.2
     relief = max(float(np.ptp(z)), 1e-3)
     z2 = z + raised * rng.uniform(0, lift * relief, size=z.shape)
-    V1, S1 = sky_radiance(z, g, 8)
-    V2, S2 = sky_radiance(z2, g, 8)
+    # at one sampling for both (a tile's rays and near field follow its walls, method.html
+    # §4.8; raising cells can make a wall, and the finer sampling is then another quadrature)
+    need = tuple(max(a, b) for a, b in zip(sweep_needs(z, g), sweep_needs(z2, g)))
+    with mock.patch.object(horizons, "sweep_needs", lambda *a, **k: need):
+        V1, S1 = sky_radiance(z, g, 8)
+        V2, S2 = sky_radiance(z2, g, 8)
     far = ~dilate3(raised)
     assert (V2 - V1)[far].max(initial=0.0) <= 1e-12
     assert (S2 - S1)[far].max(initial=0.0) <= 1e-12
