@@ -10,6 +10,7 @@ from ..core import jobs, parameters, planning, skies
 from ..core.horizons import HorizonSweep, horizon_degrees, sky_radiance
 from ..core.openness import OpennessSums, negative_openness_tile
 from ..core.radiance import apply_albedo
+from ..core.rasters import to_albedo
 from ..core.shadows import apply_point_shadow, point_lit_mask, shadow_radius
 from ..core.sky_view import CosineSkyViewSums
 from . import common
@@ -110,14 +111,7 @@ class AlbedoRaster:
             raise common.fail(ALBEDO_RASTER, tr("GDAL cannot read '{source}' ({exc}); the "
                               "file is truncated or damaged").format(source=self.source, exc=exc),
                               tr("Restore it or export it again.")) from exc
-        a = raw.astype(np.float64)
-        bad = ~np.isfinite(a)
-        if self.nodata is not None and not math.isnan(self.nodata):
-            bad |= a == self.nodata
-        a = a * self.scale + self.offset
-        a = np.clip(a, 0.0, 1.0)
-        a[bad] = np.nan
-        return a
+        return to_albedo(raw, self.nodata, self.scale, self.offset)
 
 
 class HorizonAlgorithm(TiledRasterAlgorithm):

@@ -43,6 +43,13 @@ def to_heights(raw, nodata, scale, offset, z_factor):
     return a
 
 
+def to_albedo(raw, nodata, scale, offset):
+    """Reflectances of ALBEDO_RASTER from raw band values: scale x raw + offset clipped to
+    0..1, NaN where raw is nodata or not finite (so that V is nodata there: a -9999 block is
+    missing reflectance, never black)."""
+    return np.clip(to_heights(raw, nodata, scale, offset, 1.0), 0.0, 1.0)
+
+
 def grid_geometry(geotransform, rows, geographic):
     """GridGeometry of a north-up grid (refused otherwise, naming INPUT)."""
     gt = tuple(float(v) for v in geotransform)
@@ -230,14 +237,7 @@ class AlbedoSource:
             raise InputProblem("ALBEDO_RASTER", f"GDAL cannot read '{self.path}' ({exc}); the "
                                "file is truncated or damaged", "Restore it or export it again"
                                ) from exc
-        a = raw.astype(np.float64)
-        bad = ~np.isfinite(a)
-        if self.nodata is not None and not math.isnan(self.nodata):
-            bad |= a == self.nodata
-        a = a * self.scale + self.offset
-        a = np.clip(a, 0.0, 1.0)
-        a[bad] = np.nan
-        return a
+        return to_albedo(raw, self.nodata, self.scale, self.offset)
 
 
 class RasterWriter:
