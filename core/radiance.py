@@ -19,7 +19,8 @@ def apply_albedo(V, albedo=1.0, interreflection=False):
     with np.errstate(divide="ignore", invalid="ignore"):
         denom = 1.0 - rho * (1.0 - V)
         out = np.where(denom > 0, rho * V / np.where(denom > 0, denom, 1.0), 1.0)
-    return out
+    # nodata stays nodata: NaN V (the DEM's) or NaN rho (ALBEDO_RASTER's) is not "denom <= 0"
+    return np.where(np.isnan(denom), np.nan, out)
 
 
 # The Horn normal of every cell as the radiance kernel takes it (method §1):

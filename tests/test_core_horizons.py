@@ -222,6 +222,18 @@ def test_albedo_and_interreflection():
     assert np.all(ir >= rho * V) and ir[-1] == pytest.approx(rho)
 
 
+def test_interreflection_keeps_nodata():
+    """A nodata cell of the DEM (V NaN) or of ALBEDO_RASTER (rho NaN) stays nodata with
+    interreflection (was 1.0: NaN failed the denominator's test and took its limit)."""
+    V = np.array([np.nan, 0.5, 0.0, 0.5])
+    rho = np.array([0.5, np.nan, 1.0, 0.5])
+    out = apply_albedo(V, rho, True)
+    assert np.isnan(out[:2]).all()
+    assert out[2] == 1.0                       # rho = 1, V = 0: the limit, as before
+    assert out[3] == pytest.approx(0.25 / 0.75)
+    assert np.isnan(apply_albedo(V, rho, False)[:2]).all()
+
+
 def test_sector_azimuths_are_centres():
     az = np.degrees(sector_azimuths(8))
     assert np.allclose(az, [22.5, 67.5, 112.5, 157.5, 202.5, 247.5, 292.5, 337.5])
