@@ -287,8 +287,10 @@ def sky_radiance(z, geometry, n_sectors=DEFAULT_SECTORS, sector_value=SECTOR_CEN
     else:
         phis = sector_azimuths(n_sectors)
     total = len(phis)
-    # a tile with walls: more rays a sector for V and SVF (method §4.8)
-    sub = sweep.sub_rays if sector_value == SECTOR_CENTRE and (radiance or sky_view) else 1
+    # a tile with walls: more rays a sector for V and SVF (method §4.8), under the uniform
+    # sky only (a sky's sector tables integrate its radiance over the sector's one horizon)
+    sub = (sweep.sub_rays if sector_value == SECTOR_CENTRE and (radiance or sky_view)
+           and sky is None else 1)
     # sectors of one octant share an orientation, so the oriented heights are made once
     g = sweep.geometry
     order = sorted(range(total), key=lambda i: Orientation(phis[i], g.dx_ref, g.dy).key)

@@ -165,7 +165,11 @@ def test_damaged_numba_cache_names_the_folder_to_delete(tmp_path):
                                            for n in dirs):
         pytest.skip("no compiled kernels cached yet")
     damaged = tmp_path / "numba-cache"
-    shutil.copytree(cache, damaged)
+    # a keyed folder (NUMBA_CACHE_DIR as core._numba.key_cache_dir hands it down, once this
+    # process has loaded a kernel) is copied as the keyed folder under the damaged base, where
+    # the child's key_cache_dir will look for it
+    keyed = os.path.basename(os.path.normpath(cache))
+    shutil.copytree(cache, damaged / keyed if keyed.startswith("skyshade-") else damaged)
     for folder, _, files in os.walk(damaged):
         for name in files:
             if name.endswith(".nbc"):

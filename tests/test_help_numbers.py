@@ -77,8 +77,9 @@ def test_sector_max_bias_matches_the_help():
     m = {"max_32": hn.sector_value_bias(32), "max_48": hn.sector_value_bias(48)}
     assert_pages_show(m)
     assert m["max_32"] < m["max_48"] < 0
-    # the dialog's help string quotes the same (no marker possible in a tr() string)
-    src = (ROOT / "algorithms" / "horizon.py").read_text()
+    # the dialog's help string quotes the same (no marker possible in a tr() string); it is
+    # SECTOR_VALUE's help in the parameter table
+    src = (ROOT / "core" / "parameters.py").read_text()
     for key in ("max_48", "max_32"):
         assert f"{abs(m[key]):.3f}" in re.sub(r'"\s*"', "", src), key
 
