@@ -132,6 +132,9 @@ def test_a_full_disk_fails_cleanly_and_keeps_the_previous_files(folder):
                        capture_output=True, text=True, env=_env(), timeout=600,
                        preexec_fn=_limited(30000), stdin=subprocess.DEVNULL)
     assert p.returncode == 1, p.stderr
+    # Debian 13's libtiff (GDAL 3.10) writes "_tiffWriteProc: File too large." itself to the
+    # process's stderr, outside GDAL's error handlers; the command's own words are one line
+    p.stderr = "\n".join(x for x in p.stderr.splitlines() if not x.startswith("_tiff"))
     line = _one_line_error(p)
     assert "failed: cannot write" in line and "free space" in line
     assert _snapshot(folder) == before          # both previous outputs as they were
