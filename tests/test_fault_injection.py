@@ -158,18 +158,22 @@ def test_killed_runs_leave_the_previous_file_or_a_complete_one(tmp_path):
 
 @pytest.mark.slow
 def test_damaged_numba_cache_names_the_folder_to_delete(tmp_path):
-    # the cache this run uses (make test: build/numba-cache; a matrix root has its own)
-    cache = os.environ.get("NUMBA_CACHE_DIR") or os.path.join(ROOT, "build", "numba-cache")
-    # (kernels cache under a folder per plugin version and sources: core/_numba.key_cache_dir)
+    # the cache this run uses (make test: build/numba-cache; a matrix root has its own), in
+    # the folder of this version and these sources (core/_numba.key_cache_dir; a keyed
+    # NUMBA_CACHE_DIR, as it is handed down once this process has loaded a kernel, counts
+    # from its base)
+    from skyshade.core._numba import cache_folder
+    base = os.path.normpath(os.environ.get("NUMBA_CACHE_DIR")
+                            or os.path.join(ROOT, "build", "numba-cache"))
+    if os.path.basename(base).startswith("skyshade-"):
+        base = os.path.dirname(base)
+    keyed = cache_folder()
+    cache = os.path.join(base, keyed)
     if not os.path.isdir(cache) or not any(n.startswith("core_") for _, dirs, _ in os.walk(cache)
                                            for n in dirs):
-        pytest.skip("no compiled kernels cached yet")
+        pytest.skip("no compiled kernels of these sources cached yet")
     damaged = tmp_path / "numba-cache"
-    # a keyed folder (NUMBA_CACHE_DIR as core._numba.key_cache_dir hands it down, once this
-    # process has loaded a kernel) is copied as the keyed folder under the damaged base, where
-    # the child's key_cache_dir will look for it
-    keyed = os.path.basename(os.path.normpath(cache))
-    shutil.copytree(cache, damaged / keyed if keyed.startswith("skyshade-") else damaged)
+    shutil.copytree(cache, damaged / keyed)   # where the child's key_cache_dir looks
     for folder, _, files in os.walk(damaged):
         for name in files:
             if name.endswith(".nbc"):
