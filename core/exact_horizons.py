@@ -55,12 +55,7 @@ def exact_horizons(z, geometry, rows, cols, phis, radius=0.0, curvature=False,
     method §5.
     """
     K = kernels("_exact_kernels")
-    z = np.ascontiguousarray(z, dtype=np.float64)
-    dx_rows = np.ascontiguousarray(geometry.dx_rows, dtype=np.float64)
-    if dx_rows.shape != (z.shape[0],):
-        raise ValueError("geometry must have one east-west spacing per row of z")
-    rows = np.ascontiguousarray(rows, dtype=np.int64)
-    cols = np.ascontiguousarray(cols, dtype=np.int64)
+    z, dx_rows, rows, cols = march_arguments(z, geometry, rows, cols)
     phis = np.ascontiguousarray(phis, dtype=np.float64)
     out = np.empty((rows.shape[0], phis.shape[0]))
     if rows.size == 0 or not np.isfinite(z).any():
@@ -111,3 +106,14 @@ def exact_radiance(z, geometry, rows, cols, n_azimuths=EXACT_AZIMUTHS, radius=0.
     V[bad] = np.nan
     SV[bad] = np.nan
     return V, 1.0 - SV
+
+
+def march_arguments(z, geometry, rows, cols):
+    """``(z, dx_rows, rows, cols)`` as the exact march's kernels take them: contiguous
+    float64 heights and spacings (one east-west spacing per row of z), int64 cells."""
+    z = np.ascontiguousarray(z, dtype=np.float64)
+    dx_rows = np.ascontiguousarray(geometry.dx_rows, dtype=np.float64)
+    if dx_rows.shape != (z.shape[0],):
+        raise ValueError("geometry must have one east-west spacing per row of z")
+    return (z, dx_rows, np.ascontiguousarray(rows, dtype=np.int64),
+            np.ascontiguousarray(cols, dtype=np.int64))

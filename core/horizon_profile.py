@@ -24,7 +24,7 @@ from collections import namedtuple
 
 import numpy as np
 
-from .exact_horizons import March, Rays, Surface
+from .exact_horizons import March, Rays, Surface, march_arguments
 from .geometry import DEFAULT_TOLERANCE, EARTH_RADIUS, curvature_matters
 from ._numba import KERNEL_LOCK, kernels
 from .planning import horizon_radius
@@ -73,12 +73,7 @@ def horizon_profile(z, geometry, rows, cols, n_azimuths=DEFAULT_AZIMUTHS, radius
     ``radius`` metres (0: to the raster's edge), ``curvature``: the drop d^2 / 2R
     (method §5).  NaN rows at nodata cells."""
     K = kernels("_exact_kernels")
-    z = np.ascontiguousarray(z, dtype=np.float64)
-    dx_rows = np.ascontiguousarray(geometry.dx_rows, dtype=np.float64)
-    if dx_rows.shape != (z.shape[0],):
-        raise ValueError("geometry must have one east-west spacing per row of z")
-    rows = np.ascontiguousarray(rows, dtype=np.int64)
-    cols = np.ascontiguousarray(cols, dtype=np.int64)
+    z, dx_rows, rows, cols = march_arguments(z, geometry, rows, cols)
     az = profile_azimuths(n_azimuths)
     tan = np.full((rows.shape[0], az.shape[0]), np.nan)
     dist = np.full_like(tan, np.nan)
