@@ -13,8 +13,10 @@ is replaced when the run succeeds; a failed, cancelled or terminated run leaves 
 """
 import argparse
 import contextlib
+import os
 import signal
 import sys
+import threading
 import time
 
 EXIT_OK, EXIT_FAILED, EXIT_USAGE, EXIT_CANCELLED = 0, 1, 2, 130
@@ -178,7 +180,7 @@ def main(argv=None):
     try:
         executor = _executor(args)
         with _numba.CompileWatch(None if args.quiet else lambda: _say_compiling(args, bar)):
-            log = _call(args, bar, executor)
+            log = _answering_signals(lambda: _call(args, bar, executor))
     except (InputProblem, _usage) as exc:
         return _fail(args, bar, executor, EXIT_USAGE, _one_line(exc))
     except (KeyboardInterrupt, InterruptedError):
@@ -203,6 +205,49 @@ def main(argv=None):
     if not args.quiet:
         print(log, file=sys.stderr)
     return EXIT_OK
+
+
+def _answering_signals(run):
+    """``run()`` in a worker thread while the main thread waits, so that SIGTERM and Ctrl-C
+    are answered at once: a Python signal handler runs only in the main thread, between
+    bytecodes, so a run in the main thread would answer only when its kernel returns (the
+    kernels release the GIL).  On a signal every temporary file is deleted at once
+    (:meth:`core.outputs.Unfinished.abandon`; no output is renamed afterwards) and the
+    exception goes on to :func:`main`, which exits without waiting for the kernel."""
+    from .core.outputs import UNFINISHED
+    result = {}
+
+    def work():
+        try:
+            result["value"] = run()
+        except BaseException as exc:  # noqa: BLE001  (re-raised in the main thread)
+            result["error"] = exc
+    worker = threading.Thread(target=work, name="skyshade-run", daemon=True)
+    worker.start()
+    try:
+        while worker.is_alive():
+            worker.join(0.25)
+    except BaseException:
+        UNFINISHED.abandon()
+        _answering_signals.abandoned = worker
+        raise
+    if "error" in result:
+        raise result["error"]
+    return result["value"]
+
+
+_answering_signals.abandoned = None
+
+
+def _exit_now_if_abandoned(status):
+    """The process ends here, with ``status``, when a signal left a kernel running in the
+    worker thread (the interpreter would wait for it, or tear it down mid-kernel)."""
+    worker = _answering_signals.abandoned
+    if worker is not None and worker.is_alive():
+        with contextlib.suppress(Exception):
+            sys.stdout.flush()
+            sys.stderr.flush()
+        os._exit(status)
 
 
 def _say_compiling(args, bar):
@@ -231,6 +276,7 @@ def _one_line(exc, limit=2000):
 def _fail(args, bar, executor, status, message):
     _finish(bar, executor)
     print(f"skyshade {args.algorithm}: {message}", file=sys.stderr)
+    _exit_now_if_abandoned(status)
     return status
 
 

@@ -221,7 +221,7 @@ def _march_far(z, dx_rows, dy, zmax, r, c, phi, march):
     return best, where
 
 
-@njit(cache=True, parallel=True)
+@njit(cache=True, nogil=True, parallel=True)
 def exact_horizon_tan(surface, rays, march, out):
     """out[i, a] = horizon tangent of cell (rays.rows[i], rays.cols[i]) at azimuth rays.phis[a].
 
@@ -244,7 +244,7 @@ def exact_horizon_tan(surface, rays, march, out):
         out[ci, ai] = _march(z, dx_rows, dy, zmax, rows[ci], cols[ci], phis[ai], march)
 
 
-@njit(cache=True, parallel=True)
+@njit(cache=True, nogil=True, parallel=True)
 def exact_horizon_tan_distance(surface, rays, march, out, distance):
     """:func:`exact_horizon_tan` and, in ``distance[i, a]``, the metres along the ray to the
     point that sets each horizon (:func:`_march_far`)."""

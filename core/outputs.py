@@ -190,19 +190,39 @@ class Unfinished:
         self.installed = False
         self.deferring = False
         self.pending = False
+        self.committing = threading.Lock()  # held while outputs are renamed (deferred)
+        self.abandoned = False
 
     @contextlib.contextmanager
     def deferred(self):
         """SIGTERM held back while several outputs are renamed onto their destinations (all
-        of them or none), then answered."""
-        self.deferring, self.pending = True, False
-        try:
-            yield
-        finally:
-            self.deferring = False
-            if self.pending:
-                self.pending = False
-                os.kill(os.getpid(), signal.SIGTERM)
+        of them or none), then answered.  After :meth:`abandon` nothing is renamed."""
+        with self.committing:
+            if self.abandoned:
+                raise InterruptedError("the run was abandoned (SIGTERM or Ctrl-C); "
+                                       "no output was renamed")
+            self.deferring, self.pending = True, False
+            try:
+                yield
+            finally:
+                self.deferring = False
+                if self.pending:
+                    self.pending = False
+                    os.kill(os.getpid(), signal.SIGTERM)
+
+    def abandon(self):
+        """Delete every temporary file now, for a main thread that answers a signal while
+        the run still works in another thread (the ``skyshade`` command): a rename under
+        way is let finish first, none begins afterwards."""
+        with self.committing:
+            self.abandoned = True
+            self.remove_temporaries()
+
+    def remove_temporaries(self):
+        for o in list(self.outputs):
+            for f in o.temporary_files():
+                with contextlib.suppress(OSError):
+                    os.remove(f)
 
     def add(self, output):
         with self.lock:
@@ -231,10 +251,7 @@ class Unfinished:
         if self.deferring:
             self.pending = True
             return
-        for o in list(self.outputs):
-            for f in o.temporary_files():
-                with contextlib.suppress(OSError):
-                    os.remove(f)
+        self.remove_temporaries()
         previous = self.previous
         self.installed = False
         restored = previous if previous is not None else signal.SIG_DFL

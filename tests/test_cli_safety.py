@@ -15,7 +15,6 @@ import sys
 import threading
 import time
 
-import numpy as np
 import pytest
 from osgeo import gdal
 
@@ -300,3 +299,66 @@ def test_ctrl_c_with_workers_exits_130_without_a_worker_traceback(folder):
     assert "Traceback" not in rest and "KeyboardInterrupt" not in rest, rest
     assert "cancelled; no output was written" in rest
     assert sorted(os.listdir(folder)) == ["dem.tif"]
+
+
+# One kernel call that runs for minutes: the real writers and their temporary files, then a
+# Numba loop that releases the GIL (as every kernel of core/ is declared), as a long
+# direction of a large tile would be.
+LONG_KERNEL = BOOT.replace("from skyshade.cli import main\n", (
+    "import numba, time\n"
+    "@numba.njit(nogil=True)\n"
+    "def spin(n):\n"          # a chain of dependent multiplies: about 1 ns each
+    "    x = numba.uint64(1)\n"
+    "    for i in range(n):\n"
+    "        x = x * numba.uint64(6364136223846793005) + numba.uint64(1442695040888963407)\n"
+    "    return x\n"
+    "spin(10)\n"
+    "import skyshade.core.jobs as jobs\n"
+    "original = jobs.compute_tile\n"
+    "def slow_tile(*a, **k):\n"
+    "    print('kernel under way', file=sys.stderr, flush=True)\n"
+    "    spin(200_000_000_000)\n"
+    "    return original(*a, **k)\n"
+    "jobs.compute_tile = slow_tile\n"
+    "from skyshade.cli import main\n"))
+
+
+@pytest.mark.parametrize("signum, status, words", [
+    (signal.SIGTERM, 128 + signal.SIGTERM, "terminated; no incomplete output was left"),
+    (signal.SIGINT, 130, "cancelled; no output was written")])
+def test_a_signal_is_answered_during_a_long_kernel(folder, signum, status, words):
+    proc = subprocess.Popen([sys.executable, "-c", LONG_KERNEL, "horizon",
+                             str(folder / "dem.tif"), str(folder / "v.tif"), "--sectors", "8",
+                             "--sky-view", str(folder / "s.tif"), "-q"],
+                            stderr=subprocess.PIPE, text=True, env=_env())
+    try:
+        line = proc.stderr.readline()
+        assert line.startswith("kernel under way"), line + proc.stderr.read()
+        assert _leftovers(folder), "no temporary file while writing"
+        proc.send_signal(signum)
+        # the kernel has minutes to go: answered at once, not when it returns
+        rest = proc.communicate(timeout=20)[1]
+    finally:
+        proc.kill()
+    assert proc.returncode == status, rest
+    assert words in rest and "Traceback" not in rest, rest
+    assert len(rest.strip().splitlines()) == 1, rest
+    assert _leftovers(folder) == []
+    assert sorted(os.listdir(folder)) == ["dem.tif"]
+
+
+def test_every_kernel_releases_the_gil():
+    """The command line answers signals while a kernel runs (cli._answering_signals) only
+    because the kernels release the GIL; QGIS's window stays live for the same reason."""
+    import ast
+    core = TESTS.parent / "core"
+    held, seen = [], 0
+    for path in sorted(core.rglob("*.py")):
+        for node in ast.walk(ast.parse(path.read_text())):
+            for d in getattr(node, "decorator_list", ()):
+                if isinstance(d, ast.Call) and getattr(d.func, "id", "") == "njit":
+                    seen += 1
+                    if not any(k.arg == "nogil" and getattr(k.value, "value", False)
+                               for k in d.keywords):
+                        held.append(f"{path.relative_to(core)}:{node.name}")
+    assert seen > 20 and held == []

@@ -23,7 +23,7 @@ from .lines import _store, column_samples, column_step, line_columns
 from .records import FarVertices, LineQueries, LineSamples
 
 
-@njit(cache=True, parallel=True)
+@njit(cache=True, nogil=True, parallel=True)
 def block_extremes(z, dr, dc, f, hi, lo):
     """Highest and lowest height of each f x f block of z into hi, lo (NaN ignored;
     NaN where a block has none).  Cell (i, j) of z lies in block
@@ -44,7 +44,7 @@ def block_extremes(z, dr, dc, f, hi, lo):
                     lo[a, b] = v
 
 
-@njit(cache=True, parallel=True)
+@njit(cache=True, nogil=True, parallel=True)
 def far_vertices(d, query, v, nchunk):
     """The horizon-setting vertex of every coarse cell of one level and direction,
     seen from its query height (NaN: no query), into v (method §5.1)."""
@@ -231,7 +231,7 @@ def _vertex(hull_t, hull_u, top, nearer, start, tq, uq):
     return i
 
 
-@njit(cache=True, parallel=True, error_model="numpy")
+@njit(cache=True, nogil=True, parallel=True, error_model="numpy")
 def carry_down(z, H, v, where, dx_rows, ray):
     """Raise each fine cell's tangent H to that of its block's vertex seen from its
     own height and position along the ray (method §5.1).
@@ -265,7 +265,7 @@ def carry_down(z, H, v, where, dx_rows, ray):
                 hi[j] = g
 
 
-@njit(cache=True, parallel=True, error_model="numpy")
+@njit(cache=True, nogil=True, parallel=True, error_model="numpy")
 def carry_level(query, v, parent, where, ray):
     """Keep, per cell of a level, the better of its own vertex and its parent
     block's (the next coarser level's combined vertex), both seen from the cell's

@@ -36,7 +36,7 @@ def corner_neighbour(heights, r, c, dr, dc, z0, zr, zc):
     return v
 
 
-@njit(cache=True, parallel=True)
+@njit(cache=True, nogil=True, parallel=True)
 def horn_gradient(heights, dx_rows, dy, P, Q):
     """Horn's 3x3 gradient (GDAL hillshade's default): p = dz/deast, q = dz/dnorth.
 
@@ -64,7 +64,7 @@ def horn_gradient(heights, dx_rows, dy, P, Q):
             Q[r, c] = ((z1 + 2.0 * z2 + z3) - (z7 + 2.0 * z8 + z9)) / (8.0 * dy)
 
 
-@njit(cache=True, parallel=True)
+@njit(cache=True, nogil=True, parallel=True)
 def steepest_facet(heights, dx_rows, dy):
     """Largest slope (tan) between 8-neighbour cells: no line of sight can rise faster."""
     n_rows, n_cols = heights.shape

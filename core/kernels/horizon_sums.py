@@ -11,7 +11,7 @@ from numba import njit, prange
 from .radiance import atan_pos
 
 
-@njit(cache=True, parallel=True, error_model="numpy")
+@njit(cache=True, nogil=True, parallel=True, error_model="numpy")
 def sine_from_tan(H, weight, sine):
     """``sine += weight sin(max(Theta, 0))``: the sky-view factor's sum of
     ``radiance_from_tan`` (the same expression, so the same bits) without the
@@ -26,7 +26,7 @@ def sine_from_tan(H, weight, sine):
             s_row[c] += weight * (h / math.sqrt(1.0 + h * h))
 
 
-@njit(cache=True, parallel=True, error_model="numpy")
+@njit(cache=True, nogil=True, parallel=True, error_model="numpy")
 def openness_from_tan(H, weight, sums):
     """Add one sector, of relative width ``weight``, to the openness sums (method §2.1):
     ``sums.angle += weight Theta`` (radians, signed: below the horizontal is negative) where
@@ -47,7 +47,7 @@ def openness_from_tan(H, weight, sums):
                 u_row[c] += weight
 
 
-@njit(cache=True, parallel=True, error_model="numpy")
+@njit(cache=True, nogil=True, parallel=True, error_model="numpy")
 def cosine_from_tan(H, weight, cos2):
     """``cos2 += weight cos^2(max(Theta, 0))`` = ``weight / (1 + max(tan Theta, 0)^2)``: the
     cosine-weighted sky-view factor's sum (method §2.2).  ``-inf`` (nothing ahead) counts as a

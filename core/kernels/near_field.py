@@ -4,7 +4,7 @@ from numba import njit, prange
 from .lines import grid_line_height
 
 
-@njit(cache=True, parallel=True, error_model="numpy")
+@njit(cache=True, nogil=True, parallel=True, error_model="numpy")
 def near_field(heights, pattern, ray_step, inv_re, has_nan, H, box):
     """Raise every cell's horizon tangent H to that of its near field: its own ray.
 

@@ -30,7 +30,7 @@ def atan_pos(x):
     return HALF_PI - a if big else a
 
 
-@njit(cache=True, parallel=True, error_model="numpy")
+@njit(cache=True, nogil=True, parallel=True, error_model="numpy")
 def radiance_from_tan(H, normals, sin_phi, cos_phi, weight, sky):
     """Add one sector of the sector sum (method §2) from its horizon tangents H.
 

@@ -11,7 +11,7 @@ import math
 from numba import njit, prange
 
 
-@njit(cache=True, parallel=True, error_model="numpy")
+@njit(cache=True, nogil=True, parallel=True, error_model="numpy")
 def radiance_from_tables(H, normals, sin_phi, cos_phi, weight, table, sky):
     """Add one sector of the tabulated sector sum (method §2) from its horizon tangents H.
 

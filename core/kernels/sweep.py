@@ -37,7 +37,7 @@ from .lines import (cell_columns, column_step, line_columns, line_samples,
 from .records import Ahead, Answers, LinePair, LineSamples, Tangents
 
 
-@njit(cache=True, parallel=True)
+@njit(cache=True, nogil=True, parallel=True)
 def sweep(d, H, nchunk):
     """Far-field horizon tangents of direction ``d`` into H (the oriented view of the tile).
 
