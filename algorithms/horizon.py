@@ -7,6 +7,7 @@ from osgeo import gdal
 from qgis.core import QgsProcessingException
 
 from ..core import jobs, parameters, planning, skies
+from ..core.direction import search_method
 from ..core.horizons import HorizonSweep, horizon_degrees, sky_radiance
 from ..core.openness import OpennessSums, negative_openness_tile
 from ..core.radiance import apply_albedo
@@ -233,6 +234,9 @@ class HorizonAlgorithm(TiledRasterAlgorithm):
                 else tr("whole raster")), how=how, n_sectors=n_sectors,
                     sector_value=tr(SECTOR_VALUES[s.sector_value]).lower(),
                     azimuth=math.degrees(sh_az), altitude=math.degrees(sh_alt), weight=sh_w))
+        feedback.pushInfo(tr("Horizon search: {method}.").format(
+            method=search_method(far.near_radius if far is not None else sweep_radius,
+                                 src.geometry)))
         alb_raster = AlbedoRaster(s.albedo_layer) if s.albedo_layer is not None else None
         tables = common.sky_tables(s.sky, n_sectors)
         sweeps = tables.n_sectors if tables is not None else n_sectors

@@ -33,6 +33,12 @@ SUB_RAYS = 4
 # (vectorised), and the far field starts there.
 NEAR_COLUMNS = 8
 
+# A search radius of at most this many columns is marched directly: the near
+# field (each cell's own ray over the grid-line crossings, method §4.4) reaches
+# the whole radius and no sweep line runs (method §4.9).  Measured crossover
+# against the windowed sweep: scripts/small_radius.py.
+DIRECT_MARCH_COLUMNS = 256
+
 # The lines of one direction (method §4.1): line k passes the oriented row
 # k + phase + slope * column; lines first .. first + count - 1 cover the tile.
 # window: the far field's length in columns (0: unlimited, method §4.6); near:
@@ -224,6 +230,21 @@ def steps(o, geometry, tile_shape):
     return Steps(along[0], along[1], across), ray_step, h_ref
 
 
+def search_method(radius, geometry):
+    """How a sweep of search radius ``radius`` (metres, 0: unlimited) finds the horizons, in
+    words for the log: the direct march where the radius spans at most DIRECT_MARCH_COLUMNS
+    columns (method §4.9), the line sweep elsewhere.  A column step is longest on the
+    diagonals, so a radius may span more columns along the axes than between them."""
+    most = window_columns(radius, min(geometry.dx_ref, geometry.dy))  # along an axis
+    least = window_columns(radius, math.hypot(geometry.dx_ref, geometry.dy))  # a diagonal
+    if 0 < most <= DIRECT_MARCH_COLUMNS:
+        return "direct march of each cell's ray"
+    if 0 < least <= DIRECT_MARCH_COLUMNS:
+        return (f"direct march where the radius spans at most {DIRECT_MARCH_COLUMNS} columns, "
+                "line sweep in the other directions")
+    return "line sweep"
+
+
 def window_columns(radius, h_ref):
     """Far-field window in columns for a search radius (0: unlimited, method §4.6, §5)."""
     if radius > 0:
@@ -265,7 +286,10 @@ def plan_direction(phi, geometry, tile_shape, origin=(0, 0), shape=None, radius=
     step, ray_step, h_ref = steps(o, geometry, tile_shape)
     window = window_columns(radius, h_ref)
     near = NEAR_COLUMNS if near_columns is None else int(near_columns)
-    near = min(near, window) if window > 0 else near
+    if 0 < window <= DIRECT_MARCH_COLUMNS:
+        near = window   # the direct march: the near field is the whole search (method §4.9)
+    elif window > 0:
+        near = min(near, window)
     gradient, sign = gradient_across(o)
     nr0, nc0, nr1, nc1, nw, nf2, nif = near_pattern(o.s, near)
     nr0, nc0 = o.offsets(nr0, nc0)

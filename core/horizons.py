@@ -65,6 +65,8 @@ class HorizonSweep:
         self.origin = origin
         self.shape = tuple(shape) if shape is not None else self.z.shape
         self.radius = float(radius or 0.0)
+        if self.radius >= raster_diagonal(self.shape, geometry):
+            self.radius = 0.0   # a radius past every cell of the raster cuts nothing
         if far_field is not None:
             self.radius = float(far_field.plan.near_radius)
         self.inv_re = 1.0 / EARTH_RADIUS if curvature else 0.0
@@ -147,8 +149,16 @@ class HorizonSweep:
         plan = plan_direction(phi, self.geometry, self.z.shape, self.origin, self.shape,
                               self.radius, self.near_columns)
         o = plan.orientation
-        crop = None if self.core is None else crop_to_core(plan, self.z.shape, self.core)
-        if crop is None:
+        direct = 0 < plan.lines.window <= plan.lines.near
+        crop = None if direct or self.core is None else crop_to_core(plan, self.z.shape,
+                                                                      self.core)
+        if direct:
+            # the radius within the near field: each cell's own ray is the whole search,
+            # no line is swept (the direct march, method §4.9)
+            direction = None
+            H = np.full(self.z.shape, -np.inf)
+            H[~self.valid] = np.nan
+        elif crop is None:
             if self._heights[0] != o.key:
                 self._heights = (o.key, np.ascontiguousarray(self._oriented_copy("z", o)))
             surface = Surface(self._heights[1], self._oriented_copy(plan.gradient, o), self.inv_re)
@@ -162,9 +172,9 @@ class HorizonSweep:
             direction = Direction(Surface(heights, gradient, self.inv_re), lines, columns, steps)
             H = np.full(self.z.shape, -np.inf)
             view = o.view(H)[rows, cols]
-        nchunk = max(1, min(direction.lines.count - 1, _chunks()))
         with KERNEL_LOCK:
-            self.K.sweep(direction, view, nchunk)
+            if direction is not None:
+                self.K.sweep(direction, view, max(1, min(direction.lines.count - 1, _chunks())))
             self.K.near_field(self.z, plan.near, plan.ray_step, self.inv_re, self.has_nan, H,
                               self._box)
         if self.far is not None:
@@ -250,6 +260,12 @@ class HorizonSweep:
         V[..., ~self.valid] = np.nan
         SV[~self.valid] = np.nan
         return V, SV
+
+
+def raster_diagonal(shape, geometry):
+    """The longest distance between two cells of a raster of ``shape`` (metres)."""
+    return math.hypot((shape[0] - 1) * float(geometry.dy),
+                      (shape[1] - 1) * float(np.max(geometry.dx_rows)))
 
 
 def sky_radiance(z, geometry, n_sectors=DEFAULT_SECTORS, sector_value=SECTOR_CENTRE, radius=0.0,

@@ -18,6 +18,7 @@ from . import parameters, skies
 from ._numba import compile_note, compile_seconds
 from .horizons import DEFAULT_SECTORS, HorizonSweep, horizon_degrees, sky_radiance  # noqa: F401
 from .multihillshade import multihillshade_tile, pointshade_tile
+from .direction import search_method
 from .geometry import DEFAULT_TOLERANCE  # noqa: F401
 from .openness import OpennessSums, negative_openness_tile
 from .parameters import MAX_SECTORS  # noqa: F401  (the API's and the command line's name)
@@ -84,8 +85,11 @@ class Job:
         """What the run does, in the words of the QGIS log."""
         p = self.plan
         radius = f"{p.radius:.0f} m" if p.radius else "whole raster"
+        searched = p.far.near_radius if p.far is not None else p.radius
+        method = (f" ({search_method(searched, self.geometry)})"
+                  if self.algorithm == "horizon" else "")
         lines = list(p.notes) + [f"{len(p.tiles)} tile(s), halo {p.halo[0]} x {p.halo[1]} cells; "
-                                 f"sweep radius {radius}; earth curvature "
+                                 f"sweep radius {radius}{method}; earth curvature "
                                  f"{'on' if p.curvature else 'off'}."]
         if self.compiled_from is not None and compile_seconds() > self.compiled_from:
             lines.append(compile_note(compile_seconds() - self.compiled_from))

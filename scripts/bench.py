@@ -172,6 +172,9 @@ def main(argv=None):
         bench_far.main([])
     if openness_rows:
         openness_vs_rvt.update_pages(openness_rows, load, openness_costs)
+    # small radii: the direct march against the line sweep and RVT -> help/method.html §4.9
+    import small_radius
+    small_radius.main([])
     # the numbers the help quotes about the techniques' limits (canyon, pit, SECTOR_VALUE max,
     # open plane) -> their <!--hn:KEY--> markers in help/*.html and README.md
     import help_numbers

@@ -391,15 +391,15 @@ def test_radius_includes_within_and_drops_beyond(radius):
     V, _ = sky_radiance(z, g, 32, radius=radius)
     assert abs(V[r0, c0] - expected) <= 2e-4, \
         f"radius {radius}: V {V[r0, c0]:.6f}, brute force within radius {expected:.6f}"
-    # and exactly: the windowed sweep's horizons equal the unlimited one where the wall
-    # is inside, and the flat plain's 0 where it is beyond
+    # and exactly: the horizons within the radius (here all marched directly, method §4.9)
+    # equal each cell's own exact ray where the wall is inside, and the flat plain's 0
+    # where it is beyond
     win = HorizonSweep(z, g, radius=radius)
-    full = HorizonSweep(z, g)
-    for phi, ins, bey in zip(phis, inside, beyond):
+    truth = ref.dense_horizons(z, g, [r0], [c0], phis=phis, grid_lines_only=True)[0]
+    for phi, ins, bey, hf in zip(phis, inside, beyond, truth):
         hw = win.horizon_tan(phi)[r0, c0]
         if ins:
-            hf = full.horizon_tan(phi)[r0, c0]
-            assert hw == pytest.approx(hf, rel=1e-12, abs=1e-12), (math.degrees(phi), hw, hf)
+            assert hw == pytest.approx(hf, rel=1e-9, abs=1e-12), (math.degrees(phi), hw, hf)
         else:
             assert abs(hw) <= 1e-12, (math.degrees(phi), hw)
 

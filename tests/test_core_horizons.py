@@ -266,3 +266,33 @@ def test_core_crop_equals_whole_tile(geographic):
             assert np.array_equal(np.isneginf(a), np.isneginf(b)), phi
             fin = np.isfinite(a)
             assert np.abs(a[fin] - b[fin]).max() <= 1e-12 * (1 + np.abs(a[fin]).max()), (radius, phi)
+
+
+@pytest.mark.parametrize("radius_cells, cell", [(3.5, 10.0), (20.0, 10.0), (40.0, 2.0)])
+def test_the_direct_march_is_the_exact_grid_line_search_within_the_radius(radius_cells, cell):
+    """Method §4.9: a radius of at most DIRECT_MARCH_COLUMNS columns is searched by each
+    cell's own ray over the grid-line crossings, exactly (no line blended): the tests'
+    independent exact march (tests/reference.py) out to the same columns agrees to round-off,
+    in every direction, at cells near the edge as well as inside."""
+    import reference as ref
+    from skyshade.core import direction as D
+    n = 90
+    z = fractal(n, n, seed=3, relief=40.0 * cell)
+    g = GridGeometry.projected(n, cell, cell)
+    radius = radius_cells * cell
+    rng = np.random.default_rng(2)
+    rr, cc = rng.integers(0, n, 150), rng.integers(0, n, 150)
+    sweep = HorizonSweep(z, g, radius=radius)
+    worst = 0.0
+    for phi in (np.arange(16) + 0.5) * (2 * math.pi / 16):
+        plan = D.plan_direction(phi, g, z.shape, radius=radius)
+        assert 0 < plan.lines.window == plan.lines.near <= D.DIRECT_MARCH_COLUMNS
+        h_ref = D.steps(plan.orientation, g, z.shape)[2]
+        # the march reaches the crossings of its columns 1 .. window: to window column steps
+        truth = ref.dense_horizons(z, g, rr, cc, phis=[phi], grid_lines_only=True,
+                                   radius=plan.lines.window * h_ref * (1 + 1e-12))[:, 0]
+        got = sweep.horizon_tan(phi)[rr, cc]
+        assert np.array_equal(np.isinf(got), np.isinf(truth)), math.degrees(phi)
+        both = np.isfinite(truth)
+        worst = max(worst, float(np.max(np.abs(got[both] - truth[both]), initial=0.0)))
+    assert worst <= 1e-9, worst

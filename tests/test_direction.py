@@ -189,7 +189,20 @@ def test_near_field_count_follows_the_window():
     g = GridGeometry.projected(20, 10.0, 10.0)
     assert D.plan_direction(0.3, g, (20, 20)).lines.near == D.NEAR_COLUMNS
     assert D.plan_direction(0.3, g, (20, 20), radius=35.0).lines.near == 3
-    assert D.plan_direction(0.3, g, (20, 20), radius=1000.0).lines.near == D.NEAR_COLUMNS
+    # up to DIRECT_MARCH_COLUMNS the near field is the whole search (the direct march, §4.9)
+    lines = D.plan_direction(0.3, g, (20, 20), radius=1000.0).lines
+    assert lines.near == lines.window == 95
+    far = math.hypot(10.0, 10.0 * math.tan(0.3)) * (D.DIRECT_MARCH_COLUMNS + 1.5)
+    assert D.plan_direction(0.3, g, (20, 20), radius=far).lines.near == D.NEAR_COLUMNS
+
+
+def test_the_log_names_the_search_method():
+    g = GridGeometry.projected(20, 10.0, 10.0)
+    n = D.DIRECT_MARCH_COLUMNS
+    assert D.search_method(0.0, g) == "line sweep"
+    assert D.search_method(10.0 * n, g) == "direct march of each cell's ray"
+    assert D.search_method(10.0 * (n + 1), g).startswith("direct march where")
+    assert D.search_method(10.0 * 1.5 * n, g) == "line sweep"
 
 
 @pytest.mark.parametrize("s", [0.0, 0.25, 0.3, 0.5, 0.77, 1.0])
