@@ -298,11 +298,18 @@ def test_tiles_equal_one_tile(tmp_path):
 
 
 def test_automatic_radius_is_exact(tmp_path):
-    """relief / tan(lowest ring): nothing farther can shadow any source."""
+    """relief / tan(lowest ring): nothing farther can shadow any source.  Against a search
+    as far as any two cells of the raster lie apart, by the same method (both radii span
+    fewer columns than DIRECT_MARCH_COLUMNS: the direct march, method §4.9; a radius past
+    the diagonal would be the unlimited line sweep, another approximation)."""
     path = crop(BIG_TUJUNGA, tmp_path / "bt.tif", 200, 100, 120, 100)
+    ds = gdal.Open(str(path))
+    cell = ds.GetGeoTransform()[1]
+    diagonal = math.hypot(ds.RasterXSize - 1, ds.RasterYSize - 1) * cell
+    ds = None
     Va = run("multihillshade", tmp_path / "auto.tif", INPUT=path, SAMPLES=25, TILE_SIZE=40)
     Vu = run("multihillshade", tmp_path / "unl.tif", INPUT=path, SAMPLES=25, TILE_SIZE=0,
-             RADIUS=1e7)
+             RADIUS=0.999 * diagonal)
     assert np.abs(Va - Vu).max() < 1e-6
 
 
