@@ -19,6 +19,7 @@ from qgis.core import (
     QgsProcessingParameterBoolean,
     QgsProcessingParameterEnum,
     QgsProcessingParameterFileDestination,
+    QgsProcessingParameterFolderDestination,
     QgsProcessingParameterNumber,
     QgsProcessingParameterRasterDestination,
     QgsProcessingParameterRasterLayer,
@@ -89,6 +90,9 @@ def definition(spec, metadata=None):
     elif kind == parameters_.STRING:
         p = QgsProcessingParameterString(spec.name, label, defaultValue=spec.default,
                                          optional=spec.optional)
+    elif kind == parameters_.FOLDER_OUT:
+        p = QgsProcessingParameterFolderDestination(spec.name, label, optional=spec.optional,
+                                                    createByDefault=spec.create)
     else:
         p = QgsProcessingParameterRasterDestination(spec.name, label, optional=spec.optional,
                                                     createByDefault=spec.create)

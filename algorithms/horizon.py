@@ -1,12 +1,13 @@
 """skyshade:horizon, the paper's Horizon Technique (section 3.2)."""
 import math
+import os
 from types import SimpleNamespace
 
 import numpy as np
 from osgeo import gdal
 from qgis.core import QgsProcessingException
 
-from ..core import jobs, parameters, planning, skies
+from ..core import grass_horizons, jobs, parameters, planning, skies
 from ..core.horizons import HorizonSweep, horizon_degrees, sky_radiance
 from ..core.openness import OpennessSums, negative_openness_tile
 from ..core.radiance import apply_albedo
@@ -29,9 +30,14 @@ SKY_VIEW_COSINE = "SKY_VIEW_COSINE"
 HORIZONS = "HORIZONS"
 POSITIVE_OPENNESS = "POSITIVE_OPENNESS"
 NEGATIVE_OPENNESS = "NEGATIVE_OPENNESS"
+HORIZONS_GRASS = "HORIZONS_GRASS"
+HORIZON_STEP = "HORIZON_STEP"
+HORIZON_BASENAME = "HORIZON_BASENAME"
 # every raster a run can write; OUTPUT may be left out when another is asked for
 DESTINATIONS = (OUTPUT, SKY_VIEW, HORIZONS, POSITIVE_OPENNESS, NEGATIVE_OPENNESS,
                 SKY_VIEW_COSINE)
+# the outputs made from the SECTORS sectors' sweep (HORIZONS_GRASS alone needs none of it)
+SECTOR_OUTPUTS = {OUTPUT, SKY_VIEW, HORIZONS, POSITIVE_OPENNESS, SKY_VIEW_COSINE}
 
 SECTOR_VALUES = parameters.SECTOR_VALUES
 # working bytes per tile cell (the memory guard of common.plan_run): core/jobs.py's, the
@@ -114,6 +120,33 @@ class AlbedoRaster:
         return to_albedo(raw, self.nodata, self.scale, self.offset)
 
 
+def grass_folder_problem(folder, names, dem, others=()):
+    """Refuse, naming HORIZONS_GRASS, a folder the GRASS horizons cannot be written to, or
+    whose files (``names``) would overwrite a file the run reads as INPUT or another output
+    (``others``: (parameter, path) pairs), before anything is computed."""
+    why = grass_horizons.folder_problem(folder)
+    if why is not None:
+        raise common.fail(HORIZONS_GRASS, tr("cannot write the GRASS horizons: {why}").format(
+            why=why), tr("Give a folder you can write to (it is created if missing, in a "
+                         "folder that exists)."))
+    written = [os.path.join(folder, n) for n in names]
+    written += [w + ".aux.xml" for w in written]
+    if dem is not None:
+        hit = common.input_collision(written, [(INPUT, f)
+                                               for f in common.gdal_file_list(dem.source())])
+        if hit:
+            raise common.fail(HORIZONS_GRASS, tr(
+                "writing '{file}' would overwrite '{read}', which the run reads as INPUT")
+                .format(file=hit[0], read=hit[1]), tr(
+                "Choose another folder or basename; SkyShade never modifies its input."))
+    hit = common.output_collision(written, [(name, [path, path + ".aux.xml"])
+                                            for name, path in others])
+    if hit:
+        raise common.fail(HORIZONS_GRASS, tr("HORIZONS_GRASS and {other} would both write "
+                                             "'{file}'").format(other=hit[2], file=hit[1]),
+                          tr("Give each output its own file name."))
+
+
 class HorizonAlgorithm(TiledRasterAlgorithm):
     def name(self):
         return "horizon"
@@ -187,15 +220,24 @@ class HorizonAlgorithm(TiledRasterAlgorithm):
             raise QgsProcessingException(problem)
         wanted = {name for name in DESTINATIONS
                   if self.parameterAsOutputLayer(parameters_, name, context)}
+        step, basename = read(HORIZON_STEP), read(HORIZON_BASENAME)
+        folder = self.parameterAsFileOutput(parameters_, HORIZONS_GRASS, context)
+        if folder:
+            grass_folder_problem(
+                folder, grass_horizons.file_names(basename, step),
+                self.parameterAsRasterLayer(parameters_, INPUT, context),
+                [(name, self.parameterAsOutputLayer(parameters_, name, context))
+                 for name in wanted])
+            wanted.add(HORIZONS_GRASS)
         require(wanted, OUTPUT, tr("no output is asked for"),
                 tr("Give a file (or a temporary output) for {OUTPUT}, or for one of {others}.")
-                .format(OUTPUT=OUTPUT, others=", ".join(DESTINATIONS[1:])))
+                .format(OUTPUT=OUTPUT, others=", ".join(DESTINATIONS[1:] + (HORIZONS_GRASS,))))
         sky = common.read_sky(self, parameters_, context)
         common.check_sky_cost(sky, n_sectors=n_sectors)
         return SimpleNamespace(
             wanted=wanted,
             sectors=n_sectors, radius=radius, shadow=shadow, albedo=albedo, albedo_layer=alb,
-            sky=sky,
+            sky=sky, horizon_step=step, horizon_basename=basename,
             sector_value=read(SECTOR_VALUE), tolerance=read(TOLERANCE),
             tile_size=read(TILE_SIZE), interreflection=read(INTERREFLECTION))
 
@@ -252,7 +294,18 @@ class HorizonAlgorithm(TiledRasterAlgorithm):
                                  "them).").format(n_sectors=n_sectors, resweep=resweep))
         compute = self._tile_computer(src, s, (sweep_radius, curvature, pyramid), alb_raster,
                                       (tables, terrain))
-        steps = sweeps + resweep + (n_sectors if NEGATIVE_OPENNESS in s.wanted else 0)
+        grass = (len(grass_horizons.angles(s.horizon_step)) if HORIZONS_GRASS in s.wanted
+                 else 0)
+        steps = ((sweeps + resweep) * bool(s.wanted & SECTOR_OUTPUTS) + grass
+                 + (n_sectors if NEGATIVE_OPENNESS in s.wanted else 0))
+        if grass:
+            feedback.pushInfo(tr("Horizons for GRASS r.sun: {n} directions every {step} deg "
+                                 "counter-clockwise from east, {first} ... {last}; use r.sun "
+                                 "horizon_basename={basename} horizon_step={step}.").format(
+                n=grass, step=grass_horizons.step_text(s.horizon_step),
+                basename=s.horizon_basename,
+                first=grass_horizons.file_names(s.horizon_basename, s.horizon_step)[0],
+                last=grass_horizons.file_names(s.horizon_basename, s.horizon_step)[-1]))
 
         azimuths = [(i + 0.5) * 360.0 / n_sectors for i in range(n_sectors)]
         outputs = [
@@ -266,7 +319,10 @@ class HorizonAlgorithm(TiledRasterAlgorithm):
             RasterOutput(NEGATIVE_OPENNESS, tr("Negative openness (horizon)"),
                          ["negative openness, degrees"], True),
             RasterOutput(SKY_VIEW_COSINE, tr("Sky-view factor, cosine-weighted (horizon)"),
-                         ["cosine-weighted sky-view factor"], True)]
+                         ["cosine-weighted sky-view factor"], True),
+            RasterOutput(HORIZONS_GRASS, tr("Horizons for GRASS r.sun (horizon)"),
+                         grass_horizons.descriptions(s.horizon_step), True,
+                         files=grass_horizons.file_names(s.horizon_basename, s.horizon_step))]
         return TilePlan(tiles, outputs, compute, steps=steps, done=tr(", {n_sectors} sectors").format(
             n_sectors=n_sectors))
 
@@ -285,6 +341,7 @@ class HorizonAlgorithm(TiledRasterAlgorithm):
         # the sky's sector of each equal sector it kept (the others are swept again below)
         kept = {} if terrain is None else {int(j): i for i, j in enumerate(terrain) if j >= 0}
         centres = skies.equal_centres(s.sectors)
+        grass_azimuths = grass_horizons.azimuths(s.horizon_step)
 
         def compute(t, z, progress, out):
             core = t.core
@@ -311,9 +368,14 @@ class HorizonAlgorithm(TiledRasterAlgorithm):
             sweep = HorizonSweep(z, tile_g, (t.r0, t.c0), (src.rows, src.cols),
                                  sweep_radius, curvature, far_field=pyramid,
                                  core=t.core_box)
-            V, SVF = sky_radiance(z, tile_g, s.sectors, s.sector_value, horizon_sink=sink,
-                                  progress=progress, sweep=sweep, sky=tables,
-                                  radiance=OUTPUT in out, sky_view=SKY_VIEW in out)
+            V = SVF = None
+            if any(name in out for name in SECTOR_OUTPUTS):
+                V, SVF = sky_radiance(z, tile_g, s.sectors, s.sector_value, horizon_sink=sink,
+                                      progress=progress, sweep=sweep, sky=tables,
+                                      radiance=OUTPUT in out, sky_view=SKY_VIEW in out)
+            if HORIZONS_GRASS in out:
+                for band, heights in jobs.grass_tile(sweep, grass_azimuths, core, progress):
+                    out.write(HORIZONS_GRASS, heights, band=band)
             if terrain is not None and (HORIZONS in out or positive is not None
                                         or cosine is not None):
                 for i in np.flatnonzero(terrain < 0):

@@ -14,6 +14,7 @@ from typing import Callable, List, Optional
 
 from qgis.core import QgsProcessingException
 
+from ..core.grass_horizons import open_folder
 from . import common
 from .i18n import tr
 from .common import CREATION_OPTIONS, OutputRaster, SkyShadeAlgorithm, Stopwatch
@@ -27,6 +28,7 @@ class RasterOutput:
     title: str                  # the layer's name when QGIS loads it
     descriptions: List[str]     # one per band
     optional: bool = False      # created only when a path is given
+    files: Optional[List[str]] = None   # a folder output: one single-band file per band
 
 
 @dataclass
@@ -88,6 +90,14 @@ def _open_outputs(alg, src, plan, parameters, context):
     rasters, paths = {}, {}
     with _discarded_on_failure(rasters):
         for o in plan.outputs:
+            if o.files is not None:
+                folder = alg.parameterAsFileOutput(parameters, o.name, context)
+                paths[o.name] = folder or None
+                if folder:
+                    rasters[o.name] = open_folder(
+                        folder, o.files, lambda path, k, o=o: OutputRaster(
+                            path, src, 1, options, context, [o.descriptions[k]]))
+                continue
             path = alg.parameterAsOutputLayer(parameters, o.name, context)
             paths[o.name] = path or None
             if path or not o.optional:
@@ -142,7 +152,8 @@ class TiledRasterAlgorithm(SkyShadeAlgorithm):
         if plan.summary is not None:
             feedback.pushInfo(plan.summary())
         for o in plan.outputs:
-            finish_output(self, context, paths[o.name], o.name, o.title)
+            if o.files is None:   # a folder's files are not loaded (GRASS reads them)
+                finish_output(self, context, paths[o.name], o.name, o.title)
         feedback.pushInfo(tr("Done in {clock}: {cols} x {rows} cells{done}.").format(
             clock=clock, cols=src.cols, rows=src.rows, done=plan.done))
         return paths

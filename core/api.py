@@ -51,7 +51,7 @@ from typing import NamedTuple, Optional
 
 import numpy as np
 
-from . import dataarrays, jobs, outputs, parameters
+from . import dataarrays, grass_horizons, jobs, outputs, parameters
 from .geometry import GridGeometry
 from .planning import InputProblem
 from .rasters import (AlbedoSource, ArraySource, GdalSource, RasterWriter, check_destination,
@@ -76,14 +76,17 @@ class HorizonResult(_HorizonFields):
     words (radius, far field, tiles).  ``positive_openness`` and ``negative_openness``
     (rows, cols, degrees) and ``sky_view_cosine`` (rows, cols: the cosine-weighted sky-view
     factor of a horizontal surface) or None are attributes beside the four fields (a result
-    still unpacks into v, sky_view, horizons, log)."""
+    still unpacks into v, sky_view, horizons, log), and ``horizons_grass`` (directions,
+    rows, cols: r.horizon's horizon heights in radians, direction k at k x horizon_step
+    degrees counter-clockwise from east; core/grass_horizons.py) or None."""
 
     def __new__(cls, v, sky_view, horizons, log, positive_openness=None,
-                negative_openness=None, sky_view_cosine=None):
+                negative_openness=None, sky_view_cosine=None, horizons_grass=None):
         self = super().__new__(cls, v, sky_view, horizons, log)
         self.positive_openness = positive_openness
         self.negative_openness = negative_openness
         self.sky_view_cosine = sky_view_cosine
+        self.horizons_grass = horizons_grass
         return self
 
 
@@ -150,7 +153,8 @@ _WHOLE = {"sectors": "SECTORS", "sector_value": "SECTOR_VALUE", "samples": "SAMP
 _REAL = {"radius": "RADIUS", "tolerance": "TOLERANCE", "z_factor": "Z_FACTOR",
          "shadow_weight": "SHADOW_WEIGHT", "shadow_azimuth": "SHADOW_AZIMUTH",
          "shadow_altitude": "SHADOW_ALTITUDE", "azimuth": "AZIMUTH", "altitude": "ALTITUDE",
-         "shadow_darkening": "SHADOW_DARKENING", "albedo": "ALBEDO"}
+         "shadow_darkening": "SHADOW_DARKENING", "albedo": "ALBEDO",
+         "horizon_step": "HORIZON_STEP"}
 _OPTIONAL = {"nodata": "NODATA", "scale": "SCALE", "offset": "OFFSET"}
 
 
@@ -267,7 +271,8 @@ def horizon(dem, cell_size=None, geotransform=None, crs=None, *, nodata=None, sc
             shadow_weight=_H["shadow_weight"], shadow_azimuth=_H["shadow_azimuth"],
             shadow_altitude=_H["shadow_altitude"], sky_view=False, horizons=False,
             positive_openness=False, negative_openness=False, tile_size=_H["tile_size"],
-            albedo_raster=None, progress=None, sky_view_cosine=False):
+            albedo_raster=None, progress=None, sky_view_cosine=False, horizons_grass=False,
+            horizon_step=_H["horizon_step"], horizon_basename=_H["horizon_basename"]):
     """Diffuse sky shade by the horizon technique (skyshade:horizon; method §2-§5).
 
     dem: 2-D heights (a NumPy array or an xarray DataArray); sectors: azimuth sectors
@@ -280,7 +285,9 @@ def horizon(dem, cell_size=None, geotransform=None, crs=None, *, nodata=None, sc
     negative_openness: also return those outputs; tile_size: cells (1024, 0 = one);
     albedo_raster: reflectances on the DEM's grid (an array; the same as an array albedo);
     sky_view_cosine: also return the cosine-weighted sky-view factor of a horizontal
-    surface (method §2.2).
+    surface (method §2.2); horizons_grass: also return the horizons of r.horizon's
+    directions every ``horizon_step`` degrees (radians; ``horizon_basename`` names them
+    only in files: :func:`horizon_file`).
     Returns a :class:`HorizonResult` (its fields DataArrays for a DataArray).
     """
     check_arguments(locals())
@@ -294,7 +301,8 @@ def horizon(dem, cell_size=None, geotransform=None, crs=None, *, nodata=None, sc
                               sky_view=sky_view, horizons=horizons,
                               positive_openness=positive_openness,
                               negative_openness=negative_openness,
-                              sky_view_cosine=sky_view_cosine)
+                              sky_view_cosine=sky_view_cosine, horizons_grass=horizons_grass,
+                              horizon_step=horizon_step, horizon_basename=horizon_basename)
     out, job = _outputs("horizon", dem, _grid_args(**locals()), s, progress,
                         albedo if np.ndim(albedo) else None)
 
@@ -304,7 +312,8 @@ def horizon(dem, cell_size=None, geotransform=None, crs=None, *, nodata=None, sc
                          out["horizons"] if horizons else None, job.log(),
                          one("positive_openness", positive_openness),
                          one("negative_openness", negative_openness),
-                         one("sky_view_cosine", sky_view_cosine))
+                         one("sky_view_cosine", sky_view_cosine),
+                         out["horizons_grass"] if horizons_grass else None)
 
 
 def _bands(a):
@@ -383,11 +392,18 @@ def open_writers(job, src, paths, creation_options=()):
     """{name: RasterWriter} for the outputs given a path (the others are not made), once
     every output is checked against the input and the others (:func:`check_outputs`)."""
     wanted = {name: paths[name] for name, _ in job.outputs if paths.get(name)}
-    check_outputs(wanted, src.path)
+    folders = {name: folder_files(job, wanted[name]) for name in FOLDER_OUTPUTS
+               if name in wanted}
+    check_outputs(wanted, src.path, folders)
     writers = {}
     try:
         for name, descriptions in job.outputs:
-            if name in wanted:
+            if name in folders:
+                writers[name] = grass_horizons.open_folder(
+                    wanted[name], [os.path.basename(f) for f in folders[name]],
+                    lambda path, k, d=descriptions: RasterWriter(path, src, [d[k]],
+                                                                 creation_options))
+            elif name in wanted:
                 writers[name] = RasterWriter(wanted[name], src, descriptions, creation_options)
     except BaseException:
         for w in writers.values():
@@ -398,19 +414,47 @@ def open_writers(job, src, paths, creation_options=()):
 
 #: The outputs' parameter names, as in QGIS (the CLI's options: --sky-view, --horizons)
 OUTPUT_NAMES = {"v": "OUTPUT", "sky_view": "SKY_VIEW", "horizons": "HORIZONS"}
+#: the outputs that are a folder of files (one GeoTIFF per direction)
+FOLDER_OUTPUTS = ("horizons_grass",)
 
 
-def check_outputs(paths, src_path):
+def folder_files(job, folder):
+    """The files HORIZONS_GRASS writes in ``folder`` (its settings' step and basename)."""
+    s = job.settings
+    return [os.path.join(folder, n)
+            for n in grass_horizons.file_names(s["horizon_basename"], s["horizon_step"])]
+
+
+def check_folder(folder, name="HORIZONS_GRASS"):
+    """Refuse (InputProblem naming it) a folder output that cannot be written."""
+    why = grass_horizons.folder_problem(str(folder))
+    if why is not None:
+        raise InputProblem(name, why, "Give a folder you can write to (it is created if "
+                           "missing, in a folder that exists)")
+
+
+def check_outputs(paths, src_path, folders=None):
     """Refuse (InputProblem) outputs that would overwrite what the run reads or each other,
     as the QGIS algorithms do (core/outputs.py): each of ``paths`` ({name: path}) with its
     .aux.xml against the input and every file GDAL reads for it (a VRT's sources; links
-    resolved), and against the other outputs; then each one's folder and format."""
+    resolved), and against the other outputs; then each one's folder and format.
+    ``folders``: {name: [files]} of the outputs that are folders (their ``paths`` entry the
+    folder), each file checked as a raster output's."""
+    folders = folders or {}
     reads = [("INPUT", f) for f in outputs.gdal_file_list(str(src_path))]
+
+    def written(name, path):
+        if name in folders:
+            return [w for f in folders[name] for w in (f, f + ".aux.xml")]
+        return [path, path + ".aux.xml"]
     for name, path in paths.items():
-        check_output(path, src_path, OUTPUT_NAMES.get(name, name.upper()))
+        if name in folders:
+            check_folder(path, OUTPUT_NAMES.get(name, name.upper()))
+        else:
+            check_output(path, src_path, OUTPUT_NAMES.get(name, name.upper()))
     for name, path in paths.items():
         param = OUTPUT_NAMES.get(name, name.upper())
-        mine = [path, path + ".aux.xml"]
+        mine = written(name, path)
         hit = outputs.input_collision(mine, reads)
         if hit:
             w, read, _ = hit
@@ -419,13 +463,14 @@ def check_outputs(paths, src_path):
                     f"writing '{os.path.basename(w)}' would overwrite '{read}'")
             raise InputProblem(param, f"{what}, which the run reads as INPUT",
                                "Choose another file name; SkyShade never modifies its input")
-        others = [(OUTPUT_NAMES.get(n, n.upper()), [p, p + ".aux.xml"])
+        others = [(OUTPUT_NAMES.get(n, n.upper()), written(n, p))
                   for n, p in paths.items() if n != name]
         hit = outputs.output_collision(mine, others)
         if hit:
             raise InputProblem(param, f"{param} and {hit[2]} would both write the same file "
                                f"'{hit[1]}'", "Give each output its own file name")
-        check_destination(path)
+        if name not in folders:
+            check_destination(path)
 
 
 def check_output(path, src_path, name="OUTPUT"):
@@ -470,12 +515,15 @@ def write_run(job, writers, run):
 
 
 def horizon_file(src_path, dst_path, *, sky_view=None, horizons=None, positive_openness=None,
-                 negative_openness=None, sky_view_cosine=None, albedo_raster=None, band=1, z_factor=1.0,
+                 negative_openness=None, sky_view_cosine=None, horizons_grass=None,
+                 albedo_raster=None, band=1, z_factor=1.0,
                  creation_options=(), progress=None, executor=None, **settings):
     """skyshade:horizon from a raster file to GeoTIFF(s), tile by tile (each window read
     with the far field's halo, the pyramid read once in bands): ``dst_path`` V (None: not
     written, when another output is given), ``sky_view`` / ``horizons`` /
-    ``positive_openness`` / ``negative_openness`` / ``sky_view_cosine`` optional paths, ``albedo_raster`` a
+    ``positive_openness`` / ``negative_openness`` / ``sky_view_cosine`` optional paths,
+    ``horizons_grass`` an optional folder (created if missing) of r.horizon's maps,
+    ``<horizon_basename>_<angle>.tif`` every ``horizon_step`` degrees, ``albedo_raster`` a
     reflectance raster on the DEM's grid (overrides ``albedo``), the other keywords as
     :func:`horizon` (albedo a number). Written under temporary names, renamed when the run
     succeeds: an existing file at a destination is then replaced (a failed or cancelled run
@@ -485,7 +533,7 @@ def horizon_file(src_path, dst_path, *, sky_view=None, horizons=None, positive_o
     check_arguments(dict(settings, band=band, z_factor=z_factor))
     paths = {"v": dst_path, "sky_view": sky_view, "horizons": horizons,
              "positive_openness": positive_openness, "negative_openness": negative_openness,
-             "sky_view_cosine": sky_view_cosine}
+             "sky_view_cosine": sky_view_cosine, "horizons_grass": horizons_grass}
     s = jobs.horizon_settings(**{k: bool(p) for k, p in paths.items()}, **settings)
     src, job = _file_job("horizon", src_path, band, z_factor, s)
     albedo = AlbedoSource(albedo_raster, src) if albedo_raster else None

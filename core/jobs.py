@@ -14,7 +14,7 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
-from . import parameters, skies
+from . import grass_horizons, parameters, skies
 from ._numba import compile_note, compile_seconds
 from .horizons import DEFAULT_SECTORS, HorizonSweep, horizon_degrees, sky_radiance  # noqa: F401
 from .multihillshade import multihillshade_tile, pointshade_tile
@@ -39,7 +39,9 @@ BYTES_PER_RING_CELL = 2
 OPENNESS_BYTES_PER_CELL = 16
 #: the horizon outputs a run can write (the API's names; QGIS's OUTPUT is "v")
 HORIZON_OUTPUTS = ("v", "sky_view", "horizons", "positive_openness", "negative_openness",
-                   "sky_view_cosine")
+                   "sky_view_cosine", "horizons_grass")
+#: the outputs made from the SECTORS sectors' sweep (HORIZONS_GRASS alone needs none of it)
+SECTOR_OUTPUTS = ("v", "sky_view", "horizons", "positive_openness", "sky_view_cosine")
 BAND_COLOURS = ("red", "green", "blue")
 
 
@@ -77,7 +79,9 @@ class Job:
     def steps(self):
         s = self.settings
         if self.algorithm == "horizon":
-            return s["sweeps"] + (s["sectors"] if s.get("negative_openness") else 0)
+            return (s["sweeps"] * any(s.get(n) for n in SECTOR_OUTPUTS)
+                    + (s["sectors"] if s.get("negative_openness") else 0)
+                    + (len(s["grass_azimuths"]) if s.get("horizons_grass") else 0))
         return {"multihillshade": s.get("count", 1)}.get(self.algorithm, 1)
 
     def log(self):
@@ -125,13 +129,15 @@ def _plan_horizon(shape, geometry, scene, s):
     s["terrain"] = (skies.equal_sectors(tables, n) if tables is not None and terrain_wanted
                     else None)
     s["sweeps"] = tables.n_sectors if tables is not None else n
+    s["grass_azimuths"] = grass_horizons.azimuths(s["horizon_step"])
     az = [(i + 0.5) * 360.0 / n for i in range(n)]
     described = {"v": band_descriptions("diffuse sky shade V", s["sky"].bands),
                  "sky_view": ["sky-view factor"],
                  "horizons": [f"horizon at azimuth {a:.2f} deg" for a in az],
                  "positive_openness": ["positive openness, degrees"],
                  "negative_openness": ["negative openness, degrees"],
-                 "sky_view_cosine": ["cosine-weighted sky-view factor"]}
+                 "sky_view_cosine": ["cosine-weighted sky-view factor"],
+                 "horizons_grass": grass_horizons.descriptions(s["horizon_step"])}
     return plan, [(name, described[name]) for name in HORIZON_OUTPUTS if s[name]]
 
 
@@ -213,9 +219,13 @@ def _horizon_tile(job, tile, z, g, where, progress, albedo):
             terrain_sink(kept[j], H)
     sweep = HorizonSweep(z, g, where["origin"], job.shape, p.radius, p.curvature,
                          far_field=where["far_field"], core=where["core"])
-    V, SVF = sky_radiance(z, g, s["sectors"], s["sector_value"], horizon_sink=sink,
-                          progress=progress, sweep=sweep, sky=tables, radiance=s["v"],
-                          sky_view=s["sky_view"])
+    V = SVF = None
+    if any(s[name] for name in SECTOR_OUTPUTS):
+        V, SVF = sky_radiance(z, g, s["sectors"], s["sector_value"], horizon_sink=sink,
+                              progress=progress, sweep=sweep, sky=tables, radiance=s["v"],
+                              sky_view=s["sky_view"])
+    if s["horizons_grass"]:
+        out["horizons_grass"] = grass_tile(sweep, s["grass_azimuths"], core, progress)
     if terrain is not None and (bands is not None or positive is not None
                                 or cosine is not None):
         centres = skies.equal_centres(s["sectors"])
@@ -248,6 +258,17 @@ def _horizon_tile(job, tile, z, g, where, progress, albedo):
     return out
 
 
+def grass_tile(sweep, azimuths, core, progress=None):
+    """[(band, core cells)] of HORIZONS_GRASS: the horizon height in radians (r.horizon's,
+    core/grass_horizons.py) of each of r.horizon's directions, one exact ray each."""
+    bands = []
+    for k, phi in enumerate(azimuths):
+        bands.append((k + 1, grass_horizons.grass_radians(sweep.horizon_tan(phi)[core])))
+        if progress is not None and progress(k + 1, len(azimuths)):
+            raise InterruptedError("cancelled")
+    return bands
+
+
 def make_pyramid(job, read, progress=None, hold_first=False):
     """The far field's coarse levels of the whole raster, once per run (None without one);
     ``hold_first``: whether its first level is held whole (core.pyramid.Pyramid.from_blocks),
@@ -273,21 +294,26 @@ def horizon_settings(*, sectors=DEFAULT_SECTORS, sector_value=0, radius=0.0, alb
                      interreflection=False, tolerance=DEFAULT_TOLERANCE, shadow_weight=0.0,
                      shadow_azimuth=315.0, shadow_altitude=45.0, tile_size=DEFAULT_TILE,
                      sky="uniform", sky_view=False, horizons=False, positive_openness=False,
-                     negative_openness=False, sky_view_cosine=False, v=True):
+                     negative_openness=False, sky_view_cosine=False, v=True,
+                     horizons_grass=False, horizon_step=grass_horizons.DEFAULT_STEP,
+                     horizon_basename=grass_horizons.DEFAULT_BASENAME):
     """The checked settings of skyshade:horizon (each parameter's one rule, as in QGIS);
     ``sky_view`` ... ``negative_openness``, ``v``: which outputs the run makes."""
     shadow = parameters.point_shadow("horizon", shadow_weight, shadow_azimuth, shadow_altitude)
     c = _checked("horizon", dict(sectors=sectors, radius=radius, albedo=albedo,
                                  sector_value=sector_value, tolerance=tolerance,
-                                 tile_size=tile_size, interreflection=interreflection))
+                                 tile_size=tile_size, interreflection=interreflection,
+                                 horizon_step=horizon_step,
+                                 horizon_basename=horizon_basename))
     wanted = dict(v=bool(v), sky_view=bool(sky_view), horizons=bool(horizons),
                   positive_openness=bool(positive_openness),
                   negative_openness=bool(negative_openness),
-                  sky_view_cosine=bool(sky_view_cosine))
+                  sky_view_cosine=bool(sky_view_cosine),
+                  horizons_grass=bool(horizons_grass))
     if not any(wanted.values()):
         raise InputProblem("OUTPUT", "no output is asked for", "Give a file for OUTPUT, or "
                            "for one of SKY_VIEW, HORIZONS, POSITIVE_OPENNESS, NEGATIVE_OPENNESS, "
-                           "SKY_VIEW_COSINE")
+                           "SKY_VIEW_COSINE, HORIZONS_GRASS")
     sky_ = parameters.sky(sky)
     parameters.sky_cost(sky_, n_sectors=c["sectors"])
     return dict(c, shadow=shadow, sky=sky_, **wanted)

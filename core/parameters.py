@@ -19,6 +19,7 @@ import math
 from dataclasses import dataclass, replace
 from typing import Optional, Tuple
 
+from . import grass_horizons
 from .geometry import DEFAULT_TOLERANCE
 from .horizons import DEFAULT_SECTORS
 from .planning import DEFAULT_TILE, MAX_Z_FACTOR, InputProblem
@@ -40,8 +41,9 @@ def tr_noop(text):
 
 
 #: kinds of parameter: the QGIS definition each becomes
-RASTER, BAND, NUMBER, INTEGER, ENUM, BOOLEAN, STRING, RASTER_OUT = (
-    "raster", "band", "number", "integer", "enum", "boolean", "string", "raster_out")
+RASTER, BAND, NUMBER, INTEGER, ENUM, BOOLEAN, STRING, RASTER_OUT, FOLDER_OUT = (
+    "raster", "band", "number", "integer", "enum", "boolean", "string", "raster_out",
+    "folder_out")
 
 
 @dataclass(frozen=True)
@@ -76,7 +78,7 @@ class Parameter:
 
     @property
     def is_output(self):
-        return self.kind == RASTER_OUT
+        return self.kind in (RASTER_OUT, FOLDER_OUT)
 
 
 def _p(name, kind, label, *help, **kw):
@@ -199,7 +201,7 @@ HORIZON = (
     *POINT_SHADOW, TILE_SIZE, CREATION_OPTIONS,
     replace(OUTPUT, help=OUTPUT.help + (tr_noop(
         "Optional when another output (SKY_VIEW, HORIZONS, POSITIVE_OPENNESS, "
-        "NEGATIVE_OPENNESS, SKY_VIEW_COSINE) is given: skipped, V and its radiance terms are not computed "
+        "NEGATIVE_OPENNESS, SKY_VIEW_COSINE, HORIZONS_GRASS) is given: skipped, V and its radiance terms are not computed "
         "(the horizons, most of the run's time, still are; help/benchmarks.md has the "
         "saving)."),), optional=True),
     _p("SKY_VIEW", RASTER_OUT, tr_noop("Sky-view factor"), tr_noop(
@@ -220,6 +222,33 @@ HORIZON = (
         "(band i: azimuth (i - 1/2) 360 / SECTORS); not created unless a path is "
         "given. Large: SECTORS bands."), optional=True, cli="--horizons", api="horizons",
        metavar="PATH"),
+    _p("HORIZONS_GRASS", FOLDER_OUT, tr_noop(
+        "Horizons for GRASS r.sun (folder, one GeoTIFF per direction)"), tr_noop(
+        "Optional: a folder (created if missing) of the horizon heights as GRASS's "
+        "r.horizon writes them, for r.sun's horizon_basename and horizon_step: one "
+        "float32 GeoTIFF per direction, named BASENAME_ANGLE.tif as r.horizon names its "
+        "maps (horangle_000.tif, horangle_015.tif; a step of 7.5: horangle_007_5.tif), "
+        "ANGLE degrees counter-clockwise from east (0 = east, 90 = north), heights in "
+        "radians above the horizontal, 0..pi/2 (never below 0: r.sun keeps heights in "
+        "unsigned bytes and takes a negative one for a near-vertical horizon). Each "
+        "direction is one more exact sweep. Link them into GRASS under the same names "
+        "(r.external) and run r.sun horizon_basename=BASENAME horizon_step=STEP. Not "
+        "created unless a folder is given; files of the same names there are replaced."),
+       optional=True, cli="--horizons-grass", api="horizons_grass", metavar="FOLDER"),
+    _p("HORIZON_STEP", NUMBER, tr_noop("Direction step of the GRASS horizons (degrees)"),
+       tr_noop(
+        "r.horizon's and r.sun's step between directions, degrees, 1..90, default 15 "
+        "(24 maps); 360 / step must be a whole number and the step have at most 4 "
+        "decimals (7.5, 2.8125). Give r.sun the same horizon_step, written the same way "
+        "(15, not 15.0: r.sun reads the names' decimals from it). Used only with "
+        "HORIZONS_GRASS."), default=grass_horizons.DEFAULT_STEP, minimum=1.0,
+       maximum=90.0, unit="degrees", advanced=True, cli="--horizon-step",
+       api="horizon_step"),
+    _p("HORIZON_BASENAME", STRING, tr_noop("Basename of the GRASS horizons"), tr_noop(
+        "The maps' basename, r.sun's horizon_basename: a letter, then letters, digits "
+        "or underscores, default 'horangle'. Used only with HORIZONS_GRASS."),
+       default=grass_horizons.DEFAULT_BASENAME, optional=True, advanced=True,
+       cli="--horizon-basename", api="horizon_basename", metavar="NAME"),
     _p("POSITIVE_OPENNESS", RASTER_OUT, tr_noop("Positive openness (degrees)"), tr_noop(
         "Optional: Yokoyama's positive openness, degrees (float32): the mean over "
         "the SECTORS directions of 90 minus the horizon angle within the search "
@@ -388,6 +417,18 @@ def _rule(name, value, given):
         if value < 0:
             return _problem(name, tr_noop("{radius} m is negative"), tr_noop(
                 "Give 0 for the automatic radius or a distance in metres."), radius=value)
+    if name == "HORIZON_STEP":
+        why = grass_horizons.step_problem(value)
+        if why is not None:
+            return _problem(name, tr_noop("a step of {step:g} degrees gives no set of "
+                                          "r.horizon directions ({why})"), tr_noop(
+                "Give a step that divides 360 (15, 10, 7.5, 5) and is at least 1 degree."),
+                step=value, why=why)
+    if name == "HORIZON_BASENAME":
+        if not grass_horizons.BASENAME_PATTERN.match(value):
+            return _problem(name, tr_noop("'{basename}' is not a GRASS raster name"), tr_noop(
+                "Give a letter, then letters, digits or underscores (at most 100), e.g. "
+                "'horangle'."), basename=value[:40])
     if name == "SHADOW_WEIGHT" and not 0.0 <= value <= 1.0:
         return _problem(name, tr_noop("{w} is outside 0..1"), tr_noop(
             "Give 0 (off), 0.2 (the paper's 4:1) or another fraction."), w=value)
@@ -435,6 +476,8 @@ def check(algorithm, name, value, given=None, ranges=True):
                 p.name, f"{value} is not a whole number", f"Give a whole number ({p.label}).")
     elif p.kind == BOOLEAN:
         value = bool(value)
+    elif name == "HORIZON_BASENAME":
+        value = ("" if value is None else str(value).strip()) or p.default
     problem = _rule(name, value, given or {})
     if problem is None and ranges:
         problem = range_problem(p, value)

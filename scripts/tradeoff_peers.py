@@ -163,6 +163,32 @@ def saga_rows(dem, path, z, g, R, log, work):
     return rows, f"SAGA {ver}: ran (start-up+I/O {startup:.2f} s subtracted)"
 
 
+def grass_version(exe=None):
+    """GRASS's version ("8.2.1"), "?" where it cannot be told."""
+    exe = exe or shutil.which("grass")
+    try:
+        vp, _ = _run([exe, "--version"], timeout=60)
+        m = re.search(r"GRASS GIS (\S+)", vp.stdout + vp.stderr)
+        return m.group(1) if m else "?"
+    except Exception:
+        return "?"
+
+
+def run_grass(path, lines, work, timeout=1800):
+    """Run the shell ``lines`` (GRASS commands) in a temporary GRASS location made from the
+    raster at ``path`` (its CRS), the script written to ``work``; (CompletedProcess, seconds).
+    HOME is a temporary folder: GRASS writes its rc files there."""
+    exe = shutil.which("grass")
+    os.makedirs(work, exist_ok=True)
+    script = os.path.join(work, "grass_run.sh")
+    with open(script, "w") as f:
+        f.write("\n".join(lines) + "\n")
+    with tempfile.TemporaryDirectory() as tmp:
+        env = dict(os.environ, HOME=tmp)  # GRASS writes its rc files under HOME
+        return _run([exe, "--tmp-location", path, "--exec", "bash", script], env=env,
+                    timeout=timeout)
+
+
 def grass_rows(dem, path, z, g, R, log, work):
     exe = shutil.which("grass")
     if exe is None:
@@ -189,20 +215,8 @@ def grass_rows(dem, path, z, g, R, log, work):
             "type=Float32",
         ]
         configs.append((n_dir, maxd, md, tag, out))
-    script = os.path.join(work, "grass_run.sh")
-    with open(script, "w") as f:
-        f.write("\n".join(lines) + "\n")
-    ver = "?"
-    try:
-        vp, _ = _run([exe, "--version"], timeout=60)
-        m = re.search(r"GRASS GIS (\S+)", vp.stdout + vp.stderr)
-        ver = m.group(1) if m else "?"
-    except Exception:
-        pass
-    with tempfile.TemporaryDirectory() as tmp:
-        env = dict(os.environ, HOME=tmp)  # GRASS writes its rc files under HOME
-        proc, dt = _run([exe, "--tmp-location", path, "--exec", "bash", script], env=env,
-                        timeout=1800)
+    ver = grass_version(exe)
+    proc, dt = run_grass(path, lines, work, timeout=1800)
     times = {m.group(1): float(m.group(3)) - float(m.group(2))
              for m in re.finditer(r"TIME (\S+) (\S+) (\S+)", proc.stdout + proc.stderr)}
     if proc.returncode != 0:
