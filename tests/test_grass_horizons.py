@@ -178,3 +178,23 @@ def test_rsun_beam_with_skyshades_horizons_matches_r_horizons(tmp_path):
     assert abs(c["mean_rel"]) <= 0.005 and c["within_1pct"] >= 0.9, c
     # r.horizon's maps as written (negative heights) darken r.sun's beam: the clamp matters
     assert c["negative_share"] > 0.01 and c["raw_mean_rel"] < -0.05, c
+
+
+def test_the_help_shows_what_the_script_measured():
+    """help/horizon.html's r.sun block is scripts/rsun_compare.py's rendering of its
+    measurement (help/rsun_compare.json), and that measurement meets the target: the mean
+    beam within 1 %, SkyShade's horizons nearer the exact ones than r.horizon's where the
+    beams differ."""
+    import importlib.util
+    import json
+    from conftest import ROOT
+    spec = importlib.util.spec_from_file_location("rsun_compare",
+                                                  ROOT / "scripts" / "rsun_compare.py")
+    rc = importlib.util.module_from_spec(spec)
+    spec.loader.exec_module(rc)
+    m = json.loads((ROOT / "help" / "rsun_compare.json").read_text())
+    page = (ROOT / "help" / "horizon.html").read_text(encoding="utf-8")
+    assert rc.current(page) == rc.render(m), "run scripts/rsun_compare.py --render"
+    assert abs(m["mean_rel"]) <= 0.01 and m["within_1pct"] >= 0.95
+    e = m["exact"]["beyond_1pct"]
+    assert e["skyshade_err"] < 0.1 * e["grass_err"]
