@@ -222,6 +222,20 @@ HORIZON = (
         "(band i: azimuth (i - 1/2) 360 / SECTORS); not created unless a path is "
         "given. Large: SECTORS bands."), optional=True, cli="--horizons", api="horizons",
        metavar="PATH"),
+    _p("POSITIVE_OPENNESS", RASTER_OUT, tr_noop("Positive openness (degrees)"), tr_noop(
+        "Optional: Yokoyama's positive openness, degrees (float32): the mean over "
+        "the SECTORS directions of 90 minus the horizon angle within the search "
+        "radius (Yokoyama's L; it depends on RADIUS). 90 on any open plane, less in "
+        "valleys and pits, more than 90 on ridges and peaks (0..180). Loads black at "
+        "60 to white at 95 (RVT's stretch); not created unless a path is given."),
+       optional=True, cli="--positive-openness", api="positive_openness", metavar="PATH"),
+    _p("NEGATIVE_OPENNESS", RASTER_OUT, tr_noop("Negative openness (degrees)"), tr_noop(
+        "Optional: Yokoyama's negative openness, degrees (float32): the positive "
+        "openness of the surface upside down (-z), i.e. 90 plus the mean lowest "
+        "elevation angle within the search radius. 90 on any open plane, less on "
+        "ridges and peaks, more in valleys and pits (0..180). A second sweep (about "
+        "doubles the run time); not created unless a path is given."),
+       optional=True, cli="--negative-openness", api="negative_openness", metavar="PATH"),
     _p("HORIZONS_GRASS", FOLDER_OUT, tr_noop(
         "Horizons for GRASS r.sun (folder, one GeoTIFF per direction)"), tr_noop(
         "Optional: a folder (created if missing) of the horizon heights as GRASS's "
@@ -249,20 +263,6 @@ HORIZON = (
         "or underscores, default 'horangle'. Used only with HORIZONS_GRASS."),
        default=grass_horizons.DEFAULT_BASENAME, optional=True, advanced=True,
        cli="--horizon-basename", api="horizon_basename", metavar="NAME"),
-    _p("POSITIVE_OPENNESS", RASTER_OUT, tr_noop("Positive openness (degrees)"), tr_noop(
-        "Optional: Yokoyama's positive openness, degrees (float32): the mean over "
-        "the SECTORS directions of 90 minus the horizon angle within the search "
-        "radius (Yokoyama's L; it depends on RADIUS). 90 on any open plane, less in "
-        "valleys and pits, more than 90 on ridges and peaks (0..180). Loads black at "
-        "60 to white at 95 (RVT's stretch); not created unless a path is given."),
-       optional=True, cli="--positive-openness", api="positive_openness", metavar="PATH"),
-    _p("NEGATIVE_OPENNESS", RASTER_OUT, tr_noop("Negative openness (degrees)"), tr_noop(
-        "Optional: Yokoyama's negative openness, degrees (float32): the positive "
-        "openness of the surface upside down (-z), i.e. 90 plus the mean lowest "
-        "elevation angle within the search radius. 90 on any open plane, less on "
-        "ridges and peaks, more in valleys and pits (0..180). A second sweep (about "
-        "doubles the run time); not created unless a path is given."),
-       optional=True, cli="--negative-openness", api="negative_openness", metavar="PATH"),
 )
 
 # -- skyshade:multihillshade -------------------------------------------------------------------
