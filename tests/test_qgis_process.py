@@ -115,7 +115,8 @@ SHADERS = [n for n in ("horizon", "multihillshade", "pointshade") if n in expect
 RUNS = {
     "horizon": ["--SECTORS=8", "--OUTPUT={d}/v.tif", "--SKY_VIEW={d}/svf.tif",
                 "--HORIZONS={d}/hz.tif", "--POSITIVE_OPENNESS={d}/po.tif",
-                "--NEGATIVE_OPENNESS={d}/no.tif", "--SKY_VIEW_COSINE={d}/svfc.tif"],
+                "--NEGATIVE_OPENNESS={d}/no.tif", "--SKY_VIEW_COSINE={d}/svfc.tif",
+                "--HORIZONS_GRASS={d}/grass", "--HORIZON_STEP=90"],
     "multihillshade": ["--SAMPLES=25", "--OUTPUT={d}/v.tif"],
     "pointshade": ["--AZIMUTH=300", "--ALTITUDE=30", "--OUTPUT={d}/s.tif"],
 }
