@@ -195,3 +195,20 @@ def test_api_and_command_line(tmp_path):
     z32 = z.astype(np.float32).astype(np.float64)
     assert np.allclose(a, core_psi(z32, GridGeometry.projected(64, 10.0, -10.0), n_sectors=16),
                        atol=1e-6)
+
+
+def test_the_umep_row_is_what_the_script_measured():
+    """help/horizon.html's SKY_VIEW_COSINE-beside-UMEP table is scripts/umep_bench.py's
+    rendering of its measurement (help/umep_bench.json; UMEP is not installed by the
+    project, so the test reads the file the script wrote), and SkyShade's row meets the
+    issue's targets against the same reference."""
+    import importlib.util
+    import json
+    from conftest import ROOT
+    spec = importlib.util.spec_from_file_location("umep_bench", ROOT / "scripts" / "umep_bench.py")
+    ub = importlib.util.module_from_spec(spec)
+    spec.loader.exec_module(ub)
+    m = json.loads((ROOT / "help" / "umep_bench.json").read_text())
+    page = (ROOT / "help" / "horizon.html").read_text(encoding="utf-8")
+    assert ub.current(page) == ub.render(m), "run scripts/umep_bench.py --render"
+    assert m["skyshade"]["mean"] <= MEAN_TARGET and m["skyshade"]["p99"] <= P99_TARGET
