@@ -176,6 +176,8 @@ class HorizonAlgorithm(TiledRasterAlgorithm):
                "hides the sky. Optional outputs: the sky-view factor (visible fraction of the "
                "sky, 0..1), the cosine-weighted sky-view factor of a horizontal surface "
                "(SKY_VIEW_COSINE, UMEP's and SOLWEIG's SVF), the horizon angle of each sector (degrees, one band per sector), "
+               "horizons for GRASS r.sun (HORIZONS_GRASS: a folder of r.horizon's maps, radians, "
+               "counter-clockwise from east, every HORIZON_STEP degrees), "
                "and positive and negative openness (Yokoyama et al. 2002: the mean over the "
                "sectors of 90 degrees minus the horizon angle, of the surface and of the surface "
                "upside down, within the search radius, which they depend on; negative openness "

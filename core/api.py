@@ -29,7 +29,8 @@ computed north-up and returned in its own order.  The results are DataArrays on 
 input's dims and coords (``spatial_ref`` and so ``.rio.crs`` carry over), float32, NaN at
 nodata, ``attrs["long_name"]`` saying what they hold (the DEM's own attrs, such as units or
 ``_FillValue``, would be wrong for V); ``horizon`` returns the same :class:`HorizonResult`
-with DataArray fields, ``horizons`` on an ``azimuth`` dim (degrees).  A Dask-backed
+with DataArray fields, ``horizons`` on an ``azimuth`` dim (degrees), ``horizons_grass`` on a ``direction`` dim
+(degrees counter-clockwise from east).  A Dask-backed
 DataArray gives Dask-backed results, computed lazily: one chunk per tile of the run's
 plan, whose task reads the tile's window with the plan's halo (the far field's near
 radius) from the input's graph, so ``.compute()`` runs tile by tile; the scene's

@@ -234,11 +234,15 @@ def _albedo(albedo, g, src):
 
 def _wrap(g, a, name, descriptions, settings):
     """A (bands, y, x) result as a DataArray on the input's dims and coords; horizons get
-    an ``azimuth`` coordinate (degrees, band i at (i + 1/2) 360 / sectors)."""
+    an ``azimuth`` coordinate (degrees, band i at (i + 1/2) 360 / sectors), the GRASS
+    horizons a ``direction`` one (degrees counter-clockwise from east)."""
     import xarray as xr
     t = g.template
-    lead = "azimuth" if name == "horizons" else "band"
+    lead = {"horizons": "azimuth", "horizons_grass": "direction"}.get(name, "band")
     coords = dict(t.coords)
+    if name == "horizons_grass":   # r.horizon's: degrees counter-clockwise from east
+        from .grass_horizons import angles
+        coords["direction"] = angles(settings["horizon_step"])
     if name == "horizons":
         n, tables = settings["sectors"], settings.get("tables")
         coords["azimuth"] = ([(i + 0.5) * 360.0 / n for i in range(n)] if tables is None

@@ -198,3 +198,16 @@ def test_the_help_shows_what_the_script_measured():
     assert abs(m["mean_rel"]) <= 0.01 and m["within_1pct"] >= 0.95
     e = m["exact"]["beyond_1pct"]
     assert e["skyshade_err"] < 0.1 * e["grass_err"]
+
+
+def test_dataarray_gets_r_horizons_directions():
+    xr = pytest.importorskip("xarray")
+    z = strip()
+    da = xr.DataArray(z, dims=("y", "x"),
+                      coords={"y": 1e6 - (np.arange(z.shape[0]) + 0.5) * DY,
+                              "x": (np.arange(z.shape[1]) + 0.5) * DY})
+    hg = api.horizon(da, horizons_grass=True, horizon_step=90).horizons_grass
+    assert hg.dims == ("direction", "y", "x")
+    assert list(hg["direction"].values) == [0.0, 90.0, 180.0, 270.0]
+    assert float(hg.sel(direction=90.0)[ROW, COL]) == pytest.approx(strip_horizon(90), abs=2e-4)
+    assert float(hg.sel(direction=270.0)[ROW, COL]) == 0.0
