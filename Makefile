@@ -8,6 +8,8 @@
 #   make bench   timings (qgis_process, core), time-vs-error chart with peers, paper figures -> help/
 #   make screenshots  dialogs and styled outputs from QGIS under Xvfb -> help/images/
 #   make model   regenerate help/relief_composite.model3 (scripts/make_model.py)
+#   make rsun-compare  r.sun with SkyShade's and r.horizon's horizons (grass-core) -> help/horizon.html
+#   make umep-bench  SKY_VIEW_COSINE beside UMEP's SVF (umepr into build/umepr) -> help/horizon.html
 #   make translations  i18n/skyshade_<locale>.ts from the tr() strings, .qm by lrelease (LOCALES=de)
 #   make zip     dist/skyshade-<version>.zip for Plugins > Install from ZIP
 #   make deploy  copy the plugin into the default QGIS profile (QGIS_PLUGINS_DIR=...)
@@ -65,7 +67,7 @@ fi
 endef
 
 .PHONY: help venv demo test test-fast test-slow test-all test-matrix bench zip deploy clean distclean \
-        readme-image screenshots model translations
+        readme-image screenshots model translations rsun-compare umep-bench
 
 help:
 	@sed -n '2,15p' $(ROOT)/Makefile | sed 's/^# \{0,1\}//'
@@ -96,9 +98,11 @@ test: $(STAMP)
 test-fast: test
 
 test-slow: $(STAMP)
+	@$(call apt_install,grass-core)
 	cd $(ROOT) && $(VENV_PYTHON) -m pytest -m slow $(PYTEST_ARGS)
 
 test-all: $(STAMP)
+	@$(call apt_install,grass-core)
 	cd $(ROOT) && $(VENV_PYTHON) -m pytest $(PYTEST_ARGS)
 
 # The suite on the host's QGIS and in a Debian root per MATRIX_SUITES (built inside build/roots
@@ -122,6 +126,21 @@ model:
 
 bench: $(STAMP)
 	$(VENV_PYTHON) $(ROOT)/scripts/bench.py
+
+# r.sun fed with SkyShade's HORIZONS_GRASS and with r.horizon's maps on Big Tujunga
+# (scripts/rsun_compare.py); GRASS is Debian's grass-core. test-slow's r.sun case needs it too.
+rsun-compare: $(STAMP)
+	@$(call apt_install,grass-core)
+	$(VENV_PYTHON) $(ROOT)/scripts/rsun_compare.py
+
+# SKY_VIEW_COSINE beside UMEP's sky-view factor on Delft (scripts/umep_bench.py): umepr's wheel
+# without its dependencies (its Rust core runs on Debian's NumPy), in build/umepr only
+UMEPR := umepr==0.0.1b61
+umep-bench: $(STAMP)
+	$(VENV_PYTHON) -m pip download --no-deps -d $(ROOT)/build/wheels $(UMEPR)
+	$(VENV_PYTHON) -m pip install --no-deps --upgrade --target $(ROOT)/build/umepr \
+	  $(ROOT)/build/wheels/umepr-$(UMEPR:umepr==%=%)-*.whl
+	$(VENV_PYTHON) $(ROOT)/scripts/umep_bench.py
 
 translations:
 	$(SYS_PYTHON) $(ROOT)/scripts/update_translations.py $(LOCALES)
