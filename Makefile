@@ -135,11 +135,11 @@ rsun-compare: $(STAMP)
 
 # SKY_VIEW_COSINE beside UMEP's sky-view factor on Delft (scripts/umep_bench.py): umepr's wheel
 # without its dependencies (its Rust core runs on Debian's NumPy), in build/umepr only
-UMEPR := umepr==0.0.1b61
+UMEPR_VERSION := 0.0.1b61
 umep-bench: $(STAMP)
-	$(VENV_PYTHON) -m pip download --no-deps -d $(ROOT)/build/wheels $(UMEPR)
+	$(VENV_PYTHON) -m pip download --no-deps -d $(ROOT)/build/wheels umepr==$(UMEPR_VERSION)
 	$(VENV_PYTHON) -m pip install --no-deps --upgrade --target $(ROOT)/build/umepr \
-	  $(ROOT)/build/wheels/umepr-$(UMEPR:umepr==%=%)-*.whl
+	  $(ROOT)/build/wheels/umepr-$(UMEPR_VERSION)-*.whl
 	$(VENV_PYTHON) $(ROOT)/scripts/umep_bench.py
 
 translations:
