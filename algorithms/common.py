@@ -835,7 +835,7 @@ class Stopwatch:
 
 def announce_compile(feedback, kernel_module):
     """Say so when the kernels are not yet loaded in this process (first run compiles)."""
-    if not _numba.is_compiled(kernel_module.sweep):
+    if not _numba.is_compiled(kernel_module.near_field):  # every horizon run calls it
         feedback.pushInfo(tr("First run in this QGIS session: loading the Numba kernels "
                              "(from Numba's cache; compiled where it has none, on the first "
                              "run only)."))

@@ -17,8 +17,12 @@ from .kernels.horizon_sums import cosine_from_tan, openness_from_tan, sine_from_
 from .kernels.near_field import near_field  # noqa: F401
 from .kernels.radiance import radiance_from_tan  # noqa: F401
 from .kernels.sky_tables import radiance_from_tables  # noqa: F401
-from .kernels.sweep import sweep as _sweep
+from .kernels import sweep as _sweep
 from .kernels.far_field import block_extremes, carry_down, carry_level, far_vertices  # noqa: F401
 
-# one specialisation for every orientation's views (C, transposed, flipped, cropped)
-sweep = AnyLayout(_sweep)
+# one specialisation for every orientation's views (C, transposed, flipped, cropped), per
+# strategy (core.kernels.sweep.strategy picks one; only those called are compiled)
+sweeps = {_sweep.UNLIMITED: AnyLayout(_sweep.sweep_unlimited),
+          _sweep.WINDOWED: AnyLayout(_sweep.sweep_windowed),
+          _sweep.STORED: AnyLayout(_sweep.sweep_stored)}
+sweep_strategy = _sweep.strategy

@@ -20,6 +20,10 @@ Two query strategies share that generator and hull:
   A single oriented row, or a window no longer than the near field, takes the
   general stored path (:func:`_run_stored`).
 
+Each strategy has its own parallel entry point (:func:`sweep_unlimited`,
+:func:`sweep_windowed`, :func:`sweep_stored`), chosen by :func:`strategy`: a
+first run compiles only the paths it takes.
+
 The near field (each cell's own ray) is added afterwards (``near_field``,
 method §4.4).  Tangents: -inf where nothing is known ahead, NaN at nodata.
 """
@@ -37,38 +41,82 @@ from .lines import (cell_columns, column_step, line_columns, line_samples,
 from .records import Ahead, Answers, LinePair, LineSamples, Tangents
 
 
-@njit(cache=True, nogil=True, parallel=True)
-def sweep(d, H, nchunk):
-    """Far-field horizon tangents of direction ``d`` into H (the oriented view of the tile).
+UNLIMITED, WINDOWED, STORED = 0, 1, 2
 
-    A single oriented row has cells beside no line, which only the stored
-    path's cell loop visits, so it takes that path (as does a window no longer
-    than the near field, where the far field is empty).
-    """
-    # a parallel loop's body takes arrays and scalars only: the records are
-    # taken apart here and made again in each chunk
-    heights, gradient, inv_re = d.surface
-    phase, slope, first, count, window, near, block_origin = d.lines
-    row, frac, crossing, crosses, cell_row, cell_frac = d.columns
-    along_row, along_col, across = d.steps
+
+def strategy(lines, n_rows):
+    """Which sweep serves a direction of these :class:`Lines` over an oriented tile of
+    ``n_rows`` rows: one pass per line, unlimited or windowed (a window with a far field
+    after the near one), else the general stored path (a single oriented row has cells
+    beside no line, which only the stored path's cell loop visits; a window no longer than
+    the near field has no far field).  Chosen in Python, so that a run compiles only the
+    kernel it calls (method §4.7)."""
+    if lines.near >= 1 and n_rows >= 2 and (lines.window <= 0 or lines.window - lines.near >= 1):
+        return UNLIMITED if lines.window <= 0 else WINDOWED
+    return STORED
+
+
+# The three parallel entry points, one per strategy: each takes the direction's records
+# apart, since a parallel loop's body takes arrays and scalars only, and makes them again
+# in each chunk of lines (``_chunk``).
+
+@njit(cache=True, nogil=True, parallel=True)
+def sweep_unlimited(d, H, nchunk):
+    """Far-field horizon tangents of direction ``d`` into H (the oriented view of the
+    tile), unlimited radius: :func:`_run_unlimited` over ``nchunk`` runs of lines."""
+    (heights, gradient, inv_re), lines, columns, steps = d.surface, d.lines, d.columns, d.steps
+    phase, slope, first, count, window, near, block_origin = lines
+    row, frac, crossing, crosses, cell_row, cell_frac = columns
+    along_row, along_col, across = steps
     per = (count - 1 + nchunk - 1) // nchunk
-    # one pass per line: unlimited, or a window with a far field after the near one
-    one_pass = near >= 1 and heights.shape[0] >= 2 and (window <= 0 or window - near >= 1)
     for ch in prange(nchunk):
-        lo = ch * per
-        hi = min(lo + per, count - 1)
-        if lo >= hi:
-            continue
-        chunk = Direction(Surface(heights, gradient, inv_re),
-                          Lines(phase, slope, first, count, window, near, block_origin),
-                          Columns(row, frac, crossing, crosses, cell_row, cell_frac),
-                          Steps(along_row, along_col, across))
-        if one_pass and window <= 0:
-            _run_unlimited(chunk, lo, hi, H)
-        elif one_pass:
-            _run_windowed(chunk, lo, hi, H)
-        else:
-            _run_stored(chunk, lo, hi, H)
+        lo, hi = ch * per, min(ch * per + per, count - 1)
+        if lo < hi:
+            _run_unlimited(_chunk(heights, gradient, inv_re, phase, slope, first, count,
+                                  window, near, block_origin, row, frac, crossing, crosses,
+                                  cell_row, cell_frac, along_row, along_col, across), lo, hi, H)
+
+
+@njit(cache=True, nogil=True, parallel=True)
+def sweep_windowed(d, H, nchunk):
+    """As :func:`sweep_unlimited`, a finite radius: :func:`_run_windowed`."""
+    (heights, gradient, inv_re), lines, columns, steps = d.surface, d.lines, d.columns, d.steps
+    phase, slope, first, count, window, near, block_origin = lines
+    row, frac, crossing, crosses, cell_row, cell_frac = columns
+    along_row, along_col, across = steps
+    per = (count - 1 + nchunk - 1) // nchunk
+    for ch in prange(nchunk):
+        lo, hi = ch * per, min(ch * per + per, count - 1)
+        if lo < hi:
+            _run_windowed(_chunk(heights, gradient, inv_re, phase, slope, first, count,
+                                 window, near, block_origin, row, frac, crossing, crosses,
+                                 cell_row, cell_frac, along_row, along_col, across), lo, hi, H)
+
+
+@njit(cache=True, nogil=True, parallel=True)
+def sweep_stored(d, H, nchunk):
+    """As :func:`sweep_unlimited`, the general stored path: :func:`_run_stored`."""
+    (heights, gradient, inv_re), lines, columns, steps = d.surface, d.lines, d.columns, d.steps
+    phase, slope, first, count, window, near, block_origin = lines
+    row, frac, crossing, crosses, cell_row, cell_frac = columns
+    along_row, along_col, across = steps
+    per = (count - 1 + nchunk - 1) // nchunk
+    for ch in prange(nchunk):
+        lo, hi = ch * per, min(ch * per + per, count - 1)
+        if lo < hi:
+            _run_stored(_chunk(heights, gradient, inv_re, phase, slope, first, count,
+                               window, near, block_origin, row, frac, crossing, crosses,
+                               cell_row, cell_frac, along_row, along_col, across), lo, hi, H)
+
+
+@njit(cache=True, nogil=True, inline="always")
+def _chunk(heights, gradient, inv_re, phase, slope, first, count, window, near, block_origin,
+           row, frac, crossing, crosses, cell_row, cell_frac, along_row, along_col, across):
+    """The direction's records made again inside a chunk of the parallel loop."""
+    return Direction(Surface(heights, gradient, inv_re),
+                     Lines(phase, slope, first, count, window, near, block_origin),
+                     Columns(row, frac, crossing, crosses, cell_row, cell_frac),
+                     Steps(along_row, along_col, across))
 
 
 # -- unlimited radius: one backward pass per line ---------------------------------------------
