@@ -20,9 +20,8 @@ from .kernels.sky_tables import radiance_from_tables  # noqa: F401
 from .kernels import sweep as _sweep
 from .kernels.far_field import block_extremes, carry_down, carry_level, far_vertices  # noqa: F401
 
-# one specialisation for every orientation's views (C, transposed, flipped, cropped), per
-# strategy (core.kernels.sweep.strategy picks one; only those called are compiled)
-sweeps = {_sweep.UNLIMITED: AnyLayout(_sweep.sweep_unlimited),
-          _sweep.WINDOWED: AnyLayout(_sweep.sweep_windowed),
-          _sweep.STORED: AnyLayout(_sweep.sweep_stored)}
+# one specialisation for every orientation's views (C, transposed, flipped, cropped)
+# (its last argument, the strategy, typed as a literal: core.kernels.sweep.strategy picks
+# one, and only the strategies called are compiled)
+sweep = AnyLayout(_sweep.sweep, literal=(3,))
 sweep_strategy = _sweep.strategy

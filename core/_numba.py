@@ -159,16 +159,20 @@ class AnyLayout:
     views one sweep direction passes (C-ordered, transposed, flipped, cropped) share one
     compiled specialisation instead of compiling one each (with every kernel it calls):
     a first run compiles it once.  Only for kernels whose 2-D arrays are not read in
-    vectorised loops (an 'A' array's strides are read at run time).  ``signatures`` (and
-    every other attribute) are the dispatcher's."""
+    vectorised loops (an 'A' array's strides are read at run time).  The arguments at the
+    positions in ``literal`` are typed by their value (a strategy: each value compiles its
+    own specialisation, and only the code its value reaches).  ``signatures`` (and every
+    other attribute) are the dispatcher's."""
 
-    def __init__(self, dispatcher):
+    def __init__(self, dispatcher, literal=()):
         self.dispatcher = dispatcher
+        self.literal = frozenset(literal)  # positions of arguments typed by their value
         self._entries = {}
 
     def __call__(self, *args):
         import numba
-        sig = tuple(_layout_free(numba.typeof(a)) for a in args)
+        sig = tuple(numba.types.literal(a) if i in self.literal else
+                    _layout_free(numba.typeof(a)) for i, a in enumerate(args))
         entry = self._entries.get(sig)
         if entry is None:
             # compiled, or loaded from the cache, once per signature

@@ -174,9 +174,9 @@ class HorizonSweep:
             view = o.view(H)[rows, cols]
         with KERNEL_LOCK:
             if direction is not None:
-                sweep = self.K.sweeps[self.K.sweep_strategy(direction.lines,
-                                                         direction.surface.heights.shape[0])]
-                sweep(direction, view, max(1, min(direction.lines.count - 1, _chunks())))
+                self.K.sweep(direction, view, max(1, min(direction.lines.count - 1, _chunks())),
+                             self.K.sweep_strategy(direction.lines,
+                                                   direction.surface.heights.shape[0]))
             self.K.near_field(self.z, plan.near, plan.ray_step, self.inv_re, self.has_nan, H,
                               self._box)
         if self.far is not None:

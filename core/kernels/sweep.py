@@ -20,9 +20,8 @@ Two query strategies share that generator and hull:
   A single oriented row, or a window no longer than the near field, takes the
   general stored path (:func:`_run_stored`).
 
-Each strategy has its own parallel entry point (:func:`sweep_unlimited`,
-:func:`sweep_windowed`, :func:`sweep_stored`), chosen by :func:`strategy`: a
-first run compiles only the paths it takes.
+:func:`strategy` chooses in Python and :func:`sweep` takes the choice as a
+literal, so that a first run compiles only the path it takes.
 
 The near field (each cell's own ray) is added afterwards (``near_field``,
 method §4.4).  Tangents: -inf where nothing is known ahead, NaN at nodata.
@@ -30,7 +29,8 @@ method §4.4).  Tangents: -inf where nothing is known ahead, NaN at nodata.
 import math
 
 import numpy as np
-from numba import njit, prange
+from numba import njit, prange, types
+from numba.extending import overload
 
 from ..direction import Columns, Direction, Lines, Steps, Surface
 from ..tolerances import BEFORE_EVERY_COLUMN, ON_GRID_LINE
@@ -56,67 +56,44 @@ def strategy(lines, n_rows):
     return STORED
 
 
-# The three parallel entry points, one per strategy: each takes the direction's records
-# apart, since a parallel loop's body takes arrays and scalars only, and makes them again
-# in each chunk of lines (``_chunk``).
-
 @njit(cache=True, nogil=True, parallel=True)
-def sweep_unlimited(d, H, nchunk):
-    """Far-field horizon tangents of direction ``d`` into H (the oriented view of the
-    tile), unlimited radius: :func:`_run_unlimited` over ``nchunk`` runs of lines."""
-    (heights, gradient, inv_re), lines, columns, steps = d.surface, d.lines, d.columns, d.steps
-    phase, slope, first, count, window, near, block_origin = lines
-    row, frac, crossing, crosses, cell_row, cell_frac = columns
-    along_row, along_col, across = steps
+def sweep(d, H, nchunk, strategy):
+    """Far-field horizon tangents of direction ``d`` into H (the oriented view of the tile),
+    by ``strategy`` (:func:`strategy`; typed as a literal, so that only its path is compiled,
+    method §4.7) over ``nchunk`` runs of lines."""
+    # a parallel loop's body takes arrays and scalars only: the records are
+    # taken apart here and made again in each chunk
+    heights, gradient, inv_re = d.surface
+    phase, slope, first, count, window, near, block_origin = d.lines
+    row, frac, crossing, crosses, cell_row, cell_frac = d.columns
+    along_row, along_col, across = d.steps
     per = (count - 1 + nchunk - 1) // nchunk
     for ch in prange(nchunk):
-        lo, hi = ch * per, min(ch * per + per, count - 1)
-        if lo < hi:
-            _run_unlimited(_chunk(heights, gradient, inv_re, phase, slope, first, count,
-                                  window, near, block_origin, row, frac, crossing, crosses,
-                                  cell_row, cell_frac, along_row, along_col, across), lo, hi, H)
+        lo = ch * per
+        hi = min(lo + per, count - 1)
+        if lo >= hi:
+            continue
+        chunk = Direction(Surface(heights, gradient, inv_re),
+                          Lines(phase, slope, first, count, window, near, block_origin),
+                          Columns(row, frac, crossing, crosses, cell_row, cell_frac),
+                          Steps(along_row, along_col, across))
+        run_lines(strategy, chunk, lo, hi, H)
 
 
-@njit(cache=True, nogil=True, parallel=True)
-def sweep_windowed(d, H, nchunk):
-    """As :func:`sweep_unlimited`, a finite radius: :func:`_run_windowed`."""
-    (heights, gradient, inv_re), lines, columns, steps = d.surface, d.lines, d.columns, d.steps
-    phase, slope, first, count, window, near, block_origin = lines
-    row, frac, crossing, crosses, cell_row, cell_frac = columns
-    along_row, along_col, across = steps
-    per = (count - 1 + nchunk - 1) // nchunk
-    for ch in prange(nchunk):
-        lo, hi = ch * per, min(ch * per + per, count - 1)
-        if lo < hi:
-            _run_windowed(_chunk(heights, gradient, inv_re, phase, slope, first, count,
-                                 window, near, block_origin, row, frac, crossing, crosses,
-                                 cell_row, cell_frac, along_row, along_col, across), lo, hi, H)
+def run_lines(strategy, d, lo, hi, H):
+    """Lines first + lo .. first + hi of ``d`` by the run of ``strategy`` (a literal)."""
 
 
-@njit(cache=True, nogil=True, parallel=True)
-def sweep_stored(d, H, nchunk):
-    """As :func:`sweep_unlimited`, the general stored path: :func:`_run_stored`."""
-    (heights, gradient, inv_re), lines, columns, steps = d.surface, d.lines, d.columns, d.steps
-    phase, slope, first, count, window, near, block_origin = lines
-    row, frac, crossing, crosses, cell_row, cell_frac = columns
-    along_row, along_col, across = steps
-    per = (count - 1 + nchunk - 1) // nchunk
-    for ch in prange(nchunk):
-        lo, hi = ch * per, min(ch * per + per, count - 1)
-        if lo < hi:
-            _run_stored(_chunk(heights, gradient, inv_re, phase, slope, first, count,
-                               window, near, block_origin, row, frac, crossing, crosses,
-                               cell_row, cell_frac, along_row, along_col, across), lo, hi, H)
+@overload(run_lines, jit_options={"cache": True, "nogil": True})
+def _run_lines(strategy, d, lo, hi, H):
+    if not isinstance(strategy, types.IntegerLiteral):
+        return None
+    run = {UNLIMITED: _run_unlimited, WINDOWED: _run_windowed,
+           STORED: _run_stored}[strategy.literal_value]
 
-
-@njit(cache=True, nogil=True, inline="always")
-def _chunk(heights, gradient, inv_re, phase, slope, first, count, window, near, block_origin,
-           row, frac, crossing, crosses, cell_row, cell_frac, along_row, along_col, across):
-    """The direction's records made again inside a chunk of the parallel loop."""
-    return Direction(Surface(heights, gradient, inv_re),
-                     Lines(phase, slope, first, count, window, near, block_origin),
-                     Columns(row, frac, crossing, crosses, cell_row, cell_frac),
-                     Steps(along_row, along_col, across))
+    def impl(strategy, d, lo, hi, H):
+        run(d, lo, hi, H)
+    return impl
 
 
 # -- unlimited radius: one backward pass per line ---------------------------------------------
