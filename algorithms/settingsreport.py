@@ -3,6 +3,7 @@ import base64
 import html
 import io
 import math
+import time
 
 import numpy as np
 from qgis.core import (
@@ -13,7 +14,9 @@ from qgis.core import (
     QgsProcessingParameterNumber,
 )
 
+from ..core import planning
 from ..core.geometry import DEFAULT_TOLERANCE
+from ..core.run_time import run_tile_cells
 from ..core.settings_eval import (
     HORIZON_SECTORS, P99_FACTOR, SCORED_CELLS, evaluate, pareto, recommend,
     whole_raster_seconds,
@@ -30,33 +33,34 @@ OUTPUT_HTML = "OUTPUT_HTML"
 RECOMMENDED = "RECOMMENDED"
 RECOMMENDED_METHOD = "RECOMMENDED_METHOD"
 AUTO_RADIUS = "AUTO_RADIUS"
+RECOMMENDED_SECONDS = "RECOMMENDED_SECONDS"
 
 
-def chart_png(trials, target, full_cells, sample_cells):
-    # sample_cells: the cells the trials ran on (the sample with its context)
-    """Time (scaled to the full raster) against mean error, Pareto front marked; None without matplotlib."""
+def chart_png(trials, target, estimates):
+    """Time (each trial's predicted whole-raster seconds, ``estimates`` in the trials'
+    order) against mean error, Pareto front marked; None without matplotlib."""
     try:
         import matplotlib
         matplotlib.use("Agg")
         import matplotlib.pyplot as plt
     except Exception:
         return None
-    scale = full_cells / max(1, sample_cells)
+    est = {id(t): e for t, e in zip(trials, estimates)}
     fig, ax = plt.subplots(figsize=(6.4, 4.2), dpi=100)
     for method, marker in (("horizon", "o"), ("multihillshade", "s")):
         ts = [t for t in trials if t.method == method]
-        ax.plot([t.seconds * scale for t in ts], [max(t.mean_error, 1e-6) for t in ts],
+        ax.plot([est[id(t)] for t in ts], [max(t.mean_error, 1e-6) for t in ts],
                 marker=marker, label=method)
         for t in ts:
-            ax.annotate(str(t.setting), (t.seconds * scale, max(t.mean_error, 1e-6)),
+            ax.annotate(str(t.setting), (est[id(t)], max(t.mean_error, 1e-6)),
                         fontsize=7, xytext=(3, 3), textcoords="offset points")
     front = pareto(trials)
-    ax.plot([t.seconds * scale for t in front], [max(t.mean_error, 1e-6) for t in front],
+    ax.plot([est[id(t)] for t in front], [max(t.mean_error, 1e-6) for t in front],
             color="k", lw=0.8, ls="--", label="Pareto front")
     ax.axhline(target, color="r", lw=0.8, label=f"target {target:g}")
     ax.set_xscale("log")
     ax.set_yscale("log")
-    ax.set_xlabel("estimated time for the whole raster (s)")
+    ax.set_xlabel("predicted time for the whole raster (s)")
     ax.set_ylabel("mean |V - reference|")
     ax.legend(fontsize=8)
     ax.grid(True, which="both", lw=0.3)
@@ -67,15 +71,29 @@ def chart_png(trials, target, full_cells, sample_cells):
     return base64.b64encode(buf.getvalue()).decode("ascii")
 
 
-def report_html(name, trials, info, best, target, full_cells, png):
+def estimates(trials, info, shape, geometry, scene, read_per_cell=0.0):
+    """Each trial's predicted seconds on the whole raster of ``shape``: core/run_time.py's
+    line through its two timings at each tile the run would plan (``scene``: the raster's
+    core.planning.Scene), and what the run does besides (reading the raster at
+    ``read_per_cell`` seconds, its statistics, writing the GeoTIFF)."""
+    cells = shape[0] * shape[1]
+    return [whole_raster_seconds(t, info, cells, run_tile_cells(t.method, t.setting, shape,
+                                                                 geometry, scene),
+                                 read_per_cell)
+            for t in trials]
+
+
+def report_html(name, trials, info, best, target, predicted, png):
+    """The report; ``predicted``: each trial's whole-raster seconds (:func:`estimates`)."""
     r0, c0, h, w = info["window"]
+    est = {id(t): e for t, e in zip(trials, predicted)}
     rows = []
     front = {id(t) for t in pareto(trials)}
     for t in trials:
         mark = " <b>recommended</b>" if t is best else ""
         rows.append(
             f"<tr><td>{html.escape(t.label)}{mark}</td><td>{t.seconds:.3f}</td>"
-            f"<td>{whole_raster_seconds(t, info, full_cells):.1f}</td><td>{t.mean_error:.4f}</td>"
+            f"<td>{est[id(t)]:.2f}</td><td>{t.mean_error:.4f}</td>"
             f"<td>{t.p99_error:.4f}</td><td>{'yes' if t.meets(target) else 'no'}</td>"
             f"<td>{'yes' if id(t) in front else ''}</td></tr>")
     if best is None:
@@ -84,15 +102,18 @@ def report_html(name, trials, info, best, target, full_cells, png):
                       target=target))
     elif best.method == "horizon":
         advice = (tr("Use <b>Diffuse sky shade (horizon)</b> with <b>SECTORS = {best_setting}</b>: "
-                     "mean error {best_mean_error:.4f}, 99th percentile {best_p99_error:.4f}.").format(
+                     "mean error {best_mean_error:.4f}, 99th percentile {best_p99_error:.4f}; "
+                     "predicted time for the whole raster on this machine "
+                     "{best_seconds:.2f} s.").format(
                       best_setting=best.setting, best_mean_error=best.mean_error,
-                      best_p99_error=best.p99_error))
+                      best_p99_error=best.p99_error, best_seconds=est[id(best)]))
     else:
         advice = (tr("Use <b>Diffuse sky shade (multi-hillshade)</b> with <b>SAMPLES = "
                      "{best_setting}</b>: mean error {best_mean_error:.4f}, 99th percentile "
-                     "{best_p99_error:.4f}.").format(
+                     "{best_p99_error:.4f}; predicted time for the whole raster on this "
+                     "machine {best_seconds:.2f} s.").format(
                       best_setting=best.setting, best_mean_error=best.mean_error,
-                      best_p99_error=best.p99_error))
+                      best_p99_error=best.p99_error, best_seconds=est[id(best)]))
     img = f'<p><img src="data:image/png;base64,{png}" alt="time against error"></p>' if png else (
         "<p>(matplotlib is not available: chart omitted)</p>")
     if info.get("whole_raster"):
@@ -121,9 +142,12 @@ their exact V: each cell's own rays marched exactly over the grid-line surface t
 (help/method.html section 3) at {info['reference_azimuths']} azimuths, with the same normals and
 sky integral (section 2), so an error is the setting's whole error, the horizon technique's own
 bias included ({info['reference_seconds']:.1f} s on the sample). Times on the sample with its
-context ({info['context_cells']:,} cells) on this machine; the estimate for the whole raster
-scales them by cell count.</p>
-<table><tr><th>setting</th><th>s (sample)</th><th>s (whole, est.)</th><th>mean |error|</th>
+context ({info['context_cells']:,} cells) on this machine. The prediction for the whole raster
+is a straight line, a fixed part and a part per cell, through each setting's time there and
+on a centred window of {info.get('small_cells', 0):,} cells (a call's set-up does not grow
+with its cells, so scaling by cell count alone over-predicts), taken at every tile the run
+would read, plus writing the output GeoTIFF.</p>
+<table><tr><th>setting</th><th>s (sample)</th><th>s (whole, predicted)</th><th>mean |error|</th>
 <th>99th pct</th><th>meets target</th><th>Pareto</th></tr>
 {''.join(rows)}
 </table>
@@ -194,6 +218,9 @@ class SettingsReportAlgorithm(SkyShadeAlgorithm):
         self.addOutput(QgsProcessingOutputNumber(RECOMMENDED, tr("Recommended setting")))
         self.addOutput(QgsProcessingOutputString(RECOMMENDED_METHOD, tr("Recommended method")))
         self.addOutput(QgsProcessingOutputNumber(AUTO_RADIUS, tr("Automatic search radius (m)")))
+        self.addOutput(QgsProcessingOutputNumber(
+            RECOMMENDED_SECONDS, tr("Predicted seconds of the recommended setting on the "
+                                    "whole raster")))
 
     def process_dem(self, src, parameters, context, feedback):
         clock = Stopwatch()
@@ -210,7 +237,9 @@ class SettingsReportAlgorithm(SkyShadeAlgorithm):
             if r1 - r0 < 8 or c1 - c0 < 8:
                 raise common.fail(EXTENT, tr("the extent covers fewer than 8 x 8 cells of the DEM"),
                                   tr("Draw a larger extent over the DEM, or leave it empty."))
+        t0 = time.perf_counter()
         z = src.read(r0, r1, c0, c1)
+        read_per_cell = (time.perf_counter() - t0) / max(1, z.size)
         if not np.isfinite(z).any():
             raise common.fail(INPUT, tr("no valid height in the chosen area"),
                               tr("Choose another extent or band."))
@@ -233,15 +262,21 @@ class SettingsReportAlgorithm(SkyShadeAlgorithm):
                                  "p99 {p99_error:.4f}").format(
                                   label=t.label, seconds=t.seconds, mean_error=t.mean_error,
                                   p99_error=t.p99_error))
-        full = src.rows * src.cols
-        png = chart_png(trials, target, full, info["context_cells"])
+        # the run's tiles, by the algorithms' own plan of the whole raster
+        scene = planning.Scene(*common.read_scene_statistics(src, feedback))
+        predicted = estimates(trials, info, (src.rows, src.cols), src.geometry, scene,
+                              read_per_cell)
+        seconds = next((e for t, e in zip(trials, predicted) if t is best), None)
+        png = chart_png(trials, target, predicted)
         out = self.parameterAsFileOutput(parameters, OUTPUT_HTML, context)
         common.write_text_safely(
-            out, report_html(src.layer.name(), trials, info, best, target, full, png))
+            out, report_html(src.layer.name(), trials, info, best, target, predicted, png))
         feedback.pushInfo(tr("Recommended: {recommended}; "
                              "automatic radius {auto_radius:.0f} m. Done in {clock}.").format(
-                              recommended=best.label if best else tr("none meets the target"),
+                              recommended=(tr("{label}, predicted {seconds:.2f} s on the whole "
+                                              "raster").format(label=best.label, seconds=seconds)
+                                           if best else tr("none meets the target")),
                               auto_radius=info['radius_used'], clock=clock))
         return {OUTPUT_HTML: out, RECOMMENDED: best.setting if best else None,
                 RECOMMENDED_METHOD: best.method if best else "",
-                AUTO_RADIUS: info["radius_used"]}
+                AUTO_RADIUS: info["radius_used"], RECOMMENDED_SECONDS: seconds}

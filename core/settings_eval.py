@@ -9,7 +9,9 @@ method §2).  The horizon technique's own limit at many sectors would not do:
 it shares the sweep's bias (lines a cell apart, method §4.5), and on the
 Delft lidar it passed 32 sectors for a 0.002 target that 32 sectors miss.
 The recommendation is the fastest setting whose mean and 99th-percentile
-errors on those cells meet the target.
+errors on those cells meet the target.  Each setting is also timed on a window of
+about a quarter of the sample, so that its time on the whole raster is a straight
+line through the two sizes (core/run_time.py), not a scaling by cell count.
 """
 import math
 import time
@@ -21,6 +23,8 @@ from .exact_horizons import EXACT_AZIMUTHS, exact_radiance
 from .geometry import automatic_radius
 from .horizons import SECTOR_CENTRE, scene_statistics, sky_radiance
 from .multihillshade import multihillshade_tile
+from .refine import sweep_needs
+from .run_time import RunOverhead, fit_cost, small_window, write_seconds
 from .sky_weights import TABLE1_COUNTS, sky_samples_for_count
 
 # Cells of the sample window scored against the exact V (a fixed-seed random
@@ -31,15 +35,18 @@ SEED = 20261215
 HORIZON_SECTORS = (8, 12, 16, 24, 32, 48, 64, 96, 128)
 # the 99th percentile may reach this multiple of the mean-error target
 P99_FACTOR = 5.0
+# the recommended setting's two timings are taken this many times more (the smallest kept)
+RETIMES = 2
 
 
 @dataclass
 class Trial:
     method: str          # "horizon" or "multihillshade"
     setting: int         # sectors or sources
-    seconds: float       # on the sample
+    seconds: float       # on the sample with its context
     mean_error: float
     p99_error: float
+    small_seconds: float = None  # on the smaller window (info["small_cells"]), or None
 
     @property
     def label(self):
@@ -107,24 +114,42 @@ def context_window(z, geometry, window, radius, margin=None):
     return z[R0:R1, C0:C1], geometry.rows(R0, R1), (R0, R1, C0, C1), inner
 
 
-def _run_trials(zc, gc, scored, ref, sectors, sources, tick):
-    """One timed Trial per horizon sector count and per multi-hillshade source
-    count on (zc, gc), scored on cells ``scored`` against ``ref``; ``tick()``
-    after each."""
-    trials = []
-    for n in sectors:
-        t0 = time.perf_counter()
-        V, _ = sky_radiance(zc, gc, n, SECTOR_CENTRE)
-        dt = time.perf_counter() - t0
-        trials.append(Trial("horizon", n, dt, *_errors(V, ref, scored)))
+def _timed(method, n, z, g):
+    """(seconds, V) of one setting on heights ``z`` of geometry ``g``."""
+    t0 = time.perf_counter()
+    if method == "horizon":
+        V, _ = sky_radiance(z, g, n, SECTOR_CENTRE)
+    else:
+        V = multihillshade_tile(z, g, sky_samples_for_count(n), True)
+    return time.perf_counter() - t0, V
+
+
+def _run_trials(zc, gc, scored, ref, settings, small, tick):
+    """One timed Trial per (method, setting) of ``settings`` on (zc, gc), scored on cells
+    ``scored`` against ``ref`` and timed again on ``small`` = (heights, geometry, methods)
+    where the method is in ``methods``; ``tick()`` after each.  Returns (trials, the first
+    V)."""
+    trials, first = [], None
+    zs, gs, methods = small
+    for method, n in settings:
+        dt, V = _timed(method, n, zc, gc)
+        first = V if first is None else first
+        ds = _timed(method, n, zs, gs)[0] if method in methods else None
+        trials.append(Trial(method, n, dt, *_errors(V, ref, scored), small_seconds=ds))
         tick()
-    for n in sources:
-        t0 = time.perf_counter()
-        V = multihillshade_tile(zc, gc, sky_samples_for_count(n), True)
-        dt = time.perf_counter() - t0
-        trials.append(Trial("multihillshade", n, dt, *_errors(V, ref, scored)))
-        tick()
-    return trials
+    return trials, first
+
+
+def _retime(trial, zc, gc, small, repeats=RETIMES):
+    """The trial's two timings ``repeats`` times more, each kept at the smallest reading:
+    the recommended setting's prediction is the one the report stands by, and a busy
+    machine slows a timing, never speeds it up."""
+    zs, gs, methods = small
+    for _ in range(repeats):
+        trial.seconds = min(trial.seconds, _timed(trial.method, trial.setting, zc, gc)[0])
+        if trial.small_seconds is not None:
+            trial.small_seconds = min(trial.small_seconds,
+                                      _timed(trial.method, trial.setting, zs, gs)[0])
 
 
 def evaluate(z, geometry, target, tolerance=0.002, sample_size=200, *, margin=None,
@@ -140,7 +165,10 @@ def evaluate(z, geometry, target, tolerance=0.002, sample_size=200, *, margin=No
     may return True to cancel.  The options after ``sample_size`` are
     keyword-only.
     """
+    scene_statistics(z[:8, :8], geometry.rows(0, min(8, z.shape[0])))  # loads its kernel
+    t0 = time.perf_counter()
     lo, hi, steep = scene_statistics(z, geometry)
+    scene_seconds = time.perf_counter() - t0
     radius = automatic_radius(hi - lo, steep, tolerance)
     r0, c0, h, w = representative_window(z, sample_size)
     zc, gc, (R0, R1, C0, C1), inner = context_window(z, geometry, (r0, c0, h, w), radius,
@@ -149,7 +177,7 @@ def evaluate(z, geometry, target, tolerance=0.002, sample_size=200, *, margin=No
     mask[inner] = np.isfinite(zc[inner])
     scored = scored_cells(mask, cells)
 
-    steps = 1 + len(sectors) + len(sources)
+    steps = 2 + len(sectors) + len(sources)
     done = [0]
 
     def tick():
@@ -161,11 +189,25 @@ def evaluate(z, geometry, target, tolerance=0.002, sample_size=200, *, margin=No
     k = min(8, zc.shape[0])
     sky_radiance(zc[:k, :8], gc.rows(0, k), 4)
     exact_radiance(zc[:k, :8], gc.rows(0, k), [0], [0], 4)
+    if sources:
+        multihillshade_tile(zc[:k, :8], gc.rows(0, k), sky_samples_for_count(sources[0]), True)
     t0 = time.perf_counter()
     ref, _ = exact_radiance(zc, gc, *scored, azimuths)
     ref_seconds = time.perf_counter() - t0
     tick()
-    trials = _run_trials(zc, gc, scored, ref, sectors, sources, tick)
+    # the smaller timing window; the horizon's time there says nothing of the sample's
+    # where one has walls and the other not (a wall tile's sweep, core/refine.py)
+    rs, cs = small_window(zc.shape)
+    zs, gs = zc[rs, cs], gc.rows(rs.start, rs.stop)
+    methods = {"multihillshade"} | ({"horizon"} if sweep_needs(zs, gs) == sweep_needs(zc, gc)
+                                    else set())
+    small = (zs, gs, methods)
+    settings = [("horizon", n) for n in sectors] + [("multihillshade", n) for n in sources]
+    trials, V = _run_trials(zc, gc, scored, ref, settings, small, tick)
+    best = recommend(trials, target)
+    if best is not None:
+        _retime(best, zc, gc, small)
+    tick()
     # the farthest any horizon can reach: the raster's diagonal (core/planning.py's extent)
     diagonal = math.hypot(z.shape[1] * float(geometry.dx_rows.max()), z.shape[0] * geometry.dy)
     info = {"window": (r0, c0, h, w), "context": (R0, R1, C0, C1), "radius": radius,
@@ -174,20 +216,45 @@ def evaluate(z, geometry, target, tolerance=0.002, sample_size=200, *, margin=No
             "relief": hi - lo, "steepest_deg": math.degrees(steep),
             "reference_seconds": ref_seconds, "cells": int(mask.sum()),
             "context_cells": int(zc.size), "scored_cells": int(scored[0].size),
+            "small_cells": int(zs.size), "scene_per_cell": scene_seconds / max(1, z.size),
+            "write": write_seconds(zc if V is None else V),
             "scored": (scored[0] + R0, scored[1] + C0), "reference_azimuths": int(azimuths)}
     return trials, info
 
 
-def whole_raster_seconds(trial, info, full_cells):
-    """A trial's time scaled to ``full_cells``: the trial ran on the sample with its context
-    (``info["context_cells"]`` cells), and a sweep's time grows with the cells it covers."""
-    return trial.seconds * full_cells / max(1, info["context_cells"])
+def cost_fit(trial, info):
+    """The trial's :class:`core.run_time.CostFit`: the line through its two timings."""
+    return fit_cost(info.get("small_cells", 0), trial.small_seconds, info["context_cells"],
+                    trial.seconds)
+
+
+def run_overhead(info, read_per_cell=0.0):
+    """The :class:`core.run_time.RunOverhead` the sample measured: the scene statistics'
+    kernel and the GeoTIFF's writing per cell (and its fixed part), and reading the
+    raster twice at ``read_per_cell`` seconds (the caller's reading; 0: left out)."""
+    fixed, write = info.get("write", (0.0, 0.0))
+    return RunOverhead(fixed, info.get("scene_per_cell", 0.0) + write + 2 * read_per_cell)
+
+
+def whole_raster_seconds(trial, info, full_cells, tile_cells=None, read_per_cell=0.0):
+    """A trial's predicted time on the whole raster of ``full_cells`` cells: its
+    :func:`cost_fit` at each tile's read window (``tile_cells``, cells each; None: one
+    tile of ``full_cells``, core/run_time.run_tile_cells gives the run's), plus the
+    :func:`run_overhead` of so many cells."""
+    tiles = [full_cells] if tile_cells is None else tile_cells
+    return (cost_fit(trial, info).run_seconds(tiles)
+            + run_overhead(info, read_per_cell).seconds(full_cells))
 
 
 def recommend(trials, target):
-    """The fastest trial meeting the target; None when none does."""
+    """The fastest trial meeting the target; None when none does.  A method's time grows
+    with its setting (sectors, sources), so of each method only its smallest setting that
+    meets the target competes: the noise of a busy machine's timings cannot recommend a
+    dearer setting of the same method."""
     ok = [t for t in trials if t.meets(target)]
-    return min(ok, key=lambda t: t.seconds) if ok else None
+    firsts = [min((t for t in ok if t.method == m), key=lambda t: t.setting)
+              for m in sorted({t.method for t in ok})]
+    return min(firsts, key=lambda t: t.seconds) if firsts else None
 
 
 def pareto(trials):

@@ -1,6 +1,7 @@
 """`make bench`: end-to-end timings of SkyShade through qgis_process.
 
-Also writes the help's measured claims (scripts/help_numbers.py). The base case times
+Also writes the help's measured claims (scripts/help_numbers.py) and the settings report's
+predicted-against-measured table (scripts/settings_report_check.py). The base case times
 ``skyshade:horizon`` on a 500 x 500 crop of Big Tujunga (SRTM 30 m),
 start-up of qgis_process included, after one warm-up run that compiles (or loads from the
 cache) the Numba kernels. Others extend this file: call :func:`qgis_process_time` for any
@@ -176,6 +177,11 @@ def main(argv=None):
     # open plane) -> their <!--hn:KEY--> markers in help/*.html and README.md
     import help_numbers
     help_numbers.main([])
+    # the settings report's predicted time against the run, every shipped DEM ->
+    # help/settings_report_check.csv and help/settingsreport.html (its own QGIS process)
+    import subprocess
+    subprocess.run([sys.executable, os.path.join(ROOT, "scripts", "settings_report_check.py")],
+                   check=False)
     # wall time against error, ours and the peers -> help/tradeoff.csv, help/images/tradeoff.png,
     # help/tradeoff.md, README "Accuracy and speed"; then the paper's figures -> help/images/
     if not opts.no_tradeoff and os.environ.get("SKYSHADE_BENCH_TRADEOFF", "1") != "0":

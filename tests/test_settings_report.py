@@ -128,26 +128,101 @@ def test_recommendation_meets_its_target_against_the_exact_march(dem):
     assert mean <= TARGET and p99 <= P99_FACTOR * TARGET, (best.label, mean, p99)
 
 
-def test_report_radius_never_exceeds_the_diagonal_and_time_scales_by_the_cells_timed():
+def test_report_radius_never_exceeds_the_diagonal_and_states_its_prediction():
     """A steep, high relief on a small raster: the automatic radius (relief over the tolerance
     angle) is far beyond the raster, so the report says 'the whole raster' and returns the
-    diagonal; the whole-raster estimate scales the trials by the cells they ran on (the sample
-    with its context), not by the sample alone (4x too much on Big Tujunga)."""
-    from skyshade.algorithms.settingsreport import report_html
+    diagonal; every trial is timed at the sample's two sizes, and the report states each
+    setting's predicted whole-raster time (the recommendation's in its advice)."""
+    from skyshade.algorithms.settingsreport import estimates, report_html
+    from skyshade.core.planning import Scene
     from skyshade.core.settings_eval import whole_raster_seconds
     n = 48
     y, x = np.mgrid[0:n, 0:n]
     z = 400.0 * np.exp(-((x - 20.0) ** 2 + (y - 24.0) ** 2) / 40.0)
     g = GridGeometry.projected(n, 30.0, 30.0)
-    trials, info = evaluate(z, g, 0.002, sample_size=24, sectors=(8,), sources=(25,),
+    trials, info = evaluate(z, g, 0.2, sample_size=24, sectors=(8,), sources=(25,),
                             cells=50, azimuths=32)
     diagonal = np.hypot(n * 30.0, n * 30.0)
     assert info["radius"] > diagonal and info["whole_raster"]
     assert info["radius_used"] == pytest.approx(diagonal)
     assert info["context_cells"] > info["cells"]
-    t = trials[0]
-    assert whole_raster_seconds(t, info, 4 * info["context_cells"]) == pytest.approx(
-        4 * t.seconds)
-    text = report_html("x", trials, info, None, 0.002, n * n, None)
+    assert 0 < info["small_cells"] < info["context_cells"]
+    assert all(t.small_seconds is not None and t.small_seconds > 0 for t in trials)
+    best = recommend(trials, 0.2)
+    assert best is not None
+    scene = Scene(float(z.min()), float(z.max()), 1.0, False)
+    predicted = estimates(trials, info, z.shape, g, scene)
+    assert predicted == [whole_raster_seconds(t, info, n * n, [n * n]) for t in trials]
+    text = report_html("x", trials, info, best, 0.2, predicted, None)
     assert "the whole raster" in text and f"{info['radius']:,.0f} m" in text
-    assert f"{whole_raster_seconds(t, info, n * n):.1f}</td>" in text
+    for t, p in zip(trials, predicted):
+        assert f"<td>{p:.2f}</td>" in text
+    assert f"predicted time for the whole raster on this machine {predicted[trials.index(best)]:.2f} s" in text
+
+
+def test_recommend_takes_the_smallest_setting_of_each_method_that_meets_the_target():
+    """A noisy timing (64 sectors timed faster than 32) cannot recommend the dearer setting
+    of the same method; between the methods the faster one wins."""
+    trials = [Trial("horizon", 32, 0.5, 0.001, 0.004), Trial("horizon", 64, 0.4, 0.0005, 0.002),
+              Trial("multihillshade", 529, 0.45, 0.0019, 0.009)]
+    assert recommend(trials, 0.002).label == "multihillshade 529 sources"
+    trials[2].seconds = 0.6
+    assert recommend(trials, 0.002).label == "horizon 32 sectors"
+
+
+def test_cost_fit_recovers_a_fixed_part_and_a_part_per_cell():
+    """Made-up timings on a line: the fit returns it and predicts a bigger raster on it;
+    scaling by cell count alone would over-predict by the fixed part times the scale."""
+    from skyshade.core.run_time import CostFit, RunOverhead, fit_cost
+    a, b = 0.2, 2e-6
+    fit = fit_cost(40_000, a + b * 40_000, 160_000, a + b * 160_000)
+    assert fit.fixed == pytest.approx(a) and fit.per_cell == pytest.approx(b)
+    assert fit.seconds(770_000) == pytest.approx(a + b * 770_000)
+    scaled = (a + b * 160_000) * 770_000 / 160_000
+    assert scaled > 1.4 * fit.seconds(770_000)
+    # tiles: the line at each read window; the overhead once per run
+    assert fit.run_seconds([100_000, 50_000]) == pytest.approx(2 * a + b * 150_000)
+    assert RunOverhead(0.01, 1e-7).seconds(1_000_000) == pytest.approx(0.11)
+    # noise: a small timing above the large one, or a negative fixed part, is clamped
+    noisy = fit_cost(40_000, 0.5, 160_000, 0.4)
+    assert 0 <= noisy.fixed <= 0.9 * 0.4 and noisy.seconds(160_000) == pytest.approx(0.4)
+    assert noisy.per_cell > 0
+    steep = fit_cost(40_000, 0.01, 160_000, 0.2)
+    assert steep.fixed == 0.0 and steep.seconds(160_000) == pytest.approx(0.2)
+    # one size only: proportional
+    assert fit_cost(0, None, 1000, 0.3) == CostFit(0.0, 0.3 / 1000)
+
+
+def test_small_window_and_run_tiles():
+    """The smaller timing window is centred and about a quarter of the sample; the run's
+    tiles are the algorithms' plan (one tile where the radius reaches across the raster,
+    several read windows with halos where it does not)."""
+    from skyshade.core.planning import Scene
+    from skyshade.core.run_time import run_tile_cells, small_window
+    rs, cs = small_window((400, 300))
+    assert (rs, cs) == (slice(100, 300), slice(75, 225))
+    assert small_window((10, 10)) == (slice(1, 9), slice(1, 9))
+    g = GridGeometry.projected(3000, 10.0, 10.0)
+    steep = Scene(0.0, 2000.0, 1.2, False)
+    assert run_tile_cells("horizon", 48, (3000, 3000), g, steep) == [9_000_000]
+    gentle = Scene(0.0, 5.0, 0.01, False)  # a few hundred metres of radius
+    tiles = run_tile_cells("horizon", 48, (3000, 3000), g, gentle)
+    assert len(tiles) > 1 and sum(tiles) > 9_000_000
+    assert len(run_tile_cells("multihillshade", 121, (3000, 3000), g, gentle)) > 1
+
+
+def test_help_shows_the_settings_check():
+    """help/settingsreport.html's predicted-against-measured table is what
+    scripts/settings_report_check.py renders from help/settings_report_check.csv (the
+    measurement itself is the script's, in `make bench`: no timing here), one row per
+    shipped DEM."""
+    import importlib.util
+    from conftest import ROOT
+    spec = importlib.util.spec_from_file_location(
+        "settings_report_check", ROOT / "scripts" / "settings_report_check.py")
+    src = importlib.util.module_from_spec(spec)
+    spec.loader.exec_module(src)
+    rows = src.read_csv()
+    assert sorted(r["dem"] for r in rows) == SHIPPED_DEMS
+    page = (ROOT / "help" / "settingsreport.html").read_text(encoding="utf-8")
+    assert src.current(page) == src.render(rows), "run scripts/settings_report_check.py --render"
