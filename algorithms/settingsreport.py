@@ -3,6 +3,8 @@ import base64
 import html
 import io
 import math
+import os
+import tempfile
 import time
 
 import numpy as np
@@ -71,16 +73,56 @@ def chart_png(trials, target, estimates):
     return base64.b64encode(buf.getvalue()).decode("ascii")
 
 
-def estimates(trials, info, shape, geometry, scene, read_per_cell=0.0):
+def estimates(trials, info, shape, geometry, scene, read_per_cell=0.0, run_fixed=0.0):
     """Each trial's predicted seconds on the whole raster of ``shape``: core/run_time.py's
     line through its two timings at each tile the run would plan (``scene``: the raster's
-    core.planning.Scene), and what the run does besides (reading the raster at
-    ``read_per_cell`` seconds, its statistics, writing the GeoTIFF)."""
+    core.planning.Scene), what the run does besides (reading the raster at
+    ``read_per_cell`` seconds, its statistics, writing the GeoTIFF) and ``run_fixed``
+    seconds once (:func:`run_fixed_seconds`)."""
     cells = shape[0] * shape[1]
     return [whole_raster_seconds(t, info, cells, run_tile_cells(t.method, t.setting, shape,
                                                                  geometry, scene),
-                                 read_per_cell)
+                                 read_per_cell) + run_fixed
             for t in trials]
+
+
+TINY = 8  # cells a side of the run that measures a run's fixed costs
+
+
+def run_fixed_seconds(src, origin, best, info, repeats=3):
+    """A run's fixed costs that the sample's timings do not hold (the algorithm's own
+    set-up: opening the DEM, planning, creating the output, its style file): the recommended
+    run itself on a TINY x TINY window of the DEM at ``origin`` (row, column), the best of
+    ``repeats``, less what the line of core/run_time.py already counts for so few cells.
+    0 where no setting is recommended or the small run fails."""
+    if best is None:
+        return 0.0
+    from osgeo import gdal
+    from qgis.core import QgsApplication, QgsProcessingContext, QgsProcessingFeedback
+    r0, c0 = origin
+    n_r, n_c = min(TINY, src.rows), min(TINY, src.cols)
+    r0, c0 = max(0, min(r0, src.rows - n_r)), max(0, min(c0, src.cols - n_c))
+    best_s = math.inf
+    with tempfile.TemporaryDirectory() as folder:
+        dem = os.path.join(folder, "dem.tif")
+        gdal.Translate(dem, src.ds, srcWin=[c0, r0, n_c, n_r], bandList=[src.band_index])
+        setting = "SECTORS" if best.method == "horizon" else "SAMPLES"
+        for i in range(repeats):
+            alg = QgsApplication.processingRegistry().createAlgorithmById(
+                f"skyshade:{best.method}")
+            params = {INPUT: dem, "BAND": 1, setting: best.setting,
+                      "OUTPUT": os.path.join(folder, f"v{i}.tif")}
+            t0 = time.perf_counter()
+            try:
+                _, ok = alg.run(params, QgsProcessingContext(), QgsProcessingFeedback())
+            except Exception:
+                ok = False
+            if not ok:
+                return 0.0
+            best_s = min(best_s, time.perf_counter() - t0)
+    cells = n_r * n_c
+    counted = whole_raster_seconds(best, info, cells, [cells])
+    return max(0.0, best_s - counted)
 
 
 def report_html(name, trials, info, best, target, predicted, png):
@@ -146,7 +188,9 @@ context ({info['context_cells']:,} cells) on this machine. The prediction for th
 is a straight line, a fixed part and a part per cell, through each setting's time there and
 on a centred window of {info.get('small_cells', 0):,} cells (a call's set-up does not grow
 with its cells, so scaling by cell count alone over-predicts), taken at every tile the run
-would read, plus writing the output GeoTIFF.</p>
+would read, plus reading the raster, its statistics, writing the output GeoTIFF and a run's
+fixed costs (the recommended run itself on an 8 x 8 window of the DEM), each measured
+here.</p>
 <table><tr><th>setting</th><th>s (sample)</th><th>s (whole, predicted)</th><th>mean |error|</th>
 <th>99th pct</th><th>meets target</th><th>Pareto</th></tr>
 {''.join(rows)}
@@ -264,8 +308,10 @@ class SettingsReportAlgorithm(SkyShadeAlgorithm):
                                   p99_error=t.p99_error))
         # the run's tiles, by the algorithms' own plan of the whole raster
         scene = planning.Scene(*common.read_scene_statistics(src, feedback))
+        wr0, wc0, wh, ww = info["window"]
+        fixed = run_fixed_seconds(src, (r0 + wr0 + wh // 2, c0 + wc0 + ww // 2), best, info)
         predicted = estimates(trials, info, (src.rows, src.cols), src.geometry, scene,
-                              read_per_cell)
+                              read_per_cell, fixed)
         seconds = next((e for t, e in zip(trials, predicted) if t is best), None)
         png = chart_png(trials, target, predicted)
         out = self.parameterAsFileOutput(parameters, OUTPUT_HTML, context)

@@ -1,17 +1,21 @@
 """How long a whole run takes, from timings of the same setting on a sample at two sizes.
 
 The settings report (core/settings_eval.py) times each setting on a sample of the DEM.
-Scaling that time by cell count alone over-predicted the whole-raster run 1.3 to 10 times
-(scripts/settings_report_check.py has the measurements): every call of the core has costs
+Scaling one timing by cell count alone over-predicted the whole-raster run 1.3 to 10 times
+on the shipped DEMs on a busy 2-core machine (issue 26): every call of the core has costs
 that do not grow with its cells (a sweep's set-up per direction, GDAL's per source, Numba's
 parallel regions, which on a machine doing other work each wait for a descheduled
-thread), and on a sample of a few hundred cells a side they are a large part of the time.
+thread: 107 ns a cell and sector on a 400 x 400 sample against 59 on the 1197 x 643
+raster with 2 threads, 42 against 52 with 1), and on a sample of a few hundred cells a
+side they are a large part of the time; one timing there can also be several times the
+next.  scripts/settings_report_check.py measures the prediction against the run.
 So each setting is timed on the sample with its context and on a window of about a
 quarter of it, and a straight line ``seconds = fixed + per_cell x cells`` is fitted
 through the two (:func:`fit_cost`).  A run costs the line at each of its tiles' read
 windows (:func:`run_tile_cells`: the tiles the algorithms plan, core/planning.py), plus
 what a run does besides (:class:`RunOverhead`: reading the raster, its statistics, writing
-the GeoTIFF, each measured on this machine, :func:`write_seconds`).
+the GeoTIFF, each measured on this machine, :func:`write_seconds`; the algorithm's own
+fixed costs the QGIS report measures with a run on a few cells).
 """
 import math
 import os

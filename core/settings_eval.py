@@ -35,8 +35,9 @@ SEED = 20261215
 HORIZON_SECTORS = (8, 12, 16, 24, 32, 48, 64, 96, 128)
 # the 99th percentile may reach this multiple of the mean-error target
 P99_FACTOR = 5.0
-# the recommended setting's two timings are taken this many times more (the smallest kept)
-RETIMES = 2
+# the recommended setting's two timings are taken this many times more (the smallest kept:
+# on a busy 2-core machine one timing of a small call can be several times its quiet time)
+RETIMES = 4
 
 
 @dataclass
@@ -166,9 +167,11 @@ def evaluate(z, geometry, target, tolerance=0.002, sample_size=200, *, margin=No
     keyword-only.
     """
     scene_statistics(z[:8, :8], geometry.rows(0, min(8, z.shape[0])))  # loads its kernel
-    t0 = time.perf_counter()
-    lo, hi, steep = scene_statistics(z, geometry)
-    scene_seconds = time.perf_counter() - t0
+    scene_seconds = math.inf
+    for _ in range(2):  # the run's statistics pass, timed (the faster of two)
+        t0 = time.perf_counter()
+        lo, hi, steep = scene_statistics(z, geometry)
+        scene_seconds = min(scene_seconds, time.perf_counter() - t0)
     radius = automatic_radius(hi - lo, steep, tolerance)
     r0, c0, h, w = representative_window(z, sample_size)
     zc, gc, (R0, R1, C0, C1), inner = context_window(z, geometry, (r0, c0, h, w), radius,

@@ -40,8 +40,8 @@ REPEATS = 3
 #: the prediction must be within this factor of the measured run (issue 26)
 WITHIN = 1.5
 FIELDS = ["dem", "cols", "rows", "method", "setting", "mean_error", "p99_error", "predicted_s",
-          "measured_s", "runs_s", "ratio", "h32_mean", "h32_p99", "h48_mean", "h48_p99",
-          "load_before", "load_after", "threads"]
+          "measured_s", "runs_s", "ratio", "scaled_s", "scaled_ratio", "h32_mean", "h32_p99",
+          "h48_mean", "h48_p99", "load_before", "load_after", "threads"]
 
 
 def shipped_dems():
@@ -80,8 +80,12 @@ def check_dem(path, work, repeats=REPEATS, log=print):
     with open(report, encoding="utf-8") as f:
         text = f.read()
     label = f"{method} {setting} {'sectors' if method == 'horizon' else 'sources'}"
-    m = re.search(rf"<tr><td>{label} <b>recommended</b></td><td>[^<]*</td><td>[^<]*</td>"
+    m = re.search(rf"<tr><td>{label} <b>recommended</b></td><td>([0-9.]+)</td><td>[^<]*</td>"
                   r"<td>([0-9.]+)</td><td>([0-9.]+)</td>", text)
+    # the old estimate, for comparison: the sample's time scaled by cell count alone
+    context = int(re.search(r"with ([0-9,]+) cells of\s+context", text).group(1)
+                  .replace(",", ""))
+    scaled = float(m.group(1)) * cols * rows / context
     params = {"INPUT": path, "BAND": 1, "OUTPUT": os.path.join(work, "v.tif"),
               ("SECTORS" if method == "horizon" else "SAMPLES"): setting}
     _run(f"skyshade:{method}", params)  # untimed: kernels compiled or loaded
@@ -89,9 +93,10 @@ def check_dem(path, work, repeats=REPEATS, log=print):
     measured = statistics.median(runs)
     h32, h48 = _scores(text, 32), _scores(text, 48)
     row = dict(dem=os.path.basename(path), cols=cols, rows=rows, method=method,
-               setting=setting, mean_error=m.group(1), p99_error=m.group(2),
+               setting=setting, mean_error=m.group(2), p99_error=m.group(3),
                predicted_s=f"{predicted:.3f}", measured_s=f"{measured:.3f}",
                runs_s=" ".join(f"{t:.3f}" for t in runs), ratio=f"{predicted / measured:.2f}",
+               scaled_s=f"{scaled:.3f}", scaled_ratio=f"{scaled / measured:.2f}",
                h32_mean=h32[0], h32_p99=h32[1], h48_mean=h48[0], h48_p99=h48[1],
                load_before=f"{load_before:.1f}", load_after=f"{os.getloadavg()[0]:.1f}",
                threads=numba.get_num_threads())
@@ -133,14 +138,17 @@ def render(rows):
     lines = [START, "<table>",
              "  <tr><th>DEM (cells)</th><th>recommended</th><th>mean / p99 error (report)</th>"
              "<th>predicted s</th><th>measured s (median of the runs)</th><th>predicted / "
-             "measured</th><th>load average before, after</th></tr>"]
+             "measured</th><th>the sample's time scaled by cells alone (the old estimate, "
+             "from the same smallest reading) s, / measured</th><th>load average before, "
+             "after</th></tr>"]
     for r in rows:
         unit = "sectors" if r["method"] == "horizon" else "sources"
         lines.append(
             f"  <tr><td>{r['dem']} ({int(r['cols']):,} x {int(r['rows']):,})</td>"
             f"<td>{r['method']} {r['setting']} {unit}</td><td>{r['mean_error']} / "
-            f"{r['p99_error']}</td><td>{float(r['predicted_s']):.2f}</td>"
-            f"<td>{float(r['measured_s']):.2f} ({r['runs_s']})</td><td>{r['ratio']}</td>"
+            f"{r['p99_error']}</td><td>{float(r['predicted_s']):.3f}</td>"
+            f"<td>{float(r['measured_s']):.3f} ({r['runs_s']})</td><td>{r['ratio']}</td>"
+            f"<td>{float(r['scaled_s']):.3f}, {r['scaled_ratio']}</td>"
             f"<td>{r['load_before']}, {r['load_after']}</td></tr>")
     lines.append("</table>")
     lines.append("<p>The report's own scores of the horizon algorithm at 32 and 48 sectors "

@@ -57,6 +57,10 @@ def test_report_from_qgis_process_meets_its_target(plugin_dir_env, tmp_path):
     assert "marched exactly over the grid-line surface" in text and "720 azimuths" in text
     assert results["RECOMMENDED_METHOD"] in ("horizon", "multihillshade")
     assert results["AUTO_RADIUS"] > 0
+    # the prediction the report stands by, in its outputs and its advice
+    assert results["RECOMMENDED_SECONDS"] > 0
+    assert f"predicted time for the whole raster on this machine " \
+           f"{results['RECOMMENDED_SECONDS']:.2f} s" in text
     setting = int(results["RECOMMENDED"])
     # check the recommendation on the crop against the exact march over the grid-line surface
     ds = gdal.Open(crop)
