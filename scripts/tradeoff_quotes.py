@@ -29,7 +29,6 @@ STATS = {"mean": "mae", "p99": "p99"}
 PAGES = {
     "README.md": ["delft_v_48_mean", "delft_v_48_p99"],
     "help/horizon.html": ["delft_v_48_mean", "delft_v_48_p99"],
-    "help/settingsreport.html": ["delft_v_48_mean", "delft_v_48_p99"],
 }
 
 

@@ -24,7 +24,7 @@ def test_every_quote_is_the_csv_value():
             assert shown == vals[key], (f"{path}: {key} shows {shown}, help/tradeoff.csv has "
                                         f"{vals[key]}: run scripts/tradeoff_quotes.py")
             seen += 1
-    assert seen >= 6
+    assert seen >= sum(len(keys) for keys in tq.PAGES.values())
     for rel, keys in tq.PAGES.items():
         found = {k for k, _ in tq.markers((ROOT / rel).read_text(encoding="utf-8"))}
         assert set(keys) <= found, f"{rel} lost its markers {set(keys) - found}"
