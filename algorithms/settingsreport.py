@@ -21,7 +21,7 @@ from ..core.geometry import DEFAULT_TOLERANCE
 from ..core.run_time import run_tile_cells
 from ..core.settings_eval import (
     HORIZON_SECTORS, P99_FACTOR, SCORED_CELLS, evaluate, pareto, recommend,
-    whole_raster_seconds,
+    representative_window, whole_raster_seconds,
 )
 from ..core.sky_weights import TABLE1_COUNTS
 from . import common, compat
@@ -89,14 +89,11 @@ def estimates(trials, info, shape, geometry, scene, read_per_cell=0.0, run_fixed
 TINY = 8  # cells a side of the run that measures a run's fixed costs
 
 
-def run_fixed_seconds(src, origin, best, info, repeats=3):
-    """A run's fixed costs that the sample's timings do not hold (the algorithm's own
-    set-up: opening the DEM, planning, creating the output, its style file): the recommended
-    run itself on a TINY x TINY window of the DEM at ``origin`` (row, column), the best of
-    ``repeats``, less what the line of core/run_time.py already counts for so few cells.
-    0 where no setting is recommended or the small run fails."""
-    if best is None:
-        return 0.0
+def tiny_run_seconds(src, origin, method, setting, repeats=3):
+    """Seconds of skyshade:``method`` at ``setting`` (sectors or sources) on a TINY x TINY
+    window of the DEM at ``origin`` (row, column), through the algorithm itself: a run's
+    fixed costs (opening the DEM, planning, creating the output, its style file).  The
+    best of ``repeats``; None where the small run fails (all nodata there, say)."""
     from osgeo import gdal
     from qgis.core import QgsApplication, QgsProcessingContext, QgsProcessingFeedback
     r0, c0 = origin
@@ -106,11 +103,10 @@ def run_fixed_seconds(src, origin, best, info, repeats=3):
     with tempfile.TemporaryDirectory() as folder:
         dem = os.path.join(folder, "dem.tif")
         gdal.Translate(dem, src.ds, srcWin=[c0, r0, n_c, n_r], bandList=[src.band_index])
-        setting = "SECTORS" if best.method == "horizon" else "SAMPLES"
+        name = "SECTORS" if method == "horizon" else "SAMPLES"
         for i in range(repeats):
-            alg = QgsApplication.processingRegistry().createAlgorithmById(
-                f"skyshade:{best.method}")
-            params = {INPUT: dem, "BAND": 1, setting: best.setting,
+            alg = QgsApplication.processingRegistry().createAlgorithmById(f"skyshade:{method}")
+            params = {INPUT: dem, "BAND": 1, name: setting,
                       "OUTPUT": os.path.join(folder, f"v{i}.tif")}
             t0 = time.perf_counter()
             try:
@@ -118,11 +114,23 @@ def run_fixed_seconds(src, origin, best, info, repeats=3):
             except Exception:
                 ok = False
             if not ok:
-                return 0.0
+                return None
             best_s = min(best_s, time.perf_counter() - t0)
-    cells = n_r * n_c
-    counted = whole_raster_seconds(best, info, cells, [cells])
-    return max(0.0, best_s - counted)
+    return best_s
+
+
+def run_fixed_seconds(readings, best, info):
+    """A run's fixed costs that the sample's timings do not hold: the smallest of the tiny
+    runs' ``readings`` (:func:`tiny_run_seconds`, taken before and after the trials: a
+    busy machine's slow spells last seconds), less what core/run_time.py's line already
+    counts for the recommended setting on so few cells.  0 without a recommendation or a
+    reading."""
+    readings = [r for r in readings if r is not None]
+    if best is None or not readings:
+        return 0.0
+    cells = min(TINY, info["context"][1] - info["context"][0]) * min(
+        TINY, info["context"][3] - info["context"][2])
+    return max(0.0, min(readings) - whole_raster_seconds(best, info, cells, [cells]))
 
 
 def report_html(name, trials, info, best, target, predicted, png):
@@ -292,7 +300,12 @@ class SettingsReportAlgorithm(SkyShadeAlgorithm):
                              "to {SCORED_CELLS} of them.").format(
                               n_settings=len(HORIZON_SECTORS) + len(TABLE1_COUNTS), size=size,
                               SCORED_CELLS=SCORED_CELLS))
+        # a run's fixed costs, once before the trials (the fewest sectors at the sample
+        # window's centre) and once after them (the recommended setting)
         try:
+            wr0, wc0, wh, ww = representative_window(z, size)
+            tiny = [tiny_run_seconds(src, (r0 + wr0 + wh // 2, c0 + wc0 + ww // 2), "horizon",
+                                     min(HORIZON_SECTORS))]
             trials, info = evaluate(z, src.geometry.rows(r0, r1), target, DEFAULT_TOLERANCE, size,
                                     progress=lambda f: (feedback.setProgress(100 * f),
                                                         feedback.isCanceled())[1])
@@ -309,7 +322,10 @@ class SettingsReportAlgorithm(SkyShadeAlgorithm):
         # the run's tiles, by the algorithms' own plan of the whole raster
         scene = planning.Scene(*common.read_scene_statistics(src, feedback))
         wr0, wc0, wh, ww = info["window"]
-        fixed = run_fixed_seconds(src, (r0 + wr0 + wh // 2, c0 + wc0 + ww // 2), best, info)
+        centre = (r0 + wr0 + wh // 2, c0 + wc0 + ww // 2)
+        if best is not None:
+            tiny.append(tiny_run_seconds(src, centre, best.method, best.setting))
+        fixed = run_fixed_seconds(tiny, best, info)
         predicted = estimates(trials, info, (src.rows, src.cols), src.geometry, scene,
                               read_per_cell, fixed)
         seconds = next((e for t, e in zip(trials, predicted) if t is best), None)
