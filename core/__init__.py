@@ -7,5 +7,6 @@ interreflection), ``shadows`` (cast shadows, the point shadow), ``sky_weights`` 
 sources of the multi-hillshade technique), ``gdal_hillshade`` and ``multihillshade`` (GDAL's
 hillshade of a tile and the multi-hillshade sum), ``exact_horizons`` (the exact per-cell ray
 march the settings report scores against), ``settings_eval`` (the settings report's
-trials).  The QGIS glue that calls it is ``algorithms/``.
+trials), ``run_time`` (a whole run's time predicted from timings at two sample sizes).  The
+QGIS glue that calls it is ``algorithms/``.
 """

@@ -36,7 +36,7 @@ PAGE = os.path.join(ROOT, "help", "settingsreport.html")
 CSV = os.path.join(ROOT, "help", "settings_report_check.csv")
 START, END = "<!--settings-check-->", "<!--/settings-check-->"
 TARGET = 0.002
-REPEATS = 3
+REPEATS = 5
 #: the prediction must be within this factor of the measured run (issue 26)
 WITHIN = 1.5
 FIELDS = ["dem", "cols", "rows", "method", "setting", "mean_error", "p99_error", "predicted_s",
@@ -159,7 +159,7 @@ def render(rows):
     lines.append(f"<p class=\"note\">Each row: <code>skyshade:settingsreport</code> at its "
                  f"defaults (ERROR_TARGET {TARGET:g}), then the setting it recommends on the "
                  f"whole raster through <code>processing.run</code>, once untimed and "
-                 f"{REPEATS} times timed, in one process (Numba with "
+                 f"{len(rows[0]['runs_s'].split()) if rows else REPEATS} times timed, in one process (Numba with "
                  f"{', '.join(str(t) for t in threads)} threads) on a 2-core machine doing other work (the "
                  f"load averages). Written by <code>scripts/settings_report_check.py</code>."
                  f"</p>")
