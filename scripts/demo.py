@@ -2,7 +2,10 @@
 
 Every algorithm that ``qgis_process list`` shows under ``skyshade:`` is run on each DEM with
 INPUT, BAND=1 and its main raster output (and no other parameter, so each runs on its defaults);
-the GeoTIFFs and 8-bit PNG previews go to build/demo/ and their paths are printed. A preview
+the GeoTIFFs and 8-bit PNG previews go to build/demo/ and their paths are printed.  An
+algorithm that takes POINTS (the horizon profile) gets three sites of the DEM (its centre and
+two points between it and the corners, ``<dem>_sites.geojson``) and writes its table as CSV
+and its polar plots as HTML. A preview
 ``<dem>_<algorithm>.png`` is drawn as QGIS draws the output: the same fixed stretch as the
 ``.qml`` beside it (algorithms/styling.py: V 0.5 black to 1 white, the hillshade 0 to 1) and
 nodata transparent; ``<dem>_<algorithm>_contrast.png`` stretches the 1st to 99th percentile
@@ -74,6 +77,32 @@ def main_output(args):
     return "OUTPUT_HTML" if "OUTPUT_HTML" in args else None
 
 
+def demo_sites(dem_path, path):
+    """A GeoJSON point layer of three sites of the DEM, in its CRS: the centre and the points
+    halfway from it to the north-west and south-east corners."""
+    from osgeo import ogr, osr
+    ds = gdal.Open(dem_path)
+    x0, dx, _, y0, _, dy = ds.GetGeoTransform()
+    w, h = ds.RasterXSize * dx, ds.RasterYSize * dy
+    srs = osr.SpatialReference()
+    srs.ImportFromWkt(ds.GetProjection())
+    if os.path.exists(path):
+        os.remove(path)
+    out = ogr.GetDriverByName("GeoJSON").CreateDataSource(path)
+    layer = out.CreateLayer("sites", srs, ogr.wkbPoint)
+    layer.CreateField(ogr.FieldDefn("name", ogr.OFTString))
+    for name, fx, fy in (("centre", 0.5, 0.5), ("north-west", 0.25, 0.25),
+                         ("south-east", 0.75, 0.75)):
+        f = ogr.Feature(layer.GetLayerDefn())
+        f.SetField("name", name)
+        point = ogr.Geometry(ogr.wkbPoint)
+        point.AddPoint_2D(x0 + fx * w, y0 + fy * h)
+        f.SetGeometry(point)
+        layer.CreateFeature(f)
+    out = None
+    return path
+
+
 def png_preview(tif, png, stretch=None, lo_pct=1.0, hi_pct=99.0):
     """8-bit gray + alpha PNG of band 1: ``stretch`` = (value drawn black-or-white first,
     value at the other end, "black-to-white" or "white-to-black"), as QGIS draws the layer
@@ -139,8 +168,14 @@ def main(argv=None):
         for dem in opts.dems[:1] if report else opts.dems:
             dem_path = os.path.join(ROOT, dem) if not os.path.isabs(dem) else dem
             stem = os.path.splitext(os.path.basename(dem_path))[0]
-            tif = os.path.join(opts.out, f"{stem}_{short}.{'html' if report else 'tif'}")
+            sites = "POINTS" in args
+            ext = "html" if report else "csv" if sites else "tif"
+            tif = os.path.join(opts.out, f"{stem}_{short}.{ext}")
             cmd = ["run", alg_id, f"--INPUT={dem_path}", f"--{out_name}={tif}"]
+            if sites:  # a table at points: the DEM's sites, and the polar plots beside it
+                points = demo_sites(dem_path, os.path.join(opts.out, f"{stem}_sites.geojson"))
+                cmd += [f"--POINTS={points}",
+                        f"--OUTPUT_HTML={os.path.join(opts.out, f'{stem}_{short}.html')}"]
             if "BAND" in args:
                 cmd.insert(3, "--BAND=1")  # 3.22's qgis_process does not apply the band default
             t0 = time.perf_counter()
@@ -151,7 +186,9 @@ def main(argv=None):
                                 f"{proc.stdout[-3000:]}\n{proc.stderr[-3000:]}")
                 continue
             written.append(tif)
-            if not report:
+            if sites:
+                written.append(os.path.join(opts.out, f"{stem}_{short}.html"))
+            elif not report:
                 written += previews(tif, short, os.path.join(opts.out, f"{stem}_{short}"),
                                     out_name)
             print(f"{alg_id:28s} {os.path.basename(dem_path):36s} {dt:6.1f} s")

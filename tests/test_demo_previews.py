@@ -1,8 +1,11 @@
 """scripts/demo.py's PNG previews look as QGIS shows the output: the .qml's fixed stretch
 (algorithms/styling.py), nodata transparent; the contrast stretch is a separate file."""
 import importlib.util
+import os
+import re
 
 import numpy as np
+import pytest
 from osgeo import gdal
 
 from conftest import ROOT
@@ -53,3 +56,27 @@ def test_white_to_black_outputs_are_reversed(tmp_path):
     png = demo.png_preview(src, str(tmp_path / "h.png"), (0.0, 45.0, "white-to-black"))
     ds = gdal.Open(png)
     assert ds.GetRasterBand(1).ReadAsArray().tolist() == [[255, 128, 0]]
+
+
+@pytest.mark.slow
+def test_make_demo_runs_every_registered_algorithm(tmp_path):
+    """`make demo` (the README's first command) runs every algorithm qgis_process lists,
+    each with what it needs: the horizon profile takes sites of the DEM (POINTS).  On the
+    smallest shipped DEM, into a folder of its own."""
+    import subprocess
+    import sys
+    dem = str(ROOT / "data" / "luxembourg_30arcsec_wgs84_nodata.tif")
+    proc = subprocess.run([sys.executable, str(ROOT / "scripts" / "demo.py"), "--out",
+                           str(tmp_path), dem], capture_output=True, text=True, timeout=900)
+    assert proc.returncode == 0, proc.stdout[-3000:] + proc.stderr[-3000:]
+    listed = re.findall(r"(skyshade:\w+) \(", proc.stdout)
+    assert "skyshade:horizonprofile" in listed and "skyshade:horizon" in listed
+    stem = "luxembourg_30arcsec_wgs84_nodata"
+    for alg in listed:
+        short = alg.split(":")[1]
+        if alg in load_demo().SETUP_ALGORITHMS:
+            continue
+        made = [n for n in os.listdir(tmp_path) if n.startswith(f"{stem}_{short}.")]
+        assert made, (alg, sorted(os.listdir(tmp_path)))
+    rows = open(tmp_path / f"{stem}_horizonprofile.csv").read().splitlines()
+    assert rows[0].startswith("point_id,azimuth,elevation,distance") and len(rows) > 360
