@@ -36,15 +36,12 @@ def qgis_process_executable():
 
 
 def venv_site_packages(venv):
-    """site-packages of a virtual environment (by layout; no interpreter is started)."""
-    lib = os.path.join(venv, "lib")
-    found = []
-    if os.path.isdir(lib):
-        for name in sorted(os.listdir(lib)):
-            sp = os.path.join(lib, name, "site-packages")
-            if name.startswith("python") and os.path.isdir(sp):
-                found.append(sp)
-    return found
+    """site-packages of a virtual environment for this interpreter's Python (by layout; no
+    interpreter is started).  Another Python's (a checkout's 3.11 venv seen from a Debian 13
+    root's 3.13) would make QGIS's Python import packages built for another version."""
+    sp = os.path.join(venv, "lib", f"python{sys.version_info[0]}.{sys.version_info[1]}",
+                      "site-packages")
+    return [sp] if os.path.isdir(sp) else []
 
 
 def link_plugin(plugins_dir, root=ROOT):
