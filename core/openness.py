@@ -51,6 +51,7 @@ import numpy as np
 from ._numba import KERNEL_LOCK, kernels
 from .geometry import EARTH_RADIUS
 from .horizons import HorizonSweep, sky_radiance
+from .sky_view import sector_weights
 
 UNKNOWN_MODES = ("exclude", "horizontal")
 
@@ -69,13 +70,7 @@ def openness(H, unknown="exclude", weights=None):
     H = np.asarray(H, dtype=np.float64)
     if H.ndim < 1 or H.shape[0] < 1:
         raise ValueError("H needs at least one sector along its first axis")
-    if weights is None:
-        w = np.ones(H.shape[0])
-    else:
-        w = np.asarray(weights, dtype=np.float64)
-        if w.shape != (H.shape[0],) or not np.all(w > 0):
-            raise ValueError(f"weights must be {H.shape[0]} positive numbers, one per sector")
-    w = w.reshape((-1,) + (1,) * (H.ndim - 1))
+    w = sector_weights(H, weights)
     nodata = np.isnan(H).any(axis=0)
     known = np.isfinite(H) | (H == np.inf)        # +inf: a vertical wall, beta = 90
     with np.errstate(invalid="ignore"):

@@ -120,7 +120,27 @@ def absolute_source(path):
     return path
 
 
-class GdalSource:
+class LazyBand:
+    """A band of a file GDAL reads, opened on first use (``_open`` sets ``_ds`` and
+    ``_band``), so that its source pickles: a Dask worker opens its own copy and reads its
+    own windows.  ``unreadable(exc, r0, r1)`` is the InputProblem of a failed read."""
+
+    def __getstate__(self):
+        state = dict(self.__dict__)
+        state["_band"] = state["_ds"] = None
+        return state
+
+    def window(self, r0, r1, c0, c1):
+        """The raw values of rows r0..r1 and columns c0..c1 (end exclusive)."""
+        if self._band is None:
+            self._open()
+        try:
+            return self._band.ReadAsArray(c0, r0, c1 - c0, r1 - r0)
+        except RuntimeError as exc:
+            raise self.unreadable(exc, r0, r1) from exc
+
+
+class GdalSource(LazyBand):
     """A DEM band of a file GDAL reads, opened on first use (so that it pickles: a Dask
     worker opens its own copy and reads its own windows)."""
 
@@ -157,21 +177,14 @@ class GdalSource:
         self.offset = 0.0 if offset is None else float(offset)
         return ds
 
-    def __getstate__(self):
-        state = dict(self.__dict__)
-        state["_band"] = state["_ds"] = None
-        return state
+    def unreadable(self, exc, r0, r1):
+        return InputProblem("INPUT", f"GDAL cannot read rows {r0}-{r1 - 1} of '{self.path}' "
+                            f"({exc}); the file is truncated or damaged",
+                            "Restore the file or export it again (gdal_translate)")
 
     def read(self, r0, r1, c0, c1):
-        if self._band is None:
-            self._open()
-        try:
-            raw = self._band.ReadAsArray(c0, r0, c1 - c0, r1 - r0)
-        except RuntimeError as exc:
-            raise InputProblem("INPUT", f"GDAL cannot read rows {r0}-{r1 - 1} of '{self.path}' "
-                               f"({exc}); the file is truncated or damaged",
-                               "Restore the file or export it again (gdal_translate)") from exc
-        return to_heights(raw, self.nodata, self.scale, self.offset, self.z_factor)
+        return to_heights(self.window(r0, r1, c0, c1), self.nodata, self.scale, self.offset,
+                          self.z_factor)
 
 
 def _srs(wkt):
@@ -181,7 +194,7 @@ def _srs(wkt):
     return srs
 
 
-class AlbedoSource:
+class AlbedoSource(LazyBand):
     """ALBEDO_RASTER from a file: band 1 read on the DEM's windows as QGIS reads it
     (algorithms/horizon.py AlbedoRaster): scale and offset, clipped to 0..1, NaN where the
     band is nodata or not finite; on exactly the DEM's grid (size, geotransform, CRS).
@@ -223,21 +236,12 @@ class AlbedoSource:
         self.offset = b.GetOffset() or 0.0
         return ds
 
-    def __getstate__(self):
-        state = dict(self.__dict__)
-        state["_band"] = state["_ds"] = None
-        return state
+    def unreadable(self, exc, r0, r1):
+        return InputProblem("ALBEDO_RASTER", f"GDAL cannot read '{self.path}' ({exc}); the "
+                            "file is truncated or damaged", "Restore it or export it again")
 
     def read(self, r0, r1, c0, c1):
-        if self._band is None:
-            self._open()
-        try:
-            raw = self._band.ReadAsArray(c0, r0, c1 - c0, r1 - r0)
-        except RuntimeError as exc:
-            raise InputProblem("ALBEDO_RASTER", f"GDAL cannot read '{self.path}' ({exc}); the "
-                               "file is truncated or damaged", "Restore it or export it again"
-                               ) from exc
-        return to_albedo(raw, self.nodata, self.scale, self.offset)
+        return to_albedo(self.window(r0, r1, c0, c1), self.nodata, self.scale, self.offset)
 
 
 class RasterWriter:

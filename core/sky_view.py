@@ -38,14 +38,21 @@ import numpy as np
 from ._numba import KERNEL_LOCK, kernels
 
 
-def _weights(H, weights):
+def sector_weights(H, weights):
+    """The sectors' weights (None: equal), checked (one positive number per sector of the
+    stacked horizons H), shaped to broadcast over H's cells; not normalised."""
     if weights is None:
         w = np.ones(H.shape[0])
     else:
         w = np.asarray(weights, dtype=np.float64)
         if w.shape != (H.shape[0],) or not np.all(w > 0):
             raise ValueError(f"weights must be {H.shape[0]} positive numbers, one per sector")
-    return (w / w.sum()).reshape((-1,) + (1,) * (H.ndim - 1))
+    return w.reshape((-1,) + (1,) * (H.ndim - 1))
+
+
+def _weights(H, weights):
+    w = sector_weights(H, weights)
+    return w / w.sum()
 
 
 def _positive(H):
