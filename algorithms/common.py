@@ -140,7 +140,7 @@ def read(alg, parameters, context, algorithm, name, given=None):
 
 
 def read_sky(alg, parameters, context):
-    """The :class:`core.skies.Sky` of SKY (empty: uniform): its one rule."""
+    """The :class:`core.sky_model.Sky` of SKY (empty: uniform): its one rule."""
     try:
         return parameters_.sky(alg.parameterAsString(parameters, SKY, context))
     except planning.InputProblem as exc:

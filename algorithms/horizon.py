@@ -7,12 +7,13 @@ import numpy as np
 from osgeo import gdal
 from qgis.core import QgsProcessingException
 
-from ..core import grass_horizons, jobs, parameters, planning, skies
+from ..core import grass_horizons, jobs, parameters, planning
 from ..core.direction import search_method
 from ..core.horizons import HorizonSweep, horizon_degrees, sky_radiance
 from ..core.openness import OpennessSums, negative_openness_tile
 from ..core.radiance import apply_albedo
 from ..core.rasters import to_albedo
+from ..core.sky_tables import equal_centres, equal_sectors
 from ..core.shadows import apply_point_shadow, point_lit_mask, shadow_radius
 from ..core.sky_view import CosineSkyViewSums
 from . import common
@@ -290,7 +291,7 @@ class HorizonAlgorithm(TiledRasterAlgorithm):
                                                                  n_sectors=n_sectors))
         # HORIZONS and POSITIVE_OPENNESS are the terrain's own SECTORS equal sectors under
         # every sky (method §2.1): those a sky's refinement cut are swept again
-        terrain = (skies.equal_sectors(tables, n_sectors)
+        terrain = (equal_sectors(tables, n_sectors)
                    if tables is not None and s.wanted & {HORIZONS, POSITIVE_OPENNESS, SKY_VIEW_COSINE}
                    else None)
         resweep = 0 if terrain is None else int((terrain < 0).sum())
@@ -346,7 +347,7 @@ class HorizonAlgorithm(TiledRasterAlgorithm):
         tables, terrain = tables
         # the sky's sector of each equal sector it kept (the others are swept again below)
         kept = {} if terrain is None else {int(j): i for i, j in enumerate(terrain) if j >= 0}
-        centres = skies.equal_centres(s.sectors)
+        centres = equal_centres(s.sectors)
         grass_azimuths = grass_horizons.azimuths(s.horizon_step)
 
         def compute(t, z, progress, out):

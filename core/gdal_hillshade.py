@@ -157,24 +157,3 @@ class TileHillshader:
         """Decoded shading max(0, cos gamma) as float64, NaN at nodata."""
         return DECODE[self.shade_bytes(azimuth_deg, altitude_deg)]
 
-
-def measure_encoding(cos_values=None):
-    """Hillshade an analytic plane per cos(gamma) and return (expected cos, GDAL bytes).
-
-    A horizontal plane lit from altitude ``asin(c)`` has cos(gamma) = c exactly,
-    which pins the encoding (tests call this to catch a GDAL change).
-    """
-    if cos_values is None:
-        cos_values = np.linspace(0.0, 1.0, 101)
-    z = np.zeros((5, 5))
-
-    class _G:
-        dx_rows = np.ones(5)
-        dy = 1.0
-
-    hs = TileHillshader(z, _G)
-    got = []
-    for c in cos_values:
-        alt = math.degrees(math.asin(min(1.0, max(0.0, float(c)))))
-        got.append(int(hs.shade_bytes(0.0, alt)[2, 2]))
-    return np.asarray(cos_values, dtype=np.float64), np.asarray(got, dtype=np.uint8)

@@ -44,7 +44,7 @@ class HorizonSweep:
     radius   : search radius in metres, 0 or None = unlimited
     curvature: model earth curvature (method §5)
     sky      : keyword-only, None (the uniform sky's closed form) or the
-               :class:`~.skies.SectorTables` of another sky (method §2): V then has
+               :class:`~.sky_tables.SectorTables` of another sky (method §2): V then has
                one plane per band of the sky
     far_field: the raster's :class:`core.pyramid.Pyramid` (keyword) or None (the
                plain sweep).  With a pyramid the full-resolution sweep reaches
@@ -286,8 +286,8 @@ def sky_radiance(z, geometry, n_sectors=DEFAULT_SECTORS, sector_value=SECTOR_CEN
     :class:`HorizonSweep` of this tile to use (and keep, e.g. for its point
     shadows) instead of building one from the arguments before it.
 
-    ``sky``: None (the uniform sky, closed form) or a :class:`~.skies.SectorTables`
-    (from :func:`~.skies.sweep_tables`, or a Sky or spec, tabulated here): its
+    ``sky``: None (the uniform sky, closed form) or a :class:`~.sky_tables.SectorTables`
+    (from :func:`~.sky_tables.sweep_tables`, or a Sky or spec, tabulated here): its
     sectors (``azimuths``, ``weights``, possibly unequal, then replace the
     ``n_sectors`` equal ones, and ``horizon_sink`` gets their indices) and V per
     band of the sky (``(3, rows, cols)`` for a coloured one).
@@ -295,7 +295,7 @@ def sky_radiance(z, geometry, n_sectors=DEFAULT_SECTORS, sector_value=SECTOR_CEN
     if sweep is None:
         sweep = HorizonSweep(z, geometry, origin, shape, radius, curvature)
     if sky is not None and not hasattr(sky, "values"):
-        from .skies import sweep_tables
+        from .sky_tables import sweep_tables
         sky = sweep_tables(sky, n_sectors)
     if sky is not None:
         sweep.use_sky(sky)

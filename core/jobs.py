@@ -14,7 +14,7 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
-from . import grass_horizons, parameters, skies
+from . import grass_horizons, parameters
 from ._numba import compile_note, compile_seconds
 from .horizons import DEFAULT_SECTORS, HorizonSweep, horizon_degrees, sky_radiance  # noqa: F401
 from .multihillshade import multihillshade_tile, pointshade_tile
@@ -26,6 +26,7 @@ from .planning import (DEFAULT_TILE, InputProblem, lowest_shadowed_inclination, 
                        multihillshade_radius, plan_horizon_run, plan_shadow_run,
                        pointshade_radius, read_scene)
 from .radiance import apply_albedo
+from .sky_tables import equal_centres, equal_sectors
 from .sky_view import CosineSkyViewSums
 from .sky_weights import DEFAULT_SAMPLES  # noqa: F401
 from .shadows import PAPER_SHADOW_WEIGHT, apply_point_shadow, point_lit_mask, shadow_radius  # noqa: F401
@@ -130,7 +131,7 @@ def _plan_horizon(shape, geometry, scene, s):
     # HORIZONS, POSITIVE_OPENNESS and SKY_VIEW_COSINE are the terrain's own SECTORS equal
     # sectors under every sky (method §2.1): those a sky's refinement cut are swept again
     terrain_wanted = s["horizons"] or s["positive_openness"] or s["sky_view_cosine"]
-    s["terrain"] = (skies.equal_sectors(tables, n) if tables is not None and terrain_wanted
+    s["terrain"] = (equal_sectors(tables, n) if tables is not None and terrain_wanted
                     else None)
     s["sweeps"] = tables.n_sectors if tables is not None else n
     s["grass_azimuths"] = grass_horizons.azimuths(s["horizon_step"])
@@ -232,7 +233,7 @@ def _horizon_tile(job, tile, z, g, where, progress, albedo):
         out["horizons_grass"] = grass_tile(sweep, s["grass_azimuths"], core, progress)
     if terrain is not None and (bands is not None or positive is not None
                                 or cosine is not None):
-        centres = skies.equal_centres(s["sectors"])
+        centres = equal_centres(s["sectors"])
         for i in np.flatnonzero(terrain < 0):
             terrain_sink(int(i), sweep.sector_tan(centres[i], s["sector_value"], s["sectors"]))
             if progress is not None and progress(0, 0):

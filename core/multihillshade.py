@@ -89,8 +89,8 @@ def multihillshade_tile(z, geometry, samples, shadows=True, *, origin=(0, 0), sh
     :class:`Timing` to add this tile's seconds to.  ``height_offset``: the raster's
     lowest height, subtracted before GDAL's float32 copy (tiles then equal one tile).
     ``sky``: None or the uniform sky (the paper's weights, unchanged), or any
-    other :class:`~.skies.Sky` (or spec): its sources weighted by
-    :func:`~.skies.source_weights` (method §7), V per band.
+    other :class:`~.sky_model.Sky` (or spec): its sources weighted by
+    :func:`~.sky_weights.source_weights` (method §7), V per band.
     ``far_field``: the raster's pyramid, ``core``: the cells that count, as for
     :class:`HorizonSweep` (method §5.1, §4.6).
 
@@ -116,7 +116,8 @@ def _sky_source_weights(sky, samples):
     """``(bands, N)`` source weights of a non-uniform sky, or None for the uniform one."""
     if sky is None:
         return None
-    from .skies import parse_sky, source_weights
+    from .sky_model import parse_sky
+    from .sky_weights import source_weights
     sky = parse_sky(sky) if isinstance(sky, str) else sky
     return None if sky.is_uniform else source_weights(sky, samples)
 

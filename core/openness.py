@@ -85,21 +85,6 @@ def openness(H, unknown="exclude", weights=None):
     return np.where(nodata, np.nan, out)
 
 
-def positive_openness(H, unknown="exclude", weights=None):
-    """Positive openness (degrees) from the horizons of the surface z itself."""
-    return openness(H, unknown, weights)
-
-
-def negative_openness(H_inverted, unknown="exclude", weights=None):
-    """Negative openness (degrees) from the horizons of the inverted surface ``-z``.
-
-    The same formula: ``90 - beta'`` with ``beta'`` the horizon of ``-z``, i.e.
-    ``90 +`` the lowest elevation angle of z (negative below the horizontal).
-    Pass the sweep of ``-z``.
-    """
-    return openness(H_inverted, unknown, weights)
-
-
 class OpennessSums:
     """Openness of one tile summed sector by sector (method §2.1).
 

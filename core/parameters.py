@@ -500,9 +500,9 @@ def samples(n):
 
 
 def sky(spec):
-    """The :class:`core.skies.Sky` of SKY (empty or None: uniform): its one rule (the
-    message quotes at most core.skies.QUOTE_CHARS characters of a bad spec)."""
-    from .skies import parse_sky, quote
+    """The :class:`core.sky_model.Sky` of SKY (empty or None: uniform): its one rule (the
+    message quotes at most core.sky_model.QUOTE_CHARS characters of a bad spec)."""
+    from .sky_model import parse_sky, quote
     spec = (spec or "").strip() or "uniform"
     try:
         return parse_sky(spec)
@@ -512,7 +512,7 @@ def sky(spec):
             spec=quote(spec), exc=exc) from None
 
 
-#: the fixes of a sky that costs too much (core.skies.SkyCostError)
+#: the fixes of a sky that costs too much (core.sky_model.SkyCostError)
 _COSTLY_SKY = tr_noop("Give fewer spots or wider ones (a lower N), or fewer SECTORS.")
 _COSTLY_WEIGHTS = tr_noop("Give fewer spots or wider ones (a lower N).")
 
@@ -520,8 +520,11 @@ _COSTLY_WEIGHTS = tr_noop("Give fewer spots or wider ones (a lower N).")
 def sky_cost(sky_, n_sectors=None, samples=None):
     """Refuse, naming SKY with what it would cost, a sky whose sector tables (at
     ``n_sectors``) or multi-hillshade weights (over ``samples`` sources) cost more than a
-    run allows (core.skies.check_sky_cost, check_weights_cost): before any heavy work."""
-    from .skies import SkyCostError, check_sky_cost, check_weights_cost
+    run allows (core.sky_tables.check_sky_cost, core.sky_weights.check_weights_cost): before
+    any heavy work."""
+    from .sky_model import SkyCostError
+    from .sky_tables import check_sky_cost
+    from .sky_weights import check_weights_cost
     try:
         if n_sectors is not None:
             check_sky_cost(sky_, n_sectors)
@@ -535,7 +538,8 @@ def sky_cost(sky_, n_sectors=None, samples=None):
 def sky_tables(sky_, n_sectors):
     """The sweep's tables of a sky at ``n_sectors`` (None: uniform); a sky too sharp or too
     costly to tabulate names SKY."""
-    from .skies import SkyCostError, sweep_tables
+    from .sky_model import SkyCostError
+    from .sky_tables import sweep_tables
     try:
         return sweep_tables(sky_, n_sectors)
     except SkyCostError as exc:

@@ -3,7 +3,7 @@
 On a 1000 x 1000 fractal DEM (30 m cells, unlimited radius) at the default 48 sectors, the
 core's ``sky_radiance`` under each sky against the uniform sky, timed interleaved (uniform, sky,
 uniform, sky, ...), best of ``repeats`` each.  The sky's tables are built once per run before
-the tile loop (``skies.sweep_tables``) and timed apart.  A spot narrower than half a sector
+the tile loop (``sky_tables.sweep_tables``) and timed apart.  A spot narrower than half a sector
 refines the sectors across it (more directions swept), so the table gives the sectors swept and
 the cost per swept sector beside the total.
 
@@ -21,7 +21,7 @@ sys.path.insert(0, os.path.join(ROOT, "tests"))
 import _pkg  # noqa: E402,F401
 from skyshade.core.geometry import GridGeometry  # noqa: E402
 from skyshade.core.horizons import sky_radiance  # noqa: E402
-from skyshade.core.skies import sweep_tables  # noqa: E402
+from skyshade.core.sky_tables import sweep_tables  # noqa: E402
 from synthetic import spectral_fractal as fractal  # noqa: E402
 
 SKIES = ["overcast", "spot:315,45,10,1", "spot:315,45,50,1", "spot:315,45,400,1",

@@ -33,7 +33,7 @@ import _pkg  # noqa: E402,F401
 from skyshade.core.geometry import GridGeometry  # noqa: E402
 from skyshade.core.horizons import sky_radiance  # noqa: E402
 from skyshade.core.multihillshade import pointshade_tile  # noqa: E402
-from skyshade.core.skies import sweep_tables  # noqa: E402
+from skyshade.core.sky_tables import sweep_tables  # noqa: E402
 
 IMAGES = os.path.join(ROOT, "help", "images")
 DEM = os.path.join(ROOT, "data", "bigtujunga_srtm1_utm11n_30m.tif")

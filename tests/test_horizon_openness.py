@@ -165,7 +165,7 @@ def test_a_model_step_asked_only_for_the_sky_view_factor(provider, tmp_path):
         QgsProcessingParameterRasterLayer,
     )
 
-    from skyshade.algorithms.compat import model_output_parameter
+    from model_compat import model_output_parameter
 
     model = QgsProcessingModelAlgorithm("svf only", "tests", "svf")
     model.addModelParameter(QgsProcessingParameterRasterLayer("DEM", "DEM"),

@@ -104,7 +104,7 @@ def test_every_parameter_and_output_works_in_a_model(skyshade_provider, tmp_path
         if p.type() == "number":
             assert (q.minimum(), q.maximum(), q.dataType()) == \
                 (p.minimum(), p.maximum(), p.dataType()), p.name()
-    from skyshade.algorithms.compat import model_output_parameter
+    from model_compat import model_output_parameter
 
     outputs = [o.name() for o in alg.outputDefinitions()]
     # "alg:OUTPUT" on 3.22, named after the output's description on 3.40+
@@ -163,12 +163,12 @@ def test_example_model_is_what_make_model_builds(skyshade_provider, tmp_path):
 
 def xml_tree(path):
     """The model file as a comparable tree, without what only the writer's QGIS version
-    decides: the keys 3.26+ add (compat.MODEL_WRITER_KEYS), and the name of a model output's
-    destination parameter ("blend:COMPOSITE" from 3.22, after the output's description from
-    3.40 on), which is read from its child and output instead."""
+    decides: the keys 3.26+ add (tests/model_compat.py's MODEL_WRITER_KEYS), and the name of a
+    model output's destination parameter ("blend:COMPOSITE" from 3.22, after the output's
+    description from 3.40 on), which is read from its child and output instead."""
     import xml.etree.ElementTree as ET
 
-    from skyshade.algorithms.compat import MODEL_WRITER_KEYS
+    from model_compat import MODEL_WRITER_KEYS
 
     root = ET.parse(str(path)).getroot()
     # the model's map is the document's root element (<Option type="Map">)
@@ -202,19 +202,19 @@ def xml_tree(path):
 
 def test_example_model_validates_as_the_designer_does(skyshade_provider):
     """No red child, no "Parameter ... is mandatory": what Run in the designer checks first."""
-    from skyshade.algorithms import compat
+    from model_compat import validate_child, validate_model
 
     model = load_model()
-    ok, issues = compat.validate_model(model)
+    ok, issues = validate_model(model)
     assert ok and issues == [], issues
     for child_id in model.childAlgorithms():
-        ok, issues = compat.validate_child(model, child_id)
+        ok, issues = validate_child(model, child_id)
         assert ok and issues == [], (child_id, issues)
 
 
 def test_validation_catches_a_child_parameter_left_unset(skyshade_provider):
     """The check above can fail: a child parameter without a value is reported by name."""
-    from skyshade.algorithms import compat
+    from model_compat import validate_child, validate_model
 
     from qgis.core import QgsProcessingModelAlgorithm
 
@@ -222,9 +222,9 @@ def test_validation_catches_a_child_parameter_left_unset(skyshade_provider):
     del saved["children"]["diffuse"]["params"]["INPUT"]  # no default: refused on every version
     model = QgsProcessingModelAlgorithm()
     assert model.loadVariant(saved)
-    ok, issues = compat.validate_child(model, "diffuse")
+    ok, issues = validate_child(model, "diffuse")
     assert not ok and any("INPUT" in i for i in issues), issues
-    ok, issues = compat.validate_model(model)
+    ok, issues = validate_model(model)
     assert not ok and any("INPUT" in i for i in issues), issues
 
 

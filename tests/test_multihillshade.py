@@ -22,8 +22,7 @@ from qgis.core import QgsProcessingException, QgsProcessingFeedback
 from mh_helpers import (
     BIG_TUJUNGA, COLORADO, DELFT, complete_windows, crop, gdal_hillshade_file, read, rms, run,
     write_tif)
-from skyshade.core.gdal_hillshade import (
-    DECODE, QUANTUM, TileHillshader, encode_expected, measure_encoding)
+from skyshade.core.gdal_hillshade import DECODE, QUANTUM, TileHillshader, encode_expected
 from skyshade.core.geometry import GridGeometry
 from skyshade.core.horizons import HorizonSweep
 from skyshade.core.sky_weights import TABLE1_COUNTS, sky_samples_for_count
@@ -54,6 +53,28 @@ class LogFeedback(QgsProcessingFeedback):
 
 
 # -- GDAL's hillshade, in-process ------------------------------------------------------------
+
+
+def measure_encoding(cos_values=None):
+    """Hillshade an analytic plane per cos(gamma) and return (expected cos, GDAL bytes).
+
+    A horizontal plane lit from altitude ``asin(c)`` has cos(gamma) = c exactly,
+    which pins the encoding (to catch a GDAL change).
+    """
+    if cos_values is None:
+        cos_values = np.linspace(0.0, 1.0, 101)
+    z = np.zeros((5, 5))
+
+    class _G:
+        dx_rows = np.ones(5)
+        dy = 1.0
+
+    hs = TileHillshader(z, _G)
+    got = []
+    for c in cos_values:
+        alt = math.degrees(math.asin(min(1.0, max(0.0, float(c)))))
+        got.append(int(hs.shade_bytes(0.0, alt)[2, 2]))
+    return np.asarray(cos_values, dtype=np.float64), np.asarray(got, dtype=np.uint8)
 
 
 def test_gdal_hillshade_encoding_is_pinned():

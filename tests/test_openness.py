@@ -10,7 +10,22 @@ import numpy as np
 import pytest
 
 import _pkg  # noqa: F401  (registers the checkout as package 'skyshade')
-from skyshade.core.openness import negative_openness, openness, positive_openness
+from skyshade.core.openness import openness
+
+
+def positive_openness(H, unknown="exclude", weights=None):
+    """Positive openness (degrees) from the horizons of the surface z itself."""
+    return openness(H, unknown, weights)
+
+
+def negative_openness(H_inverted, unknown="exclude", weights=None):
+    """Negative openness (degrees) from the horizons of the inverted surface ``-z``.
+
+    The same formula: ``90 - beta'`` with ``beta'`` the horizon of ``-z``, i.e.
+    ``90 +`` the lowest elevation angle of z (negative below the horizontal).
+    Pass the sweep of ``-z``.
+    """
+    return openness(H_inverted, unknown, weights)
 
 
 def centres(ns):

@@ -1,4 +1,5 @@
-"""Sky models and their sector tables (core/skies.py; method.html section 2; paper 2.1, 2.2, 3.2.2).
+"""Sky models, their sector tables and source weights (core/sky_model.py, core/sky_tables.py,
+core/sky_weights.py; method.html sections 2 and 7; paper 2.1, 2.2, 3.2.2).
 
 The reference here is independent of the tables: equation 1 integrated by brute force over the
 visible hemisphere, ``V = (1/pi) int L max(0, cos gamma) cos theta dtheta dphi`` for theta above
@@ -12,8 +13,11 @@ import numpy as np
 import pytest
 
 import _pkg  # noqa: F401  (registers the checkout as package 'skyshade')
-from skyshade.core import skies as S
-from skyshade.core.sky_weights import sky_samples_for_count
+from skyshade.core import sky_model, sky_tables, sky_weights
+from skyshade.core.sky_model import parse_sky
+from skyshade.core.sky_tables import DEFAULT_TOL, refined_sector_bounds, sector_tables
+from skyshade.core.sky_weights import sky_samples_for_count, source_weights
+from sky_reference import sky_radiance_from_horizons, uniform_closed_form
 
 HP = 0.5 * math.pi
 SKIES = [
@@ -28,12 +32,12 @@ SKIES = [
 
 @functools.lru_cache(maxsize=None)
 def tables(spec, n_sectors, n_angles=None):
-    return S.sector_tables(spec, n_sectors, n_angles)
+    return sector_tables(spec, n_sectors, n_angles)
 
 
 @functools.lru_cache(maxsize=None)
 def sky(spec):
-    return S.parse_sky(spec)
+    return parse_sky(spec)
 
 
 # --------------------------------------------------------------------------- brute force
@@ -70,7 +74,7 @@ def brute_v(sky_, p, q, horizon, n_phi=2048):
 
 def table_v(tb, p, q, horizon):
     H = np.tan(horizon(tb.azimuths))[:, None, None]
-    return S.sky_radiance_from_horizons(H, np.array([[p]]), np.array([[q]]), None, tb)[:, 0, 0]
+    return sky_radiance_from_horizons(H, np.array([[p]]), np.array([[q]]), None, tb)[:, 0, 0]
 
 
 def pq(slope_deg, aspect_deg):
@@ -124,7 +128,7 @@ SCENES = {
 @pytest.mark.parametrize("ns", [8, 48, 97])
 def test_uniform_tables_are_the_closed_form(ns):
     tb = tables("uniform", ns)
-    A, sB = S.uniform_closed_form(tb.nodes, ns)
+    A, sB = uniform_closed_form(tb.nodes, ns)
     v = tb.values[:, 0]
     assert v.shape == (ns, tb.n_angles + 1, 3) and tb.values.flags.c_contiguous
     assert np.abs(v[..., 0] - A).max() < 1e-9
@@ -139,7 +143,7 @@ def test_uniform_tables_are_the_closed_form(ns):
 @pytest.mark.parametrize("ns", [8, 48])
 def test_centre_slope_tables_are_the_code_closed_form(ns):
     """slope="centre": uniform tables = method section 2's cos^2 T and pi/2 - T - sin T cos T."""
-    tb = S.sector_tables("uniform", ns, slope="centre")
+    tb = sector_tables("uniform", ns, slope="centre")
     T = tb.nodes
     B = HP - T - np.sin(T) * np.cos(T)
     v = tb.values[:, 0]
@@ -156,18 +160,18 @@ def test_centre_slope_tables_are_the_code_closed_form(ns):
     c2 = 1.0 / (1.0 + t * t)
     cd = 1.0 / np.sqrt(1.0 + P * P + Q * Q)
     closed = (cd * c2 - g * cd * (HP - np.arctan(t) - t * c2)).mean(axis=0)
-    got = S.sky_radiance_from_horizons(H, P, Q, None, tb)[0]
+    got = sky_radiance_from_horizons(H, P, Q, None, tb)[0]
     assert np.abs(got - closed).max() < tb.interp_error + 1e-12
     assert np.abs(got - closed).max() > 0          # interpolated, not the closed form itself
     with pytest.raises(ValueError, match="slope must be"):
-        S.sector_tables("uniform", ns, slope="middle")
+        sector_tables("uniform", ns, slope="middle")
 
 
 @pytest.mark.parametrize("spec", SKIES + ["uniform:2,rgb=1/0.5/0.1", "overcast:1,rgb=0.1/1/1"])
 def test_open_plain_is_one_in_every_band(spec):
     tb = tables(spec, 24)
     H = np.stack([np.full((2, 3), -np.inf), np.zeros((2, 3))] * 12)    # -inf and 0: both open
-    V = S.sky_radiance_from_horizons(H, np.zeros((2, 3)), np.zeros((2, 3)), None, tb)
+    V = sky_radiance_from_horizons(H, np.zeros((2, 3)), np.zeros((2, 3)), None, tb)
     assert V.shape == (sky(spec).bands, 2, 3)
     assert np.abs(V - 1.0).max() < 1e-12
     # and the brute force agrees that the normalised radiance lights a plain with 1
@@ -180,8 +184,8 @@ def test_quadrature_converged(spec):
     """Doubling every subdivision changes nothing; the 2-D tables meet the 1-D plain response."""
     comp = sky(spec).components[0]
     for n in (512, 4096):
-        raw = S._raw_tables(comp, 16, n)
-        raw2 = S._raw_tables(comp, 16, n, refine=2)
+        raw = sky_tables._raw_tables(comp, 16, n)
+        raw2 = sky_tables._raw_tables(comp, 16, n, refine=2)
         assert np.abs(raw - raw2).max() < 1e-9 * np.abs(raw).max()
     assert np.abs(raw - raw2).max() < 1e-9 * np.abs(raw).max()
     assert abs(raw[:, 0, 0].mean() - comp.plain_response()) < 1e-9 * comp.plain_response()
@@ -190,7 +194,7 @@ def test_quadrature_converged(spec):
 def test_spot_plain_response_closed_form_at_the_zenith():
     # a zenith spot: (1/pi) 2 pi int sin^n(theta) sin(theta) cos(theta) dtheta = 2/(n + 2)
     for n in (10.0, 50.0, 400.0):
-        c = S._spot_c(0.0, 90.0, n)
+        c = sky_model._spot_c(0.0, 90.0, n)
         assert abs(c.plain_response() - 2.0 / (n + 2.0)) < 1e-12
 
 
@@ -201,19 +205,19 @@ def test_interpolation_error_in_v_below_tolerance(spec):
     ns = 8
     tb = tables(spec, ns)
     fine = tables(spec, ns, 4 * tb.n_angles)
-    assert tb.interp_error <= S.DEFAULT_TOL
+    assert tb.interp_error <= DEFAULT_TOL
     rng = np.random.default_rng(1)
     shape = (40, 50)
     P = rng.normal(0.0, 0.6, shape)
     Q = rng.normal(0.0, 0.6, shape)
     H = np.tan(rng.uniform(-0.2, 1.5, (ns,) + shape))
-    dv = np.abs(S.sky_radiance_from_horizons(H, P, Q, None, tb)
-                - S.sky_radiance_from_horizons(H, P, Q, None, fine))
-    assert dv.max() < S.DEFAULT_TOL
+    dv = np.abs(sky_radiance_from_horizons(H, P, Q, None, tb)
+                - sky_radiance_from_horizons(H, P, Q, None, fine))
+    assert dv.max() < DEFAULT_TOL
     assert dv.max() <= 1.05 * tb.interp_error
     # the bound is not vacuous: a grid 4x coarser misses it
     if tb.n_angles >= 64:
-        assert tables(spec, ns, tb.n_angles // 4).interp_error > S.DEFAULT_TOL
+        assert tables(spec, ns, tb.n_angles // 4).interp_error > DEFAULT_TOL
 
 
 def test_grid_grows_with_the_spot_exponent():
@@ -283,17 +287,17 @@ def test_slope_term_needs_the_sin_cos_pair():
 def test_unequal_sectors():
     """Bounds instead of a count: equal bounds give the same tables; weights are the widths."""
     b = np.arange(25) * (2 * math.pi / 24)
-    t1, t2 = tables("spot:315,45,50,1", 24), S.sector_tables("spot:315,45,50,1", b)
+    t1, t2 = tables("spot:315,45,50,1", 24), sector_tables("spot:315,45,50,1", b)
     assert np.abs(t1.values - t2.values).max() < 1e-14 and t1.n_angles == t2.n_angles
     assert np.allclose(t2.weights, 1 / 24) and np.allclose(t2.azimuths, t1.azimuths)
     with pytest.raises(ValueError, match="spanning exactly"):
-        S.sector_tables("overcast", b[:-1])
+        sector_tables("overcast", b[:-1])
     with pytest.raises(ValueError, match="increasing"):
-        S.sector_tables("overcast", b[::-1])
+        sector_tables("overcast", b[::-1])
     # smooth skies are not refined; a narrow spot's sectors are, and only near it
-    assert np.array_equal(S.refined_sector_bounds("overcast;spot:0,85,400,1", 48),
-                          S._sector_bounds(48))
-    rb = S.refined_sector_bounds("spot:315,45,400,1", 48)
+    assert np.array_equal(refined_sector_bounds("overcast;spot:0,85,400,1", 48),
+                          sky_tables._sector_bounds(48))
+    rb = refined_sector_bounds("spot:315,45,400,1", 48)
     w = np.diff(rb)
     assert len(rb) - 1 > 48 and abs(rb[-1] - 2 * math.pi) < 1e-12
     D = 2 * math.pi / 48
@@ -312,10 +316,10 @@ def test_refined_sectors_follow_a_narrow_spot(spec, scene):
     """Where the horizon varies across a sector, finer sectors at the spot cut the error."""
     p, q, h = SCENES[scene]
     ref = brute_v(sky(spec), p, q, h)
-    tb = S.sector_tables(spec, S.refined_sector_bounds(spec, 48))
+    tb = sector_tables(spec, refined_sector_bounds(spec, 48))
     H = np.tan(h(tb.azimuths))[:, None, None]
-    v = S.sky_radiance_from_horizons(H, np.array([[p]]), np.array([[q]]), None, tb)[:, 0, 0]
-    plain = S.sky_radiance_from_horizons(np.full((tb.n_sectors, 1, 1), -np.inf), np.zeros((1, 1)),
+    v = sky_radiance_from_horizons(H, np.array([[p]]), np.array([[q]]), None, tb)[:, 0, 0]
+    plain = sky_radiance_from_horizons(np.full((tb.n_sectors, 1, 1), -np.inf), np.zeros((1, 1)),
                                          np.zeros((1, 1)), None, tb)
     assert abs(plain[0, 0, 0] - 1.0) < 1e-12
     err = np.abs(v - ref).max()
@@ -385,7 +389,7 @@ def test_narrow_spot_approaches_a_point_source():
     point = cg / math.sin(alt)
     err = []
     for n in (50, 200, 800, 3200):
-        s = S.parse_sky(f"spot:150,40,{n},1")
+        s = parse_sky(f"spot:150,40,{n},1")
         err.append(abs(brute_v(s, p, q, plane(p, q), n_phi=4096)[0] - point))
     assert err[0] > 1e-3 and err[1] < err[0] / 100 and max(err[2:]) < 1e-12
     tb = tables("spot:150,40,800,1", 16)
@@ -393,7 +397,7 @@ def test_narrow_spot_approaches_a_point_source():
 
 
 def test_rgb_bands_are_each_normalised_and_coloured():
-    s = S.parse_sky("spot:90,30,50,1,rgb=1/0.2/0;spot:270,30,50,1,rgb=0/0.2/1")
+    s = parse_sky("spot:90,30,50,1,rgb=1/0.2/0;spot:270,30,50,1,rgb=0/0.2/1")
     assert s.bands == 3
     # east-facing slope: the red source (east) dominates red, blue is dimmer; green in between
     p, q = pq(25.0, 270.0)      # rising to the west, facing east
@@ -413,18 +417,18 @@ def test_reference_nan_and_minus_inf():
     P = np.zeros((2, 2))
     Q = np.zeros((2, 2))
     P[1, 1] = np.nan
-    V = S.sky_radiance_from_horizons(H, P, Q, None, tb)[0]
+    V = sky_radiance_from_horizons(H, P, Q, None, tb)[0]
     assert V[0, 0] == V[1, 0] and abs(V[0, 0] - 1.0) < 1e-12
     assert np.isnan(V[0, 1]) and np.isnan(V[1, 1])
     # a subset of sectors adds only theirs
-    part = S.sky_radiance_from_horizons(H[[1, 5]], P, Q, [1, 5], tb)[0, 1, 0]
+    part = sky_radiance_from_horizons(H[[1, 5]], P, Q, [1, 5], tb)[0, 1, 0]
     assert abs(part - (tb.values[1, 0, 0, 0] + tb.values[5, 0, 0, 0]) / 8) < 1e-15
     with pytest.raises(ValueError, match="sector indices"):
-        S.sky_radiance_from_horizons(H, P, Q, [0, 1], tb)
+        sky_radiance_from_horizons(H, P, Q, [0, 1], tb)
     with pytest.raises(ValueError, match="SectorTables of all"):
-        S.sky_radiance_from_horizons(H[[1, 5]], P, Q, [1, 5], "overcast")
+        sky_radiance_from_horizons(H[[1, 5]], P, Q, [1, 5], "overcast")
     # a spec is tabulated on the spot
-    assert np.array_equal(S.sky_radiance_from_horizons(H, P, Q, None, "spot:315,45,50,1"), V[None],
+    assert np.array_equal(sky_radiance_from_horizons(H, P, Q, None, "spot:315,45,50,1"), V[None],
                           equal_nan=True)
 
 
@@ -433,14 +437,14 @@ def test_reference_interpolates_linearly_at_nodes():
     k = 5
     H = np.full((4, 1, 1), math.tan(tb.nodes[k]))
     assert abs(tb.nodes[k] - math.atan2(k, 16 - k)) < 1e-15        # u = t/(1 + t) = k/n
-    V = S.sky_radiance_from_horizons(H, np.zeros((1, 1)), np.zeros((1, 1)), None, tb)[0, 0, 0]
+    V = sky_radiance_from_horizons(H, np.zeros((1, 1)), np.zeros((1, 1)), None, tb)[0, 0, 0]
     assert abs(V - tb.values[:, 0, k, 0].mean()) < 1e-14
 
 
 # ------------------------------------------------------------------------ multi-hillshade weights
 
 def multi_hillshade(sky_, samples, p, q):
-    W = S.source_weights(sky_, samples)
+    W = source_weights(sky_, samples)
     src = samples.sources()
     az, th = src[:, 0], src[:, 1]
     G = np.maximum(0.0, (np.sin(th) - (p * np.sin(az) + q * np.cos(az)) * np.cos(th))
@@ -452,9 +456,9 @@ def test_narrow_spot_is_split_between_sources():
     """Off the source grid an n = 400 spot falls whole on one patch's source unless split."""
     smp = sky_samples_for_count(121)
     c = sky("spot:322,41,400,1").components[0]
-    assert c.width < S.SPLIT_BELOW * smp.spacing
-    whole = smp.sources()[:, 2] * S._patch_means(c, smp)
-    split = S._split_spot(c, smp)
+    assert c.width < sky_weights.SPLIT_BELOW * smp.spacing
+    whole = smp.sources()[:, 2] * sky_weights._patch_means(c, smp)
+    split = sky_weights._split_spot(c, smp)
     # the same light in all
     assert abs(whole.sum() - split.sum()) < 1e-9 * whole.sum()
     assert np.count_nonzero(split > 1e-2 * split.max()) >= 4
@@ -473,9 +477,9 @@ def test_narrow_spot_is_split_between_sources():
 
 def test_source_weights_uniform_unchanged():
     smp = sky_samples_for_count(121)
-    W = S.source_weights("uniform", smp)
+    W = source_weights("uniform", smp)
     assert W.shape == (1, 121) and np.array_equal(W[0], smp.sources()[:, 2])
-    Wo = S.source_weights("overcast", smp)
+    Wo = source_weights("overcast", smp)
     assert abs((Wo[0] * np.sin(smp.sources()[:, 1])).sum() - smp.plain_response()) > 1e-3
     # overcast weighs the zenith more, the horizon ring less
     assert Wo[0, -1] > W[0, -1] and Wo[0, 0] < W[0, 0]
@@ -506,17 +510,19 @@ def test_source_weights_agree_with_the_tables_on_open_planes(spec):
 def test_parse_round_trip_and_forms():
     for spec in SKIES + ["cie", "uniform:0.5;spot:10,20,30",
                          " Spot : 315 , 45 , 50 , 1 , RGB=1/0.9/0.7 "]:
-        s = S.parse_sky(spec)
-        assert S.parse_sky(s.spec()) == s
-    s = S.parse_sky("spot:315,45,50,1;spot:135,30,20,0.5")
+        s = parse_sky(spec)
+        assert parse_sky(s.spec()) == s
+    s = parse_sky("spot:315,45,50,1;spot:135,30,20,0.5")
     assert s.bands == 1 and len(s.components) == 2
     assert s.components[1].weight == 0.5 and s.components[1].exponent == 20
     assert abs(s.components[0].azimuth - math.radians(315)) < 1e-15
-    assert S.parse_sky("spot:315,45,50,1,rgb=1/0.9/0.7;uniform").bands == 3
-    assert S.parse_sky("uniform").is_uniform and not S.parse_sky("overcast").is_uniform
-    assert S.spots([(315, 45, 50, 1), (135, 30, 20, 0.5)], base="overcast", base_weight=0.3) \
-        == S.parse_sky("overcast:0.3;spot:315,45,50,1;spot:135,30,20,0.5")
-    assert S.uniform() == S.parse_sky("uniform") and S.cie_overcast() == S.parse_sky("overcast")
+    assert parse_sky("spot:315,45,50,1,rgb=1/0.9/0.7;uniform").bands == 3
+    assert parse_sky("uniform").is_uniform and not parse_sky("overcast").is_uniform
+    assert sky_model.spots([(315, 45, 50, 1), (135, 30, 20, 0.5)], base="overcast",
+                           base_weight=0.3) \
+        == parse_sky("overcast:0.3;spot:315,45,50,1;spot:135,30,20,0.5")
+    assert sky_model.uniform() == parse_sky("uniform")
+    assert sky_model.cie_overcast() == parse_sky("overcast")
 
 
 @pytest.mark.parametrize("spec, match", [
@@ -536,11 +542,11 @@ def test_parse_round_trip_and_forms():
 ])
 def test_parse_errors_name_the_fix(spec, match):
     with pytest.raises(ValueError, match=match):
-        S.parse_sky(spec)
+        parse_sky(spec)
 
 
 def test_sector_tables_argument_errors():
     with pytest.raises(ValueError, match="n_sectors"):
-        S.sector_tables("uniform", 0)
+        sector_tables("uniform", 0)
     with pytest.raises(ValueError, match="n_angles"):
-        S.sector_tables("uniform", 8, 1)
+        sector_tables("uniform", 8, 1)

@@ -1,7 +1,7 @@
 """The table kernel of non-uniform skies through the sweep (core/kernels/sky_tables.py, method §2).
 
-* the kernel reproduces the NumPy reference ``skies.sector_term`` (to 1e-12) for every band,
-  equal and refined sectors, nodata;
+* the kernel reproduces the NumPy reference ``sector_term`` of tests/sky_reference.py (to
+  1e-12) for every band, equal and refined sectors, nodata;
 * the uniform sky keeps the closed-form kernel: its output is unchanged bit for bit;
 * each sky through ``sky_radiance`` on the closed-form rasters (plane, canyon, pit of
   tests/synthetic.py) is within 2e-3 of equation 1 integrated by brute force over the hemisphere
@@ -15,10 +15,12 @@ import pytest
 
 import _pkg  # noqa: F401  (registers the checkout as package 'skyshade')
 import synthetic as syn
-from skyshade.core import skies as S
 from skyshade.core.geometry import GridGeometry
 from skyshade.core.horizons import (
     SECTOR_MAX, SECTOR_MEAN, HorizonSweep, sky_radiance)
+from skyshade.core.sky_model import parse_sky
+from skyshade.core.sky_tables import sweep_tables
+from sky_reference import sky_radiance_from_horizons
 from test_skies import SKIES, brute_v, sky
 
 COLOURED = "spot:100,30,400,1;spot:200,70,50,0.5,rgb=0.2/0.5/1;overcast:0.3"
@@ -33,14 +35,14 @@ def rough(n=70, m=80, seed=3):
 @pytest.mark.parametrize("spec", ["overcast", "spot:315,45,400,1", COLOURED])
 def test_kernel_reproduces_the_reference(spec):
     z, g = rough()
-    tb = S.sweep_tables(spec, 16)
+    tb = sweep_tables(spec, 16)
     H = {}
     V, SVF = sky_radiance(z, g, 16, sky=tb, horizon_sink=lambda i, h: H.__setitem__(i, h))
     assert sorted(H) == list(range(tb.n_sectors))
     P = HorizonSweep(z, g).P
     Q = HorizonSweep(z, g).Q
-    ref = S.sky_radiance_from_horizons(np.stack([H[i] for i in range(tb.n_sectors)]), P, Q,
-                                       None, tb)
+    ref = sky_radiance_from_horizons(np.stack([H[i] for i in range(tb.n_sectors)]), P, Q,
+                                     None, tb)
     V = V.reshape(ref.shape)
     assert np.array_equal(np.isnan(V), np.isnan(ref))
     assert np.isnan(V[..., 31, 40]).all()
@@ -54,8 +56,8 @@ def test_uniform_sky_unchanged_bit_for_bit():
     z, g = rough()
     for sv in (0, SECTOR_MEAN, SECTOR_MAX):
         V0, S0 = sky_radiance(z, g, 16, sv)
-        for spec in ("uniform", "uniform:3", S.parse_sky("uniform:0.5,rgb=1/0.5/0.2")):
-            assert S.sweep_tables(spec, 16) is None
+        for spec in ("uniform", "uniform:3", parse_sky("uniform:0.5,rgb=1/0.5/0.2")):
+            assert sweep_tables(spec, 16) is None
             V1, S1 = sky_radiance(z, g, 16, sv, sky=spec)
             assert V1.shape == V0.shape
             assert np.array_equal(V0, V1, equal_nan=True) and np.array_equal(S0, S1,

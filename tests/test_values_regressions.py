@@ -12,7 +12,7 @@ import pytest
 from osgeo import gdal, osr
 
 from conftest import ROOT
-from skyshade.core import skies
+from skyshade.core import sky_model, sky_tables, sky_weights
 from skyshade.core.sky_weights import sky_samples, samples_to_m
 
 NARROW_100 = ";".join(f"spot:{(i * 37) % 360},{10 + (i * 13) % 70},10000,1" for i in range(100))
@@ -66,22 +66,23 @@ def test_a_hundred_narrow_spots_are_refused_before_any_table(monkeypatch):
     def no_tables(*args, **kwargs):
         raise AssertionError("tables made for a sky that should have been refused")
 
-    monkeypatch.setattr(skies, "_combined", no_tables)
-    cost = skies.sky_cost(NARROW_100, 48)
-    with pytest.raises(skies.SkyCostError) as e:
-        skies.sweep_tables(NARROW_100, 48)
+    monkeypatch.setattr(sky_tables, "_combined", no_tables)
+    cost = sky_tables.sky_cost(NARROW_100, 48)
+    with pytest.raises(sky_model.SkyCostError) as e:
+        sky_tables.sweep_tables(NARROW_100, 48)
     assert f"{cost.sectors:,} sectors" in str(e.value)
-    assert cost.sectors > skies.max_sky_sectors(48) or cost.table_bytes > skies.MAX_TABLE_BYTES
+    assert (cost.sectors > sky_tables.max_sky_sectors(48)
+            or cost.table_bytes > sky_tables.MAX_TABLE_BYTES)
     samples = sky_samples(samples_to_m(121))
-    with pytest.raises(skies.SkyCostError, match="quadrature points"):
-        skies.source_weights(NARROW_100, samples)
+    with pytest.raises(sky_model.SkyCostError, match="quadrature points"):
+        sky_weights.source_weights(NARROW_100, samples)
 
 
 def test_a_narrow_spot_alone_is_still_allowed():
     """The control: one n = 10000 spot, and the paper's skies, pass the cap."""
     for spec in ("spot:37,23,10000,1", "overcast:0.3;spot:315,45,400,1,rgb=1/0.9/0.7", "overcast"):
-        skies.check_sky_cost(skies.parse_sky(spec), 48)
-        skies.check_weights_cost(skies.parse_sky(spec), sky_samples(samples_to_m(121)))
+        sky_tables.check_sky_cost(sky_model.parse_sky(spec), 48)
+        sky_weights.check_weights_cost(sky_model.parse_sky(spec), sky_samples(samples_to_m(121)))
 
 
 @pytest.mark.parametrize("alg", ["horizon", "multihillshade"])
@@ -95,9 +96,9 @@ def test_a_hundred_narrow_spots_name_sky_and_the_cost(skyshade_provider, tmp_pat
     msg = str(e.value)
     assert "SKY:" in msg
     if alg == "horizon":
-        assert f"{skies.sky_cost(NARROW_100, 48).sectors:,} sectors" in msg
+        assert f"{sky_tables.sky_cost(NARROW_100, 48).sectors:,} sectors" in msg
     else:
-        points = skies.weights_cost(NARROW_100, sky_samples(samples_to_m(121)))
+        points = sky_weights.weights_cost(NARROW_100, sky_samples(samples_to_m(121)))
         assert f"{points:,} quadrature points" in msg
     assert len(msg) < 600
     assert not out.exists()
@@ -142,7 +143,7 @@ def test_positive_openness_and_horizons_do_not_depend_on_sky(skyshade_provider, 
         p = {n: str(tmp_path / f"{n}{k}.tif") for n in ("POSITIVE_OPENNESS", "HORIZONS")}
         _run("horizon", {"INPUT": str(dem), "SECTORS": 16, "SKY": spec, **p})
         runs[spec] = {n: _bands(path) for n, path in p.items()}
-        assert skies.sky_cost(spec, 16).sectors >= 16
+        assert sky_tables.sky_cost(spec, 16).sectors >= 16
     base = runs["uniform"]
     want = [f"horizon at azimuth {(i + 0.5) * 360.0 / 16:.2f} deg" for i in range(16)]
     for spec, r in runs.items():
@@ -169,7 +170,7 @@ def test_overflowing_weights_are_refused_without_talking_of_spots(skyshade_provi
     assert "weights" in msg and "exponent" not in msg and "NaN" not in msg
     assert not out.exists()
     with pytest.raises(ValueError, match="weights"):
-        skies.parse_sky("spot:315,45,50,1e308,rgb=2/1/1")
+        sky_model.parse_sky("spot:315,45,50,1e308,rgb=2/1/1")
 
 
 @pytest.mark.parametrize("samples", [25, 121])
@@ -189,10 +190,11 @@ def test_multihillshade_plain_is_exactly_one_under_every_sky(skyshade_provider, 
 # --------------------------------------------------------------------------- grammar, messages
 
 def test_documented_rgb_without_a_weight_parses():
-    assert skies.parse_sky("overcast,rgb=1/0.9/0.7") == skies.parse_sky("overcast:1,rgb=1/0.9/0.7")
-    assert skies.parse_sky("uniform , rgb=1/1/1;spot:315,45,50,rgb=1/0.9/0.7").bands == 3
+    assert (sky_model.parse_sky("overcast,rgb=1/0.9/0.7")
+            == sky_model.parse_sky("overcast:1,rgb=1/0.9/0.7"))
+    assert sky_model.parse_sky("uniform , rgb=1/1/1;spot:315,45,50,rgb=1/0.9/0.7").bands == 3
     with pytest.raises(ValueError, match="rgb=R/G/B"):
-        skies.parse_sky("overcast,rgb=1/2")
+        sky_model.parse_sky("overcast,rgb=1/2")
 
 
 def test_documented_rgb_without_a_weight_runs(skyshade_provider, tmp_path):
@@ -210,7 +212,7 @@ def test_a_huge_bad_sky_gives_a_short_message(skyshade_provider, tmp_path, spec)
     from qgis.core import QgsProcessingException
 
     with pytest.raises(ValueError) as e:
-        skies.parse_sky(spec)
+        sky_model.parse_sky(spec)
     assert len(str(e.value)) < 800
     dem = _dem(tmp_path / "dem.tif", _hills(8))
     with pytest.raises(QgsProcessingException, match="SKY:") as e:

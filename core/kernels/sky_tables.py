@@ -3,8 +3,9 @@
 The uniform sky keeps its closed form (``radiance.radiance_from_tan``); any other sky (CIE
 overcast, cos^n spots, several at once, red-green-blue) reads its sector's tables
 ``(A, Bs, Bc)`` at the clamped horizon, on the grid uniform in ``u = t / (1 + t)`` of
-``core.skies`` (so no arctangent is needed), and adds ``weight cos d (A - p Bs - q Bc)`` to
-every band's V.  ``core.skies.sector_term`` is the NumPy reference of this arithmetic.
+``core.sky_tables`` (so no arctangent is needed), and adds ``weight cos d (A - p Bs - q Bc)``
+to every band's V.  ``sector_term`` of tests/sky_reference.py is the NumPy reference of this
+arithmetic.
 """
 import math
 
