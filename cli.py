@@ -172,14 +172,14 @@ def _on_sigterm(signum, frame):
 
 def main(argv=None):
     args = parser().parse_args(argv)
-    from .core import _numba
+    from .core import numba_runtime
     from .core.planning import InputProblem
     bar = None if args.quiet else ProgressBar()
     executor = None
     previous = _install(signal.SIGTERM, _on_sigterm)
     try:
         executor = _executor(args)
-        with _numba.CompileWatch(None if args.quiet else lambda: _say_compiling(args, bar)):
+        with numba_runtime.CompileWatch(None if args.quiet else lambda: _say_compiling(args, bar)):
             log = _answering_signals(lambda: _call(args, bar, executor))
     except (InputProblem, _usage) as exc:
         return _fail(args, bar, executor, EXIT_USAGE, _one_line(exc))

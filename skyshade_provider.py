@@ -1,18 +1,7 @@
 """Processing provider ``skyshade``."""
-import configparser
-import os
-
 from qgis.core import QgsProcessingProvider
-from qgis.PyQt.QtGui import QIcon
 
-PLUGIN_DIR = os.path.dirname(os.path.abspath(__file__))
-ICON_PATH = os.path.join(PLUGIN_DIR, "icon.png")
-
-
-def plugin_version():
-    cfg = configparser.ConfigParser()
-    cfg.read(os.path.join(PLUGIN_DIR, "metadata.txt"), encoding="utf-8")
-    return cfg.get("general", "version", fallback="0")
+from .algorithms import plugin_info
 
 
 class SkyShadeProvider(QgsProcessingProvider):
@@ -23,16 +12,16 @@ class SkyShadeProvider(QgsProcessingProvider):
         return "SkyShade"
 
     def longName(self):  # noqa: N802
-        return f"SkyShade {plugin_version()}"
+        return f"SkyShade {plugin_info.plugin_version()}"
 
     def icon(self):
-        return QIcon(ICON_PATH)
+        return plugin_info.icon()
 
     def svgIconPath(self):  # noqa: N802
-        return os.path.join(PLUGIN_DIR, "icon.svg")
+        return plugin_info.SVG_ICON_PATH
 
     def versionInfo(self):  # noqa: N802
-        return plugin_version()
+        return plugin_info.plugin_version()
 
     def supportedOutputRasterLayerExtensions(self):  # noqa: N802
         """Only formats the algorithms can write tile by tile (no .vrt, no CreateCopy-only

@@ -28,7 +28,7 @@ from qgis.core import (
 )
 from qgis.PyQt.QtCore import QUrl
 
-from ..core import _numba
+from ..core import numba_runtime as _numba
 from ..core import parameters as parameters_
 from ..core import planning
 from ..core.errors import NumbaUnavailableError
@@ -63,8 +63,7 @@ SKY = "SKY"
 #: value can take it (V, sky-view factor and shading lie in [0, 1], horizons in [-90, 90]
 #: degrees), whatever the input's nodata was
 from ..core.rasters import OUTPUT_NODATA  # noqa: E402
-
-gdal.UseExceptions()
+from ..core.gdal_errors import raising  # noqa: E402  (GDAL's exceptions on around its calls)
 
 
 def definition(spec, metadata=None):
@@ -236,6 +235,7 @@ def configure_threads(context, feedback):
         _numba.set_threads(n)
 
 
+@raising()
 def check_dem_parameters(alg, parameters, context):
     """Shared checks for checkParameterValues: (ok, message)."""
     layer = alg.parameterAsRasterLayer(parameters, INPUT, context)
@@ -558,6 +558,7 @@ def cancelled(*outputs):
 class DemSource:
     """The input DEM band, opened read-only through GDAL, read in windows."""
 
+    @raising()
     def __init__(self, alg, parameters, context, feedback):
         layer = alg.parameterAsRasterLayer(parameters, INPUT, context)
         if layer is None:
@@ -616,6 +617,7 @@ class DemSource:
         else:
             self.geometry = GridGeometry.projected(self.rows, gt[1], gt[5])
 
+    @raising()
     def read(self, r0, r1, c0, c1):
         """Heights (scale x value + offset) x Z_FACTOR as float64, NaN where nodata or not
         finite. A block GDAL cannot read (a truncated or damaged file) is a clear error."""
@@ -659,6 +661,7 @@ class OutputRaster:
     file. Nodata is :data:`OUTPUT_NODATA`, which no output value can take.
     """
 
+    @raising()
     def __init__(self, path, src, n_bands, creation_options, context, descriptions=None):
         ext = os.path.splitext(path)[1].lstrip(".")
         driver = _writable_driver(ext.lower())
@@ -726,6 +729,7 @@ class OutputRaster:
                           "JPEG holds only 8/12-bit bands: use COMPRESS=DEFLATE or LZW). "
                           "Nothing was written."))
 
+    @raising()
     def write(self, band, array, r0, c0):
         a = np.asarray(array, dtype=np.float32)
         a = np.where(np.isfinite(a), a, np.float32(self.nodata)).astype(np.float32)
@@ -747,6 +751,7 @@ class OutputRaster:
         else:
             self.commit()
 
+    @raising()
     def commit(self):
         if self.done:
             return

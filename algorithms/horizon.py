@@ -9,6 +9,7 @@ from qgis.core import QgsProcessingException
 
 from ..core import grass_horizons, jobs, parameters, planning, skies
 from ..core.direction import search_method
+from ..core.gdal_errors import raising
 from ..core.horizons import HorizonSweep, horizon_degrees, sky_radiance
 from ..core.openness import OpennessSums, negative_openness_tile
 from ..core.radiance import apply_albedo
@@ -97,6 +98,7 @@ class AlbedoRaster:
     is nodata there) where the band is nodata or not finite. A -9999 block is missing
     reflectance, never black."""
 
+    @raising()
     def __init__(self, layer):
         source = layer.source().split("|")[0]
         try:
@@ -111,6 +113,7 @@ class AlbedoRaster:
         self.offset = self.band.GetOffset() or 0.0
         self.source = source
 
+    @raising()
     def read(self, r0, r1, c0, c1):
         try:
             raw = self.band.ReadAsArray(c0, r0, c1 - c0, r1 - r0)

@@ -10,6 +10,7 @@ from qgis.core import (QgsApplication, QgsProcessingAlgorithm, QgsProcessingExce
                        QgsProcessingOutputFolder, QgsProcessingOutputString)
 
 from ..core import numba_install
+from . import plugin_info
 from .i18n import CONTEXT, tr
 
 ALGORITHM_ID = "skyshade:installnumba"
@@ -79,8 +80,7 @@ class InstallNumbaAlgorithm(QgsProcessingAlgorithm):
             "<p>From the command line: qgis_process run skyshade:installnumba</p>")
 
     def icon(self):
-        from ..skyshade_provider import SkyShadeProvider
-        return SkyShadeProvider().icon()
+        return plugin_info.icon()
 
     def helpUrl(self):  # noqa: N802
         from qgis.PyQt.QtCore import QUrl

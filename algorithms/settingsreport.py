@@ -17,6 +17,7 @@ from qgis.core import (
 )
 
 from ..core import planning
+from ..core.gdal_errors import raising
 from ..core.geometry import DEFAULT_TOLERANCE
 from ..core.run_time import run_tile_cells
 from ..core.settings_eval import (
@@ -102,7 +103,8 @@ def tiny_run_seconds(src, origin, method, setting, repeats=3):
     best_s = math.inf
     with tempfile.TemporaryDirectory() as folder:
         dem = os.path.join(folder, "dem.tif")
-        gdal.Translate(dem, src.ds, srcWin=[c0, r0, n_c, n_r], bandList=[src.band_index])
+        with raising():
+            gdal.Translate(dem, src.ds, srcWin=[c0, r0, n_c, n_r], bandList=[src.band_index])
         name = "SECTORS" if method == "horizon" else "SAMPLES"
         for i in range(repeats):
             alg = QgsApplication.processingRegistry().createAlgorithmById(f"skyshade:{method}")

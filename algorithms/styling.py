@@ -40,7 +40,6 @@ SkyShade did not write exists, the sidecar is skipped (the layer is still styled
 import os
 import uuid
 
-from osgeo import gdal
 from qgis.core import (
     QgsBilinearRasterResampler,
     QgsContrastEnhancement,
@@ -49,6 +48,8 @@ from qgis.core import (
     QgsRasterLayer,
     QgsSingleBandGrayRenderer,
 )
+
+from ..core.gdal_errors import raising
 
 # Scoped enum access works on 3.22 (PyQt5) as well as on Qt6 builds, where it is the only
 # form; looked up defensively so that a moved enum can never stop the plugin from loading.
@@ -197,10 +198,11 @@ def write_qml_sidecar(path, name="V", stretch=V_STRETCH):
     if sidecar_conflict(path):
         return None
     try:
-        ds = gdal.Open(path)
-        data_type = ds.GetRasterBand(1).DataType
-        bands = 3 if ds.RasterCount == 3 else 1
-        ds = None
+        with raising() as gdal:
+            ds = gdal.Open(path)
+            data_type = ds.GetRasterBand(1).DataType
+            bands = 3 if ds.RasterCount == 3 else 1
+            ds = None
     except RuntimeError:
         return None
     layer = QgsRasterLayer(_template(data_type, bands), name, "gdal")
@@ -222,12 +224,13 @@ def _template(data_type, bands=1):
     path = _TEMPLATES.get((data_type, bands))
     if path is None:
         path = f"/vsimem/skyshade_style_{uuid.uuid4().hex}_{data_type}_{bands}.tif"
-        mem = gdal.GetDriverByName("GTiff").Create(path, 1, 1, bands, data_type)
-        mem.SetGeoTransform((0.0, 1.0, 0.0, 1.0, 0.0, -1.0))
-        for b in range(1, bands + 1):
-            mem.GetRasterBand(b).SetNoDataValue(-9999.0)
-            mem.GetRasterBand(b).Fill(1.0)  # a valid cell, so that QGIS's own look finds one
-        mem = None
+        with raising() as gdal:
+            mem = gdal.GetDriverByName("GTiff").Create(path, 1, 1, bands, data_type)
+            mem.SetGeoTransform((0.0, 1.0, 0.0, 1.0, 0.0, -1.0))
+            for b in range(1, bands + 1):
+                mem.GetRasterBand(b).SetNoDataValue(-9999.0)
+                mem.GetRasterBand(b).Fill(1.0)  # a valid cell, so that QGIS's own look finds one
+            mem = None
         _TEMPLATES[(data_type, bands)] = path
     return path
 

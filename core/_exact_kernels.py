@@ -1,5 +1,5 @@
 """Numba kernel of the exact per-cell ray march (method.html section 3).
-Imported lazily through core._numba; the wrapper is core/exact_horizons.py.
+Imported lazily through core.numba_runtime; the wrapper is core/exact_horizons.py.
 
 Along a straight ray from a cell centre the bilinear surface through the cell
 centres is, inside each grid square, a quadratic in the ray parameter, so the

@@ -1,5 +1,5 @@
 """The Numba entry points of the horizon core (method.html section 4), one
-module to load lazily through ``core._numba.kernels("_horizon_kernels")``.
+module to load lazily through ``core.numba_runtime.kernels("_horizon_kernels")``.
 
 Each concept has its own module under ``core/kernels``: the grid-line
 surface along a line (``lines``), the convex hull (``hull``), the two query
@@ -11,7 +11,7 @@ Horn's gradient (``gradient``).
 """
 import numba  # noqa: F401  (first: without Numba this module fails to import, as it must)
 
-from ._numba import AnyLayout
+from .numba_runtime import AnyLayout
 from .kernels.gradient import horn_gradient, steepest_facet  # noqa: F401
 from .kernels.horizon_sums import cosine_from_tan, openness_from_tan, sine_from_tan  # noqa: F401
 from .kernels.near_field import near_field  # noqa: F401

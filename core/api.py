@@ -46,18 +46,16 @@ array as NumPy (tests/test_api_xarray.py)::
     v, svf = dask.compute(r.v, r.sky_view)                # tile by tile
     v.rio.to_raster("v.tif")
 """
-import numbers
 import os
 from typing import NamedTuple, Optional
 
 import numpy as np
 
 from . import dataarrays, grass_horizons, jobs, outputs, parameters
-from .geometry import GridGeometry
+from .jobs import run_in_memory, run_tiles
 from .planning import InputProblem
-from .rasters import (AlbedoSource, ArraySource, GdalSource, RasterWriter, check_destination,
-                      grid_geometry,
-                      is_geographic)
+from .rasters import (MAX_CELL_SIZE, AlbedoSource, ArraySource, GdalSource,  # noqa: F401
+                      RasterWriter, albedo_problem, check_destination, grid_for)
 
 __all__ = ["horizon", "multihillshade", "pointshade", "horizon_file", "multihillshade_file",
            "pointshade_file", "HorizonResult", "InputProblem", "grid_for"]
@@ -95,103 +93,6 @@ class HorizonResult(_HorizonFields):
 _H, _M, _P = (parameters.defaults(a) for a in ("horizon", "multihillshade", "pointshade"))
 
 
-#: The largest cell size the API takes, metres (the Earth's diameter: beyond it no terrain)
-MAX_CELL_SIZE = 1.3e7
-
-
-def grid_for(shape, cell_size=None, geotransform=None, crs=None):
-    """The GridGeometry of an array: from ``cell_size`` (metres; a number or (dx, dy)) or
-    from ``geotransform`` and ``crs`` (geographic: degrees, metric sizes per row); a CRS
-    GDAL cannot parse is refused, not taken as metres."""
-    rows = int(shape[0])
-    geographic = is_geographic(crs)   # parsed (or refused) whichever grid is given
-    if geotransform is not None:
-        gt = _numbers("GEOTRANSFORM", geotransform, 6, "GDAL's six numbers (x0, dx, 0, y0, 0, "
-                      "-dy)")
-        g = grid_geometry(gt, rows, geographic)
-        if not geographic and max(abs(gt[1]), abs(gt[5])) > MAX_CELL_SIZE:
-            raise InputProblem("GEOTRANSFORM", f"cells of {max(abs(gt[1]), abs(gt[5])):g} m",
-                               f"Give cell sizes in metres, at most {MAX_CELL_SIZE:g}")
-        return g
-    if cell_size is None:
-        raise InputProblem("CELL_SIZE", "neither cell_size nor geotransform is given",
-                           "Give cell_size in metres (e.g. 1.0 or (dx, dy)) or a GDAL "
-                           "geotransform with its crs")
-    sizes = (cell_size, cell_size) if np.ndim(cell_size) == 0 else cell_size
-    dx, dy = _numbers("CELL_SIZE", sizes, 2, "one number or (dx, dy), metres", cell_size)
-    if not (dx > 0 and dy > 0 and max(dx, dy) <= MAX_CELL_SIZE):
-        raise InputProblem("CELL_SIZE", f"{cell_size} is not a positive cell size up to "
-                           f"{MAX_CELL_SIZE:g} m", "Give the cell size in metres, > 0")
-    return GridGeometry.projected(rows, dx, dy)
-
-
-def _is_number(v):
-    return isinstance(v, (numbers.Real, np.number)) and not isinstance(v, (str, bytes)) and \
-        np.ndim(v) == 0
-
-
-def _numbers(name, values, count, what, shown=None):
-    """``values`` as ``count`` finite floats, else InputProblem naming ``name``."""
-    try:
-        items = list(values) if not isinstance(values, (str, bytes)) else None
-    except TypeError:
-        items = None
-    if items is None or len(items) != count or not all(_is_number(v) for v in items) or \
-            not all(np.isfinite(float(v)) for v in items):
-        raise InputProblem(name, f"{_short(values if shown is None else shown)} is not {what}",
-                           f"Give {count} finite number{'s' if count > 1 else ''}")
-    return tuple(float(v) for v in items)
-
-
-def _short(value, limit=80):
-    text = repr(value)
-    return text if len(text) <= limit else text[:limit - 4] + " ..."
-
-
-#: The API's numeric keywords and the parameter each is (QGIS's name); whole numbers first
-_WHOLE = {"sectors": "SECTORS", "sector_value": "SECTOR_VALUE", "samples": "SAMPLES",
-          "tile_size": "TILE_SIZE", "band": "BAND"}
-_REAL = {"radius": "RADIUS", "tolerance": "TOLERANCE", "z_factor": "Z_FACTOR",
-         "shadow_weight": "SHADOW_WEIGHT", "shadow_azimuth": "SHADOW_AZIMUTH",
-         "shadow_altitude": "SHADOW_ALTITUDE", "azimuth": "AZIMUTH", "altitude": "ALTITUDE",
-         "shadow_darkening": "SHADOW_DARKENING", "albedo": "ALBEDO",
-         "horizon_step": "HORIZON_STEP"}
-_OPTIONAL = {"nodata": "NODATA", "scale": "SCALE", "offset": "OFFSET"}
-
-
-def check_arguments(values):
-    """InputProblem, naming the parameter, for a keyword of the wrong type: a string, None
-    or an array where a number is wanted, a fraction where a whole number is; ``scale``
-    0 or not finite, ``offset`` not finite (the ranges are jobs' settings' checks)."""
-    for key, v in values.items():
-        name = _WHOLE.get(key) or _REAL.get(key) or _OPTIONAL.get(key)
-        if name is None or (key in _OPTIONAL and v is None):
-            continue
-        if key == "albedo" and np.ndim(v) and not isinstance(v, (str, bytes)):
-            continue   # a reflectance array: checked on the DEM's grid
-        if not _is_number(v) or (key in _WHOLE and float(v) != int(v)):
-            kind = "a whole number" if key in _WHOLE else "a number"
-            raise InputProblem(name, f"{key}={_short(v)} is not {kind}", f"Give {kind}")
-    for key in ("scale", "offset"):
-        v = values.get(key)
-        if v is not None and (not np.isfinite(float(v)) or (key == "scale" and v == 0)):
-            raise InputProblem(key.upper(), f"{key}={v!r} would make every height "
-                               f"{'0' if v == 0 else 'not finite'}",
-                               f"Give a finite {key}" + (", not 0 (1 for heights as stored)"
-                                                         if key == "scale" else ""))
-
-
-def albedo_problem(albedo):
-    """InputProblem for a reflectance array with a value outside 0..1 (NaN: none there)."""
-    a = np.asarray(albedo, dtype=np.float64)
-    bad = np.isfinite(a) & ((a < 0) | (a > 1)) | np.isinf(a)
-    if bad.any():
-        return InputProblem("ALBEDO_RASTER", f"the albedo array holds {np.nanmin(a):g}.."
-                            f"{np.nanmax(a):g}, outside 0..1",
-                            "Give reflectances from 0 to 1 (NaN where unknown)")
-    return None
-
-
 def _heights_array(dem):
     """The DEM as a 2-D numeric array; a masked array's mask taken as nodata (NaN)."""
     if np.ma.isMaskedArray(dem):
@@ -220,51 +121,6 @@ def _array_source(dem, cell_size, geotransform, crs, nodata, scale, offset, z_fa
     return ArraySource(z, g, nodata, scale, offset, z_factor)
 
 
-def _progress_steps(job, progress):
-    """A core progress(k, n) callback over the whole run, and a tile-done one."""
-    total = max(1, len(job.plan.tiles) * job.steps)
-    done = [0]
-
-    def step(k, n):
-        done[0] += 1
-        return bool(progress(min(1.0, done[0] / total))) if progress else False
-
-    def tile_done(i):
-        done[0] = (i + 1) * job.steps
-        if progress and progress(min(1.0, done[0] / total)):
-            raise InterruptedError("cancelled")
-    return step, tile_done
-
-
-def run_tiles(job, src, deliver, progress=None, albedo=None):
-    """Every tile of ``job`` in this process: read its window, compute, ``deliver(tile,
-    outputs)``; the far field's pyramid made once first.  ``albedo``: reflectances on the
-    DEM's grid, an array or a source read in windows (core.rasters.AlbedoSource)."""
-    pyramid = jobs.make_pyramid(job, src.read)
-    step, tile_done = _progress_steps(job, progress)
-    for i, t in enumerate(job.plan.tiles):
-        rho = None
-        if hasattr(albedo, "read"):
-            rho = albedo.read(t.wr0, t.wr1, t.wc0, t.wc1)
-        elif albedo is not None:
-            rho = np.clip(np.asarray(albedo, dtype=np.float64)[t.wr0:t.wr1, t.wc0:t.wc1], 0, 1)
-        deliver(t, jobs.compute_tile(job, t, src.read(t.r0, t.r1, t.c0, t.c1), pyramid,
-                                     step, rho))
-        tile_done(i)
-
-
-def run_in_memory(job, src, progress=None, albedo=None):
-    """{name: float32 (bands, rows, cols)} of a run in this process."""
-    arrays = jobs.empty_outputs(job)
-
-    def deliver(t, outputs):
-        for name, bands in outputs.items():
-            for band, a in bands:
-                arrays[name][band - 1, t.wr0:t.wr1, t.wc0:t.wc1] = a
-    run_tiles(job, src, deliver, progress, albedo)
-    return arrays
-
-
 def horizon(dem, cell_size=None, geotransform=None, crs=None, *, nodata=None, scale=None,
             offset=None, z_factor=1.0, sectors=_H["sectors"], sky=_H["sky"],
             sector_value=_H["sector_value"], radius=_H["radius"], albedo=_H["albedo"],
@@ -291,7 +147,7 @@ def horizon(dem, cell_size=None, geotransform=None, crs=None, *, nodata=None, sc
     only in files: :func:`horizon_file`).
     Returns a :class:`HorizonResult` (its fields DataArrays for a DataArray).
     """
-    check_arguments(locals())
+    parameters.arguments("horizon", locals())
     if albedo_raster is not None:
         albedo = albedo_raster
     s = jobs.horizon_settings(sectors=sectors, sector_value=sector_value, radius=radius,
@@ -355,7 +211,7 @@ def pointshade(dem, cell_size=None, geotransform=None, crs=None, *, nodata=None,
     the light in degrees (315, 45), shadow_darkening 0..1 (the paper's 0.2), radius metres
     (0 = automatic, exact: relief / tan(altitude)). Returns the float32 shade (a DataArray
     for a DataArray)."""
-    check_arguments(locals())
+    parameters.arguments("pointshade", locals())
     s = jobs.pointshade_settings(azimuth=azimuth, altitude=altitude,
                                  shadow_darkening=shadow_darkening, radius=radius,
                                  tile_size=tile_size)
@@ -371,7 +227,7 @@ def multihillshade(dem, cell_size=None, geotransform=None, crs=None, *, nodata=N
     §7): samples (m - 1)^2 point sources (121), sky: SKY's text (a coloured sky gives 3
     bands), shadows: cast shadows of every source, shadow_*: the point shadow, radius
     metres (0 = automatic). Returns the float32 V2 (a DataArray for a DataArray)."""
-    check_arguments(locals())
+    parameters.arguments("multihillshade", locals())
     s = jobs.multihillshade_settings(samples=samples, shadows=shadows, radius=radius,
                                      shadow_weight=shadow_weight, shadow_azimuth=shadow_azimuth,
                                      shadow_altitude=shadow_altitude, tile_size=tile_size,
@@ -531,7 +387,7 @@ def horizon_file(src_path, dst_path, *, sky_view=None, horizons=None, positive_o
     leaves it as it was). Refused (InputProblem): a destination that is a file the run reads
     (the DEM, a VRT's source, through links) or that another output writes. ``executor``: a
     :class:`skyshade.cluster.DaskExecutor` (None: this process). Returns the run's log."""
-    check_arguments(dict(settings, band=band, z_factor=z_factor))
+    parameters.arguments("horizon", dict(settings, band=band, z_factor=z_factor))
     paths = {"v": dst_path, "sky_view": sky_view, "horizons": horizons,
              "positive_openness": positive_openness, "negative_openness": negative_openness,
              "sky_view_cosine": sky_view_cosine, "horizons_grass": horizons_grass}
@@ -545,7 +401,7 @@ def pointshade_file(src_path, dst_path, *, band=1, z_factor=1.0, creation_option
                     progress=None, executor=None, **settings):
     """skyshade:pointshade from a raster file to a GeoTIFF (keywords as :func:`pointshade`;
     an existing file at ``dst_path`` is replaced, as by :func:`horizon_file`)."""
-    check_arguments(dict(settings, band=band, z_factor=z_factor))
+    parameters.arguments("pointshade", dict(settings, band=band, z_factor=z_factor))
     src, job = _file_job("pointshade", src_path, band, z_factor,
                          jobs.pointshade_settings(**settings))
     return _run_file(job, src, {"v": dst_path}, creation_options, progress, executor)
@@ -556,7 +412,7 @@ def multihillshade_file(src_path, dst_path, *, band=1, z_factor=1.0, creation_op
     """skyshade:multihillshade from a raster file to a GeoTIFF (keywords as
     :func:`multihillshade`; an existing file at ``dst_path`` is replaced, as by
     :func:`horizon_file`)."""
-    check_arguments(dict(settings, band=band, z_factor=z_factor))
+    parameters.arguments("multihillshade", dict(settings, band=band, z_factor=z_factor))
     src, job = _file_job("multihillshade", src_path, band, z_factor,
                          jobs.multihillshade_settings(**settings))
     return _run_file(job, src, {"v": dst_path}, creation_options, progress, executor)

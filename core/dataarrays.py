@@ -21,7 +21,7 @@ import numpy as np
 
 from . import jobs, parameters
 from .planning import InputProblem
-from .rasters import to_heights
+from .rasters import albedo_problem, grid_for, to_heights
 
 
 #: dims taken as degrees of latitude and longitude (WGS 84) where no CRS is given
@@ -202,7 +202,6 @@ def lazy_outputs(job, src, albedo=None):
 
 def run(algorithm, dem, grid_args, settings, progress=None, albedo=None):
     """({name: DataArray (bands, y, x)}, job) of an API function on a DataArray."""
-    from .api import grid_for, run_in_memory
     problem = parameters.z_factor_problem(float(grid_args["z_factor"]))
     if problem:
         raise problem
@@ -211,7 +210,8 @@ def run(algorithm, dem, grid_args, settings, progress=None, albedo=None):
     src = WindowSource(g.z, geometry, g.nodata, g.scale, g.offset, grid_args["z_factor"])
     albedo = _albedo(albedo, g, src)
     job = jobs.plan_job(algorithm, src, settings)
-    out = lazy_outputs(job, src, albedo) if g.lazy else run_in_memory(job, src, progress, albedo)
+    out = (lazy_outputs(job, src, albedo) if g.lazy
+           else jobs.run_in_memory(job, src, progress, albedo))
     return {name: _wrap(g, out[name][:, ::-1] if g.flipped else out[name], name, d, settings)
             for name, d in job.outputs}, job
 
@@ -222,7 +222,6 @@ def _albedo(albedo, g, src):
     a = albedo.data if is_dataarray(albedo) else albedo
     a = a if _is_dask(a) else np.asarray(a, dtype=np.float64)
     if not _is_dask(a):
-        from .api import albedo_problem
         problem = albedo_problem(a)
         if problem:
             raise problem

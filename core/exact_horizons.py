@@ -20,7 +20,7 @@ from collections import namedtuple
 
 import numpy as np
 
-from ._numba import KERNEL_LOCK, kernels
+from .numba_runtime import KERNEL_LOCK, kernels
 from .geometry import EARTH_RADIUS
 from .radiance import Normals, SkySums
 

@@ -26,10 +26,10 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from ._numba import KERNEL_LOCK, kernels
 from .direction import Direction, Surface, oriented_rect, plan_direction
 from .geometry import DEFAULT_TOLERANCE, GridGeometry
 from .kernels.records import FarVertices
+from .numba_runtime import KERNEL_LOCK, chunk_count, kernels
 
 # Factor of the first coarse level, and between levels: blocks of 2, 8, 32 ... cells.
 # The full-resolution window ends where the first level starts, K x FIRST_FACTOR
@@ -359,7 +359,6 @@ def _sweep_level(K, phi, window, reach, inv_re):
     """(dist, z) of the tile's blocks: the hull vertex that sets each one's horizon
     from its query height (method §5.1); NaN where none.  reach: (start, end)
     metres, end 0: unlimited."""
-    from .horizons import _chunks
     origin, shape, inner = window.where
     start, end = reach
     plan = plan_direction(phi, window.geometry, window.shape, origin, shape, 0.0)
@@ -376,7 +375,7 @@ def _sweep_level(K, phi, window, reach, inv_re):
         _unview(o, a)[inner] = np.nan
     # no cell-height queries on a level: the gradient is not read (the heights stand in)
     d = Direction(Surface(oh, oh, inv_re), lines, plan.columns, plan.steps)
-    nchunk = max(1, min(lines.count, _chunks()))
+    nchunk = max(1, min(lines.count, chunk_count()))
     with KERNEL_LOCK:
         K.far_vertices(d, oq, out, nchunk)
     return [np.ascontiguousarray(_unview(o, a)[inner]) for a in out]

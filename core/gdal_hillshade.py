@@ -40,7 +40,7 @@ import math
 import numpy as np
 from osgeo import gdal
 
-gdal.UseExceptions()
+from .gdal_errors import raising
 
 #: Byte -> max(0, cos gamma); NaN for the nodata byte 0.
 DECODE = np.concatenate([[np.nan], np.maximum((np.arange(1, 256) - 1.0) / 254.0, 0.0)])
@@ -102,18 +102,19 @@ class TileHillshader:
         if len(dx_rows) != rows:
             raise ValueError(f"geometry has {len(dx_rows)} rows, the tile {rows}")
         self.bands = []
-        driver = gdal.GetDriverByName("MEM")
-        for r0, r1 in row_bands(dx_rows, band_tolerance):
-            # padded rows r0 .. r1 + 1 hold tile rows r0 - 1 .. r1 (one each side)
-            block = padded[r0:r1 + 2]
-            ds = driver.Create("", cols + 2, block.shape[0], 1, gdal.GDT_Float32)
-            # metric cell sizes: the band's central-row dx, and dy (north-up)
-            dx = float(dx_rows[(r0 + r1 - 1) // 2])
-            ds.SetGeoTransform((0.0, dx, 0.0, 0.0, 0.0, -float(geometry.dy)))
-            band = ds.GetRasterBand(1)
-            band.SetNoDataValue(float("nan"))
-            band.WriteArray(block)
-            self.bands.append((r0, r1, ds))
+        with raising():
+            driver = gdal.GetDriverByName("MEM")
+            for r0, r1 in row_bands(dx_rows, band_tolerance):
+                # padded rows r0 .. r1 + 1 hold tile rows r0 - 1 .. r1 (one each side)
+                block = padded[r0:r1 + 2]
+                ds = driver.Create("", cols + 2, block.shape[0], 1, gdal.GDT_Float32)
+                # metric cell sizes: the band's central-row dx, and dy (north-up)
+                dx = float(dx_rows[(r0 + r1 - 1) // 2])
+                ds.SetGeoTransform((0.0, dx, 0.0, 0.0, 0.0, -float(geometry.dy)))
+                band = ds.GetRasterBand(1)
+                band.SetNoDataValue(float("nan"))
+                band.WriteArray(block)
+                self.bands.append((r0, r1, ds))
         # cells with an incomplete 3x3 window: shaded from the core's normals
         self._fix = None
         if P is not None and Q is not None:
@@ -132,18 +133,19 @@ class TileHillshader:
         """GDAL's Byte hillshade of the tile (shape of z): 1 + 254 cos(gamma), 0 = nodata."""
         rows, cols = self.shape
         out = np.empty((rows, cols), dtype=np.uint8)
-        opts = gdal.DEMProcessingOptions(
-            format="MEM", azimuth=float(azimuth_deg),
-            altitude=max(float(altitude_deg), MIN_ALTITUDE),
-            zFactor=1.0,  # heights already carry Z_FACTOR
-            computeEdges=True, alg="Horn")
-        for r0, r1, ds in self.bands:
-            res = gdal.DEMProcessing("", ds, "hillshade", options=opts)
-            if res is None:
-                raise RuntimeError(gdal.GetLastErrorMsg() or "gdal.DEMProcessing failed")
-            b = res.GetRasterBand(1).ReadAsArray()
-            out[r0:r1] = b[1:-1, 1:-1]
-            res = None
+        with raising():
+            opts = gdal.DEMProcessingOptions(
+                format="MEM", azimuth=float(azimuth_deg),
+                altitude=max(float(altitude_deg), MIN_ALTITUDE),
+                zFactor=1.0,  # heights already carry Z_FACTOR
+                computeEdges=True, alg="Horn")
+            for r0, r1, ds in self.bands:
+                res = gdal.DEMProcessing("", ds, "hillshade", options=opts)
+                if res is None:
+                    raise RuntimeError(gdal.GetLastErrorMsg() or "gdal.DEMProcessing failed")
+                b = res.GetRasterBand(1).ReadAsArray()
+                out[r0:r1] = b[1:-1, 1:-1]
+                res = None
         if self._fix is not None:
             idx, p, q, inv = self._fix
             phi = math.radians(azimuth_deg)

@@ -26,7 +26,7 @@ import numpy as np
 
 from .exact_horizons import March, Rays, Surface, march_arguments
 from .geometry import DEFAULT_TOLERANCE, EARTH_RADIUS, curvature_matters
-from ._numba import KERNEL_LOCK, kernels
+from .numba_runtime import KERNEL_LOCK, kernels
 from .planning import horizon_radius
 
 DEFAULT_AZIMUTHS = 360

@@ -11,13 +11,13 @@ import math
 
 import numpy as np
 
-from ._numba import KERNEL_LOCK, kernels
 from .direction import (  # noqa: F401  (NEAR_COLUMNS, SUB_RAYS, near_pattern: the public API)
     NEAR_COLUMNS, SUB_RAYS, Direction, Orientation, Surface, crop_to_core, near_pattern,
     oriented_rect,
     plan_direction,
     sector_azimuths, sub_ray_azimuths)
 from .geometry import EARTH_RADIUS
+from .numba_runtime import KERNEL_LOCK, chunk_count, kernels
 from .radiance import Normals, SkySums
 from .refine import sweep_needs
 
@@ -27,11 +27,6 @@ SECTOR_CENTRE, SECTOR_MEAN, SECTOR_MAX = 0, 1, 2
 # misses the mean on the Delft lidar (0.0021), at 48 ours gave 0.0014/0.0077 and, with
 # a wall tile's longer near field and 3 rays a sector (method §4.8), 0.00032/0.0011.
 DEFAULT_SECTORS = 48
-
-
-def _chunks():
-    import numba
-    return 8 * numba.get_num_threads()
 
 
 class HorizonSweep:
@@ -174,7 +169,8 @@ class HorizonSweep:
             view = o.view(H)[rows, cols]
         with KERNEL_LOCK:
             if direction is not None:
-                self.K.sweep(direction, view, max(1, min(direction.lines.count - 1, _chunks())),
+                self.K.sweep(direction, view,
+                             max(1, min(direction.lines.count - 1, chunk_count())),
                              self.K.sweep_strategy(direction.lines,
                                                    direction.surface.heights.shape[0]))
             self.K.near_field(self.z, plan.near, plan.ray_step, self.inv_re, self.has_nan, H,

@@ -15,7 +15,7 @@ from dataclasses import dataclass, field
 import numpy as np
 
 from . import grass_horizons, parameters, skies
-from ._numba import compile_note, compile_seconds
+from .numba_runtime import compile_note, compile_seconds
 from .horizons import DEFAULT_SECTORS, HorizonSweep, horizon_degrees, sky_radiance  # noqa: F401
 from .multihillshade import multihillshade_tile, pointshade_tile
 from .direction import search_method
@@ -350,3 +350,48 @@ def empty_outputs(job):
     """{name: float32 array (bands, rows, cols) of NaN} for an in-memory run."""
     return {n: np.full((len(d),) + tuple(job.shape), np.nan, dtype=np.float32)
             for n, d in job.outputs}
+
+
+def _progress_steps(job, progress):
+    """A core progress(k, n) callback over the whole run, and a tile-done one."""
+    total = max(1, len(job.plan.tiles) * job.steps)
+    done = [0]
+
+    def step(k, n):
+        done[0] += 1
+        return bool(progress(min(1.0, done[0] / total))) if progress else False
+
+    def tile_done(i):
+        done[0] = (i + 1) * job.steps
+        if progress and progress(min(1.0, done[0] / total)):
+            raise InterruptedError("cancelled")
+    return step, tile_done
+
+
+def run_tiles(job, src, deliver, progress=None, albedo=None):
+    """Every tile of ``job`` in this process: read its window, compute, ``deliver(tile,
+    outputs)``; the far field's pyramid made once first.  ``albedo``: reflectances on the
+    DEM's grid, an array or a source read in windows (core.rasters.AlbedoSource)."""
+    pyramid = make_pyramid(job, src.read)
+    step, tile_done = _progress_steps(job, progress)
+    for i, t in enumerate(job.plan.tiles):
+        rho = None
+        if hasattr(albedo, "read"):
+            rho = albedo.read(t.wr0, t.wr1, t.wc0, t.wc1)
+        elif albedo is not None:
+            rho = np.clip(np.asarray(albedo, dtype=np.float64)[t.wr0:t.wr1, t.wc0:t.wc1], 0, 1)
+        deliver(t, compute_tile(job, t, src.read(t.r0, t.r1, t.c0, t.c1), pyramid, step,
+                                rho))
+        tile_done(i)
+
+
+def run_in_memory(job, src, progress=None, albedo=None):
+    """{name: float32 (bands, rows, cols)} of a run in this process."""
+    arrays = empty_outputs(job)
+
+    def deliver(t, outputs):
+        for name, bands in outputs.items():
+            for band, a in bands:
+                arrays[name][band - 1, t.wr0:t.wr1, t.wc0:t.wc1] = a
+    run_tiles(job, src, deliver, progress, albedo)
+    return arrays

@@ -48,7 +48,7 @@ equal sectors).  :func:`openness` itself is pure NumPy.
 """
 import numpy as np
 
-from ._numba import KERNEL_LOCK, kernels
+from .numba_runtime import KERNEL_LOCK, kernels
 from .geometry import EARTH_RADIUS
 from .horizons import HorizonSweep, sky_radiance
 from .sky_view import sector_weights

@@ -26,6 +26,8 @@ import threading
 
 import numpy as np
 
+from .gdal_errors import quiet as gdal_errors_quiet  # (also the glue's name: algorithms/common.py)
+
 #: Marks temporary outputs (".name.skyshade-tmp-PID-TOKEN.tif").
 TEMP_MARK = ".skyshade-tmp-"
 
@@ -58,8 +60,7 @@ def gdal_file_list(path):
     GeoTIFF's .ovr ...); [path] when GDAL cannot open it."""
     files = [path]
     with contextlib.suppress(Exception):
-        from osgeo import gdal
-        with gdal_errors_quiet():
+        with gdal_errors_quiet() as gdal:
             ds = gdal.Open(path, gdal.GA_ReadOnly)
             if ds is not None:
                 files += [f for f in (ds.GetFileList() or []) if f not in files]
@@ -266,34 +267,17 @@ class Unfinished:
 UNFINISHED = Unfinished()
 
 
-@contextlib.contextmanager
-def gdal_errors_quiet():
-    """GDAL's exceptions and messages off, restored after (closing a dataset whose flush
-    failed raises again in its destructor: "Exception ignored in ...")."""
-    from osgeo import gdal
-    was = gdal.GetUseExceptions()
-    gdal.PushErrorHandler("CPLQuietErrorHandler")
-    gdal.DontUseExceptions()
-    try:
-        yield
-    finally:
-        if was:
-            gdal.UseExceptions()
-        gdal.PopErrorHandler()
-
-
 def creation_problem(driver, opts, probe, rows, cols, n_bands, nodata):
     """Why ``driver`` cannot write a Float32 raster with creation options ``opts`` (a small
     one, written to ``probe`` and read back, then deleted), or None.
 
     Options GDAL accepts at creation but fails on when writing (COMPRESS=JPEG on Float32; a
     7-pixel block) are so refused before anything is computed."""
-    from osgeo import gdal
     problem = None
     rows, cols = max(1, min(rows, 64)), max(1, min(cols, 64))
     # GDAL's exceptions off: a Create that fails half-way would otherwise raise again
     # from the half-made dataset's destructor ("Exception ignored in delete_Dataset")
-    with gdal_errors_quiet():
+    with gdal_errors_quiet() as gdal:
         gdal.ErrorReset()
         ds = driver.Create(probe, cols, rows, min(n_bands, 2), gdal.GDT_Float32, list(opts))
         if ds is None or gdal.GetLastErrorType() >= gdal.CE_Failure:

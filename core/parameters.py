@@ -4,9 +4,9 @@ whether it is advanced, its command-line option and API keyword, and its rule.
 
 No ``qgis`` import.  The QGIS glue (algorithms/common.py ``add_parameters``) makes the
 Processing definitions from it and adds only ``tr()``, widgets and layer handling; cli.py
-makes its options and ``--help`` from it; core/api.py takes its keyword defaults from it;
-:func:`check` is the one rule of a value, used by QGIS's ``read_settings`` and by
-core/jobs.py alike.  A problem is an :class:`~core.planning.InputProblem` whose ``code`` is
+makes its options and ``--help`` from it; core/api.py takes its keyword defaults from it,
+and the types of its keywords from the kinds (:func:`arguments`); :func:`check` is the one
+rule of a value, used by QGIS's ``read_settings`` and by core/jobs.py alike.  A problem is an :class:`~core.planning.InputProblem` whose ``code`` is
 ``"rule"`` and whose ``values`` hold the English templates (``problem``, ``fix``) and what
 fills them, so that the QGIS glue words it through ``tr()``; the texts are marked with
 :func:`tr_noop` for the translation extractor (scripts/update_translations.py).
@@ -19,10 +19,12 @@ import math
 from dataclasses import dataclass, replace
 from typing import Optional, Tuple
 
+import numpy as np
+
 from . import grass_horizons
 from .geometry import DEFAULT_TOLERANCE
 from .horizons import DEFAULT_SECTORS
-from .planning import DEFAULT_TILE, MAX_Z_FACTOR, InputProblem
+from .planning import DEFAULT_TILE, MAX_Z_FACTOR, InputProblem, is_number, short
 from .shadows import PAPER_SHADOW_WEIGHT
 from .sky_weights import DEFAULT_SAMPLES, MAX_M, TABLE1_COUNTS
 
@@ -315,6 +317,10 @@ POINTSHADE = (
 )
 
 TABLE = {"horizon": HORIZON, "multihillshade": MULTIHILLSHADE, "pointshade": POINTSHADE}
+#: the API's keywords of an array's grid, a number or None (the DataArray's own); no QGIS or
+#: command-line parameter (QGIS reads them from the layer)
+GRID = tuple(_p(n, NUMBER, n.lower(), api=n.lower(), optional=True) for n in ("NODATA",
+                                                                           "SCALE", "OFFSET"))
 #: the input parameters every raster algorithm (and skyshade:settingsreport) starts with
 DEM_PARAMETERS = (INPUT, BAND_, Z_FACTOR)
 
@@ -325,8 +331,8 @@ def parameters(algorithm):
 
 
 def parameter(algorithm, name):
-    """The :class:`Parameter` ``name`` (QGIS's) of ``algorithm``."""
-    for p in TABLE[algorithm]:
+    """The :class:`Parameter` ``name`` (QGIS's) of ``algorithm`` (or of :data:`GRID`)."""
+    for p in TABLE[algorithm] + GRID:
         if p.name == name:
             return p
     raise KeyError(f"{algorithm} has no parameter {name}")
@@ -386,6 +392,36 @@ def range_problem(p, value):
     return None
 
 
+def type_problem(p, value, keyword):
+    """None, or the problem of the API's ``keyword=value`` for a parameter of a numeric kind
+    (QGIS and the command line hand over values of its kind): a string, None or an array
+    where a number is wanted, a fraction where a whole number is (an array ALBEDO is a
+    reflectance array, checked on the DEM's grid; a GRID keyword may be None)."""
+    if p.kind not in (NUMBER, INTEGER, ENUM, BAND) or (value is None and p in GRID) or \
+            (p.name == "ALBEDO" and np.ndim(value) and not isinstance(value, (str, bytes))):
+        return None
+    whole = p.kind != NUMBER
+    if not is_number(value) or (whole and not float(value).is_integer()):
+        kind = "a whole number" if whole else "a number"
+        return InputProblem(p.name, f"{keyword}={short(value)} is not {kind}", f"Give {kind}")
+    return None
+
+
+def arguments(algorithm, values):
+    """Refuse, before anything is read, an API keyword of ``values`` of the wrong type for
+    its parameter (:func:`type_problem`; a keyword of no parameter of the algorithm or of
+    :data:`GRID` is left alone), then a SCALE or OFFSET against its rule (the others' rules
+    and ranges: where the settings are made, core/jobs.py)."""
+    specs = {p.api: p for p in TABLE[algorithm] + GRID if p.api}
+    for key, value in values.items():
+        problem = type_problem(specs[key], value, key) if key in specs else None
+        if problem is not None:
+            raise problem
+    for p in GRID:
+        if values.get(p.api) is not None:
+            check(algorithm, p.name, values[p.api])
+
+
 def z_factor_problem(zf):
     """None, or the problem of an unusable Z_FACTOR (not positive, not finite, too large)."""
     if not math.isfinite(zf) or zf <= 0:
@@ -399,9 +435,9 @@ def z_factor_problem(zf):
     return None
 
 
-def _rule(name, value, given):
+def _rule(name, value, given, shown=""):
     """None or the InputProblem of the parameter's own rule (``given``: the values read so
-    far, for a rule that depends on another)."""
+    far, for a rule that depends on another; ``shown``: the value as given, quoted)."""
     if name == "Z_FACTOR":
         return z_factor_problem(value)
     if name == "SECTORS" and not 4 <= value <= MAX_SECTORS:
@@ -449,6 +485,11 @@ def _rule(name, value, given):
     if name == "ALTITUDE" and not 0.0 < value <= 90.0:
         return _problem(name, tr_noop("{alt} deg is not a light above the horizon"), tr_noop(
             "Give an altitude above 0 and at most 90 degrees (45 is usual)."), alt=value)
+    if name in ("SCALE", "OFFSET") and (not math.isfinite(value) or name == "SCALE" and not value):
+        return _problem(name, "{key}={value} would make every height {result}", "Give a finite "
+                        "{key}{also}", key=name.lower(), value=shown, result="0" if value == 0
+                        else "not finite", also=", not 0 (1 for heights as stored)" if
+                        name == "SCALE" else "")
     if name == "SHADOW_DARKENING" and not 0.0 <= value <= 1.0:
         return _problem(name, tr_noop("{d} is outside 0..1"), tr_noop(
             "Give the fraction by which shadows are darkened (the paper's 0.2)."), d=value)
@@ -461,7 +502,7 @@ def check(algorithm, name, value, given=None, ranges=True):
     itself, after the rules); raises the InputProblem naming it.  SAMPLES is checked where
     it is turned into sources (core/sky_weights.py, :func:`samples`), SKY where it is
     parsed (:func:`sky`)."""
-    p = parameter(algorithm, name)
+    p, shown = parameter(algorithm, name), short(value)
     if p.kind in (NUMBER, INTEGER, ENUM):
         try:
             number = float(value)
@@ -478,7 +519,7 @@ def check(algorithm, name, value, given=None, ranges=True):
         value = bool(value)
     elif name == "HORIZON_BASENAME":
         value = ("" if value is None else str(value).strip()) or p.default
-    problem = _rule(name, value, given or {})
+    problem = _rule(name, value, given or {}, shown)
     if problem is None and ranges:
         problem = range_problem(p, value)
     if problem is not None:

@@ -8,6 +8,7 @@ words it through ``tr()``; a raised TILE_SIZE is a :class:`TileRaise` record, wo
 same way.  The constants below are defined here once; algorithms/common.py imports them.
 """
 import math
+import numbers
 from dataclasses import dataclass
 from typing import Optional
 
@@ -48,6 +49,18 @@ class InputProblem(ValueError):
         self.fix = fix if fix.endswith((".", ")")) else fix + "."
         self.code, self.values = code, dict(values or {})
         super().__init__(f"{param}: {problem}. {self.fix}")
+
+
+def is_number(v):
+    """Whether ``v`` is one real number (not a string, an array or None)."""
+    return isinstance(v, (numbers.Real, np.number)) and not isinstance(v, (str, bytes)) and \
+        np.ndim(v) == 0
+
+
+def short(value, limit=80):
+    """``repr(value)`` as a problem quotes it: at most ``limit`` characters."""
+    text = repr(value)
+    return text if len(text) <= limit else text[:limit - 4] + " ..."
 
 
 @dataclass(frozen=True)

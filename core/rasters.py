@@ -1,7 +1,9 @@
 """Rasters in and out without QGIS (method §1 and §6): a DEM band read in windows as QGIS
 reads it (scale and offset, nodata, Z factor), and a float32 output written tile by tile
 under a temporary name and renamed onto its destination only when the run succeeds.
-GDAL is imported here and in no other module of the API.
+Also the grid of an array (:func:`grid_for`) and the check of a reflectance array.  GDAL's
+calls run inside core.gdal_errors.raising (quiet where the code reads GDAL's errors itself),
+which leave GDAL's error mode as the caller had it.
 """
 import contextlib
 import math
@@ -11,8 +13,9 @@ import secrets
 import numpy as np
 
 from . import outputs
+from .gdal_errors import quiet, raising
 from .geometry import GridGeometry
-from .planning import InputProblem
+from .planning import InputProblem, is_number, short
 
 #: The outputs' nodata, which no output value can take (the QGIS glue's too).
 OUTPUT_NODATA = -9999.0
@@ -20,12 +23,6 @@ OUTPUT_NODATA = -9999.0
 UNGEOREFERENCED = (0.0, 1.0, 0.0, 0.0, 0.0, -1.0)
 #: Marks temporary outputs, as QGIS's runs do (".name.skyshade-tmp-PID-TOKEN.tif").
 TEMP_MARK = outputs.TEMP_MARK
-
-
-def _gdal():
-    from osgeo import gdal
-    gdal.UseExceptions()
-    return gdal
 
 
 def to_heights(raw, nodata, scale, offset, z_factor):
@@ -48,6 +45,17 @@ def to_albedo(raw, nodata, scale, offset):
     0..1, NaN where raw is nodata or not finite (so that V is nodata there: a -9999 block is
     missing reflectance, never black)."""
     return np.clip(to_heights(raw, nodata, scale, offset, 1.0), 0.0, 1.0)
+
+
+def albedo_problem(albedo):
+    """InputProblem for a reflectance array with a value outside 0..1 (NaN: none there)."""
+    a = np.asarray(albedo, dtype=np.float64)
+    bad = np.isfinite(a) & ((a < 0) | (a > 1)) | np.isinf(a)
+    if bad.any():
+        return InputProblem("ALBEDO_RASTER", f"the albedo array holds {np.nanmin(a):g}.."
+                            f"{np.nanmax(a):g}, outside 0..1",
+                            "Give reflectances from 0 to 1 (NaN where unknown)")
+    return None
 
 
 def grid_geometry(geotransform, rows, geographic):
@@ -93,6 +101,49 @@ def is_geographic(crs):
     return bool(srs.IsGeographic())
 
 
+#: The largest cell size the API takes, metres (the Earth's diameter: beyond it no terrain)
+MAX_CELL_SIZE = 1.3e7
+
+
+def grid_for(shape, cell_size=None, geotransform=None, crs=None):
+    """The GridGeometry of an array: from ``cell_size`` (metres; a number or (dx, dy)) or
+    from ``geotransform`` and ``crs`` (geographic: degrees, metric sizes per row); a CRS
+    GDAL cannot parse is refused, not taken as metres."""
+    rows = int(shape[0])
+    geographic = is_geographic(crs)   # parsed (or refused) whichever grid is given
+    if geotransform is not None:
+        gt = _numbers("GEOTRANSFORM", geotransform, 6, "GDAL's six numbers (x0, dx, 0, y0, 0, "
+                      "-dy)")
+        g = grid_geometry(gt, rows, geographic)
+        if not geographic and max(abs(gt[1]), abs(gt[5])) > MAX_CELL_SIZE:
+            raise InputProblem("GEOTRANSFORM", f"cells of {max(abs(gt[1]), abs(gt[5])):g} m",
+                               f"Give cell sizes in metres, at most {MAX_CELL_SIZE:g}")
+        return g
+    if cell_size is None:
+        raise InputProblem("CELL_SIZE", "neither cell_size nor geotransform is given",
+                           "Give cell_size in metres (e.g. 1.0 or (dx, dy)) or a GDAL "
+                           "geotransform with its crs")
+    sizes = (cell_size, cell_size) if np.ndim(cell_size) == 0 else cell_size
+    dx, dy = _numbers("CELL_SIZE", sizes, 2, "one number or (dx, dy), metres", cell_size)
+    if not (dx > 0 and dy > 0 and max(dx, dy) <= MAX_CELL_SIZE):
+        raise InputProblem("CELL_SIZE", f"{cell_size} is not a positive cell size up to "
+                           f"{MAX_CELL_SIZE:g} m", "Give the cell size in metres, > 0")
+    return GridGeometry.projected(rows, dx, dy)
+
+
+def _numbers(name, values, count, what, shown=None):
+    """``values`` as ``count`` finite floats, else InputProblem naming ``name``."""
+    try:
+        items = list(values) if not isinstance(values, (str, bytes)) else None
+    except TypeError:
+        items = None
+    if items is None or len(items) != count or not all(is_number(v) for v in items) or \
+            not all(np.isfinite(float(v)) for v in items):
+        raise InputProblem(name, f"{short(values if shown is None else shown)} is not {what}",
+                           f"Give {count} finite number{'s' if count > 1 else ''}")
+    return tuple(float(v) for v in items)
+
+
 class ArraySource:
     """A DEM held in memory: ``read(r0, r1, c0, c1)`` gives heights as QGIS reads a band."""
 
@@ -134,10 +185,14 @@ class LazyBand:
         """The raw values of rows r0..r1 and columns c0..c1 (end exclusive)."""
         if self._band is None:
             self._open()
-        try:
-            return self._band.ReadAsArray(c0, r0, c1 - c0, r1 - r0)
-        except RuntimeError as exc:
-            raise self.unreadable(exc, r0, r1) from exc
+        with raising():
+            try:
+                a = self._band.ReadAsArray(c0, r0, c1 - c0, r1 - r0)
+            except RuntimeError as exc:
+                raise self.unreadable(exc, r0, r1) from exc
+        if a is None:   # a GDAL whose array reads do not follow the mode set
+            raise self.unreadable("GDAL returned no data", r0, r1)
+        return a
 
 
 class GdalSource(LazyBand):
@@ -149,18 +204,20 @@ class GdalSource(LazyBand):
         self.path, self.band_index, self.z_factor = absolute_source(path), int(band), float(
             z_factor)
         self._band = None
-        ds = self._open()
-        self.rows, self.cols = ds.RasterYSize, ds.RasterXSize
-        gt = ds.GetGeoTransform(can_return_null=True)
-        self.georeferenced = gt is not None
-        self.geotransform = UNGEOREFERENCED if gt is None else tuple(gt)
-        self.projection = ds.GetProjection() or ""
-        srs = ds.GetSpatialRef()
+        with raising():
+            ds = self._open()
+            self.rows, self.cols = ds.RasterYSize, ds.RasterXSize
+            gt = ds.GetGeoTransform(can_return_null=True)
+            self.georeferenced = gt is not None
+            self.geotransform = UNGEOREFERENCED if gt is None else tuple(gt)
+            self.projection = ds.GetProjection() or ""
+            srs = ds.GetSpatialRef()
         self.geometry = grid_geometry(self.geotransform, self.rows,
                                       srs is not None and bool(srs.IsGeographic()))
 
+    @raising()
     def _open(self):
-        gdal = _gdal()
+        from osgeo import gdal
         try:
             ds = gdal.Open(self.path, gdal.GA_ReadOnly)
         except RuntimeError as exc:
@@ -203,27 +260,30 @@ class AlbedoSource(LazyBand):
     def __init__(self, path, dem):
         self.path = str(path)
         self._band = None
-        ds = self._open()
-        gt = ds.GetGeoTransform(can_return_null=True)
+        with raising():
+            ds = self._open()
+            gt = ds.GetGeoTransform(can_return_null=True)
+            size, mine = (ds.RasterYSize, ds.RasterXSize), ds.GetSpatialRef()
         gt = UNGEOREFERENCED if gt is None else tuple(gt)
         fix = "Resample it onto the DEM (gdalwarp -te ... -tr ... or Raster > Align rasters)"
-        if (ds.RasterYSize, ds.RasterXSize) != (dem.rows, dem.cols):
-            raise InputProblem("ALBEDO_RASTER", f"the albedo raster is {ds.RasterXSize} x "
-                               f"{ds.RasterYSize} cells, the DEM {dem.cols} x {dem.rows}; they "
+        if size != (dem.rows, dem.cols):
+            raise InputProblem("ALBEDO_RASTER", f"the albedo raster is {size[1]} x "
+                               f"{size[0]} cells, the DEM {dem.cols} x {dem.rows}; they "
                                "must share one grid", fix)
         theirs = getattr(dem, "geotransform", UNGEOREFERENCED)
         if not np.allclose(gt, theirs, rtol=1e-9, atol=0):
             raise InputProblem("ALBEDO_RASTER", f"the albedo raster's geotransform {gt} is not "
                                f"the DEM's {tuple(theirs)} (another place or cell size); a "
                                "reflectance applies only cell for cell", fix)
-        mine, wkt = ds.GetSpatialRef(), getattr(dem, "projection", "")
+        wkt = getattr(dem, "projection", "")
         if mine is not None and wkt and not mine.IsSame(_srs(wkt)):
             raise InputProblem("ALBEDO_RASTER", "the albedo raster is in another CRS than the "
                                "DEM; the same numbers in another CRS are another place",
                                "Reproject it onto the DEM's grid (gdalwarp)")
 
+    @raising()
     def _open(self):
-        gdal = _gdal()
+        from osgeo import gdal
         try:
             ds = gdal.Open(self.path, gdal.GA_ReadOnly)
         except RuntimeError as exc:
@@ -252,8 +312,9 @@ class RasterWriter:
     ``path`` (an existing file there is replaced), :meth:`discard` deletes it (a failed or
     cancelled run leaves nothing). NaN and infinities are written as OUTPUT_NODATA."""
 
+    @raising()
     def __init__(self, path, src, descriptions, creation_options=()):
-        gdal = _gdal()
+        from osgeo import gdal
         check_destination(path)
         opts = list(creation_options)
         if not any(o.upper().startswith("COMPRESS") for o in opts):
@@ -299,7 +360,8 @@ class RasterWriter:
         a = np.asarray(array, dtype=np.float32)
         a = np.where(np.isfinite(a), a, np.float32(OUTPUT_NODATA)).astype(np.float32)
         try:
-            self.ds.GetRasterBand(band).WriteArray(a, c0, r0)
+            with raising():
+                self.ds.GetRasterBand(band).WriteArray(a, c0, r0)
         except RuntimeError as exc:
             raise OSError(f"cannot write '{self.path}' ({exc}). Check the free space") from None
 
@@ -312,8 +374,7 @@ class RasterWriter:
         ds, self.ds = self.ds, None
         if ds is None:
             return
-        gdal = _gdal()
-        with outputs.gdal_errors_quiet():
+        with quiet() as gdal:
             gdal.ErrorReset()
             ds.FlushCache()
             failed = gdal.GetLastErrorType() >= gdal.CE_Failure
@@ -341,7 +402,7 @@ class RasterWriter:
         ds, self.ds = self.ds, None
         if ds is not None:
             outputs.suppress_flush(ds)
-            with outputs.gdal_errors_quiet():
+            with quiet():
                 ds = None
         for p in {self.tmp_path, self.tmp_path + ".aux.xml", *self.temporary_files()}:
             with contextlib.suppress(OSError):

@@ -26,6 +26,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from . import planning
+from .gdal_errors import raising
 from .geometry import DEFAULT_TOLERANCE
 from .jobs import BYTES_PER_CELL, BYTES_PER_RING_CELL
 from .sky_weights import sky_samples_for_count
@@ -111,20 +112,20 @@ def write_seconds(V, repeats=2):
     float32 GeoTIFF, DEFLATE, PREDICTOR=3, tiled, core/rasters.py) into a temporary
     file: the best of ``repeats`` writes of ``V`` and of an 8 x 8 raster."""
     def once(a):
-        from osgeo import gdal
         fd, path = tempfile.mkstemp(suffix=".tif", prefix="skyshade_timing_")
         os.close(fd)
         try:
-            t0 = time.perf_counter()
-            ds = gdal.GetDriverByName("GTiff").Create(
-                path, a.shape[1], a.shape[0], 1, gdal.GDT_Float32,
-                ["COMPRESS=DEFLATE", "PREDICTOR=3", "TILED=YES"])
-            band = ds.GetRasterBand(1)
-            band.SetNoDataValue(-9999.0)
-            band.WriteArray(a)
-            ds.FlushCache()
-            ds = band = None
-            return time.perf_counter() - t0
+            with raising() as gdal:
+                t0 = time.perf_counter()
+                ds = gdal.GetDriverByName("GTiff").Create(
+                    path, a.shape[1], a.shape[0], 1, gdal.GDT_Float32,
+                    ["COMPRESS=DEFLATE", "PREDICTOR=3", "TILED=YES"])
+                band = ds.GetRasterBand(1)
+                band.SetNoDataValue(-9999.0)
+                band.WriteArray(a)
+                ds.FlushCache()
+                ds = band = None
+                return time.perf_counter() - t0
         finally:
             os.remove(path)
     a = np.where(np.isfinite(V), V, -9999.0).astype(np.float32)

@@ -35,7 +35,7 @@ whatever the number of sectors; a Numba kernel, loaded lazily); :func:`cosine_sk
 """
 import numpy as np
 
-from ._numba import KERNEL_LOCK, kernels
+from .numba_runtime import KERNEL_LOCK, kernels
 
 
 def sector_weights(H, weights):

@@ -21,6 +21,7 @@ import _pkg  # noqa: E402,F401  (the checkout as package "skyshade")
 def _dem(path, n):
     import numpy as np
     from osgeo import gdal
+    gdal.UseExceptions()  # a program: it sets GDAL's error mode itself
     from synthetic import spectral_fractal
     z = spectral_fractal(n, n, seed=4, relief=300.0).astype(np.float32)
     ds = gdal.GetDriverByName("GTiff").Create(path, n, n, 1, gdal.GDT_Float32,

@@ -51,6 +51,7 @@ def make_dem(path, size):
     """The top-left size x size window of the Delft DSM (tiled where size exceeds it)."""
     import numpy as np
     from osgeo import gdal
+    gdal.UseExceptions()  # a program: it sets GDAL's error mode itself
     src = gdal.Open(DELFT)
     band = src.GetRasterBand(1)
     a = band.ReadAsArray().astype(np.float32)

@@ -31,6 +31,7 @@ def fractal(n, relief, seed=7):
 
 def big_tujunga():
     from osgeo import gdal
+    gdal.UseExceptions()  # a program: it sets GDAL's error mode itself
     ds = gdal.Open(str(ROOT / "data" / "bigtujunga_srtm1_utm11n_30m.tif"))
     band = ds.GetRasterBand(1)
     z = band.ReadAsArray().astype(np.float64)

@@ -213,6 +213,7 @@ def _best(fns, repeats):
 def fractal_case(n=1000, cell=30.0):
     """The cost case: the core's n x n spectral fractal, in memory and as a GeoTIFF."""
     from osgeo import gdal, osr
+    gdal.UseExceptions()  # a program: it sets GDAL's error mode itself
 
     from skyshade.core.geometry import GridGeometry
 

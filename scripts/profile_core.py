@@ -22,7 +22,7 @@ HERE = pathlib.Path(__file__).resolve().parent
 sys.path.insert(0, str(HERE.parent / "tests"))
 import _pkg  # noqa: E402,F401
 from skyshade.core import horizons  # noqa: E402
-from skyshade.core._numba import kernels  # noqa: E402
+from skyshade.core.numba_runtime import kernels  # noqa: E402
 from skyshade.core.geometry import GridGeometry, automatic_radius, curvature_matters  # noqa: E402
 from synthetic import spectral_fractal  # noqa: E402
 

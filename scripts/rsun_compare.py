@@ -47,6 +47,7 @@ def measure(work=os.path.join(ROOT, "build", "rsun_compare"), log=print):
     import grass_rsun
     import reference as ref
     from osgeo import gdal
+    gdal.UseExceptions()  # a program: it sets GDAL's error mode itself
 
     from skyshade.core import grass_horizons
     from skyshade.core.geometry import GridGeometry, curvature_matters

@@ -68,6 +68,7 @@ def check_dem(path, work, repeats=REPEATS, log=print):
     """One CSV row: the report's recommendation and prediction, and the measured run."""
     import numba
     from osgeo import gdal
+    gdal.UseExceptions()  # a program: it sets GDAL's error mode itself
     ds = gdal.Open(path)
     cols, rows = ds.RasterXSize, ds.RasterYSize
     ds = None

@@ -35,6 +35,8 @@ from skyshade.core.horizons import sky_radiance  # noqa: E402
 from skyshade.core.multihillshade import pointshade_tile  # noqa: E402
 from skyshade.core.skies import sweep_tables  # noqa: E402
 
+gdal.UseExceptions()  # a program: it sets GDAL's error mode itself
+
 IMAGES = os.path.join(ROOT, "help", "images")
 DEM = os.path.join(ROOT, "data", "bigtujunga_srtm1_utm11n_30m.tif")
 WINDOW = (350, 70, 500, 500)        # col0, row0, cols, rows

@@ -3,7 +3,7 @@ and Numba's thread count.
 
 * Numba's default threading layers abort the whole process ("Terminating: Nested parallel
   kernel launch detected" for workqueue) when two threads enter parallel kernels at once, so
-  every kernel call in the plugin holds ``core._numba.KERNEL_LOCK``: checked statically over
+  every kernel call in the plugin holds ``core.numba_runtime.KERNEL_LOCK``: checked statically over
   the code, and for real by running two algorithms at once on two DEMs through QGIS's own
   machinery (``QgsProcessingAlgRunnerTask`` on the task manager, which the toolbox dialog uses
   for every run) in a child process forced onto the workqueue layer, the one that aborts (so a
@@ -93,11 +93,11 @@ def test_every_kernel_call_holds_the_lock():
 
 
 def test_the_lock_is_one_reentrant_process_wide_lock():
-    from skyshade.core import _numba, horizons
+    from skyshade.core import horizons, numba_runtime
 
-    assert horizons.KERNEL_LOCK is _numba.KERNEL_LOCK
-    with _numba.KERNEL_LOCK:
-        with _numba.KERNEL_LOCK:  # re-entrant: a kernel helper may call another
+    assert horizons.KERNEL_LOCK is numba_runtime.KERNEL_LOCK
+    with numba_runtime.KERNEL_LOCK:
+        with numba_runtime.KERNEL_LOCK:  # re-entrant: a kernel helper may call another
             pass
 
 

@@ -159,10 +159,10 @@ def test_killed_runs_leave_the_previous_file_or_a_complete_one(tmp_path):
 @pytest.mark.slow
 def test_damaged_numba_cache_names_the_folder_to_delete(tmp_path):
     # the cache this run uses (make test: build/numba-cache; a matrix root has its own), in
-    # the folder of this version and these sources (core/_numba.key_cache_dir; a keyed
+    # the folder of this version and these sources (core/numba_runtime.key_cache_dir; a keyed
     # NUMBA_CACHE_DIR, as it is handed down once this process has loaded a kernel, counts
     # from its base)
-    from skyshade.core._numba import cache_folder
+    from skyshade.core.numba_runtime import cache_folder
     base = os.path.normpath(os.environ.get("NUMBA_CACHE_DIR")
                             or os.path.join(ROOT, "build", "numba-cache"))
     if os.path.basename(base).startswith("skyshade-"):

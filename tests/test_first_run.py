@@ -1,5 +1,5 @@
 """A first run (an empty Numba cache) says that it compiles, and how long it took: in the QGIS
-log and progress text, on the command line's stderr, in the API's log (core/_numba.py's
+log and progress text, on the command line's stderr, in the API's log (core/numba_runtime.py's
 CompileWatch over Numba's "numba:compile" events); a run whose kernels are cached says nothing
 of it.  scripts/cold_start.py measures what a first run costs."""
 import os
@@ -12,7 +12,7 @@ import pytest
 from osgeo import gdal
 
 from conftest import DELFT, make_qgis_env, run_qgis_process
-from skyshade.core import _numba
+from skyshade.core import numba_runtime
 
 numba = pytest.importorskip("numba")
 SAID = "compiling, first run only"
@@ -24,14 +24,14 @@ def test_a_watch_hears_a_compile_and_its_time_and_not_a_compiled_kernel():
         return x + 1.0
 
     heard = []
-    with _numba.CompileWatch(lambda: heard.append(1)) as watch:
+    with numba_runtime.CompileWatch(lambda: heard.append(1)) as watch:
         assert fresh(1.0) == 2.0
         assert fresh(2.0) == 3.0
     assert heard == [1] and watch.compiled and watch.seconds > 0.0
-    with _numba.CompileWatch(lambda: heard.append(2)) as again:
+    with numba_runtime.CompileWatch(lambda: heard.append(2)) as again:
         fresh(3.0)
     assert heard == [1] and not again.compiled and again.seconds == 0.0
-    assert SAID in _numba.compile_note(watch.seconds)
+    assert SAID in numba_runtime.compile_note(watch.seconds)
 
 
 def _small_dem(path, size=40):

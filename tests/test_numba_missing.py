@@ -30,10 +30,10 @@ HELP_FIRST_LINE = "SkyShade needs the Python package 'numba'"
 
 @pytest.fixture
 def numba_hidden(monkeypatch):
-    from skyshade.core import _numba
+    from skyshade.core import numba_runtime
 
     monkeypatch.setitem(sys.modules, "numba", None)
-    monkeypatch.setattr(_numba, "_loaded", {})
+    monkeypatch.setattr(numba_runtime, "_loaded", {})
     for name in list(sys.modules):
         if name.startswith("skyshade.core.") and name.rsplit(".", 1)[1].endswith("_kernels"):
             monkeypatch.delitem(sys.modules, name)

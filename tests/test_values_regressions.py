@@ -224,33 +224,33 @@ def test_a_huge_bad_sky_gives_a_short_message(skyshade_provider, tmp_path, spec)
 def test_numba_cache_is_keyed_by_version_and_sources(tmp_path, monkeypatch):
     """A plugin updated in place (another version, or any core source changed) never loads
     the kernels cached by the old one (was: AttributeError: Can't get attribute 'FarQuery')."""
-    from skyshade.core import _numba
+    from skyshade.core import numba_runtime
 
     plugin = tmp_path / "plugin"
     shutil.copytree(ROOT / "core", plugin / "core",
                     ignore=shutil.ignore_patterns("__pycache__"))
     shutil.copy(ROOT / "metadata.txt", plugin / "metadata.txt")
-    first = _numba.cache_folder(str(plugin / "core"))
-    assert first == _numba.cache_folder(str(plugin / "core"))
+    first = numba_runtime.cache_folder(str(plugin / "core"))
+    assert first == numba_runtime.cache_folder(str(plugin / "core"))
     assert first.startswith("skyshade-")
     records = plugin / "core" / "kernels" / "records.py"
     records.write_text(records.read_text() + "\n# a record renamed\n")
-    second = _numba.cache_folder(str(plugin / "core"))
+    second = numba_runtime.cache_folder(str(plugin / "core"))
     assert second != first
     meta = plugin / "metadata.txt"
     meta.write_text(meta.read_text().replace("version=", "version=9", 1))
-    assert _numba.cache_folder(str(plugin / "core")) not in (first, second)
+    assert numba_runtime.cache_folder(str(plugin / "core")) not in (first, second)
     # the process's cache: a folder of its own under NUMBA_CACHE_DIR, never keyed twice
     import numba
 
     monkeypatch.setenv("NUMBA_CACHE_DIR", str(tmp_path / "cache"))
     monkeypatch.setattr(numba.config, "CACHE_DIR", numba.config.CACHE_DIR)
-    path = _numba.key_cache_dir()
-    assert path == os.path.join(str(tmp_path / "cache"), _numba.cache_folder())
+    path = numba_runtime.key_cache_dir()
+    assert path == os.path.join(str(tmp_path / "cache"), numba_runtime.cache_folder())
     assert os.environ["NUMBA_CACHE_DIR"] == path == numba.config.CACHE_DIR
-    assert _numba.key_cache_dir() == path
+    assert numba_runtime.key_cache_dir() == path
     monkeypatch.setenv("NUMBA_CACHE_DIR", str(tmp_path / "cache" / "skyshade-0.0.1-old"))
-    assert _numba.key_cache_dir() == path
+    assert numba_runtime.key_cache_dir() == path
 
 
 def test_kernels_are_cached_in_the_keyed_folder(tmp_path):
@@ -259,7 +259,7 @@ def test_kernels_are_cached_in_the_keyed_folder(tmp_path):
     import sys
 
     code = ("import sys; sys.path.insert(0, {tests!r}); import _pkg; _pkg.ensure_package(); "
-            "from skyshade.core import _numba; _numba.kernels('_horizon_kernels'); "
+            "from skyshade.core import numba_runtime; numba_runtime.kernels('_horizon_kernels'); "
             "import numba; print(numba.config.CACHE_DIR)").format(tests=str(ROOT / "tests"))
     base = os.environ.get("NUMBA_CACHE_DIR") or str(ROOT / "build" / "numba-cache")
     base = os.path.dirname(base) if os.path.basename(base).startswith("skyshade-") else base
@@ -267,7 +267,7 @@ def test_kernels_are_cached_in_the_keyed_folder(tmp_path):
     proc = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True,
                           env=env, timeout=900)
     assert proc.returncode == 0, proc.stderr[-2000:]
-    from skyshade.core import _numba
+    from skyshade.core import numba_runtime
 
-    assert proc.stdout.strip().splitlines()[-1] == os.path.join(base, _numba.cache_folder())
+    assert proc.stdout.strip().splitlines()[-1] == os.path.join(base, numba_runtime.cache_folder())
     assert math.isfinite(1.0)

@@ -19,7 +19,7 @@ from numba import njit, prange
 from ..direction import Columns, Direction, Lines, Steps, Surface
 from ..tolerances import BEFORE_EVERY_COLUMN, ON_GRID_LINE
 from .hull import Hull, push_far, push_near, steeper, walk
-from .lines import _store, column_samples, column_step, line_columns
+from .lines import column_samples, column_step, line_columns, store_sample
 from .records import FarVertices, LineQueries, LineSamples
 
 
@@ -103,8 +103,8 @@ def _level_samples(d, k, line):
     for c in range(first, last + 1):
         query_t[c] = t
         p_row, t_row, u_row, u_col = column_samples(d, k, c, t)
-        n = _store(pos, ts, us, n, c, t, u_col)
-        n = _store(pos, ts, us, n, p_row, t_row, u_row)
+        n = store_sample(pos, ts, us, n, c, t, u_col)
+        n = store_sample(pos, ts, us, n, p_row, t_row, u_row)
         t += column_step(k, c, d.columns, d.steps)
     return n, first, last
 

@@ -163,14 +163,14 @@ def line_samples(d, k, line):
         query_t[c] = t
         query_up[c], query_down[c] = query_heights(d, k, c, t)
         p_row, t_row, u_row, u_col = column_samples(d, k, c, t)
-        n = _store(pos, ts, us, n, c, t, u_col)
-        n = _store(pos, ts, us, n, p_row, t_row, u_row)
+        n = store_sample(pos, ts, us, n, c, t, u_col)
+        n = store_sample(pos, ts, us, n, p_row, t_row, u_row)
         t += column_step(k, c, d.columns, d.steps)
     return n, first, last
 
 
 @njit(cache=True, nogil=True, inline="always")
-def _store(pos, ts, us, n, p, t, u):
+def store_sample(pos, ts, us, n, p, t, u):
     """Sample n of the line, unless unknown (which no hull would take); returns the count."""
     if math.isnan(u):
         return n

@@ -128,6 +128,13 @@ def compile_note(seconds):
             "do not compile).")
 
 
+def chunk_count():
+    """How many pieces a parallel kernel's lines are cut into: 8 per Numba thread (a thread
+    that finishes early takes another)."""
+    import numba
+    return 8 * numba.get_num_threads()
+
+
 def set_threads(n):
     """Set Numba's thread count (clamped to what Numba allows); no-op if n <= 0."""
     if not n or n <= 0:
