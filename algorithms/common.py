@@ -32,7 +32,7 @@ from ..core import numba_runtime as _numba
 from ..core import parameters as parameters_
 from ..core import planning
 from ..core.errors import NumbaUnavailableError
-from ..core.geometry import DEFAULT_TOLERANCE, GridGeometry
+from ..core.geometry import GridGeometry
 # The planning rules' constants (TILE_SIZE's raise, memory per tile, the far field's tiles,
 # Z_FACTOR and heights), defined once in core/planning.py for the QGIS algorithms and the
 # Python API alike; which rasters take the far field: core.far_field.MIN_CELLS
@@ -154,29 +154,6 @@ def check_sky_cost(sky, n_sectors=None, samples=None):
         parameters_.sky_cost(sky, n_sectors, samples)
     except planning.InputProblem as exc:
         raise words(exc) from None
-
-
-def sky_tables(sky, n_sectors):
-    """The sweep's tables of ``sky`` at ``n_sectors`` (None: uniform); a sky too sharp to
-    tabulate names SKY."""
-    try:
-        return parameters_.sky_tables(sky, n_sectors)
-    except planning.InputProblem as exc:
-        raise words(exc) from None
-
-
-# one description per band, a uniform sky's plane repeated for a coloured sky: core/jobs.py's
-from ..core.jobs import BAND_COLOURS, band_descriptions, sky_bands  # noqa: E402,F401
-
-
-def write_bands(out, name, V):
-    """Write every band of V ``(bands, rows, cols)`` (or 2-D) into output ``name``."""
-    V = np.asarray(V)
-    if V.ndim == 2:
-        out.write(name, V)
-        return
-    for b in range(V.shape[0]):
-        out.write(name, V[b], band=b + 1)
 
 
 def require(ok, param, problem, fix):
@@ -433,8 +410,9 @@ def check_output_path(alg, parameters, context, name=OUTPUT):
 
 
 def read_scene_statistics(src, feedback, block=1024):
-    """(lowest, highest, steepest facet, has nodata) of the whole raster, in row blocks
-    (core.planning.read_scene: with nodata the steepest facet is taken as 90 deg)."""
+    """The :class:`core.planning.Scene` of the whole raster (lowest, highest, steepest
+    facet, has nodata), read once in row blocks (core.planning.read_scene: with nodata the
+    steepest facet is taken as 90 deg); a cancel is answered between blocks."""
     try:
         scene = planning.read_scene(src.read, (src.rows, src.cols), src.geometry, block,
                                     cancelled=feedback.isCanceled)
@@ -442,62 +420,7 @@ def read_scene_statistics(src, feedback, block=1024):
         raise QgsProcessingException(tr("Cancelled.")) from None
     except planning.InputProblem as exc:
         raise planning_problem(exc) from None
-    src.lowest = scene.lowest
-    return scene.lowest, scene.highest, scene.steepest, scene.holes
-
-
-def far_field_plan(src, relief, steep, radius, feedback, tolerance=DEFAULT_TOLERANCE):
-    """The run's :class:`core.far_field.FarFieldPlan` for a sweep radius (metres; the
-    automatic one, or RADIUS as a hard cut), or None where the exact sweep is kept
-    (core.planning.plan_far); its levels go to the log."""
-    plan = planning.plan_far((src.rows, src.cols), src.geometry, relief, steep, radius,
-                             tolerance)
-    if plan is not None:
-        feedback.pushInfo(plan.describe())
-    return plan
-
-
-def far_field_pyramid(src, plan, feedback):
-    """The raster's pyramid for ``plan`` (None: none), read once in bands of rows;
-    a cancel is answered between bands."""
-    if plan is None:
-        return None
-    from ..core.pyramid import Pyramid
-    clock = Stopwatch()
-    pyramid = Pyramid.from_blocks(src.read, (src.rows, src.cols), src.geometry, plan,
-                                  progress=lambda frac: feedback.isCanceled())
-    feedback.pushInfo(tr("Far-field pyramid: {levels} level(s), {mib:,.1f} MiB, read in "
-                         "{clock}.").format(levels=len(pyramid.levels),
-                                            mib=pyramid.nbytes / 2 ** 20, clock=clock))
-    if pyramid.held < len(pyramid.levels):
-        feedback.pushInfo(tr("Its first level ({mib:,.1f} MiB whole) is not held: each tile "
-                             "makes its window of it from its own read.").format(
-                                 mib=4 * math.prod(pyramid.level_shape(0)) / 2 ** 20))
-    return pyramid
-
-
-def plan_run(src, radius, tile_size, bytes_per_cell, feedback, what=tr_noop("search"), far=None):
-    """Tiles for a sweep radius (metres, 0 = none needed): (tiles, sweep radius, curvature).
-
-    The rules are core.planning.plan_run's: a radius reaching across the raster means one
-    tile and an unlimited sweep; with a far-field plan ``far`` the tiles read a halo of its
-    near radius (method §5.1).  A raised TILE_SIZE and the tiles go to the log; a plan
-    whose tiles would not fit in memory is refused naming RADIUS.
-    """
-    try:
-        plan = planning.plan_run((src.rows, src.cols), src.geometry, radius, tile_size,
-                                 bytes_per_cell, far=far, what=what)
-    except planning.InputProblem as exc:
-        if exc.values.get("raised") is not None:
-            feedback.pushInfo(tile_raise_message(exc.values["raised"]))
-        raise planning_problem(exc) from None
-    if plan.raised is not None:
-        feedback.pushInfo(tile_raise_message(plan.raised))
-    feedback.pushInfo(tr("{n_tiles} tile(s) of at most {biggest:,} cells (halo included); "
-                         "earth curvature {curvature}.").format(
-                          n_tiles=len(plan.tiles), biggest=plan.biggest,
-                          curvature=tr("on") if plan.curvature else tr("off")))
-    return plan.tiles, plan.radius, plan.curvature
+    return scene
 
 
 def tile_raise_message(r):
@@ -517,6 +440,11 @@ def tile_raise_message(r):
               "cost per sector or source).").format(
                TILE_SIZE=TILE_SIZE, tile_size=r.asked, smallest=r.size, halo=r.halo,
                ratio=r.ratio, max_ratio=r.max_ratio, MAX_TILES=MAX_TILES)
+
+
+#: the ``what`` of core.planning.plan_run's "tiles_too_big" (the horizon sweep's, the shadow
+#: algorithms'), worded through tr() by :func:`planning_problem`
+SEARCHES = (tr_noop("search"), tr_noop("shadow search"))
 
 
 def planning_problem(exc):
@@ -589,7 +517,6 @@ class DemSource:
         self.offset = 0.0 if self.offset is None else float(self.offset)
         self.source = source
         self.feedback = feedback
-        self.lowest = None
         if (self.scale, self.offset) != (1.0, 0.0):
             feedback.pushInfo(tr("{INPUT}: band {band} holds scaled values: heights "
                                  "= {scale:g} x value + {offset:g}.").format(

@@ -3,24 +3,17 @@ import math
 import os
 from types import SimpleNamespace
 
-import numpy as np
 from osgeo import gdal
 from qgis.core import QgsProcessingException
 
-from ..core import grass_horizons, jobs, parameters, planning
+from ..core import grass_horizons, jobs, parameters
 from ..core.direction import search_method
 from ..core.gdal_errors import raising
-from ..core.horizons import HorizonSweep, horizon_degrees, sky_radiance
-from ..core.openness import OpennessSums, negative_openness_tile
-from ..core.radiance import apply_albedo
 from ..core.rasters import to_albedo
-from ..core.sky_tables import equal_centres, equal_sectors
-from ..core.shadows import apply_point_shadow, point_lit_mask, shadow_radius
-from ..core.sky_view import CosineSkyViewSums
 from . import common
 from .i18n import tr, tr_noop
 from .common import INPUT, OUTPUT, RADIUS, TILE_SIZE, require
-from .tiled import RasterOutput, TiledRasterAlgorithm, TilePlan
+from .tiled import RasterOutput, TiledRasterAlgorithm, TilePlan, core_name, destination
 
 SECTORS = "SECTORS"
 SECTOR_VALUE = "SECTOR_VALUE"
@@ -43,10 +36,6 @@ DESTINATIONS = (OUTPUT, SKY_VIEW, HORIZONS, POSITIVE_OPENNESS, NEGATIVE_OPENNESS
 SECTOR_OUTPUTS = {OUTPUT, SKY_VIEW, HORIZONS, POSITIVE_OPENNESS, SKY_VIEW_COSINE}
 
 SECTOR_VALUES = parameters.SECTOR_VALUES
-# working bytes per tile cell (the memory guard of common.plan_run): core/jobs.py's, the
-# API's and the command line's too
-BYTES_PER_CELL = jobs.BYTES_PER_CELL["horizon"]
-OPENNESS_BYTES_PER_CELL = jobs.OPENNESS_BYTES_PER_CELL
 
 
 _ALIGN = tr_noop("Resample it onto the DEM (Raster > Align rasters).")
@@ -241,36 +230,29 @@ class HorizonAlgorithm(TiledRasterAlgorithm):
                 .format(OUTPUT=OUTPUT, others=", ".join(DESTINATIONS[1:] + (HORIZONS_GRASS,))))
         sky = common.read_sky(self, parameters_, context)
         common.check_sky_cost(sky, n_sectors=n_sectors)
-        return SimpleNamespace(
-            wanted=wanted,
-            sectors=n_sectors, radius=radius, shadow=shadow, albedo=albedo, albedo_layer=alb,
-            sky=sky, horizon_step=step, horizon_basename=basename,
-            sector_value=read(SECTOR_VALUE), tolerance=read(TOLERANCE),
-            tile_size=read(TILE_SIZE), interreflection=read(INTERREFLECTION))
+        # core/jobs.py's settings (jobs.horizon_settings' dict), from the values read here
+        settings = dict(sectors=n_sectors, radius=radius, albedo=albedo,
+                        sector_value=read(SECTOR_VALUE), tolerance=read(TOLERANCE),
+                        tile_size=read(TILE_SIZE), interreflection=read(INTERREFLECTION),
+                        horizon_step=step, horizon_basename=basename, shadow=shadow, sky=sky,
+                        **{name: destination(name) in wanted for name in jobs.HORIZON_OUTPUTS})
+        return SimpleNamespace(settings=settings, albedo_layer=alb)
 
-    def plan(self, src, s, feedback):
-        n_sectors = s.sectors
-        sh_az, sh_alt, sh_w = s.shadow
-        lo, hi, steep, holes = common.read_scene_statistics(src, feedback)
-        if s.radius > 0:
+    def plan(self, src, s, scene, feedback):
+        c = s.settings
+        n_sectors = c["sectors"]
+        sh_az, sh_alt, sh_w = c["shadow"]
+        if c["radius"] > 0:
             how = tr("as given")
         else:
             how = (tr("automatic: relief {relief:.1f} m, steepest facet "
                       "{steepest:.1f} deg{nodata}, "
                       "tolerance {tolerance:g}").format(
-                       relief=hi - lo, steepest=math.degrees(steep),
-                       nodata=tr(" (nodata: taken as 90)") if holes else "",
-                       tolerance=s.tolerance))
-        # the point source's shadows are exact only within their own radius
-        radius = planning.horizon_radius(hi - lo, steep, s.radius, s.tolerance,
-                                         shadow_radius(hi - lo, sh_alt)
-                                         if sh_w > 0 and OUTPUT in s.wanted else 0.0)
-        openness = s.wanted & {POSITIVE_OPENNESS, NEGATIVE_OPENNESS}
-        far = common.far_field_plan(src, hi - lo, steep, radius, feedback, s.tolerance)
-        tiles, sweep_radius, curvature = common.plan_run(
-            src, radius, s.tile_size,
-            BYTES_PER_CELL + OPENNESS_BYTES_PER_CELL * bool(openness), feedback, far=far)
-        pyramid = common.far_field_pyramid(src, far, feedback)
+                       relief=scene.relief, steepest=math.degrees(scene.steepest),
+                       nodata=tr(" (nodata: taken as 90)") if scene.holes else "",
+                       tolerance=c["tolerance"]))
+        job, pyramid = self.plan_job(src, c, scene, feedback)
+        far, sweep_radius = job.plan.far, job.plan.radius
         feedback.pushInfo(
             (tr("Search radius: {radius} ({how}); {n_sectors} sectors, {sector_value}; point "
                 "shadow at azimuth {azimuth:g} deg, altitude {altitude:g} deg, weight {weight:g}.")
@@ -280,139 +262,47 @@ class HorizonAlgorithm(TiledRasterAlgorithm):
                 radius=far.levels[-1][2], near=far.near_radius) if far is not None else
                 tr("{radius:.0f} m").format(radius=sweep_radius) if sweep_radius
                 else tr("whole raster")), how=how, n_sectors=n_sectors,
-                    sector_value=tr(SECTOR_VALUES[s.sector_value]).lower(),
+                    sector_value=tr(SECTOR_VALUES[c["sector_value"]]).lower(),
                     azimuth=math.degrees(sh_az), altitude=math.degrees(sh_alt), weight=sh_w))
         feedback.pushInfo(tr("Horizon search: {method}.").format(
             method=search_method(far.near_radius if far is not None else sweep_radius,
                                  src.geometry)))
         alb_raster = AlbedoRaster(s.albedo_layer) if s.albedo_layer is not None else None
-        tables = common.sky_tables(s.sky, n_sectors)
-        sweeps = tables.n_sectors if tables is not None else n_sectors
-        if not s.sky.is_uniform:
+        if not c["sky"].is_uniform:
             feedback.pushInfo(tr("Sky: {spec}; {sweeps} sectors swept ({n_sectors} refined "
-                                 "across narrow spots).").format(spec=s.sky.spec(), sweeps=sweeps,
+                                 "across narrow spots).").format(spec=c["sky"].spec(),
+                                                                 sweeps=job.settings["sweeps"],
                                                                  n_sectors=n_sectors))
-        # HORIZONS and POSITIVE_OPENNESS are the terrain's own SECTORS equal sectors under
-        # every sky (method §2.1): those a sky's refinement cut are swept again
-        terrain = (equal_sectors(tables, n_sectors)
-                   if tables is not None and s.wanted & {HORIZONS, POSITIVE_OPENNESS, SKY_VIEW_COSINE}
-                   else None)
+        # HORIZONS, POSITIVE_OPENNESS and SKY_VIEW_COSINE are the terrain's own SECTORS equal
+        # sectors under every sky (method §2.1): those a sky's refinement cut are swept again
+        terrain = job.settings["terrain"]
         resweep = 0 if terrain is None else int((terrain < 0).sum())
         if resweep:
             feedback.pushInfo(tr("Horizons and openness from the {n_sectors} equal sectors: "
                                  "{resweep} of them swept again (the sky's refinement cut "
                                  "them).").format(n_sectors=n_sectors, resweep=resweep))
-        compute = self._tile_computer(src, s, (sweep_radius, curvature, pyramid), alb_raster,
-                                      (tables, terrain))
-        grass = (len(grass_horizons.angles(s.horizon_step)) if HORIZONS_GRASS in s.wanted
-                 else 0)
-        steps = ((sweeps + resweep) * bool(s.wanted & SECTOR_OUTPUTS) + grass
-                 + (n_sectors if NEGATIVE_OPENNESS in s.wanted else 0))
-        if grass:
+        step, basename = c["horizon_step"], c["horizon_basename"]
+        if c["horizons_grass"]:
+            names = grass_horizons.file_names(basename, step)
             feedback.pushInfo(tr("Horizons for GRASS r.sun: {n} directions every {step} deg "
                                  "counter-clockwise from east, {first} ... {last}; use r.sun "
                                  "horizon_basename={basename} horizon_step={step}.").format(
-                n=grass, step=grass_horizons.step_text(s.horizon_step),
-                basename=s.horizon_basename,
-                first=grass_horizons.file_names(s.horizon_basename, s.horizon_step)[0],
-                last=grass_horizons.file_names(s.horizon_basename, s.horizon_step)[-1]))
+                n=len(job.settings["grass_azimuths"]), step=grass_horizons.step_text(step),
+                basename=basename, first=names[0], last=names[-1]))
+        described = dict(job.outputs)
 
-        azimuths = [(i + 0.5) * 360.0 / n_sectors for i in range(n_sectors)]
+        def output(name, title):
+            files = (grass_horizons.file_names(basename, step) if name == HORIZONS_GRASS
+                     else None)
+            return RasterOutput(name, title, described.get(core_name(name), []), True,
+                                files=files)
         outputs = [
-            RasterOutput(OUTPUT, tr("Diffuse sky shade (horizon)"),
-                         common.band_descriptions("diffuse sky shade V", s.sky.bands), True),
-            RasterOutput(SKY_VIEW, tr("Sky-view factor (horizon)"), ["sky-view factor"], True),
-            RasterOutput(HORIZONS, tr("Horizon angles (horizon)"),
-                         [f"horizon at azimuth {a:.2f} deg" for a in azimuths], True),
-            RasterOutput(POSITIVE_OPENNESS, tr("Positive openness (horizon)"),
-                         ["positive openness, degrees"], True),
-            RasterOutput(NEGATIVE_OPENNESS, tr("Negative openness (horizon)"),
-                         ["negative openness, degrees"], True),
-            RasterOutput(SKY_VIEW_COSINE, tr("Sky-view factor, cosine-weighted (horizon)"),
-                         ["cosine-weighted sky-view factor"], True),
-            RasterOutput(HORIZONS_GRASS, tr("Horizons for GRASS r.sun (horizon)"),
-                         grass_horizons.descriptions(s.horizon_step), True,
-                         files=grass_horizons.file_names(s.horizon_basename, s.horizon_step))]
-        return TilePlan(tiles, outputs, compute, steps=steps, done=tr(", {n_sectors} sectors").format(
-            n_sectors=n_sectors))
-
-    @staticmethod
-    def _tile_computer(src, s, reach, alb_raster, tables):
-        """The core call of one tile: the sweep of z (its sectors give V, the sky-view factor,
-        the horizons and positive openness as asked, method §2, §2.1), then, for negative
-        openness, the sweep of -z with the first one gone (method §2.1).  ``reach``: the
-        sweep radius, curvature and far-field pyramid (or None) of the plan; the sweep of -z
-        has no pyramid (it holds block maxima of z), so negative openness reaches the
-        full-resolution radius only (method §5.1)."""
-        g = src.geometry
-        sh_az, sh_alt, sh_w = s.shadow
-        sweep_radius, curvature, pyramid = reach
-        tables, terrain = tables
-        # the sky's sector of each equal sector it kept (the others are swept again below)
-        kept = {} if terrain is None else {int(j): i for i, j in enumerate(terrain) if j >= 0}
-        centres = equal_centres(s.sectors)
-        grass_azimuths = grass_horizons.azimuths(s.horizon_step)
-
-        def compute(t, z, progress, out):
-            core = t.core
-            tile_g = g.rows(t.r0, t.r1)
-            positive = (OpennessSums(z.shape, valid=np.isfinite(z))
-                        if POSITIVE_OPENNESS in out else None)
-            cosine = CosineSkyViewSums(z.shape) if SKY_VIEW_COSINE in out else None
-
-            def terrain_sink(i, H):
-                if HORIZONS in out:
-                    out.write(HORIZONS, horizon_degrees(H[core]), band=i + 1)
-                if positive is not None:
-                    positive.add(H)
-                if cosine is not None:
-                    cosine.add(H)
-
-            if tables is None:
-                sink = terrain_sink
-            else:
-                def sink(j, H):
-                    if j in kept:
-                        terrain_sink(kept[j], H)
-
-            sweep = HorizonSweep(z, tile_g, (t.r0, t.c0), (src.rows, src.cols),
-                                 sweep_radius, curvature, far_field=pyramid,
-                                 core=t.core_box)
-            V = SVF = None
-            if any(name in out for name in SECTOR_OUTPUTS):
-                V, SVF = sky_radiance(z, tile_g, s.sectors, s.sector_value, horizon_sink=sink,
-                                      progress=progress, sweep=sweep, sky=tables,
-                                      radiance=OUTPUT in out, sky_view=SKY_VIEW in out)
-            if HORIZONS_GRASS in out:
-                for band, heights in jobs.grass_tile(sweep, grass_azimuths, core, progress):
-                    out.write(HORIZONS_GRASS, heights, band=band)
-            if terrain is not None and (HORIZONS in out or positive is not None
-                                        or cosine is not None):
-                for i in np.flatnonzero(terrain < 0):
-                    terrain_sink(int(i), sweep.sector_tan(centres[i], s.sector_value,
-                                                          s.sectors))
-                    if progress is not None and progress(0, 0):
-                        raise InterruptedError("cancelled")
-            if OUTPUT in out:
-                V = common.sky_bands(V, s.sky.bands)
-                rho = (alb_raster.read(t.wr0, t.wr1, t.wc0, t.wc1) if alb_raster is not None
-                       else s.albedo)
-                V = apply_albedo(V[(slice(None),) + core], rho, s.interreflection)
-                if sh_w > 0:
-                    lit = point_lit_mask(z, tile_g, sh_az, sh_alt, sweep=sweep)
-                    V = apply_point_shadow(V, lit[core], sh_w)
-                common.write_bands(out, OUTPUT, V)
-            if SKY_VIEW in out:
-                out.write(SKY_VIEW, SVF[core])
-            if positive is not None:
-                out.write(POSITIVE_OPENNESS, positive.degrees()[core])
-            if cosine is not None:
-                out.write(SKY_VIEW_COSINE, cosine.value()[core])
-            del sweep, V, SVF, positive, cosine
-            if NEGATIVE_OPENNESS in out:
-                negative = negative_openness_tile(
-                    z, tile_g, s.sectors, s.sector_value, sweep_radius, curvature,
-                    origin=(t.r0, t.c0), shape=(src.rows, src.cols), progress=progress)
-                out.write(NEGATIVE_OPENNESS, negative[core])
-
-        return compute
+            output(OUTPUT, tr("Diffuse sky shade (horizon)")),
+            output(SKY_VIEW, tr("Sky-view factor (horizon)")),
+            output(HORIZONS, tr("Horizon angles (horizon)")),
+            output(POSITIVE_OPENNESS, tr("Positive openness (horizon)")),
+            output(NEGATIVE_OPENNESS, tr("Negative openness (horizon)")),
+            output(SKY_VIEW_COSINE, tr("Sky-view factor, cosine-weighted (horizon)")),
+            output(HORIZONS_GRASS, tr("Horizons for GRASS r.sun (horizon)"))]
+        return TilePlan(job, outputs, pyramid, albedo=alb_raster,
+                        done=tr(", {n_sectors} sectors").format(n_sectors=n_sectors))

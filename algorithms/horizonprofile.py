@@ -120,9 +120,9 @@ class HorizonProfileAlgorithm(SkyShadeAlgorithm):
         points, warnings = self._points(s.source, src, context)
         for w in warnings:
             feedback.pushWarning(w)
-        lo, hi, steep, holes = common.read_scene_statistics(src, feedback)
-        reach = hp.reach((src.rows, src.cols), src.geometry, hi - lo, steep, s.radius,
-                         DEFAULT_TOLERANCE)
+        scene = common.read_scene_statistics(src, feedback)
+        reach = hp.reach((src.rows, src.cols), src.geometry, scene.relief, scene.steepest,
+                         s.radius, DEFAULT_TOLERANCE)
         feedback.pushInfo(tr("Search radius: {radius} ({how}); earth curvature {curvature}; "
                              "{n} point(s), {az} azimuths.").format(
             radius=tr("{r:.0f} m").format(r=reach.radius) if reach.radius else tr("whole raster"),

@@ -2,9 +2,9 @@
 import math
 from types import SimpleNamespace
 
-from ..core import jobs, parameters
-from ..core.multihillshade import Timing, multihillshade_tile
-from ..core.planning import InputProblem, lowest_shadowed_inclination, multihillshade_radius
+from ..core import parameters
+from ..core.multihillshade import Timing
+from ..core.planning import InputProblem, lowest_shadowed_inclination
 from ..core.shadows import PAPER_SHADOW_WEIGHT
 from . import common
 from .i18n import tr, tr_noop
@@ -13,10 +13,6 @@ from .tiled import RasterOutput, TiledRasterAlgorithm, TilePlan, gdal_hillshade_
 
 SAMPLES = "SAMPLES"
 SHADOWS = "SHADOWS"
-
-# working bytes per tile cell and per ring of sources (the memory guard below): core/jobs.py's
-BYTES_PER_CELL = jobs.BYTES_PER_CELL["multihillshade"]
-BYTES_PER_RING_CELL = jobs.BYTES_PER_RING_CELL
 
 
 def read_samples(n):
@@ -97,15 +93,15 @@ class MultiHillshadeAlgorithm(TiledRasterAlgorithm):
         shadow = common.read_point_shadow(self, parameters_, context, "multihillshade")
         sky = common.read_sky(self, parameters_, context)
         common.check_sky_cost(sky, samples=samples)
-        return SimpleNamespace(
-            samples=samples, shadow=shadow, sky=sky,
-            radius=read(RADIUS), shadows=read(SHADOWS), tile_size=read(TILE_SIZE))
+        # core/jobs.py's settings (jobs.multihillshade_settings' dict)
+        return SimpleNamespace(settings=dict(
+            shadows=read(SHADOWS), radius=read(RADIUS), tile_size=read(TILE_SIZE),
+            samples=samples, count=samples.count, shadow=shadow, sky=sky))
 
-    def plan(self, src, s, feedback):
-        samples = s.samples
-        sh_az, sh_alt, sh_w = s.shadow
-        lo, hi, steep, holes = common.read_scene_statistics(src, feedback)
-        relief = hi - lo
+    def plan(self, src, s, scene, feedback):
+        c = s.settings
+        samples, sky = c["samples"], c["sky"]
+        sh_az, sh_alt, sh_w = c["shadow"]
         deg = [f"{math.degrees(t):g}" for t in samples.ring_inclinations]
         feedback.pushInfo(
             tr("{count} point sources: {n_azimuths} azimuths every "
@@ -115,30 +111,23 @@ class MultiHillshadeAlgorithm(TiledRasterAlgorithm):
                 count=samples.count, n_azimuths=samples.n_azimuths,
                 spacing=math.degrees(samples.spacing), n_rings=samples.n_rings,
                 inclinations=', '.join(deg), zenith_weight=samples.zenith_weight,
-                shadows=tr("on") if s.shadows else tr("off")))
-        if not s.sky.is_uniform:
+                shadows=tr("on") if c["shadows"] else tr("off")))
+        if not sky.is_uniform:
             feedback.pushInfo(tr("Sky: {spec}; the sources weighted by it.").format(
-                spec=s.sky.spec()))
-        wanted = lowest_shadowed_inclination(samples, s.shadows, sh_alt, sh_w)
-        radius, lowest = multihillshade_radius(relief, wanted, s.radius)
-        if wanted is not None and lowest is None:
+                spec=sky.spec()))
+        # the lowest shadowed source sets the shadow search (core.planning's rule)
+        wanted = lowest_shadowed_inclination(samples, c["shadows"], sh_alt, sh_w)
+        if wanted is not None and not scene.relief > 0:
             feedback.pushInfo(tr("The raster is flat: nothing can cast a shadow."))
-        if lowest is None:
-            how = tr("no shadows to cast")
-        elif s.radius > 0:
-            how = tr("as given")
-        else:
-            how = (tr("automatic: relief {relief:.1f} m over tan({lowest:g} deg), "
-                      "beyond which nothing can cast a shadow").format(
-                       relief=relief, lowest=math.degrees(lowest)))
-        far = (common.far_field_plan(src, relief, steep, radius, feedback)
-               if lowest is not None else None)
-        tiles, sweep_radius, curvature = common.plan_run(
-            src, radius, s.tile_size, BYTES_PER_CELL + BYTES_PER_RING_CELL * samples.n_rings,
-            feedback, tr_noop("shadow search"), far=far)
-        pyramid = common.far_field_pyramid(src, far, feedback)
-        curvature = curvature and lowest is not None
-        if lowest is not None:
+        job, pyramid = self.plan_job(src, c, scene, feedback)
+        if job.settings["shadows_on"]:
+            if c["radius"] > 0:
+                how = tr("as given")
+            else:
+                how = (tr("automatic: relief {relief:.1f} m over tan({lowest:g} deg), "
+                          "beyond which nothing can cast a shadow").format(
+                           relief=scene.relief, lowest=math.degrees(wanted)))
+            sweep_radius = job.plan.radius
             feedback.pushInfo(
                 tr("Shadow search radius: "
                    "{radius} ({how}).").format(
@@ -153,31 +142,19 @@ class MultiHillshadeAlgorithm(TiledRasterAlgorithm):
                     "{weight:g} (out = V (1 - {weight:g} (1 - S))).")
                  ).format(azimuth=math.degrees(sh_az), altitude=math.degrees(sh_alt), weight=sh_w))
         timing = Timing()
-        point = (sh_az, sh_alt, sh_w) if sh_w > 0 else None
-
-        def compute(t, z, progress, out):
-            with gdal_hillshade_errors():
-                V = multihillshade_tile(z, src.geometry.rows(t.r0, t.r1), samples, s.shadows,
-                                        origin=(t.r0, t.c0), shape=(src.rows, src.cols),
-                                        radius=sweep_radius, curvature=curvature,
-                                        point_shadow=point, progress=progress, timing=timing,
-                                        height_offset=src.lowest, sky=s.sky, far_field=pyramid,
-                                        core=t.core_box)
-            common.write_bands(out, OUTPUT, common.sky_bands(V, s.sky.bands)[(slice(None),)
-                                                                             + t.core])
+        n_tiles = len(job.plan.tiles)
 
         def summary():
             return (tr("{renderings} source renderings ({count} sources x "
                        "{n_tiles} tile(s)), {sweeps} horizon sweeps, "
                        "{skipped} shadow masks skipped (rings above every horizon "
                        "of their azimuth). Time {times}.").format(
-                        renderings=timing.sources, count=samples.count, n_tiles=len(tiles),
+                        renderings=timing.sources, count=samples.count, n_tiles=n_tiles,
                         sweeps=timing.sweeps, skipped=timing.skipped_masks,
                         times=timing.summary()))
 
         outputs = [RasterOutput(OUTPUT, tr("Diffuse sky shade (multi-hillshade)"),
-                                common.band_descriptions(
-                                    f"diffuse sky shade V (multi-hillshade, {samples.count} "
-                                    "sources)", s.sky.bands))]
-        return TilePlan(tiles, outputs, compute, steps=samples.count, summary=summary,
-                        done=tr(", {count} sources").format(count=samples.count))
+                                dict(job.outputs)["v"])]
+        return TilePlan(job, outputs, pyramid, timing=timing, guard=gdal_hillshade_errors,
+                        summary=summary, done=tr(", {count} sources").format(
+                            count=samples.count))

@@ -2,9 +2,8 @@
 import math
 from types import SimpleNamespace
 
-import numpy as np
-from ..core.multihillshade import Timing, pointshade_tile
-from ..core import jobs, parameters, planning
+from ..core import parameters
+from ..core.multihillshade import Timing
 from . import common
 from .i18n import tr, tr_noop
 from .common import OUTPUT, RADIUS, TILE_SIZE
@@ -13,8 +12,6 @@ from .tiled import RasterOutput, TiledRasterAlgorithm, TilePlan, gdal_hillshade_
 AZIMUTH = "AZIMUTH"
 ALTITUDE = "ALTITUDE"
 SHADOW_DARKENING = "SHADOW_DARKENING"
-
-BYTES_PER_CELL = jobs.BYTES_PER_CELL["pointshade"]   # core/jobs.py's
 
 
 class PointShadeAlgorithm(TiledRasterAlgorithm):
@@ -65,49 +62,30 @@ class PointShadeAlgorithm(TiledRasterAlgorithm):
         def read(name):
             return common.read(self, parameters_, context, "pointshade", name)
         az, alt, d = read(AZIMUTH), read(ALTITUDE), read(SHADOW_DARKENING)
-        return SimpleNamespace(
-            azimuth_deg=az % 360.0, altitude_deg=alt, darkening=d, radius=read(RADIUS),
-            tile_size=read(TILE_SIZE))
+        # core/jobs.py's settings (jobs.pointshade_settings' dict)
+        return SimpleNamespace(settings=dict(
+            azimuth=math.radians(az % 360.0), altitude=math.radians(alt), darkening=d,
+            radius=read(RADIUS), tile_size=read(TILE_SIZE)))
 
-    def plan(self, src, s, feedback):
-        az, alt = math.radians(s.azimuth_deg), math.radians(s.altitude_deg)
-        lo, hi, steep, holes = common.read_scene_statistics(src, feedback)
-        relief = hi - lo
-        radius, shadows = planning.pointshade_radius(relief, s.darkening, alt, s.radius)
-        far = common.far_field_plan(src, relief, steep, radius, feedback) if shadows else None
-        tiles, sweep_radius, curvature = common.plan_run(src, radius, s.tile_size,
-                                                         BYTES_PER_CELL, feedback,
-                                                         tr_noop("shadow search"), far=far)
-        pyramid = common.far_field_pyramid(src, far, feedback)
-        curvature = curvature and shadows
-        if shadows:
+    def plan(self, src, s, scene, feedback):
+        c = s.settings
+        job, pyramid = self.plan_job(src, c, scene, feedback)
+        if job.settings["shadows_on"]:
+            sweep_radius = job.plan.radius
             feedback.pushInfo(
                 tr("Shadow search radius: "
                    "{radius} "
                    "({how}).").format(
                     radius=tr("{radius:.0f} m").format(radius=sweep_radius) if sweep_radius else tr("whole raster"),
-                    how=tr("as given") if s.radius > 0 else tr("relief / tan(altitude)")))
+                    how=tr("as given") if c["radius"] > 0 else tr("relief / tan(altitude)")))
         timing = Timing()
-        shaded = [0]
-
-        def compute(t, z, progress, out):
-            with gdal_hillshade_errors():
-                G, lit = pointshade_tile(z, src.geometry.rows(t.r0, t.r1), az, alt,
-                                         s.darkening if shadows else 0.0, origin=(t.r0, t.c0),
-                                         shape=(src.rows, src.cols), radius=sweep_radius,
-                                         curvature=curvature, timing=timing,
-                                         height_offset=src.lowest, far_field=pyramid,
-                                         core=t.core_box)
-            if lit is not None:
-                shaded[0] += int(np.count_nonzero(~lit[t.core] & np.isfinite(z[t.core])))
-            out.write(OUTPUT, G[t.core])
 
         def summary():
-            share = 100.0 * shaded[0] / max(1, src.rows * src.cols)
+            share = 100.0 * timing.shaded / max(1, src.rows * src.cols)
             return (tr("{shaded:,} cells in cast shadow ({share:.1f} %). "
-                       "Time {times}.").format(shaded=shaded[0], share=share, times=timing.summary()))
+                       "Time {times}.").format(shaded=timing.shaded, share=share,
+                                               times=timing.summary()))
 
-        outputs = [RasterOutput(OUTPUT, tr("Hillshade with cast shadows"), [
-            f"hillshade az {s.azimuth_deg:g} alt {s.altitude_deg:g}, "
-            f"shadows x{1 - s.darkening:g}"])]
-        return TilePlan(tiles, outputs, compute, summary=summary)
+        outputs = [RasterOutput(OUTPUT, tr("Hillshade with cast shadows"), dict(job.outputs)["v"])]
+        return TilePlan(job, outputs, pyramid, timing=timing, guard=gdal_hillshade_errors,
+                        summary=summary)

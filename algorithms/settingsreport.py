@@ -16,7 +16,6 @@ from qgis.core import (
     QgsProcessingParameterNumber,
 )
 
-from ..core import planning
 from ..core.gdal_errors import raising
 from ..core.geometry import DEFAULT_TOLERANCE
 from ..core.run_time import run_tile_cells
@@ -322,7 +321,7 @@ class SettingsReportAlgorithm(SkyShadeAlgorithm):
                                   label=t.label, seconds=t.seconds, mean_error=t.mean_error,
                                   p99_error=t.p99_error))
         # the run's tiles, by the algorithms' own plan of the whole raster
-        scene = planning.Scene(*common.read_scene_statistics(src, feedback))
+        scene = common.read_scene_statistics(src, feedback)
         wr0, wc0, wh, ww = info["window"]
         centre = (r0 + wr0 + wh // 2, c0 + wc0 + ww // 2)
         if best is not None:

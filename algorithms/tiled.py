@@ -2,22 +2,28 @@
 
 A :class:`TiledRasterAlgorithm` (skyshade:horizon, multihillshade, pointshade) supplies its
 parameters, :meth:`~TiledRasterAlgorithm.read_settings` (every parameter checked by its one
-rule) and :meth:`~TiledRasterAlgorithm.plan`: the tiles for its search radius and the core
-call of one tile.  Everything else happens here, once: the outputs are created, each tile's
-window (core + halo, :mod:`core.tiling`) is read from the DEM and handed to the core, the
-tile's core is written, progress is reported, a cancel is answered between tiles and, through
-the core's progress callbacks, within them; a cancelled or failed run deletes its outputs.
+rule, and the checked settings of core/jobs.py) and :meth:`~TiledRasterAlgorithm.plan`: the
+log lines of its run around :meth:`~TiledRasterAlgorithm.plan_job`, which plans the run with
+core/jobs.py's rules (the Python API's, the command line's and Dask's).  Everything else
+happens here, once: the outputs are created, each tile's window (core + halo,
+:mod:`core.tiling`) is read from the DEM and handed to core/jobs.py's ``compute_tile``, the
+tile's core cells are written, progress is reported, a cancel is answered between tiles and,
+through the core's progress callbacks, within them; a cancelled or failed run deletes its
+outputs.
 """
 import contextlib
+import math
 from dataclasses import dataclass
 from typing import Callable, List, Optional
 
 from qgis.core import QgsProcessingException
 
+from ..core import jobs
 from ..core.grass_horizons import open_folder
+from ..core.planning import InputProblem
 from . import common
 from .i18n import tr
-from .common import CREATION_OPTIONS, OutputRaster, SkyShadeAlgorithm, Stopwatch
+from .common import CREATION_OPTIONS, OUTPUT, OutputRaster, SkyShadeAlgorithm, Stopwatch
 from .styling import finish_output
 
 
@@ -35,19 +41,31 @@ class RasterOutput:
 class TilePlan:
     """What a run does, tile by tile.
 
-    ``compute(tile, z, progress, out)``: the core call of one tile.  ``z`` is the tile's
-    window (heights x Z_FACTOR, NaN = nodata); ``progress(k, n)`` may be passed to the core,
-    which calls it ``steps`` times a tile and stops (InterruptedError) when it returns True;
-    ``out`` is a :class:`TileWriter` at the tile's core window.  ``summary()``: an optional
-    message once every tile is written; ``done``: what the closing message adds after the
-    raster's size (", 48 sectors").
+    ``job``: the core :class:`core.jobs.Job` (its tiles, steps and settings); ``pyramid``
+    its far field's (or None); ``albedo``: ALBEDO_RASTER read on each tile's core window
+    (``read(r0, r1, c0, c1)``) or None; ``timing``: a core.multihillshade.Timing the core
+    adds to; ``guard()``: a context manager around each tile's core call (GDAL's hillshade
+    errors).  ``summary()``: an optional message once every tile is written; ``done``: what
+    the closing message adds after the raster's size (", 48 sectors").
     """
-    tiles: list
+    job: object
     outputs: List[RasterOutput]
-    compute: Callable
-    steps: int = 1
+    pyramid: object = None
+    albedo: object = None
+    timing: object = None
+    guard: Callable = contextlib.nullcontext
     summary: Optional[Callable[[], str]] = None
     done: str = ""
+
+
+def destination(name):
+    """The QGIS destination parameter of a core output name ("v" is OUTPUT)."""
+    return OUTPUT if name == "v" else name.upper()
+
+
+def core_name(name):
+    """The core output name (core/jobs.py's, the API's) of a destination parameter."""
+    return "v" if name == OUTPUT else name.lower()
 
 
 @dataclass
@@ -56,12 +74,15 @@ class TileWriter:
     rasters: dict
     tile: object = None
 
-    def __contains__(self, name):
-        return name in self.rasters
-
     def write(self, name, core, band=1):
         """Write ``core`` (the tile's core cells) into band ``band`` of output ``name``."""
         self.rasters[name].write(band, core, self.tile.wr0, self.tile.wc0)
+
+    def write_tile(self, computed):
+        """Write core/jobs.py's ``compute_tile`` result, {name: [(band, core cells)]}."""
+        for name, bands in computed.items():
+            for band, core in bands:
+                self.write(destination(name), core, band)
 
 
 @contextlib.contextmanager
@@ -110,7 +131,9 @@ def run_tiles(src, plan, rasters, feedback):
     """Read, compute and write every tile of ``plan``; raises the cancel message if cancelled.
 
     The outputs are closed at the end; a failure deletes them before it propagates."""
-    total = len(plan.tiles) * plan.steps
+    job = plan.job
+    steps = job.steps
+    total = len(job.plan.tiles) * steps
     done = [0]
 
     def progress(k, n):
@@ -121,11 +144,18 @@ def run_tiles(src, plan, rasters, feedback):
     out = TileWriter(rasters)
     with _discarded_on_failure(rasters):
         try:
-            for i, t in enumerate(plan.tiles):
+            for i, t in enumerate(job.plan.tiles):
                 out.tile = t
-                plan.compute(t, src.read(t.r0, t.r1, t.c0, t.c1), progress, out)
-                if done[0] < (i + 1) * plan.steps:  # the core reported fewer steps (or none)
-                    done[0] = (i + 1) * plan.steps
+                z = src.read(t.r0, t.r1, t.c0, t.c1)
+                rho = (plan.albedo.read(t.wr0, t.wr1, t.wc0, t.wc1)
+                       if plan.albedo is not None else None)
+                with plan.guard():
+                    computed = jobs.compute_tile(job, t, z, plan.pyramid, progress,
+                                                 albedo=rho, timing=plan.timing)
+                out.write_tile(computed)
+                del computed
+                if done[0] < (i + 1) * steps:  # the core reported fewer steps (or none)
+                    done[0] = (i + 1) * steps
                     feedback.setProgress(100.0 * done[0] / total)
                 if feedback.isCanceled():
                     break
@@ -140,13 +170,51 @@ def run_tiles(src, plan, rasters, feedback):
 class TiledRasterAlgorithm(SkyShadeAlgorithm):
     """A raster algorithm run tile by tile; subclasses supply :meth:`plan`."""
 
-    def plan(self, src, settings, feedback):
-        """The :class:`TilePlan` of a run on ``src`` with the checked ``settings``."""
+    def plan(self, src, settings, scene, feedback):
+        """The :class:`TilePlan` of a run on ``src`` with the checked ``settings`` (of
+        :meth:`read_settings`) and the raster's ``scene`` (core.planning.Scene)."""
         raise NotImplementedError
+
+    def plan_job(self, src, settings, scene, feedback):
+        """(core Job, far-field pyramid or None) of this algorithm's run with the core
+        ``settings`` (core/jobs.py plan_job, the rules of every face): the far field's
+        levels, a raised TILE_SIZE and the tiles go to the log, then the pyramid is read
+        (a cancel is answered between its bands)."""
+        try:
+            job = jobs.plan_job(self.name(), src, settings, scene=scene)
+        except InputProblem as exc:
+            if exc.values.get("far") is not None:
+                feedback.pushInfo(exc.values["far"].describe())
+            if exc.values.get("raised") is not None:
+                feedback.pushInfo(common.tile_raise_message(exc.values["raised"]))
+            raise (common.words(exc) if exc.code == "rule"
+                   else common.planning_problem(exc)) from None
+        p = job.plan
+        if p.far is not None:
+            feedback.pushInfo(p.far.describe())
+        if p.raised is not None:
+            feedback.pushInfo(common.tile_raise_message(p.raised))
+        feedback.pushInfo(tr("{n_tiles} tile(s) of at most {biggest:,} cells (halo included); "
+                             "earth curvature {curvature}.").format(
+                              n_tiles=len(p.tiles), biggest=p.biggest,
+                              curvature=tr("on") if p.curvature else tr("off")))
+        if p.far is None:
+            return job, None
+        clock = Stopwatch()
+        pyramid = jobs.make_pyramid(job, src.read, progress=lambda frac: feedback.isCanceled())
+        feedback.pushInfo(tr("Far-field pyramid: {levels} level(s), {mib:,.1f} MiB, read in "
+                             "{clock}.").format(levels=len(pyramid.levels),
+                                                mib=pyramid.nbytes / 2 ** 20, clock=clock))
+        if pyramid.held < len(pyramid.levels):
+            feedback.pushInfo(tr("Its first level ({mib:,.1f} MiB whole) is not held: each "
+                                 "tile makes its window of it from its own read.").format(
+                                     mib=4 * math.prod(pyramid.level_shape(0)) / 2 ** 20))
+        return job, pyramid
 
     def process_dem(self, src, parameters, context, feedback):
         clock = Stopwatch()
-        plan = self.plan(src, self.read_settings(parameters, context), feedback)
+        settings = self.read_settings(parameters, context)
+        plan = self.plan(src, settings, common.read_scene_statistics(src, feedback), feedback)
         rasters, paths = _open_outputs(self, src, plan, parameters, context)
         run_tiles(src, plan, rasters, feedback)
         if plan.summary is not None:

@@ -2,10 +2,11 @@
 needs (a :class:`Job`: settings, the raster's shape and geometry, the sweep's radius and
 curvature) and what it gives (its core cells of every output).  The same tile function
 serves the Python API, the command line and the Dask workers, which is why a run gives the
-same numbers however it is spread.
+same numbers however it is spread; the QGIS algorithms run it too (algorithms/tiled.py:
+their tiles are this module's, written by QGIS's outputs).
 
-A job is planned from the raster's statistics by :func:`plan_job`, the rules the QGIS
-algorithms apply (core/planning.py); the coarse pyramid of the far field, where the plan has
+A job is planned from the raster's statistics by :func:`plan_job` (core/planning.py's
+rules, every face's); the coarse pyramid of the far field, where the plan has
 one, is made once per run and handed to every tile (each tile reads its windows of it, and
 makes those of a level not held from the raster: core/pyramid.py).
 """
@@ -81,7 +82,9 @@ class Job:
     def steps(self):
         s = self.settings
         if self.algorithm == "horizon":
-            return (s["sweeps"] * any(s.get(n) for n in SECTOR_OUTPUTS)
+            # the equal sectors a sky's refinement cut are swept again (one step each)
+            resweep = 0 if s.get("terrain") is None else int((s["terrain"] < 0).sum())
+            return ((s["sweeps"] + resweep) * any(s.get(n) for n in SECTOR_OUTPUTS)
                     + (s["sectors"] if s.get("negative_openness") else 0)
                     + (len(s["grass_azimuths"]) if s.get("horizons_grass") else 0))
         return {"multihillshade": s.get("count", 1)}.get(self.algorithm, 1)
@@ -101,12 +104,14 @@ class Job:
         return "\n".join(lines)
 
 
-def plan_job(algorithm, src, settings, cancelled=None):
+def plan_job(algorithm, src, settings, cancelled=None, scene=None):
     """The :class:`Job` of ``algorithm`` on a source (``rows``, ``cols``, ``geometry``,
-    ``read``) with checked settings: scene statistics read in bands, then the plan."""
+    ``read``) with checked settings: scene statistics read in bands (unless ``scene``, a
+    :class:`core.planning.Scene` already read, is given), then the plan."""
     compiled_from = compile_seconds()
     shape = (src.rows, src.cols)
-    scene = read_scene(src.read, shape, src.geometry, cancelled=cancelled)
+    if scene is None:
+        scene = read_scene(src.read, shape, src.geometry, cancelled=cancelled)
     s = dict(settings)
     if algorithm == "horizon":
         plan, outputs = _plan_horizon(shape, src.geometry, scene, s)
@@ -167,10 +172,11 @@ def _plan_shadows(algorithm, shape, geometry, scene, s):
                                           f"{samples.count} sources)", s["sky"].bands))]
 
 
-def compute_tile(job, tile, z, pyramid=None, progress=None, albedo=None):
+def compute_tile(job, tile, z, pyramid=None, progress=None, albedo=None, timing=None):
     """{output name: [(band, core cells)]} of one tile; ``z`` its window (core + halo),
     ``pyramid`` the far field's (:func:`make_pyramid`), ``albedo`` the tile's reflectance
-    window (or None: the constant setting)."""
+    window (or None: the constant setting); ``timing``: a core.multihillshade.Timing that
+    the shadow algorithms add their seconds, counts and cells in cast shadow to."""
     g = job.geometry.rows(tile.r0, tile.r1)
     s, p = job.settings, job.plan
     pyramid = pyramid if p.far is not None else None
@@ -180,22 +186,24 @@ def compute_tile(job, tile, z, pyramid=None, progress=None, albedo=None):
         return _horizon_tile(job, tile, z, g, where, progress, albedo)
     curvature = p.curvature and s["shadows_on"]
     if job.algorithm == "pointshade":
-        G, _ = pointshade_tile(z, g, s["azimuth"], s["altitude"],
-                               s["darkening"] if s["shadows_on"] else 0.0, radius=p.radius,
-                               curvature=curvature, height_offset=job.scene.lowest, **where)
+        G, lit = pointshade_tile(z, g, s["azimuth"], s["altitude"],
+                                 s["darkening"] if s["shadows_on"] else 0.0, radius=p.radius,
+                                 curvature=curvature, timing=timing,
+                                 height_offset=job.scene.lowest, **where)
+        if timing is not None and lit is not None:
+            timing.shaded += int(np.count_nonzero(~lit[tile.core] & np.isfinite(z[tile.core])))
         return {"v": [(1, G[tile.core])]}
     sh_az, sh_alt, sh_w = s["shadow"]
     V = multihillshade_tile(z, g, s["samples"], s["shadows"], radius=p.radius,
                             curvature=curvature, point_shadow=(sh_az, sh_alt, sh_w) if sh_w > 0
-                            else None, progress=progress, height_offset=job.scene.lowest,
-                            sky=s["sky"], **where)
+                            else None, progress=progress, timing=timing,
+                            height_offset=job.scene.lowest, sky=s["sky"], **where)
     V = sky_bands(V, s["sky"].bands)[(slice(None),) + tile.core]
     return {"v": [(b + 1, V[b]) for b in range(V.shape[0])]}
 
 
 def _horizon_tile(job, tile, z, g, where, progress, albedo):
-    """The outputs of one horizon tile, as the QGIS algorithm computes them
-    (algorithms/horizon.py ``_tile_computer``): the sweep of z (V, the sky-view factor, the
+    """The outputs of one horizon tile: the sweep of z (V, the sky-view factor, the
     horizons and positive openness as asked, method §2, §2.1), then, for negative openness,
     the sweep of -z with the first one gone, without the pyramid (method §2.1, §5.1)."""
     s, p, core = job.settings, job.plan, tile.core

@@ -19,7 +19,9 @@ from .shadows import apply_point_shadow, lit_mask, ring_lit_masks
 
 
 class Timing(dict):
-    """Seconds spent per stage, summed over tiles: gdal, shadows, accumulate, other."""
+    """Seconds spent per stage, summed over tiles: gdal, shadows, accumulate, other; and
+    counts: sources rendered, horizon sweeps, shadow masks skipped, core cells in cast
+    shadow (skyshade:pointshade's)."""
 
     STAGES = ("gdal", "shadows", "accumulate", "other")
 
@@ -28,6 +30,7 @@ class Timing(dict):
         self.sources = 0
         self.sweeps = 0
         self.skipped_masks = 0
+        self.shaded = 0
 
     def add(self, stage, t0):
         t = time.perf_counter()

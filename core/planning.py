@@ -221,7 +221,7 @@ def plan_run(shape, geometry, radius, tile_size, bytes_per_cell, far=None, what=
                            code="tiles_too_big",
                            values=dict(what=what, radius=radius, biggest=plan.biggest,
                                        gigabytes=plan.biggest * bytes_per_cell / 1e9,
-                                       tile_size=tile_size, raised=raised))
+                                       tile_size=tile_size, raised=raised, far=far))
     return plan
 
 

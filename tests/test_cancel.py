@@ -114,9 +114,9 @@ def test_a_failing_tile_leaves_no_output(tmp_path, big_dem, monkeypatch):
     written before are deleted with the file (algorithms/tiled.py), nothing half-written."""
     import processing
 
-    from skyshade.algorithms import pointshade
+    from skyshade.core import jobs   # the tile pipeline the QGIS algorithms run
 
-    real, calls = pointshade.pointshade_tile, []
+    real, calls = jobs.pointshade_tile, []
 
     def failing(*args, **kwargs):
         calls.append(1)
@@ -124,7 +124,7 @@ def test_a_failing_tile_leaves_no_output(tmp_path, big_dem, monkeypatch):
             raise RuntimeError("simulated GDAL failure")
         return real(*args, **kwargs)
 
-    monkeypatch.setattr(pointshade, "pointshade_tile", failing)
+    monkeypatch.setattr(jobs, "pointshade_tile", failing)
     out = tmp_path / "v.tif"
     with pytest.raises(QgsProcessingException) as exc:
         processing.run("skyshade:pointshade", {"INPUT": big_dem, "BAND": 1, "OUTPUT": str(out),
