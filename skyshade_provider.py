@@ -26,7 +26,7 @@ class SkyShadeProvider(QgsProcessingProvider):
     def supportedOutputRasterLayerExtensions(self):  # noqa: N802
         """Only formats the algorithms can write tile by tile (no .vrt, no CreateCopy-only
         formats such as .png): the dialog's list, and what an output may end with."""
-        from .algorithms.common import writable_raster_extensions
+        from .algorithms.gdal_utils import writable_raster_extensions
 
         return writable_raster_extensions()
 

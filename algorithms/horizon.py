@@ -9,10 +9,12 @@ from qgis.core import QgsProcessingException
 from ..core import grass_horizons, jobs, parameters
 from ..core.direction import search_method
 from ..core.gdal_errors import raising
+from ..core.outputs import gdal_file_list, input_collision, output_collision
 from ..core.rasters import to_albedo
-from . import common
+from . import qgis_parameters
 from .i18n import tr, tr_noop
-from .common import INPUT, OUTPUT, RADIUS, TILE_SIZE, require
+from .qgis_parameters import (INPUT, OUTPUT, RADIUS, TILE_SIZE, add_parameters, check_sky_cost,
+                              fail, read_point_shadow, read_sky, require)
 from .tiled import RasterOutput, TiledRasterAlgorithm, TilePlan, core_name, destination
 
 SECTORS = "SECTORS"
@@ -94,9 +96,9 @@ class AlbedoRaster:
         try:
             self.ds = gdal.Open(source, gdal.GA_ReadOnly)
         except RuntimeError as exc:
-            raise common.fail(ALBEDO_RASTER, tr("GDAL cannot read '{source}' ({exc})").format(
+            raise fail(ALBEDO_RASTER, tr("GDAL cannot read '{source}' ({exc})").format(
                 source=source, exc=exc),
-                              tr("Save it as a GeoTIFF and try again.")) from exc
+                       tr("Save it as a GeoTIFF and try again.")) from exc
         self.band = self.ds.GetRasterBand(1)
         self.nodata = self.band.GetNoDataValue()
         self.scale = self.band.GetScale() or 1.0
@@ -108,9 +110,9 @@ class AlbedoRaster:
         try:
             raw = self.band.ReadAsArray(c0, r0, c1 - c0, r1 - r0)
         except RuntimeError as exc:
-            raise common.fail(ALBEDO_RASTER, tr("GDAL cannot read '{source}' ({exc}); the "
-                              "file is truncated or damaged").format(source=self.source, exc=exc),
-                              tr("Restore it or export it again.")) from exc
+            raise fail(ALBEDO_RASTER, tr("GDAL cannot read '{source}' ({exc}); the "
+                       "file is truncated or damaged").format(source=self.source, exc=exc),
+                       tr("Restore it or export it again.")) from exc
         return to_albedo(raw, self.nodata, self.scale, self.offset)
 
 
@@ -120,25 +122,24 @@ def grass_folder_problem(folder, names, dem, others=()):
     (``others``: (parameter, path) pairs), before anything is computed."""
     why = grass_horizons.folder_problem(folder)
     if why is not None:
-        raise common.fail(HORIZONS_GRASS, tr("cannot write the GRASS horizons: {why}").format(
+        raise fail(HORIZONS_GRASS, tr("cannot write the GRASS horizons: {why}").format(
             why=why), tr("Give a folder you can write to (it is created if missing, in a "
                          "folder that exists)."))
     written = [os.path.join(folder, n) for n in names]
     written += [w + ".aux.xml" for w in written]
     if dem is not None:
-        hit = common.input_collision(written, [(INPUT, f)
-                                               for f in common.gdal_file_list(dem.source())])
+        hit = input_collision(written, [(INPUT, f) for f in gdal_file_list(dem.source())])
         if hit:
-            raise common.fail(HORIZONS_GRASS, tr(
+            raise fail(HORIZONS_GRASS, tr(
                 "writing '{file}' would overwrite '{read}', which the run reads as INPUT")
                 .format(file=hit[0], read=hit[1]), tr(
                 "Choose another folder or basename; SkyShade never modifies its input."))
-    hit = common.output_collision(written, [(name, [path, path + ".aux.xml"])
-                                            for name, path in others])
+    hit = output_collision(written, [(name, [path, path + ".aux.xml"])
+                                     for name, path in others])
     if hit:
-        raise common.fail(HORIZONS_GRASS, tr("HORIZONS_GRASS and {other} would both write "
-                                             "'{file}'").format(other=hit[2], file=hit[1]),
-                          tr("Give each output its own file name."))
+        raise fail(HORIZONS_GRASS, tr("HORIZONS_GRASS and {other} would both write "
+                                      "'{file}'").format(other=hit[2], file=hit[1]),
+                   tr("Give each output its own file name."))
 
 
 class HorizonAlgorithm(TiledRasterAlgorithm):
@@ -200,14 +201,14 @@ class HorizonAlgorithm(TiledRasterAlgorithm):
         )
 
     def initAlgorithm(self, config=None):  # noqa: N802
-        common.add_parameters(self, parameters.HORIZON)
+        add_parameters(self, parameters.HORIZON)
 
     def read_settings(self, parameters_, context):
         def read(name, given=None):
-            return common.read(self, parameters_, context, "horizon", name, given)
+            return qgis_parameters.read(self, parameters_, context, "horizon", name, given)
         n_sectors = read(SECTORS)
         radius = read(RADIUS)
-        shadow = common.read_point_shadow(self, parameters_, context, "horizon")
+        shadow = read_point_shadow(self, parameters_, context, "horizon")
         albedo = read(ALBEDO)
         alb = self.parameterAsRasterLayer(parameters_, ALBEDO_RASTER, context)
         problem = albedo_raster_problem(alb, self.parameterAsRasterLayer(parameters_, INPUT,
@@ -228,8 +229,8 @@ class HorizonAlgorithm(TiledRasterAlgorithm):
         require(wanted, OUTPUT, tr("no output is asked for"),
                 tr("Give a file (or a temporary output) for {OUTPUT}, or for one of {others}.")
                 .format(OUTPUT=OUTPUT, others=", ".join(DESTINATIONS[1:] + (HORIZONS_GRASS,))))
-        sky = common.read_sky(self, parameters_, context)
-        common.check_sky_cost(sky, n_sectors=n_sectors)
+        sky = read_sky(self, parameters_, context)
+        check_sky_cost(sky, n_sectors=n_sectors)
         # core/jobs.py's settings (jobs.horizon_settings' dict), from the values read here
         settings = dict(sectors=n_sectors, radius=radius, albedo=albedo,
                         sector_value=read(SECTOR_VALUE), tolerance=read(TOLERANCE),

@@ -20,9 +20,13 @@ from qgis.core import (
 
 from ..core import horizon_profile as hp
 from ..core.geometry import DEFAULT_TOLERANCE
-from . import common, compat
-from .common import INPUT, OUTPUT, RADIUS, SkyShadeAlgorithm, require
+from . import compat
+from .base import SkyShadeAlgorithm
 from .i18n import tr, tr_noop
+from .kernels import Stopwatch, require_kernels
+from .outputs import write_text_safely
+from .plan_messages import cancelled, read_scene_statistics
+from .qgis_parameters import INPUT, OUTPUT, RADIUS, add_dem_parameters, fail, read_radius, require
 
 POINTS = "POINTS"
 AZIMUTHS = "AZIMUTHS"
@@ -70,7 +74,7 @@ class HorizonProfileAlgorithm(SkyShadeAlgorithm):
             "elevations by azimuth as the horizon profile (help/horizonprofile.html).")
 
     def initAlgorithm(self, config=None):  # noqa: N802
-        common.add_dem_parameters(self)
+        add_dem_parameters(self)
         p = QgsProcessingParameterFeatureSource(POINTS, tr("Points"), [compat.SOURCE_POINT])
         p.setHelp(tr("The sites: a point layer in any CRS (reprojected to the DEM's); "
                      "multipoints are split into their parts."))
@@ -107,20 +111,20 @@ class HorizonProfileAlgorithm(SkyShadeAlgorithm):
         require(4 <= n <= hp.MAX_AZIMUTHS, AZIMUTHS,
                 tr("{n} azimuths is outside 4..{max}").format(n=n, max=hp.MAX_AZIMUTHS),
                 tr("Use 360 (every degree) or 48 (PVGIS's 7.5 degrees)."))
-        radius = common.read_radius(self, parameters, context)
+        radius = read_radius(self, parameters, context)
         source = self.parameterAsSource(parameters, POINTS, context)
         require(source is not None, POINTS, tr("the point layer could not be opened"),
                 tr("Choose a readable point layer."))
         return SimpleNamespace(n_azimuths=n, radius=radius, source=source)
 
     def process_dem(self, src, parameters, context, feedback):
-        clock = common.Stopwatch()
-        common.require_kernels("_exact_kernels")
+        clock = Stopwatch()
+        require_kernels("_exact_kernels")
         s = self.read_settings(parameters, context)
         points, warnings = self._points(s.source, src, context)
         for w in warnings:
             feedback.pushWarning(w)
-        scene = common.read_scene_statistics(src, feedback)
+        scene = read_scene_statistics(src, feedback)
         reach = hp.reach((src.rows, src.cols), src.geometry, scene.relief, scene.steepest,
                          s.radius, DEFAULT_TOLERANCE)
         feedback.pushInfo(tr("Search radius: {radius} ({how}); earth curvature {curvature}; "
@@ -135,13 +139,13 @@ class HorizonProfileAlgorithm(SkyShadeAlgorithm):
         sink, dest = self.parameterAsSink(parameters, OUTPUT, context, fields,
                                           compat.NO_GEOMETRY)
         if sink is None:
-            raise common.fail(OUTPUT, tr("the output table could not be created"),
-                              tr("Choose another file or format."))
+            raise fail(OUTPUT, tr("the output table could not be created"),
+                       tr("Choose another file or format."))
         whole = None
         profiles, skipped = [], []
         for k, (fid, part, row, col) in enumerate(points):
             if feedback.isCanceled():
-                raise common.cancelled()
+                raise cancelled()
             r0, r1, c0, c1 = hp.window((src.rows, src.cols), src.geometry, row, col,
                                        reach.radius)
             if (r0, r1, c0, c1) == (0, src.rows, 0, src.cols):
@@ -170,15 +174,15 @@ class HorizonProfileAlgorithm(SkyShadeAlgorithm):
                                            "rows for them").format(
                 POINTS=POINTS, n=len(skipped), INPUT=INPUT), skipped))
         if not profiles:
-            raise common.fail(POINTS, tr("none of the {n} point(s) on the DEM lies on valid "
-                                         "terrain of {INPUT}").format(n=len(points),
-                                                                      INPUT=INPUT),
-                              tr("Give points over the DEM's valid cells (in any CRS; they "
-                                 "are reprojected), or choose another band."))
+            raise fail(POINTS, tr("none of the {n} point(s) on the DEM lies on valid "
+                                  "terrain of {INPUT}").format(n=len(points),
+                                                               INPUT=INPUT),
+                       tr("Give points over the DEM's valid cells (in any CRS; they "
+                          "are reprojected), or choose another band."))
         out = {OUTPUT: dest, OUTPUT_HTML: None}
         html_path = self.parameterAsFileOutput(parameters, OUTPUT_HTML, context)
         if parameters.get(OUTPUT_HTML) and html_path:
-            common.write_text_safely(html_path, profile_html(src.layer.name(), profiles))
+            write_text_safely(html_path, profile_html(src.layer.name(), profiles))
             out[OUTPUT_HTML] = html_path
         feedback.pushInfo(tr("{n} profile(s) of {az} azimuths in {clock}.").format(
             n=len(profiles), az=s.n_azimuths, clock=clock))
@@ -188,20 +192,20 @@ class HorizonProfileAlgorithm(SkyShadeAlgorithm):
         """[(feature id, part, row, col)] of every point on the DEM, and the warnings about
         the others; the errors of POINTS (empty, CRS) raised."""
         if source.featureCount() == 0:
-            raise common.fail(POINTS, tr("the point layer has no features"),
-                              tr("Give a layer with at least one point."))
+            raise fail(POINTS, tr("the point layer has no features"),
+                       tr("Give a layer with at least one point."))
         crs = source.sourceCrs()
         transform = None
         if src.crs.isValid() and crs.isValid() and crs != src.crs:
             transform = QgsCoordinateTransform(crs, src.crs, context.transformContext())
             if not transform.isValid():
-                raise common.fail(POINTS, tr("its CRS {crs} cannot be transformed to the "
-                                             "DEM's {dem}").format(crs=crs.authid(),
-                                                                   dem=src.crs.authid()),
-                                  tr("Reproject the points to the DEM's CRS first."))
+                raise fail(POINTS, tr("its CRS {crs} cannot be transformed to the "
+                                      "DEM's {dem}").format(crs=crs.authid(),
+                                                            dem=src.crs.authid()),
+                           tr("Reproject the points to the DEM's CRS first."))
         elif src.crs.isValid() != crs.isValid():
-            raise common.fail(POINTS, tr("the {which} has no CRS, so the points cannot be "
-                                         "placed on the DEM").format(
+            raise fail(POINTS, tr("the {which} has no CRS, so the points cannot be "
+                                  "placed on the DEM").format(
                 which=tr("point layer") if not crs.isValid() else tr("elevation layer")),
                 tr("Set the layer's CRS (Layer Properties > Source)."))
         found, off, failed = [], [], []
@@ -222,8 +226,8 @@ class HorizonProfileAlgorithm(SkyShadeAlgorithm):
                 ys.append(pt.y())
                 ids.append((feature.id(), part))
         if not ids and not failed:
-            raise common.fail(POINTS, tr("the point layer's features have no points"),
-                              tr("Give a layer with at least one point."))
+            raise fail(POINTS, tr("the point layer's features have no points"),
+                       tr("Give a layer with at least one point."))
         rows, cols, inside = hp.point_cells(src.geotransform, (src.rows, src.cols), xs, ys)
         for (fid, part), r, c, ok in zip(ids, rows, cols, inside):
             if ok:
@@ -239,7 +243,7 @@ class HorizonProfileAlgorithm(SkyShadeAlgorithm):
                                       "DEM's CRS, no rows for them").format(
                 POINTS=POINTS, n=len(failed)), failed))
         if not found:
-            raise common.fail(POINTS, tr("none of the {n} point(s) lies on {INPUT}").format(
+            raise fail(POINTS, tr("none of the {n} point(s) lies on {INPUT}").format(
                 n=len(off) + len(failed), INPUT=INPUT),
                 tr("Give points over the DEM (in any CRS; they are reprojected)."))
         return found, warnings

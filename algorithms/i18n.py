@@ -2,7 +2,7 @@
 
 Every such string goes through :func:`tr` at run time (inside a method or function, never at
 import time), with one context, ``SkyShade``, for the whole plugin: a string keeps its
-translation wherever it is called from (a base-class method, a helper in ``common``).  With no
+translation wherever it is called from (a base-class method, a helper in ``qgis_parameters``).  With no
 translator installed ``QCoreApplication.translate`` returns the source text unchanged, so the
 English messages are byte-identical.  Strings built from pieces are translated as a template
 with named ``{placeholders}`` and formatted afterwards, so translators see one stable string.

@@ -6,9 +6,10 @@ from ..core import parameters
 from ..core.multihillshade import Timing
 from ..core.planning import InputProblem, lowest_shadowed_inclination
 from ..core.shadows import PAPER_SHADOW_WEIGHT
-from . import common
+from . import qgis_parameters
 from .i18n import tr, tr_noop
-from .common import OUTPUT, RADIUS, TILE_SIZE
+from .qgis_parameters import (OUTPUT, RADIUS, TILE_SIZE, add_parameters, check_sky_cost,
+                              read_point_shadow, read_sky, words)
 from .tiled import RasterOutput, TiledRasterAlgorithm, TilePlan, gdal_hillshade_errors
 
 SAMPLES = "SAMPLES"
@@ -20,7 +21,7 @@ def read_samples(n):
     try:
         return parameters.samples(n)
     except InputProblem as exc:
-        raise common.words(exc) from None
+        raise words(exc) from None
 
 
 class MultiHillshadeAlgorithm(TiledRasterAlgorithm):
@@ -83,16 +84,16 @@ class MultiHillshadeAlgorithm(TiledRasterAlgorithm):
 
     def initAlgorithm(self, config=None):  # noqa: N802
         # the dialogs offer the valid counts as a choice; the value stays the count
-        common.add_parameters(self, parameters.MULTIHILLSHADE, {SAMPLES: {"widget_wrapper": {
+        add_parameters(self, parameters.MULTIHILLSHADE, {SAMPLES: {"widget_wrapper": {
             "class": f"{__package__}.samples_widget.SamplesWidgetWrapper"}}})
 
     def read_settings(self, parameters_, context):
         def read(name):
-            return common.read(self, parameters_, context, "multihillshade", name)
+            return qgis_parameters.read(self, parameters_, context, "multihillshade", name)
         samples = read_samples(self.parameterAsInt(parameters_, SAMPLES, context))
-        shadow = common.read_point_shadow(self, parameters_, context, "multihillshade")
-        sky = common.read_sky(self, parameters_, context)
-        common.check_sky_cost(sky, samples=samples)
+        shadow = read_point_shadow(self, parameters_, context, "multihillshade")
+        sky = read_sky(self, parameters_, context)
+        check_sky_cost(sky, samples=samples)
         # core/jobs.py's settings (jobs.multihillshade_settings' dict)
         return SimpleNamespace(settings=dict(
             shadows=read(SHADOWS), radius=read(RADIUS), tile_size=read(TILE_SIZE),

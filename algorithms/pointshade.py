@@ -4,9 +4,9 @@ from types import SimpleNamespace
 
 from ..core import parameters
 from ..core.multihillshade import Timing
-from . import common
+from . import qgis_parameters
 from .i18n import tr, tr_noop
-from .common import OUTPUT, RADIUS, TILE_SIZE
+from .qgis_parameters import OUTPUT, RADIUS, TILE_SIZE, add_parameters
 from .tiled import RasterOutput, TiledRasterAlgorithm, TilePlan, gdal_hillshade_errors
 
 AZIMUTH = "AZIMUTH"
@@ -56,11 +56,11 @@ class PointShadeAlgorithm(TiledRasterAlgorithm):
         )
 
     def initAlgorithm(self, config=None):  # noqa: N802
-        common.add_parameters(self, parameters.POINTSHADE)
+        add_parameters(self, parameters.POINTSHADE)
 
     def read_settings(self, parameters_, context):
         def read(name):
-            return common.read(self, parameters_, context, "pointshade", name)
+            return qgis_parameters.read(self, parameters_, context, "pointshade", name)
         az, alt, d = read(AZIMUTH), read(ALTITUDE), read(SHADOW_DARKENING)
         # core/jobs.py's settings (jobs.pointshade_settings' dict)
         return SimpleNamespace(settings=dict(

@@ -24,9 +24,13 @@ from ..core.settings_eval import (
     representative_window, whole_raster_seconds,
 )
 from ..core.sky_weights import TABLE1_COUNTS
-from . import common, compat
+from . import compat
+from .base import SkyShadeAlgorithm
 from .i18n import tr, tr_noop
-from .common import INPUT, SkyShadeAlgorithm, Stopwatch
+from .kernels import Stopwatch
+from .outputs import write_text_safely
+from .plan_messages import cancelled, read_scene_statistics
+from .qgis_parameters import INPUT, add_dem_parameters, fail
 
 EXTENT = "EXTENT"
 ERROR_TARGET = "ERROR_TARGET"
@@ -241,7 +245,7 @@ class SettingsReportAlgorithm(SkyShadeAlgorithm):
         )
 
     def initAlgorithm(self, config=None):  # noqa: N802
-        common.add_dem_parameters(self)
+        add_dem_parameters(self)
         p = QgsProcessingParameterExtent(EXTENT, tr("Sample from this extent"), optional=True)
         p.setHelp(tr("Optional: the part of the DEM to take the sample window from (at least 8 x 8 "
                      "cells of it); empty = the whole DEM. Choose terrain typical of what you "
@@ -288,14 +292,14 @@ class SettingsReportAlgorithm(SkyShadeAlgorithm):
             r0 = max(0, int(math.floor((ext.yMaximum() - gt[3]) / gt[5])))
             r1 = min(src.rows, int(math.ceil((ext.yMinimum() - gt[3]) / gt[5])))
             if r1 - r0 < 8 or c1 - c0 < 8:
-                raise common.fail(EXTENT, tr("the extent covers fewer than 8 x 8 cells of the DEM"),
-                                  tr("Draw a larger extent over the DEM, or leave it empty."))
+                raise fail(EXTENT, tr("the extent covers fewer than 8 x 8 cells of the DEM"),
+                           tr("Draw a larger extent over the DEM, or leave it empty."))
         t0 = time.perf_counter()
         z = src.read(r0, r1, c0, c1)
         read_per_cell = (time.perf_counter() - t0) / max(1, z.size)
         if not np.isfinite(z).any():
-            raise common.fail(INPUT, tr("no valid height in the chosen area"),
-                              tr("Choose another extent or band."))
+            raise fail(INPUT, tr("no valid height in the chosen area"),
+                       tr("Choose another extent or band."))
         feedback.pushInfo(tr("Timing {n_settings} settings on a sample of up to "
                              "{size} x {size} cells, scored against an exact ray march on up "
                              "to {SCORED_CELLS} of them.").format(
@@ -311,9 +315,9 @@ class SettingsReportAlgorithm(SkyShadeAlgorithm):
                                     progress=lambda f: (feedback.setProgress(100 * f),
                                                         feedback.isCanceled())[1])
         except InterruptedError:
-            raise common.cancelled()
+            raise cancelled()
         except ValueError as exc:
-            raise common.fail(INPUT, str(exc), tr("Choose an extent with more valid cells."))
+            raise fail(INPUT, str(exc), tr("Choose an extent with more valid cells."))
         best = recommend(trials, target)
         for t in trials:
             feedback.pushInfo(tr("  {label:28s} {seconds:7.3f} s  mean {mean_error:.4f}  "
@@ -321,7 +325,7 @@ class SettingsReportAlgorithm(SkyShadeAlgorithm):
                                   label=t.label, seconds=t.seconds, mean_error=t.mean_error,
                                   p99_error=t.p99_error))
         # the run's tiles, by the algorithms' own plan of the whole raster
-        scene = common.read_scene_statistics(src, feedback)
+        scene = read_scene_statistics(src, feedback)
         wr0, wc0, wh, ww = info["window"]
         centre = (r0 + wr0 + wh // 2, c0 + wc0 + ww // 2)
         if best is not None:
@@ -332,7 +336,7 @@ class SettingsReportAlgorithm(SkyShadeAlgorithm):
         seconds = next((e for t, e in zip(trials, predicted) if t is best), None)
         png = chart_png(trials, target, predicted)
         out = self.parameterAsFileOutput(parameters, OUTPUT_HTML, context)
-        common.write_text_safely(
+        write_text_safely(
             out, report_html(src.layer.name(), trials, info, best, target, predicted, png))
         feedback.pushInfo(tr("Recommended: {recommended}; "
                              "automatic radius {auto_radius:.0f} m. Done in {clock}.").format(

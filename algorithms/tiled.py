@@ -21,9 +21,12 @@ from qgis.core import QgsProcessingException
 from ..core import jobs
 from ..core.grass_horizons import open_folder
 from ..core.planning import InputProblem
-from . import common
+from .base import SkyShadeAlgorithm
 from .i18n import tr
-from .common import CREATION_OPTIONS, OUTPUT, OutputRaster, SkyShadeAlgorithm, Stopwatch
+from .kernels import Stopwatch
+from .outputs import OutputRaster
+from .plan_messages import cancelled, planning_problem, read_scene_statistics, tile_raise_message
+from .qgis_parameters import CREATION_OPTIONS, OUTPUT, words
 from .styling import finish_output
 
 
@@ -164,7 +167,7 @@ def run_tiles(src, plan, rasters, feedback):
     for r in rasters.values():
         r.close()
     if feedback.isCanceled():
-        raise common.cancelled(*rasters.values())
+        raise cancelled(*rasters.values())
 
 
 class TiledRasterAlgorithm(SkyShadeAlgorithm):
@@ -186,14 +189,13 @@ class TiledRasterAlgorithm(SkyShadeAlgorithm):
             if exc.values.get("far") is not None:
                 feedback.pushInfo(exc.values["far"].describe())
             if exc.values.get("raised") is not None:
-                feedback.pushInfo(common.tile_raise_message(exc.values["raised"]))
-            raise (common.words(exc) if exc.code == "rule"
-                   else common.planning_problem(exc)) from None
+                feedback.pushInfo(tile_raise_message(exc.values["raised"]))
+            raise (words(exc) if exc.code == "rule" else planning_problem(exc)) from None
         p = job.plan
         if p.far is not None:
             feedback.pushInfo(p.far.describe())
         if p.raised is not None:
-            feedback.pushInfo(common.tile_raise_message(p.raised))
+            feedback.pushInfo(tile_raise_message(p.raised))
         feedback.pushInfo(tr("{n_tiles} tile(s) of at most {biggest:,} cells (halo included); "
                              "earth curvature {curvature}.").format(
                               n_tiles=len(p.tiles), biggest=p.biggest,
@@ -214,7 +216,7 @@ class TiledRasterAlgorithm(SkyShadeAlgorithm):
     def process_dem(self, src, parameters, context, feedback):
         clock = Stopwatch()
         settings = self.read_settings(parameters, context)
-        plan = self.plan(src, settings, common.read_scene_statistics(src, feedback), feedback)
+        plan = self.plan(src, settings, read_scene_statistics(src, feedback), feedback)
         rasters, paths = _open_outputs(self, src, plan, parameters, context)
         run_tiles(src, plan, rasters, feedback)
         if plan.summary is not None:

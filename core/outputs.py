@@ -2,7 +2,7 @@
 Python API and its Dask runs): the checks of an output against the files a run reads and
 against the other outputs, and the temporary files a run writes under.
 
-No QGIS import here: algorithms/common.py (OutputRaster, check_output_path) and
+No QGIS import here: algorithms/outputs.py (OutputRaster, check_output_path) and
 core/rasters.py (RasterWriter) and core/api.py (check_outputs) call the same functions, so
 that every face refuses the same paths and leaves the same nothing behind.
 
@@ -26,7 +26,7 @@ import threading
 
 import numpy as np
 
-from .gdal_errors import quiet as gdal_errors_quiet  # (also the glue's name: algorithms/common.py)
+from .gdal_errors import quiet as gdal_errors_quiet  # (also the glue's name: algorithms/outputs.py)
 
 #: Marks temporary outputs (".name.skyshade-tmp-PID-TOKEN.tif").
 TEMP_MARK = ".skyshade-tmp-"

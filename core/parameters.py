@@ -2,8 +2,8 @@
 Python API, Dask): each parameter's QGIS name, kind, default, range or choices, unit, help,
 whether it is advanced, its command-line option and API keyword, and its rule.
 
-No ``qgis`` import.  The QGIS glue (algorithms/common.py ``add_parameters``) makes the
-Processing definitions from it and adds only ``tr()``, widgets and layer handling; cli.py
+No ``qgis`` import.  The QGIS glue (algorithms/qgis_parameters.py ``add_parameters``) makes
+the Processing definitions from it and adds only ``tr()``, widgets and layer handling; cli.py
 makes its options and ``--help`` from it; core/api.py takes its keyword defaults from it,
 and the types of its keywords from the kinds (:func:`arguments`); :func:`check` is the one
 rule of a value, used by QGIS's ``read_settings`` and by core/jobs.py alike.  A problem is an :class:`~core.planning.InputProblem` whose ``code`` is
@@ -362,7 +362,7 @@ def _plain(value):
 
 def range_problem(p, value):
     """None, or the problem of a number outside the parameter's range or an enum outside
-    its choices, in the words of QGIS's check (algorithms/common.py
+    its choices, in the words of QGIS's check (algorithms/checks.py
     ``parameter_range_problem``, which applies the same ranges to its definitions)."""
     if p.kind in (NUMBER, INTEGER):
         try:

@@ -3,9 +3,10 @@
 the command line and Dask.
 
 No ``qgis`` import: a problem is an :class:`InputProblem` naming the parameter and the fix
-in English, with a ``code`` and ``values`` from which the QGIS glue (algorithms/common.py)
-words it through ``tr()``; a raised TILE_SIZE is a :class:`TileRaise` record, worded the
-same way.  The constants below are defined here once; algorithms/common.py imports them.
+in English, with a ``code`` and ``values`` from which the QGIS glue
+(algorithms/plan_messages.py) words it through ``tr()``; a raised TILE_SIZE is a
+:class:`TileRaise` record, worded the same way.  The constants below are defined here
+once; the QGIS glue imports them.
 """
 import math
 import numbers

@@ -123,39 +123,39 @@ def numba_threads():
 def test_threads_follow_the_context(numba_threads):
     from qgis.core import QgsProcessingFeedback
 
-    from skyshade.algorithms import common
+    from skyshade.algorithms import kernels
 
     numba = numba_threads
-    common.configure_threads(_Context(1), QgsProcessingFeedback())
+    kernels.configure_threads(_Context(1), QgsProcessingFeedback())
     assert numba.get_num_threads() == 1
-    common.configure_threads(_Context(10 ** 6), QgsProcessingFeedback())  # clamped
+    kernels.configure_threads(_Context(10 ** 6), QgsProcessingFeedback())  # clamped
     assert numba.get_num_threads() == numba.config.NUMBA_NUM_THREADS
     numba.set_num_threads(1)
-    common.configure_threads(_Context(), QgsProcessingFeedback())  # 3.22: no such setting
+    kernels.configure_threads(_Context(), QgsProcessingFeedback())  # 3.22: no such setting
     assert numba.get_num_threads() == 1, "no setting must leave Numba's count alone"
-    common.configure_threads(_Context(0), QgsProcessingFeedback())  # 0 / -1: "automatic"
-    common.configure_threads(_Context(-1), QgsProcessingFeedback())
+    kernels.configure_threads(_Context(0), QgsProcessingFeedback())  # 0 / -1: "automatic"
+    kernels.configure_threads(_Context(-1), QgsProcessingFeedback())
     assert numba.get_num_threads() == 1
 
 
 def test_threads_follow_the_real_processing_context(numba_threads):
     from qgis.core import QgsProcessingContext, QgsProcessingFeedback
 
-    from skyshade.algorithms import common
+    from skyshade.algorithms import kernels
 
     context = QgsProcessingContext()
     if not hasattr(context, "setMaximumThreads"):
         pytest.skip("QGIS < 3.28 has no maximum-threads processing setting; "
                     "Numba keeps its own default")
     context.setMaximumThreads(1)
-    common.configure_threads(context, QgsProcessingFeedback())
+    kernels.configure_threads(context, QgsProcessingFeedback())
     assert numba_threads.get_num_threads() == 1
 
 
 def test_every_algorithm_configures_threads_before_its_kernels():
     # the shared SkyShadeAlgorithm.processAlgorithm does it for every algorithm
-    common = (ROOT / "algorithms" / "common.py").read_text(encoding="utf-8")
-    body = common[common.index("    def processAlgorithm("):]
+    base = (ROOT / "algorithms" / "base.py").read_text(encoding="utf-8")
+    body = base[base.index("    def processAlgorithm("):]
     assert body.index("configure_threads(context") < body.index("DemSource(")
     assert body.index("configure_threads(context") < body.index("self.process_dem(")
     tiled = (ROOT / "algorithms" / "tiled.py").read_text(encoding="utf-8")

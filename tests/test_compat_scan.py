@@ -105,7 +105,7 @@ def violations(source, rel="<text>"):
 
 def test_the_scan_covers_the_plugin():
     files = scanned_files()
-    for must in ("skyshade_provider.py", "algorithms/common.py", "algorithms/styling.py",
+    for must in ("skyshade_provider.py", "algorithms/base.py", "algorithms/styling.py",
                  "core/horizons.py", "scripts/screenshots.py"):
         assert must in files, must
 

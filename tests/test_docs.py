@@ -208,7 +208,7 @@ def _default_text(d):
 def test_horizon_parameter_table_is_the_algorithm(skyshade_provider):
     """Every parameter of skyshade:horizon, in its order, advanced where the dialog has it under
     Advanced Parameters, with its real default (CREATION_OPTIONS: what a GeoTIFF gets when it
-    is left empty, algorithms/common.py)."""
+    is left empty, algorithms/outputs.py)."""
     from qgis.core import QgsApplication, QgsProcessingParameterDefinition
     alg = QgsApplication.processingRegistry().algorithmById("skyshade:horizon")
     rows = _readme_param_table("Parameters of skyshade:horizon")
@@ -221,7 +221,7 @@ def test_horizon_parameter_table_is_the_algorithm(skyshade_provider):
         want = _default_text(d)
         if d.name() == "CREATION_OPTIONS":
             assert row[1].startswith("`COMPRESS=DEFLATE\\|PREDICTOR=3\\|TILED=YES`")
-            src = (ROOT / "algorithms" / "common.py").read_text(encoding="utf-8")
+            src = (ROOT / "algorithms" / "outputs.py").read_text(encoding="utf-8")
             assert '["COMPRESS=DEFLATE", "PREDICTOR=3"]' in src and '["TILED=YES"]' in src
         elif want is not None:
             assert row[1] == want, f"{d.name()}: README says {row[1]!r}, the default is {want!r}"

@@ -23,18 +23,15 @@ from _pkg import PACKAGE, ROOT  # noqa: E402
 
 MAX_LINES = 600
 
-# Over MAX_LINES today, being split on their own branches (issue #23); their items are
-# expected to fail until then.  Do not add to this list: split a module that grows past it.
-KNOWN_LONG = {
-    "algorithms/common.py",
-}
-# Imports that close a cycle today, being removed on their own branch (issue #23: the
-# algorithms' icon taken from algorithms/plugin_info.py, not from the provider, which imports
-# every algorithm); left out of test_no_import_cycle, and test_known_cycles_are_gone is
-# expected to fail until then.  Do not add to this list.
-KNOWN_EDGES = {
-    ("algorithms/common.py", "skyshade_provider.py"),
-}
+# Over MAX_LINES today, being split on their own branches; their items are expected to fail
+# until then.  None is left (issue #23 split core/skies.py and algorithms/common.py).  Do not
+# add to this list: split a module that grows past it.
+KNOWN_LONG = set()
+# Imports that close a cycle today, being removed on their own branch; left out of
+# test_no_import_cycle.  None is left (issue #23: the algorithms' icon comes from
+# algorithms/plugin_info.py, not from the provider, which imports every algorithm).  Do not
+# add to this list.
+KNOWN_EDGES = set()
 
 
 def production_files(root=ROOT):
@@ -245,7 +242,7 @@ def package():
 
 def test_production_modules_found(package):
     """The reader sees the package (a wrong root would pass every check vacuously)."""
-    for name in ("skyshade", "skyshade.cli", "skyshade.core.api", "skyshade.algorithms.common",
+    for name in ("skyshade", "skyshade.cli", "skyshade.core.api", "skyshade.algorithms.base",
                  "skyshade.core.kernels.lines"):
         assert name in package.trees
     assert not any(rel.startswith(("tests/", "scripts/")) for rel in package.files.values())
@@ -256,8 +253,6 @@ def test_no_import_cycle(package):
     assert not found, "import cycles among the package's modules:\n" + "\n".join(found)
 
 
-@pytest.mark.xfail(strict=False, reason="algorithms/common.py imports skyshade_provider.py "
-                   "for its icon, being changed on its own branch (issue #23)")
 def test_known_cycles_are_gone(package):
     found = cycle_report(package)
     assert not found, "import cycles among the package's modules:\n" + "\n".join(found)

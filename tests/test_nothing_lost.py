@@ -286,16 +286,16 @@ def test_vrt_output_is_neither_offered_nor_written(tmp_path, dem):
 
 def test_output_written_under_a_temporary_name_and_renamed(tmp_path, dem, monkeypatch):
     """While tiles stream in, the destination is untouched; it appears whole at the end."""
-    from skyshade.algorithms import common
+    from skyshade.algorithms import outputs
 
     seen = []
-    real = common.OutputRaster.write
+    real = outputs.OutputRaster.write
 
     def spy(self, *a, **k):
         seen.append((os.path.exists(self.path), os.path.exists(self.tmp_path)))
         return real(self, *a, **k)
 
-    monkeypatch.setattr(common.OutputRaster, "write", spy)
+    monkeypatch.setattr(outputs.OutputRaster, "write", spy)
     run("horizon", dem, tmp_path / "v.tif", TILE_SIZE=0)
     assert seen and all(not dest and tmp for dest, tmp in seen)
     assert leftovers(tmp_path, {"dem.tif", "v.tif", "v.qml"}) == []

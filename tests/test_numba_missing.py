@@ -61,10 +61,10 @@ def assert_install_help(text):
 
 
 def test_require_kernels_raises_processing_exception(numba_hidden, qgis_app):
-    from skyshade.algorithms import common
+    from skyshade.algorithms import kernels
 
     with pytest.raises(QgsProcessingException) as info:
-        common.require_kernels()
+        kernels.require_kernels()
     assert_install_help(str(info.value))
 
 

@@ -1,6 +1,6 @@
 """core/planning.py, the one set of planning rules of the QGIS algorithms and the API: the far
 field's tiles by FAR_TILE_BYTES, and the QGIS glue's tr() wording of its problems and notes
-(algorithms/common.py) equal to the English the API gives, so that the two never drift."""
+(algorithms/plan_messages.py) equal to the English the API gives, so that the two never drift."""
 import math
 
 import numpy as np
@@ -48,16 +48,16 @@ def _problems(monkeypatch):
 
 
 def test_qgis_words_the_problems_as_the_api(qgis_app, monkeypatch):
-    from skyshade.algorithms import common
+    from skyshade.algorithms import plan_messages
     problems = _problems(monkeypatch)
     assert [p.code for p in problems] == ["all_nodata", "heights_overflow", "tiles_too_big",
                                           "tiles_too_big"]
     for p in problems:
-        assert str(common.planning_problem(p)) == str(p)
+        assert str(plan_messages.planning_problem(p)) == str(p)
 
 
 def test_qgis_words_a_raised_tile_as_the_api(qgis_app):
-    from skyshade.algorithms import common
+    from skyshade.algorithms import plan_messages
     for far in (True, False):
         r = planning.TileRaise(20, 128, 32, far)
-        assert common.tile_raise_message(r) == r.describe()
+        assert plan_messages.tile_raise_message(r) == r.describe()

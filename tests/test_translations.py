@@ -22,7 +22,7 @@ from qgis.PyQt.QtCore import QCoreApplication, QTranslator
 
 from conftest import ROOT
 from skyshade import skyshade_plugin
-from skyshade.algorithms import common
+from skyshade.algorithms import qgis_parameters
 from skyshade.algorithms.horizon import HorizonAlgorithm
 from skyshade.algorithms.i18n import CONTEXT, tr
 
@@ -90,7 +90,7 @@ def test_names_labels_and_messages_come_out_translated(installed):
     tags = alg.tags()  # the English ones kept for the search, the translated ones added
     assert "sky view factor" in tags and PREFIX + "sky view factor" in tags
     with pytest.raises(QgsProcessingException) as err:
-        common.read_radius(alg, {"RADIUS": -5.0}, QgsProcessingContext())
+        qgis_parameters.read_radius(alg, {"RADIUS": -5.0}, QgsProcessingContext())
     # the template of fail() and each of its pieces, formatted after translation
     assert str(err.value) == (PREFIX + "RADIUS: " + PREFIX + "-5.0 m is negative. " + PREFIX
                               + "Give 0 for the automatic radius or a distance in metres.")
