@@ -2,7 +2,7 @@
 
 In QGIS this folder is the plugin (``classFactory``).  Installed with ``pip install .`` it is
 the package ``skyshade``: ``skyshade.horizon(z, cell_size=1.0)``, ``skyshade.horizon_file(...)``
-and the others of :mod:`skyshade.core.api`, loaded on first use (importing the package imports
+and the others of :mod:`skyshade.core.run.api`, loaded on first use (importing the package imports
 neither qgis nor numba), and the ``skyshade`` command (:mod:`skyshade.cli`).
 """
 
@@ -13,7 +13,7 @@ _API = ("horizon", "multihillshade", "pointshade", "horizon_file", "multihillsha
 def __getattr__(name):
     """The Python API's names, imported when first asked for (PEP 562)."""
     if name in _API:
-        from .core import api
+        from .core.run import api
         return getattr(api, name)
     raise AttributeError(f"module {__name__!r} has no attribute {name!r}")
 

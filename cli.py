@@ -68,9 +68,9 @@ def shown(spec):
 
 
 def _option(p, algorithm, spec):
-    """The command-line option of one parameter of core/parameters.py's table: its help
+    """The command-line option of one parameter of core/run/parameters.py's table: its help
     is QGIS's, followed by its QGIS name and default ("[SECTORS; default: 48]")."""
-    from .core import parameters as P
+    from .core.run import parameters as P
     note = (" On the command line repeatable: each --co NAME=VALUE, or several joined by |."
             if spec.name == "CREATION_OPTIONS" else
             " If it exists, an existing file is replaced when the run succeeds."
@@ -100,7 +100,7 @@ def _option(p, algorithm, spec):
 def _algorithm(sub, algorithm, help, description):
     """The subcommand of ``algorithm``: every parameter and output of its table, then the
     command's own options (Dask, quiet)."""
-    from .core import parameters
+    from .core.run import parameters
     p = sub.add_parser(algorithm, help=help, description=description + " Every parameter of "
                        f"the QGIS algorithm skyshade:{algorithm}, with its default; the "
                        "help/ pages give units and figures.")
@@ -116,7 +116,7 @@ def _algorithm(sub, algorithm, help, description):
 
 
 def parser():
-    """The command's arguments, made from core/parameters.py's table: every parameter of
+    """The command's arguments, made from core/run/parameters.py's table: every parameter of
     the QGIS algorithm with QGIS's default (the API's too), so that --help shows what a run
     uses."""
     top = argparse.ArgumentParser(
@@ -139,7 +139,7 @@ def parser():
 
 def _call(args, progress, executor):
     """The API's file function of the algorithm, every parameter passed by its keyword."""
-    from .core import api, parameters
+    from .core.run import api, parameters
     kw = {spec.api: getattr(args, spec.api) for spec in parameters.parameters(args.algorithm)
           if spec.cli and spec.cli not in ("input", "output")}
     kw["creation_options"] = [o.strip() for v in kw.get("creation_options", ())
@@ -173,7 +173,7 @@ def _on_sigterm(signum, frame):
 def main(argv=None):
     args = parser().parse_args(argv)
     from .core import numba_runtime
-    from .core.planning import InputProblem
+    from .core.run.planning import InputProblem
     bar = None if args.quiet else ProgressBar()
     executor = None
     previous = _install(signal.SIGTERM, _on_sigterm)
@@ -212,9 +212,9 @@ def _answering_signals(run):
     are answered at once: a Python signal handler runs only in the main thread, between
     bytecodes, so a run in the main thread would answer only when its kernel returns (the
     kernels release the GIL).  On a signal every temporary file is deleted at once
-    (:meth:`core.outputs.Unfinished.abandon`; no output is renamed afterwards) and the
+    (:meth:`core.run.outputs.Unfinished.abandon`; no output is renamed afterwards) and the
     exception goes on to :func:`main`, which exits without waiting for the kernel."""
-    from .core.outputs import UNFINISHED
+    from .core.run.outputs import UNFINISHED
     result = {}
 
     def work():

@@ -1,17 +1,17 @@
 """SkyShade's tiles as Dask tasks (``skyshade horizon big.vrt v.tif --workers 4`` or
 ``--scheduler tcp://HOST:8786``; in Python ``horizon_file(..., executor=DaskExecutor(...))``).
 
-A run is planned on the client (scene statistics, far field, tiles: core/planning.py), which
+A run is planned on the client (scene statistics, far field, tiles: core/run/planning.py), which
 also makes the far field's coarse levels once (the pyramid without its first level: 1/60 of
 the raster's cells, float32).  Each tile is one task, sent with its windows of those levels
 (the last level whole: about (8 K)^2 blocks, K of the plan, however large the raster), a few
 per worker at a time, so that the scheduler too holds windows only of the tasks in flight.
 The worker opens the DEM itself (the path must be readable on the workers: a shared file
 system or object store GDAL reads), reads its window with the halo, makes its window of the
-first level from its own read (core/pyramid.py Pyramid.for_core), computes it with the same
-core call as a run in one process (core/jobs.py compute_tile) and returns its core cells.
+first level from its own read (core/horizon/pyramid.py Pyramid.for_core), computes it with the same
+core call as a run in one process (core/run/jobs.py compute_tile) and returns its core cells.
 The client gathers them as they finish and is the only process writing the output, into a
-temporary file renamed at the end (core/api.py write_run): a worker lost mid-run has its
+temporary file renamed at the end (core/run/api.py write_run): a worker lost mid-run has its
 tasks recomputed by Dask, a tile is written once, and a failed or cancelled run deletes the
 temporary file.  Memory per worker: one tile and its windows of the levels, bounded by the
 tile size and K, not by the raster.
@@ -26,8 +26,8 @@ import threading
 
 import numpy as np
 
-from .core import jobs
-from .core.planning import InputProblem
+from .core.run import jobs
+from .core.run.planning import InputProblem
 
 # tasks queued or running per worker: one computing, one or two waiting with their windows
 IN_FLIGHT = 3
@@ -40,7 +40,7 @@ def tile_task(job, src, tile, pyramid, albedo=None):
     """On a worker: read one tile's window (core + halo) and compute its core cells, sent
     back as float32 (what the output stores: half the bytes, the same file); ``pyramid``:
     the tile's windows of the coarse levels (the first is made here, from ``src``);
-    ``albedo``: ALBEDO_RASTER's source (core.rasters.AlbedoSource), read here too."""
+    ``albedo``: ALBEDO_RASTER's source (core.run.rasters.AlbedoSource), read here too."""
     z = src.read(tile.r0, tile.r1, tile.c0, tile.c1)
     rho = None if albedo is None else albedo.read(tile.wr0, tile.wr1, tile.wc0, tile.wc1)
     out = jobs.compute_tile(job, tile, z, pyramid, None, rho)

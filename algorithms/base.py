@@ -13,7 +13,7 @@ from qgis.core import (
 from qgis.PyQt.QtCore import QUrl
 
 from ..core import numba_runtime
-from ..core.outputs import UNFINISHED
+from ..core.run.outputs import UNFINISHED
 from . import plugin_info
 from .checks import check_dem_parameters, parameter_range_problem
 from .gdal_utils import bounded_gdal_cache

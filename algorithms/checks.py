@@ -8,7 +8,7 @@ import numpy as np
 from osgeo import gdal
 from qgis.core import QgsProcessingParameterEnum, QgsProcessingParameterNumber
 
-from ..core import parameters as parameters_
+from ..core.run import parameters as parameters_
 from ..core.gdal_errors import raising
 from ..core.geometry import GridGeometry
 from .gdal_utils import raster_geotransform

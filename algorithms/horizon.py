@@ -6,11 +6,12 @@ from types import SimpleNamespace
 from osgeo import gdal
 from qgis.core import QgsProcessingException
 
-from ..core import grass_horizons, jobs, parameters
-from ..core.direction import search_method
+from ..core.horizon import grass_horizons
+from ..core.run import jobs, parameters
+from ..core.horizon.direction import search_method
 from ..core.gdal_errors import raising
-from ..core.outputs import gdal_file_list, input_collision, output_collision
-from ..core.rasters import to_albedo
+from ..core.run.outputs import gdal_file_list, input_collision, output_collision
+from ..core.run.rasters import to_albedo
 from . import qgis_parameters
 from .i18n import tr, tr_noop
 from .qgis_parameters import (INPUT, OUTPUT, RADIUS, TILE_SIZE, add_parameters, check_sky_cost,
@@ -231,7 +232,7 @@ class HorizonAlgorithm(TiledRasterAlgorithm):
                 .format(OUTPUT=OUTPUT, others=", ".join(DESTINATIONS[1:] + (HORIZONS_GRASS,))))
         sky = read_sky(self, parameters_, context)
         check_sky_cost(sky, n_sectors=n_sectors)
-        # core/jobs.py's settings (jobs.horizon_settings' dict), from the values read here
+        # core/run/jobs.py's settings (jobs.horizon_settings' dict), from the values read here
         settings = dict(sectors=n_sectors, radius=radius, albedo=albedo,
                         sector_value=read(SECTOR_VALUE), tolerance=read(TOLERANCE),
                         tile_size=read(TILE_SIZE), interreflection=read(INTERREFLECTION),

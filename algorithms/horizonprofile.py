@@ -1,6 +1,6 @@
 """skyshade:horizonprofile, the horizon profile at points (method.html section 3.1): a table
 of the horizon's elevation and distance per point and azimuth, for PV and solar tools
-(pvlib, PVGIS) and for site reports; the computing is core/horizon_profile.py."""
+(pvlib, PVGIS) and for site reports; the computing is core/horizon/horizon_profile.py."""
 import html
 import math
 from types import SimpleNamespace
@@ -18,7 +18,7 @@ from qgis.core import (
     QgsProcessingParameterNumber,
 )
 
-from ..core import horizon_profile as hp
+from ..core.horizon import horizon_profile as hp
 from ..core.geometry import DEFAULT_TOLERANCE
 from . import compat
 from .base import SkyShadeAlgorithm
@@ -119,7 +119,7 @@ class HorizonProfileAlgorithm(SkyShadeAlgorithm):
 
     def process_dem(self, src, parameters, context, feedback):
         clock = Stopwatch()
-        require_kernels("_exact_kernels")
+        require_kernels("kernels.exact_march")
         s = self.read_settings(parameters, context)
         points, warnings = self._points(s.source, src, context)
         for w in warnings:

@@ -11,7 +11,7 @@ from . import compat
 from .i18n import tr
 
 
-def require_kernels(name="_horizon_kernels", feedback=None):
+def require_kernels(name="kernels.horizon_entry", feedback=None):
     """Import the Numba kernels or raise an actionable QgsProcessingException. With a feedback,
     the install instructions go to its log once and the exception (which QGIS repeats in its
     log) is one line naming the installer."""

@@ -2,10 +2,10 @@
 import math
 from types import SimpleNamespace
 
-from ..core import parameters
-from ..core.multihillshade import Timing
-from ..core.planning import InputProblem, lowest_shadowed_inclination
-from ..core.shadows import PAPER_SHADOW_WEIGHT
+from ..core.run import parameters
+from ..core.hillshade.multihillshade import Timing
+from ..core.run.planning import InputProblem, lowest_shadowed_inclination
+from ..core.hillshade.shadows import PAPER_SHADOW_WEIGHT
 from . import qgis_parameters
 from .i18n import tr, tr_noop
 from .qgis_parameters import (OUTPUT, RADIUS, TILE_SIZE, add_parameters, check_sky_cost,
@@ -94,7 +94,7 @@ class MultiHillshadeAlgorithm(TiledRasterAlgorithm):
         shadow = read_point_shadow(self, parameters_, context, "multihillshade")
         sky = read_sky(self, parameters_, context)
         check_sky_cost(sky, samples=samples)
-        # core/jobs.py's settings (jobs.multihillshade_settings' dict)
+        # core/run/jobs.py's settings (jobs.multihillshade_settings' dict)
         return SimpleNamespace(settings=dict(
             shadows=read(SHADOWS), radius=read(RADIUS), tile_size=read(TILE_SIZE),
             samples=samples, count=samples.count, shadow=shadow, sky=sky))
@@ -116,7 +116,7 @@ class MultiHillshadeAlgorithm(TiledRasterAlgorithm):
         if not sky.is_uniform:
             feedback.pushInfo(tr("Sky: {spec}; the sources weighted by it.").format(
                 spec=sky.spec()))
-        # the lowest shadowed source sets the shadow search (core.planning's rule)
+        # the lowest shadowed source sets the shadow search (core.run.planning's rule)
         wanted = lowest_shadowed_inclination(samples, c["shadows"], sh_alt, sh_w)
         if wanted is not None and not scene.relief > 0:
             feedback.pushInfo(tr("The raster is flat: nothing can cast a shadow."))

@@ -1,7 +1,7 @@
 """A run's output files in QGIS: their paths checked before anything is computed (the
 folder, the format, no output on an input or on another output), the float32 rasters
 written tile by tile under a temporary name (:class:`OutputRaster`), and text files written
-whole (:func:`write_text_safely`).  The rules are core/outputs.py's, every face's.
+whole (:func:`write_text_safely`).  The rules are core/run/outputs.py's, every face's.
 """
 import contextlib
 import os
@@ -18,10 +18,10 @@ from qgis.core import (
 )
 
 from ..core.gdal_errors import raising
-from ..core.outputs import (
-    UNFINISHED, can_create_in, creation_problem, gdal_errors_quiet, gdal_file_list,
-    input_collision, output_collision, remove_stale_temporaries, suppress_flush, temporary_files,
-    temporary_path, written_paths)
+from ..core.run.outputs import (UNFINISHED, can_create_in, creation_problem, gdal_errors_quiet,
+                                gdal_file_list, input_collision, output_collision,
+                                remove_stale_temporaries, suppress_flush, temporary_files,
+                                temporary_path, written_paths)
 from .gdal_utils import writable_driver, writable_raster_extensions
 from .i18n import tr
 from .qgis_parameters import CREATION_OPTIONS, OUTPUT, fail

@@ -1,18 +1,18 @@
-"""core/planning.py's plan in QGIS's words: the scene's statistics read with the run's
+"""core/run/planning.py's plan in QGIS's words: the scene's statistics read with the run's
 feedback, a raised TILE_SIZE, a plan refused (each through tr(), from the problem's code
 and values), and a cancelled run.
 """
 from qgis.core import QgsProcessingException
 
-from ..core import planning
-from ..core.planning import MAX_HEIGHT, MAX_TILES
+from ..core.run import planning
+from ..core.run.planning import MAX_HEIGHT, MAX_TILES
 from .i18n import tr, tr_noop
 from .qgis_parameters import INPUT, RADIUS, TILE_SIZE, Z_FACTOR, fail
 
 
 def read_scene_statistics(src, feedback, block=1024):
-    """The :class:`core.planning.Scene` of the whole raster (lowest, highest, steepest
-    facet, has nodata), read once in row blocks (core.planning.read_scene: with nodata the
+    """The :class:`core.run.planning.Scene` of the whole raster (lowest, highest, steepest
+    facet, has nodata), read once in row blocks (core.run.planning.read_scene: with nodata the
     steepest facet is taken as 90 deg); a cancel is answered between blocks."""
     try:
         scene = planning.read_scene(src.read, (src.rows, src.cols), src.geometry, block,
@@ -25,7 +25,7 @@ def read_scene_statistics(src, feedback, block=1024):
 
 
 def tile_raise_message(r):
-    """The log line of a raised TILE_SIZE (a core.planning.TileRaise)."""
+    """The log line of a raised TILE_SIZE (a core.run.planning.TileRaise)."""
     if r.far:
         return tr("{TILE_SIZE} {tile_size} raised to {smallest} cells: with the far field's "
                   "halo of {halo} cells on each side, {tile_size}-cell tiles would read up to "
@@ -43,13 +43,13 @@ def tile_raise_message(r):
                ratio=r.ratio, max_ratio=r.max_ratio, MAX_TILES=MAX_TILES)
 
 
-#: the ``what`` of core.planning.plan_run's "tiles_too_big" (the horizon sweep's, the shadow
+#: the ``what`` of core.run.planning.plan_run's "tiles_too_big" (the horizon sweep's, the shadow
 #: algorithms'), worded through tr() by :func:`planning_problem`
 SEARCHES = (tr_noop("search"), tr_noop("shadow search"))
 
 
 def planning_problem(exc):
-    """The QgsProcessingException of a core.planning.InputProblem, worded through tr()
+    """The QgsProcessingException of a core.run.planning.InputProblem, worded through tr()
     from its code and values (its English text where it has no code)."""
     v = exc.values
     if exc.code == "all_nodata":

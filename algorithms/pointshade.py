@@ -2,8 +2,8 @@
 import math
 from types import SimpleNamespace
 
-from ..core import parameters
-from ..core.multihillshade import Timing
+from ..core.run import parameters
+from ..core.hillshade.multihillshade import Timing
 from . import qgis_parameters
 from .i18n import tr, tr_noop
 from .qgis_parameters import OUTPUT, RADIUS, TILE_SIZE, add_parameters
@@ -62,7 +62,7 @@ class PointShadeAlgorithm(TiledRasterAlgorithm):
         def read(name):
             return qgis_parameters.read(self, parameters_, context, "pointshade", name)
         az, alt, d = read(AZIMUTH), read(ALTITUDE), read(SHADOW_DARKENING)
-        # core/jobs.py's settings (jobs.pointshade_settings' dict)
+        # core/run/jobs.py's settings (jobs.pointshade_settings' dict)
         return SimpleNamespace(settings=dict(
             azimuth=math.radians(az % 360.0), altitude=math.radians(alt), darkening=d,
             radius=read(RADIUS), tile_size=read(TILE_SIZE)))

@@ -1,4 +1,4 @@
-"""The parameters of the SkyShade algorithms in QGIS, from core/parameters.py's table.
+"""The parameters of the SkyShade algorithms in QGIS, from core/run/parameters.py's table.
 
 Their names are the ones QGIS's own terrain algorithms use (INPUT, BAND, Z_FACTOR,
 CREATION_OPTIONS, OUTPUT) and are defined here once; their definitions (kind, default and
@@ -20,8 +20,8 @@ from qgis.core import (
     QgsProcessingParameterString,
 )
 
-from ..core import parameters as parameters_
-from ..core.planning import InputProblem
+from ..core.run import parameters as parameters_
+from ..core.run.planning import InputProblem
 from . import compat
 from .i18n import tr
 
@@ -39,7 +39,7 @@ SKY = "SKY"
 
 
 def definition(spec, metadata=None):
-    """The QGIS definition of a :class:`core.parameters.Parameter`: its kind, name, default
+    """The QGIS definition of a :class:`core.run.parameters.Parameter`: its kind, name, default
     and range from the table, its label and help through tr(); ``metadata``: a widget."""
     label = tr(spec.label)
     kind = spec.kind
@@ -74,7 +74,7 @@ def definition(spec, metadata=None):
 
 
 def add_parameters(alg, specs, metadata=None):
-    """Add the definitions of ``specs`` (core.parameters' table), in order; ``metadata``:
+    """Add the definitions of ``specs`` (core.run.parameters' table), in order; ``metadata``:
     {name: widget metadata}.  CREATION_OPTIONS gets its widget here."""
     metadata = dict(metadata or {})
     metadata.setdefault(CREATION_OPTIONS, compat.creation_options_widget())
@@ -100,7 +100,7 @@ def require(ok, param, problem, fix):
 
 
 def words(exc):
-    """The QgsProcessingException of a core.parameters rule's InputProblem, worded through
+    """The QgsProcessingException of a core.run.parameters rule's InputProblem, worded through
     tr() from its templates (its English text where it has none)."""
     if exc.code != "rule":
         return QgsProcessingException(str(exc))
@@ -110,7 +110,7 @@ def words(exc):
 
 def read(alg, parameters, context, algorithm, name, given=None):
     """Parameter ``name`` of ``algorithm`` read by its kind and checked by its one rule
-    (core.parameters.check; the ranges are checked by checkParameterValues)."""
+    (core.run.parameters.check; the ranges are checked by checkParameterValues)."""
     spec = parameters_.parameter(algorithm, name)
     reader = {parameters_.NUMBER: alg.parameterAsDouble, parameters_.INTEGER: alg.parameterAsInt,
               parameters_.ENUM: alg.parameterAsEnum, parameters_.BOOLEAN: alg.parameterAsBoolean,
@@ -123,7 +123,7 @@ def read(alg, parameters, context, algorithm, name, given=None):
 
 
 def read_sky(alg, parameters, context):
-    """The :class:`core.sky_model.Sky` of SKY (empty: uniform): its one rule."""
+    """The :class:`core.sky.sky_model.Sky` of SKY (empty: uniform): its one rule."""
     try:
         return parameters_.sky(alg.parameterAsString(parameters, SKY, context))
     except InputProblem as exc:
@@ -133,7 +133,7 @@ def read_sky(alg, parameters, context):
 def check_sky_cost(sky, n_sectors=None, samples=None):
     """Refuse, naming SKY and what it would cost, a sky whose sector tables (at
     ``n_sectors``) or multi-hillshade weights (over ``samples``) cost more than a run
-    allows (core.parameters.sky_cost): before any heavy work."""
+    allows (core.run.parameters.sky_cost): before any heavy work."""
     try:
         parameters_.sky_cost(sky, n_sectors, samples)
     except InputProblem as exc:
@@ -143,7 +143,7 @@ def check_sky_cost(sky, n_sectors=None, samples=None):
 def read_point_shadow(alg, parameters, context, algorithm):
     """(azimuth, altitude) in radians and the weight; weight 0 means off.
 
-    The one rule of SHADOW_WEIGHT, SHADOW_ALTITUDE and SHADOW_AZIMUTH (core.parameters)."""
+    The one rule of SHADOW_WEIGHT, SHADOW_ALTITUDE and SHADOW_AZIMUTH (core.run.parameters)."""
     w = read(alg, parameters, context, algorithm, SHADOW_WEIGHT)
     alt = read(alg, parameters, context, algorithm, SHADOW_ALTITUDE, {SHADOW_WEIGHT: w})
     az = read(alg, parameters, context, algorithm, SHADOW_AZIMUTH)

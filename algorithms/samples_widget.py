@@ -14,7 +14,7 @@ dialogs construct it as ``SamplesWidgetWrapper(parameter, dialog, row, column)``
 from qgis.gui import QgsAbstractProcessingParameterWidgetWrapper, QgsGui, QgsProcessingGui
 from qgis.PyQt.QtWidgets import QComboBox
 
-from ..core.sky_weights import TABLE1_COUNTS, TABLE1_SPACING_DEG, valid_counts
+from ..core.sky.sky_weights import TABLE1_COUNTS, TABLE1_SPACING_DEG, valid_counts
 from .i18n import tr
 
 #: the Table 1 spacing (degrees) of each count that has one

@@ -18,12 +18,10 @@ from qgis.core import (
 
 from ..core.gdal_errors import raising
 from ..core.geometry import DEFAULT_TOLERANCE
-from ..core.run_time import run_tile_cells
-from ..core.settings_eval import (
-    HORIZON_SECTORS, P99_FACTOR, SCORED_CELLS, evaluate, pareto, recommend,
-    representative_window, whole_raster_seconds,
-)
-from ..core.sky_weights import TABLE1_COUNTS
+from ..core.run.run_time import run_tile_cells
+from ..core.run.settings_eval import (HORIZON_SECTORS, P99_FACTOR, SCORED_CELLS, evaluate, pareto,
+                                      recommend, representative_window, whole_raster_seconds)
+from ..core.sky.sky_weights import TABLE1_COUNTS
 from . import compat
 from .base import SkyShadeAlgorithm
 from .i18n import tr, tr_noop
@@ -78,9 +76,9 @@ def chart_png(trials, target, estimates):
 
 
 def estimates(trials, info, shape, geometry, scene, read_per_cell=0.0, run_fixed=0.0):
-    """Each trial's predicted seconds on the whole raster of ``shape``: core/run_time.py's
+    """Each trial's predicted seconds on the whole raster of ``shape``: core/run/run_time.py's
     line through its two timings at each tile the run would plan (``scene``: the raster's
-    core.planning.Scene), what the run does besides (reading the raster at
+    core.run.planning.Scene), what the run does besides (reading the raster at
     ``read_per_cell`` seconds, its statistics, writing the GeoTIFF) and ``run_fixed``
     seconds once (:func:`run_fixed_seconds`)."""
     cells = shape[0] * shape[1]
@@ -127,7 +125,7 @@ def tiny_run_seconds(src, origin, method, setting, repeats=3):
 def run_fixed_seconds(readings, best, info):
     """A run's fixed costs that the sample's timings do not hold: the smallest of the tiny
     runs' ``readings`` (:func:`tiny_run_seconds`, taken before and after the trials: a
-    busy machine's slow spells last seconds), less what core/run_time.py's line already
+    busy machine's slow spells last seconds), less what core/run/run_time.py's line already
     counts for the recommended setting on so few cells.  0 without a recommendation or a
     reading."""
     readings = [r for r in readings if r is not None]

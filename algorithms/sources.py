@@ -9,10 +9,10 @@ from qgis.core import QgsProcessingException
 
 from ..core.gdal_errors import raising
 from ..core.geometry import GridGeometry
-#: nodata of every output (core/rasters.py's, the command line's and the API's too): no output
+#: nodata of every output (core/run/rasters.py's, the command line's and the API's too): no output
 #: value can take it (V, sky-view factor and shading lie in [0, 1], horizons in [-90, 90]
 #: degrees), whatever the input's nodata was
-from ..core.rasters import OUTPUT_NODATA
+from ..core.run.rasters import OUTPUT_NODATA
 from .checks import grid_problem, z_factor_problem
 from .gdal_utils import UNGEOREFERENCED, raster_geotransform
 from .i18n import tr

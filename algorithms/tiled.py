@@ -2,11 +2,11 @@
 
 A :class:`TiledRasterAlgorithm` (skyshade:horizon, multihillshade, pointshade) supplies its
 parameters, :meth:`~TiledRasterAlgorithm.read_settings` (every parameter checked by its one
-rule, and the checked settings of core/jobs.py) and :meth:`~TiledRasterAlgorithm.plan`: the
+rule, and the checked settings of core/run/jobs.py) and :meth:`~TiledRasterAlgorithm.plan`: the
 log lines of its run around :meth:`~TiledRasterAlgorithm.plan_job`, which plans the run with
-core/jobs.py's rules (the Python API's, the command line's and Dask's).  Everything else
+core/run/jobs.py's rules (the Python API's, the command line's and Dask's).  Everything else
 happens here, once: the outputs are created, each tile's window (core + halo,
-:mod:`core.tiling`) is read from the DEM and handed to core/jobs.py's ``compute_tile``, the
+:mod:`core.run.tiling`) is read from the DEM and handed to core/run/jobs.py's ``compute_tile``, the
 tile's core cells are written, progress is reported, a cancel is answered between tiles and,
 through the core's progress callbacks, within them; a cancelled or failed run deletes its
 outputs.
@@ -18,9 +18,9 @@ from typing import Callable, List, Optional
 
 from qgis.core import QgsProcessingException
 
-from ..core import jobs
-from ..core.grass_horizons import open_folder
-from ..core.planning import InputProblem
+from ..core.run import jobs
+from ..core.horizon.grass_horizons import open_folder
+from ..core.run.planning import InputProblem
 from .base import SkyShadeAlgorithm
 from .i18n import tr
 from .kernels import Stopwatch
@@ -44,9 +44,9 @@ class RasterOutput:
 class TilePlan:
     """What a run does, tile by tile.
 
-    ``job``: the core :class:`core.jobs.Job` (its tiles, steps and settings); ``pyramid``
+    ``job``: the core :class:`core.run.jobs.Job` (its tiles, steps and settings); ``pyramid``
     its far field's (or None); ``albedo``: ALBEDO_RASTER read on each tile's core window
-    (``read(r0, r1, c0, c1)``) or None; ``timing``: a core.multihillshade.Timing the core
+    (``read(r0, r1, c0, c1)``) or None; ``timing``: a core.hillshade.multihillshade.Timing the core
     adds to; ``guard()``: a context manager around each tile's core call (GDAL's hillshade
     errors).  ``summary()``: an optional message once every tile is written; ``done``: what
     the closing message adds after the raster's size (", 48 sectors").
@@ -67,7 +67,7 @@ def destination(name):
 
 
 def core_name(name):
-    """The core output name (core/jobs.py's, the API's) of a destination parameter."""
+    """The core output name (core/run/jobs.py's, the API's) of a destination parameter."""
     return "v" if name == OUTPUT else name.lower()
 
 
@@ -82,7 +82,7 @@ class TileWriter:
         self.rasters[name].write(band, core, self.tile.wr0, self.tile.wc0)
 
     def write_tile(self, computed):
-        """Write core/jobs.py's ``compute_tile`` result, {name: [(band, core cells)]}."""
+        """Write core/run/jobs.py's ``compute_tile`` result, {name: [(band, core cells)]}."""
         for name, bands in computed.items():
             for band, core in bands:
                 self.write(destination(name), core, band)
@@ -175,12 +175,12 @@ class TiledRasterAlgorithm(SkyShadeAlgorithm):
 
     def plan(self, src, settings, scene, feedback):
         """The :class:`TilePlan` of a run on ``src`` with the checked ``settings`` (of
-        :meth:`read_settings`) and the raster's ``scene`` (core.planning.Scene)."""
+        :meth:`read_settings`) and the raster's ``scene`` (core.run.planning.Scene)."""
         raise NotImplementedError
 
     def plan_job(self, src, settings, scene, feedback):
         """(core Job, far-field pyramid or None) of this algorithm's run with the core
-        ``settings`` (core/jobs.py plan_job, the rules of every face): the far field's
+        ``settings`` (core/run/jobs.py plan_job, the rules of every face): the far field's
         levels, a raised TILE_SIZE and the tiles go to the log, then the pyramid is read
         (a cancel is answered between its bands)."""
         try:

@@ -221,17 +221,19 @@ def damaged_cache(exc):
 
 def cache_folder(core_dir=None):
     """``skyshade-<version>-<hash>``: the folder of Numba's cache for this plugin version
-    (metadata.txt) and these sources (every .py of core/ and core/kernels/, whose records
-    and tuples the cached kernels hold)."""
+    (metadata.txt) and these sources (every .py under core/, whose records and tuples
+    the cached kernels hold)."""
     import hashlib
     import os
 
     core_dir = core_dir or os.path.dirname(os.path.abspath(__file__))
     digest = hashlib.sha1()
-    for folder in (core_dir, os.path.join(core_dir, "kernels")):
-        for name in sorted(os.listdir(folder)):
+    for folder, subfolders, names in sorted(os.walk(core_dir)):
+        subfolders[:] = sorted(d for d in subfolders if d != "__pycache__")
+        for name in sorted(names):
             if name.endswith(".py"):
-                digest.update(name.encode() + b"\0")
+                rel = os.path.relpath(os.path.join(folder, name), core_dir)
+                digest.update(rel.replace(os.sep, "/").encode() + b"\0")
                 with open(os.path.join(folder, name), "rb") as f:
                     digest.update(f.read())
     version = "dev"

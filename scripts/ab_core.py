@@ -27,7 +27,7 @@ HERE = pathlib.Path(__file__).resolve().parent
 ROOT = HERE.parent
 sys.path.insert(0, str(ROOT / "tests"))
 import _pkg  # noqa: E402,F401
-from skyshade.core import horizons as new  # noqa: E402
+from skyshade.core.horizon import horizons as new  # noqa: E402
 from skyshade.core.geometry import GridGeometry  # noqa: E402
 from synthetic import spectral_fractal  # noqa: E402
 
@@ -56,15 +56,25 @@ def load_old(base, name="oldcore", fix_stale=False):
         folder.mkdir(exist_ok=True)
         (work / name).rename(folder / name)
     if fix_stale and has_stale(folder / name):
-        kernels = folder / name / "_horizon_kernels.py"
+        kernels = _kernels_file(folder / name)
         kernels.write_text(kernels.read_text().replace(*STALE))
     sys.path.insert(0, str(folder))
-    return importlib.import_module(f"{name}.horizons")
+    try:
+        return importlib.import_module(f"{name}.horizon.horizons")
+    except ModuleNotFoundError:   # a base before core/ had its subfolders
+        return importlib.import_module(f"{name}.horizons")
+
+
+def _kernels_file(package):
+    """The module of the sweep's entry points in a base's core (its name before and after
+    core/ had its subfolders)."""
+    new = package / "kernels" / "horizon_entry.py"
+    return new if new.is_file() else package / "_horizon_kernels.py"
 
 
 def has_stale(package):
     """Whether a base's core still has the stale line that ``load_old(fix_stale=True)`` fixes."""
-    kernels = package / "_horizon_kernels.py"
+    kernels = _kernels_file(package)
     return kernels.is_file() and kernels.read_text().count(STALE[0]) == 1
 
 

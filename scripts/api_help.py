@@ -1,5 +1,5 @@
 """Writes help/api.html, the reference of the Python API and the command line, from the
-docstrings of core/api.py, cluster.py and the `skyshade` command's own --help (so the page
+docstrings of core/run/api.py, cluster.py and the `skyshade` command's own --help (so the page
 says what the code does). `python3 scripts/api_help.py [--check]` (--check: exit 1 when the
 page is out of date; tests/test_api_docs.py runs it)."""
 import argparse
@@ -16,7 +16,7 @@ sys.path.insert(0, os.path.join(ROOT, "tests"))
 import _pkg  # noqa: E402,F401  (the checkout as package "skyshade")
 
 from skyshade import cli, cluster  # noqa: E402
-from skyshade.core import api  # noqa: E402
+from skyshade.core.run import api  # noqa: E402
 
 PAGE = os.path.join(ROOT, "help", "api.html")
 FUNCTIONS = ["horizon", "multihillshade", "pointshade", "horizon_file", "multihillshade_file",

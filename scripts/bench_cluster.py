@@ -39,10 +39,10 @@ def _timed(fn):
 
 def task_bytes(job, tile):
     """Bytes one task moves, from the plan alone (no arrays): the worker reads its window
-    (float32 file cells) and the first level's region (core/pyramid.py Pyramid.for_core,
+    (float32 file cells) and the first level's region (core/horizon/pyramid.py Pyramid.for_core,
     its 2 x 2 blocks made there), the client sends the windows of the coarser levels
     (float32 blocks) and gets the core back (float32)."""
-    from skyshade.core.pyramid import Pyramid
+    from skyshade.core.horizon.pyramid import Pyramid
     read = 4 * tile.read_shape[0] * tile.read_shape[1]
     core = (tile.wr0, tile.wr1, tile.wc0, tile.wc1)
     first = sent = 0
@@ -66,7 +66,7 @@ def estimate(job, worker_s_per_cell, n_workers, size=100_000):
     1 m cells), planned as QGIS plans it, from the measured worker seconds per read cell of
     the cluster run (its first-level reads included).  The moved bytes are summed over the
     tasks (edge tiles read less)."""
-    from skyshade.core import jobs, planning
+    from skyshade.core.run import jobs, planning
     from skyshade.core.geometry import GridGeometry
     g = GridGeometry.projected(size, 1.0, 1.0)
     s = job.settings
@@ -89,8 +89,8 @@ def estimate(job, worker_s_per_cell, n_workers, size=100_000):
 
 def bench_cluster(n=10_000, workers=2):
     from skyshade.cluster import DaskExecutor
-    from skyshade.core import api, jobs
-    from skyshade.core.rasters import GdalSource
+    from skyshade.core.run import api, jobs
+    from skyshade.core.run.rasters import GdalSource
     tmp = tempfile.mkdtemp(prefix="skyshade-bench-cluster-")
     dem = os.path.join(tmp, "dem.tif")
     _dem(dem, n)

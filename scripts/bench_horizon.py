@@ -24,7 +24,7 @@ import _pkg  # noqa: E402,F401
 import bench  # noqa: E402
 import qgisenv  # noqa: E402
 from skyshade.core.geometry import GridGeometry  # noqa: E402
-from skyshade.core.horizons import sky_radiance  # noqa: E402
+from skyshade.core.horizon.horizons import sky_radiance  # noqa: E402
 from synthetic import spectral_fractal as fractal  # noqa: E402
 
 gdal.UseExceptions()

@@ -20,10 +20,10 @@ HERE = os.path.dirname(os.path.abspath(__file__))
 ROOT = os.path.dirname(HERE)
 sys.path.insert(0, os.path.join(ROOT, "tests"))
 import _pkg  # noqa: E402,F401  (the checkout as package 'skyshade')
-from skyshade.core.multihillshade import Timing, multihillshade_tile  # noqa: E402
+from skyshade.core.hillshade.multihillshade import Timing, multihillshade_tile  # noqa: E402
 from skyshade.core.geometry import GridGeometry  # noqa: E402
-from skyshade.core.horizons import sky_radiance  # noqa: E402
-from skyshade.core.sky_weights import sky_samples_for_count  # noqa: E402
+from skyshade.core.horizon.horizons import sky_radiance  # noqa: E402
+from skyshade.core.sky.sky_weights import sky_samples_for_count  # noqa: E402
 
 gdal.UseExceptions()
 

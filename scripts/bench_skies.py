@@ -20,8 +20,8 @@ sys.path.insert(0, HERE)
 sys.path.insert(0, os.path.join(ROOT, "tests"))
 import _pkg  # noqa: E402,F401
 from skyshade.core.geometry import GridGeometry  # noqa: E402
-from skyshade.core.horizons import sky_radiance  # noqa: E402
-from skyshade.core.sky_tables import sweep_tables  # noqa: E402
+from skyshade.core.horizon.horizons import sky_radiance  # noqa: E402
+from skyshade.core.sky.sky_tables import sweep_tables  # noqa: E402
 from synthetic import spectral_fractal as fractal  # noqa: E402
 
 SKIES = ["overcast", "spot:315,45,10,1", "spot:315,45,50,1", "spot:315,45,400,1",

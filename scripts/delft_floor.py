@@ -32,9 +32,9 @@ import reference as ref  # noqa: E402
 import synthetic as S  # noqa: E402
 from test_reference_accuracy import load_dem, sample_cells, stats  # noqa: E402
 
-from skyshade.core import horizons as HZ  # noqa: E402
-from skyshade.core import refine as RF  # noqa: E402
-from skyshade.core.direction import NEAR_COLUMNS  # noqa: E402
+from skyshade.core.horizon import horizons as HZ  # noqa: E402
+from skyshade.core.horizon import refine as RF  # noqa: E402
+from skyshade.core.horizon.direction import NEAR_COLUMNS  # noqa: E402
 
 TRUTH_AZIMUTHS = 1440
 SHIPPED = HZ.sweep_needs
@@ -80,7 +80,7 @@ def decompose(sectors=(48, 192)):
 
 def outlier(z, g, rows, cols, truth, ns=48):
     """The worst cell: the core's Horn normal, the core's exact march and the sweep there."""
-    from skyshade.core.exact_horizons import exact_radiance
+    from skyshade.core.horizon.exact_horizons import exact_radiance
     V, _ = HZ.sky_radiance(z, g, ns)
     i = int(np.argmax(np.abs(V[rows, cols] - truth)))
     r, c = int(rows[i]), int(cols[i])

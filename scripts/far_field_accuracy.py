@@ -16,10 +16,10 @@ ROOT = pathlib.Path(__file__).resolve().parent.parent
 sys.path.insert(0, str(ROOT / "tests"))
 import _pkg  # noqa: E402,F401  (registers the repository root as package "skyshade")
 
-from skyshade.core.far_field import plan_far_field  # noqa: E402
+from skyshade.core.horizon.far_field import plan_far_field  # noqa: E402
 from skyshade.core.geometry import DEFAULT_TOLERANCE, GridGeometry  # noqa: E402
-from skyshade.core.horizons import HorizonSweep, scene_statistics, sky_radiance  # noqa: E402
-from skyshade.core.pyramid import Pyramid  # noqa: E402
+from skyshade.core.horizon.horizons import (HorizonSweep, scene_statistics, sky_radiance)  # noqa: E402
+from skyshade.core.horizon.pyramid import Pyramid  # noqa: E402
 
 
 def fractal(n, relief, seed=7):

@@ -42,9 +42,9 @@ import _pkg  # noqa: E402,F401  (the checkout as package "skyshade")
 import synthetic as S  # noqa: E402
 
 from skyshade.core.geometry import GridGeometry  # noqa: E402
-from skyshade.core.horizons import SECTOR_CENTRE, SECTOR_MAX, sky_radiance  # noqa: E402
-from skyshade.core.multihillshade import multihillshade_tile  # noqa: E402
-from skyshade.core.sky_weights import sky_samples_for_count  # noqa: E402
+from skyshade.core.horizon.horizons import SECTOR_CENTRE, SECTOR_MAX, sky_radiance  # noqa: E402
+from skyshade.core.hillshade.multihillshade import multihillshade_tile  # noqa: E402
+from skyshade.core.sky.sky_weights import sky_samples_for_count  # noqa: E402
 
 COUNTS = (25, 121, 529)
 MARKER = re.compile(r"<!--hn:([a-z0-9_]+)-->(.*?)<!--/hn-->", re.S)

@@ -16,7 +16,7 @@ ROOT = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
 sys.path.insert(0, os.path.join(ROOT, "tests"))
 import _pkg  # noqa: E402,F401  (the checkout as package skyshade)
 
-from skyshade.core import horizon_profile as hp  # noqa: E402
+from skyshade.core.horizon import horizon_profile as hp  # noqa: E402
 from test_reference_accuracy import load_dem  # noqa: E402
 
 PAGE = os.path.join(ROOT, "help", "horizonprofile.html")

@@ -35,7 +35,7 @@ ROOT = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
 MODEL_PATH = os.path.join(ROOT, "help", "relief_composite.model3")
 sys.path.insert(0, os.path.join(ROOT, "tests"))
 import _pkg  # noqa: E402,F401  (the checkout as package "skyshade")
-from skyshade.core.horizons import DEFAULT_SECTORS  # noqa: E402
+from skyshade.core.horizon.horizons import DEFAULT_SECTORS  # noqa: E402
 
 # Model parameter names (also the qgis_process arguments: --DEM=... --SECTORS=...)
 DEM, SECTORS, SUN_AZIMUTH, SUN_ALTITUDE, SUN_WEIGHT = (

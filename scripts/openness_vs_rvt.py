@@ -4,7 +4,7 @@ cost against the uniform V.
 * RVT (PyPI rvt-py, in-process; installed as scripts/tradeoff_peers.py installs it, never
   touching NumPy) computes positive openness with ``rvt.vis.sky_view_factor(compute_opns=True)``
   and negative openness the way RVT's own ``rvt.default`` does, from the DEM times -1; ours comes
-  from the sweep's horizons (core/openness.py, method §2.1).  Same DEM, same radius in cells,
+  from the sweep's horizons (core/sky/openness.py, method §2.1).  Same DEM, same radius in cells,
   same directions: RVT's azimuths are k 360 / n (k = 0..n-1), and ours are computed at exactly
   those (HorizonSweep.horizon_tan), and also at the plugin's sector centres (k + 1/2) 360 / n,
   which is what skyshade:horizon's POSITIVE_OPENNESS / NEGATIVE_OPENNESS write.  Scored on the
@@ -33,9 +33,8 @@ sys.path.insert(0, HERE)
 sys.path.insert(0, os.path.join(os.path.dirname(HERE), "tests"))
 import _pkg  # noqa: E402,F401
 from bench_horizon import read  # noqa: E402
-from skyshade.core.horizons import HorizonSweep, sky_radiance  # noqa: E402
-from skyshade.core.openness import (  # noqa: E402
-    OpennessSums, inverted_sweep, negative_openness_tile)
+from skyshade.core.horizon.horizons import HorizonSweep, sky_radiance  # noqa: E402
+from skyshade.core.sky.openness import (OpennessSums, inverted_sweep, negative_openness_tile)  # noqa: E402
 from synthetic import spectral_fractal  # noqa: E402
 
 ROOT = os.path.dirname(HERE)
@@ -118,10 +117,10 @@ def scores(a, b, r_px):
 
 def exact_openness(z, g, phis, radius, cells):
     """(positive, negative) openness of ``cells`` (rows, cols) from the exact ray march over
-    the grid-line surface (core/exact_horizons.py: each ray on its own, method §3), the
+    the grid-line surface (core/horizon/exact_horizons.py: each ray on its own, method §3), the
     truth both are scored against."""
-    from skyshade.core.exact_horizons import exact_horizons
-    from skyshade.core.openness import openness
+    from skyshade.core.horizon.exact_horizons import exact_horizons
+    from skyshade.core.sky.openness import openness
 
     out = []
     for zz in (z, -z):
@@ -320,7 +319,7 @@ def caption(load):
             "'edge band': the cells nearer the edge. Ours at RVT's azimuths k 360 / n, and at "
             "the plugin's sector centres (what skyshade:horizon writes). 'vs exact ray march': "
             "the mean of each minus the openness of an exact march of every ray over the "
-            "grid-line surface (core/exact_horizons.py, 400 interior cells, RVT's azimuths and "
+            "grid-line surface (core/horizon/exact_horizons.py, 400 interior cells, RVT's azimuths and "
             "radius), the same truth for both; 'RVT's steps on the ray': RVT's sample "
             "distances (1/3-pixel steps) taken on the ray itself, heights interpolated, i.e. RVT "
             "without its rounding to whole-pixel offsets. Written by "

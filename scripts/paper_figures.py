@@ -13,7 +13,7 @@ technique.  Here:
   azimuth 45, altitude 50 deg; (a) and (b) by ``skyshade:horizon`` (the paper made its urban
   renderings with the horizon technique), (c) and (d) by ``skyshade:pointshade``;
 * Figure 9: the weights of the sources, the paper's equation 2 per ring inclination for each
-  Table 1 spacing (core/sky_weights.py, the weights ``skyshade:multihillshade`` uses), the
+  Table 1 spacing (core/sky/sky_weights.py, the weights ``skyshade:multihillshade`` uses), the
   zenith source's much larger weight left out of the plot as in the paper (given in its table);
 * Figure 10 on Delft: ``skyshade:multihillshade`` with 25, 49, 81, 121, 225, 529 sources (cast
   shadows on) and ``skyshade:horizon`` at its defaults;
@@ -329,8 +329,8 @@ def _render_figure(fig, env, made, images, log):
 
 def weights_table():
     """Figure 9's numbers: per Table 1 count, (count, spacing deg, ring inclinations deg,
-    ring weights, zenith weight, total weight), from core/sky_weights.py."""
-    from skyshade.core.sky_weights import TABLE1_COUNTS, sky_samples_for_count
+    ring weights, zenith weight, total weight), from core/sky/sky_weights.py."""
+    from skyshade.core.sky.sky_weights import TABLE1_COUNTS, sky_samples_for_count
     out = []
     for n in TABLE1_COUNTS:
         s = sky_samples_for_count(n)
@@ -383,7 +383,7 @@ def make_figures(images=IMAGES, env=None, log=print, only=None):
     t_start = time.perf_counter()
     if "fig9" in keys:
         figure9(os.path.join(images, SHEETS["fig9"]))
-        log(f"  fig9: {SHEETS['fig9']} (core/sky_weights.py)")
+        log(f"  fig9: {SHEETS['fig9']} (core/sky/sky_weights.py)")
     new = []
     made = {}  # (algorithm, DEM, parameters) -> output already made (Figure 10's horizon = 8a)
     for fig in RENDERED:
@@ -455,7 +455,7 @@ FIG9_CAPTION = ("The weight of one source at each ring's inclination (equation 2
                 "zenith. The zenith source stands for the whole cap above 90 deg - e, several "
                 "times a top-ring source's weight, and is left out of the plot as in the paper "
                 "(its weight is in the table). The weights sum to 1 for every count; they are "
-                "those of core/sky_weights.py, which skyshade:multihillshade uses.")
+                "those of core/sky/sky_weights.py, which skyshade:multihillshade uses.")
 
 
 def _weights_rows():

@@ -3,7 +3,7 @@
 Spectral fractal (tests/synthetic.py, 30 m cells, 1,500 m relief), 32 sectors, the unlimited
 radius and the automatic one (core.geometry.automatic_radius of the scene, with the earth
 curvature where core.geometry.curvature_matters says so: the windowed sweep), one tile,
-in-process after compilation.  Each kernel of ``core._horizon_kernels`` is timed from Python
+in-process after compilation.  Each kernel of ``core.kernels.horizon_entry`` is timed from Python
 (wall and CPU time of the process, all threads); "Python" is the rest of the call.  The best
 of N repeats (by the call's CPU time) is printed as an HTML table row and a text line.
 
@@ -21,7 +21,7 @@ import numpy as np
 HERE = pathlib.Path(__file__).resolve().parent
 sys.path.insert(0, str(HERE.parent / "tests"))
 import _pkg  # noqa: E402,F401
-from skyshade.core import horizons  # noqa: E402
+from skyshade.core.horizon import horizons  # noqa: E402
 from skyshade.core.numba_runtime import kernels  # noqa: E402
 from skyshade.core.geometry import GridGeometry, automatic_radius, curvature_matters  # noqa: E402
 from synthetic import spectral_fractal  # noqa: E402
@@ -68,7 +68,7 @@ def profile(n, sectors, radius_kind, repeats):
         extent = math.hypot(n * 30.0, n * 30.0)
         radius = 0.0 if radius >= extent else radius
         curvature = curvature_matters(radius if radius > 0 else extent)
-    K = kernels("_horizon_kernels")
+    K = kernels("kernels.horizon_entry")
     horizons.sky_radiance(z[:64, :64], g.rows(0, 64), 4, radius=radius, curvature=curvature)
     best = None
     for _ in range(repeats):

@@ -49,7 +49,7 @@ def measure(work=os.path.join(ROOT, "build", "rsun_compare"), log=print):
     from osgeo import gdal
     gdal.UseExceptions()  # a program: it sets GDAL's error mode itself
 
-    from skyshade.core import grass_horizons
+    from skyshade.core.horizon import grass_horizons
     from skyshade.core.geometry import GridGeometry, curvature_matters
     if not grass_rsun.grass_available():
         raise SystemExit("GRASS is not installed (Debian package grass-core)")

@@ -31,9 +31,9 @@ sys.path.insert(0, os.path.join(ROOT, "tests"))
 import _pkg  # noqa: E402,F401
 
 from skyshade.core.geometry import GridGeometry  # noqa: E402
-from skyshade.core.horizons import sky_radiance  # noqa: E402
-from skyshade.core.multihillshade import pointshade_tile  # noqa: E402
-from skyshade.core.sky_tables import sweep_tables  # noqa: E402
+from skyshade.core.horizon.horizons import sky_radiance  # noqa: E402
+from skyshade.core.hillshade.multihillshade import pointshade_tile  # noqa: E402
+from skyshade.core.sky.sky_tables import sweep_tables  # noqa: E402
 
 gdal.UseExceptions()  # a program: it sets GDAL's error mode itself
 

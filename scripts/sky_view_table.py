@@ -47,8 +47,8 @@ def closed_forms():
 
 
 def _core(z, g):
-    from skyshade.core.horizons import sky_radiance
-    from skyshade.core.sky_view import CosineSkyViewSums
+    from skyshade.core.horizon.horizons import sky_radiance
+    from skyshade.core.sky.sky_view import CosineSkyViewSums
     sums = CosineSkyViewSums(z.shape)
     V, F = sky_radiance(z, g, horizon_sink=lambda i, H: sums.add(H))
     psi = sums.value()

@@ -3,7 +3,7 @@ and against RVT's sky-view factor, the time and the error of each, in one run.
 
 A spectral fractal of 1,000 x 1,000 cells (tests/synthetic.py, 30 m cells, 1,500 m relief,
 the issue's scene), 16 directions, the sky-view factor only (SKY_VIEW; V not summed), at
-radii of 10 to 400 cells.  SkyShade runs its core (``core.horizons.sky_radiance``) in this
+radii of 10 to 400 cells.  SkyShade runs its core (``core.horizon.horizons.sky_radiance``) in this
 process after compilation, once as planned (the direct march up to DIRECT_MARCH_COLUMNS
 columns) and once with the direct march turned off (the line sweep at every radius); RVT
 (PyPI rvt-py, when installed) runs ``rvt.vis.sky_view_factor`` at the same radius and
@@ -29,9 +29,9 @@ import _pkg  # noqa: E402,F401  (the checkout as package skyshade)
 from reference import dense_horizons, sector_centres, svf_from_horizons  # noqa: E402
 from synthetic import spectral_fractal  # noqa: E402
 
-from skyshade.core import direction  # noqa: E402
+from skyshade.core.horizon import direction  # noqa: E402
 from skyshade.core.geometry import GridGeometry  # noqa: E402
-from skyshade.core.horizons import sky_radiance  # noqa: E402
+from skyshade.core.horizon.horizons import sky_radiance  # noqa: E402
 
 PAGE = os.path.join(ROOT, "help", "method.html")
 START, END = "<!--small-radius-->", "<!--/small-radius-->"

@@ -2,11 +2,11 @@
 
 One run (:func:`run_tradeoff`) times and scores, on the same two rasters:
 
-* ``skyshade:horizon`` through its core (:func:`core.horizons.sky_radiance`, in-process, after
+* ``skyshade:horizon`` through its core (:func:`core.horizon.horizons.sky_radiance`, in-process, after
   the Numba kernels are compiled) over SECTORS 4..256, the three SECTOR_VALUE choices and a few
   fixed RADIUS values, with the plugin's default planning (automatic radius, earth curvature
   when the plugin would model it);
-* ``skyshade:multihillshade`` through its tile loop (:func:`core.multihillshade.multihillshade_tile`)
+* ``skyshade:multihillshade`` through its tile loop (:func:`core.hillshade.multihillshade.multihillshade_tile`)
   over SAMPLES 25..529, with and without cast shadows;
 * the peers: RVT's sky-view factor (PyPI ``rvt-py``, in-process), SAGA's *Sky View Factor*
   (``saga_cmd ta_lighting 3``), GRASS ``r.horizon`` (inside a GRASS session, sky-view factor

@@ -199,7 +199,7 @@ def raster_extent(z, g):
 
 
 def plan_radius(radius, z, g):
-    """The plugin's planning (core.planning.plan_run): a radius across the raster means an
+    """The plugin's planning (core.run.planning.plan_run): a radius across the raster means an
     unlimited sweep; earth curvature once it drops terrain by more than 0.1 m."""
     extent = raster_extent(z, g)
     if not radius > 0:

@@ -3,11 +3,11 @@ skyshade:multihillshade through its tile function, in-process, after the Numba c
 # tradeoff_scoring first: it puts the checkout on sys.path as the package 'skyshade'
 from tradeoff_scoring import MH_COUNTS, MH_DEFAULT, plan_radius, timed  # isort: skip
 from skyshade.core.geometry import DEFAULT_TOLERANCE, automatic_radius
-from skyshade.core.horizons import (
-    DEFAULT_SECTORS, SECTOR_CENTRE, SECTOR_MAX, SECTOR_MEAN, scene_statistics, sky_radiance)
-from skyshade.core.multihillshade import multihillshade_tile
-from skyshade.core.shadows import shadow_radius
-from skyshade.core.sky_weights import sky_samples_for_count
+from skyshade.core.horizon.horizons import (DEFAULT_SECTORS, SECTOR_CENTRE, SECTOR_MAX,
+                                            SECTOR_MEAN, scene_statistics, sky_radiance)
+from skyshade.core.hillshade.multihillshade import multihillshade_tile
+from skyshade.core.hillshade.shadows import shadow_radius
+from skyshade.core.sky.sky_weights import sky_samples_for_count
 
 
 SECTOR_NAMES = {SECTOR_CENTRE: "centre", SECTOR_MEAN: "mean4", SECTOR_MAX: "max4"}

@@ -74,7 +74,7 @@ def measure(log=print):
                          "docstring") from None
     import numba
 
-    from skyshade.core import api
+    from skyshade.core.run import api
     path = os.path.join(ROOT, "data", "delft_ahn3_dsm_1m.tif")
     z, g = load_dem(path)
     dx = float(g.dx_ref)

@@ -32,7 +32,7 @@ def source_files(root=ROOT):
     """The plugin's Python files that hold user-facing strings."""
     files = sorted(glob.glob(os.path.join(root, "algorithms", "*.py")))
     # the parameter table's labels, help and rules (translated by the QGIS glue)
-    files += [os.path.join(root, f) for f in ("core/parameters.py", "skyshade_provider.py",
+    files += [os.path.join(root, f) for f in ("core/run/parameters.py", "skyshade_provider.py",
                                               "skyshade_plugin.py")]
     return [f for f in files if os.path.isfile(f)]
 

@@ -1,5 +1,5 @@
 """GRASS's r.sun fed twice on one DEM: with r.horizon's horizon maps and with SkyShade's
-HORIZONS_GRASS (core/grass_horizons.py), same step, same day; and once with r.sun's own
+HORIZONS_GRASS (core/horizon/grass_horizons.py), same step, same day; and once with r.sun's own
 shadowing (no horizon maps) for scale.  Used by tests/test_grass_horizons.py and
 scripts/rsun_compare.py.
 
@@ -21,7 +21,8 @@ HERE = os.path.dirname(os.path.abspath(__file__))
 sys.path.insert(0, os.path.join(os.path.dirname(HERE), "scripts"))
 import _pkg  # noqa: E402,F401  (the checkout as package 'skyshade')
 
-from skyshade.core import api, grass_horizons  # noqa: E402
+from skyshade.core.run import api
+from skyshade.core.horizon import grass_horizons  # noqa: E402
 
 gdal.UseExceptions()
 

@@ -9,7 +9,7 @@ from osgeo import gdal, osr
 sys.path.insert(0, str(pathlib.Path(__file__).resolve().parent))
 import _pkg  # noqa: E402,F401  (registers the repository root as package "skyshade")
 
-from skyshade.core.gdal_hillshade import DECODE  # noqa: E402
+from skyshade.core.hillshade.gdal_hillshade import DECODE  # noqa: E402
 
 gdal.UseExceptions()
 

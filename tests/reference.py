@@ -2,7 +2,7 @@
 
 Nothing here imports ``skyshade.core``: the point is to check the core against
 code written separately from the same specification (help/method.html).  The
-plugin has its own exact march too (core/exact_horizons.py, the settings
+plugin has its own exact march too (core/horizon/exact_horizons.py, the settings
 report's truth); this one stays separate so that no test takes the core's code
 as its truth, and tests/test_exact_horizons.py checks that the two agree.
 

@@ -1,6 +1,6 @@
 """The NumPy reference of the sky table kernel (core/kernels/sky_tables.py, method.html section 2).
 
-:func:`sector_term` is the kernel's arithmetic per cell and sector (core/sky_tables.py's
+:func:`sector_term` is the kernel's arithmetic per cell and sector (core/sky/sky_tables.py's
 docstring), vectorised; :func:`sky_radiance_from_horizons` sums it over sectors, the loop the
 kernel must reproduce.  :func:`uniform_closed_form` is the uniform sky's exact tables.  Only
 tests and scripts use these.  No QGIS.
@@ -10,8 +10,8 @@ import math
 import numpy as np
 
 import _pkg  # noqa: F401  (registers the checkout as package 'skyshade')
-from skyshade.core.sky_model import HALF_PI
-from skyshade.core.sky_tables import SectorTables, sector_tables
+from skyshade.core.sky.sky_model import HALF_PI
+from skyshade.core.sky.sky_tables import SectorTables, sector_tables
 
 
 def uniform_closed_form(T, n_sectors):

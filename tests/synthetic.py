@@ -49,7 +49,7 @@ sys.path.insert(0, str(pathlib.Path(__file__).resolve().parent))
 import _pkg  # noqa: E402,F401  (registers the repository root as package "skyshade")
 
 from skyshade.core.geometry import GridGeometry  # noqa: E402
-from skyshade.core.horizons import DEFAULT_SECTORS  # noqa: E402
+from skyshade.core.horizon.horizons import DEFAULT_SECTORS  # noqa: E402
 
 # closest a sector centre comes to an axis at 32 sectors: half a sector
 CENTRE_RAY_ANGLE = math.pi / 32

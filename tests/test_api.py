@@ -1,6 +1,6 @@
-"""The Python API (core/api.py) against the core it calls and against the QGIS algorithm.
+"""The Python API (core/run/api.py) against the core it calls and against the QGIS algorithm.
 
-The API plans a run with the rules the QGIS algorithms apply (core/planning.py) and computes
+The API plans a run with the rules the QGIS algorithms apply (core/run/planning.py) and computes
 each tile with the same core calls, so its numbers equal processing.run's bit for bit.
 """
 import math
@@ -10,10 +10,10 @@ import pytest
 from osgeo import gdal
 
 from conftest import BIG_TUJUNGA, DATA, DELFT
-from skyshade.core import api
+from skyshade.core.run import api
 from skyshade.core.geometry import GridGeometry
-from skyshade.core.horizons import HorizonSweep, horizon_degrees, sky_radiance
-from skyshade.core.planning import InputProblem
+from skyshade.core.horizon.horizons import HorizonSweep, horizon_degrees, sky_radiance
+from skyshade.core.run.planning import InputProblem
 
 LUXEMBOURG = DATA / "luxembourg_30arcsec_wgs84_nodata.tif"
 
@@ -141,7 +141,7 @@ def test_same_numbers_as_qgis_with_options(skyshade_provider, tmp_path):
 def test_same_numbers_as_qgis_big_tujunga(skyshade_provider, tmp_path):
     """Big Tujunga (1197 x 643, 30 m) at the defaults but 16 sectors, tiled differently:
     bit-identical to processing.run.  The far field starts above 4096 x 4096 cells
-    (core/far_field.py MIN_CELLS), so no shipped DEM takes it; a far-field raster is
+    (core/horizon/far_field.py MIN_CELLS), so no shipped DEM takes it; a far-field raster is
     compared with the QGIS algorithm in test_same_numbers_as_qgis_with_the_far_field, and
     with the run in one process on a Dask cluster (tests/test_cluster.py)."""
     import processing
@@ -156,7 +156,7 @@ def test_same_numbers_as_qgis_big_tujunga(skyshade_provider, tmp_path):
 
 @pytest.fixture(scope="module")
 def far_dem(tmp_path_factory):
-    """600 x 600 cells of 10 m, 150 m of relief: with core.far_field.MIN_CELLS lowered and
+    """600 x 600 cells of 10 m, 150 m of relief: with core.horizon.far_field.MIN_CELLS lowered and
     TOLERANCE 0.01 a near radius of 720 m (halo 74 cells) and two coarse levels."""
     from mh_helpers import write_tif
     from synthetic import fractal_dem
@@ -174,11 +174,11 @@ def far_dem(tmp_path_factory):
     ids=["horizon", "pointshade", "multihillshade"])
 def test_same_numbers_as_qgis_with_the_far_field(skyshade_provider, tmp_path, monkeypatch,
                                                  far_dem, alg, qgis, kwargs):
-    """The far field planned by the one set of rules (core/planning.py): the same levels
+    """The far field planned by the one set of rules (core/run/planning.py): the same levels
     (the automatic radius as the limit), the same tiles (FAR_TILE_BYTES; TILE_SIZE 0 =
     DEFAULT_TILE) and the same numbers as processing.run, bit for bit."""
     import processing
-    from skyshade.core import far_field
+    from skyshade.core.horizon import far_field
     monkeypatch.setattr(far_field, "MIN_CELLS", 0)
     processing.run(f"skyshade:{alg}", {"INPUT": str(far_dem), "OUTPUT": str(tmp_path / "q.tif"),
                                        **qgis})

@@ -11,8 +11,8 @@ from osgeo import gdal, osr
 
 from synthetic import fractal_dem
 import skyshade
-from skyshade.core import api
-from skyshade.core.rasters import GdalSource
+from skyshade.core.run import api
+from skyshade.core.run.rasters import GdalSource
 
 gdal.UseExceptions()
 Z = fractal_dem(24, 24, relief=60.0, cell=10.0, seed=3)[0]

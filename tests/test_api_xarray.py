@@ -1,4 +1,4 @@
-"""The Python API on xarray DataArrays (core/dataarrays.py): the grid read from the
+"""The Python API on xarray DataArrays (core/run/dataarrays.py): the grid read from the
 coordinates or rioxarray's accessor, results on the input's coords, and a Dask-backed
 DataArray computed lazily tile by tile (the plan's halo, the far field's pyramid made once)
 with the numbers of the NumPy path."""
@@ -6,8 +6,8 @@ import numpy as np
 import pytest
 
 from conftest import DELFT
-from skyshade.core import api
-from skyshade.core.planning import InputProblem
+from skyshade.core.run import api
+from skyshade.core.run.planning import InputProblem
 
 xr = pytest.importorskip("xarray")
 
@@ -94,12 +94,12 @@ def test_dask_is_lazy_tile_by_tile_and_equals_numpy(alg, kw):
 
 @pytest.mark.slow
 def test_dask_with_the_far_field(monkeypatch):
-    """600 x 600 cells of 10 m with the far field forced (core.far_field.MIN_CELLS 0,
+    """600 x 600 cells of 10 m with the far field forced (core.horizon.far_field.MIN_CELLS 0,
     TOLERANCE 0.01): the pyramid made once at the call, 2 x 2 tiles with the near radius's
     halo, the lazy result equal to the NumPy path."""
     pytest.importorskip("dask.array")
     from synthetic import fractal_dem
-    from skyshade.core import far_field
+    from skyshade.core.horizon import far_field
     monkeypatch.setattr(far_field, "MIN_CELLS", 0)
     z = fractal_dem(600, 600, relief=150.0, cell=10.0, seed=4)[0]
     gt = (0.0, 10.0, 0.0, 6000.0, 0.0, -10.0)
@@ -146,7 +146,7 @@ def test_the_api_imports_no_xarray():
     from conftest import ROOT
     code = ("import sys; sys.path.insert(0, 'tests'); import _pkg\n"
             "sys.modules['xarray'] = None  # not installed\n"
-            "import numpy as np; from skyshade.core import api\n"
+            "import numpy as np; from skyshade.core.run import api\n"
             "r = api.horizon(np.arange(400.0).reshape(20, 20) % 7, cell_size=1.0, sectors=8)\n"
             "print(r.v.dtype, type(r.v).__name__)\n")
     p = subprocess.run([sys.executable, "-c", code], cwd=ROOT, capture_output=True, text=True,

@@ -82,7 +82,7 @@ def unlocked_kernel_calls(path):
 
 
 def test_every_kernel_call_holds_the_lock():
-    files = sorted((ROOT / "core").glob("*.py")) + sorted((ROOT / "algorithms").glob("*.py"))
+    files = sorted((ROOT / "core").rglob("*.py")) + sorted((ROOT / "algorithms").glob("*.py"))
     problems, seen = [], set()
     for path in files:
         calls, modules = unlocked_kernel_calls(path)
@@ -93,7 +93,8 @@ def test_every_kernel_call_holds_the_lock():
 
 
 def test_the_lock_is_one_reentrant_process_wide_lock():
-    from skyshade.core import horizons, numba_runtime
+    from skyshade.core.horizon import horizons
+    from skyshade.core import numba_runtime
 
     assert horizons.KERNEL_LOCK is numba_runtime.KERNEL_LOCK
     with numba_runtime.KERNEL_LOCK:

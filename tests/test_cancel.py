@@ -114,7 +114,7 @@ def test_a_failing_tile_leaves_no_output(tmp_path, big_dem, monkeypatch):
     written before are deleted with the file (algorithms/tiled.py), nothing half-written."""
     import processing
 
-    from skyshade.core import jobs   # the tile pipeline the QGIS algorithms run
+    from skyshade.core.run import jobs   # the tile pipeline the QGIS algorithms run
 
     real, calls = jobs.pointshade_tile, []
 

@@ -14,7 +14,7 @@ import pytest
 from osgeo import gdal
 
 from conftest import DATA, DELFT, ROOT
-from skyshade.core import api
+from skyshade.core.run import api
 
 TESTS = pathlib.Path(__file__).resolve().parent
 # the repository root as package "skyshade" (tests/_pkg.py), qgis made unimportable first

@@ -1,5 +1,5 @@
 """Nothing lost on the command line (issue 25): outputs checked against the input and each
-other with the QGIS algorithms' code (core/outputs.py), one atomic writer (creation options
+other with the QGIS algorithms' code (core/run/outputs.py), one atomic writer (creation options
 tried first, a temporary name, SIGTERM and a killed run's leftovers cleaned up, all outputs
 committed together or none), one clear line for every refusal, and no hangs on a
 --scheduler that is not a Dask scheduler."""
@@ -313,7 +313,7 @@ LONG_KERNEL = BOOT.replace("from skyshade.cli import main\n", (
     "        x = x * numba.uint64(6364136223846793005) + numba.uint64(1442695040888963407)\n"
     "    return x\n"
     "spin(10)\n"
-    "import skyshade.core.jobs as jobs\n"
+    "import skyshade.core.run.jobs as jobs\n"
     "original = jobs.compute_tile\n"
     "def slow_tile(*a, **k):\n"
     "    print('kernel under way', file=sys.stderr, flush=True)\n"

@@ -29,8 +29,8 @@ import reference as ref  # noqa: E402
 import synthetic as S  # noqa: E402
 
 from skyshade.core.geometry import GridGeometry  # noqa: E402
-from skyshade.core.horizons import DEFAULT_SECTORS, HorizonSweep, sky_radiance  # noqa: E402
-from skyshade.core.refine import sweep_needs  # noqa: E402
+from skyshade.core.horizon.horizons import (DEFAULT_SECTORS, HorizonSweep, sky_radiance)  # noqa: E402
+from skyshade.core.horizon.refine import sweep_needs  # noqa: E402
 
 TOL_PLANE = 1e-6
 TOL = 2e-3

@@ -20,7 +20,7 @@ from conftest import DELFT, ROOT
 
 distributed = pytest.importorskip("distributed")
 
-from skyshade.core import api  # noqa: E402
+from skyshade.core.run import api  # noqa: E402
 from skyshade.cluster import DaskExecutor  # noqa: E402
 
 PRELOAD = "_pkg"   # by name from tests/ on PYTHONPATH (a preloaded file is copied elsewhere)
@@ -149,7 +149,7 @@ def test_local_cluster_from_the_command_line(tmp_path):
 
 
 def test_scheduler_that_is_not_there(tmp_path):
-    from skyshade.core.planning import InputProblem
+    from skyshade.core.run.planning import InputProblem
     with pytest.raises(InputProblem, match="--scheduler: no Dask scheduler answers"):
         DaskExecutor(scheduler="tcp://127.0.0.1:9", timeout=2)
 
@@ -158,13 +158,13 @@ def test_scheduler_that_is_not_there(tmp_path):
 @pytest.mark.parametrize("n", [int(os.environ.get("SKYSHADE_CLUSTER_N", "4000"))])
 def test_synthetic_with_a_worker_killed(skyshade_provider, tmp_path, n, monkeypatch):
     """An n x n synthetic DEM (1 m, 300 m relief) at the default tolerance, the far field
-    forced (core.far_field.MIN_CELLS lowered; 4,000^2 is just below where it starts), 8
+    forced (core.horizon.far_field.MIN_CELLS lowered; 4,000^2 is just below where it starts), 8
     sectors: the two-worker cluster, one worker killed after the first tile arrives, gives
     the QGIS algorithm's output to 1e-6, as the run without a kill does, and nothing else is
     left in the folder.  The workers make their windows of the first pyramid level from
-    their own reads (core/pyramid.py); the client sent none of it."""
+    their own reads (core/horizon/pyramid.py); the client sent none of it."""
     import processing
-    from skyshade.core import far_field
+    from skyshade.core.horizon import far_field
     monkeypatch.setattr(far_field, "MIN_CELLS", 0)
     dem = _synthetic(tmp_path / "dem.tif", n)
     out = tmp_path / "out"

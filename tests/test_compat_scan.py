@@ -106,7 +106,7 @@ def violations(source, rel="<text>"):
 def test_the_scan_covers_the_plugin():
     files = scanned_files()
     for must in ("skyshade_provider.py", "algorithms/base.py", "algorithms/styling.py",
-                 "core/horizons.py", "scripts/screenshots.py"):
+                 "core/horizon/horizons.py", "scripts/screenshots.py"):
         assert must in files, must
 
 

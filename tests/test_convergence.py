@@ -38,12 +38,12 @@ import numpy as np
 import pytest
 
 import synthetic as S
-from skyshade.core.multihillshade import multihillshade_tile
+from skyshade.core.hillshade.multihillshade import multihillshade_tile
 from skyshade.core.geometry import automatic_radius
-from skyshade.core import horizons
-from skyshade.core.horizons import scene_statistics, sky_radiance
-from skyshade.core.refine import sweep_needs
-from skyshade.core.sky_weights import sky_samples_for_count
+from skyshade.core.horizon import horizons
+from skyshade.core.horizon.horizons import scene_statistics, sky_radiance
+from skyshade.core.horizon.refine import sweep_needs
+from skyshade.core.sky.sky_weights import sky_samples_for_count
 
 SECTORS = (4, 8, 16, 32, 64, 128)
 
@@ -152,7 +152,7 @@ def test_edge_band_with_an_explicit_radius_is_exactly_the_radius(relief, monkeyp
     z, g = S.fractal_dem(160, 160, relief=relief, cell=10.0, seed=11)
     r = 200.0
     # the same sampling for crop and whole (at relief 400 m the fractal has facets steeper
-    # than core.refine's walls outside the crop: a tile's choice, method §4.8, is its own)
+    # than core.horizon.refine's walls outside the crop: a tile's choice, method §4.8, is its own)
     need = sweep_needs(z, g)
     monkeypatch.setattr(horizons, "sweep_needs", lambda *a, **k: need)
     full, _ = sky_radiance(z, g, 16, radius=r)

@@ -7,10 +7,10 @@ import pytest
 import _pkg  # noqa: F401  (registers the checkout as package 'skyshade')
 from skyshade.core.geometry import (
     EARTH_RADIUS, GridGeometry, automatic_radius, curvature_matters, horizon_tolerance_angle)
-from skyshade.core.horizons import (
-    SECTOR_CENTRE, SECTOR_MAX, SECTOR_MEAN, HorizonSweep, sector_azimuths, sky_radiance)
-from skyshade.core.radiance import apply_albedo
-from skyshade.core.tiling import halo_cells, plan_tiles
+from skyshade.core.horizon.horizons import (SECTOR_CENTRE, SECTOR_MAX, SECTOR_MEAN, HorizonSweep,
+                                            sector_azimuths, sky_radiance)
+from skyshade.core.sky.radiance import apply_albedo
+from skyshade.core.run.tiling import halo_cells, plan_tiles
 from synthetic import spectral_fractal as fractal
 
 
@@ -204,7 +204,7 @@ def test_automatic_radius_formula():
 def test_automatic_radius_keeps_error_within_tolerance():
     z = fractal(240, 240, seed=9, relief=30.0, beta=3.0)
     g = GridGeometry.projected(240, 10, 10)
-    from skyshade.core.horizons import scene_statistics
+    from skyshade.core.horizon.horizons import scene_statistics
     lo, hi, steep = scene_statistics(z, g)
     radius = automatic_radius(hi - lo, steep, 0.002)
     V0, _ = sky_radiance(z, g, 16)
@@ -275,7 +275,7 @@ def test_the_direct_march_is_the_exact_grid_line_search_within_the_radius(radius
     independent exact march (tests/reference.py) out to the same columns agrees to round-off,
     in every direction, at cells near the edge as well as inside."""
     import reference as ref
-    from skyshade.core import direction as D
+    from skyshade.core.horizon import direction as D
     n = 90
     z = fractal(n, n, seed=3, relief=40.0 * cell)
     g = GridGeometry.projected(n, cell, cell)

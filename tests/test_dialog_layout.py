@@ -58,7 +58,7 @@ def test_samples_is_a_choice_of_valid_counts_and_stays_a_count(gui):
     from qgis.core import QgsApplication, QgsProcessingParameterNumber
     from qgis.PyQt.QtWidgets import QComboBox
 
-    from skyshade.core.sky_weights import valid_counts
+    from skyshade.core.sky.sky_weights import valid_counts
 
     alg = QgsApplication.processingRegistry().createAlgorithmById("skyshade:multihillshade")
     assert isinstance(alg.parameterDefinition("SAMPLES"), QgsProcessingParameterNumber)

@@ -123,7 +123,7 @@ def test_dialog_widgets_show_ranges_defaults_and_advanced(gui, name):
                 f"{p.name()}: '&' in a label becomes a keyboard mnemonic"
             assert p.help().strip(), f"{name}.{p.name()}: no help text (units, range, default)"
             if p.name() == "SAMPLES":  # a choice of the valid counts; the value is the count
-                from skyshade.core.sky_weights import valid_counts
+                from skyshade.core.sky.sky_weights import valid_counts
 
                 assert isinstance(w, QComboBox), type(w)
                 assert [w.itemData(i) for i in range(w.count())] == valid_counts()

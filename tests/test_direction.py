@@ -1,4 +1,4 @@
-"""The direction plan (core.direction, method.html section 4.1), in plain Python: no Numba here.
+"""The direction plan (core.horizon.direction, method.html section 4.1), in plain Python: no Numba here.
 
 Each test states a property of the plan that the sweep relies on: the lines cover the tile and
 are the raster's own lines in every tile of it, the column table says where each line crosses
@@ -15,7 +15,7 @@ import pytest
 
 import _pkg  # noqa: F401
 
-from skyshade.core import direction as D
+from skyshade.core.horizon import direction as D
 from skyshade.core.geometry import GridGeometry
 from skyshade.core.tolerances import ON_GRID_LINE
 
@@ -26,7 +26,7 @@ AZIMUTHS = [0.0, 0.3, math.pi / 4, 1.1, math.pi / 2, 2.0, 3 * math.pi / 4, math.
 def test_no_numba_needed():
     """The plan is made, and testable, where Numba cannot be imported."""
     code = ("import sys; sys.modules['numba'] = None; sys.path.insert(0, sys.argv[1]); import _pkg; "
-            "from skyshade.core.direction import plan_direction; "
+            "from skyshade.core.horizon.direction import plan_direction; "
             "from skyshade.core.geometry import GridGeometry; "
             "p = plan_direction(0.3, GridGeometry.projected(5, 1.0, 1.0), (5, 7), radius=3.0); "
             "assert p.lines.window == 2 and 'numba' not in str(sys.modules.get('numba'))")

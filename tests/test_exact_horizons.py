@@ -1,4 +1,4 @@
-"""core/exact_horizons.py, the settings report's truth, against the tests' own ray march
+"""core/horizon/exact_horizons.py, the settings report's truth, against the tests' own ray march
 (tests/reference.py, written separately) and a closed form (method.html section 9)."""
 import numpy as np
 import pytest
@@ -7,7 +7,7 @@ import synthetic as S
 from reference import dense_horizons, dense_radiance
 from test_reference_accuracy import load_dem
 from conftest import DELFT
-from skyshade.core.exact_horizons import azimuths, exact_horizons, exact_radiance
+from skyshade.core.horizon.exact_horizons import azimuths, exact_horizons, exact_radiance
 
 
 def _interior_cells(z, n, seed):

@@ -1,5 +1,5 @@
 """Every face offers every parameter: the QGIS algorithms, the ``skyshade`` command line and
-the Python API are made from one table (core/parameters.py), so each parameter and output of
+the Python API are made from one table (core/run/parameters.py), so each parameter and output of
 a QGIS algorithm is on the command line (with QGIS's default in ``--help``) and in the API
 (with QGIS's default as the keyword's), and a run through the command line writes the
 numbers qgis_process writes.
@@ -16,7 +16,7 @@ from osgeo import gdal
 from qgis.core import QgsProcessingDestinationParameter
 
 from conftest import DELFT
-from skyshade.core import api, parameters
+from skyshade.core.run import api, parameters
 from test_cli import skyshade
 
 ALGORITHMS = ("horizon", "multihillshade", "pointshade")
@@ -189,7 +189,7 @@ def test_api_openness_and_coloured_sky():
 
 def test_rules_are_one_for_api_and_cli(tmp_path):
     """The command line and the API refuse a value by the same rule, in the same words."""
-    from skyshade.core.planning import InputProblem
+    from skyshade.core.run.planning import InputProblem
     with pytest.raises(InputProblem) as e:
         api.horizon(np.zeros((10, 10)), cell_size=1.0, tolerance=0.0)
     p = skyshade("horizon", DELFT, tmp_path / "v.tif", "--tolerance", "0")
@@ -218,7 +218,7 @@ def test_rules_are_one_for_api_and_cli(tmp_path):
     ("pointshade", dict(z_factor=-2.0), "Z_FACTOR: -2.0 is not a usable vertical exaggeration"),
 ])
 def test_api_refuses_in_qgis_words(name, kwargs, words):
-    from skyshade.core.planning import InputProblem
+    from skyshade.core.run.planning import InputProblem
     with pytest.raises(InputProblem) as e:
         getattr(api, name)(np.zeros((10, 10)), cell_size=1.0, **kwargs)
     assert str(e.value).startswith(words), str(e.value)

@@ -36,11 +36,11 @@ from qgis.core import QgsProcessingException, QgsProcessingFeedback
 import reference as ref
 import synthetic as S
 from mh_helpers import read
-from skyshade.core.gdal_hillshade import QUANTUM
+from skyshade.core.hillshade.gdal_hillshade import QUANTUM
 from skyshade.core.geometry import GridGeometry
-from skyshade.core.horizons import sky_radiance
-from skyshade.core.refine import sweep_needs
-from skyshade.core.sky_weights import sky_samples_for_count
+from skyshade.core.horizon.horizons import sky_radiance
+from skyshade.core.horizon.refine import sweep_needs
+from skyshade.core.sky.sky_weights import sky_samples_for_count
 from feedbacks import LogFeedback
 
 gdal.UseExceptions()

@@ -9,10 +9,10 @@ import numpy as np
 import pytest
 
 import _pkg  # noqa: F401  (registers the checkout as package 'skyshade')
-from skyshade.core.far_field import FIRST_FACTOR, LEVEL_RATIO, level_bound, plan_far_field
+from skyshade.core.horizon.far_field import FIRST_FACTOR, LEVEL_RATIO, level_bound, plan_far_field
 from skyshade.core.geometry import DEFAULT_TOLERANCE, GridGeometry
-from skyshade.core.horizons import HorizonSweep, scene_statistics, sky_radiance
-from skyshade.core.pyramid import Pyramid, block_max
+from skyshade.core.horizon.horizons import HorizonSweep, scene_statistics, sky_radiance
+from skyshade.core.horizon.pyramid import Pyramid, block_max
 from synthetic import spectral_fractal
 
 # a loose tolerance keeps K (and the test rasters) small: K = 16 coarse cells
@@ -247,9 +247,9 @@ def test_earth_curvature_lowers_far_terrain():
 
 
 def test_point_shadows_and_multihillshade_take_the_far_field():
-    from skyshade.core.multihillshade import multihillshade_tile
-    from skyshade.core.shadows import point_lit_mask
-    from skyshade.core.sky_weights import sky_samples_for_count
+    from skyshade.core.hillshade.multihillshade import multihillshade_tile
+    from skyshade.core.hillshade.shadows import point_lit_mask
+    from skyshade.core.sky.sky_weights import sky_samples_for_count
     z, g, wall_at, height = _distant_wall(height=120.0)
     plan = _plan(z, g)
     pyr = Pyramid.from_array(z, g, plan)

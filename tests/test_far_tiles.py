@@ -2,7 +2,7 @@
 plan's near radius, every tile's sweep given the raster's pyramid.
 
 A 600 x 600 DEM of 10 m cells is far below the size at which a run takes the far field, so
-the tests lower ``core.far_field.MIN_CELLS``; TOLERANCE 0.01 gives a near radius
+the tests lower ``core.horizon.far_field.MIN_CELLS``; TOLERANCE 0.01 gives a near radius
 of 720 m (a halo of 74 cells) and two coarse levels.  Results must not depend on TILE_SIZE
 (1e-6; one tile, 3 x 3 and 2 x 2 tiles), the log must say which levels were used, and the
 far field must stay within its error bound of the exact sweep.
@@ -25,7 +25,7 @@ def dem(tmp_path_factory):
 
 @pytest.fixture
 def far_on(monkeypatch):
-    from skyshade.core import far_field
+    from skyshade.core.horizon import far_field
     monkeypatch.setattr(far_field, "MIN_CELLS", 0)
 
 
@@ -61,7 +61,7 @@ def test_horizon_far_field_independent_of_tile_size(dem, tmp_path, far_on):
 def test_horizon_far_field_within_its_bound_of_exact(dem, tmp_path, monkeypatch):
     exact, log = _run("horizon", dem, tmp_path, "exact", SECTORS=16, TOLERANCE=0.01, TILE_SIZE=0)
     assert "Far field" not in log
-    from skyshade.core import far_field
+    from skyshade.core.horizon import far_field
     monkeypatch.setattr(far_field, "MIN_CELLS", 0)
     far, log = _run("horizon", dem, tmp_path, "far", SECTORS=16, TOLERANCE=0.01, TILE_SIZE=200)
     v0, v1 = exact["OUTPUT"], far["OUTPUT"]

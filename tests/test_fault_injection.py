@@ -195,7 +195,7 @@ def test_damaged_numba_cache_names_the_folder_to_delete(tmp_path):
 
 @pytest.mark.slow
 def test_killed_command_line_runs_leave_the_previous_files_or_complete_ones(tmp_path):
-    """The ``skyshade`` command (cli.py, core/rasters.py's writer) killed at random moments,
+    """The ``skyshade`` command (cli.py, core/run/rasters.py's writer) killed at random moments,
     with two outputs: each destination holds its previous file or the complete new one, the
     two never mixed (both previous or both new: committed together); after SIGTERM no
     temporary file and exit 143 (or 0: finished first); the next run removes what a SIGKILL

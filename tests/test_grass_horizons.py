@@ -1,4 +1,4 @@
-"""HORIZONS_GRASS (core/grass_horizons.py): horizons as GRASS's r.horizon writes them, for
+"""HORIZONS_GRASS (core/horizon/grass_horizons.py): horizons as GRASS's r.horizon writes them, for
 r.sun.  r.horizon's names (G_generate_basename), its directions (counter-clockwise from
 east), radians, never below 0; against a closed form on a strip of high ground; the file
 run's folder (complete or nothing); every bad input named; the same numbers through
@@ -10,8 +10,9 @@ import os
 import numpy as np
 import pytest
 
-from skyshade.core import api, grass_horizons
-from skyshade.core.planning import InputProblem
+from skyshade.core.run import api
+from skyshade.core.horizon import grass_horizons
+from skyshade.core.run.planning import InputProblem
 from test_cli import skyshade
 
 H, DY, TOP = 30.0, 10.0, 9   # the strip: rows 0..TOP, H metres high, on a level plain

@@ -19,7 +19,7 @@ _spec = importlib.util.spec_from_file_location("help_numbers", ROOT / "scripts" 
 hn = importlib.util.module_from_spec(_spec)
 _spec.loader.exec_module(hn)
 
-from skyshade.core.sky_weights import sky_samples_for_count  # noqa: E402
+from skyshade.core.sky.sky_weights import sky_samples_for_count  # noqa: E402
 
 
 def shown(key):
@@ -79,7 +79,7 @@ def test_sector_max_bias_matches_the_help():
     assert m["max_32"] < m["max_48"] < 0
     # the dialog's help string quotes the same (no marker possible in a tr() string); it is
     # SECTOR_VALUE's help in the parameter table
-    src = (ROOT / "core" / "parameters.py").read_text()
+    src = (ROOT / "core" / "run" / "parameters.py").read_text()
     for key in ("max_48", "max_32"):
         assert f"{abs(m[key]):.3f}" in re.sub(r'"\s*"', "", src), key
 

@@ -5,7 +5,7 @@
   needs another's name should not be needed by it.
 * No private name (a leading underscore, not a dunder) imported from another module of the
   package (``from .m import _x``, ``m._x`` on an imported module), and no private module
-  (``core._horizon_kernels``) imported from outside the package that holds it: what another
+  (``core.kernels.horizon_entry``) imported from outside the package that holds it: what another
   module needs is a public interface, or it belongs in that module.
 * No module over 600 lines.
 
@@ -112,7 +112,7 @@ class Package:
 
     def module_aliases(self, module):
         """Local name -> package module, for the names ``module``'s imports bind to modules
-        (``import skyshade.core.api`` binds ``skyshade`` to the root package)."""
+        (``import skyshade.core.run.api`` binds ``skyshade`` to the root package)."""
         aliases = {}
         for node in ast.walk(self.trees[module]):
             if isinstance(node, ast.Import):
@@ -242,7 +242,7 @@ def package():
 
 def test_production_modules_found(package):
     """The reader sees the package (a wrong root would pass every check vacuously)."""
-    for name in ("skyshade", "skyshade.cli", "skyshade.core.api", "skyshade.algorithms.base",
+    for name in ("skyshade", "skyshade.cli", "skyshade.core.run.api", "skyshade.algorithms.base",
                  "skyshade.core.kernels.lines"):
         assert name in package.trees
     assert not any(rel.startswith(("tests/", "scripts/")) for rel in package.files.values())

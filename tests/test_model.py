@@ -13,7 +13,7 @@ from osgeo import gdal
 
 from conftest import DELFT, ROOT, run_qgis_process
 from test_plugin import expected_algorithms
-from skyshade.core.horizons import DEFAULT_SECTORS
+from skyshade.core.horizon.horizons import DEFAULT_SECTORS
 
 gdal.UseExceptions()
 

@@ -22,10 +22,10 @@ from qgis.core import QgsProcessingException, QgsProcessingFeedback
 from mh_helpers import (
     BIG_TUJUNGA, COLORADO, DELFT, complete_windows, crop, gdal_hillshade_file, read, rms, run,
     write_tif)
-from skyshade.core.gdal_hillshade import DECODE, QUANTUM, TileHillshader, encode_expected
+from skyshade.core.hillshade.gdal_hillshade import DECODE, QUANTUM, TileHillshader, encode_expected
 from skyshade.core.geometry import GridGeometry
-from skyshade.core.horizons import HorizonSweep
-from skyshade.core.sky_weights import TABLE1_COUNTS, sky_samples_for_count
+from skyshade.core.horizon.horizons import HorizonSweep
+from skyshade.core.sky.sky_weights import TABLE1_COUNTS, sky_samples_for_count
 
 pytestmark = pytest.mark.usefixtures("skyshade_provider")
 

@@ -35,7 +35,7 @@ def numba_hidden(monkeypatch):
     monkeypatch.setitem(sys.modules, "numba", None)
     monkeypatch.setattr(numba_runtime, "_loaded", {})
     for name in list(sys.modules):
-        if name.startswith("skyshade.core.") and name.rsplit(".", 1)[1].endswith("_kernels"):
+        if name.startswith("skyshade.core.kernels."):
             monkeypatch.delitem(sys.modules, name)
     yield monkeypatch
 

@@ -1,4 +1,4 @@
-"""Topographic openness from sector horizons (core/openness.py; Yokoyama et al. 2002). No QGIS.
+"""Topographic openness from sector horizons (core/sky/openness.py; Yokoyama et al. 2002). No QGIS.
 
 Horizons here come from closed forms or from an independent ray march over an analytic height
 function (``ray_horizon``: the largest and the smallest elevation tangent of samples every
@@ -10,7 +10,7 @@ import numpy as np
 import pytest
 
 import _pkg  # noqa: F401  (registers the checkout as package 'skyshade')
-from skyshade.core.openness import openness
+from skyshade.core.sky.openness import openness
 
 
 def positive_openness(H, unknown="exclude", weights=None):
@@ -176,13 +176,13 @@ def test_unequal_sector_weights():
         openness(H, weights=w[:3])
 
 
-# -- per-sector accumulation on the sweep (core/openness.py, core/kernels/horizon_sums.py) --------
+# -- per-sector accumulation on the sweep (core/sky/openness.py, core/kernels/horizon_sums.py) --------
 # These run the sweep; the truth is openness() of the stacked sector horizons above, or a closed
 # form.
 
 
 def _sweep_stack(sweep, n_sectors):
-    from skyshade.core.direction import sector_azimuths
+    from skyshade.core.horizon.direction import sector_azimuths
 
     return np.stack([sweep.horizon_tan(phi) for phi in sector_azimuths(n_sectors)])
 
@@ -196,8 +196,8 @@ def _fractal_with_holes():
 
 
 def test_sums_equal_openness_of_the_stacked_sectors():
-    from skyshade.core.horizons import HorizonSweep, sky_radiance
-    from skyshade.core.openness import OpennessSums, inverted_sweep, negative_openness_tile
+    from skyshade.core.horizon.horizons import HorizonSweep, sky_radiance
+    from skyshade.core.sky.openness import OpennessSums, inverted_sweep, negative_openness_tile
 
     z, g = _fractal_with_holes()
     ns = 16
@@ -216,7 +216,7 @@ def test_sums_equal_openness_of_the_stacked_sectors():
 
 
 def test_sky_view_only_is_the_same_bits_without_v():
-    from skyshade.core.horizons import sky_radiance
+    from skyshade.core.horizon.horizons import sky_radiance
 
     z, g = _fractal_with_holes()
     V, S = sky_radiance(z, g, 16, radius=300.0)
@@ -230,8 +230,8 @@ def test_negative_openness_with_curvature_on_a_plain():
     Positive openness: 90 + the nearest sample's tiny drop; negative: 90 - atan(L / 2R) at the
     radius L (the sweep of -z sees the far plain rising)."""
     from skyshade.core.geometry import EARTH_RADIUS, GridGeometry
-    from skyshade.core.horizons import sky_radiance
-    from skyshade.core.openness import OpennessSums, negative_openness_tile
+    from skyshade.core.horizon.horizons import sky_radiance
+    from skyshade.core.sky.openness import OpennessSums, negative_openness_tile
 
     n, cell, L = 321, 100.0, 12000.0
     z = np.zeros((n, n))

@@ -18,7 +18,7 @@ ROOT = pathlib.Path(__file__).resolve().parents[1]
 sys.path.insert(0, str(ROOT / "scripts"))
 pf = pytest.importorskip("paper_figures")
 
-from skyshade.core.sky_weights import TABLE1_COUNTS, sky_samples_for_count  # noqa: E402
+from skyshade.core.sky.sky_weights import TABLE1_COUNTS, sky_samples_for_count  # noqa: E402
 
 CSV = ROOT / "help" / "paper_figures.csv"
 

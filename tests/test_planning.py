@@ -1,4 +1,4 @@
-"""core/planning.py, the one set of planning rules of the QGIS algorithms and the API: the far
+"""core/run/planning.py, the one set of planning rules of the QGIS algorithms and the API: the far
 field's tiles by FAR_TILE_BYTES, and the QGIS glue's tr() wording of its problems and notes
 (algorithms/plan_messages.py) equal to the English the API gives, so that the two never drift."""
 import math
@@ -6,8 +6,8 @@ import math
 import numpy as np
 import pytest
 
-from skyshade.core import planning
-from skyshade.core.far_field import FarFieldPlan
+from skyshade.core.run import planning
+from skyshade.core.horizon.far_field import FarFieldPlan
 from skyshade.core.geometry import GridGeometry
 
 G = GridGeometry.projected(3000, 1.0, -1.0)

@@ -116,7 +116,7 @@ def test_import_never_touches_iface(tmp_path):
     """In a fresh interpreter with qgis.utils.iface a tripwire: import every module, load."""
     modules = sorted(
         "skyshade." + os.path.splitext(os.path.relpath(p, ROOT))[0].replace(os.sep, ".")
-        for sub in ("algorithms", "core") for p in (ROOT / sub).glob("*.py"))
+        for sub in ("algorithms", "core") for p in (ROOT / sub).rglob("*.py"))
     script = textwrap.dedent(f"""
         import importlib, os, sys
         sys.path.insert(0, {str(ROOT / 'tests')!r})

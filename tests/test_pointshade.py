@@ -1,4 +1,4 @@
-"""skyshade:pointshade (paper Figures 7(c,d), 8(c,d)) and core.shadows."""
+"""skyshade:pointshade (paper Figures 7(c,d), 8(c,d)) and core.hillshade.shadows."""
 import math
 
 import numpy as np
@@ -7,17 +7,16 @@ from qgis.core import QgsProcessingException
 
 from mh_helpers import (
     BIG_TUJUNGA, complete_windows, crop, gdal_hillshade_file, read, run, write_tif)
-from skyshade.core.gdal_hillshade import DECODE, QUANTUM, encode_expected
+from skyshade.core.hillshade.gdal_hillshade import DECODE, QUANTUM, encode_expected
 from skyshade.core.geometry import GridGeometry
-from skyshade.core.horizons import HorizonSweep, scene_statistics
-from skyshade.core.shadows import (
-    PAPER_SHADOW_WEIGHT, apply_point_shadow, lit_mask, point_lit_mask, ring_lit_masks,
-    shadow_radius)
+from skyshade.core.horizon.horizons import HorizonSweep, scene_statistics
+from skyshade.core.hillshade.shadows import (PAPER_SHADOW_WEIGHT, apply_point_shadow, lit_mask,
+                                             point_lit_mask, ring_lit_masks, shadow_radius)
 
 provider = pytest.mark.usefixtures("skyshade_provider")
 
 
-# -- core.shadows (no QGIS) --------------------------------------------------------------------
+# -- core.hillshade.shadows (no QGIS) --------------------------------------------------------------------
 
 
 def test_apply_point_shadow_is_the_papers_four_to_one():

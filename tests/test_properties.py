@@ -19,13 +19,13 @@ import pytest
 from hypothesis import HealthCheck, given, settings
 from hypothesis import strategies as st
 
-from skyshade.core.gdal_hillshade import QUANTUM
-from skyshade.core.multihillshade import multihillshade_tile, pointshade_tile
+from skyshade.core.hillshade.gdal_hillshade import QUANTUM
+from skyshade.core.hillshade.multihillshade import multihillshade_tile, pointshade_tile
 from skyshade.core.geometry import GridGeometry
-from skyshade.core import horizons
-from skyshade.core.horizons import SECTOR_CENTRE, SECTOR_MAX, SECTOR_MEAN, sky_radiance
-from skyshade.core.refine import sweep_needs
-from skyshade.core.sky_weights import sky_samples_for_count
+from skyshade.core.horizon import horizons
+from skyshade.core.horizon.horizons import SECTOR_CENTRE, SECTOR_MAX, SECTOR_MEAN, sky_radiance
+from skyshade.core.horizon.refine import sweep_needs
+from skyshade.core.sky.sky_weights import sky_samples_for_count
 
 SETTINGS = dict(deadline=None, derandomize=True, database=None,
                 suppress_health_check=[HealthCheck.too_slow, HealthCheck.data_too_large])
@@ -96,7 +96,7 @@ def test_horizon_within_0_1(dem, sectors, mode):
 @given(dems(max_side=10), st.sampled_from([9, 25]), st.booleans())
 def test_multihillshade_within_0_1(dem, samples, shadows):
     """Clipped to 1: GDAL's Byte rounding alone lifted open flats to 1 + 0.0039 at 25
-    sources (reported; core.multihillshade now clips, which only removes error: V never exceeds 1)."""
+    sources (reported; core.hillshade.multihillshade now clips, which only removes error: V never exceeds 1)."""
     z, g = dem
     V = multihillshade_tile(z, g, sky_samples_for_count(samples), shadows)
     _sane(V, z)

@@ -41,7 +41,7 @@ import reference as ref  # noqa: E402
 import synthetic as S  # noqa: E402
 
 from skyshade.core.geometry import GridGeometry  # noqa: E402
-from skyshade.core.horizons import DEFAULT_SECTORS, sky_radiance  # noqa: E402
+from skyshade.core.horizon.horizons import DEFAULT_SECTORS, sky_radiance  # noqa: E402
 
 DATA = ROOT / "data"
 N_CELLS = 300

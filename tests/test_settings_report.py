@@ -1,7 +1,7 @@
 """skyshade:settingsreport from qgis_process, and its recommendation checked against the dense reference.
 
 The report scores its candidates against the core's own exact ray march
-(core/exact_horizons.py); the checks here use tests/reference.py instead,
+(core/horizon/exact_horizons.py); the checks here use tests/reference.py instead,
 written separately, on cells the report did not score.
 """
 import json
@@ -13,13 +13,12 @@ from osgeo import gdal
 from conftest import BIG_TUJUNGA, DATA, run_qgis_process
 from reference import dense_radiance
 from test_reference_accuracy import load_dem
-from skyshade.core.settings_eval import (
-    P99_FACTOR, Trial, evaluate, pareto, recommend, representative_window,
-)
+from skyshade.core.run.settings_eval import (P99_FACTOR, Trial, evaluate, pareto, recommend,
+                                             representative_window)
 from skyshade.core.geometry import GridGeometry
-from skyshade.core.horizons import sky_radiance
-from skyshade.core.multihillshade import multihillshade_tile
-from skyshade.core.sky_weights import sky_samples_for_count
+from skyshade.core.horizon.horizons import sky_radiance
+from skyshade.core.hillshade.multihillshade import multihillshade_tile
+from skyshade.core.sky.sky_weights import sky_samples_for_count
 
 gdal.UseExceptions()
 
@@ -138,8 +137,8 @@ def test_report_radius_never_exceeds_the_diagonal_and_states_its_prediction():
     diagonal; every trial is timed at the sample's two sizes, and the report states each
     setting's predicted whole-raster time (the recommendation's in its advice)."""
     from skyshade.algorithms.settingsreport import estimates, report_html
-    from skyshade.core.planning import Scene
-    from skyshade.core.settings_eval import whole_raster_seconds
+    from skyshade.core.run.planning import Scene
+    from skyshade.core.run.settings_eval import whole_raster_seconds
     n = 48
     y, x = np.mgrid[0:n, 0:n]
     z = 400.0 * np.exp(-((x - 20.0) ** 2 + (y - 24.0) ** 2) / 40.0)
@@ -177,7 +176,7 @@ def test_recommend_takes_the_smallest_setting_of_each_method_that_meets_the_targ
 def test_cost_fit_recovers_a_fixed_part_and_a_part_per_cell():
     """Made-up timings on a line: the fit returns it and predicts a bigger raster on it;
     scaling by cell count alone would over-predict by the fixed part times the scale."""
-    from skyshade.core.run_time import CostFit, RunOverhead, fit_cost
+    from skyshade.core.run.run_time import CostFit, RunOverhead, fit_cost
     a, b = 0.2, 2e-6
     fit = fit_cost(40_000, a + b * 40_000, 160_000, a + b * 160_000)
     assert fit.fixed == pytest.approx(a) and fit.per_cell == pytest.approx(b)
@@ -201,8 +200,8 @@ def test_small_window_and_run_tiles():
     """The smaller timing window is centred and about a quarter of the sample; the run's
     tiles are the algorithms' plan (one tile where the radius reaches across the raster,
     several read windows with halos where it does not)."""
-    from skyshade.core.planning import Scene
-    from skyshade.core.run_time import run_tile_cells, small_window
+    from skyshade.core.run.planning import Scene
+    from skyshade.core.run.run_time import run_tile_cells, small_window
     rs, cs = small_window((400, 300))
     assert (rs, cs) == (slice(100, 300), slice(75, 225))
     assert small_window((10, 10)) == (slice(1, 9), slice(1, 9))

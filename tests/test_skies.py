@@ -1,5 +1,5 @@
-"""Sky models, their sector tables and source weights (core/sky_model.py, core/sky_tables.py,
-core/sky_weights.py; method.html sections 2 and 7; paper 2.1, 2.2, 3.2.2).
+"""Sky models, their sector tables and source weights (core/sky/sky_model.py, core/sky/sky_tables.py,
+core/sky/sky_weights.py; method.html sections 2 and 7; paper 2.1, 2.2, 3.2.2).
 
 The reference here is independent of the tables: equation 1 integrated by brute force over the
 visible hemisphere, ``V = (1/pi) int L max(0, cos gamma) cos theta dtheta dphi`` for theta above
@@ -13,10 +13,10 @@ import numpy as np
 import pytest
 
 import _pkg  # noqa: F401  (registers the checkout as package 'skyshade')
-from skyshade.core import sky_model, sky_tables, sky_weights
-from skyshade.core.sky_model import parse_sky
-from skyshade.core.sky_tables import DEFAULT_TOL, refined_sector_bounds, sector_tables
-from skyshade.core.sky_weights import sky_samples_for_count, source_weights
+from skyshade.core.sky import sky_model, sky_tables, sky_weights
+from skyshade.core.sky.sky_model import parse_sky
+from skyshade.core.sky.sky_tables import DEFAULT_TOL, refined_sector_bounds, sector_tables
+from skyshade.core.sky.sky_weights import sky_samples_for_count, source_weights
 from sky_reference import sky_radiance_from_horizons, uniform_closed_form
 
 HP = 0.5 * math.pi

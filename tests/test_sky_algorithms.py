@@ -178,7 +178,7 @@ def test_sky_with_point_shadow_horizons_and_sky_view(skyshade_provider, tmp_path
     """A refined spot sky: HORIZONS has the terrain's SECTORS bands (issue 25: not one per
     swept sector), SKY_VIEW is the sky's alone, the point shadow and the albedo apply to every
     band."""
-    from skyshade.core.sky_tables import sweep_tables
+    from skyshade.core.sky.sky_tables import sweep_tables
 
     dem = crop("bigtujunga", tmp_path)
     spec = "spot:300,35,400,1;overcast:0.5,rgb=0.7/0.8/1"

@@ -16,10 +16,9 @@ import pytest
 import _pkg  # noqa: F401  (registers the checkout as package 'skyshade')
 import synthetic as syn
 from skyshade.core.geometry import GridGeometry
-from skyshade.core.horizons import (
-    SECTOR_MAX, SECTOR_MEAN, HorizonSweep, sky_radiance)
-from skyshade.core.sky_model import parse_sky
-from skyshade.core.sky_tables import sweep_tables
+from skyshade.core.horizon.horizons import SECTOR_MAX, SECTOR_MEAN, HorizonSweep, sky_radiance
+from skyshade.core.sky.sky_model import parse_sky
+from skyshade.core.sky.sky_tables import sweep_tables
 from sky_reference import sky_radiance_from_horizons
 from test_skies import SKIES, brute_v, sky
 

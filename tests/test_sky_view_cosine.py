@@ -17,8 +17,8 @@ import synthetic as S
 from conftest import DATA
 from test_reference_accuracy import DEMS, load_dem, sample_cells
 
-from skyshade.core.horizons import sky_radiance
-from skyshade.core.sky_view import CosineSkyViewSums, cosine_sky_view, visible_sky_fraction
+from skyshade.core.horizon.horizons import sky_radiance
+from skyshade.core.sky.sky_view import CosineSkyViewSums, cosine_sky_view, visible_sky_fraction
 
 MEAN_TARGET = 0.001
 P99_TARGET = 0.005
@@ -173,7 +173,7 @@ def test_api_and_command_line(tmp_path):
     fields unpack as before."""
     from osgeo import gdal
     from skyshade import cli
-    from skyshade.core import api
+    from skyshade.core.run import api
     from skyshade.core.geometry import GridGeometry
     z, g = S.fractal_dem(64, 64, cell=10.0, seed=2, beta=3.6, relief=300.0)
     r = api.horizon(z, cell_size=10.0, sectors=16, radius=1e6, sky_view_cosine=True)

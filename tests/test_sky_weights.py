@@ -5,9 +5,9 @@ import numpy as np
 import pytest
 
 import _pkg  # noqa: F401  (registers the checkout as package 'skyshade')
-from skyshade.core.sky_weights import (
-    TABLE1_COUNTS, TABLE1_M, TABLE1_SPACING_DEG, count_for_m, ring_weight, samples_to_m,
-    sky_samples, sky_samples_for_count, valid_counts, zenith_weight)
+from skyshade.core.sky.sky_weights import (TABLE1_COUNTS, TABLE1_M, TABLE1_SPACING_DEG,
+                                           count_for_m, ring_weight, samples_to_m, sky_samples,
+                                           sky_samples_for_count, valid_counts, zenith_weight)
 
 # NumPy 2.0 renamed trapz to trapezoid (2.4 removed trapz); NumPy 1.24 (QGIS 3.22) has only trapz
 _trapezoid = getattr(np, "trapezoid", None) or getattr(np, "trapz")

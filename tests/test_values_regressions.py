@@ -12,8 +12,8 @@ import pytest
 from osgeo import gdal, osr
 
 from conftest import ROOT
-from skyshade.core import sky_model, sky_tables, sky_weights
-from skyshade.core.sky_weights import sky_samples, samples_to_m
+from skyshade.core.sky import sky_model, sky_tables, sky_weights
+from skyshade.core.sky.sky_weights import sky_samples, samples_to_m
 
 NARROW_100 = ";".join(f"spot:{(i * 37) % 360},{10 + (i * 13) % 70},10000,1" for i in range(100))
 
@@ -125,7 +125,7 @@ def test_openness_on_one_row_and_one_column_rasters(skyshade_provider, tmp_path,
 
 def test_openness_still_nodata_at_nodata_and_edges_mean_known():
     """The controls: nodata stays NaN; a cell knowing some directions keeps their mean."""
-    from skyshade.core.openness import openness
+    from skyshade.core.sky.openness import openness
 
     H = np.full((4, 2, 2), -np.inf)
     H[:, 0, 1] = np.nan
@@ -261,7 +261,7 @@ def test_kernels_are_cached_in_the_keyed_folder(tmp_path):
     import sys
 
     code = ("import sys; sys.path.insert(0, {tests!r}); import _pkg; _pkg.ensure_package(); "
-            "from skyshade.core import numba_runtime; numba_runtime.kernels('_horizon_kernels'); "
+            "from skyshade.core import numba_runtime; numba_runtime.kernels('kernels.horizon_entry'); "
             "import numba; print(numba.config.CACHE_DIR)").format(tests=str(ROOT / "tests"))
     base = os.environ.get("NUMBA_CACHE_DIR") or str(ROOT / "build" / "numba-cache")
     base = os.path.dirname(base) if os.path.basename(base).startswith("skyshade-") else base

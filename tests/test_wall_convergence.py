@@ -3,7 +3,7 @@
 On the Delft lidar DSM the sweep's error used to level off near 0.0008 mean and 0.007
 p99 whatever the sectors (the blend between lines a cell apart beyond an 8-column near
 field, method §4.4-4.5, and one ray a sector).  A tile with walls is now swept with a
-64-column near field and 3 rays a sector (core/refine.py).  Targets against the tests'
+64-column near field and 3 rays a sector (core/horizon/refine.py).  Targets against the tests'
 independent reference (tests/reference.py, grid-line surface, 1,440 azimuths): at 48
 sectors mean |dV| <= 0.001 and p99 <= 0.005; at 192 mean <= 0.0005 and p99 <= 0.002.
 The fast test takes a crop of Delft and fewer cells; the slow one the 300 cells of
@@ -18,11 +18,11 @@ import reference as ref
 import synthetic as S
 from test_reference_accuracy import load_dem, sample_cells, stats
 
-from skyshade.core import horizons as HZ
-from skyshade.core.direction import NEAR_COLUMNS
+from skyshade.core.horizon import horizons as HZ
+from skyshade.core.horizon.direction import NEAR_COLUMNS
 from skyshade.core.geometry import GridGeometry
-from skyshade.core.horizons import sky_radiance
-from skyshade.core.refine import SUB_RAYS, WALL_NEAR_COLUMNS, sweep_needs, wall_cells
+from skyshade.core.horizon.horizons import sky_radiance
+from skyshade.core.horizon.refine import SUB_RAYS, WALL_NEAR_COLUMNS, sweep_needs, wall_cells
 
 DELFT = pathlib.Path(__file__).resolve().parents[1] / "data" / "delft_ahn3_dsm_1m.tif"
 TARGETS = {48: (0.001, 0.005), 192: (0.0005, 0.002)}

@@ -16,7 +16,7 @@ import math
 import numpy as np
 from numba import njit, prange
 
-from ..direction import Columns, Direction, Lines, Steps, Surface
+from ..horizon.direction import Columns, Direction, Lines, Steps, Surface
 from ..tolerances import BEFORE_EVERY_COLUMN, ON_GRID_LINE
 from .hull import Hull, push_far, push_near, steeper, walk
 from .lines import column_samples, column_step, line_columns, store_sample

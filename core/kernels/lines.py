@@ -1,6 +1,6 @@
 """The grid-line surface along one sweep line (method.html sections 3, 4.1 and 4.3).
 
-Line k of a direction (``core.direction``) passes the oriented row
+Line k of a direction (``core.horizon.direction``) passes the oriented row
 ``k + phase + s * column``.  Its heights are sampled where it crosses grid
 lines: every column grid line, and every row grid line crossed between two
 columns.  On grid lines the bilinear surface is linear, so these samples and

@@ -10,7 +10,7 @@ def near_field(heights, pattern, ray_step, inv_re, has_nan, H, box):
 
     The ray from a cell centre crosses the grid lines at the same offsets
     from every cell of the tile, so its samples are a pattern made once per
-    direction (``core.direction.NearPattern``, offsets in the tile's own
+    direction (``core.horizon.direction.NearPattern``, offsets in the tile's own
     frame); one column step of the sweep is ``ray_step[r]`` metres.  These
     are the grid-line crossings a sweep line samples (method §3), so this is
     the exact near horizon of that surface.  Each sample is one pass over a

@@ -1,6 +1,6 @@
 """Working records of the sweep kernels (method.html section 4), made inside the kernels.
 
-The per-direction inputs are in ``core.direction`` (``Direction`` and its parts).
+The per-direction inputs are in ``core.horizon.direction`` (``Direction`` and its parts).
 """
 from collections import namedtuple
 

@@ -3,7 +3,7 @@
 The uniform sky keeps its closed form (``radiance.radiance_from_tan``); any other sky (CIE
 overcast, cos^n spots, several at once, red-green-blue) reads its sector's tables
 ``(A, Bs, Bc)`` at the clamped horizon, on the grid uniform in ``u = t / (1 + t)`` of
-``core.sky_tables`` (so no arctangent is needed), and adds ``weight cos d (A - p Bs - q Bc)``
+``core.sky.sky_tables`` (so no arctangent is needed), and adds ``weight cos d (A - p Bs - q Bc)``
 to every band's V.  ``sector_term`` of tests/sky_reference.py is the NumPy reference of this
 arithmetic.
 """

@@ -1,6 +1,6 @@
 """The line sweep of one direction: far-field horizon tangents (method.html section 4).
 
-Lines k = first .. first + count - 1 of a :class:`core.direction.Direction`
+Lines k = first .. first + count - 1 of a :class:`core.horizon.direction.Direction`
 are swept in contiguous runs, one run per chunk of a parallel loop.  Each
 line's samples (``lines.column_samples``) go into one upper convex hull
 (``hull``); each column's two neighbouring cells ask it for their far-field
@@ -32,7 +32,7 @@ import numpy as np
 from numba import njit, prange, types
 from numba.extending import overload
 
-from ..direction import Columns, Direction, Lines, Steps, Surface
+from ..horizon.direction import Columns, Direction, Lines, Steps, Surface
 from ..tolerances import BEFORE_EVERY_COLUMN, ON_GRID_LINE
 from .blend import put_cell
 from .hull import Hull, push_far, push_near, tangent

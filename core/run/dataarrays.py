@@ -7,9 +7,9 @@ and ``_FillValue`` / ``scale_factor`` / ``add_offset`` attributes; a south-up ar
 DataArray runs as an array does; a Dask-backed one gives Dask-backed results, one chunk per
 tile of the run's plan: each chunk's task reads its tile's window (core + the plan's halo)
 from the input's graph and computes its core cells with the same core call as a run in one
-process (core/jobs.py), so that ``.compute()`` runs tile by tile and gives the same numbers.
+process (core/run/jobs.py), so that ``.compute()`` runs tile by tile and gives the same numbers.
 The scene's statistics and, with the far field, its coarse pyramid are read from the data
-once, when the function is called (as core/api.py and cluster.py do).
+once, when the function is called (as core/run/api.py and cluster.py do).
 
 xarray and Dask are imported only when a DataArray is given: the API works without them.
 """
@@ -240,7 +240,7 @@ def _wrap(g, a, name, descriptions, settings):
     lead = {"horizons": "azimuth", "horizons_grass": "direction"}.get(name, "band")
     coords = dict(t.coords)
     if name == "horizons_grass":   # r.horizon's: degrees counter-clockwise from east
-        from .grass_horizons import angles
+        from ..horizon.grass_horizons import angles
         coords["direction"] = angles(settings["horizon_step"])
     if name == "horizons":
         n, tables = settings["sectors"], settings.get("tables")

@@ -3,7 +3,7 @@ Python API and its Dask runs): the checks of an output against the files a run r
 against the other outputs, and the temporary files a run writes under.
 
 No QGIS import here: algorithms/outputs.py (OutputRaster, check_output_path) and
-core/rasters.py (RasterWriter) and core/api.py (check_outputs) call the same functions, so
+core/run/rasters.py (RasterWriter) and core/run/api.py (check_outputs) call the same functions, so
 that every face refuses the same paths and leaves the same nothing behind.
 
 - An output is written under a hidden temporary name beside its destination
@@ -26,7 +26,7 @@ import threading
 
 import numpy as np
 
-from .gdal_errors import quiet as gdal_errors_quiet  # (also the glue's name: algorithms/outputs.py)
+from ..gdal_errors import quiet as gdal_errors_quiet  # (also the glue's name: algorithms/outputs.py)
 
 #: Marks temporary outputs (".name.skyshade-tmp-PID-TOKEN.tif").
 TEMP_MARK = ".skyshade-tmp-"

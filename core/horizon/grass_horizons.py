@@ -14,7 +14,7 @@ r.horizon's azimuths (``90 - k x step`` clockwise from north), each by the sweep
 ray (method §4), with the run's radius, far field and curvature.
 
 :class:`FolderOutput` is the folder of one run: one single-band writer per direction (each
-written under a temporary name and renamed when the run succeeds, core/outputs.py), written
+written under a temporary name and renamed when the run succeeds, core/run/outputs.py), written
 band by band like any multi-band output.
 
 No ``qgis`` import.
@@ -150,7 +150,7 @@ def make_folder(folder):
 
 class FolderOutput:
     """Several single-band outputs written as the bands of one (band k: ``writers[k - 1]``):
-    the interface of core.rasters.RasterWriter and of the QGIS OutputRaster (``write``,
+    the interface of core.run.rasters.RasterWriter and of the QGIS OutputRaster (``write``,
     ``finish``, ``commit``, ``close``, ``discard``), each call passed to every writer."""
 
     def __init__(self, folder, writers, created=False):

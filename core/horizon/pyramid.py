@@ -1,7 +1,7 @@
 """Coarse copies of the DEM for the far field (method.html section 5.1).
 
 A :class:`Pyramid` gives, for each far-field level of a
-:class:`core.far_field.FarFieldPlan`, the maximum height of every
+:class:`core.horizon.far_field.FarFieldPlan`, the maximum height of every
 ``factor`` x ``factor`` block of the raster, blocks aligned on the global grid
 (block (a, b) is rows a f .. a f + f - 1, columns b f ..), NaN where a block
 has no data.  The maximum keeps each crest's height; only its position moves,
@@ -9,7 +9,7 @@ to the block centre (method §5.1).  Stored as float32.
 
 The first level (2 x 2 blocks) is 1 / 4 of the raster's cells, the others 1 / 60
 together.  A tile reads only a window of each level but the last (its blocks and
-the level's reach around them, :func:`core.far_field.level_region`), so the
+the level's reach around them, :func:`core.horizon.far_field.level_region`), so the
 first level need not be held whole: where it is not, each tile makes its window
 from the raster itself (:meth:`Pyramid.for_core`: about (core + 16 K)^2 cells
 read in bands, K of the plan), and memory per tile stays bounded however large
@@ -19,7 +19,7 @@ the same numbers as the whole level's.
 import numpy as np
 
 from .far_field import core_blocks, level_region
-from .geometry import GridGeometry
+from ..geometry import GridGeometry
 
 BAND_ROWS = 1024
 
@@ -72,7 +72,7 @@ def level_geometry(geometry, factor, n_coarse):
 class Pyramid:
     """Block maxima of the raster, one window per far-field level (method §5.1).
 
-    plan     : the :class:`core.far_field.FarFieldPlan`
+    plan     : the :class:`core.horizon.far_field.FarFieldPlan`
     levels   : per level a float32 array (a window of the level, at ``origins``), or None:
                not held, made per tile from ``read`` (:meth:`for_core`)
     shape    : the raster's (rows, cols); geometry: its GridGeometry
@@ -136,7 +136,7 @@ class Pyramid:
 
     def tile_region(self, li, core):
         """(R0, R1, C0, C1): the window of level li a tile with core ``core`` (its rows and
-        columns in the raster) reads, for every azimuth (core.far_field.level_region)."""
+        columns in the raster) reads, for every azimuth (core.horizon.far_field.level_region)."""
         return level_region(self.plan, li, self.shapes[li], self._geometries[li],
                             core_blocks(core, self.plan.factors[li]))
 

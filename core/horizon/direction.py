@@ -21,7 +21,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from .tolerances import AXIS_SNAP, ON_GRID_LINE
+from ..tolerances import AXIS_SNAP, ON_GRID_LINE
 
 # Sub-rays per sector for the mean / maximum sector values (method §2).
 SUB_RAYS = 4

@@ -2,7 +2,7 @@
 
 A point source at azimuth phi and inclination theta lights a cell when it
 stands above the cell's horizon along phi: ``vis = tan(theta) > tan(Theta(phi))``.
-One horizon sweep (:meth:`core.horizons.HorizonSweep.horizon_tan`) therefore
+One horizon sweep (:meth:`core.horizon.horizons.HorizonSweep.horizon_tan`) therefore
 gives the shadow masks of every source at that azimuth: all rings of the
 multi-hillshade sky share the same ``2m`` azimuths, so ``2m`` sweeps give all
 ``(m - 1)^2 - 1`` masks.
@@ -19,7 +19,7 @@ import math
 
 import numpy as np
 
-from .horizons import HorizonSweep
+from ..horizon.horizons import HorizonSweep
 
 
 def shadow_radius(relief, inclination):
@@ -63,7 +63,7 @@ def point_lit_mask(z, geometry, azimuth, altitude, origin=(0, 0), shape=None, ra
 
     ``azimuth`` and ``altitude`` in radians (clockwise from north, up from the
     horizontal).  ``z``, ``geometry``, ``origin``, ``shape``, ``radius`` and
-    ``curvature`` (and ``far_field``) as for :class:`core.horizons.HorizonSweep`;
+    ``curvature`` (and ``far_field``) as for :class:`core.horizon.horizons.HorizonSweep`;
     pass ``sweep`` to reuse one already built for the tile.  The radius must reach
     :func:`shadow_radius` (or be 0 = unlimited) for the mask to be exact.
     Nodata cells come out False (use the tile's own nodata for the output).

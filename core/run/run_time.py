@@ -1,6 +1,6 @@
 """How long a whole run takes, from timings of the same setting on a sample at two sizes.
 
-The settings report (core/settings_eval.py) times each setting on a sample of the DEM.
+The settings report (core/run/settings_eval.py) times each setting on a sample of the DEM.
 Scaling one timing by cell count alone over-predicted the whole-raster run 1.3 to 10 times
 on the shipped DEMs on a busy 2-core machine (issue 26): every call of the core has costs
 that do not grow with its cells (a sweep's set-up per direction, GDAL's per source, Numba's
@@ -12,7 +12,7 @@ next.  scripts/settings_report_check.py measures the prediction against the run.
 So each setting is timed on the sample with its context and on a window of about a
 quarter of it, and a straight line ``seconds = fixed + per_cell x cells`` is fitted
 through the two (:func:`fit_cost`).  A run costs the line at each of its tiles' read
-windows (:func:`run_tile_cells`: the tiles the algorithms plan, core/planning.py), plus
+windows (:func:`run_tile_cells`: the tiles the algorithms plan, core/run/planning.py), plus
 what a run does besides (:class:`RunOverhead`: reading the raster, its statistics, writing
 the GeoTIFF, each measured on this machine, :func:`write_seconds`; the algorithm's own
 fixed costs the QGIS report measures with a run on a few cells).
@@ -26,10 +26,10 @@ from dataclasses import dataclass
 import numpy as np
 
 from . import planning
-from .gdal_errors import raising
-from .geometry import DEFAULT_TOLERANCE
+from ..gdal_errors import raising
+from ..geometry import DEFAULT_TOLERANCE
 from .jobs import BYTES_PER_CELL, BYTES_PER_RING_CELL
-from .sky_weights import sky_samples_for_count
+from ..sky.sky_weights import sky_samples_for_count
 
 #: the smaller timing window's share of the sample's cells (a side of about a half)
 SMALL_SHARE = 0.25
@@ -91,8 +91,8 @@ def small_window(shape, share=SMALL_SHARE):
 def run_tile_cells(method, setting, shape, geometry, scene, tolerance=DEFAULT_TOLERANCE):
     """Cells of each tile's read window (core + halo) of skyshade:``method`` at
     ``setting`` (sectors or sources) at the defaults otherwise, on a raster of ``shape``
-    and ``geometry`` whose statistics are ``scene`` (a :class:`core.planning.Scene`):
-    the plan the algorithm makes (core/jobs.py's, the QGIS algorithms' rules)."""
+    and ``geometry`` whose statistics are ``scene`` (a :class:`core.run.planning.Scene`):
+    the plan the algorithm makes (core/run/jobs.py's, the QGIS algorithms' rules)."""
     if method == "horizon":
         plan = planning.plan_horizon_run(shape, geometry, scene, 0.0, planning.DEFAULT_TILE,
                                          tolerance, BYTES_PER_CELL["horizon"])
@@ -109,7 +109,7 @@ def run_tile_cells(method, setting, shape, geometry, scene, tolerance=DEFAULT_TO
 
 def write_seconds(V, repeats=2):
     """(fixed seconds, seconds per cell) of writing an output as the algorithms do (a
-    float32 GeoTIFF, DEFLATE, PREDICTOR=3, tiled, core/rasters.py) into a temporary
+    float32 GeoTIFF, DEFLATE, PREDICTOR=3, tiled, core/run/rasters.py) into a temporary
     file: the best of ``repeats`` writes of ``V`` and of an 8 x 8 raster."""
     def once(a):
         fd, path = tempfile.mkstemp(suffix=".tif", prefix="skyshade_timing_")

@@ -20,9 +20,9 @@ from collections import namedtuple
 
 import numpy as np
 
-from .numba_runtime import KERNEL_LOCK, kernels
-from .geometry import EARTH_RADIUS
-from .radiance import Normals, SkySums
+from ..numba_runtime import KERNEL_LOCK, kernels
+from ..geometry import EARTH_RADIUS
+from ..sky.radiance import Normals, SkySums
 
 # Azimuths of the exact V (sector centres).  The quadrature error of an
 # equal-weight rule over azimuths falls about as 1/N on terrain with walls
@@ -30,7 +30,7 @@ from .radiance import Normals, SkySums
 # below 1e-4 there, a twentieth of the report's default target.
 EXACT_AZIMUTHS = 720
 
-# The records of the exact march (core/_exact_kernels.py): the surface the rays
+# The records of the exact march (core/kernels/exact_march.py): the surface the rays
 # cross (heights, east-west spacing per row, north-south spacing, the highest
 # height, for pruning), the rays (start cells and azimuths), and how they run
 # (1 / 2R or 0 for no curvature, method §5; the radius in metres or 0 for
@@ -54,7 +54,7 @@ def exact_horizons(z, geometry, rows, cols, phis, radius=0.0, curvature=False,
     ``radius`` in metres (0 = unlimited), ``curvature``: the drop d^2 / 2R of
     method §5.
     """
-    K = kernels("_exact_kernels")
+    K = kernels("kernels.exact_march")
     z, dx_rows, rows, cols = march_arguments(z, geometry, rows, cols)
     phis = np.ascontiguousarray(phis, dtype=np.float64)
     out = np.empty((rows.shape[0], phis.shape[0]))
@@ -78,7 +78,7 @@ def exact_radiance(z, geometry, rows, cols, n_azimuths=EXACT_AZIMUTHS, radius=0.
     term (core/kernels/radiance.py), so only the horizons and the number of
     azimuths differ from a sweep.  NaN at nodata cells.
     """
-    HK = kernels("_horizon_kernels")
+    HK = kernels("kernels.horizon_entry")
     rows = np.asarray(rows, dtype=np.int64)
     cols = np.asarray(cols, dtype=np.int64)
     phis = azimuths(n_azimuths)

@@ -5,32 +5,34 @@ serves the Python API, the command line and the Dask workers, which is why a run
 same numbers however it is spread; the QGIS algorithms run it too (algorithms/tiled.py:
 their tiles are this module's, written by QGIS's outputs).
 
-A job is planned from the raster's statistics by :func:`plan_job` (core/planning.py's
+A job is planned from the raster's statistics by :func:`plan_job` (core/run/planning.py's
 rules, every face's); the coarse pyramid of the far field, where the plan has
 one, is made once per run and handed to every tile (each tile reads its windows of it, and
-makes those of a level not held from the raster: core/pyramid.py).
+makes those of a level not held from the raster: core/horizon/pyramid.py).
 """
 import math
 from dataclasses import dataclass, field
 
 import numpy as np
 
-from . import grass_horizons, parameters
-from .numba_runtime import compile_note, compile_seconds
-from .horizons import DEFAULT_SECTORS, HorizonSweep, horizon_degrees, sky_radiance  # noqa: F401
-from .multihillshade import multihillshade_tile, pointshade_tile
-from .direction import search_method
-from .geometry import DEFAULT_TOLERANCE  # noqa: F401
-from .openness import OpennessSums, negative_openness_tile
+from ..horizon import grass_horizons
+from . import parameters
+from ..numba_runtime import compile_note, compile_seconds
+from ..horizon.horizons import (DEFAULT_SECTORS, HorizonSweep, horizon_degrees, sky_radiance)  # noqa: F401
+from ..hillshade.multihillshade import multihillshade_tile, pointshade_tile
+from ..horizon.direction import search_method
+from ..geometry import DEFAULT_TOLERANCE  # noqa: F401
+from ..sky.openness import OpennessSums, negative_openness_tile
 from .parameters import MAX_SECTORS  # noqa: F401  (the API's and the command line's name)
-from .planning import (DEFAULT_TILE, InputProblem, lowest_shadowed_inclination,  # noqa: F401
+from .planning import (DEFAULT_TILE, InputProblem, lowest_shadowed_inclination,
                        multihillshade_radius, plan_horizon_run, plan_shadow_run,
-                       pointshade_radius, read_scene)
-from .radiance import apply_albedo
-from .sky_tables import equal_centres, equal_sectors
-from .sky_view import CosineSkyViewSums
-from .sky_weights import DEFAULT_SAMPLES  # noqa: F401
-from .shadows import PAPER_SHADOW_WEIGHT, apply_point_shadow, point_lit_mask, shadow_radius  # noqa: F401
+                       pointshade_radius, read_scene)  # noqa: F401
+from ..sky.radiance import apply_albedo
+from ..sky.sky_tables import equal_centres, equal_sectors
+from ..sky.sky_view import CosineSkyViewSums
+from ..sky.sky_weights import DEFAULT_SAMPLES  # noqa: F401
+from ..hillshade.shadows import (PAPER_SHADOW_WEIGHT, apply_point_shadow, point_lit_mask,
+                                 shadow_radius)  # noqa: F401
 
 # working bytes per tile cell, the memory guard of every face (the QGIS algorithms import
 # them): float64 heights, normals, accumulators and the sweep's oriented crops (horizon,
@@ -107,7 +109,7 @@ class Job:
 def plan_job(algorithm, src, settings, cancelled=None, scene=None):
     """The :class:`Job` of ``algorithm`` on a source (``rows``, ``cols``, ``geometry``,
     ``read``) with checked settings: scene statistics read in bands (unless ``scene``, a
-    :class:`core.planning.Scene` already read, is given), then the plan."""
+    :class:`core.run.planning.Scene` already read, is given), then the plan."""
     compiled_from = compile_seconds()
     shape = (src.rows, src.cols)
     if scene is None:
@@ -123,7 +125,7 @@ def plan_job(algorithm, src, settings, cancelled=None, scene=None):
 def _plan_horizon(shape, geometry, scene, s):
     """The plan and outputs of skyshade:horizon, by the QGIS algorithm's rules: the point
     shadow's exact reach only where V is asked for, the openness sums in the memory guard,
-    a sky's refined sectors (core.parameters.sky_tables)."""
+    a sky's refined sectors (core.run.parameters.sky_tables)."""
     sh_az, sh_alt, sh_w = s["shadow"]
     min_r = shadow_radius(scene.relief, sh_alt) if sh_w > 0 and s["v"] else 0.0
     openness = s["positive_openness"] or s["negative_openness"]
@@ -175,7 +177,7 @@ def _plan_shadows(algorithm, shape, geometry, scene, s):
 def compute_tile(job, tile, z, pyramid=None, progress=None, albedo=None, timing=None):
     """{output name: [(band, core cells)]} of one tile; ``z`` its window (core + halo),
     ``pyramid`` the far field's (:func:`make_pyramid`), ``albedo`` the tile's reflectance
-    window (or None: the constant setting); ``timing``: a core.multihillshade.Timing that
+    window (or None: the constant setting); ``timing``: a core.hillshade.multihillshade.Timing that
     the shadow algorithms add their seconds, counts and cells in cast shadow to."""
     g = job.geometry.rows(tile.r0, tile.r1)
     s, p = job.settings, job.plan
@@ -273,7 +275,7 @@ def _horizon_tile(job, tile, z, g, where, progress, albedo):
 
 def grass_tile(sweep, azimuths, core, progress=None):
     """[(band, core cells)] of HORIZONS_GRASS: the horizon height in radians (r.horizon's,
-    core/grass_horizons.py) of each of r.horizon's directions, one exact ray each."""
+    core/horizon/grass_horizons.py) of each of r.horizon's directions, one exact ray each."""
     bands = []
     for k, phi in enumerate(azimuths):
         bands.append((k + 1, grass_horizons.grass_radians(sweep.horizon_tan(phi)[core])))
@@ -284,18 +286,18 @@ def grass_tile(sweep, azimuths, core, progress=None):
 
 def make_pyramid(job, read, progress=None, hold_first=False):
     """The far field's coarse levels of the whole raster, once per run (None without one);
-    ``hold_first``: whether its first level is held whole (core.pyramid.Pyramid.from_blocks),
+    ``hold_first``: whether its first level is held whole (core.horizon.pyramid.Pyramid.from_blocks),
     else each tile makes its window of it from ``read``."""
     if job.plan.far is None:
         return None
-    from .pyramid import Pyramid
+    from ..horizon.pyramid import Pyramid
     return Pyramid.from_blocks(read, job.shape, job.geometry, job.plan.far, progress=progress,
                                hold_first=hold_first)
 
 
 def _checked(algorithm, given):
     """{name: value} of the API's keywords, each checked by its parameter's one rule
-    (core.parameters.check, ranges included: the QGIS definitions' ranges)."""
+    (core.run.parameters.check, ranges included: the QGIS definitions' ranges)."""
     out = {}
     for p in parameters.parameters(algorithm):
         if p.api in given:
@@ -380,7 +382,7 @@ def _progress_steps(job, progress):
 def run_tiles(job, src, deliver, progress=None, albedo=None):
     """Every tile of ``job`` in this process: read its window, compute, ``deliver(tile,
     outputs)``; the far field's pyramid made once first.  ``albedo``: reflectances on the
-    DEM's grid, an array or a source read in windows (core.rasters.AlbedoSource)."""
+    DEM's grid, an array or a source read in windows (core.run.rasters.AlbedoSource)."""
     pyramid = make_pyramid(job, src.read)
     step, tile_done = _progress_steps(job, progress)
     for i, t in enumerate(job.plan.tiles):

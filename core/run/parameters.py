@@ -4,9 +4,9 @@ whether it is advanced, its command-line option and API keyword, and its rule.
 
 No ``qgis`` import.  The QGIS glue (algorithms/qgis_parameters.py ``add_parameters``) makes
 the Processing definitions from it and adds only ``tr()``, widgets and layer handling; cli.py
-makes its options and ``--help`` from it; core/api.py takes its keyword defaults from it,
+makes its options and ``--help`` from it; core/run/api.py takes its keyword defaults from it,
 and the types of its keywords from the kinds (:func:`arguments`); :func:`check` is the one
-rule of a value, used by QGIS's ``read_settings`` and by core/jobs.py alike.  A problem is an :class:`~core.planning.InputProblem` whose ``code`` is
+rule of a value, used by QGIS's ``read_settings`` and by core/run/jobs.py alike.  A problem is an :class:`~core.run.planning.InputProblem` whose ``code`` is
 ``"rule"`` and whose ``values`` hold the English templates (``problem``, ``fix``) and what
 fills them, so that the QGIS glue words it through ``tr()``; the texts are marked with
 :func:`tr_noop` for the translation extractor (scripts/update_translations.py).
@@ -21,12 +21,12 @@ from typing import Optional, Tuple
 
 import numpy as np
 
-from . import grass_horizons
-from .geometry import DEFAULT_TOLERANCE
-from .horizons import DEFAULT_SECTORS
+from ..horizon import grass_horizons
+from ..geometry import DEFAULT_TOLERANCE
+from ..horizon.horizons import DEFAULT_SECTORS
 from .planning import DEFAULT_TILE, MAX_Z_FACTOR, InputProblem, is_number, short
-from .shadows import PAPER_SHADOW_WEIGHT
-from .sky_weights import DEFAULT_SAMPLES, MAX_M, TABLE1_COUNTS
+from ..hillshade.shadows import PAPER_SHADOW_WEIGHT
+from ..sky.sky_weights import DEFAULT_SAMPLES, MAX_M, TABLE1_COUNTS
 
 MAX_SECTORS = 1024
 MAX_SAMPLES = (MAX_M - 1) ** 2
@@ -411,7 +411,7 @@ def arguments(algorithm, values):
     """Refuse, before anything is read, an API keyword of ``values`` of the wrong type for
     its parameter (:func:`type_problem`; a keyword of no parameter of the algorithm or of
     :data:`GRID` is left alone), then a SCALE or OFFSET against its rule (the others' rules
-    and ranges: where the settings are made, core/jobs.py)."""
+    and ranges: where the settings are made, core/run/jobs.py)."""
     specs = {p.api: p for p in TABLE[algorithm] + GRID if p.api}
     for key, value in values.items():
         problem = type_problem(specs[key], value, key) if key in specs else None
@@ -500,7 +500,7 @@ def check(algorithm, name, value, given=None, ranges=True):
     """``value`` of parameter ``name`` converted to its kind and checked by its one rule
     (then, where ``ranges``, by its range: QGIS checks the ranges of its definitions
     itself, after the rules); raises the InputProblem naming it.  SAMPLES is checked where
-    it is turned into sources (core/sky_weights.py, :func:`samples`), SKY where it is
+    it is turned into sources (core/sky/sky_weights.py, :func:`samples`), SKY where it is
     parsed (:func:`sky`)."""
     p, shown = parameter(algorithm, name), short(value)
     if p.kind in (NUMBER, INTEGER, ENUM):
@@ -528,8 +528,8 @@ def check(algorithm, name, value, given=None, ranges=True):
 
 
 def samples(n):
-    """The :class:`core.sky_weights.SkySamples` of SAMPLES ``n``: its one rule."""
-    from .sky_weights import samples_to_m, sky_samples
+    """The :class:`core.sky.sky_weights.SkySamples` of SAMPLES ``n``: its one rule."""
+    from ..sky.sky_weights import samples_to_m, sky_samples
     try:
         return sky_samples(samples_to_m(n))
     except ValueError:
@@ -541,9 +541,9 @@ def samples(n):
 
 
 def sky(spec):
-    """The :class:`core.sky_model.Sky` of SKY (empty or None: uniform): its one rule (the
-    message quotes at most core.sky_model.QUOTE_CHARS characters of a bad spec)."""
-    from .sky_model import parse_sky, quote
+    """The :class:`core.sky.sky_model.Sky` of SKY (empty or None: uniform): its one rule (the
+    message quotes at most core.sky.sky_model.QUOTE_CHARS characters of a bad spec)."""
+    from ..sky.sky_model import parse_sky, quote
     spec = (spec or "").strip() or "uniform"
     try:
         return parse_sky(spec)
@@ -553,7 +553,7 @@ def sky(spec):
             spec=quote(spec), exc=exc) from None
 
 
-#: the fixes of a sky that costs too much (core.sky_model.SkyCostError)
+#: the fixes of a sky that costs too much (core.sky.sky_model.SkyCostError)
 _COSTLY_SKY = tr_noop("Give fewer spots or wider ones (a lower N), or fewer SECTORS.")
 _COSTLY_WEIGHTS = tr_noop("Give fewer spots or wider ones (a lower N).")
 
@@ -561,11 +561,11 @@ _COSTLY_WEIGHTS = tr_noop("Give fewer spots or wider ones (a lower N).")
 def sky_cost(sky_, n_sectors=None, samples=None):
     """Refuse, naming SKY with what it would cost, a sky whose sector tables (at
     ``n_sectors``) or multi-hillshade weights (over ``samples`` sources) cost more than a
-    run allows (core.sky_tables.check_sky_cost, core.sky_weights.check_weights_cost): before
+    run allows (core.sky.sky_tables.check_sky_cost, core.sky.sky_weights.check_weights_cost): before
     any heavy work."""
-    from .sky_model import SkyCostError
-    from .sky_tables import check_sky_cost
-    from .sky_weights import check_weights_cost
+    from ..sky.sky_model import SkyCostError
+    from ..sky.sky_tables import check_sky_cost
+    from ..sky.sky_weights import check_weights_cost
     try:
         if n_sectors is not None:
             check_sky_cost(sky_, n_sectors)
@@ -579,8 +579,8 @@ def sky_cost(sky_, n_sectors=None, samples=None):
 def sky_tables(sky_, n_sectors):
     """The sweep's tables of a sky at ``n_sectors`` (None: uniform); a sky too sharp or too
     costly to tabulate names SKY."""
-    from .sky_model import SkyCostError
-    from .sky_tables import sweep_tables
+    from ..sky.sky_model import SkyCostError
+    from ..sky.sky_tables import sweep_tables
     try:
         return sweep_tables(sky_, n_sectors)
     except SkyCostError as exc:

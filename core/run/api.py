@@ -51,11 +51,12 @@ from typing import NamedTuple, Optional
 
 import numpy as np
 
-from . import dataarrays, grass_horizons, jobs, outputs, parameters
+from . import dataarrays, jobs, outputs, parameters
+from ..horizon import grass_horizons
 from .jobs import run_in_memory, run_tiles
 from .planning import InputProblem
-from .rasters import (MAX_CELL_SIZE, AlbedoSource, ArraySource, GdalSource,  # noqa: F401
-                      RasterWriter, albedo_problem, check_destination, grid_for)
+from .rasters import (MAX_CELL_SIZE, AlbedoSource, ArraySource, GdalSource, RasterWriter,
+                      albedo_problem, check_destination, grid_for)  # noqa: F401
 
 __all__ = ["horizon", "multihillshade", "pointshade", "horizon_file", "multihillshade_file",
            "pointshade_file", "HorizonResult", "InputProblem", "grid_for"]
@@ -77,7 +78,7 @@ class HorizonResult(_HorizonFields):
     factor of a horizontal surface) or None are attributes beside the four fields (a result
     still unpacks into v, sky_view, horizons, log), and ``horizons_grass`` (directions,
     rows, cols: r.horizon's horizon heights in radians, direction k at k x horizon_step
-    degrees counter-clockwise from east; core/grass_horizons.py) or None."""
+    degrees counter-clockwise from east; core/horizon/grass_horizons.py) or None."""
 
     def __new__(cls, v, sky_view, horizons, log, positive_openness=None,
                 negative_openness=None, sky_view_cosine=None, horizons_grass=None):
@@ -89,7 +90,7 @@ class HorizonResult(_HorizonFields):
         return self
 
 
-#: the API's keyword defaults, QGIS's (core/parameters.py)
+#: the API's keyword defaults, QGIS's (core/run/parameters.py)
 _H, _M, _P = (parameters.defaults(a) for a in ("horizon", "multihillshade", "pointshade"))
 
 
@@ -185,7 +186,7 @@ def _grid_args(*, cell_size, geotransform, crs, nodata, scale, offset, z_factor,
 
 def _outputs(algorithm, dem, grid, settings, progress, albedo=None):
     """({name: float32 (bands, rows, cols)}, job) of a run in this process; for a DataArray
-    ({name: DataArray}, job), lazy where it is Dask-backed (core/dataarrays.py)."""
+    ({name: DataArray}, job), lazy where it is Dask-backed (core/run/dataarrays.py)."""
     if dataarrays.is_dataarray(dem):
         return dataarrays.run(algorithm, dem, grid, settings, progress, albedo)
     grid = dict(grid, scale=1.0 if grid["scale"] is None else grid["scale"],
@@ -292,7 +293,7 @@ def check_folder(folder, name="HORIZONS_GRASS"):
 
 def check_outputs(paths, src_path, folders=None):
     """Refuse (InputProblem) outputs that would overwrite what the run reads or each other,
-    as the QGIS algorithms do (core/outputs.py): each of ``paths`` ({name: path}) with its
+    as the QGIS algorithms do (core/run/outputs.py): each of ``paths`` ({name: path}) with its
     .aux.xml against the input and every file GDAL reads for it (a VRT's sources; links
     resolved), and against the other outputs; then each one's folder and format.
     ``folders``: {name: [files]} of the outputs that are folders (their ``paths`` entry the

@@ -3,7 +3,7 @@
 
 A cell's horizon is the larger of two parts: the full-resolution windowed
 sweep out to ``near_radius`` (method §4.6) and, farther out, one sweep per
-level of a :class:`core.pyramid.Pyramid` (block maxima of ``factor`` x
+level of a :class:`core.horizon.pyramid.Pyramid` (block maxima of ``factor`` x
 ``factor`` cells, aligned on the global grid).  Level l covers distances
 ``[start_l, end_l]``; its blocks grow in step with its distance
 (``start_l = K factor_l cell``, factors 2, 8, 32 ...), so the relative error
@@ -27,9 +27,9 @@ from dataclasses import dataclass
 import numpy as np
 
 from .direction import Direction, Surface, oriented_rect, plan_direction
-from .geometry import DEFAULT_TOLERANCE, GridGeometry
-from .kernels.records import FarVertices
-from .numba_runtime import KERNEL_LOCK, chunk_count, kernels
+from ..geometry import DEFAULT_TOLERANCE, GridGeometry
+from ..kernels.records import FarVertices
+from ..numba_runtime import KERNEL_LOCK, chunk_count, kernels
 
 # Factor of the first coarse level, and between levels: blocks of 2, 8, 32 ... cells.
 # The full-resolution window ends where the first level starts, K x FIRST_FACTOR
@@ -155,14 +155,14 @@ def plan_far_field(shape, geometry, relief, max_slope, radius=0.0, tolerance=DEF
 class TileFarField:
     """The far field of one tile of the raster (method §5.1), for a HorizonSweep.
 
-    pyramid : the raster's :class:`core.pyramid.Pyramid` (with its plan)
+    pyramid : the raster's :class:`core.horizon.pyramid.Pyramid` (with its plan)
     z       : the tile's heights (halo included), origin: its (row, col) in the raster
     core    : (r0, r1, c0, c1), the cells of z that get a far field (None: all); the
               others' horizons are not raised (a tile's halo cells are not written)
     """
 
     def __init__(self, pyramid, z, geometry, origin, core=None):
-        self.K = kernels("_horizon_kernels")
+        self.K = kernels("kernels.horizon_entry")
         self.plan = pyramid.plan
         n, m = z.shape
         i0, i1, j0, j1 = (0, n, 0, m) if core is None else core

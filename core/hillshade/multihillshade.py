@@ -1,8 +1,8 @@
 """The multi-hillshade sum of one tile (method.html section 7, paper section 3.1), without QGIS.
 
 ``V2 = sum_i w_i G_i vis_i / sum_i w_i sin(theta_i)``: GDAL's hillshade ``G_i``
-under each point source of :mod:`core.sky_weights`, times its cast-shadow
-mask from one horizon sweep per azimuth (:mod:`core.shadows`), weighted by
+under each point source of :mod:`core.sky.sky_weights`, times its cast-shadow
+mask from one horizon sweep per azimuth (:mod:`core.hillshade.shadows`), weighted by
 equation 2.  Used by ``skyshade:multihillshade``, ``skyshade:pointshade`` and
 ``scripts/bench_multihillshade.py``.  Memory: a few tile-sized arrays; the N
 renderings are summed as they are made, never held.
@@ -14,7 +14,7 @@ import time
 import numpy as np
 
 from .gdal_hillshade import TileHillshader
-from .horizons import HorizonSweep
+from ..horizon.horizons import HorizonSweep
 from .shadows import apply_point_shadow, lit_mask, ring_lit_masks
 
 
@@ -84,10 +84,10 @@ def multihillshade_tile(z, geometry, samples, shadows=True, *, origin=(0, 0), sh
 
     z, geometry, origin, shape, radius, curvature, far_field: as for :class:`HorizonSweep`
     (heights with Z_FACTOR applied, NaN = nodata).  ``samples``: a
-    :class:`core.sky_weights.SkySamples`.  ``shadows``: apply each source's cast
+    :class:`core.sky.sky_weights.SkySamples`.  ``shadows``: apply each source's cast
     shadows (False: the paper's shading without shadowing).  ``point_shadow``:
     None or ``(azimuth, altitude, weight)`` (radians, radians, 0..1) for
-    :func:`core.shadows.apply_point_shadow`.  ``progress(done, total)`` is called
+    :func:`core.hillshade.shadows.apply_point_shadow`.  ``progress(done, total)`` is called
     after each source; returning True raises InterruptedError.  ``timing``: a
     :class:`Timing` to add this tile's seconds to.  ``height_offset``: the raster's
     lowest height, subtracted before GDAL's float32 copy (tiles then equal one tile).
@@ -119,8 +119,8 @@ def _sky_source_weights(sky, samples):
     """``(bands, N)`` source weights of a non-uniform sky, or None for the uniform one."""
     if sky is None:
         return None
-    from .sky_model import parse_sky
-    from .sky_weights import source_weights
+    from ..sky.sky_model import parse_sky
+    from ..sky.sky_weights import source_weights
     sky = parse_sky(sky) if isinstance(sky, str) else sky
     return None if sky.is_uniform else source_weights(sky, samples)
 
@@ -255,7 +255,7 @@ def pointshade_tile(z, geometry, azimuth, altitude, darkening, *, origin=(0, 0),
     """GDAL hillshade (decoded cos gamma) of one tile, cast shadows darkened.
 
     ``azimuth``, ``altitude`` in radians; ``darkening`` 0..1 is the fraction by
-    which cast-shadowed cells are reduced (:func:`core.shadows.apply_point_shadow`).
+    which cast-shadowed cells are reduced (:func:`core.hillshade.shadows.apply_point_shadow`).
     ``origin``, ``shape``, ``radius``, ``curvature``, ``height_offset``, ``far_field``,
     ``core``: as for :func:`multihillshade_tile`.
     Returns (shade float64 with NaN at nodata, lit mask or None without shadows).

@@ -48,9 +48,9 @@ equal sectors).  :func:`openness` itself is pure NumPy.
 """
 import numpy as np
 
-from .numba_runtime import KERNEL_LOCK, kernels
-from .geometry import EARTH_RADIUS
-from .horizons import HorizonSweep, sky_radiance
+from ..numba_runtime import KERNEL_LOCK, kernels
+from ..geometry import EARTH_RADIUS
+from ..horizon.horizons import HorizonSweep, sky_radiance
 from .sky_view import sector_weights
 
 UNKNOWN_MODES = ("exclude", "horizontal")
@@ -98,7 +98,7 @@ class OpennessSums:
     """
 
     def __init__(self, shape, valid=None):
-        self.K = kernels("_horizon_kernels")
+        self.K = kernels("kernels.horizon_entry")
         self.angle = np.zeros(shape)     # sum of the known horizon angles, radians
         self.unknown = np.zeros(shape)   # directions with nothing known (edge, nodata)
         self.sectors = 0
@@ -134,7 +134,7 @@ def negative_openness_tile(z, geometry, n_sectors, sector_value=0, radius=0.0, c
     """Negative openness (degrees) of one tile: the sectors of the sweep of ``-z``
     (:func:`inverted_sweep`), the same sectors, sector value and radius as the
     sweep of z, summed by :class:`OpennessSums`.  ``progress`` as in
-    ``core.horizons.sky_radiance`` (called once per sector)."""
+    ``core.horizon.horizons.sky_radiance`` (called once per sector)."""
     sweep = inverted_sweep(z, geometry, origin, shape, radius, curvature)
     sums = OpennessSums(sweep.z.shape, valid=sweep.valid)
     sky_radiance(sweep.z, geometry, n_sectors, sector_value, horizon_sink=lambda i, H: sums.add(H),

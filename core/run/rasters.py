@@ -13,8 +13,8 @@ import secrets
 import numpy as np
 
 from . import outputs
-from .gdal_errors import quiet, raising
-from .geometry import GridGeometry
+from ..gdal_errors import quiet, raising
+from ..geometry import GridGeometry
 from .planning import InputProblem, is_number, short
 
 #: The outputs' nodata, which no output value can take (the QGIS glue's too).
@@ -306,7 +306,7 @@ class AlbedoSource(LazyBand):
 
 class RasterWriter:
     """A float32 GeoTIFF on the source's grid, written by windows into a temporary file
-    beside ``path`` (core/outputs.py: removed on SIGTERM; a killed run's leftovers removed
+    beside ``path`` (core/run/outputs.py: removed on SIGTERM; a killed run's leftovers removed
     here first). The creation options are tried on a small raster before anything is
     computed. :meth:`finish` completes the temporary file, :meth:`commit` renames it onto
     ``path`` (an existing file there is replaced), :meth:`discard` deletes it (a failed or

@@ -3,8 +3,8 @@ to the terrain that sets it (skyshade:horizonprofile; method.html section 3.1).
 
 A point's profile is the exact horizon of the cell holding it, seen from that cell's centre
 and height, over the grid-line surface of method §3 (the surface the sweep models): each ray
-is marched on its own, square by square, by the exact march of core/exact_horizons.py
-(core/_exact_kernels.py), which also returns where along the ray the highest line of sight
+is marched on its own, square by square, by the exact march of core/horizon/exact_horizons.py
+(core/kernels/exact_march.py), which also returns where along the ray the highest line of sight
 touches the terrain.  On the grid-line surface the horizon is always set at a grid-line
 crossing, so that distance is exact for the surface; it is the horizontal distance in metres
 (the metric spacing of the rows crossed on a geographic raster).
@@ -25,9 +25,9 @@ from collections import namedtuple
 import numpy as np
 
 from .exact_horizons import March, Rays, Surface, march_arguments
-from .geometry import DEFAULT_TOLERANCE, EARTH_RADIUS, curvature_matters
-from .numba_runtime import KERNEL_LOCK, kernels
-from .planning import horizon_radius
+from ..geometry import DEFAULT_TOLERANCE, EARTH_RADIUS, curvature_matters
+from ..numba_runtime import KERNEL_LOCK, kernels
+from ..run.planning import horizon_radius
 
 DEFAULT_AZIMUTHS = 360
 MAX_AZIMUTHS = 36000
@@ -44,8 +44,8 @@ def profile_azimuths(n=DEFAULT_AZIMUTHS):
 
 
 def reach(shape, geometry, relief, steepest, radius=0.0, tolerance=DEFAULT_TOLERANCE):
-    """The :class:`Reach` of the raster algorithm for a scene (core.planning.horizon_radius;
-    the curvature rule of core.planning.plan_run): ``radius`` 0 = automatic."""
+    """The :class:`Reach` of the raster algorithm for a scene (core.run.planning.horizon_radius;
+    the curvature rule of core.run.planning.plan_run): ``radius`` 0 = automatic."""
     rows, cols = shape
     extent = math.hypot(cols * float(np.max(geometry.dx_rows)), rows * float(geometry.dy))
     r = horizon_radius(relief, steepest, radius, tolerance) if relief > 0 or radius > 0 else 0.0
@@ -72,7 +72,7 @@ def horizon_profile(z, geometry, rows, cols, n_azimuths=DEFAULT_AZIMUTHS, radius
     ``geometry`` its GridGeometry, one dx per row): elevation and distance ``(points, n)``.
     ``radius`` metres (0: to the raster's edge), ``curvature``: the drop d^2 / 2R
     (method §5).  NaN rows at nodata cells."""
-    K = kernels("_exact_kernels")
+    K = kernels("kernels.exact_march")
     z, dx_rows, rows, cols = march_arguments(z, geometry, rows, cols)
     az = profile_azimuths(n_azimuths)
     tan = np.full((rows.shape[0], az.shape[0]), np.nan)

@@ -93,8 +93,7 @@ from dataclasses import dataclass, replace
 
 import numpy as np
 
-from .sky_model import (HALF_PI, SkyCostError, composite_gauss, gauss_nodes,
-                        parse_sky, quote)
+from .sky_model import HALF_PI, SkyCostError, composite_gauss, gauss_nodes, parse_sky, quote
 
 #: Default bound on the interpolation error in V of a sky's tables.
 DEFAULT_TOL = 1e-5

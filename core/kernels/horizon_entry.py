@@ -1,5 +1,5 @@
 """The Numba entry points of the horizon core (method.html section 4), one
-module to load lazily through ``core.numba_runtime.kernels("_horizon_kernels")``.
+module to load lazily through ``core.numba_runtime.kernels("kernels.horizon_entry")``.
 
 Each concept has its own module under ``core/kernels``: the grid-line
 surface along a line (``lines``), the convex hull (``hull``), the two query
@@ -11,14 +11,14 @@ Horn's gradient (``gradient``).
 """
 import numba  # noqa: F401  (first: without Numba this module fails to import, as it must)
 
-from .numba_runtime import AnyLayout
-from .kernels.gradient import horn_gradient, steepest_facet  # noqa: F401
-from .kernels.horizon_sums import cosine_from_tan, openness_from_tan, sine_from_tan  # noqa: F401
-from .kernels.near_field import near_field  # noqa: F401
-from .kernels.radiance import radiance_from_tan  # noqa: F401
-from .kernels.sky_tables import radiance_from_tables  # noqa: F401
-from .kernels import sweep as _sweep
-from .kernels.far_field import block_extremes, carry_down, carry_level, far_vertices  # noqa: F401
+from ..numba_runtime import AnyLayout
+from .gradient import horn_gradient, steepest_facet  # noqa: F401
+from .horizon_sums import cosine_from_tan, openness_from_tan, sine_from_tan  # noqa: F401
+from .near_field import near_field  # noqa: F401
+from .radiance import radiance_from_tan  # noqa: F401
+from .sky_tables import radiance_from_tables  # noqa: F401
+from . import sweep as _sweep
+from .far_field import block_extremes, carry_down, carry_level, far_vertices  # noqa: F401
 
 # one specialisation for every orientation's views (C, transposed, flipped, cropped)
 # (its last argument, the strategy, typed as a literal: core.kernels.sweep.strategy picks

@@ -11,14 +11,12 @@ import math
 
 import numpy as np
 
-from .direction import (  # noqa: F401  (NEAR_COLUMNS, SUB_RAYS, near_pattern: the public API)
-    NEAR_COLUMNS, SUB_RAYS, Direction, Orientation, Surface, crop_to_core, near_pattern,
-    oriented_rect,
-    plan_direction,
-    sector_azimuths, sub_ray_azimuths)
-from .geometry import EARTH_RADIUS
-from .numba_runtime import KERNEL_LOCK, chunk_count, kernels
-from .radiance import Normals, SkySums
+from .direction import (NEAR_COLUMNS, SUB_RAYS, Direction, Orientation, Surface, crop_to_core,
+                        near_pattern, oriented_rect, plan_direction, sector_azimuths,
+                        sub_ray_azimuths)  # noqa: F401  (NEAR_COLUMNS, SUB_RAYS, near_pattern: the public API)
+from ..geometry import EARTH_RADIUS
+from ..numba_runtime import KERNEL_LOCK, chunk_count, kernels
+from ..sky.radiance import Normals, SkySums
 from .refine import sweep_needs
 
 SECTOR_CENTRE, SECTOR_MEAN, SECTOR_MAX = 0, 1, 2
@@ -41,7 +39,7 @@ class HorizonSweep:
     sky      : keyword-only, None (the uniform sky's closed form) or the
                :class:`~.sky_tables.SectorTables` of another sky (method §2): V then has
                one plane per band of the sky
-    far_field: the raster's :class:`core.pyramid.Pyramid` (keyword) or None (the
+    far_field: the raster's :class:`core.horizon.pyramid.Pyramid` (keyword) or None (the
                plain sweep).  With a pyramid the full-resolution sweep reaches
                ``far_field.plan.near_radius`` (``radius`` is not used) and the
                pyramid's levels the rest (method §5.1); the tile's halo must be
@@ -54,7 +52,7 @@ class HorizonSweep:
 
     def __init__(self, z, geometry, origin=(0, 0), shape=None, radius=0.0, curvature=False, *,
                  sky=None, far_field=None, core=None):
-        self.K = kernels("_horizon_kernels")
+        self.K = kernels("kernels.horizon_entry")
         self.z = np.ascontiguousarray(z, dtype=np.float64)
         self.geometry = geometry
         self.origin = origin
@@ -291,7 +289,7 @@ def sky_radiance(z, geometry, n_sectors=DEFAULT_SECTORS, sector_value=SECTOR_CEN
     if sweep is None:
         sweep = HorizonSweep(z, geometry, origin, shape, radius, curvature)
     if sky is not None and not hasattr(sky, "values"):
-        from .sky_tables import sweep_tables
+        from ..sky.sky_tables import sweep_tables
         sky = sweep_tables(sky, n_sectors)
     if sky is not None:
         sweep.use_sky(sky)
@@ -348,7 +346,7 @@ def horizon_degrees(H):
 
 def scene_statistics(z, geometry):
     """(lowest, highest, steepest facet in radians) of a height tile, NaN ignored."""
-    K = kernels("_horizon_kernels")
+    K = kernels("kernels.horizon_entry")
     z = np.ascontiguousarray(z, dtype=np.float64)
     if not np.isfinite(z).any():
         return math.nan, math.nan, 0.0

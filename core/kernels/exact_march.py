@@ -1,5 +1,5 @@
 """Numba kernel of the exact per-cell ray march (method.html section 3).
-Imported lazily through core.numba_runtime; the wrapper is core/exact_horizons.py.
+Imported lazily through core.numba_runtime; the wrapper is core/horizon/exact_horizons.py.
 
 Along a straight ray from a cell centre the bilinear surface through the cell
 centres is, inside each grid square, a quadratic in the ray parameter, so the
@@ -225,7 +225,7 @@ def _march_far(z, dx_rows, dy, zmax, r, c, phi, march):
 def exact_horizon_tan(surface, rays, march, out):
     """out[i, a] = horizon tangent of cell (rays.rows[i], rays.cols[i]) at azimuth rays.phis[a].
 
-    ``surface``, ``rays`` and ``march`` are the records of core/exact_horizons.py.
+    ``surface``, ``rays`` and ``march`` are the records of core/horizon/exact_horizons.py.
     The ray is straight in index space, in the direction of the start cell's
     metric spacing; distances use the spacing of the rows crossed (geographic
     rasters).  It runs square by square to the raster's edge or ``max_dist``

@@ -21,7 +21,7 @@ to nodata) GDAL's ``computeEdges`` substitutes the centre height for the
 missing neighbours (one-sided slopes shrunk by a quarter or a half), while
 the core's Horn gradient extrapolates them linearly (planes stay exact).  So
 that both algorithms shade the same normals, those cells -- and only those --
-take the core's normals (``P``, ``Q`` of :class:`core.horizons.HorizonSweep`)
+take the core's normals (``P``, ``Q`` of :class:`core.horizon.horizons.HorizonSweep`)
 encoded exactly as GDAL encodes its own; every complete window is GDAL's.
 The copy is padded with one ring of nodata so that GDAL never applies its
 separate outer-row rule.
@@ -40,7 +40,7 @@ import math
 import numpy as np
 from osgeo import gdal
 
-from .gdal_errors import raising
+from ..gdal_errors import raising
 
 #: Byte -> max(0, cos gamma); NaN for the nodata byte 0.
 DECODE = np.concatenate([[np.nan], np.maximum((np.arange(1, 256) - 1.0) / 254.0, 0.0)])

@@ -35,7 +35,7 @@ whatever the number of sectors; a Numba kernel, loaded lazily); :func:`cosine_sk
 """
 import numpy as np
 
-from .numba_runtime import KERNEL_LOCK, kernels
+from ..numba_runtime import KERNEL_LOCK, kernels
 
 
 def sector_weights(H, weights):
@@ -93,7 +93,7 @@ class CosineSkyViewSums:
     """
 
     def __init__(self, shape):
-        self.K = kernels("_horizon_kernels")
+        self.K = kernels("kernels.horizon_entry")
         self.cos2 = np.zeros(shape)
         self.total = 0.0
 

@@ -2,7 +2,7 @@
 
 "Model no more than a scene needs": each candidate setting is timed on a
 sample window of the DEM and scored against the exact V of SCORED_CELLS
-cells of that window (core/exact_horizons.py: each cell's own rays marched
+cells of that window (core/horizon/exact_horizons.py: each cell's own rays marched
 exactly over the grid-line surface of method.html section 3, at
 EXACT_AZIMUTHS azimuths, with the sweep's normals and sector term of
 method §2).  The horizon technique's own limit at many sectors would not do:
@@ -11,7 +11,7 @@ Delft lidar it passed 32 sectors for a 0.002 target that 32 sectors miss.
 The recommendation is the fastest setting whose mean and 99th-percentile
 errors on those cells meet the target.  Each setting is also timed on a window of
 about a quarter of the sample, so that its time on the whole raster is a straight
-line through the two sizes (core/run_time.py), not a scaling by cell count.
+line through the two sizes (core/run/run_time.py), not a scaling by cell count.
 """
 import math
 import time
@@ -19,13 +19,13 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from .exact_horizons import EXACT_AZIMUTHS, exact_radiance
-from .geometry import automatic_radius
-from .horizons import SECTOR_CENTRE, scene_statistics, sky_radiance
-from .multihillshade import multihillshade_tile
-from .refine import sweep_needs
+from ..horizon.exact_horizons import EXACT_AZIMUTHS, exact_radiance
+from ..geometry import automatic_radius
+from ..horizon.horizons import SECTOR_CENTRE, scene_statistics, sky_radiance
+from ..hillshade.multihillshade import multihillshade_tile
+from ..horizon.refine import sweep_needs
 from .run_time import RunOverhead, fit_cost, small_window, write_seconds
-from .sky_weights import TABLE1_COUNTS, sky_samples_for_count
+from ..sky.sky_weights import TABLE1_COUNTS, sky_samples_for_count
 
 # Cells of the sample window scored against the exact V (a fixed-seed random
 # subset): the 99th percentile is then the 5th worst, and the exact march costs
@@ -199,7 +199,7 @@ def evaluate(z, geometry, target, tolerance=0.002, sample_size=200, *, margin=No
     ref_seconds = time.perf_counter() - t0
     tick()
     # the smaller timing window; the horizon's time there says nothing of the sample's
-    # where one has walls and the other not (a wall tile's sweep, core/refine.py)
+    # where one has walls and the other not (a wall tile's sweep, core/horizon/refine.py)
     rs, cs = small_window(zc.shape)
     zs, gs = zc[rs, cs], gc.rows(rs.start, rs.stop)
     methods = {"multihillshade"} | ({"horizon"} if sweep_needs(zs, gs) == sweep_needs(zc, gc)
@@ -211,7 +211,7 @@ def evaluate(z, geometry, target, tolerance=0.002, sample_size=200, *, margin=No
     if best is not None:
         _retime(best, zc, gc, small)
     tick()
-    # the farthest any horizon can reach: the raster's diagonal (core/planning.py's extent)
+    # the farthest any horizon can reach: the raster's diagonal (core/run/planning.py's extent)
     diagonal = math.hypot(z.shape[1] * float(geometry.dx_rows.max()), z.shape[0] * geometry.dy)
     info = {"window": (r0, c0, h, w), "context": (R0, R1, C0, C1), "radius": radius,
             "diagonal": diagonal, "whole_raster": not 0 < radius < diagonal,
@@ -226,13 +226,13 @@ def evaluate(z, geometry, target, tolerance=0.002, sample_size=200, *, margin=No
 
 
 def cost_fit(trial, info):
-    """The trial's :class:`core.run_time.CostFit`: the line through its two timings."""
+    """The trial's :class:`core.run.run_time.CostFit`: the line through its two timings."""
     return fit_cost(info.get("small_cells", 0), trial.small_seconds, info["context_cells"],
                     trial.seconds)
 
 
 def run_overhead(info, read_per_cell=0.0):
-    """The :class:`core.run_time.RunOverhead` the sample measured: the scene statistics'
+    """The :class:`core.run.run_time.RunOverhead` the sample measured: the scene statistics'
     kernel and the GeoTIFF's writing per cell (and its fixed part), and reading the
     raster twice at ``read_per_cell`` seconds (the caller's reading; 0: left out)."""
     fixed, write = info.get("write", (0.0, 0.0))

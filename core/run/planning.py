@@ -15,10 +15,10 @@ from typing import Optional
 
 import numpy as np
 
-from . import far_field as _far_field
-from .geometry import DEFAULT_TOLERANCE, automatic_radius, curvature_matters
-from .horizons import scene_statistics
-from .shadows import shadow_radius
+from ..horizon import far_field as _far_field
+from ..geometry import DEFAULT_TOLERANCE, automatic_radius, curvature_matters
+from ..horizon.horizons import scene_statistics
+from ..hillshade.shadows import shadow_radius
 from .tiling import halo_cells, plan_tiles
 
 #: TILE_SIZE is raised to at least MIN_TILE, to 4 halos (a tile then reads at most
@@ -141,7 +141,7 @@ class TileRaise:
 @dataclass(frozen=True)
 class RunPlan:
     """Tiles and sweep of a run: ``radius`` the sweep's (metres, 0 = unlimited), ``far``
-    the :class:`core.far_field.FarFieldPlan` or None, ``halo`` (rows, cols) of the tiles,
+    the :class:`core.horizon.far_field.FarFieldPlan` or None, ``halo`` (rows, cols) of the tiles,
     ``raised`` a :class:`TileRaise` or None."""
     tiles: list
     radius: float
@@ -162,9 +162,9 @@ class RunPlan:
 
 
 def plan_far(shape, geometry, relief, steepest, radius, tolerance=DEFAULT_TOLERANCE):
-    """The run's :class:`core.far_field.FarFieldPlan` for a sweep radius (metres; the
+    """The run's :class:`core.horizon.far_field.FarFieldPlan` for a sweep radius (metres; the
     automatic one, or RADIUS as a hard cut), or None where the exact sweep is kept
-    (rasters of at most core.far_field.MIN_CELLS cells, or a radius the full-resolution
+    (rasters of at most core.horizon.far_field.MIN_CELLS cells, or a radius the full-resolution
     window covers; method §5.1)."""
     if not relief > 0:
         return None
@@ -229,7 +229,7 @@ def plan_run(shape, geometry, radius, tile_size, bytes_per_cell, far=None, what=
 def horizon_radius(relief, steepest, radius, tolerance, min_radius=0.0):
     """The horizon sweep's radius (method §5): RADIUS where given, else the automatic one
     for the scene's relief and steepest facet; at least ``min_radius`` (a point shadow's
-    exact reach, core.shadows.shadow_radius)."""
+    exact reach, core.hillshade.shadows.shadow_radius)."""
     r = radius if radius > 0 else automatic_radius(relief, steepest, tolerance)
     return max(r, min_radius)
 
