@@ -3,7 +3,6 @@ import math
 import os
 from types import SimpleNamespace
 
-from osgeo import gdal
 from qgis.core import QgsProcessingException
 
 from ..core.horizon import grass_horizons
@@ -11,11 +10,12 @@ from ..core.run import jobs, parameters
 from ..core.horizon.direction import search_method
 from ..core.gdal_errors import raising
 from ..core.run.outputs import gdal_file_list, input_collision, output_collision
-from ..core.run.rasters import to_albedo
+from ..core.run.rasters import band_scaling, to_albedo
 from . import qgis_parameters
 from .i18n import tr, tr_noop
 from .qgis_parameters import (INPUT, OUTPUT, RADIUS, TILE_SIZE, add_parameters, check_sky_cost,
                               fail, read_point_shadow, read_sky, require)
+from .sources import open_layer_source
 from .tiled import RasterOutput, TiledRasterAlgorithm, TilePlan, core_name, destination
 
 SECTORS = "SECTORS"
@@ -94,16 +94,10 @@ class AlbedoRaster:
     @raising()
     def __init__(self, layer):
         source = layer.source().split("|")[0]
-        try:
-            self.ds = gdal.Open(source, gdal.GA_ReadOnly)
-        except RuntimeError as exc:
-            raise fail(ALBEDO_RASTER, tr("GDAL cannot read '{source}' ({exc})").format(
-                source=source, exc=exc),
-                       tr("Save it as a GeoTIFF and try again.")) from exc
+        self.ds = open_layer_source(source, ALBEDO_RASTER, tr("Save it as a GeoTIFF and try "
+                                                              "again."))
         self.band = self.ds.GetRasterBand(1)
-        self.nodata = self.band.GetNoDataValue()
-        self.scale = self.band.GetScale() or 1.0
-        self.offset = self.band.GetOffset() or 0.0
+        self.nodata, self.scale, self.offset = band_scaling(self.band)
         self.source = source
 
     @raising()

@@ -153,20 +153,17 @@ def report_html(name, trials, info, best, target, predicted, png):
         advice = (tr("No tried setting meets a mean error of {target:g}; use the horizon "
                      "algorithm with 128 sectors or more, or relax the target.").format(
                       target=target))
-    elif best.method == "horizon":
-        advice = (tr("Use <b>Diffuse sky shade (horizon)</b> with <b>SECTORS = {best_setting}</b>: "
-                     "mean error {best_mean_error:.4f}, 99th percentile {best_p99_error:.4f}; "
+    else:
+        algorithm, parameter = ((tr("Diffuse sky shade (horizon)"), "SECTORS")
+                                if best.method == "horizon" else
+                                (tr("Diffuse sky shade (multi-hillshade)"), "SAMPLES"))
+        advice = (tr("Use <b>{algorithm}</b> with <b>{parameter} = {best_setting}</b>: mean "
+                     "error {best_mean_error:.4f}, 99th percentile {best_p99_error:.4f}; "
                      "predicted time for the whole raster on this machine "
                      "{best_seconds:.2f} s.").format(
-                      best_setting=best.setting, best_mean_error=best.mean_error,
-                      best_p99_error=best.p99_error, best_seconds=est[id(best)]))
-    else:
-        advice = (tr("Use <b>Diffuse sky shade (multi-hillshade)</b> with <b>SAMPLES = "
-                     "{best_setting}</b>: mean error {best_mean_error:.4f}, 99th percentile "
-                     "{best_p99_error:.4f}; predicted time for the whole raster on this "
-                     "machine {best_seconds:.2f} s.").format(
-                      best_setting=best.setting, best_mean_error=best.mean_error,
-                      best_p99_error=best.p99_error, best_seconds=est[id(best)]))
+                      algorithm=algorithm, parameter=parameter, best_setting=best.setting,
+                      best_mean_error=best.mean_error, best_p99_error=best.p99_error,
+                      best_seconds=est[id(best)]))
     img = f'<p><img src="data:image/png;base64,{png}" alt="time against error"></p>' if png else (
         "<p>(matplotlib is not available: chart omitted)</p>")
     if info.get("whole_raster"):

@@ -12,11 +12,22 @@ from ..core.geometry import GridGeometry
 #: nodata of every output (core/run/rasters.py's, the command line's and the API's too): no output
 #: value can take it (V, sky-view factor and shading lie in [0, 1], horizons in [-90, 90]
 #: degrees), whatever the input's nodata was
-from ..core.run.rasters import OUTPUT_NODATA
+from ..core.run.rasters import OUTPUT_NODATA, band_scaling
 from .checks import grid_problem, z_factor_problem
 from .gdal_utils import UNGEOREFERENCED, raster_geotransform
 from .i18n import tr
 from .qgis_parameters import BAND, INPUT, Z_FACTOR, fail
+
+
+@raising()
+def open_layer_source(source, parameter, fix):
+    """The GDAL dataset of a layer's ``source``, opened read-only; the QGIS message naming
+    ``parameter`` with ``fix`` where GDAL cannot read it."""
+    try:
+        return gdal.Open(source, gdal.GA_ReadOnly)
+    except RuntimeError as exc:
+        raise fail(parameter, tr("GDAL cannot read '{source}' ({exc})").format(
+            source=source, exc=exc), fix) from exc
 
 
 class DemSource:
@@ -34,23 +45,15 @@ class DemSource:
         if problem:
             raise QgsProcessingException(problem)
         source = layer.source().split("|")[0]
-        try:
-            self.ds = gdal.Open(source, gdal.GA_ReadOnly)
-        except RuntimeError as exc:
-            raise fail(INPUT, tr("GDAL cannot read '{source}' ({exc})").format(
-                source=source, exc=exc),
-                       tr("Save the layer as a GeoTIFF and try again.")) from exc
+        self.ds = open_layer_source(source, INPUT, tr("Save the layer as a GeoTIFF and try "
+                                                      "again."))
         if self.band_index < 1 or self.band_index > self.ds.RasterCount:
             raise fail(BAND, tr("band {band} does not exist").format(band=self.band_index),
                        tr("Choose a band from 1 to {band_count}.").format(
                            band_count=self.ds.RasterCount))
         self.band = self.ds.GetRasterBand(self.band_index)
-        self.nodata = self.band.GetNoDataValue()
         # GDAL's scale and offset (QGIS shows scaled values: decimetres as metres)
-        self.scale = self.band.GetScale()
-        self.offset = self.band.GetOffset()
-        self.scale = 1.0 if self.scale in (None, 0) else float(self.scale)
-        self.offset = 0.0 if self.offset is None else float(self.offset)
+        self.nodata, self.scale, self.offset = band_scaling(self.band)
         self.source = source
         self.feedback = feedback
         if (self.scale, self.offset) != (1.0, 0.0):

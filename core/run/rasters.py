@@ -171,6 +171,25 @@ def absolute_source(path):
     return path
 
 
+@raising()
+def open_read_only(path, parameter, fix):
+    """The GDAL dataset of ``path``, opened read-only; an InputProblem naming ``parameter``
+    with ``fix`` where GDAL cannot read it."""
+    from osgeo import gdal
+    try:
+        return gdal.Open(path, gdal.GA_ReadOnly)
+    except RuntimeError as exc:
+        raise InputProblem(parameter, f"GDAL cannot read '{path}' ({exc})", fix) from exc
+
+
+def band_scaling(band):
+    """(nodata, scale, offset) of a GDAL band as every face reads it (QGIS shows scaled
+    values): no scale, or 0, is 1; no offset is 0."""
+    scale, offset = band.GetScale(), band.GetOffset()
+    return (band.GetNoDataValue(), 1.0 if scale in (None, 0) else float(scale),
+            0.0 if offset is None else float(offset))
+
+
 class LazyBand:
     """A band of a file GDAL reads, opened on first use (``_open`` sets ``_ds`` and
     ``_band``), so that its source pickles: a Dask worker opens its own copy and reads its
@@ -215,23 +234,13 @@ class GdalSource(LazyBand):
         self.geometry = grid_geometry(self.geotransform, self.rows,
                                       srs is not None and bool(srs.IsGeographic()))
 
-    @raising()
     def _open(self):
-        from osgeo import gdal
-        try:
-            ds = gdal.Open(self.path, gdal.GA_ReadOnly)
-        except RuntimeError as exc:
-            raise InputProblem("INPUT", f"GDAL cannot read '{self.path}' ({exc})",
-                               "Give a readable raster (a GeoTIFF, a VRT ...)") from exc
+        ds = open_read_only(self.path, "INPUT", "Give a readable raster (a GeoTIFF, a VRT ...)")
         if not 1 <= self.band_index <= ds.RasterCount:
             raise InputProblem("BAND", f"band {self.band_index} does not exist",
                                f"Choose a band from 1 to {ds.RasterCount}")
-        b = ds.GetRasterBand(self.band_index)
-        self._ds, self._band = ds, b
-        nodata, scale, offset = b.GetNoDataValue(), b.GetScale(), b.GetOffset()
-        self.nodata = nodata
-        self.scale = 1.0 if scale in (None, 0) else float(scale)
-        self.offset = 0.0 if offset is None else float(offset)
+        self._ds, self._band = ds, ds.GetRasterBand(self.band_index)
+        self.nodata, self.scale, self.offset = band_scaling(self._band)
         return ds
 
     def unreadable(self, exc, r0, r1):
@@ -281,19 +290,10 @@ class AlbedoSource(LazyBand):
                                "DEM; the same numbers in another CRS are another place",
                                "Reproject it onto the DEM's grid (gdalwarp)")
 
-    @raising()
     def _open(self):
-        from osgeo import gdal
-        try:
-            ds = gdal.Open(self.path, gdal.GA_ReadOnly)
-        except RuntimeError as exc:
-            raise InputProblem("ALBEDO_RASTER", f"GDAL cannot read '{self.path}' ({exc})",
-                               "Save it as a GeoTIFF and try again") from exc
-        b = ds.GetRasterBand(1)
-        self._ds, self._band = ds, b
-        self.nodata = b.GetNoDataValue()
-        self.scale = b.GetScale() or 1.0
-        self.offset = b.GetOffset() or 0.0
+        ds = open_read_only(self.path, "ALBEDO_RASTER", "Save it as a GeoTIFF and try again")
+        self._ds, self._band = ds, ds.GetRasterBand(1)
+        self.nodata, self.scale, self.offset = band_scaling(self._band)
         return ds
 
     def unreadable(self, exc, r0, r1):
