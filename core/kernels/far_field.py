@@ -18,9 +18,10 @@ from numba import njit, prange
 
 from ..horizon.direction import Columns, Direction, Lines, Steps, Surface
 from ..tolerances import BEFORE_EVERY_COLUMN, ON_GRID_LINE
-from .hull import Hull, push_far, push_near, steeper, walk
+from .hull import Hull, steeper, walk
 from .lines import column_samples, column_step, line_columns, store_sample
 from .records import FarVertices, LineQueries, LineSamples
+from .window import backward_push, backward_top, forward_window
 
 
 @njit(cache=True, nogil=True, parallel=True)
@@ -156,7 +157,6 @@ def _backward(samples, window, lq, hull):
     t_q, h, vd, vz = lq.t, lq.h, lq.dist, lq.z
     hull_t, hull_u = hull
     width, near, origin, inv_re = window
-    length = width - near
     edge = near - ON_GRID_LINE
     top = 0
     block = -1
@@ -165,7 +165,7 @@ def _backward(samples, window, lq, hull):
     for j in range(n - 1, -2, -1):
         pj = pos[j] if j >= 0 else BEFORE_EVERY_COLUMN
         while qc >= first and pj < qc + edge:
-            avail = top if width <= 0 or (qc + near + origin) // length == block else 0
+            avail = backward_top(top, block, qc, width, near, origin)
             if avail > 0 and not math.isnan(h[qc]):
                 tq = t_q[qc]
                 i = _vertex(hull_t, hull_u, avail, 1, i, tq, h[qc] - 0.5 * tq * tq * inv_re)
@@ -174,12 +174,8 @@ def _backward(samples, window, lq, hull):
             qc -= 1
         if j < 0:
             break
-        if width > 0:
-            b = int(math.floor(pj + origin)) // length
-            if b != block:
-                top = 0
-                block = b
-        top = push_near(hull_t, hull_u, top, ts[j], us[j])
+        top, block = backward_push(hull_t, hull_u, top, block, pj, ts[j], us[j], width, near,
+                                   origin)
 
 
 @njit(cache=True, nogil=True)
@@ -190,23 +186,15 @@ def _forward(samples, window, lq, hull):
     t_q, h, vd, vz = lq.t, lq.h, lq.dist, lq.z
     hull_t, hull_u = hull
     width, near, origin, inv_re = window
-    length = width - near
     m = 0
     block = -1
     j = 0
     i = 0
     for c in range(first, last + 1):
-        b = (c + near + origin) // length
-        if b != block:
-            block = b
-            m = 0
+        m, block, j, restarted = forward_window(pos, ts, us, n, hull_t, hull_u, c, width, near,
+                                                origin, m, block, j)
+        if restarted:
             i = 0
-            begin = (b + 1) * length - origin
-            while j < n and pos[j] < begin:
-                j += 1
-        while j < n and pos[j] <= c + width + ON_GRID_LINE:
-            m = push_far(hull_t, hull_u, m, ts[j], us[j])
-            j += 1
         if m > 0 and not math.isnan(h[c]):
             tq = t_q[c]
             uq = h[c] - 0.5 * tq * tq * inv_re

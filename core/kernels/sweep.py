@@ -39,6 +39,7 @@ from .hull import Hull, push_far, push_near, tangent
 from .lines import (cell_columns, column_step, line_columns, line_samples,
                     queries_at, query_heights, samples_at, step_at)
 from .records import Ahead, Answers, LinePair, LineSamples, Tangents
+from .window import backward_push, backward_top, forward_window
 
 
 UNLIMITED, WINDOWED, STORED = 0, 1, 2
@@ -409,7 +410,6 @@ def _backward_blocks(lines, inv_re, line, n, first, last, tan, hull):
     tan_up, tan_down = tan
     hull_t, hull_u = hull
     window, near, origin = lines.window, lines.near, lines.block_origin
-    length = window - near
     edge = near - ON_GRID_LINE if near > 0 else ON_GRID_LINE
     top = 0
     block = -1
@@ -421,7 +421,7 @@ def _backward_blocks(lines, inv_re, line, n, first, last, tan, hull):
         while qc >= first and pj < qc + edge:
             # with a window only this block's samples count; none yet when the
             # far field starts in a lower block
-            avail = top if window <= 0 or (qc + near + origin) // length == block else 0
+            avail = backward_top(top, block, qc, window, near, origin)
             tan_up[qc], i_up = tangent(hull_t, hull_u, avail, i_up, query_t[qc], query_up[qc],
                                        inv_re)
             tan_down[qc], i_down = tangent(hull_t, hull_u, avail, i_down, query_t[qc],
@@ -429,12 +429,8 @@ def _backward_blocks(lines, inv_re, line, n, first, last, tan, hull):
             qc -= 1
         if j < 0:
             break
-        if window > 0:
-            b = int(math.floor(pj + origin)) // length
-            if b != block:
-                top = 0
-                block = b
-        top = push_near(hull_t, hull_u, top, ts[j], us[j])
+        top, block = backward_push(hull_t, hull_u, top, block, pj, ts[j], us[j], window, near,
+                                   origin)
 
 
 @njit(cache=True, nogil=True)
@@ -446,25 +442,17 @@ def _forward_windows(lines, inv_re, line, n, first, last, tan, hull):
     tan_up, tan_down = tan
     hull_t, hull_u = hull
     window, near, origin = lines.window, lines.near, lines.block_origin
-    length = window - near
     m = 0
     block = -1
     j = 0
     i_up = 0
     i_down = 0
     for c in range(first, last + 1):
-        b = (c + near + origin) // length
-        if b != block:
-            block = b
-            m = 0
+        m, block, j, restarted = forward_window(pos, ts, us, n, hull_t, hull_u, c, window, near,
+                                                origin, m, block, j)
+        if restarted:
             i_up = 0
             i_down = 0
-            start = (b + 1) * length - origin
-            while j < n and pos[j] < start:
-                j += 1
-        while j < n and pos[j] <= c + window + ON_GRID_LINE:
-            m = push_far(hull_t, hull_u, m, ts[j], us[j])
-            j += 1
         if m == 0:
             continue
         h_up, i_up = tangent(hull_t, hull_u, m, i_up, query_t[c], query_up[c], inv_re)
