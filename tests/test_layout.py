@@ -328,3 +328,15 @@ def test_private_check_finds_reach_ins(tmp_path):
         "core/c.py:2: reads skyshade.core.a._x",
         "core/d.py:2: reads skyshade.core.a._x",
     ], found
+
+
+def test_pyproject_lists_every_package():
+    """`pip install .` ships exactly the package folders of the plugin (a folder left out of
+    pyproject.toml's list installs an API that fails on its first import)."""
+    import tomllib
+    listed = set(tomllib.loads((ROOT / "pyproject.toml").read_text())["tool"]["setuptools"]
+                 ["packages"])
+    folders = {PACKAGE + "".join("." + p for p in init.parent.relative_to(ROOT).parts)
+               for init in ROOT.glob("core/**/__init__.py")} | {PACKAGE}
+    assert folders <= listed, sorted(folders - listed)
+    assert not listed - folders - {PACKAGE}, sorted(listed - folders)
