@@ -127,74 +127,69 @@
       <translation type="unfinished" />
     </message>
     <message>
-      <location filename="../algorithms/horizon.py" line="100" />
-      <location filename="../algorithms/sources.py" line="40" />
-      <source>GDAL cannot read '{source}' ({exc})</source>
-      <translation type="unfinished" />
-    </message>
-    <message>
-      <location filename="../algorithms/horizon.py" line="102" />
+      <location filename="../algorithms/horizon.py" line="97" />
       <source>Save it as a GeoTIFF and try again.</source>
       <translation type="unfinished" />
     </message>
     <message>
-      <location filename="../algorithms/horizon.py" line="114" />
+      <location filename="../algorithms/horizon.py" line="108" />
       <source>GDAL cannot read '{source}' ({exc}); the file is truncated or damaged</source>
       <translation type="unfinished" />
     </message>
     <message>
-      <location filename="../algorithms/horizon.py" line="116" />
+      <location filename="../algorithms/horizon.py" line="110" />
       <source>Restore it or export it again.</source>
       <translation type="unfinished" />
     </message>
     <message>
-      <location filename="../algorithms/horizon.py" line="126" />
+      <location filename="../algorithms/horizon.py" line="120" />
       <source>cannot write the GRASS horizons: {why}</source>
       <translation type="unfinished" />
     </message>
     <message>
-      <location filename="../algorithms/horizon.py" line="127" />
+      <location filename="../algorithms/horizon.py" line="121" />
       <source>Give a folder you can write to (it is created if missing, in a folder that exists).</source>
       <translation type="unfinished" />
     </message>
     <message>
-      <location filename="../algorithms/horizon.py" line="134" />
+      <location filename="../algorithms/horizon.py" line="128" />
       <source>writing '{file}' would overwrite '{read}', which the run reads as INPUT</source>
       <translation type="unfinished" />
     </message>
     <message>
-      <location filename="../algorithms/horizon.py" line="136" />
+      <location filename="../algorithms/horizon.py" line="130" />
       <source>Choose another folder or basename; SkyShade never modifies its input.</source>
       <translation type="unfinished" />
     </message>
     <message>
-      <location filename="../algorithms/horizon.py" line="141" />
+      <location filename="../algorithms/horizon.py" line="135" />
       <source>HORIZONS_GRASS and {other} would both write '{file}'</source>
       <translation type="unfinished" />
     </message>
     <message>
-      <location filename="../algorithms/horizon.py" line="143" />
+      <location filename="../algorithms/horizon.py" line="137" />
       <source>Give each output its own file name.</source>
       <translation type="unfinished" />
     </message>
     <message>
-      <location filename="../algorithms/horizon.py" line="151" />
-      <location filename="../algorithms/horizon.py" line="302" />
+      <location filename="../algorithms/horizon.py" line="145" />
+      <location filename="../algorithms/horizon.py" line="296" />
+      <location filename="../algorithms/settingsreport.py" line="157" />
       <source>Diffuse sky shade (horizon)</source>
       <translation type="unfinished" />
     </message>
     <message>
-      <location filename="../algorithms/horizon.py" line="154" />
+      <location filename="../algorithms/horizon.py" line="148" />
       <source>Terrain lit by a uniform sky: horizons in N sectors, then the closed-form radiance.</source>
       <translation type="unfinished" />
     </message>
     <message>
-      <location filename="../algorithms/horizon.py" line="157" />
+      <location filename="../algorithms/horizon.py" line="151" />
       <source>sky view factor,diffuse,illumination,ambient occlusion,horizon,openness,positive openness,negative openness,hillshade,relief,lidar,terrain,shading</source>
       <translation type="unfinished" />
     </message>
     <message>
-      <location filename="../algorithms/horizon.py" line="163" />
+      <location filename="../algorithms/horizon.py" line="157" />
       <source>Shades terrain as if lit by a uniform, overcast sky: every cell is as bright as the part of the sky it sees. Valleys, gullies, ditches and the foot of cliffs darken, ridges and plains stay bright, and there is no light direction to choose. This is the Horizon Technique of P. J. Kennelly and A. J. Stewart, 'Terrain rendering using uniform diffuse illumination' (section 3.2).
 How: the horizon of every cell is found in SECTORS azimuth sectors by an exact convex-hull line sweep (time independent of the search radius), then the radiance of the visible sky is summed in closed form. Output V (float32): 1 on an open horizontal plain, (1 + cos slope)/2 on an open plane, lower where terrain hides the sky. Optional outputs: the sky-view factor (visible fraction of the sky, 0..1), the cosine-weighted sky-view factor of a horizontal surface (SKY_VIEW_COSINE, UMEP's and SOLWEIG's SVF), the horizon angle of each sector (degrees, one band per sector), horizons for GRASS r.sun (HORIZONS_GRASS: a folder of r.horizon's maps, radians, counter-clockwise from east, every HORIZON_STEP degrees), and positive and negative openness (Yokoyama et al. 2002: the mean over the sectors of 90 degrees minus the horizon angle, of the surface and of the surface upside down, within the search radius, which they depend on; negative openness is a second sweep). V itself may be skipped when another output is asked for (its radiance terms are then not summed; the horizons, most of the time, are still needed).
 When to use which: this algorithm is the accurate and fast default, and the only one with sky-view factor, horizons and openness. 'Diffuse sky shade (multi-hillshade)' is the paper's GIS recipe (a weighted sum of many hillshades with shadows): use it to reproduce the paper or to compare; it is slower and bands at low source counts. 'Hillshade with cast shadows' is a single sun, to blend with V.
@@ -205,17 +200,17 @@ Figures and every parameter with its unit, range and default: the Help button (h
       <translation type="unfinished" />
     </message>
     <message>
-      <location filename="../algorithms/horizon.py" line="230" />
+      <location filename="../algorithms/horizon.py" line="224" />
       <source>no output is asked for</source>
       <translation type="unfinished" />
     </message>
     <message>
-      <location filename="../algorithms/horizon.py" line="231" />
+      <location filename="../algorithms/horizon.py" line="225" />
       <source>Give a file (or a temporary output) for {OUTPUT}, or for one of {others}.</source>
       <translation type="unfinished" />
     </message>
     <message>
-      <location filename="../algorithms/horizon.py" line="248" />
+      <location filename="../algorithms/horizon.py" line="242" />
       <location filename="../algorithms/horizonprofile.py" line="133" />
       <location filename="../algorithms/multihillshade.py" line="126" />
       <location filename="../algorithms/pointshade.py" line="80" />
@@ -223,32 +218,32 @@ Figures and every parameter with its unit, range and default: the Help button (h
       <translation type="unfinished" />
     </message>
     <message>
-      <location filename="../algorithms/horizon.py" line="250" />
+      <location filename="../algorithms/horizon.py" line="244" />
       <source>automatic: relief {relief:.1f} m, steepest facet {steepest:.1f} deg{nodata}, tolerance {tolerance:g}</source>
       <translation type="unfinished" />
     </message>
     <message>
-      <location filename="../algorithms/horizon.py" line="254" />
+      <location filename="../algorithms/horizon.py" line="248" />
       <source> (nodata: taken as 90)</source>
       <translation type="unfinished" />
     </message>
     <message>
-      <location filename="../algorithms/horizon.py" line="259" />
+      <location filename="../algorithms/horizon.py" line="253" />
       <source>Search radius: {radius} ({how}); {n_sectors} sectors, {sector_value}; point shadow at azimuth {azimuth:g} deg, altitude {altitude:g} deg, weight {weight:g}.</source>
       <translation type="unfinished" />
     </message>
     <message>
-      <location filename="../algorithms/horizon.py" line="262" />
+      <location filename="../algorithms/horizon.py" line="256" />
       <source>Search radius: {radius} ({how}); {n_sectors} sectors, {sector_value}.</source>
       <translation type="unfinished" />
     </message>
     <message>
-      <location filename="../algorithms/horizon.py" line="263" />
+      <location filename="../algorithms/horizon.py" line="257" />
       <source>{radius:.0f} m, full resolution to {near:.0f} m</source>
       <translation type="unfinished" />
     </message>
     <message>
-      <location filename="../algorithms/horizon.py" line="265" />
+      <location filename="../algorithms/horizon.py" line="259" />
       <location filename="../algorithms/multihillshade.py" line="135" />
       <location filename="../algorithms/plan_messages.py" line="64" />
       <location filename="../algorithms/pointshade.py" line="79" />
@@ -256,7 +251,7 @@ Figures and every parameter with its unit, range and default: the Help button (h
       <translation type="unfinished" />
     </message>
     <message>
-      <location filename="../algorithms/horizon.py" line="266" />
+      <location filename="../algorithms/horizon.py" line="260" />
       <location filename="../algorithms/horizonprofile.py" line="132" />
       <location filename="../algorithms/multihillshade.py" line="135" />
       <location filename="../algorithms/pointshade.py" line="79" />
@@ -264,57 +259,57 @@ Figures and every parameter with its unit, range and default: the Help button (h
       <translation type="unfinished" />
     </message>
     <message>
-      <location filename="../algorithms/horizon.py" line="269" />
+      <location filename="../algorithms/horizon.py" line="263" />
       <source>Horizon search: {method}.</source>
       <translation type="unfinished" />
     </message>
     <message>
-      <location filename="../algorithms/horizon.py" line="274" />
+      <location filename="../algorithms/horizon.py" line="268" />
       <source>Sky: {spec}; {sweeps} sectors swept ({n_sectors} refined across narrow spots).</source>
       <translation type="unfinished" />
     </message>
     <message>
-      <location filename="../algorithms/horizon.py" line="283" />
+      <location filename="../algorithms/horizon.py" line="277" />
       <source>Horizons and openness from the {n_sectors} equal sectors: {resweep} of them swept again (the sky's refinement cut them).</source>
       <translation type="unfinished" />
     </message>
     <message>
-      <location filename="../algorithms/horizon.py" line="289" />
+      <location filename="../algorithms/horizon.py" line="283" />
       <source>Horizons for GRASS r.sun: {n} directions every {step} deg counter-clockwise from east, {first} ... {last}; use r.sun horizon_basename={basename} horizon_step={step}.</source>
       <translation type="unfinished" />
     </message>
     <message>
-      <location filename="../algorithms/horizon.py" line="303" />
+      <location filename="../algorithms/horizon.py" line="297" />
       <source>Sky-view factor (horizon)</source>
       <translation type="unfinished" />
     </message>
     <message>
-      <location filename="../algorithms/horizon.py" line="304" />
+      <location filename="../algorithms/horizon.py" line="298" />
       <source>Horizon angles (horizon)</source>
       <translation type="unfinished" />
     </message>
     <message>
-      <location filename="../algorithms/horizon.py" line="305" />
+      <location filename="../algorithms/horizon.py" line="299" />
       <source>Positive openness (horizon)</source>
       <translation type="unfinished" />
     </message>
     <message>
-      <location filename="../algorithms/horizon.py" line="306" />
+      <location filename="../algorithms/horizon.py" line="300" />
       <source>Negative openness (horizon)</source>
       <translation type="unfinished" />
     </message>
     <message>
-      <location filename="../algorithms/horizon.py" line="307" />
+      <location filename="../algorithms/horizon.py" line="301" />
       <source>Sky-view factor, cosine-weighted (horizon)</source>
       <translation type="unfinished" />
     </message>
     <message>
-      <location filename="../algorithms/horizon.py" line="308" />
+      <location filename="../algorithms/horizon.py" line="302" />
       <source>Horizons for GRASS r.sun (horizon)</source>
       <translation type="unfinished" />
     </message>
     <message>
-      <location filename="../algorithms/horizon.py" line="310" />
+      <location filename="../algorithms/horizon.py" line="304" />
       <source>, {n_sectors} sectors</source>
       <translation type="unfinished" />
     </message>
@@ -390,7 +385,7 @@ pvlib: read the table (e.g. with pandas), keep one point_id, and pass its elevat
     </message>
     <message>
       <location filename="../algorithms/horizonprofile.py" line="102" />
-      <location filename="../algorithms/settingsreport.py" line="269" />
+      <location filename="../algorithms/settingsreport.py" line="266" />
       <source>HTML files (*.html)</source>
       <translation type="unfinished" />
     </message>
@@ -652,6 +647,7 @@ pvlib: read the table (e.g. with pandas), keep one point_id, and pass its elevat
     <message>
       <location filename="../algorithms/multihillshade.py" line="32" />
       <location filename="../algorithms/multihillshade.py" line="157" />
+      <location filename="../algorithms/settingsreport.py" line="159" />
       <location filename="../core/run/parameters.py" line="290" />
       <source>Diffuse sky shade (multi-hillshade)</source>
       <translation type="unfinished" />
@@ -982,42 +978,37 @@ Figures and every parameter with its unit, range and default: the Help button (h
       <translation type="unfinished" />
     </message>
     <message>
-      <location filename="../algorithms/settingsreport.py" line="157" />
-      <source>Use &lt;b&gt;Diffuse sky shade (horizon)&lt;/b&gt; with &lt;b&gt;SECTORS = {best_setting}&lt;/b&gt;: mean error {best_mean_error:.4f}, 99th percentile {best_p99_error:.4f}; predicted time for the whole raster on this machine {best_seconds:.2f} s.</source>
+      <location filename="../algorithms/settingsreport.py" line="160" />
+      <source>Use &lt;b&gt;{algorithm}&lt;/b&gt; with &lt;b&gt;{parameter} = {best_setting}&lt;/b&gt;: mean error {best_mean_error:.4f}, 99th percentile {best_p99_error:.4f}; predicted time for the whole raster on this machine {best_seconds:.2f} s.</source>
       <translation type="unfinished" />
     </message>
     <message>
-      <location filename="../algorithms/settingsreport.py" line="164" />
-      <source>Use &lt;b&gt;Diffuse sky shade (multi-hillshade)&lt;/b&gt; with &lt;b&gt;SAMPLES = {best_setting}&lt;/b&gt;: mean error {best_mean_error:.4f}, 99th percentile {best_p99_error:.4f}; predicted time for the whole raster on this machine {best_seconds:.2f} s.</source>
-      <translation type="unfinished" />
-    </message>
-    <message>
-      <location filename="../algorithms/settingsreport.py" line="173" />
+      <location filename="../algorithms/settingsreport.py" line="170" />
       <source>the whole raster (the automatic radius, {radius:,.0f} m, reaches beyond the raster's diagonal, {diagonal:,.0f} m)</source>
       <translation type="unfinished" />
     </message>
     <message>
-      <location filename="../algorithms/settingsreport.py" line="177" />
+      <location filename="../algorithms/settingsreport.py" line="174" />
       <source>{radius:,.0f} m</source>
       <translation type="unfinished" />
     </message>
     <message>
-      <location filename="../algorithms/settingsreport.py" line="221" />
+      <location filename="../algorithms/settingsreport.py" line="218" />
       <source>Sky shade settings report</source>
       <translation type="unfinished" />
     </message>
     <message>
-      <location filename="../algorithms/settingsreport.py" line="224" />
+      <location filename="../algorithms/settingsreport.py" line="221" />
       <source>Times both methods at several settings on a sample of your DEM and recommends one.</source>
       <translation type="unfinished" />
     </message>
     <message>
-      <location filename="../algorithms/settingsreport.py" line="227" />
+      <location filename="../algorithms/settingsreport.py" line="224" />
       <source>benchmark,accuracy,sectors,samples,report,sky view factor</source>
       <translation type="unfinished" />
     </message>
     <message>
-      <location filename="../algorithms/settingsreport.py" line="232" />
+      <location filename="../algorithms/settingsreport.py" line="229" />
       <source>Model no more than the scene needs: runs the horizon algorithm (8 to 128 sectors) and the multi-hillshade algorithm (25 to 529 sources) on a representative sample window of the DEM, scores each against the exact V of a few hundred of its cells (an exact ray march per cell), and writes an HTML report with the time-against-error chart, the automatic search radius and the fastest setting that meets the error target.
 
 Error target: mean |V error| (V is 1 on an open plain; 0.002 = half a grey level); the 99th percentile may be at most 5 times it.
@@ -1026,172 +1017,177 @@ Sample size: cells on a side of the sample window (50..1000; bigger is more repr
       <translation type="unfinished" />
     </message>
     <message>
-      <location filename="../algorithms/settingsreport.py" line="247" />
+      <location filename="../algorithms/settingsreport.py" line="244" />
       <source>Sample from this extent</source>
       <translation type="unfinished" />
     </message>
     <message>
-      <location filename="../algorithms/settingsreport.py" line="248" />
+      <location filename="../algorithms/settingsreport.py" line="245" />
       <source>Optional: the part of the DEM to take the sample window from (at least 8 x 8 cells of it); empty = the whole DEM. Choose terrain typical of what you will shade: the recommendation holds for terrain like the sample's.</source>
       <translation type="unfinished" />
     </message>
     <message>
-      <location filename="../algorithms/settingsreport.py" line="253" />
+      <location filename="../algorithms/settingsreport.py" line="250" />
       <source>Error target (mean |V error|)</source>
       <translation type="unfinished" />
     </message>
     <message>
-      <location filename="../algorithms/settingsreport.py" line="255" />
+      <location filename="../algorithms/settingsreport.py" line="252" />
       <source>The largest mean |V error| against the reference that a recommended setting may have, 0.0001..0.1, default 0.002 (half a grey level of 8 bits; V is 1 on an open plain); its 99th percentile may be at most 5 times it.</source>
       <translation type="unfinished" />
     </message>
     <message>
-      <location filename="../algorithms/settingsreport.py" line="260" />
+      <location filename="../algorithms/settingsreport.py" line="257" />
       <source>Sample size (cells on a side)</source>
       <translation type="unfinished" />
     </message>
     <message>
-      <location filename="../algorithms/settingsreport.py" line="262" />
+      <location filename="../algorithms/settingsreport.py" line="259" />
       <source>Cells on a side of the sample window, 50..1000, default 200. Bigger is more representative and slower: every setting runs on the whole window (time grows with its area; 128 sectors and 529 sources take the longest), the exact ray march that scores them on 500 of its cells only with its side.</source>
       <translation type="unfinished" />
     </message>
     <message>
-      <location filename="../algorithms/settingsreport.py" line="269" />
+      <location filename="../algorithms/settingsreport.py" line="266" />
       <source>Settings report</source>
       <translation type="unfinished" />
     </message>
     <message>
-      <location filename="../algorithms/settingsreport.py" line="270" />
+      <location filename="../algorithms/settingsreport.py" line="267" />
       <source>The HTML report: the time-against-error chart of every setting tried, the automatic search radius and the recommended method and setting.</source>
       <translation type="unfinished" />
     </message>
     <message>
-      <location filename="../algorithms/settingsreport.py" line="273" />
+      <location filename="../algorithms/settingsreport.py" line="270" />
       <source>Recommended setting</source>
       <translation type="unfinished" />
     </message>
     <message>
-      <location filename="../algorithms/settingsreport.py" line="274" />
+      <location filename="../algorithms/settingsreport.py" line="271" />
       <source>Recommended method</source>
       <translation type="unfinished" />
     </message>
     <message>
-      <location filename="../algorithms/settingsreport.py" line="275" />
+      <location filename="../algorithms/settingsreport.py" line="272" />
       <source>Automatic search radius (m)</source>
       <translation type="unfinished" />
     </message>
     <message>
-      <location filename="../algorithms/settingsreport.py" line="277" />
+      <location filename="../algorithms/settingsreport.py" line="274" />
       <source>Predicted seconds of the recommended setting on the whole raster</source>
       <translation type="unfinished" />
     </message>
     <message>
-      <location filename="../algorithms/settingsreport.py" line="293" />
+      <location filename="../algorithms/settingsreport.py" line="290" />
       <source>the extent covers fewer than 8 x 8 cells of the DEM</source>
       <translation type="unfinished" />
     </message>
     <message>
-      <location filename="../algorithms/settingsreport.py" line="294" />
+      <location filename="../algorithms/settingsreport.py" line="291" />
       <source>Draw a larger extent over the DEM, or leave it empty.</source>
       <translation type="unfinished" />
     </message>
     <message>
-      <location filename="../algorithms/settingsreport.py" line="299" />
+      <location filename="../algorithms/settingsreport.py" line="296" />
       <source>no valid height in the chosen area</source>
       <translation type="unfinished" />
     </message>
     <message>
-      <location filename="../algorithms/settingsreport.py" line="300" />
+      <location filename="../algorithms/settingsreport.py" line="297" />
       <source>Choose another extent or band.</source>
       <translation type="unfinished" />
     </message>
     <message>
-      <location filename="../algorithms/settingsreport.py" line="301" />
+      <location filename="../algorithms/settingsreport.py" line="298" />
       <source>Timing {n_settings} settings on a sample of up to {size} x {size} cells, scored against an exact ray march on up to {SCORED_CELLS} of them.</source>
       <translation type="unfinished" />
     </message>
     <message>
-      <location filename="../algorithms/settingsreport.py" line="318" />
+      <location filename="../algorithms/settingsreport.py" line="315" />
       <source>Choose an extent with more valid cells.</source>
       <translation type="unfinished" />
     </message>
     <message>
-      <location filename="../algorithms/settingsreport.py" line="321" />
+      <location filename="../algorithms/settingsreport.py" line="318" />
       <source>  {label:28s} {seconds:7.3f} s  mean {mean_error:.4f}  p99 {p99_error:.4f}</source>
       <translation type="unfinished" />
     </message>
     <message>
-      <location filename="../algorithms/settingsreport.py" line="339" />
+      <location filename="../algorithms/settingsreport.py" line="336" />
       <source>Recommended: {recommended}; automatic radius {auto_radius:.0f} m. Done in {clock}.</source>
       <translation type="unfinished" />
     </message>
     <message>
-      <location filename="../algorithms/settingsreport.py" line="341" />
+      <location filename="../algorithms/settingsreport.py" line="338" />
       <source>{label}, predicted {seconds:.2f} s on the whole raster</source>
       <translation type="unfinished" />
     </message>
     <message>
-      <location filename="../algorithms/settingsreport.py" line="343" />
+      <location filename="../algorithms/settingsreport.py" line="340" />
       <source>none meets the target</source>
       <translation type="unfinished" />
     </message>
     <message>
       <location filename="../algorithms/sources.py" line="29" />
+      <source>GDAL cannot read '{source}' ({exc})</source>
+      <translation type="unfinished" />
+    </message>
+    <message>
+      <location filename="../algorithms/sources.py" line="40" />
       <source>no elevation layer</source>
       <translation type="unfinished" />
     </message>
     <message>
-      <location filename="../algorithms/sources.py" line="29" />
+      <location filename="../algorithms/sources.py" line="40" />
       <source>Choose a raster layer.</source>
       <translation type="unfinished" />
     </message>
     <message>
-      <location filename="../algorithms/sources.py" line="42" />
+      <location filename="../algorithms/sources.py" line="48" />
       <source>Save the layer as a GeoTIFF and try again.</source>
       <translation type="unfinished" />
     </message>
     <message>
-      <location filename="../algorithms/sources.py" line="44" />
+      <location filename="../algorithms/sources.py" line="51" />
       <source>band {band} does not exist</source>
       <translation type="unfinished" />
     </message>
     <message>
-      <location filename="../algorithms/sources.py" line="45" />
+      <location filename="../algorithms/sources.py" line="52" />
       <source>Choose a band from 1 to {band_count}.</source>
       <translation type="unfinished" />
     </message>
     <message>
-      <location filename="../algorithms/sources.py" line="57" />
+      <location filename="../algorithms/sources.py" line="60" />
       <source>{INPUT}: band {band} holds scaled values: heights = {scale:g} x value + {offset:g}.</source>
       <translation type="unfinished" />
     </message>
     <message>
-      <location filename="../algorithms/sources.py" line="72" />
+      <location filename="../algorithms/sources.py" line="75" />
       <source>{INPUT}: the raster has no georeferencing; cells are taken as 1 m squares, row 0 north.</source>
       <translation type="unfinished" />
     </message>
     <message>
-      <location filename="../algorithms/sources.py" line="76" />
+      <location filename="../algorithms/sources.py" line="79" />
       <source>{INPUT}: the layer has no CRS; cell sizes are taken as metres.</source>
       <translation type="unfinished" />
     </message>
     <message>
-      <location filename="../algorithms/sources.py" line="90" />
+      <location filename="../algorithms/sources.py" line="93" />
       <source>GDAL cannot read rows {r0}-{last_row} of '{source}' ({exc}); the file is truncated or damaged</source>
       <translation type="unfinished" />
     </message>
     <message>
-      <location filename="../algorithms/sources.py" line="93" />
+      <location filename="../algorithms/sources.py" line="96" />
       <source>Restore the file or export the layer again (Raster &gt; Conversion &gt; Translate), then run again.</source>
       <translation type="unfinished" />
     </message>
     <message>
-      <location filename="../algorithms/sources.py" line="96" />
+      <location filename="../algorithms/sources.py" line="99" />
       <source>GDAL returned no data for rows {r0}-{last_row} of '{source}'</source>
       <translation type="unfinished" />
     </message>
     <message>
-      <location filename="../algorithms/sources.py" line="99" />
+      <location filename="../algorithms/sources.py" line="102" />
       <source>Restore the file or export the layer again.</source>
       <translation type="unfinished" />
     </message>
