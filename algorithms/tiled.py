@@ -81,6 +81,11 @@ class TileWriter:
         """Write ``core`` (the tile's core cells) into band ``band`` of output ``name``."""
         self.rasters[name].write(band, core, self.tile.wr0, self.tile.wc0)
 
+    def write_band(self, name, band, core):
+        """Write one band of core/run/jobs.py's output ``name`` (a sector's horizons, as it
+        is swept)."""
+        self.write(destination(name), core, band)
+
     def write_tile(self, computed):
         """Write core/run/jobs.py's ``compute_tile`` result, {name: [(band, core cells)]}."""
         for name, bands in computed.items():
@@ -154,7 +159,8 @@ def run_tiles(src, plan, rasters, feedback):
                        if plan.albedo is not None else None)
                 with plan.guard():
                     computed = jobs.compute_tile(job, t, z, plan.pyramid, progress,
-                                                 albedo=rho, timing=plan.timing)
+                                                 albedo=rho, timing=plan.timing,
+                                                 band_sink=out.write_band)
                 out.write_tile(computed)
                 del computed
                 if done[0] < (i + 1) * steps:  # the core reported fewer steps (or none)

@@ -174,18 +174,21 @@ def _plan_shadows(algorithm, shape, geometry, scene, s):
                                           f"{samples.count} sources)", s["sky"].bands))]
 
 
-def compute_tile(job, tile, z, pyramid=None, progress=None, albedo=None, timing=None):
+def compute_tile(job, tile, z, pyramid=None, progress=None, albedo=None, timing=None,
+                 band_sink=None):
     """{output name: [(band, core cells)]} of one tile; ``z`` its window (core + halo),
     ``pyramid`` the far field's (:func:`make_pyramid`), ``albedo`` the tile's reflectance
     window (or None: the constant setting); ``timing``: a core.hillshade.multihillshade.Timing that
-    the shadow algorithms add their seconds, counts and cells in cast shadow to."""
+    the shadow algorithms add their seconds, counts and cells in cast shadow to;
+    ``band_sink(name, band, cells)``: where HORIZONS' bands go as each sector is swept
+    (then not held for the result: SECTORS float64 planes of the core)."""
     g = job.geometry.rows(tile.r0, tile.r1)
     s, p = job.settings, job.plan
     pyramid = pyramid if p.far is not None else None
     where = dict(origin=(tile.r0, tile.c0), shape=job.shape, far_field=pyramid,
                  core=tile.core_box)
     if job.algorithm == "horizon":
-        return _horizon_tile(job, tile, z, g, where, progress, albedo)
+        return _horizon_tile(job, tile, z, g, where, progress, albedo, band_sink)
     curvature = p.curvature and s["shadows_on"]
     if job.algorithm == "pointshade":
         G, lit = pointshade_tile(z, g, s["azimuth"], s["altitude"],
@@ -204,7 +207,7 @@ def compute_tile(job, tile, z, pyramid=None, progress=None, albedo=None, timing=
     return {"v": [(b + 1, V[b]) for b in range(V.shape[0])]}
 
 
-def _horizon_tile(job, tile, z, g, where, progress, albedo):
+def _horizon_tile(job, tile, z, g, where, progress, albedo, band_sink=None):
     """The outputs of one horizon tile: the sweep of z (V, the sky-view factor, the
     horizons and positive openness as asked, method §2, §2.1), then, for negative openness,
     the sweep of -z with the first one gone, without the pyramid (method §2.1, §5.1)."""
@@ -220,7 +223,9 @@ def _horizon_tile(job, tile, z, g, where, progress, albedo):
     cosine = CosineSkyViewSums(z.shape) if s["sky_view_cosine"] else None
 
     def terrain_sink(i, H):
-        if bands is not None:
+        if bands is not None and band_sink is not None:
+            band_sink("horizons", i + 1, horizon_degrees(H[core]))
+        elif bands is not None:
             bands.append((i + 1, horizon_degrees(H[core])))
         if positive is not None:
             positive.add(H)
