@@ -130,3 +130,33 @@ def test_relative_path_made_absolute_for_workers_elsewhere(tmp_path, monkeypatch
 def test_docstrings_say_an_existing_output_is_replaced():
     for fn in (api.horizon_file, api.pointshade_file, api.multihillshade_file):
         assert "replaced" in " ".join(fn.__doc__.split()), fn.__name__
+
+
+def _geographic_tif(path, values, epsg=4326):
+    ds = gdal.GetDriverByName("GTiff").Create(str(path), values.shape[1], values.shape[0], 1,
+                                              gdal.GDT_Float32)
+    ds.SetGeoTransform((6.0, 0.01, 0.0, 50.0, 0.0, -0.01))
+    srs = osr.SpatialReference()
+    srs.ImportFromEPSG(epsg)
+    ds.SetProjection(srs.ExportToWkt())
+    ds.GetRasterBand(1).WriteArray(values)
+    ds = None
+    return str(path)
+
+
+def test_an_albedo_raster_on_a_geographic_dems_grid_is_accepted(tmp_path):
+    """The command line, Dask and horizon_file refused an albedo raster on a geographic DEM's
+    own grid as 'in another CRS' (the dataset's axis order against the WKT's; found by
+    scripts/ab_faces.py); one in another CRS is still refused."""
+    z = Z * 10.0
+    dem = _geographic_tif(tmp_path / "dem.tif", z.astype(np.float32))
+    same = _geographic_tif(tmp_path / "alb.tif", np.full(z.shape, 0.5, np.float32))
+    api.horizon_file(dem, str(tmp_path / "v.tif"), albedo_raster=same, **FAST)
+    plain = tmp_path / "plain.tif"
+    api.horizon_file(dem, str(plain), albedo=0.5, **FAST)
+    a = gdal.Open(str(tmp_path / "v.tif")).ReadAsArray()
+    b = gdal.Open(str(plain)).ReadAsArray()
+    assert np.array_equal(a, b, equal_nan=True)
+    other = _geographic_tif(tmp_path / "other.tif", np.full(z.shape, 0.5, np.float32), 4258)
+    with pytest.raises(api.InputProblem, match="ALBEDO_RASTER.*another CRS"):
+        api.horizon_file(dem, str(tmp_path / "w.tif"), albedo_raster=other, **FAST)

@@ -285,7 +285,8 @@ class AlbedoSource(LazyBand):
                                f"the DEM's {tuple(theirs)} (another place or cell size); a "
                                "reflectance applies only cell for cell", fix)
         wkt = getattr(dem, "projection", "")
-        if mine is not None and wkt and not mine.IsSame(_srs(wkt)):
+        if mine is not None and wkt and not mine.IsSame(
+                _srs(wkt), ["IGNORE_DATA_AXIS_TO_SRS_AXIS_MAPPING=YES"]):
             raise InputProblem("ALBEDO_RASTER", "the albedo raster is in another CRS than the "
                                "DEM; the same numbers in another CRS are another place",
                                "Reproject it onto the DEM's grid (gdalwarp)")
