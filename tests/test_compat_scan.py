@@ -75,11 +75,14 @@ COMPILED = [(name, re.compile(rx, re.M), fix) for name, rx, fix in RULES]
 
 # The plugin ships these; scripts/ run on developer machines (3.22 here, 3.44 / 4.x elsewhere).
 # scripts/screenshots.py runs inside QGIS and may use the Processing plugin's GUI (that is what
-# it photographs); tests/ use it too and are not scanned.
+# it photographs); tests/ use it too and are not scanned.  scripts/make_model.py and
+# scripts/ab_faces.py boot a headless QGIS with the Processing plugin (as pytest-qgis does for
+# the tests) to register GDAL's provider or to call processing.run.
 # algorithms/compat.py is the one place for version differences: its QGIS < 3.38 branch
 # names QgsField's types by QVariant's (unscoped) enum, as those versions require.
 ALLOWED = {("scripts/screenshots.py", "Processing plugin internals in the plugin"),
            ("scripts/make_model.py", "Processing plugin internals in the plugin"),
+           ("scripts/ab_faces.py", "Processing plugin internals in the plugin"),
            ("algorithms/compat.py", "QVariant type enum"),
            ("algorithms/compat.py", "unscoped enum of a Qt or QGIS class")}
 
