@@ -170,8 +170,22 @@ def _on_sigterm(signum, frame):
     raise _Terminated()
 
 
+def _untracked_locks():
+    """Numba's thread pool takes a lock from multiprocessing's default context.  Under
+    forkserver (Python 3.14's default on Linux) that is a named semaphore, which the resource
+    tracker reports as leaked ("1 leaked semaphore objects") when a signal ends the command
+    with os._exit; under fork it has no name.  So the command, a program of its own, takes
+    fork as its default; its Dask workers name their context (spawn), and nothing else here
+    starts a process."""
+    import multiprocessing
+    if (multiprocessing.get_start_method(allow_none=True) is None
+            and "fork" in multiprocessing.get_all_start_methods()):
+        multiprocessing.set_start_method("fork")
+
+
 def main(argv=None):
     args = parser().parse_args(argv)
+    _untracked_locks()
     from .core import numba_runtime
     from .core.run.planning import InputProblem
     bar = None if args.quiet else ProgressBar()
