@@ -3,8 +3,11 @@
 Outputs: horizon tangents at several azimuths and sky_radiance's V and SVF, on random tiles
 (nodata, geographic rows, curvature, radii 0 and finite, shapes 1 x 1 to 70 x 70, the three
 sector values, tiles of a bigger raster) and on every shipped DEM in data/ (48 sectors, radius 0
-and a finite one).  Speed: core ns per cell and direction, 1000 x 1000 fractal (or --sizes) at 32 sectors,
-unlimited and finite radius, old and new runs interleaved, best of N each by wall and CPU time.
+and a finite one).  Speed: core ns per cell and direction, 1000 x 1000 fractal (30 m cells,
+1,500 m relief; or --sizes) at 32 sectors, the unlimited radius, the automatic one (where it
+is shorter than the diagonal), a third of the diagonal (the windowed sweep) and 3,000 m (the
+direct march), old and new runs interleaved, best of N each by wall and
+CPU time.
 
     python scripts/ab_core.py [--base REV] [--tiles 300] [--dems] [--speed N] [--sizes 500 2000]
 
@@ -28,7 +31,8 @@ ROOT = HERE.parent
 sys.path.insert(0, str(ROOT / "tests"))
 import _pkg  # noqa: E402,F401
 from skyshade.core.horizon import horizons as new  # noqa: E402
-from skyshade.core.geometry import GridGeometry  # noqa: E402
+from skyshade.core.geometry import (GridGeometry, automatic_radius,  # noqa: E402
+                                    curvature_matters)
 from synthetic import spectral_fractal  # noqa: E402
 
 
@@ -187,25 +191,43 @@ def compare_dems(bases):
     return lines
 
 
+def speed_radii(z, g):
+    """The unlimited radius, the scene's automatic one where it is shorter than the raster's
+    diagonal (with the earth's curvature where it matters, as ``scripts/profile_core.py``
+    takes it), a third of the diagonal (the windowed sweep) and 3,000 m (the direct
+    march): (label, radius, curvature)."""
+    lo, hi, steep = new.scene_statistics(z, g)
+    auto = automatic_radius(hi - lo, steep)
+    extent = math.hypot(z.shape[0] * g.dy, z.shape[1] * g.dx_ref)
+    radii = [("unlimited", 0.0, False)]
+    if auto < extent:
+        radii.append(("automatic", auto, curvature_matters(auto)))
+    return radii + [("a third of the diagonal", extent / 3, False), ("3,000 m", 3000.0, False)]
+
+
 def speed(old, repeats, n=1000, sectors=32):
     """Interleaved old / new runs, best of ``repeats`` each, by wall and by CPU time (all
     threads: less sensitive to a loaded machine), with the load average."""
-    z = spectral_fractal(n, n, seed=1)
+    z = spectral_fractal(n, n, seed=1, relief=1500.0)
     g = GridGeometry.projected(n, 30.0, 30.0)
     out = []
-    for radius in (0.0, 3000.0):
+    for label, radius, curvature in speed_radii(z, g):
         for mod in (old, new):
-            mod.sky_radiance(z[:64, :64], g.rows(0, 64), 4, radius=radius)  # compile / load cache
+            # compile / load cache
+            mod.sky_radiance(z[:64, :64], g.rows(0, 64), 4, radius=radius, curvature=curvature)
         best = {(k, c): math.inf for k in ("old", "new") for c in ("wall", "cpu")}
         load = os.getloadavg()[0]
-        for _ in range(repeats):
-            for name, mod in (("old", old), ("new", new)):
+        for repeat in range(repeats):
+            # the order alternates: the second run of a pair was measured up to 4 % slower
+            pair = (("old", old), ("new", new))
+            for name, mod in pair if repeat % 2 == 0 else pair[::-1]:
                 t0, c0 = time.perf_counter(), time.process_time()
-                mod.sky_radiance(z, g, sectors, radius=radius)
+                mod.sky_radiance(z, g, sectors, radius=radius, curvature=curvature)
                 best[name, "wall"] = min(best[name, "wall"], time.perf_counter() - t0)
                 best[name, "cpu"] = min(best[name, "cpu"], time.process_time() - c0)
         ns = {k: v / (n * n * sectors) * 1e9 for k, v in best.items()}
-        out.append(f"{n} x {n}, radius {radius:.0f} m: wall old {ns['old', 'wall']:.2f} ns, new "
+        label = label if radius <= 0 or label[0].isdigit() else f"{label}, {radius:,.0f} m"
+        out.append(f"{n} x {n}, radius {label}: wall old {ns['old', 'wall']:.2f} ns, new "
                    f"{ns['new', 'wall']:.2f} ns per cell and direction (new/old "
                    f"{ns['new', 'wall'] / ns['old', 'wall']:.3f}); CPU old {ns['old', 'cpu']:.2f} "
                    f"ns, new {ns['new', 'cpu']:.2f} ns (new/old "
