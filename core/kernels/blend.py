@@ -6,6 +6,7 @@ import numpy as np
 from numba import njit
 
 from ..tolerances import ON_GRID_LINE
+from .indexing import at
 
 
 @njit(cache=True, nogil=True, inline="always")
@@ -45,7 +46,7 @@ def put_cell(H, r, c, h0, h1, z, w):
     if r < 0:
         return
     if math.isnan(z):
-        H[r, c] = np.nan
+        H[at(r), at(c)] = np.nan
         return
     h = between_lines(h0, h1, w)
-    H[r, c] = -np.inf if math.isnan(h) else h
+    H[at(r), at(c)] = -np.inf if math.isnan(h) else h

@@ -2,8 +2,9 @@
 module to load lazily through ``core.numba_runtime.kernels("kernels.horizon_entry")``.
 
 Each concept has its own module under ``core/kernels``: the grid-line
-surface along a line (``lines``), the convex hull (``hull``), the two query
-strategies of the sweep (``sweep``), the blend between lines (``blend``),
+surface along a line (``lines``; how its loops address memory, ``indexing``),
+the convex hull (``hull``), the two query strategies of the sweep
+(``sweep``), the blend between lines (``blend``),
 the near field (``near_field``), the sector radiance (``radiance``; a non-uniform
 sky's from its tables, ``sky_tables``), the other per-sector sums: the sky-view
 factor alone, the cosine-weighted sky-view factor and openness (``horizon_sums``) and

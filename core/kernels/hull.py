@@ -14,6 +14,8 @@ from collections import namedtuple
 import numpy as np
 from numba import njit
 
+from .indexing import at
+
 # Vertex distances and heights; the chain's length is kept by the caller.  The
 # functions below take the two arrays themselves: a record's member read
 # inside a loop costs a reference count each time, so the sweeps take the
@@ -34,22 +36,22 @@ def push_near(hull_t, hull_u, top, t, u):
 
     A vertex that the new point does not see above the one beyond it is no
     longer on the upper hull."""
-    while top >= 2 and not steeper(t, u, hull_t[top - 1], hull_u[top - 1],
-                                   hull_t[top - 2], hull_u[top - 2]):
+    while top >= 2 and not steeper(t, u, hull_t[at(top - 1)], hull_u[at(top - 1)],
+                                   hull_t[at(top - 2)], hull_u[at(top - 2)]):
         top -= 1
-    hull_t[top] = t
-    hull_u[top] = u
+    hull_t[at(top)] = t
+    hull_u[at(top)] = u
     return top + 1
 
 
 @njit(cache=True, nogil=True, inline="always")
 def push_far(hull_t, hull_u, top, t, u):
     """Add (t, u) at the far end of the chain (t above every vertex); returns the new length."""
-    while top >= 2 and not steeper(hull_t[top - 2], hull_u[top - 2], hull_t[top - 1],
-                                   hull_u[top - 1], t, u):
+    while top >= 2 and not steeper(hull_t[at(top - 2)], hull_u[at(top - 2)], hull_t[at(top - 1)],
+                                   hull_u[at(top - 1)], t, u):
         top -= 1
-    hull_t[top] = t
-    hull_u[top] = u
+    hull_t[at(top)] = t
+    hull_u[at(top)] = u
     return top + 1
 
 
@@ -61,9 +63,11 @@ def walk(hull_t, hull_u, top, j, tq, uq):
     chain rise and then fall, so a walk uphill from any start ends at the
     tangent; started at the tangent of a nearby query it takes a step or two.
     """
-    while j >= 1 and steeper(tq, uq, hull_t[j - 1], hull_u[j - 1], hull_t[j], hull_u[j]):
+    while j >= 1 and steeper(tq, uq, hull_t[at(j - 1)], hull_u[at(j - 1)],
+                             hull_t[at(j)], hull_u[at(j)]):
         j -= 1
-    while j + 1 < top and steeper(tq, uq, hull_t[j + 1], hull_u[j + 1], hull_t[j], hull_u[j]):
+    while j + 1 < top and steeper(tq, uq, hull_t[at(j + 1)], hull_u[at(j + 1)],
+                                  hull_t[at(j)], hull_u[at(j)]):
         j += 1
     return j
 
@@ -79,4 +83,4 @@ def tangent(hull_t, hull_u, top, start, tq, uq, inv_re):
     if top == 0:
         return -np.inf, start
     i = walk(hull_t, hull_u, top, min(start, top - 1), tq, uq)
-    return (hull_u[i] - uq) / (hull_t[i] - tq) + tq * inv_re, i
+    return (hull_u[at(i)] - uq) / (hull_t[at(i)] - tq) + tq * inv_re, i

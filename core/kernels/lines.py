@@ -19,6 +19,11 @@ import numpy as np
 from numba import njit
 
 from ..tolerances import ON_GRID_LINE
+from .indexing import at, prefetch
+
+# How many columns ahead of its cursor the gathering pass asks for the heights and gradient
+# of the row its line reaches there (method §4.7); 16 was slower, 64 no faster.
+PREFETCH_COLUMNS = 32
 
 
 @njit(cache=True, nogil=True, inline="always")
@@ -94,7 +99,7 @@ def column_samples(d, k, c, t):
 @njit(cache=True, nogil=True, inline="always")
 def step_at(row, frac, along_row, along_col, k, c):
     """:func:`column_step` from the record's arrays themselves."""
-    return along_row[k + row[c] + (1 if frac[c] >= 0.5 else 0)] * along_col[c]
+    return along_row[at(k + row[at(c)] + (1 if frac[at(c)] >= 0.5 else 0))] * along_col[at(c)]
 
 
 @njit(cache=True, nogil=True, inline="always")
@@ -102,17 +107,41 @@ def samples_at(heights, inv_re, row, frac, crossing, crosses, along_row, along_c
     """:func:`column_samples` from the records' arrays themselves: the sweeps' inner
     loops take the records apart once per line (a record's member read inside a loop
     costs a reference count, an atomic shared by the threads)."""
-    r0 = k + row[c]
-    w = frac[c]
-    za = heights[r0, c]
-    z = za if w == 0.0 else grid_line_height(za, heights[r0 + 1, c], w)
-    u_col = curved(z, t, inv_re)
-    if not crosses[c] or r0 + 1 > heights.shape[0] - 1:
+    r0, u_col = column_crossing(heights, inv_re, row, frac, k, c, t)
+    if not crosses_row(heights, crosses, r0, c):
         return float(c), t, np.nan, u_col
-    f = crossing[c]
-    te = t + f * step_at(row, frac, along_row, along_col, k, c)
-    ze = grid_line_height(heights[r0 + 1, c], heights[r0 + 1, c + 1], f)
-    return c + f, te, curved(ze, te, inv_re), u_col
+    pos, te, u_row = row_crossing(heights, inv_re, crossing, r0, c, t,
+                                  step_at(row, frac, along_row, along_col, k, c))
+    return pos, te, u_row, u_col
+
+
+@njit(cache=True, nogil=True, inline="always")
+def column_crossing(heights, inv_re, row, frac, k, c, t):
+    """Line k's sample on column grid line c, t metres along it: (the oriented row at
+    or below it, its height reduced by the curvature drop; NaN where unknown)."""
+    r0 = k + row[at(c)]
+    w = frac[at(c)]
+    za = heights[at(r0), at(c)]
+    z = za if w == 0.0 else grid_line_height(za, heights[at(r0 + 1), at(c)], w)
+    return r0, curved(z, t, inv_re)
+
+
+@njit(cache=True, nogil=True, inline="always")
+def crosses_row(heights, crosses, r0, c):
+    """Whether the line crosses row grid line r0 + 1 between columns c and c + 1 (also
+    the last row, where it leaves the grid)."""
+    return crosses[at(c)] and r0 + 1 <= heights.shape[0] - 1
+
+
+@njit(cache=True, nogil=True, inline="always")
+def row_crossing(heights, inv_re, crossing, r0, c, t, step):
+    """The sample where the line crosses row grid line r0 + 1 after column c (at t
+    metres; ``step``: metres from column c to the next): (position in columns, distance,
+    height reduced by the curvature drop; NaN where unknown)."""
+    f = crossing[at(c)]
+    te = t + f * step
+    ze = grid_line_height(heights[at(r0 + 1), at(c)], heights[at(r0 + 1), at(c + 1)], f)
+    return c + f, te, curved(ze, te, inv_re)
 
 
 @njit(cache=True, nogil=True, inline="always")
@@ -134,18 +163,54 @@ def query_heights(d, k, c, t):
 @njit(cache=True, nogil=True, inline="always")
 def queries_at(heights, gradient, inv_re, row, frac, across, k, c, t):
     """:func:`query_heights` from the records' arrays themselves (see :func:`samples_at`)."""
-    r0 = k + row[c]
-    w = frac[c]
-    step = across[c]
+    r0 = k + row[at(c)]
+    w = frac[at(c)]
+    step = across[at(c)]
     drop = 0.5 * t * t * inv_re
-    za = heights[r0, c]
+    za = heights[at(r0), at(c)]
     if w == 0.0:
         up = za - drop
-        down = heights[r0 - 1, c] + gradient[r0 - 1, c] * step - drop if r0 >= 1 else np.nan
+        down = (heights[at(r0 - 1), at(c)] + gradient[at(r0 - 1), at(c)] * step - drop
+                if r0 >= 1 else np.nan)
     else:
-        up = heights[r0 + 1, c] + gradient[r0 + 1, c] * step * (w - 1.0) - drop
-        down = za + gradient[r0, c] * step * w - drop
+        up = heights[at(r0 + 1), at(c)] + gradient[at(r0 + 1), at(c)] * step * (w - 1.0) - drop
+        down = za + gradient[at(r0), at(c)] * step * w - drop
     return up, down
+
+
+@njit(cache=True, nogil=True)
+def gather_columns(d, k, first, last, cols):
+    """Line k's columns ``last`` down to ``first`` into ``cols`` (a LineColumns): the
+    distance along the line from its far end, the samples (:func:`samples_at`) and the
+    query heights (:func:`queries_at`).  The one pass over the heights; the hull pass
+    then reads only these buffers.  It asks the processor for the row the line reaches
+    ``PREFETCH_COLUMNS`` columns ahead (method §4.7)."""
+    heights, gradient, inv_re = d.surface
+    row, frac, crossing, crosses, _, _ = d.columns
+    along_row, along_col, across = d.steps
+    ts, p_row, t_row, u_row, u_col, up, down = cols
+    t = 0.0
+    step = 0.0
+    for c in range(last, first - 1, -1):
+        i = at(c)
+        if c < last:
+            step = step_at(row, frac, along_row, along_col, k, c)
+            t -= step
+        if c >= first + PREFETCH_COLUMNS:
+            ahead = c - PREFETCH_COLUMNS
+            r_ahead = k + row[at(ahead)] + 1
+            prefetch(heights, r_ahead, ahead)
+            prefetch(gradient, r_ahead, ahead)
+        ts[i] = t
+        r0, u_col[i] = column_crossing(heights, inv_re, row, frac, k, c, t)
+        if crosses_row(heights, crosses, r0, c):
+            # the last column's step (to where the line leaves the grid) only where it crosses
+            p_row[i], t_row[i], u_row[i] = row_crossing(
+                heights, inv_re, crossing, r0, c, t,
+                step if c < last else step_at(row, frac, along_row, along_col, k, c))
+        else:
+            u_row[i] = np.nan
+        up[i], down[i] = queries_at(heights, gradient, inv_re, row, frac, across, k, c, t)
 
 
 @njit(cache=True, nogil=True)

@@ -15,6 +15,14 @@ LinePair = namedtuple("LinePair", ["k", "serves", "up", "prev_up", "tangents"])
 # query heights of the cells above and below it (windowed sweep, method §4.6).
 LineSamples = namedtuple("LineSamples", ["pos", "t", "u", "query_t", "query_up", "query_down"])
 
+# One line's columns, gathered before its hull pass (method §4.7), per column: the distance
+# along the line (0 at its far end, negative toward its first column), the samples
+# (``lines.samples_at``: the row crossing's position in columns, distance and height, the column
+# crossing's height; NaN where none or unknown; the row crossing's position and distance only
+# where its height is known) and the query heights of the cells above and below the line
+# (``lines.queries_at``).
+LineColumns = namedtuple("LineColumns", ["t", "p_row", "t_row", "u_row", "u_col", "up", "down"])
+
 # Far-field tangents of the cells above and below a line, per column.
 Tangents = namedtuple("Tangents", ["up", "down"])
 
@@ -24,9 +32,8 @@ Tangents = namedtuple("Tangents", ["up", "down"])
 Ahead = namedtuple("Ahead", ["pos", "t", "u", "hull_t", "hull_u"])
 
 # What the windowed sweep's backward pass found per column, until the block ahead has been
-# added: the query distance, the query heights of the cells above and below the line, and their
-# tangents over the column's own block.
-Answers = namedtuple("Answers", ["t", "up", "down", "h_up", "h_down"])
+# added: the tangents of the cells above and below the line over the column's own block.
+Answers = namedtuple("Answers", ["h_up", "h_down"])
 
 # The far field (method §5.1), per coarse cell of a level: the hull vertex that
 # sets the horizon from its query height, its distance ahead of the block

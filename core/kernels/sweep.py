@@ -4,7 +4,7 @@ Lines k = first .. first + count - 1 of a :class:`core.horizon.direction.Directi
 are swept in contiguous runs, one run per chunk of a parallel loop.  Each
 line's samples (``lines.column_samples``) go into one upper convex hull
 (``hull``); each column's two neighbouring cells ask it for their far-field
-tangent from their query heights (``lines.query_heights``); each pair of
+tangent from their query heights (``lines.queries_at``); each pair of
 neighbouring lines then serves the cells between them, blended
 (``blend.put_cell``, method §4.5).  No per-line buffer outlives two lines.
 
@@ -36,9 +36,9 @@ from ..horizon.direction import Columns, Direction, Lines, Steps, Surface
 from ..tolerances import BEFORE_EVERY_COLUMN, ON_GRID_LINE
 from .blend import put_cell
 from .hull import Hull, push_far, push_near, tangent
-from .lines import (cell_columns, column_step, line_columns, line_samples,
-                    queries_at, query_heights, samples_at, step_at)
-from .records import Ahead, Answers, LinePair, LineSamples, Tangents
+from .indexing import at
+from .lines import cell_columns, gather_columns, line_columns, line_samples
+from .records import Ahead, Answers, LineColumns, LinePair, LineSamples, Tangents
 from .window import backward_push, backward_top, forward_window
 
 
@@ -99,120 +99,123 @@ def _run_lines(strategy, d, lo, hi, H):
 
 # -- unlimited radius: one backward pass per line ---------------------------------------------
 
+@njit(cache=True, nogil=True, inline="always")
+def _line_columns(n_cols):
+    """Buffers of one line's gathered columns (``lines.gather_columns``)."""
+    return LineColumns(np.empty(n_cols), np.empty(n_cols), np.empty(n_cols), np.empty(n_cols),
+                       np.empty(n_cols), np.empty(n_cols), np.empty(n_cols))
+
+
 @njit(cache=True, nogil=True)
 def _run_unlimited(d, lo, hi, H):
     """Lines first + lo .. first + hi; the run's first line only feeds the next
     line's cells (the run before this one writes the cells below it)."""
     n_cols = d.surface.heights.shape[1]
     hull = Hull(np.empty(2 * n_cols), np.empty(2 * n_cols))
+    cols = _line_columns(n_cols)
     prev_up = np.empty(n_cols)
     cur_up = np.empty(n_cols)
     for li in range(lo, hi + 1):
         prev_up, cur_up = cur_up, prev_up
-        _sweep_line_unlimited(d, LinePair(d.lines.first + li, li > lo, cur_up, prev_up, H), hull)
-
-
-@njit(cache=True, nogil=True, inline="always")
-def _serve_cell(d, pair, c, h_below, z):
-    """The cell between lines k - 1 and k at column c, from the previous line's
-    tangent and ``h_below`` (this line's); z: its height or query height (NaN: nodata)."""
-    columns = d.columns
-    put_cell(pair.tangents, pair.k - 1 + columns.cell_row[c], c, pair.prev_up[c], h_below, z,
-             columns.cell_frac[c])
+        _sweep_line_unlimited(d, LinePair(d.lines.first + li, li > lo, cur_up, prev_up, H), hull,
+                              cols)
 
 
 @njit(cache=True, nogil=True)
-def _sweep_line_unlimited(d, pair, hull):
+def _sweep_line_unlimited(d, pair, hull, cols):
     """Line k = ``pair.k`` in one backward pass, and (if ``pair.serves``) the cells
     between it and the previous line (method §4.2).
 
-    The line is generated from its far end, each sample joining the hull as
-    it is made; distances run negative from there (only differences and the
-    t_q / R term enter, so the origin is free).  Column c is answered after
-    column c + near has joined, from query heights made at that moment by a
-    second cursor ``near`` columns behind: the cell above the line into
-    ``pair.up`` (for the next line), the cell below straight into the tangents.
+    The line's columns are gathered first (``lines.gather_columns``: its samples and
+    query heights, from its far end; distances run negative from there, and only
+    differences and the t_q / R term enter, so the origin is free).  Then each sample
+    joins the hull in that order, and column c is answered once column c + near has
+    joined: the cell above the line into ``pair.up`` (for the next line), the cell
+    below straight into the tangents.
     """
-    first, last, cq, tq = _begin_line(d, pair)
+    first, last, cq = _begin_line(d, pair, cols)
     if first > last:
         return
     # the records taken apart once a line (see lines.samples_at)
-    heights, gradient, inv_re = d.surface
-    row, frac, crossing, crosses, cell_row, cell_frac = d.columns
-    along_row, along_col, across = d.steps
+    inv_re = d.surface.inv_re
+    cell_row, cell_frac = d.columns.cell_row, d.columns.cell_frac
     k, serves, up_out, prev_up, tangents = pair
+    ts, p_row, t_row, u_row, u_col, q_up, q_down = cols
     near = d.lines.near
     hull_t, hull_u = hull
     top = 0
     iu = 0
     idn = 0
-    t = 0.0
     for c in range(last, first - 1, -1):
-        pos, t_row, u_row, u_col = samples_at(heights, inv_re, row, frac, crossing, crosses,
-                                              along_row, along_col, k, c, t)
-        if not math.isnan(u_row):
-            top = push_near(hull_t, hull_u, top, t_row, u_row)
-        if not math.isnan(u_col):
-            top = push_near(hull_t, hull_u, top, t, u_col)
+        i = at(c)
+        if not math.isnan(u_row[i]):
+            top = push_near(hull_t, hull_u, top, t_row[i], u_row[i])
+        if not math.isnan(u_col[i]):
+            top = push_near(hull_t, hull_u, top, ts[i], u_col[i])
         if cq >= first and cq == c - near:
-            up, down = queries_at(heights, gradient, inv_re, row, frac, across, k, cq, tq)
-            up_out[cq], iu = tangent(hull_t, hull_u, top, iu, tq, up, inv_re)
+            q = at(cq)
+            tq, down = ts[q], q_down[q]
+            up_out[q], iu = tangent(hull_t, hull_u, top, iu, tq, q_up[q], inv_re)
             if serves:
                 h_down, idn = tangent(hull_t, hull_u, top, idn, tq, down, inv_re)
-                put_cell(tangents, k - 1 + cell_row[cq], cq, prev_up[cq], h_down, down,
-                         cell_frac[cq])
+                put_cell(tangents, k - 1 + cell_row[q], cq, prev_up[q], h_down, down,
+                         cell_frac[q])
             cq -= 1
-            if cq >= first:
-                tq -= step_at(row, frac, along_row, along_col, k, cq)
-        if c > first:
-            t -= step_at(row, frac, along_row, along_col, k, c - 1)
 
 
 @njit(cache=True, nogil=True, inline="always")
-def _begin_line(d, pair):
+def _begin_line(d, pair, cols):
     """What both one-pass sweeps do first on line k = ``pair.k``: its columns (first,
-    last), NaN in ``pair.up`` off them, the cells only the previous line serves, and
-    (for a line with columns) its last ``near`` columns, which see no far field.
-    Returns (first, last, the next column to answer, its distance along the line)."""
+    last), NaN in ``pair.up`` off them, the cells only the previous line serves, its
+    columns gathered into ``cols`` (``lines.gather_columns``) and its last ``near``
+    columns, which see no far field.  Returns (first, last, the next column to answer)."""
     n_rows, n_cols = d.surface.heights.shape
     first, last = line_columns(pair.k, d.lines, n_rows, n_cols)
-    pair.up[:max(first, 0)] = np.nan
-    pair.up[max(last + 1, 0):] = np.nan
+    up = pair.up
+    for c in range(0, min(first, n_cols)):
+        up[at(c)] = np.nan
+    for c in range(max(last + 1, 0), n_cols):
+        up[at(c)] = np.nan
     if pair.serves:
         _cells_past_line(d, pair, first, last)
     if first > last:
-        return first, last, last, 0.0
-    cq, tq = _columns_without_far_field(d, pair, first, last)
-    return first, last, cq, tq
+        return first, last, last
+    gather_columns(d, pair.k, first, last, cols)
+    return first, last, _columns_without_far_field(d, pair, first, last, cols)
 
 
 @njit(cache=True, nogil=True)
 def _cells_past_line(d, pair, first, last):
     """Cells that only the previous line serves: this one has left the grid past
     the last row there (or never entered it)."""
-    n_rows, n_cols = d.surface.heights.shape
-    p_first, p_last = line_columns(pair.k - 1, d.lines, n_rows, n_cols)
+    heights = d.surface.heights
+    cell_row, cell_frac = d.columns.cell_row, d.columns.cell_frac
+    k, serves, up, prev_up, tangents = pair
+    n_rows, n_cols = heights.shape
+    p_first, p_last = line_columns(k - 1, d.lines, n_rows, n_cols)
     for c in range(max(p_first, last + 1 if first <= last else p_first), p_last + 1):
-        r = pair.k - 1 + d.columns.cell_row[c]
-        if r < n_rows:
-            _serve_cell(d, pair, c, np.nan, d.surface.heights[r, c])
+        r = k - 1 + cell_row[at(c)]
+        if 0 <= r < n_rows:
+            put_cell(tangents, r, c, prev_up[at(c)], np.nan, heights[at(r), at(c)],
+                     cell_frac[at(c)])
 
 
 @njit(cache=True, nogil=True)
-def _columns_without_far_field(d, pair, first, last):
+def _columns_without_far_field(d, pair, first, last, cols):
     """The line's last ``near`` columns see nothing in their far field: -inf (NaN at
-    nodata).  Returns the next column to answer and its distance along the line."""
+    nodata).  Returns the next column to answer."""
+    cell_row, cell_frac = d.columns.cell_row, d.columns.cell_frac
+    k, serves, up, prev_up, tangents = pair
+    q_up, q_down = cols.up, cols.down
     cq = last
-    tq = 0.0
     while cq >= first and cq > last - d.lines.near:
-        up, down = query_heights(d, pair.k, cq, tq)
-        pair.up[cq] = np.nan if math.isnan(up) else -np.inf
-        if pair.serves:
-            _serve_cell(d, pair, cq, -np.inf, down)
+        q = at(cq)
+        up[q] = np.nan if math.isnan(q_up[q]) else -np.inf
+        if serves:
+            put_cell(tangents, k - 1 + cell_row[q], cq, prev_up[q], -np.inf, q_down[q],
+                     cell_frac[q])
         cq -= 1
-        if cq >= first:
-            tq -= column_step(pair.k, cq, d.columns, d.steps)
-    return cq, tq
+    return cq
 
 
 # -- finite radius: one pass per line, block hulls --------------------------------------------
@@ -225,83 +228,77 @@ def _run_windowed(d, lo, hi, H):
     size = 2 * n_cols + 2
     hull = Hull(np.empty(size), np.empty(size))
     ahead = Ahead(np.empty(size), np.empty(size), np.empty(size), np.empty(size), np.empty(size))
-    answers = Answers(np.empty(n_cols), np.empty(n_cols), np.empty(n_cols), np.empty(n_cols),
-                      np.empty(n_cols))
+    cols = _line_columns(n_cols)
+    answers = Answers(np.empty(n_cols), np.empty(n_cols))
     prev_up = np.empty(n_cols)
     cur_up = np.empty(n_cols)
     for li in range(lo, hi + 1):
         prev_up, cur_up = cur_up, prev_up
         _sweep_line_windowed(d, LinePair(d.lines.first + li, li > lo, cur_up, prev_up, H), hull,
-                             ahead, answers)
+                             ahead, cols, answers)
 
 
 @njit(cache=True, nogil=True)
-def _sweep_line_windowed(d, pair, hull, ahead, answers):
+def _sweep_line_windowed(d, pair, hull, ahead, cols, answers):
     """Line k = ``pair.k`` in one backward pass with a window of ``d.lines.window``
     columns, and (if ``pair.serves``) the cells between it and the previous line
     (method §4.6).
 
-    As in the unlimited pass, the samples join the hull as they are made and
-    column c is asked once column c + near has joined; the hull restarts at
-    blocks of window - near columns (aligned on global columns, so that tiles
-    agree) and answers the part of c's window inside its own block.  The rest,
+    As in the unlimited pass, the line's columns are gathered first, the samples
+    join the hull in that order and column c is asked once column c + near has
+    joined; the hull restarts at blocks of window - near columns (aligned on
+    global columns, so that tiles agree) and answers the part of c's window
+    inside its own block.  The rest,
     a prefix of the block ahead (whose samples are kept), is added as the pass
     leaves the block (:func:`_finish_block`)."""
-    first, last, cq, tq = _begin_line(d, pair)
+    first, last, cq = _begin_line(d, pair, cols)
     if first > last:
         return
     near, length, origin = d.lines.near, d.lines.window - d.lines.near, d.lines.block_origin
     # the records taken apart once a line (see lines.samples_at)
-    heights, gradient, inv_re = d.surface
-    row, frac, crossing, crosses, cell_row, cell_frac = d.columns
-    along_row, along_col, across = d.steps
-    k = pair.k
+    inv_re = d.surface.inv_re
     hull_t, hull_u = hull
     s_pos, s_t, s_u = ahead.pos, ahead.t, ahead.u
-    a_t, a_up, a_down, a_hup, a_hdown = answers
+    ts, p_row, t_row, u_row, u_col, q_up, q_down = cols
+    a_hup, a_hdown = answers
     top = n = start = iu = idn = 0
     block_start = last + 1    # the first column of the block being made
-    umax, t = -np.inf, 0.0
+    umax = -np.inf
     behind = (0, 0, -np.inf)  # the block ahead: its samples lo .. hi - 1, their highest
     asked = cq                # columns asked since the block began: cq + 1 .. asked
     for c in range(last, first - 1, -1):
         if c < block_start:
             # a new block: the one just left becomes the block ahead
-            _finish_block(d, pair, ahead, answers, (cq + 1, asked), behind)
+            _finish_block(d, pair, ahead, cols, answers, (cq + 1, asked), behind)
             block_start = ((c + origin) // length) * length - origin
             behind = (start, n, umax)
             asked = cq
             start, umax, top = n, -np.inf, 0
-        pos, t_row, u_row, u_col = samples_at(heights, inv_re, row, frac, crossing, crosses,
-                                              along_row, along_col, k, c, t)
-        if not math.isnan(u_row):
-            top = push_near(hull_t, hull_u, top, t_row, u_row)
-            s_pos[n], s_t[n], s_u[n] = pos, t_row, u_row
+        i = at(c)
+        if not math.isnan(u_row[i]):
+            top = push_near(hull_t, hull_u, top, t_row[i], u_row[i])
+            s_pos[at(n)], s_t[at(n)], s_u[at(n)] = p_row[i], t_row[i], u_row[i]
             n += 1
-            umax = max(umax, u_row)
-        if not math.isnan(u_col):
-            top = push_near(hull_t, hull_u, top, t, u_col)
-            s_pos[n], s_t[n], s_u[n] = float(c), t, u_col
+            umax = max(umax, u_row[i])
+        if not math.isnan(u_col[i]):
+            top = push_near(hull_t, hull_u, top, ts[i], u_col[i])
+            s_pos[at(n)], s_t[at(n)], s_u[at(n)] = float(c), ts[i], u_col[i]
             n += 1
-            umax = max(umax, u_col)
+            umax = max(umax, u_col[i])
         if cq >= first and cq == c - near:
-            up, down = queries_at(heights, gradient, inv_re, row, frac, across, k, cq, tq)
-            a_t[cq], a_up[cq], a_down[cq] = tq, up, down
-            a_hup[cq], iu = tangent(hull_t, hull_u, top, iu, tq, up, inv_re)
-            a_hdown[cq], idn = tangent(hull_t, hull_u, top, idn, tq, down, inv_re)
+            q = at(cq)
+            a_hup[q], iu = tangent(hull_t, hull_u, top, iu, ts[q], q_up[q], inv_re)
+            a_hdown[q], idn = tangent(hull_t, hull_u, top, idn, ts[q], q_down[q], inv_re)
             cq -= 1
-            if cq >= first:
-                tq -= step_at(row, frac, along_row, along_col, k, cq)
-        if c > first:
-            t -= step_at(row, frac, along_row, along_col, k, c - 1)
-    _finish_block(d, pair, ahead, answers, (cq + 1, asked), behind)
+    _finish_block(d, pair, ahead, cols, answers, (cq + 1, asked), behind)
 
 
 @njit(cache=True, nogil=True)
-def _finish_block(d, pair, ahead, answers, cols, behind):
-    """Columns cols[0] .. cols[1], asked in one block, raised by the block ahead's
-    samples up to c + window (method §4.6), then handed on: the cell above the
-    line into ``pair.up``, the one below into the tangents.
+def _finish_block(d, pair, ahead, line, answers, cols, behind):
+    """Columns cols[0] .. cols[1] of ``line`` (its gathered columns), asked in one
+    block, raised by the block ahead's samples up to c + window (method §4.6), then
+    handed on: the cell above the line into ``pair.up``, the one below into the
+    tangents.
 
     Those samples (``behind``: lo .. hi - 1 of the kept ones, from the far
     end, and their highest u) join a forward hull from their near end as the
@@ -309,7 +306,8 @@ def _finish_block(d, pair, ahead, answers, cols, behind):
     no more steeply than a bound (:func:`_may_rise`), and where that does not
     pass the block's own tangent the hull is not asked (nor made)."""
     pos, ts, us, hull_t, hull_u = ahead
-    a_t, a_up, a_down, a_hup, a_hdown = answers
+    a_t, a_up, a_down = line.t, line.up, line.down
+    a_hup, a_hdown = answers
     k, serves, up_out, prev_up, tangents = pair
     cell_row, cell_frac = d.columns.cell_row, d.columns.cell_frac
     lo, hi, umax = behind
