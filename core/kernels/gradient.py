@@ -42,7 +42,9 @@ def horn_gradient(heights, dx_rows, dy, P, Q):
 
     Unknown neighbours (nodata, or beyond the array) are extrapolated from the
     known ones, so a plane stays exact up to the edges and nodata borders,
-    and NaN never spreads.  NaN cells get NaN.
+    and NaN never spreads.  NaN cells get NaN.  A cell whose eight neighbours are
+    all known reads them straight; the others go through :func:`neighbours` (one
+    compiled copy of the extrapolation, not eight: a first run compiles it fast).
     """
     n_rows, n_cols = heights.shape
     for r in prange(n_rows):
@@ -52,16 +54,32 @@ def horn_gradient(heights, dx_rows, dy, P, Q):
                 P[r, c] = np.nan
                 Q[r, c] = np.nan
                 continue
-            z2 = edge_neighbour(heights, r, c, -1, 0, z0)
-            z8 = edge_neighbour(heights, r, c, 1, 0, z0)
-            z4 = edge_neighbour(heights, r, c, 0, -1, z0)
-            z6 = edge_neighbour(heights, r, c, 0, 1, z0)
-            z1 = corner_neighbour(heights, r, c, -1, -1, z0, z2, z4)
-            z3 = corner_neighbour(heights, r, c, -1, 1, z0, z2, z6)
-            z7 = corner_neighbour(heights, r, c, 1, -1, z0, z8, z4)
-            z9 = corner_neighbour(heights, r, c, 1, 1, z0, z8, z6)
+            inside = 0 < r < n_rows - 1 and 0 < c < n_cols - 1
+            if inside:
+                z1, z2, z3 = heights[r - 1, c - 1], heights[r - 1, c], heights[r - 1, c + 1]
+                z4, z6 = heights[r, c - 1], heights[r, c + 1]
+                z7, z8, z9 = heights[r + 1, c - 1], heights[r + 1, c], heights[r + 1, c + 1]
+            if not inside or math.isnan(z1 + z2 + z3 + z4 + z6 + z7 + z8 + z9):
+                # (the parallel loop's index is typed both signed and unsigned: one copy)
+                z1, z2, z3, z4, z6, z7, z8, z9 = neighbours(heights, np.intp(r), np.intp(c), z0)
             P[r, c] = ((z3 + 2.0 * z6 + z9) - (z1 + 2.0 * z4 + z7)) / (8.0 * dx_rows[r])
             Q[r, c] = ((z1 + 2.0 * z2 + z3) - (z7 + 2.0 * z8 + z9)) / (8.0 * dy)
+
+
+@njit(cache=True, nogil=True)
+def neighbours(heights, r, c, z0):
+    """The eight neighbours z1 .. z9 (without z5 = z0) of a known cell, row by row from
+    the upper left, the unknown ones extrapolated (:func:`edge_neighbour`,
+    :func:`corner_neighbour`)."""
+    z2 = edge_neighbour(heights, r, c, -1, 0, z0)
+    z8 = edge_neighbour(heights, r, c, 1, 0, z0)
+    z4 = edge_neighbour(heights, r, c, 0, -1, z0)
+    z6 = edge_neighbour(heights, r, c, 0, 1, z0)
+    z1 = corner_neighbour(heights, r, c, -1, -1, z0, z2, z4)
+    z3 = corner_neighbour(heights, r, c, -1, 1, z0, z2, z6)
+    z7 = corner_neighbour(heights, r, c, 1, -1, z0, z8, z4)
+    z9 = corner_neighbour(heights, r, c, 1, 1, z0, z8, z6)
+    return z1, z2, z3, z4, z6, z7, z8, z9
 
 
 @njit(cache=True, nogil=True, parallel=True)
