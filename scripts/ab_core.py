@@ -31,8 +31,7 @@ ROOT = HERE.parent
 sys.path.insert(0, str(ROOT / "tests"))
 import _pkg  # noqa: E402,F401
 from skyshade.core.horizon import horizons as new  # noqa: E402
-from skyshade.core.geometry import (GridGeometry, automatic_radius,  # noqa: E402
-                                    curvature_matters)
+from skyshade.core.geometry import GridGeometry  # noqa: E402
 from synthetic import spectral_fractal  # noqa: E402
 
 
@@ -193,16 +192,16 @@ def compare_dems(bases):
 
 def speed_radii(z, g):
     """The unlimited radius, the scene's automatic one where it is shorter than the raster's
-    diagonal (with the earth's curvature where it matters, as ``scripts/profile_core.py``
-    takes it), a third of the diagonal (the windowed sweep) and 3,000 m (the direct
+    diagonal (with the earth's curvature where it matters: ``scripts/profile_core.py``'s
+    setting), a third of the diagonal (the windowed sweep) and 3,000 m (the direct
     march): (label, radius, curvature)."""
-    lo, hi, steep = new.scene_statistics(z, g)
-    auto = automatic_radius(hi - lo, steep)
-    extent = math.hypot(z.shape[0] * g.dy, z.shape[1] * g.dx_ref)
+    from profile_core import automatic_setting, raster_diagonal
     radii = [("unlimited", 0.0, False)]
-    if auto < extent:
-        radii.append(("automatic", auto, curvature_matters(auto)))
-    return radii + [("a third of the diagonal", extent / 3, False), ("3,000 m", 3000.0, False)]
+    auto, curvature = automatic_setting(z, g)
+    if auto > 0:
+        radii.append(("automatic", auto, curvature))
+    return radii + [("a third of the diagonal", raster_diagonal(z, g) / 3, False),
+                    ("3,000 m", 3000.0, False)]
 
 
 def speed(old, repeats, n=1000, sectors=32):

@@ -57,17 +57,28 @@ class Timer:
         return timed
 
 
+def raster_diagonal(z, g):
+    """Metres across the raster's diagonal."""
+    return math.hypot(z.shape[0] * g.dy, z.shape[1] * g.dx_ref)
+
+
+def automatic_setting(z, g):
+    """The scene's automatic search radius (0 where it reaches across the raster: the
+    unlimited sweep) and whether the earth's curvature matters at that distance."""
+    lo, hi, steep = horizons.scene_statistics(z, g)
+    radius = automatic_radius(hi - lo, steep)
+    extent = raster_diagonal(z, g)
+    radius = 0.0 if radius >= extent else radius
+    return radius, curvature_matters(radius if radius > 0 else extent)
+
+
 def profile(n, sectors, radius_kind, repeats):
     z = spectral_fractal(n, n, seed=1, relief=1500.0)
     g = GridGeometry.projected(n, 30.0, 30.0)
-    lo, hi, steep = horizons.scene_statistics(z, g)
     if radius_kind == "unlimited":
         radius, curvature = 0.0, False
     else:
-        radius = automatic_radius(hi - lo, steep)
-        extent = math.hypot(n * 30.0, n * 30.0)
-        radius = 0.0 if radius >= extent else radius
-        curvature = curvature_matters(radius if radius > 0 else extent)
+        radius, curvature = automatic_setting(z, g)
     K = kernels("kernels.horizon_entry")
     horizons.sky_radiance(z[:64, :64], g.rows(0, 64), 4, radius=radius, curvature=curvature)
     best = None

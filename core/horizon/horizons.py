@@ -293,49 +293,59 @@ def sky_radiance(z, geometry, n_sectors=DEFAULT_SECTORS, sector_value=SECTOR_CEN
         sky = sweep_tables(sky, n_sectors)
     if sky is not None:
         sweep.use_sky(sky)
-        phis, weights = sky.azimuths, sky.weights
-        # sub-rays spread across each sector's own width
-        spread = 2.0 * math.pi / np.diff(sky.bounds)
-    else:
-        phis = sector_azimuths(n_sectors)
-    total = len(phis)
+    sectors = _sectors(sweep, n_sectors, sky)
     # a tile with walls: more rays a sector for V and SVF (method §4.8), under the uniform
     # sky only (a sky's sector tables integrate its radiance over the sector's one horizon)
     sub = (sweep.sub_rays if sector_value == SECTOR_CENTRE and (radiance or sky_view)
            and sky is None else 1)
-    # sectors of one octant share an orientation, so the oriented heights are made once
-    g = sweep.geometry
-    order = sorted(range(total), key=lambda i: Orientation(phis[i], g.dx_ref, g.dy).key)
-    for done, i in enumerate(order):
-        if sky is None:
-            w, width = 1.0 / n_sectors, n_sectors
-        else:
-            w, width = weights[i], spread[i]
-        w_ray = w / sub
-        if radiance:
-            H = sweep.add_sector(phis[i], w_ray, sector_value, width,
-                                 sector=None if sky is None else i)
-        else:
-            H = sweep.sector_tan(phis[i], sector_value, width)
-            if sky_view:
-                sweep.add_sky_view_from_tan(H, w_ray)
-        for j, phi_j in enumerate(sub_ray_azimuths(phis[i], width, sub) if sub > 1 else ()):
-            if j == sub // 2:
-                continue  # the centre ray, counted above
-            H_j = sweep.horizon_tan(phi_j)
-            if radiance:
-                sweep.add_radiance_from_tan(H_j, phi_j, w_ray, sector=None if sky is None else i)
-            else:
-                sweep.add_sky_view_from_tan(H_j, w_ray)
+    for done, (i, phi, w, width) in enumerate(sectors):
+        sector = None if sky is None else i
+        H = _add_sector(sweep, phi, w / sub, width, sub, sector_value, sector, radiance,
+                        sky_view)
         if horizon_sink is not None:
             horizon_sink(i, H)
-        if progress is not None and progress(done + 1, total):
+        if progress is not None and progress(done + 1, len(sectors)):
             raise InterruptedError("cancelled")
     V, SV = sweep.radiance()
     if radiance and sub > 1:
         np.minimum(V, 1.0, out=V)  # a wall tile's sub-ray weights sum to 1 within rounding
     return (V if radiance else None), (np.subtract(1.0, SV, out=SV) if radiance or sky_view
                                        else None)
+
+
+def _sectors(sweep, n_sectors, sky):
+    """The sectors of a sum, in the order they are swept: (index, azimuth, weight, width as
+    sectors a turn), the n_sectors equal ones or a sky's tables' own.  Sectors of one octant
+    share an orientation, so they come together and the oriented heights are made once."""
+    if sky is None:
+        phis = sector_azimuths(n_sectors)
+        weights, widths = [1.0 / n_sectors] * len(phis), [n_sectors] * len(phis)
+    else:
+        # sub-rays spread across each sector's own width
+        phis, weights, widths = sky.azimuths, sky.weights, 2.0 * math.pi / np.diff(sky.bounds)
+    g = sweep.geometry
+    order = sorted(range(len(phis)), key=lambda i: Orientation(phis[i], g.dx_ref, g.dy).key)
+    return [(i, phis[i], weights[i], widths[i]) for i in order]
+
+
+def _add_sector(sweep, phi, w_ray, width, sub, sector_value, sector, radiance, sky_view):
+    """One sector's rays into the sweep's sums (its centre ray and, with ``sub`` > 1, the
+    sub-rays beside it, each of weight ``w_ray``); returns the centre ray's horizons."""
+    if radiance:
+        H = sweep.add_sector(phi, w_ray, sector_value, width, sector=sector)
+    else:
+        H = sweep.sector_tan(phi, sector_value, width)
+        if sky_view:
+            sweep.add_sky_view_from_tan(H, w_ray)
+    for j, phi_j in enumerate(sub_ray_azimuths(phi, width, sub) if sub > 1 else ()):
+        if j == sub // 2:
+            continue  # the centre ray, counted above
+        H_j = sweep.horizon_tan(phi_j)
+        if radiance:
+            sweep.add_radiance_from_tan(H_j, phi_j, w_ray, sector=sector)
+        else:
+            sweep.add_sky_view_from_tan(H_j, w_ray)
+    return H
 
 
 def horizon_degrees(H):
