@@ -10,6 +10,10 @@ direct march), old and new runs interleaved, best of N each by wall and
 CPU time.
 
     python scripts/ab_core.py [--base REV] [--tiles 300] [--dems] [--speed N] [--sizes 500 2000]
+                              [--far N]
+
+--far N: one far-field tile (``scripts/profile_core.py --far``'s), old and new interleaved,
+best of N each, and whether its V is the same bit for bit.
 
 The base's core is exported (``git archive``) to a temporary folder and imported as the
 package ``oldcore`` beside this checkout's ``skyshade.core``.
@@ -235,6 +239,29 @@ def speed(old, repeats, n=1000, sectors=32):
     return out
 
 
+def far_speed(base_package, repeats):
+    """The far-field tile of both cores, interleaved in alternating order, best of
+    ``repeats`` each by wall and CPU time; and how their V differ."""
+    from profile_core import far_field_tile
+    runs = {"old": far_field_tile(base_package)[0], "new": far_field_tile()[0]}
+    best = {(k, c): math.inf for k in runs for c in ("wall", "cpu")}
+    out = {name: run() for name, run in runs.items()}  # compile / load cache
+    load = os.getloadavg()[0]
+    for repeat in range(repeats):
+        for name in ("old", "new") if repeat % 2 == 0 else ("new", "old"):
+            t0, c0 = time.perf_counter(), time.process_time()
+            out[name] = runs[name]()
+            best[name, "wall"] = min(best[name, "wall"], time.perf_counter() - t0)
+            best[name, "cpu"] = min(best[name, "cpu"], time.process_time() - c0)
+    d = Diff()
+    d.add(out["new"]["v"][0][1], out["old"]["v"][0][1], "far-field tile")
+    return [f"far-field tile: wall old {best['old', 'wall']:.2f} s, new {best['new', 'wall']:.2f} s "
+            f"(new/old {best['new', 'wall'] / best['old', 'wall']:.3f}); CPU old "
+            f"{best['old', 'cpu']:.2f} s, new {best['new', 'cpu']:.2f} s (new/old "
+            f"{best['new', 'cpu'] / best['old', 'cpu']:.3f}); best of {repeats}, load {load:.1f} "
+            f"to {os.getloadavg()[0]:.1f}", d.line("far-field tile V vs old")]
+
+
 def main():
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("--base", default="fe8f10e")
@@ -243,6 +270,8 @@ def main():
     ap.add_argument("--speed", type=int, default=0, help="repeats of the speed A/B (0: none)")
     ap.add_argument("--sizes", type=int, nargs="+", default=[1000],
                     help="rows = columns of the speed A/B's fractal")
+    ap.add_argument("--far", type=int, default=0,
+                    help="repeats of the far-field tile's A/B (0: none)")
     a = ap.parse_args()
     old = load_old(a.base)
     bases = {a.base: old}
@@ -258,6 +287,8 @@ def main():
     if a.speed:
         for n in a.sizes:
             print("\n".join(speed(old, a.speed, n)), flush=True)
+    if a.far:
+        print("\n".join(far_speed(old.__name__.split(".")[0], a.far)), flush=True)
 
 
 if __name__ == "__main__":

@@ -7,9 +7,15 @@ in-process after compilation.  Each kernel of ``core.kernels.horizon_entry`` is 
 (wall and CPU time of the process, all threads); "Python" is the rest of the call.  The best
 of N repeats (by the call's CPU time) is printed as an HTML table row and a text line.
 
-    python scripts/profile_core.py [--sizes 500 2000] [--repeats 3] [--sectors 32]
+    python scripts/profile_core.py [--sizes 500 2000] [--repeats 3] [--sectors 32] [--far]
+
+--far: one tile of the far field instead (method.html section 5.1): the interior tile of the
+10,000^2 DEM of ``scripts/bench_far.py`` (1 m cells, made in build/bench if missing) at the
+defaults of skyshade:horizon (48 sectors), through ``core.run.jobs.compute_tile``; its far-field
+kernels timed beside the others.
 """
 import argparse
+import importlib
 import math
 import os
 import pathlib
@@ -27,24 +33,27 @@ from skyshade.core.geometry import GridGeometry, automatic_radius, curvature_mat
 from synthetic import spectral_fractal  # noqa: E402
 
 TIMED = ("sweep", "near_field", "radiance_from_tan", "horn_gradient")
+FAR_TIMED = TIMED + ("far_vertices", "carry_level", "carry_down", "block_extremes")
+FAR_SIZE = 10000
 
 
 class Timer:
     """Wraps the timed kernels of the kernel module; sums their wall and CPU time."""
 
-    def __init__(self, K):
+    def __init__(self, K, timed=TIMED):
         self.K = K
-        self.wall = dict.fromkeys(TIMED, 0.0)
-        self.cpu = dict.fromkeys(TIMED, 0.0)
-        self.orig = {name: getattr(K, name) for name in TIMED}
+        self.timed = timed
+        self.wall = dict.fromkeys(timed, 0.0)
+        self.cpu = dict.fromkeys(timed, 0.0)
+        self.orig = {name: getattr(K, name) for name in timed}
 
     def __enter__(self):
-        for name in TIMED:
+        for name in self.timed:
             setattr(self.K, name, self._wrap(name, self.orig[name]))
         return self
 
     def __exit__(self, *exc):
-        for name in TIMED:
+        for name in self.timed:
             setattr(self.K, name, self.orig[name])
 
     def _wrap(self, name, f):
@@ -92,15 +101,71 @@ def profile(n, sectors, radius_kind, repeats):
     return radius, curvature, best
 
 
+def far_field_tile(package="skyshade.core"):
+    """(compute, tile) of the far-field profile's tile with the core ``package`` (this
+    checkout's, or a base's: scripts/ab_core.py): ``compute()`` runs the tile (its outputs),
+    ``tile`` is its core.run.tiling.Tile; the plan and the pyramid made first, untimed."""
+    import bench_far
+    jobs = importlib.import_module(package + ".run.jobs")
+    rasters = importlib.import_module(package + ".run.rasters")
+    src = rasters.GdalSource(bench_far.dem(FAR_SIZE))
+    job = jobs.plan_job("horizon", src, jobs.horizon_settings())
+    if job.plan.far is None:
+        raise SystemExit(f"{FAR_SIZE:,}^2 took no far field")
+    pyramid = jobs.make_pyramid(job, src.read)
+    # the tile of the middle row that starts past the middle: halo on every side
+    tiles = job.plan.tiles
+    tile = tiles[len(tiles) // 2 + int(math.isqrt(len(tiles))) // 2]
+    z = src.read(tile.r0, tile.r1, tile.c0, tile.c1)
+    return (lambda: jobs.compute_tile(job, tile, z, pyramid)), tile, job
+
+
+def profile_far(repeats):
+    """The far-field tile's best of ``repeats`` by CPU time, per kernel."""
+    compute, tile, job = far_field_tile()
+    compute()  # compiles, or loads the cache
+    best = None
+    K = kernels("kernels.horizon_entry")
+    for _ in range(repeats):
+        with Timer(K, FAR_TIMED) as t:
+            w, c = time.perf_counter(), time.process_time()
+            compute()
+            wall, cpu = time.perf_counter() - w, time.process_time() - c
+        if best is None or cpu < best[1]:
+            best = (wall, cpu, dict(t.wall), dict(t.cpu))
+    return tile, job, best
+
+
+def print_far(repeats):
+    tile, job, (wall, cpu, kw, kc) = profile_far(repeats)
+    core = (tile.wr1 - tile.wr0) * (tile.wc1 - tile.wc0)
+    per = core * job.settings["sweeps"]
+    rest = cpu - sum(kc.values())
+    shares = [kc[k] / cpu for k in FAR_TIMED] + [rest / cpu]
+    label = (f"far field, {FAR_SIZE:,}^2 (tile of {tile.r1 - tile.r0:,} x {tile.c1 - tile.c0:,}, "
+             f"core {tile.wr1 - tile.wr0:,} x {tile.wc1 - tile.wc0:,} of {len(job.plan.tiles)})")
+    print(f"{label}: wall {wall:.3f} s, CPU {cpu:.3f} s = {cpu / per * 1e9:.1f} ns CPU per core "
+          f"cell and direction; " + ", ".join(f"{k} {s:.0%} (CPU {kc[k]:.3f} s, wall {kw[k]:.3f} s)"
+                                              for k, s in zip(FAR_TIMED, shares))
+          + f", Python and the rest {shares[-1]:.0%}", flush=True)
+    print(f"<tr><td>{label}</td><td>{wall:.3f} s</td><td>{cpu:.3f} s</td>"
+          f"<td>{cpu / per * 1e9:.1f} ns</td>" + "".join(f"<td>{s:.0%}</td>" for s in shares)
+          + "</tr>")
+
+
 def main():
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("--sizes", type=int, nargs="+", default=[500, 2000])
     ap.add_argument("--repeats", type=int, default=3)
     ap.add_argument("--sectors", type=int, default=32)
+    ap.add_argument("--far", action="store_true", help="one far-field tile instead")
     a = ap.parse_args()
     import numba
     print(f"threads {numba.get_num_threads()}, load {os.getloadavg()[0]:.2f} "
           f"{os.getloadavg()[1]:.2f} {os.getloadavg()[2]:.2f}")
+    if a.far:
+        print_far(a.repeats)
+        return
     rows = []
     for n in a.sizes:
         for kind in ("unlimited", "automatic"):

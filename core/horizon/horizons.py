@@ -13,7 +13,7 @@ import numpy as np
 
 from .direction import (NEAR_COLUMNS, SUB_RAYS, Direction, Orientation, Surface, crop_to_core,
                         near_pattern, oriented_rect, plan_direction, sector_azimuths,
-                        sub_ray_azimuths)  # noqa: F401  (NEAR_COLUMNS, SUB_RAYS, near_pattern: the public API)
+                        sub_ray_azimuths, window_columns)  # noqa: F401  (NEAR_COLUMNS, SUB_RAYS, near_pattern: the public API)
 from ..geometry import EARTH_RADIUS
 from ..numba_runtime import KERNEL_LOCK, chunk_count, kernels
 from ..sky.radiance import Normals, SkySums
@@ -113,22 +113,25 @@ class HorizonSweep:
             self._oriented[key] = a
         return o.flips(a)
 
-    def _cropped(self, o, gradient, rows, cols, window):
+    def _cropped(self, o, gradient, rows, cols):
         """Contiguous oriented heights and gradient (P or Q) over ``rows`` and ``cols`` of
         the oriented tile (a windowed sweep's crop to the core, method §4.6).  Made once
-        per orientation, over the rows of its steepest possible lines (s = 1), so that
-        each direction of it takes a prefix of the rows; no whole-tile oriented copy."""
-        key = (o.key, gradient, rows.start, cols.start, cols.stop)
+        per orientation, over the rows and columns of its widest window (along an axis)
+        and steepest lines (s = 1), so that each direction of it takes a corner of them;
+        no whole-tile oriented copy."""
+        key = (o.key, gradient, rows.start, cols.start)
+        n, m = rows.stop - rows.start, cols.stop - cols.start
         kept = self._crop
-        if kept is None or kept[0] != key or kept[1].shape[0] < rows.stop - rows.start:
+        if kept is None or kept[0] != key or kept[1].shape[0] < n or kept[1].shape[1] < m:
             self._crop = kept = None  # the previous orientation's copies go first
-            n_rows = o.oriented_shape(self.z.shape)[0]
-            r1 = oriented_rect(o, self.z.shape, self.core)[1]
-            part = (slice(rows.start, max(rows.stop, min(n_rows, r1 + window + 2))), cols)
+            n_rows, n_cols = o.oriented_shape(self.z.shape)
+            _, r1, _, c1 = oriented_rect(o, self.z.shape, self.core)
+            widest = window_columns(self.radius, min(self.geometry.dx_ref, self.geometry.dy))
+            part = (slice(rows.start, max(rows.stop, min(n_rows, r1 + widest + 2))),
+                    slice(cols.start, max(cols.stop, min(n_cols, c1 + widest + 2))))
             kept = self._crop = (key, np.ascontiguousarray(o.view(self.z)[part]),
                                  np.ascontiguousarray(o.view(getattr(self, gradient))[part]))
-        n = rows.stop - rows.start
-        return kept[1][:n], kept[2][:n]
+        return kept[1][:n, :m], kept[2][:n, :m]
 
     def _sweep(self, phi):
         """Horizon tangents of azimuth phi at every cell (original orientation).
@@ -161,7 +164,7 @@ class HorizonSweep:
         else:
             # only the core's cells and the terrain ahead of them (method §4.6)
             rows, cols, lines, columns, steps = crop
-            heights, gradient = self._cropped(o, plan.gradient, rows, cols, lines.window)
+            heights, gradient = self._cropped(o, plan.gradient, rows, cols)
             direction = Direction(Surface(heights, gradient, self.inv_re), lines, columns, steps)
             H = np.full(self.z.shape, -np.inf)
             view = o.view(H)[rows, cols]

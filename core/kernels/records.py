@@ -26,11 +26,6 @@ LineColumns = namedtuple("LineColumns", ["t", "p_row", "t_row", "u_row", "u_col"
 # Far-field tangents of the cells above and below a line, per column.
 Tangents = namedtuple("Tangents", ["up", "down"])
 
-# The windowed sweep's block ahead (method §4.6): the line's samples as they are made (pos in
-# columns, t, u; from the far end, so each block is a contiguous run of them) and the forward
-# hull of a block's nearest samples (hull_t, hull_u).
-Ahead = namedtuple("Ahead", ["pos", "t", "u", "hull_t", "hull_u"])
-
 # What the windowed sweep's backward pass found per column, until the block ahead has been
 # added: the tangents of the cells above and below the line over the column's own block.
 Answers = namedtuple("Answers", ["h_up", "h_down"])

@@ -38,7 +38,7 @@ from .blend import put_cell
 from .hull import Hull, push_far, push_near, tangent
 from .indexing import at
 from .lines import cell_columns, gather_columns, line_columns, line_samples
-from .records import Ahead, Answers, LineColumns, LinePair, LineSamples, Tangents
+from .records import Answers, LineColumns, LinePair, LineSamples, Tangents
 from .window import backward_push, backward_top, forward_window
 
 
@@ -226,8 +226,8 @@ def _run_windowed(d, lo, hi, H):
     (the run's first line only feeds the next line's cells)."""
     n_cols = d.surface.heights.shape[1]
     size = 2 * n_cols + 2
+    forward = Hull(np.empty(size), np.empty(size))
     hull = Hull(np.empty(size), np.empty(size))
-    ahead = Ahead(np.empty(size), np.empty(size), np.empty(size), np.empty(size), np.empty(size))
     cols = _line_columns(n_cols)
     answers = Answers(np.empty(n_cols), np.empty(n_cols))
     prev_up = np.empty(n_cols)
@@ -235,11 +235,11 @@ def _run_windowed(d, lo, hi, H):
     for li in range(lo, hi + 1):
         prev_up, cur_up = cur_up, prev_up
         _sweep_line_windowed(d, LinePair(d.lines.first + li, li > lo, cur_up, prev_up, H), hull,
-                             ahead, cols, answers)
+                             forward, cols, answers)
 
 
 @njit(cache=True, nogil=True)
-def _sweep_line_windowed(d, pair, hull, ahead, cols, answers):
+def _sweep_line_windowed(d, pair, hull, forward, cols, answers):
     """Line k = ``pair.k`` in one backward pass with a window of ``d.lines.window``
     columns, and (if ``pair.serves``) the cells between it and the previous line
     (method §4.6).
@@ -249,7 +249,7 @@ def _sweep_line_windowed(d, pair, hull, ahead, cols, answers):
     joined; the hull restarts at blocks of window - near columns (aligned on
     global columns, so that tiles agree) and answers the part of c's window
     inside its own block.  The rest,
-    a prefix of the block ahead (whose samples are kept), is added as the pass
+    a prefix of the block ahead (its gathered columns), is added as the pass
     leaves the block (:func:`_finish_block`)."""
     first, last, cq = _begin_line(d, pair, cols)
     if first > last:
@@ -258,72 +258,77 @@ def _sweep_line_windowed(d, pair, hull, ahead, cols, answers):
     # the records taken apart once a line (see lines.samples_at)
     inv_re = d.surface.inv_re
     hull_t, hull_u = hull
-    s_pos, s_t, s_u = ahead.pos, ahead.t, ahead.u
     ts, p_row, t_row, u_row, u_col, q_up, q_down = cols
     a_hup, a_hdown = answers
-    top = n = start = iu = idn = 0
+    top = iu = idn = 0
     block_start = last + 1    # the first column of the block being made
     umax = -np.inf
-    behind = (0, 0, -np.inf)  # the block ahead: its samples lo .. hi - 1, their highest
+    behind = (0, -1, -np.inf)  # the block ahead: its columns, their samples' highest u
     asked = cq                # columns asked since the block began: cq + 1 .. asked
     for c in range(last, first - 1, -1):
         if c < block_start:
             # a new block: the one just left becomes the block ahead
-            _finish_block(d, pair, ahead, cols, answers, (cq + 1, asked), behind)
+            _finish_block(d, pair, forward, cols, answers, (cq + 1, asked), behind)
+            behind = (block_start, min(last, block_start + length - 1), umax)
             block_start = ((c + origin) // length) * length - origin
-            behind = (start, n, umax)
             asked = cq
-            start, umax, top = n, -np.inf, 0
+            umax, top = -np.inf, 0
         i = at(c)
         if not math.isnan(u_row[i]):
             top = push_near(hull_t, hull_u, top, t_row[i], u_row[i])
-            s_pos[at(n)], s_t[at(n)], s_u[at(n)] = p_row[i], t_row[i], u_row[i]
-            n += 1
             umax = max(umax, u_row[i])
         if not math.isnan(u_col[i]):
             top = push_near(hull_t, hull_u, top, ts[i], u_col[i])
-            s_pos[at(n)], s_t[at(n)], s_u[at(n)] = float(c), ts[i], u_col[i]
-            n += 1
             umax = max(umax, u_col[i])
         if cq >= first and cq == c - near:
             q = at(cq)
             a_hup[q], iu = tangent(hull_t, hull_u, top, iu, ts[q], q_up[q], inv_re)
             a_hdown[q], idn = tangent(hull_t, hull_u, top, idn, ts[q], q_down[q], inv_re)
             cq -= 1
-    _finish_block(d, pair, ahead, cols, answers, (cq + 1, asked), behind)
+    _finish_block(d, pair, forward, cols, answers, (cq + 1, asked), behind)
 
 
 @njit(cache=True, nogil=True)
-def _finish_block(d, pair, ahead, line, answers, cols, behind):
+def _finish_block(d, pair, forward, line, answers, cols, behind):
     """Columns cols[0] .. cols[1] of ``line`` (its gathered columns), asked in one
     block, raised by the block ahead's samples up to c + window (method §4.6), then
     handed on: the cell above the line into ``pair.up``, the one below into the
     tangents.
 
-    Those samples (``behind``: lo .. hi - 1 of the kept ones, from the far
-    end, and their highest u) join a forward hull from their near end as the
-    columns go forward, only as far as a cell asks: seen from a cell they rise
-    no more steeply than a bound (:func:`_may_rise`), and where that does not
-    pass the block's own tangent the hull is not asked (nor made)."""
-    pos, ts, us, hull_t, hull_u = ahead
-    a_t, a_up, a_down = line.t, line.up, line.down
+    Those samples (``behind``: the block's first and last column, and their highest
+    u) join a forward hull from their near end as the columns go forward, only as
+    far as a cell asks: seen from a cell they rise no more steeply than a bound
+    (:func:`_may_rise`), and where that does not pass the block's own tangent the
+    hull is not asked (nor made)."""
+    hull_t, hull_u = forward
+    a_t, p_row, t_row, u_row, u_col, a_up, a_down = line
     a_hup, a_hdown = answers
     k, serves, up_out, prev_up, tangents = pair
     cell_row, cell_frac = d.columns.cell_row, d.columns.cell_frac
-    lo, hi, umax = behind
+    b0, b1, umax = behind
     inv_re = d.surface.inv_re
     window_end = d.lines.window + ON_GRID_LINE
-    bound = (umax, ts[hi - 1], ts[lo]) if hi > lo else (-np.inf, 1.0, 1.0)
+    bound = _block_bound(line, b0, b1, umax)
     top = iu = idn = 0
-    j = hi - 1
+    j, row_next = b0, False   # the next sample to join: column j's, or its row crossing's
     for c in range(cols[0], cols[1] + 1):
         tq, up, down, h_up, h_down = a_t[c], a_up[c], a_down[c], a_hup[c], a_hdown[c]
         ask_up = _may_rise(bound, tq, up, h_up, inv_re)
         ask_down = serves and _may_rise(bound, tq, down, h_down, inv_re)
         if ask_up or ask_down:
-            while j >= lo and pos[j] <= c + window_end:
-                top = push_far(hull_t, hull_u, top, ts[j], us[j])
-                j -= 1
+            reach = c + window_end
+            while j <= b1:
+                if row_next:
+                    if not math.isnan(u_row[j]):
+                        if p_row[j] > reach:
+                            break
+                        top = push_far(hull_t, hull_u, top, t_row[j], u_row[j])
+                    j += 1
+                elif not math.isnan(u_col[j]):
+                    if j > reach:
+                        break
+                    top = push_far(hull_t, hull_u, top, a_t[j], u_col[j])
+                row_next = not row_next
             if ask_up:
                 h, iu = tangent(hull_t, hull_u, top, iu, tq, up, inv_re)
                 h_up = h_up if h <= h_up else h
@@ -333,6 +338,32 @@ def _finish_block(d, pair, ahead, line, answers, cols, behind):
         up_out[c] = h_up
         if serves:
             put_cell(tangents, k - 1 + cell_row[c], c, prev_up[c], h_down, down, cell_frac[c])
+
+
+@njit(cache=True, nogil=True, inline="always")
+def _block_bound(line, b0, b1, umax):
+    """(umax, t of the block's nearest sample, t of its farthest) for :func:`_may_rise`:
+    the block of columns b0 .. b1 of ``line`` (a column's own sample is nearer than
+    its row crossing); an empty block never rises."""
+    ts, _, t_row, u_row, u_col, _, _ = line
+    t_near = t_far = np.nan
+    for j in range(b0, b1 + 1):
+        if not math.isnan(u_col[j]):
+            t_near = ts[j]
+            break
+        if not math.isnan(u_row[j]):
+            t_near = t_row[j]
+            break
+    for j in range(b1, b0 - 1, -1):
+        if not math.isnan(u_row[j]):
+            t_far = t_row[j]
+            break
+        if not math.isnan(u_col[j]):
+            t_far = ts[j]
+            break
+    if math.isnan(t_near):
+        return -np.inf, 1.0, 1.0
+    return umax, t_near, t_far
 
 
 @njit(cache=True, nogil=True, inline="always")
