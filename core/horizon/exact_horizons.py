@@ -100,7 +100,7 @@ def exact_radiance(z, geometry, rows, cols, n_azimuths=EXACT_AZIMUTHS, radius=0.
     with KERNEL_LOCK:
         for a, phi in enumerate(phis):
             HK.radiance_from_tan(Ht[a:a + 1], Normals(p, q, cosd), math.sin(phi), math.cos(phi),
-                                 w, SkySums(V, SV))
+                                 w, SkySums(V, SV), (0, 1, 0, p.shape[1]))
     V, SV = V[0], SV[0]
     bad = np.isnan(z[rows, cols])
     V[bad] = np.nan

@@ -47,7 +47,8 @@ class HorizonSweep:
     core     : (r0, r1, c0, c1), the cells of the tile whose horizons count (keyword;
                None: all).  With a finite radius each direction then sweeps only
                them and the terrain ahead of them (``direction.crop_to_core``);
-               other cells' horizons are -inf or approximate
+               other cells' horizons are -inf or approximate, and V and the
+               sky-view sum are added up over the core's cells only
     """
 
     def __init__(self, z, geometry, origin=(0, 0), shape=None, radius=0.0, curvature=False, *,
@@ -82,7 +83,8 @@ class HorizonSweep:
         self.V = np.zeros((N, M))
         self.SV = np.zeros((N, M))
         self.core = None if core is None else tuple(int(x) for x in core)
-        # the cells whose near field is summed: the core's (the others are not written)
+        # the cells whose near field and sector terms are summed: the core's (the others
+        # are not written)
         self._box = (0, N, 0, M) if core is None else self.core
         self.sky = None
         if sky is not None:
@@ -234,16 +236,18 @@ class HorizonSweep:
         with KERNEL_LOCK:
             if self.sky is None:
                 self.K.radiance_from_tan(np.ascontiguousarray(H), normals, math.sin(phi),
-                                         math.cos(phi), weight, SkySums(self.V, self.SV))
+                                         math.cos(phi), weight, SkySums(self.V, self.SV),
+                                         self._box)
             else:
                 self.K.radiance_from_tables(np.ascontiguousarray(H), normals, math.sin(phi),
                                             math.cos(phi), float(weight),
-                                            self.sky.sector(sector), SkySums(self.V, self.SV))
+                                            self.sky.sector(sector), SkySums(self.V, self.SV),
+                                            self._box)
 
     def add_sky_view_from_tan(self, H, weight):
         """Add ``weight`` sin(max(Theta, 0)) to SV only: the sky-view factor without V."""
         with KERNEL_LOCK:
-            self.K.sine_from_tan(np.ascontiguousarray(H), weight, self.SV)
+            self.K.sine_from_tan(np.ascontiguousarray(H), weight, self.SV, self._box)
 
     def radiance(self):
         """Sum of the weighted sector terms (V) and of the weighted sin(horizon) (for SVF).

@@ -12,15 +12,16 @@ from .radiance import atan_pos
 
 
 @njit(cache=True, nogil=True, parallel=True, error_model="numpy")
-def sine_from_tan(H, weight, sine):
+def sine_from_tan(H, weight, sine, box):
     """``sine += weight sin(max(Theta, 0))``: the sky-view factor's sum of
     ``radiance_from_tan`` (the same expression, so the same bits) without the
-    radiance terms, which a run that writes no V does not need (method §2)."""
-    n_rows, n_cols = H.shape
-    for r in prange(n_rows):
-        h_row = H[r]
-        s_row = sine[r]
-        for c in range(n_cols):
+    radiance terms, which a run that writes no V does not need (method §2); over the
+    cells of box = (r0, r1, c0, c1)."""
+    r0, r1, c0, c1 = box
+    for r in prange(r0, r1):
+        h_row = H[r, c0:c1]   # indexed from 0: a loop LLVM vectorises
+        s_row = sine[r, c0:c1]
+        for c in range(c1 - c0):
             h = h_row[c]
             h = h if h > 0.0 else 0.0  # also NaN / -inf: nothing above the horizontal
             s_row[c] += weight * (h / math.sqrt(1.0 + h * h))

@@ -31,27 +31,29 @@ def atan_pos(x):
 
 
 @njit(cache=True, nogil=True, parallel=True, error_model="numpy")
-def radiance_from_tan(H, normals, sin_phi, cos_phi, weight, sky):
+def radiance_from_tan(H, normals, sin_phi, cos_phi, weight, sky, box):
     """Add one sector of the sector sum (method §2) from its horizon tangents H.
 
     cos(d) cos^2 T + sin(d)cos(eps) (pi/2 - T - sin T cos T), with
     T = max(Theta, 0, tangent plane), written with tan T only (one atan);
     ``sky.sine`` gets sin(max(Theta, 0)) for the sky-view factor.
     ``normals``: (p, q, cos d) of the Horn normal; NaN cells (nodata) give
-    NaN, which the caller masks.
+    NaN, which the caller masks.  Only the cells of box = (r0, r1, c0, c1) are summed (a
+    tile's core).
     """
-    n_rows, n_cols = H.shape
     # a parallel loop's body takes arrays and scalars only
     p, q, cos_slope = normals
     radiance, sine = sky
-    for r in prange(n_rows):
-        h_row = H[r]
-        p_row = p[r]
-        q_row = q[r]
-        c_row = cos_slope[r]
-        v_row = radiance[r]
-        s_row = sine[r]
-        for c in range(n_cols):
+    r0, r1, c0, c1 = box
+    for r in prange(r0, r1):
+        # the box's part of each row, indexed from 0: a loop LLVM vectorises
+        h_row = H[r, c0:c1]
+        p_row = p[r, c0:c1]
+        q_row = q[r, c0:c1]
+        c_row = cos_slope[r, c0:c1]
+        v_row = radiance[r, c0:c1]
+        s_row = sine[r, c0:c1]
+        for c in range(c1 - c0):
             h = h_row[c]
             h = h if h > 0.0 else 0.0  # also NaN / -inf: nothing above the horizontal
             cosd = c_row[c]

@@ -13,21 +13,22 @@ from numba import njit, prange
 
 
 @njit(cache=True, nogil=True, parallel=True, error_model="numpy")
-def radiance_from_tables(H, normals, sin_phi, cos_phi, weight, table, sky):
+def radiance_from_tables(H, normals, sin_phi, cos_phi, weight, table, sky, box):
     """Add one sector of the tabulated sector sum (method §2) from its horizon tangents H.
 
     ``table``: the sector's ``(bands, n + 1, 3)`` tables (A, Bs, Bc) at ``u_k = k / n``;
     ``sky``: SkySums whose ``radiance`` is ``(bands, rows, cols)`` and ``sine`` gets
     sin(max(Theta, 0)) for the sky-view factor.  T = max(Theta, 0, tangent plane) as for the
-    uniform sky; NaN cells (nodata) give NaN, which the caller masks.
+    uniform sky; NaN cells (nodata) give NaN, which the caller masks.  Only the cells of
+    box = (r0, r1, c0, c1) are summed (a tile's core).
     """
-    n_rows, n_cols = H.shape
     n_bands = table.shape[0]
     n = table.shape[1] - 1
     p, q, cos_slope = normals
     radiance, sine = sky
-    for r in prange(n_rows):
-        for c in range(n_cols):
+    r0, r1, c0, c1 = box
+    for r in prange(r0, r1):
+        for c in range(c0, c1):
             h = H[r, c]
             h = h if h > 0.0 else 0.0  # also NaN / -inf: nothing above the horizontal
             pc = p[r, c]
