@@ -8,7 +8,10 @@ sweep, or the far field's levels from the run's log).  The error rows come from
 scripts/far_field_accuracy.py (the far field against the exact unlimited sweep, in the core).
 Writes help/far_field_bench.md and the table between the markers in help/horizon.html.
 
-    python scripts/bench_far.py [--sizes 1000,2000,4000,10000,20000] [--no-accuracy]
+    python scripts/bench_far.py [--sizes 1000,2000,4000,10000,20000] [--no-accuracy] [--keep]
+
+--keep: the rows of sizes not run this time stay in the table from the page as it was, marked
+with the date of their run.
 
 Also SKYSHADE_BENCH_SIZES.
 """
@@ -117,20 +120,47 @@ def _accuracy(a):
     return [] if a.no_accuracy else accuracy_rows()
 
 
-def table(results, accuracy):
+def kept_rows(sizes):
+    """The size rows of help/far_field_bench.md as it is for sizes not in ``sizes``, their wall
+    time marked with the date of their run: {n: row}."""
+    if not os.path.exists(TABLE_MD):
+        return {}
+    with open(TABLE_MD, encoding="utf-8") as f:
+        text = f.read()
+    day = re.search(r"on (\d{4}-\d{2}-\d{2})", text)
+    rows = {}
+    for line in text.splitlines():
+        m = re.match(r"\| ([\d,]+) x [\d,]+ \| ([^|]+?) \|", line)
+        if m and int(m.group(1).replace(",", "")) not in sizes:
+            # a row kept before keeps its own date
+            when = ("" if "(run of" in m.group(2) else
+                    f" (run of {day.group(1)})" if day else " (an earlier run)")
+            rows[int(m.group(1).replace(",", ""))] = line.replace(
+                f"| {m.group(2)} |", f"| {m.group(2)}{when} |", 1)
+    return rows
+
+
+def table(results, accuracy, kept=None):
     lines = ["| raster (1 m cells) | wall time | peak RSS | tiles (halo included) | error in V | "
              "path |", "|---|---|---|---|---|---|"]
+    rows = {}
     for r in results:
         bound = re.search(r"bound ([0-9.e-]+)", r["path"])
         error = (f"within {bound.group(1)} (bound; measured below)" if bound
                  else "none (the exact sweep)")
-        lines.append(f"| {r['n']:,} x {r['n']:,} | {r['seconds']:.0f} s | "
-                     f"{r['peak'] / 2 ** 30:.2f} GiB | {r['tiles']} | {error} | {r['path']} |")
+        rows[r["n"]] = (f"| {r['n']:,} x {r['n']:,} | {r['seconds']:.0f} s | "
+                        f"{r['peak'] / 2 ** 30:.2f} GiB | {r['tiles']} | {error} | {r['path']} |")
+    rows.update(kept or {})
+    lines += [rows[n] for n in sorted(rows)]
     by = {r["n"]: r for r in results}
-    if 10000 in by and 20000 in by:
+    ratios = [(f"{b:,}^2 / {a:,}^2 time", b, a, target)
+              for b, a, target in ((10000, 4000, 7.5), (20000, 10000, 4.3))
+              if a in by and b in by]
+    if ratios:
         lines.append("")
-        lines.append(f"20,000^2 / 10,000^2 time: {by[20000]['seconds'] / by[10000]['seconds']:.2f}"
-                     " (target <= 4.3).")
+    for label, b, a, target in ratios:
+        lines.append(f"{label}: {by[b]['seconds'] / by[a]['seconds']:.2f} (target <= {target}; "
+                     "both of this run).")
     cancels = [c for r in results for c in r.get("cancel", [])]
     if cancels:
         lines += ["", "Cancel (scripts/bench_cancel.py, through processing.run):"] + cancels
@@ -181,6 +211,8 @@ def main(argv=None):
                                                       "1000,2000,4000,10000,20000"))
     ap.add_argument("--no-accuracy", action="store_true")
     ap.add_argument("--accuracy-file", help="far_field_accuracy.py's printed table, run before")
+    ap.add_argument("--keep", action="store_true",
+                    help="keep the rows of the sizes not run from the page as it is")
     ap.add_argument("--table-only", action="store_true",
                     help="rewrite the help from the last run's results (build/bench/far.json)")
     a = ap.parse_args(argv)
@@ -189,7 +221,8 @@ def main(argv=None):
     if a.table_only:
         with open(saved, encoding="utf-8") as f:
             results = json.load(f)
-        write_help(table(results, _accuracy(a)))
+        write_help(table(results, _accuracy(a),
+                         kept_rows({r["n"] for r in results}) if a.keep else None))
         return results
     # warm-up (not timed): compiles, or loads from the cache, the exact and far-field kernels
     env = dict(bench.bench_env(), SKYSHADE_FAR_FIELD_MIN_CELLS="0")
@@ -212,7 +245,7 @@ def main(argv=None):
         results[-1]["cancel"] = cancels
         with open(saved, "w", encoding="utf-8") as f:
             json.dump(results, f)
-    lines = table(results, _accuracy(a))
+    lines = table(results, _accuracy(a), kept_rows({r["n"] for r in results}) if a.keep else None)
     print("\n".join(lines))
     write_help(lines)
     return results

@@ -2,7 +2,11 @@
 
 Prints a table: per raster, the far field's levels and bound, mean / p99 /
 max |dV| and |dSVF| against the unlimited full-resolution sweep at the same
-sectors, and the wall time of each (same process, interleaved).  Run by
+sectors, the max |dV| of the cells at least EDGE cells from the raster's edge, and
+the wall time of each (same process, interleaved).  Where the full-resolution
+window spans at most DIRECT_MARCH_COLUMNS columns it is the direct march (method §4.9),
+exact on the grid-line surface: an edge cell's ray that leaves through the last cell's
+outer half has nothing known ahead there, where the reference sweep's lines still see terrain.  Run by
 ``make bench``; alone: ``python scripts/far_field_accuracy.py [--quick]``.
 """
 import argparse
@@ -11,6 +15,9 @@ import sys
 import time
 
 import numpy as np
+
+#: the cells this close to the raster's edge are left out of the "inner max" column
+EDGE = 3
 
 ROOT = pathlib.Path(__file__).resolve().parent.parent
 sys.path.insert(0, str(ROOT / "tests"))
@@ -60,7 +67,7 @@ def compare(name, z, g, sectors, tolerance=DEFAULT_TOLERANCE, block="max"):
     lo, hi, steep = scene_statistics(z, g)
     plan = plan_far_field(z.shape, g, hi - lo, steep, tolerance=tolerance, min_cells=0)
     if plan is None:
-        print(f"| {name} | plain sweep (no far field) | | | | | |")
+        print(f"| {name} | plain sweep (no far field) | | | | | | | | |")
         return None
     if plan_far_field(z.shape, g, hi - lo, steep, tolerance=tolerance) is None:
         name += " (far field forced: the default is the plain sweep)"
@@ -79,13 +86,15 @@ def compare(name, z, g, sectors, tolerance=DEFAULT_TOLERANCE, block="max"):
     ok = np.isfinite(V0) & np.isfinite(V1)
     dv = np.abs(V1 - V0)[ok]
     ds = np.abs(S1 - S0)[ok]
+    inner = (slice(EDGE, -EDGE), slice(EDGE, -EDGE))
     row = dict(name=name, plan=plan.describe(), mean=dv.mean(), p99=np.percentile(dv, 99),
-               max=dv.max(), svf_mean=ds.mean(), svf_max=ds.max(), t_far=t_far + t_pyr,
+               max=dv.max(), inner_max=float(np.abs(V1 - V0)[inner][ok[inner]].max()),
+               svf_mean=ds.mean(), svf_max=ds.max(), t_far=t_far + t_pyr,
                t_exact=t_exact, bound=plan.bound, pyr=pyr.nbytes)
     print(f"| {name} | {plan.k} | {row['mean']:.2e} | {row['p99']:.2e} | {row['max']:.2e} | "
-          f"{row['svf_mean']:.2e} / {row['svf_max']:.2e} | {plan.bound:.2g} | "
-          f"{t_far + t_pyr:.1f} ({t_pyr:.1f}) | {t_exact:.1f} |")
-    print(f"|   | {plan.describe()} | | | | | | | |")
+          f"{row['inner_max']:.2e} | {row['svf_mean']:.2e} / {row['svf_max']:.2e} | "
+          f"{plan.bound:.2g} | {t_far + t_pyr:.1f} ({t_pyr:.1f}) | {t_exact:.1f} |")
+    print(f"|   | {plan.describe()} | | | | | | | | |")
     return row
 
 
@@ -100,9 +109,9 @@ def main(argv=None):
     ap.add_argument("--tolerance", type=float, default=DEFAULT_TOLERANCE,
                     help="the V tolerance the levels are planned for (sets K)")
     a = ap.parse_args(argv)
-    print("| raster | K | mean dV | p99 dV | max dV | dSVF mean / max | bound | far s (pyramid) | "
-          "exact s |")
-    print("|---|---|---|---|---|---|---|---|---|")
+    print(f"| raster | K | mean dV | p99 dV | max dV | max dV, {EDGE}+ cells from the edge | "
+          "dSVF mean / max | bound | far s (pyramid) | exact s |")
+    print("|---|---|---|---|---|---|---|---|---|---|")
     rows = []
     n = 1000 if a.quick else a.size
     z, g = fractal(n, a.relief * n / 4000.0 if a.quick else a.relief)
