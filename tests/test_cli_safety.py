@@ -285,14 +285,17 @@ def test_ctrl_c_with_workers_exits_130_without_a_worker_traceback(folder):
     client cancels the run."""
     proc = subprocess.Popen([sys.executable, "-c", BOOT, "horizon", str(folder / "dem.tif"),
                              str(folder / "v.tif"), "--sectors", "1024", "--tile-size", "32",
-                             "--radius", "30", "--workers", "2"],
+                             # 4 sweeps a sector: the run lasts well past the signal
+                             "--sector-value", "2", "--radius", "30", "--workers", "2"],
                             stderr=subprocess.PIPE, text=True, env=_dask_env(),
                             start_new_session=True)
     first = ""
     while not first.startswith("["):               # Dask's own notes may come first
         first = proc.stderr.readline()
         assert first, "the run ended before it began"
-    time.sleep(1.0)
+    # tiles are under way (the first progress line): the signal lands while they run, not
+    # after the last (the run's 6 tiles take a second or two once the workers are up)
+    time.sleep(0.2)
     os.killpg(proc.pid, signal.SIGINT)             # as Ctrl-C in a terminal does
     rest = proc.stderr.read()
     assert proc.wait(timeout=300) == 130, rest
