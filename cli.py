@@ -254,10 +254,12 @@ _answering_signals.abandoned = None
 
 
 def _exit_now_if_abandoned(status):
-    """The process ends here, with ``status``, when a signal left a kernel running in the
-    worker thread (the interpreter would wait for it, or tear it down mid-kernel)."""
-    worker = _answering_signals.abandoned
-    if worker is not None and worker.is_alive():
+    """The process ends here, with ``status``, when a signal abandoned the run in the worker
+    thread: while its kernel runs the interpreter would wait for it, or tear it down mid-kernel;
+    and a worker that has just returned is still ending (its OpenMP team torn down) after
+    ``is_alive()`` turns false, so the interpreter's exit then raced with it and the process
+    could abort ("terminate called without an active exception", status -6)."""
+    if _answering_signals.abandoned is not None:
         with contextlib.suppress(Exception):
             sys.stdout.flush()
             sys.stderr.flush()
