@@ -19,9 +19,8 @@ from numba import njit, prange
 from ..horizon.direction import Columns, Direction, Lines, Steps, Surface
 from ..tolerances import BEFORE_EVERY_COLUMN, ON_GRID_LINE
 from .hull import Hull, steeper, walk
-from .indexing import prefetch
 from .lines import (PREFETCH_COLUMNS, column_samples, column_step, line_columns,
-                    store_sample)
+                    prefetch_ahead, store_sample)
 from .records import FarVertices, LineQueries, LineSamples
 from .window import backward_push, backward_top, forward_window
 
@@ -105,20 +104,13 @@ def _level_samples(d, k, line):
     n = 0
     for c in range(first, last + 1):
         if c + PREFETCH_COLUMNS <= last:
-            _prefetch_ahead(d.surface.heights, d.columns.row, k, c + PREFETCH_COLUMNS)
+            prefetch_ahead(d.surface.heights, d.columns.row, k, c + PREFETCH_COLUMNS)
         query_t[c] = t
         p_row, t_row, u_row, u_col = column_samples(d, k, c, t)
         n = store_sample(pos, ts, us, n, c, t, u_col)
         n = store_sample(pos, ts, us, n, p_row, t_row, u_row)
         t += column_step(k, c, d.columns, d.steps)
     return n, first, last
-
-
-@njit(cache=True, nogil=True, inline="always")
-def _prefetch_ahead(a, row, k, c):
-    """Ask for the cells of ``a`` line k reaches at column c (its rows k + row[c] and the
-    next), as the full-resolution gathering pass does (``lines.gather_columns``)."""
-    prefetch(a, k + row[c] + 1, c)
 
 
 @njit(cache=True, nogil=True)
@@ -133,7 +125,7 @@ def _line_queries(d, k, span, query, lq):
     rows, t, h, dist = lq.row, lq.t, lq.h, lq.dist
     for c in range(first, last + 1):
         if c + PREFETCH_COLUMNS <= last:
-            _prefetch_ahead(query, row, k, c + PREFETCH_COLUMNS)
+            prefetch_ahead(query, row, k, c + PREFETCH_COLUMNS)
         r0 = k + row[c]
         w = frac[c]
         up = 1 if w >= 0.5 else 0

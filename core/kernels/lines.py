@@ -178,6 +178,13 @@ def queries_at(heights, gradient, inv_re, row, frac, across, k, c, t):
     return up, down
 
 
+@njit(cache=True, nogil=True, inline="always")
+def prefetch_ahead(a, row, k, c):
+    """Ask the processor for the cells of ``a`` that line k reaches at column c (its rows
+    k + row[c] and the next): the gathering pass's, and a far-field level's, look ahead."""
+    prefetch(a, k + row[at(c)] + 1, c)
+
+
 @njit(cache=True, nogil=True)
 def gather_columns(d, k, first, last, cols):
     """Line k's columns ``last`` down to ``first`` into ``cols`` (a LineColumns): the
@@ -197,10 +204,8 @@ def gather_columns(d, k, first, last, cols):
             step = step_at(row, frac, along_row, along_col, k, c)
             t -= step
         if c >= first + PREFETCH_COLUMNS:
-            ahead = c - PREFETCH_COLUMNS
-            r_ahead = k + row[at(ahead)] + 1
-            prefetch(heights, r_ahead, ahead)
-            prefetch(gradient, r_ahead, ahead)
+            prefetch_ahead(heights, row, k, c - PREFETCH_COLUMNS)
+            prefetch_ahead(gradient, row, k, c - PREFETCH_COLUMNS)
         ts[i] = t
         r0, u_col[i] = column_crossing(heights, inv_re, row, frac, k, c, t)
         if crosses_row(heights, crosses, r0, c):
