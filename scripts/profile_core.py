@@ -113,9 +113,10 @@ def far_field_tile(package="skyshade.core"):
     if job.plan.far is None:
         raise SystemExit(f"{FAR_SIZE:,}^2 took no far field")
     pyramid = jobs.make_pyramid(job, src.read)
-    # the tile of the middle row that starts past the middle: halo on every side
+    # the middle tile of the middle row (past the middle for an even count): halo on every side
     tiles = job.plan.tiles
-    tile = tiles[len(tiles) // 2 + int(math.isqrt(len(tiles))) // 2]
+    side = math.isqrt(len(tiles))
+    tile = tiles[(side // 2) * side + side // 2]
     z = src.read(tile.r0, tile.r1, tile.c0, tile.c1)
     return (lambda: jobs.compute_tile(job, tile, z, pyramid)), tile, job
 

@@ -168,8 +168,8 @@ class HorizonSweep:
             rows, cols, lines, columns, steps = crop
             heights, gradient = self._cropped(o, plan.gradient, rows, cols)
             direction = Direction(Surface(heights, gradient, self.inv_re), lines, columns, steps)
-            H = np.full(self.z.shape, -np.inf)
-            view = o.view(H)[rows, cols]
+            H = np.empty(self.z.shape)
+            view = _outside_filled(o.view(H), rows, cols, -np.inf)
         with KERNEL_LOCK:
             if direction is not None:
                 self.K.sweep(direction, view,
@@ -371,3 +371,13 @@ def scene_statistics(z, geometry):
         steep = K.steepest_facet(z, np.ascontiguousarray(geometry.dx_rows, dtype=np.float64),
                                  float(geometry.dy))
     return float(np.nanmin(z)), float(np.nanmax(z)), math.atan(steep)
+
+
+def _outside_filled(a, rows, cols, value):
+    """``a[rows, cols]`` (slices with bounds), every cell of ``a`` outside it set to
+    ``value``: the crop's cells are all written by the sweep, so only the rest is filled."""
+    a[:rows.start] = value
+    a[rows.stop:] = value
+    a[rows, :cols.start] = value
+    a[rows, cols.stop:] = value
+    return a[rows, cols]
