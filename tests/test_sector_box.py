@@ -1,6 +1,7 @@
 """The per-sector sums over a tile's core only (core/kernels/radiance.py radiance_from_tan,
-sky_tables.radiance_from_tables, horizon_sums.sine_from_tan; method.html section 2): inside the
-box the same bits as over the whole tile, outside it nothing added; and a tile's V in its core
+sky_tables.radiance_from_tables, horizon_sums.sine_from_tan, openness_from_tan and
+cosine_from_tan; method.html sections 2, 2.1, 2.2): inside the box the same bits as over the
+whole tile, outside it nothing added; and a tile's V, and its negative openness, in its core
 the same whether the sweep was told its core or not."""
 import math
 
@@ -11,6 +12,7 @@ import _pkg  # noqa: F401
 from skyshade.core.geometry import GridGeometry
 from skyshade.core.horizon.horizons import HorizonSweep, sky_radiance
 from skyshade.core.sky.radiance import Normals, SkySums
+from skyshade.core.sky.openness import negative_openness_tile
 from skyshade.core.sky.sky_model import parse_sky
 from skyshade.core.sky.sky_tables import sweep_tables
 from synthetic import spectral_fractal
@@ -65,6 +67,22 @@ def test_sine_from_tan_sums_only_the_box():
     assert np.count_nonzero(full[_inside(BOX)]) > 0
 
 
+def test_openness_and_cosine_sums_only_the_box():
+    K = numba_runtime.kernels("kernels.horizon_entry")
+    H, _ = _inputs(6)
+    full = (np.zeros(SHAPE), np.zeros(SHAPE), np.zeros(SHAPE))   # angle, unknown, cos^2
+    part = (np.zeros(SHAPE), np.zeros(SHAPE), np.zeros(SHAPE))
+    for sums, box in ((full, (0, 37, 0, 53)), (part, BOX)):
+        K.openness_from_tan(H, 0.5, sums[:2], box)
+        K.cosine_from_tan(H, 0.5, sums[2], box)
+    for a, b in zip(part, full):
+        np.testing.assert_array_equal(a[_inside(BOX)], b[_inside(BOX)])
+        assert not np.any(_outside(a, BOX))
+    assert np.count_nonzero(full[0][_inside(BOX)]) > 0.5 * full[0][_inside(BOX)].size
+    # the unknown directions counted: the NaN inside the box, not the -inf outside it
+    assert part[1][9, 9] == 0.5 and part[1].sum() == 0.5 and full[1].sum() == 2.5
+
+
 def test_radiance_from_tables_sums_only_the_box():
     K = numba_runtime.kernels("kernels.horizon_entry")
     tables = sweep_tables(parse_sky("overcast:0.7;spot:315,45,50,0.3,rgb=1/0.9/0.7"), 8)
@@ -92,3 +110,16 @@ def test_a_tiles_core_is_the_same_told_its_core_or_not():
     for a, b in zip(told, whole):
         np.testing.assert_array_equal(a[_inside(core)], b[_inside(core)])
         assert np.isfinite(b[_inside(core)]).all()
+
+
+@pytest.mark.parametrize("radius", [0.0, 150.0])
+def test_negative_openness_of_a_core_is_the_same_told_its_core_or_not(radius):
+    """The sweep of -z told the tile's core (a crop with a window, the sums over the core):
+    the core's negative openness is that of the sweep over every cell."""
+    z = spectral_fractal(60, 70, seed=7, relief=300.0)
+    g = GridGeometry.projected(60, 10.0, 10.0)
+    core = (12, 47, 9, 61)
+    told = negative_openness_tile(z, g, 16, radius=radius, core=core)
+    whole = negative_openness_tile(z, g, 16, radius=radius)
+    np.testing.assert_array_equal(told[_inside(core)], whole[_inside(core)])
+    assert np.isfinite(whole[_inside(core)]).all()

@@ -28,19 +28,20 @@ def sine_from_tan(H, weight, sine, box):
 
 
 @njit(cache=True, nogil=True, parallel=True, error_model="numpy")
-def openness_from_tan(H, weight, sums):
+def openness_from_tan(H, weight, sums, box):
     """Add one sector, of relative width ``weight``, to the openness sums (method §2.1):
     ``sums.angle += weight Theta`` (radians, signed: below the horizontal is negative) where
     the sector's horizon is known, else ``sums.unknown += weight``: ``-inf`` (nothing ahead: the raster's edge) and NaN (nodata) are
-    left out of the mean.  Counting the unknown rather than the known directions writes the
-    second array only at the edges and at nodata (a third less memory traffic)."""
-    n_rows, n_cols = H.shape
+    left out of the mean; over the cells of box = (r0, r1, c0, c1).  Counting the unknown
+    rather than the known directions writes the second array only at the edges and at nodata
+    (a third less memory traffic)."""
+    r0, r1, c0, c1 = box
     angle, unknown = sums
-    for r in prange(n_rows):
-        h_row = H[r]
-        a_row = angle[r]
-        u_row = unknown[r]
-        for c in range(n_cols):
+    for r in prange(r0, r1):
+        h_row = H[r, c0:c1]   # indexed from 0, as in sine_from_tan
+        a_row = angle[r, c0:c1]
+        u_row = unknown[r, c0:c1]
+        for c in range(c1 - c0):
             h = h_row[c]
             if h > -math.inf:  # False for -inf and NaN
                 a_row[c] += weight * (atan_pos(h) if h >= 0.0 else -atan_pos(-h))
@@ -49,15 +50,16 @@ def openness_from_tan(H, weight, sums):
 
 
 @njit(cache=True, nogil=True, parallel=True, error_model="numpy")
-def cosine_from_tan(H, weight, cos2):
+def cosine_from_tan(H, weight, cos2, box):
     """``cos2 += weight cos^2(max(Theta, 0))`` = ``weight / (1 + max(tan Theta, 0)^2)``: the
-    cosine-weighted sky-view factor's sum (method §2.2).  ``-inf`` (nothing ahead) counts as a
-    level horizon (1), ``+inf`` (a vertical wall) as 0, NaN (nodata) makes the cell NaN."""
-    n_rows, n_cols = H.shape
-    for r in prange(n_rows):
-        h_row = H[r]
-        s_row = cos2[r]
-        for c in range(n_cols):
+    cosine-weighted sky-view factor's sum (method §2.2), over the cells of box = (r0, r1, c0,
+    c1).  ``-inf`` (nothing ahead) counts as a level horizon (1), ``+inf`` (a vertical wall)
+    as 0, NaN (nodata) makes the cell NaN."""
+    r0, r1, c0, c1 = box
+    for r in prange(r0, r1):
+        h_row = H[r, c0:c1]   # indexed from 0, as in sine_from_tan
+        s_row = cos2[r, c0:c1]
+        for c in range(c1 - c0):
             h = h_row[c]
             if h != h:
                 s_row[c] = math.nan

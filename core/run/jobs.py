@@ -217,10 +217,10 @@ def _horizon_tile(job, tile, z, g, where, progress, albedo, band_sink=None):
     # the sky's sector of each equal sector it kept (the others are swept again below)
     kept = {} if terrain is None else {int(j): i for i, j in enumerate(terrain) if j >= 0}
     out = {}
-    positive = (OpennessSums(z.shape, valid=np.isfinite(z)) if s["positive_openness"]
-                else None)
+    positive = (OpennessSums(z.shape, valid=np.isfinite(z), box=where["core"])
+                if s["positive_openness"] else None)
     bands = out.setdefault("horizons", []) if s["horizons"] else None
-    cosine = CosineSkyViewSums(z.shape) if s["sky_view_cosine"] else None
+    cosine = CosineSkyViewSums(z.shape, box=where["core"]) if s["sky_view_cosine"] else None
 
     def terrain_sink(i, H):
         if bands is not None and band_sink is not None:
@@ -273,7 +273,8 @@ def _horizon_tile(job, tile, z, g, where, progress, albedo, band_sink=None):
     if s["negative_openness"]:
         negative = negative_openness_tile(z, g, s["sectors"], s["sector_value"], p.radius,
                                           p.curvature, origin=where["origin"],
-                                          shape=job.shape, progress=progress)
+                                          shape=job.shape, progress=progress,
+                                          core=where["core"])
         out["negative_openness"] = [(1, negative[core])]
     return out
 

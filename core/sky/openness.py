@@ -94,20 +94,22 @@ class OpennessSums:
     ``unknown="exclude"`` and those widths as weights: the mean of ``90 - beta`` over each
     cell's known directions, NaN at nodata; where no direction is known, 90 at the cells
     of ``valid`` (the tile's finite heights; None: NaN there too, as nodata).
-    Two tile-sized arrays, whatever the number of sectors.
+    Two tile-sized arrays, whatever the number of sectors; only the cells of ``box``
+    (r0, r1, c0, c1: a tile's core; None: all) are summed, the others mean nothing.
     """
 
-    def __init__(self, shape, valid=None):
+    def __init__(self, shape, valid=None, box=None):
         self.K = kernels("kernels.horizon_entry")
         self.angle = np.zeros(shape)     # sum of the known horizon angles, radians
         self.unknown = np.zeros(shape)   # directions with nothing known (edge, nodata)
         self.sectors = 0
         self.valid = None if valid is None else np.asarray(valid, dtype=bool)
+        self.box = (0, shape[0], 0, shape[1]) if box is None else tuple(int(b) for b in box)
 
     def add(self, H, weight=1.0):
         with KERNEL_LOCK:
             self.K.openness_from_tan(np.ascontiguousarray(H, dtype=np.float64), float(weight),
-                                     (self.angle, self.unknown))
+                                     (self.angle, self.unknown), self.box)
         self.sectors += weight
 
     def degrees(self):
@@ -118,25 +120,28 @@ class OpennessSums:
         return np.where(known, 90.0 - np.degrees(mean), none)
 
 
-def inverted_sweep(z, geometry, origin=(0, 0), shape=None, radius=0.0, curvature=False):
+def inverted_sweep(z, geometry, origin=(0, 0), shape=None, radius=0.0, curvature=False,
+                   core=None):
     """The HorizonSweep of ``-z`` (method §2.1): its horizons are minus the lowest
     elevation angles of z.  The earth's curvature lowers far terrain of z, so it
-    raises far terrain of ``-z``: the curvature term changes sign (method §5)."""
+    raises far terrain of ``-z``: the curvature term changes sign (method §5).  ``core``:
+    the tile's core, as HorizonSweep's."""
     sweep = HorizonSweep(-np.asarray(z, dtype=np.float64), geometry, origin, shape, radius,
-                         curvature=False)
+                         curvature=False, core=core)
     if curvature:
         sweep.inv_re = -1.0 / EARTH_RADIUS
     return sweep
 
 
 def negative_openness_tile(z, geometry, n_sectors, sector_value=0, radius=0.0, curvature=False,
-                           *, origin=(0, 0), shape=None, progress=None):
+                           *, origin=(0, 0), shape=None, progress=None, core=None):
     """Negative openness (degrees) of one tile: the sectors of the sweep of ``-z``
     (:func:`inverted_sweep`), the same sectors, sector value and radius as the
     sweep of z, summed by :class:`OpennessSums`.  ``progress`` as in
-    ``core.horizon.horizons.sky_radiance`` (called once per sector)."""
-    sweep = inverted_sweep(z, geometry, origin, shape, radius, curvature)
-    sums = OpennessSums(sweep.z.shape, valid=sweep.valid)
+    ``core.horizon.horizons.sky_radiance`` (called once per sector); ``core``: the tile's
+    core (r0, r1, c0, c1), the only cells swept and summed (None: all)."""
+    sweep = inverted_sweep(z, geometry, origin, shape, radius, curvature, core)
+    sums = OpennessSums(sweep.z.shape, valid=sweep.valid, box=core)
     sky_radiance(sweep.z, geometry, n_sectors, sector_value, horizon_sink=lambda i, H: sums.add(H),
                  progress=progress, sweep=sweep, radiance=False, sky_view=False)
     return sums.degrees()

@@ -90,17 +90,20 @@ class CosineSkyViewSums:
     ``add(H, weight)`` for each sector's horizon tangents ``(rows, cols)`` (the sweep's) and
     its width (any unit: 1 for equal sectors, a sky's refined sector widths otherwise);
     :meth:`value` is then :func:`cosine_sky_view` of the stacked sectors with those widths.
+    Only the cells of ``box`` (r0, r1, c0, c1: a tile's core; None: all) are summed, the
+    others mean nothing.
     """
 
-    def __init__(self, shape):
+    def __init__(self, shape, box=None):
         self.K = kernels("kernels.horizon_entry")
         self.cos2 = np.zeros(shape)
         self.total = 0.0
+        self.box = (0, shape[0], 0, shape[1]) if box is None else tuple(int(b) for b in box)
 
     def add(self, H, weight=1.0):
         with KERNEL_LOCK:
             self.K.cosine_from_tan(np.ascontiguousarray(H, dtype=np.float64), float(weight),
-                                   self.cos2)
+                                   self.cos2, self.box)
         self.total += float(weight)
 
     def value(self):
