@@ -16,7 +16,7 @@ from .direction import (NEAR_COLUMNS, SUB_RAYS, Direction, Orientation, Surface,
                         sub_ray_azimuths, window_columns)  # noqa: F401  (NEAR_COLUMNS, SUB_RAYS, near_pattern: the public API)
 from ..geometry import EARTH_RADIUS
 from ..numba_runtime import KERNEL_LOCK, chunk_count, kernels
-from ..sky.radiance import Normals, SkySums
+from ..sky.radiance import Normals, SkySums, summed_box
 from .refine import sweep_needs
 
 SECTOR_CENTRE, SECTOR_MEAN, SECTOR_MAX = 0, 1, 2
@@ -85,7 +85,7 @@ class HorizonSweep:
         self.core = None if core is None else tuple(int(x) for x in core)
         # the cells whose near field and sector terms are summed: the core's (the others
         # are not written)
-        self._box = (0, N, 0, M) if core is None else self.core
+        self._box = summed_box((N, M), self.core)
         self.sky = None
         if sky is not None:
             self.use_sky(sky)

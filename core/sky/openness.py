@@ -51,6 +51,7 @@ import numpy as np
 from ..numba_runtime import KERNEL_LOCK, kernels
 from ..geometry import EARTH_RADIUS
 from ..horizon.horizons import HorizonSweep, sky_radiance
+from .radiance import summed_box
 from .sky_view import sector_weights
 
 UNKNOWN_MODES = ("exclude", "horizontal")
@@ -104,7 +105,7 @@ class OpennessSums:
         self.unknown = np.zeros(shape)   # directions with nothing known (edge, nodata)
         self.sectors = 0
         self.valid = None if valid is None else np.asarray(valid, dtype=bool)
-        self.box = (0, shape[0], 0, shape[1]) if box is None else tuple(int(b) for b in box)
+        self.box = summed_box(shape, box)
 
     def add(self, H, weight=1.0):
         with KERNEL_LOCK:

@@ -1,5 +1,5 @@
-"""Albedo and interreflection, and the records of the sector sum (method.html section 2,
-paper section 2)."""
+"""Albedo and interreflection, and the records of the sector sum and the cells it covers
+(method.html section 2, paper section 2)."""
 from collections import namedtuple
 
 import numpy as np
@@ -30,3 +30,9 @@ Normals = namedtuple("Normals", ["p", "q", "cos_slope"])
 # The accumulators of the sector sum (method §2): the weighted sector terms
 # (radiance V) and the weighted sin(max(horizon, 0)) (for the sky-view factor).
 SkySums = namedtuple("SkySums", ["radiance", "sine"])
+
+
+def summed_box(shape, core=None):
+    """(r0, r1, c0, c1) of the cells that a tile's sector sums cover: its ``core``, or every
+    cell of an array of ``shape`` (core None)."""
+    return (0, shape[0], 0, shape[1]) if core is None else tuple(int(b) for b in core)

@@ -36,6 +36,7 @@ whatever the number of sectors; a Numba kernel, loaded lazily); :func:`cosine_sk
 import numpy as np
 
 from ..numba_runtime import KERNEL_LOCK, kernels
+from .radiance import summed_box
 
 
 def sector_weights(H, weights):
@@ -98,7 +99,7 @@ class CosineSkyViewSums:
         self.K = kernels("kernels.horizon_entry")
         self.cos2 = np.zeros(shape)
         self.total = 0.0
-        self.box = (0, shape[0], 0, shape[1]) if box is None else tuple(int(b) for b in box)
+        self.box = summed_box(shape, box)
 
     def add(self, H, weight=1.0):
         with KERNEL_LOCK:
