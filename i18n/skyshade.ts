@@ -432,14 +432,14 @@ pvlib: read the table (e.g. with pandas), keep one point_id, and pass its elevat
     <message>
       <location filename="../algorithms/horizonprofile.py" line="134" />
       <location filename="../algorithms/multihillshade.py" line="115" />
-      <location filename="../algorithms/tiled.py" line="208" />
+      <location filename="../algorithms/tiled.py" line="202" />
       <source>on</source>
       <translation type="unfinished" />
     </message>
     <message>
       <location filename="../algorithms/horizonprofile.py" line="134" />
       <location filename="../algorithms/multihillshade.py" line="115" />
-      <location filename="../algorithms/tiled.py" line="208" />
+      <location filename="../algorithms/tiled.py" line="202" />
       <source>off</source>
       <translation type="unfinished" />
     </message>
@@ -1192,27 +1192,27 @@ Sample size: cells on a side of the sample window (50..1000; bigger is more repr
       <translation type="unfinished" />
     </message>
     <message>
-      <location filename="../algorithms/tiled.py" line="102" />
+      <location filename="../algorithms/tiled.py" line="97" />
       <source>GDAL's hillshade failed: {exc}</source>
       <translation type="unfinished" />
     </message>
     <message>
-      <location filename="../algorithms/tiled.py" line="205" />
+      <location filename="../algorithms/tiled.py" line="199" />
       <source>{n_tiles} tile(s) of at most {biggest:,} cells (halo included); earth curvature {curvature}.</source>
       <translation type="unfinished" />
     </message>
     <message>
-      <location filename="../algorithms/tiled.py" line="213" />
+      <location filename="../algorithms/tiled.py" line="207" />
       <source>Far-field pyramid: {levels} level(s), {mib:,.1f} MiB, read in {clock}.</source>
       <translation type="unfinished" />
     </message>
     <message>
-      <location filename="../algorithms/tiled.py" line="217" />
+      <location filename="../algorithms/tiled.py" line="211" />
       <source>Its first level ({mib:,.1f} MiB whole) is not held: each tile makes its window of it from its own read.</source>
       <translation type="unfinished" />
     </message>
     <message>
-      <location filename="../algorithms/tiled.py" line="233" />
+      <location filename="../algorithms/tiled.py" line="227" />
       <source>Done in {clock}: {cols} x {rows} cells{done}.</source>
       <translation type="unfinished" />
     </message>
@@ -1253,7 +1253,7 @@ Sample size: cells on a side of the sample window (50..1000; bigger is more repr
     </message>
     <message>
       <location filename="../core/run/parameters.py" line="104" />
-      <source>Rows and columns of a tile, default 1024; each tile is read with a halo as wide as the search radius, so tiles reproduce an untiled run. Smaller tiles use less memory (sizes below 4 halos, 16 cells or a 64th of the raster are raised, far-field ones to the fewest even tiles that fit {FAR_TILE_GB} GB each, said in the log); 0: one piece.</source>
+      <source>Rows and columns of a tile, default 1024; each tile is read with a halo as wide as the search radius, so tiles reproduce an untiled run. Smaller tiles use less memory (sizes below 4 halos, 16 cells, or a 64th of the raster are raised, said in the log); 0 processes the raster in one piece.</source>
       <translation type="unfinished" />
     </message>
     <message>

@@ -17,21 +17,13 @@ FAR = FarFieldPlan(near_radius=100.0, levels=((4, 80.0, 4000.0),), bound=0.001, 
 def test_far_tiles_are_sized_by_far_tile_bytes(monkeypatch):
     p = planning.plan_run((3000, 3000), G, 0.0, 100, 120, far=FAR)
     assert p.halo == (102, 102) and p.radius == 100.0 and p.far is FAR
-    # FAR_TILE_BYTES fits cores of 2,958 cells with their halos: the raster in 2 x 2 of 1,500
-    fits = int(math.sqrt(planning.FAR_TILE_BYTES / 120)) - 2 * 102
-    assert fits == 2958
-    assert p.raised == planning.TileRaise(100, 1500, 102, True)
-    assert len(p.tiles) == 4 and all(t.wr1 - t.wr0 == 1500 for t in p.tiles)
+    assert p.raised == planning.TileRaise(100, 408, 102, True)       # 4 halos
     assert p.notes[0] == FAR.describe() and "far field's halo" in p.notes[1]
     t = planning.plan_run((3000, 3000), G, 0.0, 0, 120, far=FAR).tiles[0]   # 0 = DEFAULT_TILE
-    assert (t.wr1 - t.wr0, t.wc1 - t.wc0) == (1500, 1500)
-    # a size above the even cut is the user's: kept
-    assert planning.plan_run((3000, 3000), G, 0.0, 2000, 120, far=FAR).raised is None
-    # a tile reads at most FAR_TILE_BYTES (300-cell cores with this budget), at least 4 halos
-    # (408) where they fit, else the fewest even cuts that do (7 of 429 with 450 fitting)
-    for core, size in ((300, 300), (420, 408), (450, 429)):
-        monkeypatch.setattr(planning, "FAR_TILE_BYTES", 120 * (core + 2 * 102) ** 2)
-        assert planning.plan_run((3000, 3000), G, 0.0, 100, 120, far=FAR).raised.size == size
+    assert (t.wr1 - t.wr0, t.wc1 - t.wc0) == (planning.DEFAULT_TILE, planning.DEFAULT_TILE)
+    # a tile reads at most FAR_TILE_BYTES: 300-cell cores with this budget
+    monkeypatch.setattr(planning, "FAR_TILE_BYTES", 120 * (300 + 2 * 102) ** 2)
+    assert planning.plan_run((3000, 3000), G, 0.0, 100, 120, far=FAR).raised.size == 300
 
 
 def test_exact_sweep_tiles_keep_max_tiles():

@@ -24,7 +24,7 @@ import numpy as np
 from ..horizon import grass_horizons
 from ..geometry import DEFAULT_TOLERANCE
 from ..horizon.horizons import DEFAULT_SECTORS
-from .planning import DEFAULT_TILE, FAR_TILE_BYTES, MAX_Z_FACTOR, InputProblem, is_number, short
+from .planning import DEFAULT_TILE, MAX_Z_FACTOR, InputProblem, is_number, short
 from ..hillshade.shadows import PAPER_SHADOW_WEIGHT
 from ..sky.sky_weights import DEFAULT_SAMPLES, MAX_M, TABLE1_COUNTS
 
@@ -34,7 +34,7 @@ COUNTS_TEXT = ", ".join(str(c) for c in TABLE1_COUNTS)
 #: values filling the help templates ({MAX_SECTORS} ...)
 HELP_VALUES = dict(COUNTS_TEXT=COUNTS_TEXT, MAX_SAMPLES=MAX_SAMPLES,
                    DEFAULT_SAMPLES=DEFAULT_SAMPLES, MAX_SECTORS=MAX_SECTORS,
-                   DEFAULT_SECTORS=DEFAULT_SECTORS, FAR_TILE_GB=f"{FAR_TILE_BYTES / 1e9:.1f}")
+                   DEFAULT_SECTORS=DEFAULT_SECTORS)
 
 
 def tr_noop(text):
@@ -102,10 +102,10 @@ Z_FACTOR = _p("Z_FACTOR", NUMBER, tr_noop("Z factor (vertical exaggeration)"), t
     "The paper used 5 for a mountain range."), default=1.0, minimum=0.0, cli="--z-factor",
     api="z_factor")
 TILE_SIZE = _p("TILE_SIZE", INTEGER, tr_noop("Tile size (cells; 0 = whole raster)"), tr_noop(
-    "Rows and columns of a tile, default 1024; each tile is read with a halo as wide as the "
-    "search radius, so tiles reproduce an untiled run. Smaller tiles use less memory (sizes below "
-    "4 halos, 16 cells or a 64th of the raster are raised, far-field ones to the fewest even tiles "
-    "that fit {FAR_TILE_GB} GB each, said in the log); 0: one piece."), default=DEFAULT_TILE,
+    "Rows and columns of a tile, default 1024; each tile is read with a halo as wide "
+    "as the search radius, so tiles reproduce an untiled run. Smaller tiles use less "
+    "memory (sizes below 4 halos, 16 cells, or a 64th of the raster are raised, "
+    "said in the log); 0 processes the raster in one piece."), default=DEFAULT_TILE,
     minimum=0, unit="cells", advanced=True, cli="--tile-size", api="tile_size")
 # no default rather than "": QGIS 3.40 reads a saved "" default back as none
 CREATION_OPTIONS = _p("CREATION_OPTIONS", STRING, tr_noop("Creation options"), tr_noop(

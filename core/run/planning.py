@@ -31,9 +31,8 @@ MAX_TILES = 64
 DEFAULT_TILE = 1024
 #: working memory allowed for one tile before RADIUS is refused (bytes)
 MEMORY_LIMIT = 6e9
-#: With the far field, TILE_SIZE is raised to the largest tiles whose working memory stays
-#: under this (the 2 GB of a 20,000^2 run), cut evenly across the raster (less halo read and
-#: fewer tiles' fixed costs per cell computed; at least 4 halos where they fit).
+#: With the far field, TILE_SIZE is raised towards 4 halos (less halo read per cell computed)
+#: only as far as a tile's working memory stays under this (the 2 GB of a 20,000^2 run).
 FAR_TILE_BYTES = 1.2e9
 #: Z_FACTOR and heights beyond these overflow the squares of the slope arithmetic (1e155^2)
 MAX_Z_FACTOR = 1e6
@@ -175,12 +174,11 @@ def plan_far(shape, geometry, relief, steepest, radius, tolerance=DEFAULT_TOLERA
 def _tile_rule(shape, halo, tile_size, bytes_per_cell, far):
     """(TILE_SIZE after the rules of MIN_TILE, 4 halos, MAX_TILES and memory, TileRaise or
     None).  With the far field: as many tiles as it takes; a tile reads at most
-    FAR_TILE_BYTES, and tiles are raised to the fewest even cuts of the raster that keep to
-    it (at least 4 halos where those fit)."""
+    FAR_TILE_BYTES."""
     rows, cols = shape
     if far:
         fits = int(math.sqrt(FAR_TILE_BYTES / bytes_per_cell)) - 2 * halo
-        smallest = max(MIN_TILE, min(max(4 * halo, _even_cut(max(rows, cols), fits)), fits))
+        smallest = max(MIN_TILE, min(4 * halo, fits))
     else:
         smallest = max(MIN_TILE, 4 * halo, int(math.ceil(math.sqrt(rows * cols / MAX_TILES))))
         fits = int(math.sqrt(MEMORY_LIMIT / bytes_per_cell)) - 2 * halo
@@ -188,15 +186,6 @@ def _tile_rule(shape, halo, tile_size, bytes_per_cell, far):
     if 0 < tile_size < smallest:
         return smallest, TileRaise(tile_size, smallest, halo, far)
     return tile_size, None
-
-
-def _even_cut(extent, most):
-    """The size of the fewest equal parts of at most ``most`` cells that ``extent`` cells
-    are cut into (``extent`` itself where ``most`` < 1)."""
-    if most < 1:
-        return extent
-    parts = -(-extent // most)
-    return -(-extent // parts)
 
 
 def plan_run(shape, geometry, radius, tile_size, bytes_per_cell, far=None, what="search"):
