@@ -22,7 +22,7 @@ import numpy as np
 
 from ..numba_runtime import KERNEL_LOCK, kernels
 from ..geometry import EARTH_RADIUS
-from ..sky.radiance import Normals, SkySums
+from ..sky.radiance import Normals, SkySums, summed_box
 
 # Azimuths of the exact V (sector centres).  The quadrature error of an
 # equal-weight rule over azimuths falls about as 1/N on terrain with walls
@@ -100,7 +100,7 @@ def exact_radiance(z, geometry, rows, cols, n_azimuths=EXACT_AZIMUTHS, radius=0.
     with KERNEL_LOCK:
         for a, phi in enumerate(phis):
             HK.radiance_from_tan(Ht[a:a + 1], Normals(p, q, cosd), math.sin(phi), math.cos(phi),
-                                 w, SkySums(V, SV), (0, 1, 0, p.shape[1]))
+                                 w, SkySums(V, SV), summed_box(p.shape))
     V, SV = V[0], SV[0]
     bad = np.isnan(z[rows, cols])
     V[bad] = np.nan
