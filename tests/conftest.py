@@ -137,3 +137,25 @@ def pytest_collection_modifyitems(session, config, items):
     first = [i for i in items if i.path.name == "test_plugin.py"]
     if first:
         items[:] = first + [i for i in items if i.path.name != "test_plugin.py"]
+
+
+def pytest_sessionfinish(session, exitstatus):
+    session.config.stash[_STATUS] = int(exitstatus)
+
+
+_STATUS = pytest.StashKey[int]()
+
+
+@pytest.hookimpl(tryfirst=True)
+def pytest_unconfigure(config):
+    """The suite's process ends with its status once pytest has reported (the summary and
+    --junitxml are written by then), skipping the teardown of QGIS, Qt and Numba's threads:
+    a fresh-clone CI run saw glibc abort there ("corrupted size vs. prev_size while
+    consolidating") after every test had passed.  Subprocesses the tests start are not
+    affected."""
+    status = config.stash.get(_STATUS, None)
+    if status is None:
+        return
+    sys.stdout.flush()
+    sys.stderr.flush()
+    os._exit(status)
