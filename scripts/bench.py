@@ -165,12 +165,16 @@ def main(argv=None):
             for row in bench_cluster.bench_cluster():
                 rows.append(row)
                 print(f"{row[0]}  {row[1]}")
-    write_benchmarks(rows)
     # raster size against time, peak memory and error (the far field) -> help/far_field_bench.md
-    # and help/horizon.html; the cancel latency on 10,000^2
+    # and help/horizon.html, and its rows here; the cancel latency on 10,000^2.  Sizes left
+    # out by SKYSHADE_BENCH_SIZES keep their rows of an earlier run, dated (--keep)
     if not opts.no_far and os.environ.get("SKYSHADE_BENCH_FAR", "1") != "0":
         import bench_far
-        bench_far.main([])
+        for r in bench_far.main(["--keep"]):
+            rows.append((f"defaults, {r['n']:,} x {r['n']:,} fractal, 1 m cells",
+                         f"{r['seconds']:.0f} s, peak RSS {r['peak'] / 2 ** 30:.2f} GiB, "
+                         f"{r['path']}"))
+    write_benchmarks(rows)
     if openness_rows:
         openness_vs_rvt.update_pages(openness_rows, load, openness_costs)
     # small radii: the direct march against the line sweep and RVT -> help/method.html §4.9

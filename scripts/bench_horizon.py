@@ -155,12 +155,6 @@ def main():
         rows.append(("peak memory, 10,000 x 10,000 through qgis_process (RADIUS 3 km, 8 sectors)",
                      f"{peak / 2**30:.2f} GiB in {dt:.0f} s (target < 1.5 GB; "
                      f"one float32 copy of the raster is 0.37 GiB)"))
-        # issue 13: sizes 1,000^2 to 20,000^2 at the defaults -> help/far_field_bench.md
-        import bench_far
-        for r in bench_far.main([]):
-            rows.append((f"defaults, {r['n']:,} x {r['n']:,} fractal, 1 m cells",
-                         f"{r['seconds']:.0f} s, peak RSS {r['peak'] / 2 ** 30:.2f} GiB, "
-                         f"{r['path']}"))
     width = max(len(r[0]) for r in rows)
     for name, value in rows:
         print(f"{name:<{width}}  {value}")
