@@ -98,7 +98,10 @@ def bench_cluster(n=10_000, workers=2):
     job = jobs.plan_job("horizon", src, jobs.horizon_settings())
     load = os.getloadavg()[0]
     single_s, _ = _timed(lambda: api.horizon_file(dem, os.path.join(tmp, "one.tif")))
-    os.environ["DASK_DISTRIBUTED__WORKER__PRELOAD"] = json.dumps(["_pkg"])
+    # the workers import the checkout as skyshade: set in dask's config, which read the
+    # environment when dask was first imported (make bench imports it before this row)
+    import dask
+    dask.config.set({"distributed.worker.preload": ["_pkg"]})
     os.environ["PYTHONPATH"] = os.path.join(ROOT, "tests")
     ex = DaskExecutor(workers=workers)
     try:
