@@ -97,7 +97,8 @@ HOW_TO_READ = (
 
 def notes_for_chart(status, meta, saga_note):
     return [
-        f"Timing: {meta['machine']}. Ours: core calls in-process after the Numba compile, best of up to 3; "
+        f"Timing: {meta['machine']}. Ours: core calls in-process after the Numba compile, best "
+        f"of up to 3 taken in rounds over every setting; "
         f"RVT and GDAL in-process; SAGA: saga_cmd wall time minus its start-up/I-O ({saga_note}).",
         "GRASS: only the r.horizon command is timed inside a GRASS session (session start, import "
         "and export excluded). Ours and SAGA use both cores; RVT, GRASS and GDAL one.",

@@ -194,6 +194,25 @@ def timed(fn, quick=1.0, medium=4.0):
     return out, best, n
 
 
+def timed_rounds(fns, quick=1.0, medium=4.0):
+    """:func:`timed` of each of ``fns``, its repeats taken in rounds over all of them (the
+    first calls, then a second call of each, ...), so that a drift of the machine's speed
+    within the run reaches every setting alike: [(result, best wall seconds, calls)]."""
+    outs, best = [], []
+    for fn in fns:
+        t0 = time.perf_counter()
+        outs.append(fn())
+        best.append(time.perf_counter() - t0)
+    calls = [3 if b < quick else 2 if b < medium else 1 for b in best]
+    for r in range(1, max(calls, default=1)):
+        for i, fn in enumerate(fns):
+            if calls[i] > r:
+                t0 = time.perf_counter()
+                fn()
+                best[i] = min(best[i], time.perf_counter() - t0)
+    return list(zip(outs, best, calls))
+
+
 def raster_extent(z, g):
     return math.hypot(z.shape[1] * float(g.dx_rows.max()), z.shape[0] * g.dy)
 
