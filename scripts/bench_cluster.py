@@ -5,7 +5,6 @@ and on 64 workers.  `python3 scripts/bench_cluster.py [--size N]` (default 10,00
 machine's load belongs beside the numbers: it is printed).  Writes help/cluster_bench.md;
 `make bench` also puts the rows into help/benchmarks.md."""
 import argparse
-import json
 import math
 import os
 import sys
