@@ -139,11 +139,12 @@ def pytest_collection_modifyitems(session, config, items):
         items[:] = first + [i for i in items if i.path.name != "test_plugin.py"]
 
 
+# pytest's exit status, kept for pytest_unconfigure
+_STATUS = pytest.StashKey[int]()
+
+
 def pytest_sessionfinish(session, exitstatus):
     session.config.stash[_STATUS] = int(exitstatus)
-
-
-_STATUS = pytest.StashKey[int]()
 
 
 @pytest.hookimpl(tryfirst=True)
