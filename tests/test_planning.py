@@ -17,13 +17,24 @@ FAR = FarFieldPlan(near_radius=100.0, levels=((4, 80.0, 4000.0),), bound=0.001, 
 def test_far_tiles_are_sized_by_far_tile_bytes(monkeypatch):
     p = planning.plan_run((3000, 3000), G, 0.0, 100, 120, far=FAR)
     assert p.halo == (102, 102) and p.radius == 100.0 and p.far is FAR
-    assert p.raised == planning.TileRaise(100, 408, 102, True)       # 4 halos
+    # 4 halos (408), evened out: 7 tiles of 429 across 3,000 cells, not 8 with a last of 144
+    assert p.raised == planning.TileRaise(100, 429, 102, True)
+    sides = {n for t in p.tiles for n in (t.wr1 - t.wr0, t.wc1 - t.wc0)}
+    assert len(p.tiles) == 49 and sides == {426, 429}
     assert p.notes[0] == FAR.describe() and "far field's halo" in p.notes[1]
     t = planning.plan_run((3000, 3000), G, 0.0, 0, 120, far=FAR).tiles[0]   # 0 = DEFAULT_TILE
     assert (t.wr1 - t.wr0, t.wc1 - t.wc0) == (planning.DEFAULT_TILE, planning.DEFAULT_TILE)
     # a tile reads at most FAR_TILE_BYTES: 300-cell cores with this budget
     monkeypatch.setattr(planning, "FAR_TILE_BYTES", 120 * (300 + 2 * 102) ** 2)
     assert planning.plan_run((3000, 3000), G, 0.0, 100, 120, far=FAR).raised.size == 300
+
+
+def test_even_split_takes_the_fewest_equal_tiles_that_fit():
+    assert planning.even_split(10000, 1888, 2222) == 2000      # 5 a side, not 6 (last 560)
+    assert planning.even_split(10000, 2000, 2000) == 2000      # already even
+    assert planning.even_split(1000, 300, 400) == 334          # 3 of 334, not 4 (last 100)
+    assert planning.even_split(1000, 300, 320) == 300          # 334 would not fit: kept
+    assert planning.even_split(200, 300, 400) == 200           # one tile: the whole length
 
 
 def test_exact_sweep_tiles_keep_max_tiles():

@@ -311,6 +311,9 @@ def sky_radiance(z, geometry, n_sectors=DEFAULT_SECTORS, sector_value=SECTOR_CEN
                         sky_view)
         if horizon_sink is not None:
             horizon_sink(i, H)
+        # let this sector's tangents go before the next sector's are made: one tile-sized
+        # float64 raster less at a sweep's peak
+        del H
         if progress is not None and progress(done + 1, len(sectors)):
             raise InterruptedError("cancelled")
     V, SV = sweep.radiance()
@@ -347,11 +350,11 @@ def _add_sector(sweep, phi, w_ray, width, sub, sector_value, sector, radiance, s
     for j, phi_j in enumerate(sub_ray_azimuths(phi, width, sub) if sub > 1 else ()):
         if j == sub // 2:
             continue  # the centre ray, counted above
-        H_j = sweep.horizon_tan(phi_j)
+        # each sub-ray's tangents are let go as soon as they are summed
         if radiance:
-            sweep.add_radiance_from_tan(H_j, phi_j, w_ray, sector=sector)
+            sweep.add_radiance_from_tan(sweep.horizon_tan(phi_j), phi_j, w_ray, sector=sector)
         else:
-            sweep.add_sky_view_from_tan(H_j, w_ray)
+            sweep.add_sky_view_from_tan(sweep.horizon_tan(phi_j), w_ray)
     return H
 
 

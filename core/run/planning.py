@@ -33,6 +33,7 @@ DEFAULT_TILE = 1024
 MEMORY_LIMIT = 6e9
 #: With the far field, TILE_SIZE is raised towards 4 halos (less halo read per cell computed)
 #: only as far as a tile's working memory stays under this (the 2 GB of a 20,000^2 run).
+#: A raised size is then evened out over the raster (even_split).
 FAR_TILE_BYTES = 1.2e9
 #: Z_FACTOR and heights beyond these overflow the squares of the slope arithmetic (1e155^2)
 MAX_Z_FACTOR = 1e6
@@ -172,9 +173,9 @@ def plan_far(shape, geometry, relief, steepest, radius, tolerance=DEFAULT_TOLERA
 
 
 def _tile_rule(shape, halo, tile_size, bytes_per_cell, far):
-    """(TILE_SIZE after the rules of MIN_TILE, 4 halos, MAX_TILES and memory, TileRaise or
-    None).  With the far field: as many tiles as it takes; a tile reads at most
-    FAR_TILE_BYTES."""
+    """(TILE_SIZE after the rules of MIN_TILE, 4 halos, MAX_TILES and memory, then split evenly
+    (:func:`even_split`), TileRaise or None).  With the far field: as many tiles as it takes;
+    a tile reads at most FAR_TILE_BYTES."""
     rows, cols = shape
     if far:
         fits = int(math.sqrt(FAR_TILE_BYTES / bytes_per_cell)) - 2 * halo
@@ -184,8 +185,19 @@ def _tile_rule(shape, halo, tile_size, bytes_per_cell, far):
         fits = int(math.sqrt(MEMORY_LIMIT / bytes_per_cell)) - 2 * halo
         smallest = min(smallest, max(tile_size, fits))
     if 0 < tile_size < smallest:
-        return smallest, TileRaise(tile_size, smallest, halo, far)
+        size = even_split(max(rows, cols), smallest, max(smallest, fits))
+        return size, TileRaise(tile_size, size, halo, far)
     return tile_size, None
+
+
+def even_split(length, size, most):
+    """The side of the fewest equal tiles across ``length`` cells that are at least ``size``
+    and at most ``most`` cells, else ``size``.  A raised TILE_SIZE so covers the raster
+    without a thin last tile: every tile reads two halos, so the count of tiles a side, not
+    their size, sets the halo read (a 10,000^2 far field: 5 tiles of 2,000 a side rather
+    than 6 of 1,888, the last of them 560 wide)."""
+    even = -(-length // max(1, length // size))
+    return even if even <= most else size
 
 
 def plan_run(shape, geometry, radius, tile_size, bytes_per_cell, far=None, what="search"):
