@@ -359,7 +359,7 @@ pvlib: read the table (e.g. with pandas), keep one point_id, and pass its elevat
     </message>
     <message>
       <location filename="../algorithms/horizonprofile.py" line="89" />
-      <location filename="../core/run/parameters.py" line="122" />
+      <location filename="../core/run/parameters.py" line="121" />
       <source>Search radius (m; 0 = automatic)</source>
       <translation type="unfinished" />
     </message>
@@ -648,7 +648,7 @@ pvlib: read the table (e.g. with pandas), keep one point_id, and pass its elevat
       <location filename="../algorithms/multihillshade.py" line="32" />
       <location filename="../algorithms/multihillshade.py" line="157" />
       <location filename="../algorithms/settingsreport.py" line="159" />
-      <location filename="../core/run/parameters.py" line="291" />
+      <location filename="../core/run/parameters.py" line="290" />
       <source>Diffuse sky shade (multi-hillshade)</source>
       <translation type="unfinished" />
     </message>
@@ -919,7 +919,7 @@ Figures and every parameter with its unit, range and default: the Help button (h
     <message>
       <location filename="../algorithms/pointshade.py" line="22" />
       <location filename="../algorithms/pointshade.py" line="89" />
-      <location filename="../core/run/parameters.py" line="317" />
+      <location filename="../core/run/parameters.py" line="316" />
       <source>Hillshade with cast shadows</source>
       <translation type="unfinished" />
     </message>
@@ -1253,472 +1253,472 @@ Sample size: cells on a side of the sample window (50..1000; bigger is more repr
     </message>
     <message>
       <location filename="../core/run/parameters.py" line="104" />
-      <source>Rows and columns of a tile, default 1024; each tile is read with a halo as wide as the search radius, so tiles reproduce an untiled run. Smaller tiles use less memory (sizes below 4 halos, 16 cells, or a 64th of the raster are raised, then evened out over the raster, said in the log); 0 processes the raster in one piece.</source>
+      <source>Rows and columns of a tile, default 1024; each tile is read with a halo as wide as the search radius, so tiles reproduce an untiled run. Smaller tiles use less memory (sizes below 4 halos, 16 cells, or a 64th of the raster are raised and evened out, said in the log); 0 processes the raster in one piece.</source>
       <translation type="unfinished" />
     </message>
     <message>
-      <location filename="../core/run/parameters.py" line="112" />
+      <location filename="../core/run/parameters.py" line="111" />
       <source>Creation options</source>
       <translation type="unfinished" />
     </message>
     <message>
-      <location filename="../core/run/parameters.py" line="112" />
+      <location filename="../core/run/parameters.py" line="111" />
       <source>GDAL creation options separated by |, e.g. COMPRESS=DEFLATE|PREDICTOR=3. Default for GeoTIFF: COMPRESS=DEFLATE|PREDICTOR=3|TILED=YES.</source>
       <translation type="unfinished" />
     </message>
     <message>
-      <location filename="../core/run/parameters.py" line="116" />
+      <location filename="../core/run/parameters.py" line="115" />
       <source>Diffuse sky shade</source>
       <translation type="unfinished" />
     </message>
     <message>
-      <location filename="../core/run/parameters.py" line="116" />
+      <location filename="../core/run/parameters.py" line="115" />
       <source>Float32 raster on the input's grid; nodata (-9999) where the input is nodata. Written under a temporary name and renamed when the run succeeds, so a failed run leaves the previous file. Loads with a fixed grayscale stretch, the same in every run (V: black 0.5 to white 1; a .qml beside a GeoTIFF keeps it).</source>
       <translation type="unfinished" />
     </message>
     <message>
-      <location filename="../core/run/parameters.py" line="122" />
+      <location filename="../core/run/parameters.py" line="121" />
       <source>How far to look for the horizon, metres, &gt;= 0, default 0 = automatic from the scene's relief and the tolerance. A radius larger than the raster searches it all; a smaller one is faster but misses distant terrain.</source>
       <translation type="unfinished" />
     </message>
     <message>
-      <location filename="../core/run/parameters.py" line="127" />
+      <location filename="../core/run/parameters.py" line="126" />
       <source>Shadow search radius (m; 0 = automatic, exact)</source>
       <translation type="unfinished" />
     </message>
     <message>
-      <location filename="../core/run/parameters.py" line="128" />
+      <location filename="../core/run/parameters.py" line="127" />
       <source>Point-shadow weight (0 = off; 0.2 = the paper's 4:1)</source>
       <translation type="unfinished" />
     </message>
     <message>
-      <location filename="../core/run/parameters.py" line="129" />
+      <location filename="../core/run/parameters.py" line="128" />
       <source>Darkens the point source's cast shadows: out = V (1 - w (1 - S)), S = 1 lit, 0 in shadow. 0..1, default 0 (off); 0.2 is the paper's 4 : 1 (Figures 7(b), 8(b)).</source>
       <translation type="unfinished" />
     </message>
     <message>
-      <location filename="../core/run/parameters.py" line="134" />
+      <location filename="../core/run/parameters.py" line="133" />
       <source>Point-shadow azimuth (degrees clockwise from north)</source>
       <translation type="unfinished" />
     </message>
     <message>
-      <location filename="../core/run/parameters.py" line="135" />
+      <location filename="../core/run/parameters.py" line="134" />
       <source>Direction of the point source, degrees clockwise from north, 0..360, default 315 (north-west). Used only when the weight is above 0.</source>
       <translation type="unfinished" />
     </message>
     <message>
-      <location filename="../core/run/parameters.py" line="140" />
+      <location filename="../core/run/parameters.py" line="139" />
       <source>Point-shadow altitude (degrees above the horizon)</source>
       <translation type="unfinished" />
     </message>
     <message>
-      <location filename="../core/run/parameters.py" line="141" />
+      <location filename="../core/run/parameters.py" line="140" />
       <source>Height of the point source above the horizon, degrees, above 0 and at most 90, default 45. Lower sources cast longer shadows.</source>
       <translation type="unfinished" />
     </message>
     <message>
-      <location filename="../core/run/parameters.py" line="148" />
+      <location filename="../core/run/parameters.py" line="147" />
       <source>The sky that lights the terrain (the paper's section 2.1), one line of text; default 'uniform' (the paper's uniform sky, unchanged numbers). Components joined by ';': 'uniform[:WEIGHT]'; 'overcast[:WEIGHT]', the CIE standard overcast sky (radiance (1 + 2 sin(elevation))/3 of the zenith's: brighter overhead); 'spot:AZIMUTH,ALTITUDE,N[,WEIGHT]', a cos^N spot (azimuth 0..360 deg clockwise from north, altitude 0..90 deg, N 1..10000: 10 is a broad glow, 400 a sun about 3 deg wide; soft shadows); any component may end with ',rgb=R/G/B' (numbers &gt;= 0) and then the output has 3 bands, red, green and blue. WEIGHT (&gt;= 0, default 1) is the share of an open plain's light, so an open horizontal plain is 1 under every sky, per band. Examples: 'overcast', 'spot:315,45,50', 'overcast:0.3;spot:315,45,50,1', 'overcast:0.2;spot:315,45,50,1,rgb=1/0.9/0.7;spot:135,30,20,0.5,rgb=0.6/0.7/1'. Sectors across a narrow spot are subdivided (SECTORS is the base count).</source>
       <translation type="unfinished" />
     </message>
     <message>
-      <location filename="../core/run/parameters.py" line="162" />
+      <location filename="../core/run/parameters.py" line="161" />
       <source>Sky (uniform, overcast, spots, colours)</source>
       <translation type="unfinished" />
     </message>
     <message>
-      <location filename="../core/run/parameters.py" line="167" />
+      <location filename="../core/run/parameters.py" line="166" />
       <source>Centre ray (unbiased)</source>
       <translation type="unfinished" />
     </message>
     <message>
-      <location filename="../core/run/parameters.py" line="167" />
+      <location filename="../core/run/parameters.py" line="166" />
       <source>Mean of 4 sub-rays</source>
       <translation type="unfinished" />
     </message>
     <message>
-      <location filename="../core/run/parameters.py" line="168" />
+      <location filename="../core/run/parameters.py" line="167" />
       <source>Maximum of 4 sub-rays (paper; biased dark)</source>
       <translation type="unfinished" />
     </message>
     <message>
-      <location filename="../core/run/parameters.py" line="172" />
+      <location filename="../core/run/parameters.py" line="171" />
       <source>Azimuth sectors</source>
       <translation type="unfinished" />
     </message>
     <message>
-      <location filename="../core/run/parameters.py" line="172" />
+      <location filename="../core/run/parameters.py" line="171" />
       <source>Number of azimuth sectors, 4..1024, default 48 (mean error within 0.002 of a dense reference on mountains and urban lidar alike); 32 is enough for natural terrain, 16 is a preview. Time grows in proportion.</source>
       <translation type="unfinished" />
     </message>
     <message>
-      <location filename="../core/run/parameters.py" line="178" />
+      <location filename="../core/run/parameters.py" line="177" />
       <source>Horizon of a sector</source>
       <translation type="unfinished" />
     </message>
     <message>
-      <location filename="../core/run/parameters.py" line="178" />
+      <location filename="../core/run/parameters.py" line="177" />
       <source>0 (default): the horizon of the ray at the sector's centre, unbiased. 1: the mean of 4 sub-rays. 2: the maximum of 4 sub-rays, as in the paper (biased dark: by 0.025 at 48 sectors, 0.038 at 32, on the floor of a canyon as deep as wide). 1 and 2 cost 4 sweeps per sector.</source>
       <translation type="unfinished" />
     </message>
     <message>
-      <location filename="../core/run/parameters.py" line="186" />
+      <location filename="../core/run/parameters.py" line="185" />
       <source>Albedo (0..1)</source>
       <translation type="unfinished" />
     </message>
     <message>
-      <location filename="../core/run/parameters.py" line="186" />
+      <location filename="../core/run/parameters.py" line="185" />
       <source>Reflectance scaling the output, 0..1, default 1.</source>
       <translation type="unfinished" />
     </message>
     <message>
-      <location filename="../core/run/parameters.py" line="189" />
+      <location filename="../core/run/parameters.py" line="188" />
       <source>Albedo raster (0..1, same grid; overrides the constant)</source>
       <translation type="unfinished" />
     </message>
     <message>
-      <location filename="../core/run/parameters.py" line="190" />
+      <location filename="../core/run/parameters.py" line="189" />
       <source>Optional reflectance per cell, 0..1 (values outside are clipped; nodata and NaN cells give nodata), on exactly the DEM's grid and CRS (Raster &gt; Align rasters). Overrides the constant albedo.</source>
       <translation type="unfinished" />
     </message>
     <message>
-      <location filename="../core/run/parameters.py" line="195" />
+      <location filename="../core/run/parameters.py" line="194" />
       <source>Interreflection (Stewart and Langer)</source>
       <translation type="unfinished" />
     </message>
     <message>
-      <location filename="../core/run/parameters.py" line="195" />
+      <location filename="../core/run/parameters.py" line="194" />
       <source>Off (default): direct sky light only. On: light reflected by the surrounding terrain too, rho V / (1 - rho (1 - V)); with albedo 1 every cell becomes 1.</source>
       <translation type="unfinished" />
     </message>
     <message>
-      <location filename="../core/run/parameters.py" line="199" />
+      <location filename="../core/run/parameters.py" line="198" />
       <source>Tolerance of the automatic radius (V units)</source>
       <translation type="unfinished" />
     </message>
     <message>
-      <location filename="../core/run/parameters.py" line="199" />
+      <location filename="../core/run/parameters.py" line="198" />
       <source>How much terrain beyond the automatic radius may still change V, 0.00001..0.1, default 0.002 (half a grey level of 8 bits). Smaller is a larger radius.</source>
       <translation type="unfinished" />
     </message>
     <message>
-      <location filename="../core/run/parameters.py" line="205" />
+      <location filename="../core/run/parameters.py" line="204" />
       <source>Optional when another output (SKY_VIEW, HORIZONS, POSITIVE_OPENNESS, NEGATIVE_OPENNESS, SKY_VIEW_COSINE, HORIZONS_GRASS) is given: skipped, V and its radiance terms are not computed (the horizons, most of the run's time, still are; help/benchmarks.md has the saving).</source>
       <translation type="unfinished" />
     </message>
     <message>
-      <location filename="../core/run/parameters.py" line="210" />
+      <location filename="../core/run/parameters.py" line="209" />
       <source>Sky-view factor</source>
       <translation type="unfinished" />
     </message>
     <message>
-      <location filename="../core/run/parameters.py" line="210" />
+      <location filename="../core/run/parameters.py" line="209" />
       <source>Optional: the visible fraction of the sky hemisphere, 0..1 (float32); not created unless a path is given.</source>
       <translation type="unfinished" />
     </message>
     <message>
-      <location filename="../core/run/parameters.py" line="214" />
+      <location filename="../core/run/parameters.py" line="213" />
       <source>Sky-view factor, cosine-weighted (horizontal surface)</source>
       <translation type="unfinished" />
     </message>
     <message>
-      <location filename="../core/run/parameters.py" line="215" />
+      <location filename="../core/run/parameters.py" line="214" />
       <source>Optional: the cosine-weighted sky-view factor of a horizontal surface, 0..1 (float32): the share of a uniform sky's diffuse light that a level receiver gets, (1/2 pi) int cos^2(max(horizon, 0)) dphi (the SVF of urban climate models: UMEP, SOLWEIG; Oke's canyon formula). 1 on an open plain, 0.447 on the floor of a long street canyon as deep as wide. Not created unless a path is given.</source>
       <translation type="unfinished" />
     </message>
     <message>
-      <location filename="../core/run/parameters.py" line="223" />
+      <location filename="../core/run/parameters.py" line="222" />
       <source>Horizon angles (degrees, one band per sector)</source>
       <translation type="unfinished" />
     </message>
     <message>
-      <location filename="../core/run/parameters.py" line="223" />
+      <location filename="../core/run/parameters.py" line="222" />
       <source>Optional: the horizon angle of each sector, degrees above the horizontal (band i: azimuth (i - 1/2) 360 / SECTORS); not created unless a path is given. Large: SECTORS bands.</source>
       <translation type="unfinished" />
     </message>
     <message>
-      <location filename="../core/run/parameters.py" line="228" />
+      <location filename="../core/run/parameters.py" line="227" />
       <source>Positive openness (degrees)</source>
       <translation type="unfinished" />
     </message>
     <message>
-      <location filename="../core/run/parameters.py" line="228" />
+      <location filename="../core/run/parameters.py" line="227" />
       <source>Optional: Yokoyama's positive openness, degrees (float32): the mean over the SECTORS directions of 90 minus the horizon angle within the search radius (Yokoyama's L; it depends on RADIUS). 90 on any open plane, less in valleys and pits, more than 90 on ridges and peaks (0..180). Loads black at 60 to white at 95 (RVT's stretch); not created unless a path is given.</source>
       <translation type="unfinished" />
     </message>
     <message>
-      <location filename="../core/run/parameters.py" line="235" />
+      <location filename="../core/run/parameters.py" line="234" />
       <source>Negative openness (degrees)</source>
       <translation type="unfinished" />
     </message>
     <message>
-      <location filename="../core/run/parameters.py" line="235" />
+      <location filename="../core/run/parameters.py" line="234" />
       <source>Optional: Yokoyama's negative openness, degrees (float32): the positive openness of the surface upside down (-z), i.e. 90 plus the mean lowest elevation angle within the search radius. 90 on any open plane, less on ridges and peaks, more in valleys and pits (0..180). A second sweep (about doubles the run time); not created unless a path is given.</source>
       <translation type="unfinished" />
     </message>
     <message>
-      <location filename="../core/run/parameters.py" line="242" />
+      <location filename="../core/run/parameters.py" line="241" />
       <source>Horizons for GRASS r.sun (folder, one GeoTIFF per direction)</source>
       <translation type="unfinished" />
     </message>
     <message>
-      <location filename="../core/run/parameters.py" line="243" />
+      <location filename="../core/run/parameters.py" line="242" />
       <source>Optional: a folder (created if missing) of the horizon heights as GRASS's r.horizon writes them, for r.sun's horizon_basename and horizon_step: one float32 GeoTIFF per direction, named BASENAME_ANGLE.tif as r.horizon names its maps (horangle_000.tif, horangle_015.tif; a step of 7.5: horangle_007_5.tif), ANGLE degrees counter-clockwise from east (0 = east, 90 = north), heights in radians above the horizontal, 0..pi/2 (never below 0: r.sun keeps heights in unsigned bytes and takes a negative one for a near-vertical horizon). Each direction is one more exact sweep. Link them into GRASS under the same names (r.external) and run r.sun horizon_basename=BASENAME horizon_step=STEP. Not created unless a folder is given; files of the same names there are replaced.</source>
       <translation type="unfinished" />
     </message>
     <message>
-      <location filename="../core/run/parameters.py" line="255" />
+      <location filename="../core/run/parameters.py" line="254" />
       <source>Direction step of the GRASS horizons (degrees)</source>
       <translation type="unfinished" />
     </message>
     <message>
-      <location filename="../core/run/parameters.py" line="256" />
+      <location filename="../core/run/parameters.py" line="255" />
       <source>r.horizon's and r.sun's step between directions, degrees, 1..90, default 15 (24 maps); 360 / step must be a whole number and the step have at most 4 decimals (7.5, 2.8125). Give r.sun the same horizon_step, written the same way (15, not 15.0: r.sun reads the names' decimals from it). Used only with HORIZONS_GRASS.</source>
       <translation type="unfinished" />
     </message>
     <message>
-      <location filename="../core/run/parameters.py" line="264" />
+      <location filename="../core/run/parameters.py" line="263" />
       <source>Basename of the GRASS horizons</source>
       <translation type="unfinished" />
     </message>
     <message>
-      <location filename="../core/run/parameters.py" line="264" />
+      <location filename="../core/run/parameters.py" line="263" />
       <source>The maps' basename, r.sun's horizon_basename: a letter, then letters, digits or underscores, default 'horangle'. Used only with HORIZONS_GRASS.</source>
       <translation type="unfinished" />
     </message>
     <message>
-      <location filename="../core/run/parameters.py" line="275" />
+      <location filename="../core/run/parameters.py" line="274" />
       <source>Number of point sources</source>
       <translation type="unfinished" />
     </message>
     <message>
-      <location filename="../core/run/parameters.py" line="275" />
+      <location filename="../core/run/parameters.py" line="274" />
       <source>(m - 1)^2 for an even m: {COUNTS_TEXT} (Table 1), up to {MAX_SAMPLES}; default {DEFAULT_SAMPLES}. 121 is the paper's 15 deg spacing; 529 for smooth flats. Time grows with the count.</source>
       <translation type="unfinished" />
     </message>
     <message>
-      <location filename="../core/run/parameters.py" line="281" />
+      <location filename="../core/run/parameters.py" line="280" />
       <source>Cast shadows of every source</source>
       <translation type="unfinished" />
     </message>
     <message>
-      <location filename="../core/run/parameters.py" line="281" />
+      <location filename="../core/run/parameters.py" line="280" />
       <source>On (default): each source lights only the cells that see it. Off: the shading without shadowing (paper section 2), faster.</source>
       <translation type="unfinished" />
     </message>
     <message>
-      <location filename="../core/run/parameters.py" line="286" />
+      <location filename="../core/run/parameters.py" line="285" />
       <source>Metres, &gt;= 0, default 0 = automatic: relief / tan(lowest source), beyond which nothing can cast a shadow. A smaller radius is faster but misses long shadows.</source>
       <translation type="unfinished" />
     </message>
     <message>
-      <location filename="../core/run/parameters.py" line="298" />
+      <location filename="../core/run/parameters.py" line="297" />
       <source>Azimuth of the light (degrees clockwise from north)</source>
       <translation type="unfinished" />
     </message>
     <message>
-      <location filename="../core/run/parameters.py" line="299" />
+      <location filename="../core/run/parameters.py" line="298" />
       <source>Direction the light comes from, degrees clockwise from north, 0..360, default 315 (north-west, the cartographic convention).</source>
       <translation type="unfinished" />
     </message>
     <message>
-      <location filename="../core/run/parameters.py" line="302" />
+      <location filename="../core/run/parameters.py" line="301" />
       <source>Altitude of the light (degrees above the horizon)</source>
       <translation type="unfinished" />
     </message>
     <message>
-      <location filename="../core/run/parameters.py" line="303" />
+      <location filename="../core/run/parameters.py" line="302" />
       <source>Height of the light above the horizon, degrees, above 0 and at most 90, default 45. Lower lights cast longer shadows (and take longer).</source>
       <translation type="unfinished" />
     </message>
     <message>
-      <location filename="../core/run/parameters.py" line="307" />
+      <location filename="../core/run/parameters.py" line="306" />
       <source>Shadow darkening (fraction; the paper's 0.2 = 20 %)</source>
       <translation type="unfinished" />
     </message>
     <message>
-      <location filename="../core/run/parameters.py" line="308" />
+      <location filename="../core/run/parameters.py" line="307" />
       <source>Cells in cast shadow are multiplied by 1 - this fraction; 0..1, default 0.2 (the paper's 20 %). 0: no shadows (a plain hillshade), 1: black shadows.</source>
       <translation type="unfinished" />
     </message>
     <message>
-      <location filename="../core/run/parameters.py" line="313" />
+      <location filename="../core/run/parameters.py" line="312" />
       <source>Metres, &gt;= 0, default 0 = automatic: relief / tan(altitude), beyond which nothing can cast a shadow. A smaller radius is faster but cuts long shadows.</source>
       <translation type="unfinished" />
     </message>
     <message>
-      <location filename="../core/run/parameters.py" line="429" />
+      <location filename="../core/run/parameters.py" line="428" />
       <source>{zf} is not a usable vertical exaggeration</source>
       <translation type="unfinished" />
     </message>
     <message>
-      <location filename="../core/run/parameters.py" line="430" />
+      <location filename="../core/run/parameters.py" line="429" />
       <source>Give a positive number (1 = heights as they are).</source>
       <translation type="unfinished" />
     </message>
     <message>
-      <location filename="../core/run/parameters.py" line="432" />
+      <location filename="../core/run/parameters.py" line="431" />
       <source>{zf:g} exaggerates heights beyond what can be computed (the slopes' squares overflow)</source>
       <translation type="unfinished" />
     </message>
     <message>
-      <location filename="../core/run/parameters.py" line="434" />
+      <location filename="../core/run/parameters.py" line="433" />
       <source>Give at most {MAX_Z_FACTOR:g} (1 = heights as they are; the paper used 5).</source>
       <translation type="unfinished" />
     </message>
     <message>
-      <location filename="../core/run/parameters.py" line="445" />
+      <location filename="../core/run/parameters.py" line="444" />
       <source>{n_sectors} sectors is outside 4..{MAX_SECTORS}</source>
       <translation type="unfinished" />
     </message>
     <message>
-      <location filename="../core/run/parameters.py" line="446" />
+      <location filename="../core/run/parameters.py" line="445" />
       <source>Use {DEFAULT_SECTORS} for general work, 32 for natural terrain.</source>
       <translation type="unfinished" />
     </message>
     <message>
-      <location filename="../core/run/parameters.py" line="451" />
+      <location filename="../core/run/parameters.py" line="450" />
       <source>{radius} m is not a finite distance</source>
       <translation type="unfinished" />
     </message>
     <message>
-      <location filename="../core/run/parameters.py" line="451" />
+      <location filename="../core/run/parameters.py" line="450" />
       <source>Give 0 for the automatic radius or a distance in metres (one larger than the raster searches it all).</source>
       <translation type="unfinished" />
     </message>
     <message>
-      <location filename="../core/run/parameters.py" line="455" />
+      <location filename="../core/run/parameters.py" line="454" />
       <source>{radius} m is negative</source>
       <translation type="unfinished" />
     </message>
     <message>
-      <location filename="../core/run/parameters.py" line="455" />
+      <location filename="../core/run/parameters.py" line="454" />
       <source>Give 0 for the automatic radius or a distance in metres.</source>
       <translation type="unfinished" />
     </message>
     <message>
-      <location filename="../core/run/parameters.py" line="460" />
+      <location filename="../core/run/parameters.py" line="459" />
       <source>a step of {step:g} degrees gives no set of r.horizon directions ({why})</source>
       <translation type="unfinished" />
     </message>
     <message>
-      <location filename="../core/run/parameters.py" line="461" />
+      <location filename="../core/run/parameters.py" line="460" />
       <source>Give a step that divides 360 (15, 10, 7.5, 5) and is at least 1 degree.</source>
       <translation type="unfinished" />
     </message>
     <message>
-      <location filename="../core/run/parameters.py" line="466" />
+      <location filename="../core/run/parameters.py" line="465" />
       <source>'{basename}' is not a GRASS raster name</source>
       <translation type="unfinished" />
     </message>
     <message>
-      <location filename="../core/run/parameters.py" line="466" />
+      <location filename="../core/run/parameters.py" line="465" />
       <source>Give a letter, then letters, digits or underscores (at most 100), e.g. 'horangle'.</source>
       <translation type="unfinished" />
     </message>
     <message>
-      <location filename="../core/run/parameters.py" line="470" />
+      <location filename="../core/run/parameters.py" line="469" />
       <source>{w} is outside 0..1</source>
       <translation type="unfinished" />
     </message>
     <message>
-      <location filename="../core/run/parameters.py" line="470" />
+      <location filename="../core/run/parameters.py" line="469" />
       <source>Give 0 (off), 0.2 (the paper's 4:1) or another fraction.</source>
       <translation type="unfinished" />
     </message>
     <message>
-      <location filename="../core/run/parameters.py" line="474" />
+      <location filename="../core/run/parameters.py" line="473" />
       <source>{alt} deg casts no usable shadow</source>
       <translation type="unfinished" />
     </message>
     <message>
-      <location filename="../core/run/parameters.py" line="474" />
+      <location filename="../core/run/parameters.py" line="473" />
       <source>Give an altitude above 0 and at most 90 degrees (the paper used 45-50).</source>
       <translation type="unfinished" />
     </message>
     <message>
-      <location filename="../core/run/parameters.py" line="478" />
-      <location filename="../core/run/parameters.py" line="484" />
+      <location filename="../core/run/parameters.py" line="477" />
+      <location filename="../core/run/parameters.py" line="483" />
       <source>{az} is outside 0..360</source>
       <translation type="unfinished" />
     </message>
     <message>
-      <location filename="../core/run/parameters.py" line="478" />
+      <location filename="../core/run/parameters.py" line="477" />
       <source>Give degrees from north.</source>
       <translation type="unfinished" />
     </message>
     <message>
-      <location filename="../core/run/parameters.py" line="481" />
+      <location filename="../core/run/parameters.py" line="480" />
       <source>{albedo} is outside 0..1</source>
       <translation type="unfinished" />
     </message>
     <message>
-      <location filename="../core/run/parameters.py" line="481" />
+      <location filename="../core/run/parameters.py" line="480" />
       <source>Give a reflectance from 0 to 1.</source>
       <translation type="unfinished" />
     </message>
     <message>
-      <location filename="../core/run/parameters.py" line="484" />
+      <location filename="../core/run/parameters.py" line="483" />
       <source>Give degrees clockwise from north.</source>
       <translation type="unfinished" />
     </message>
     <message>
-      <location filename="../core/run/parameters.py" line="487" />
+      <location filename="../core/run/parameters.py" line="486" />
       <source>{alt} deg is not a light above the horizon</source>
       <translation type="unfinished" />
     </message>
     <message>
-      <location filename="../core/run/parameters.py" line="487" />
+      <location filename="../core/run/parameters.py" line="486" />
       <source>Give an altitude above 0 and at most 90 degrees (45 is usual).</source>
       <translation type="unfinished" />
     </message>
     <message>
-      <location filename="../core/run/parameters.py" line="495" />
+      <location filename="../core/run/parameters.py" line="494" />
       <source>{d} is outside 0..1</source>
       <translation type="unfinished" />
     </message>
     <message>
-      <location filename="../core/run/parameters.py" line="495" />
+      <location filename="../core/run/parameters.py" line="494" />
       <source>Give the fraction by which shadows are darkened (the paper's 0.2).</source>
       <translation type="unfinished" />
     </message>
     <message>
-      <location filename="../core/run/parameters.py" line="537" />
+      <location filename="../core/run/parameters.py" line="536" />
       <source>{n} sources cannot be spread evenly over the sky</source>
       <translation type="unfinished" />
     </message>
     <message>
-      <location filename="../core/run/parameters.py" line="538" />
+      <location filename="../core/run/parameters.py" line="537" />
       <source>Give (m - 1)^2 sources for an even m &gt;= 4: {COUNTS_TEXT} (the paper's Table 1; 121 removes most shadow artifacts, 529 also smooths flats), or 9, 169, 289, ... up to {MAX_SAMPLES}.</source>
       <translation type="unfinished" />
     </message>
     <message>
-      <location filename="../core/run/parameters.py" line="552" />
+      <location filename="../core/run/parameters.py" line="551" />
       <source>{spec} is not a sky ({exc})</source>
       <translation type="unfinished" />
     </message>
     <message>
-      <location filename="../core/run/parameters.py" line="552" />
+      <location filename="../core/run/parameters.py" line="551" />
       <source>Write e.g. 'uniform', 'overcast' or 'spot:315,45,50,1' (see the help of SKY).</source>
       <translation type="unfinished" />
     </message>
     <message>
-      <location filename="../core/run/parameters.py" line="558" />
+      <location filename="../core/run/parameters.py" line="557" />
       <source>Give fewer spots or wider ones (a lower N), or fewer SECTORS.</source>
       <translation type="unfinished" />
     </message>
     <message>
-      <location filename="../core/run/parameters.py" line="559" />
+      <location filename="../core/run/parameters.py" line="558" />
       <source>Give fewer spots or wider ones (a lower N).</source>
       <translation type="unfinished" />
     </message>
     <message>
-      <location filename="../core/run/parameters.py" line="591" />
+      <location filename="../core/run/parameters.py" line="590" />
       <source>Lower the spots' exponents N.</source>
       <translation type="unfinished" />
     </message>
     <message>
-      <location filename="../core/run/parameters.py" line="592" />
+      <location filename="../core/run/parameters.py" line="591" />
       <source>See the help of SKY.</source>
       <translation type="unfinished" />
     </message>

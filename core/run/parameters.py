@@ -104,9 +104,8 @@ Z_FACTOR = _p("Z_FACTOR", NUMBER, tr_noop("Z factor (vertical exaggeration)"), t
 TILE_SIZE = _p("TILE_SIZE", INTEGER, tr_noop("Tile size (cells; 0 = whole raster)"), tr_noop(
     "Rows and columns of a tile, default 1024; each tile is read with a halo as wide "
     "as the search radius, so tiles reproduce an untiled run. Smaller tiles use less "
-    "memory (sizes below 4 halos, 16 cells, or a 64th of the raster are raised, then "
-    "evened out over the raster, said in the log); 0 processes the raster in one piece."),
-    default=DEFAULT_TILE,
+    "memory (sizes below 4 halos, 16 cells, or a 64th of the raster are raised and "
+    "evened out, said in the log); 0 processes the raster in one piece."), default=DEFAULT_TILE,
     minimum=0, unit="cells", advanced=True, cli="--tile-size", api="tile_size")
 # no default rather than "": QGIS 3.40 reads a saved "" default back as none
 CREATION_OPTIONS = _p("CREATION_OPTIONS", STRING, tr_noop("Creation options"), tr_noop(
