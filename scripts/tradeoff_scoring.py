@@ -182,16 +182,8 @@ class Reference:
 
 def timed(fn, quick=1.0, medium=4.0):
     """(result of the first call, best wall seconds, calls): 3 calls under ``quick`` s,
-    2 under ``medium`` s, else 1."""
-    t0 = time.perf_counter()
-    out = fn()
-    best = time.perf_counter() - t0
-    n = 3 if best < quick else 2 if best < medium else 1
-    for _ in range(n - 1):
-        t0 = time.perf_counter()
-        fn()
-        best = min(best, time.perf_counter() - t0)
-    return out, best, n
+    2 under ``medium`` s, else 1 (:func:`timed_rounds` of one function)."""
+    return timed_rounds([fn], quick, medium)[0]
 
 
 def timed_rounds(fns, quick=1.0, medium=4.0):
