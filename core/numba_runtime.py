@@ -161,6 +161,25 @@ def _layout_free(ty):
     return ty
 
 
+def _fingerprint(value):
+    """What Numba's type of ``value``, made layout-free (:func:`_layout_free`), depends on:
+    an array's dtype, dimensions, flags and (1-D) contiguity, a tuple's class and items,
+    a scalar's class; anything else by its Numba type itself."""
+    import numpy as np
+    if isinstance(value, np.ndarray):
+        flags = value.flags
+        return (value.dtype, value.ndim, value.ndim < 2 and flags.c_contiguous,
+                value.ndim < 2 and flags.f_contiguous, flags.writeable, flags.aligned)
+    if isinstance(value, tuple):
+        return (type(value),) + tuple(_fingerprint(v) for v in value)
+    if isinstance(value, (bool, float, np.number, np.bool_)):
+        return type(value)
+    if isinstance(value, int):   # a Python int beyond int64 is typed uint64
+        return (int, -2 ** 63 <= value < 2 ** 63)
+    import numba
+    return (object, numba.typeof(value))
+
+
 class AnyLayout:
     """A Numba kernel called with its 2-D arrays typed as layout 'A', so that the oriented
     views one sweep direction passes (C-ordered, transposed, flipped, cropped) share one
@@ -177,13 +196,17 @@ class AnyLayout:
         self._entries = {}
 
     def __call__(self, *args):
-        import numba
-        sig = tuple(numba.types.literal(a) if i in self.literal else
-                    _layout_free(numba.typeof(a)) for i, a in enumerate(args))
-        entry = self._entries.get(sig)
+        # Numba's typeof of a direction's records (some 30 arrays in nested named tuples)
+        # took about 0.8 ms a call, a tenth of a 500^2 sweep's time: the compiled entry is
+        # found by a fingerprint of what those types depend on, and typed once per new one
+        key = tuple((a,) if i in self.literal else _fingerprint(a) for i, a in enumerate(args))
+        entry = self._entries.get(key)
         if entry is None:
+            import numba
+            sig = tuple(numba.types.literal(a) if i in self.literal else
+                        _layout_free(numba.typeof(a)) for i, a in enumerate(args))
             # compiled, or loaded from the cache, once per signature
-            entry = self._entries[sig] = self.dispatcher.compile(sig)
+            entry = self._entries[key] = self.dispatcher.compile(sig)
         return entry(*args)
 
     def __getattr__(self, name):

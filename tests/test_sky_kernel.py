@@ -36,7 +36,7 @@ def test_kernel_reproduces_the_reference(spec):
     z, g = rough()
     tb = sweep_tables(spec, 16)
     H = {}
-    V, SVF = sky_radiance(z, g, 16, sky=tb, horizon_sink=lambda i, h: H.__setitem__(i, h))
+    V, SVF = sky_radiance(z, g, 16, sky=tb, horizon_sink=lambda i, h: H.__setitem__(i, h.copy()))
     assert sorted(H) == list(range(tb.n_sectors))
     P = HorizonSweep(z, g).P
     Q = HorizonSweep(z, g).Q

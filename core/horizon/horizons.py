@@ -135,15 +135,16 @@ class HorizonSweep:
                                  np.ascontiguousarray(o.view(getattr(self, gradient))[part]))
         return kept[1][:n, :m], kept[2][:n, :m]
 
-    def _sweep(self, phi):
+    def _sweep(self, phi, out=None):
         """Horizon tangents of azimuth phi at every cell (original orientation).
 
         The line sweep runs in the oriented frame (method §4.1) and writes the
         far field through an oriented view of H, an array in the tile's own
-        orientation; the near field (each cell's own ray over its first
-        NEAR_COLUMNS columns, method §4.4) then raises H in place, in that
-        orientation.
+        orientation (``out``, whose every cell is written, or a new one); the near
+        field (each cell's own ray over its first NEAR_COLUMNS columns, method §4.4)
+        then raises H in place, in that orientation.
         """
+        H = np.empty(self.z.shape) if out is None else out
         plan = plan_direction(phi, self.geometry, self.z.shape, self.origin, self.shape,
                               self.radius, self.near_columns)
         o = plan.orientation
@@ -154,21 +155,19 @@ class HorizonSweep:
             # the radius within the near field: each cell's own ray is the whole search,
             # no line is swept (the direct march, method §4.9)
             direction = None
-            H = np.full(self.z.shape, -np.inf)
+            H.fill(-np.inf)
             H[~self.valid] = np.nan
         elif crop is None:
             if self._heights[0] != o.key:
                 self._heights = (o.key, np.ascontiguousarray(self._oriented_copy("z", o)))
             surface = Surface(self._heights[1], self._oriented_copy(plan.gradient, o), self.inv_re)
             direction = Direction(surface, plan.lines, plan.columns, plan.steps)
-            H = np.empty(self.z.shape)
             view = o.view(H)
         else:
             # only the core's cells and the terrain ahead of them (method §4.6)
             rows, cols, lines, columns, steps = crop
             heights, gradient = self._cropped(o, plan.gradient, rows, cols)
             direction = Direction(Surface(heights, gradient, self.inv_re), lines, columns, steps)
-            H = np.empty(self.z.shape)
             view = _outside_filled(o.view(H), rows, cols, -np.inf)
         with KERNEL_LOCK:
             if direction is not None:
@@ -183,15 +182,18 @@ class HorizonSweep:
         return H
 
     # -- public -------------------------------------------------------------
-    def horizon_tan(self, phi):
+    def horizon_tan(self, phi, out=None):
         """Horizon tangent tan(Theta) at every cell for azimuth phi (radians).
 
         -inf where no terrain is known ahead (raster edge), NaN at nodata cells.
+        ``out``: a C-contiguous float64 array of the tile's shape to write them into
+        (all of it is overwritten; a sum over directions passes the same one each time,
+        so that no tile-sized raster is allocated, and its pages faulted, per direction).
         """
-        return self._sweep(phi)
+        return self._sweep(phi, out)
 
     def add_sector(self, phi, weight, sector_value=SECTOR_CENTRE, n_sectors=None, *,
-                   sector=None):
+                   sector=None, out=None):
         """Add ``weight`` x the sector radiance of azimuth phi to V (and SV).
 
         SECTOR_CENTRE: one ray at the sector centre (unbiased, the default);
@@ -199,17 +201,22 @@ class HorizonSweep:
         SUB_RAYS rays spread across the sector (the paper's two options;
         ``n_sectors`` may be fractional: 2 pi / the sector's width).
         ``sector``: the index of the sector in the sky's tables (with a sky).
-        Returns the sector's horizon tangent raster.
+        Returns the sector's horizon tangent raster (``out``, as in :meth:`horizon_tan`).
         """
-        H = self.sector_tan(phi, sector_value, n_sectors)
+        H = self.sector_tan(phi, sector_value, n_sectors, out)
         self.add_radiance_from_tan(H, phi, weight, sector=sector)
         return H
 
-    def sector_tan(self, phi, sector_value=SECTOR_CENTRE, n_sectors=None):
-        """The horizon tangent raster of the sector at azimuth phi (see :meth:`add_sector`)."""
+    def sector_tan(self, phi, sector_value=SECTOR_CENTRE, n_sectors=None, out=None):
+        """The horizon tangent raster of the sector at azimuth phi (see :meth:`add_sector`;
+        ``out`` as in :meth:`horizon_tan`)."""
         if sector_value == SECTOR_CENTRE:
-            return self.horizon_tan(phi)
-        return self.sector_horizon_tan(phi, n_sectors, sector_value)
+            return self.horizon_tan(phi, out)
+        acc = self.sector_horizon_tan(phi, n_sectors, sector_value)
+        if out is None:
+            return acc
+        out[...] = acc
+        return out
 
     def sector_horizon_tan(self, phi, n_sectors, sector_value):
         """Sector horizon tangent from SUB_RAYS sub-rays (mean angle or maximum)."""
@@ -281,7 +288,8 @@ def sky_radiance(z, geometry, n_sectors=DEFAULT_SECTORS, sector_value=SECTOR_CEN
     returned for it; the sky-view factor then costs one cheap sum per sector), and
     ``sky_view=False`` with it: nor is SVF (None), for a run that wants only the
     horizons (``horizon_sink``).  ``horizon_sink(i, H)`` (optional) receives
-    each sector's horizon tangent raster (-inf where nothing is known ahead).
+    each sector's horizon tangent raster (-inf where nothing is known ahead): one array,
+    written again for the next sector, so a sink copies what it keeps.
     ``progress(k, n)`` is called after each sector (k done); if it returns True the
     computation stops with :class:`InterruptedError`.  ``sweep``: a fresh
     :class:`HorizonSweep` of this tile to use (and keep, e.g. for its point
@@ -305,17 +313,19 @@ def sky_radiance(z, geometry, n_sectors=DEFAULT_SECTORS, sector_value=SECTOR_CEN
     # sky only (a sky's sector tables integrate its radiance over the sector's one horizon)
     sub = (sweep.sub_rays if sector_value == SECTOR_CENTRE and (radiance or sky_view)
            and sky is None else 1)
+    # each sector's tangents, and a wall tile's sub-rays', are written into one raster each,
+    # made once: no tile-sized raster allocated (and its pages faulted) per direction
+    H = np.empty(sweep.z.shape)
+    rays = np.empty(sweep.z.shape) if sub > 1 else None
     for done, (i, phi, w, width) in enumerate(sectors):
         sector = None if sky is None else i
-        H = _add_sector(sweep, phi, w / sub, width, sub, sector_value, sector, radiance,
-                        sky_view)
+        _add_sector(sweep, phi, w / sub, width, sub, sector_value, sector, radiance, sky_view,
+                    (H, rays))
         if horizon_sink is not None:
             horizon_sink(i, H)
-        # let this sector's tangents go before the next sector's are made: one tile-sized
-        # float64 raster less at a sweep's peak
-        del H
         if progress is not None and progress(done + 1, len(sectors)):
             raise InterruptedError("cancelled")
+    del H, rays
     V, SV = sweep.radiance()
     if radiance and sub > 1:
         np.minimum(V, 1.0, out=V)  # a wall tile's sub-ray weights sum to 1 within rounding
@@ -338,24 +348,25 @@ def _sectors(sweep, n_sectors, sky):
     return [(i, phis[i], weights[i], widths[i]) for i in order]
 
 
-def _add_sector(sweep, phi, w_ray, width, sub, sector_value, sector, radiance, sky_view):
+def _add_sector(sweep, phi, w_ray, width, sub, sector_value, sector, radiance, sky_view, outs):
     """One sector's rays into the sweep's sums (its centre ray and, with ``sub`` > 1, the
-    sub-rays beside it, each of weight ``w_ray``); returns the centre ray's horizons."""
+    sub-rays beside it, each of weight ``w_ray``): the centre ray's horizons into ``outs[0]``,
+    each sub-ray's into ``outs[1]``."""
+    H, rays = outs
     if radiance:
-        H = sweep.add_sector(phi, w_ray, sector_value, width, sector=sector)
+        sweep.add_sector(phi, w_ray, sector_value, width, sector=sector, out=H)
     else:
-        H = sweep.sector_tan(phi, sector_value, width)
+        sweep.sector_tan(phi, sector_value, width, out=H)
         if sky_view:
             sweep.add_sky_view_from_tan(H, w_ray)
     for j, phi_j in enumerate(sub_ray_azimuths(phi, width, sub) if sub > 1 else ()):
         if j == sub // 2:
             continue  # the centre ray, counted above
-        # each sub-ray's tangents are let go as soon as they are summed
         if radiance:
-            sweep.add_radiance_from_tan(sweep.horizon_tan(phi_j), phi_j, w_ray, sector=sector)
+            sweep.add_radiance_from_tan(sweep.horizon_tan(phi_j, rays), phi_j, w_ray,
+                                        sector=sector)
         else:
-            sweep.add_sky_view_from_tan(sweep.horizon_tan(phi_j), w_ray)
-    return H
+            sweep.add_sky_view_from_tan(sweep.horizon_tan(phi_j, rays), w_ray)
 
 
 def horizon_degrees(H):
