@@ -19,6 +19,7 @@ QT_QPA_PLATFORM=offscreen is set (``make test`` sets it).
 import importlib.util
 import os
 import pathlib
+import signal
 import site
 import sys
 
@@ -34,6 +35,12 @@ BIG_TUJUNGA = DATA / "bigtujunga_srtm1_utm11n_30m.tif"
 
 # Compiled kernels go to build/, never beside the sources (set before anything imports numba).
 os.environ.setdefault("NUMBA_CACHE_DIR", str(ROOT / "build" / "numba-cache"))
+
+# A suite started as a background job of a non-interactive shell inherits SIGINT ignored, and
+# so would every command line it starts (an ignored signal stays ignored across exec): the
+# tests of Ctrl-C would see a run that never hears it.  Their children hear it as a terminal's.
+if signal.getsignal(signal.SIGINT) == signal.SIG_IGN:
+    signal.signal(signal.SIGINT, signal.default_int_handler)
 
 
 def run_readme_example(marker, tmp_path, python=None):
