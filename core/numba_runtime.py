@@ -196,9 +196,9 @@ class AnyLayout:
         self._entries = {}
 
     def __call__(self, *args):
-        # Numba's typeof of a direction's records (some 30 arrays in nested named tuples)
-        # took about 0.8 ms a call, a tenth of a 500^2 sweep's time: the compiled entry is
-        # found by a fingerprint of what those types depend on, and typed once per new one
+        # Numba's typeof of a direction's records (twenty-odd arrays in nested named tuples)
+        # took about 0.2 ms a call, once per direction: the compiled entry is found by a
+        # fingerprint of what those types depend on (0.014 ms), typed once per new one
         key = tuple((a,) if i in self.literal else _fingerprint(a) for i, a in enumerate(args))
         entry = self._entries.get(key)
         if entry is None:
