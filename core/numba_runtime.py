@@ -7,6 +7,8 @@ fail with an actionable message instead of crashing QGIS at start-up.
 import importlib
 import threading
 
+import numpy as np
+
 from .errors import NumbaUnavailableError
 
 _lock = threading.Lock()
@@ -165,7 +167,6 @@ def _fingerprint(value):
     """What Numba's type of ``value``, made layout-free (:func:`_layout_free`), depends on:
     an array's dtype, dimensions, flags and (1-D) contiguity, a tuple's class and items,
     a scalar's class; anything else by its Numba type itself."""
-    import numpy as np
     if isinstance(value, np.ndarray):
         flags = value.flags
         return (value.dtype, value.ndim, value.ndim < 2 and flags.c_contiguous,

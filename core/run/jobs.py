@@ -248,21 +248,9 @@ def _horizon_tile(job, tile, z, g, where, progress, albedo, band_sink=None):
         out["horizons_grass"] = grass_tile(sweep, s["grass_azimuths"], core, progress)
     if terrain is not None and (bands is not None or positive is not None
                                 or cosine is not None):
-        centres = equal_centres(s["sectors"])
-        for i in np.flatnonzero(terrain < 0):
-            terrain_sink(int(i), sweep.sector_tan(centres[i], s["sector_value"], s["sectors"]))
-            if progress is not None and progress(0, 0):
-                raise InterruptedError("cancelled")
+        _terrain_sectors_left(sweep, s, terrain_sink, progress)
     if s["v"]:
-        V = sky_bands(V, s["sky"].bands)
-        rho = s["albedo"] if albedo is None else albedo
-        V = apply_albedo(V[(slice(None),) + core], rho, s["interreflection"])
-        sh_az, sh_alt, sh_w = s["shadow"]
-        if sh_w > 0:
-            lit = point_lit_mask(z, g, sh_az, sh_alt, sweep=sweep)
-            V = apply_point_shadow(V, lit[core], sh_w)
-        V = np.asarray(V)
-        out["v"] = ([(1, V)] if V.ndim == 2 else [(b + 1, V[b]) for b in range(V.shape[0])])
+        out["v"] = _v_bands(V, s, z, g, sweep, core, albedo)
     if s["sky_view"]:
         out["sky_view"] = [(1, SVF[core])]
     if cosine is not None:
@@ -277,6 +265,30 @@ def _horizon_tile(job, tile, z, g, where, progress, albedo, band_sink=None):
                                           core=where["core"])
         out["negative_openness"] = [(1, negative[core])]
     return out
+
+
+def _terrain_sectors_left(sweep, s, terrain_sink, progress):
+    """The equal sectors that a sky's tables did not keep (``s["terrain"]`` < 0), swept at
+    their centres for the terrain's outputs (horizons, openness, the cosine sky view)."""
+    centres = equal_centres(s["sectors"])
+    for i in np.flatnonzero(s["terrain"] < 0):
+        terrain_sink(int(i), sweep.sector_tan(centres[i], s["sector_value"], s["sectors"]))
+        if progress is not None and progress(0, 0):
+            raise InterruptedError("cancelled")
+
+
+def _v_bands(V, s, z, g, sweep, core, albedo):
+    """V's output bands [(band, cells of the core)]: the sky's bands, the albedo's
+    interreflection and the point source's shadow applied (method §2, §8)."""
+    V = sky_bands(V, s["sky"].bands)
+    rho = s["albedo"] if albedo is None else albedo
+    V = apply_albedo(V[(slice(None),) + core], rho, s["interreflection"])
+    sh_az, sh_alt, sh_w = s["shadow"]
+    if sh_w > 0:
+        lit = point_lit_mask(z, g, sh_az, sh_alt, sweep=sweep)
+        V = apply_point_shadow(V, lit[core], sh_w)
+    V = np.asarray(V)
+    return [(1, V)] if V.ndim == 2 else [(b + 1, V[b]) for b in range(V.shape[0])]
 
 
 def grass_tile(sweep, azimuths, core, progress=None):
