@@ -43,6 +43,14 @@ def tile_raise_message(r):
                ratio=r.ratio, max_ratio=r.max_ratio, MAX_TILES=MAX_TILES)
 
 
+def whole_search_message(w):
+    """The log line of an automatic radius searched to the raster's edges on a run of one
+    tile (a core.run.planning.WholeSearch)."""
+    return tr("One tile: the whole raster is searched, not only the automatic radius of "
+              "{radius:,.0f} m (on a tile without halo the unlimited sweep costs less than a "
+              "search of that reach, and it is exact).").format(radius=w.radius)
+
+
 #: the ``what`` of core.run.planning.plan_run's "tiles_too_big" (the horizon sweep's, the shadow
 #: algorithms'), worded through tr() by :func:`planning_problem`
 SEARCHES = (tr_noop("search"), tr_noop("shadow search"))

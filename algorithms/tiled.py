@@ -25,7 +25,8 @@ from .base import SkyShadeAlgorithm
 from .i18n import tr
 from .kernels import Stopwatch
 from .outputs import OutputRaster
-from .plan_messages import cancelled, planning_problem, read_scene_statistics, tile_raise_message
+from .plan_messages import (cancelled, planning_problem, read_scene_statistics,
+                            tile_raise_message, whole_search_message)
 from .qgis_parameters import CREATION_OPTIONS, OUTPUT, words
 from .styling import finish_output
 
@@ -202,6 +203,8 @@ class TiledRasterAlgorithm(SkyShadeAlgorithm):
             feedback.pushInfo(p.far.describe())
         if p.raised is not None:
             feedback.pushInfo(tile_raise_message(p.raised))
+        if p.whole is not None:
+            feedback.pushInfo(whole_search_message(p.whole))
         feedback.pushInfo(tr("{n_tiles} tile(s) of at most {biggest:,} cells (halo included); "
                              "earth curvature {curvature}.").format(
                               n_tiles=len(p.tiles), biggest=p.biggest,

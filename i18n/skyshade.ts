@@ -245,7 +245,7 @@ Figures and every parameter with its unit, range and default: the Help button (h
     <message>
       <location filename="../algorithms/horizon.py" line="259" />
       <location filename="../algorithms/multihillshade.py" line="135" />
-      <location filename="../algorithms/plan_messages.py" line="64" />
+      <location filename="../algorithms/plan_messages.py" line="72" />
       <location filename="../algorithms/pointshade.py" line="79" />
       <source>{radius:.0f} m</source>
       <translation type="unfinished" />
@@ -432,14 +432,14 @@ pvlib: read the table (e.g. with pandas), keep one point_id, and pass its elevat
     <message>
       <location filename="../algorithms/horizonprofile.py" line="134" />
       <location filename="../algorithms/multihillshade.py" line="115" />
-      <location filename="../algorithms/tiled.py" line="208" />
+      <location filename="../algorithms/tiled.py" line="211" />
       <source>on</source>
       <translation type="unfinished" />
     </message>
     <message>
       <location filename="../algorithms/horizonprofile.py" line="134" />
       <location filename="../algorithms/multihillshade.py" line="115" />
-      <location filename="../algorithms/tiled.py" line="208" />
+      <location filename="../algorithms/tiled.py" line="211" />
       <source>off</source>
       <translation type="unfinished" />
     </message>
@@ -857,62 +857,67 @@ Figures and every parameter with its unit, range and default: the Help button (h
       <translation type="unfinished" />
     </message>
     <message>
-      <location filename="../algorithms/plan_messages.py" line="48" />
-      <source>search</source>
-      <translation type="unfinished" />
-    </message>
-    <message>
-      <location filename="../algorithms/plan_messages.py" line="48" />
-      <source>shadow search</source>
+      <location filename="../algorithms/plan_messages.py" line="49" />
+      <source>One tile: the whole raster is searched, not only the automatic radius of {radius:,.0f} m (on a tile without halo the unlimited sweep costs less than a search of that reach, and it is exact).</source>
       <translation type="unfinished" />
     </message>
     <message>
       <location filename="../algorithms/plan_messages.py" line="56" />
+      <source>search</source>
+      <translation type="unfinished" />
+    </message>
+    <message>
+      <location filename="../algorithms/plan_messages.py" line="56" />
+      <source>shadow search</source>
+      <translation type="unfinished" />
+    </message>
+    <message>
+      <location filename="../algorithms/plan_messages.py" line="64" />
       <source>the band holds no valid height (all nodata)</source>
       <translation type="unfinished" />
     </message>
     <message>
-      <location filename="../algorithms/plan_messages.py" line="57" />
+      <location filename="../algorithms/plan_messages.py" line="65" />
       <source>Choose another band or fix the raster's nodata value.</source>
       <translation type="unfinished" />
     </message>
     <message>
-      <location filename="../algorithms/plan_messages.py" line="59" />
+      <location filename="../algorithms/plan_messages.py" line="67" />
       <source>heights x {Z_FACTOR} reach {height:.3g} m, beyond what the slope arithmetic can square ({MAX_HEIGHT:g} m)</source>
       <translation type="unfinished" />
     </message>
     <message>
-      <location filename="../algorithms/plan_messages.py" line="62" />
+      <location filename="../algorithms/plan_messages.py" line="70" />
       <source>Give a smaller Z factor, or check the band's scale and nodata value.</source>
       <translation type="unfinished" />
     </message>
     <message>
-      <location filename="../algorithms/plan_messages.py" line="65" />
+      <location filename="../algorithms/plan_messages.py" line="73" />
       <source>the whole raster</source>
       <translation type="unfinished" />
     </message>
     <message>
-      <location filename="../algorithms/plan_messages.py" line="66" />
+      <location filename="../algorithms/plan_messages.py" line="74" />
       <source>a {what} radius of {shown} needs tiles of {biggest:,} cells (~{gigabytes:.0f} GB)</source>
       <translation type="unfinished" />
     </message>
     <message>
-      <location filename="../algorithms/plan_messages.py" line="70" />
+      <location filename="../algorithms/plan_messages.py" line="78" />
       <source>Give a smaller radius in metres, or a TILE_SIZE above 0.</source>
       <translation type="unfinished" />
     </message>
     <message>
-      <location filename="../algorithms/plan_messages.py" line="71" />
+      <location filename="../algorithms/plan_messages.py" line="79" />
       <source>Give a smaller radius in metres.</source>
       <translation type="unfinished" />
     </message>
     <message>
-      <location filename="../algorithms/plan_messages.py" line="83" />
+      <location filename="../algorithms/plan_messages.py" line="91" />
       <source>Cancelled: the incomplete output was deleted and nothing was loaded.</source>
       <translation type="unfinished" />
     </message>
     <message>
-      <location filename="../algorithms/plan_messages.py" line="84" />
+      <location filename="../algorithms/plan_messages.py" line="92" />
       <source>Cancelled: the output is incomplete and was not loaded.</source>
       <translation type="unfinished" />
     </message>
@@ -1192,27 +1197,27 @@ Sample size: cells on a side of the sample window (50..1000; bigger is more repr
       <translation type="unfinished" />
     </message>
     <message>
-      <location filename="../algorithms/tiled.py" line="102" />
+      <location filename="../algorithms/tiled.py" line="103" />
       <source>GDAL's hillshade failed: {exc}</source>
       <translation type="unfinished" />
     </message>
     <message>
-      <location filename="../algorithms/tiled.py" line="205" />
+      <location filename="../algorithms/tiled.py" line="208" />
       <source>{n_tiles} tile(s) of at most {biggest:,} cells (halo included); earth curvature {curvature}.</source>
       <translation type="unfinished" />
     </message>
     <message>
-      <location filename="../algorithms/tiled.py" line="213" />
+      <location filename="../algorithms/tiled.py" line="216" />
       <source>Far-field pyramid: {levels} level(s), {mib:,.1f} MiB, read in {clock}.</source>
       <translation type="unfinished" />
     </message>
     <message>
-      <location filename="../algorithms/tiled.py" line="217" />
+      <location filename="../algorithms/tiled.py" line="220" />
       <source>Its first level ({mib:,.1f} MiB whole) is not held: each tile makes its window of it from its own read.</source>
       <translation type="unfinished" />
     </message>
     <message>
-      <location filename="../algorithms/tiled.py" line="233" />
+      <location filename="../algorithms/tiled.py" line="236" />
       <source>Done in {clock}: {cols} x {rows} cells{done}.</source>
       <translation type="unfinished" />
     </message>

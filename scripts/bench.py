@@ -180,6 +180,9 @@ def main(argv=None):
     # small radii: the direct march against the line sweep and RVT -> help/method.html §4.9
     import small_radius
     small_radius.main([])
+    # an automatic radius on one tile against the whole search -> help/method.html §5
+    import whole_search
+    whole_search.main([])
     # the numbers the help quotes about the techniques' limits (canyon, pit, SECTOR_VALUE max,
     # open plane) -> their <!--hn:KEY--> markers in help/*.html and README.md
     import help_numbers

@@ -15,9 +15,7 @@ the same for all three and only the horizon search differs).  Writes the table b
 
     NUMBA_CACHE_DIR=build/numba-cache .venv/bin/python scripts/small_radius.py [--no-page]
 """
-import argparse
 import os
-import re
 import sys
 import time
 
@@ -25,7 +23,9 @@ import numpy as np
 
 ROOT = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
 sys.path.insert(0, os.path.join(ROOT, "tests"))
+sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
 import _pkg  # noqa: E402,F401  (the checkout as package skyshade)
+import page_table  # noqa: E402
 from reference import dense_horizons, sector_centres, svf_from_horizons  # noqa: E402
 from synthetic import spectral_fractal  # noqa: E402
 
@@ -118,26 +118,8 @@ def table(rows, load):
     return "\n".join(out)
 
 
-def write_page(block, page=PAGE):
-    text = open(page, encoding="utf-8").read()
-    new, n = re.subn(re.escape(START) + ".*?" + re.escape(END),
-                     lambda m: START + "\n" + block + "\n" + END, text, flags=re.S)
-    if n != 1:
-        raise SystemExit(f"{page}: no {START} ... {END} block")
-    with open(page, "w", encoding="utf-8") as f:
-        f.write(new)
-
-
 def main(argv=None):
-    parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
-    parser.add_argument("--no-page", action="store_true", help="print only")
-    args = parser.parse_args(argv)
-    load = os.getloadavg()[0]
-    block = table(measure(), load)
-    print(block)
-    if not args.no_page:
-        write_page(block)
-    return 0
+    return page_table.main(argv, __doc__, measure, table, PAGE, (START, END))
 
 
 if __name__ == "__main__":

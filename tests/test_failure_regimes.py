@@ -591,6 +591,21 @@ def test_radius_zero_automatic_and_larger_than_the_raster(tmp_path, dem, alg):
         assert np.array_equal(auto, big)
 
 
+def test_an_automatic_radius_on_one_tile_searches_the_whole_raster(tmp_path):
+    """An automatic radius shorter than the raster (2.8 km of 4.2 km) but past the direct
+    march's reach (198 columns on the diagonals) is searched whole on a run of one tile
+    (method §5): V is that of a RADIUS beyond the raster, bit for bit, and the log says so."""
+    z = S.spectral_fractal(300, 300, seed=4, relief=60.0)
+    path = tif(tmp_path / "dem.tif", z)
+    auto, fba = run("horizon", path, tmp_path / "a.tif", RADIUS=0.0)
+    whole, fbw = run("horizon", path, tmp_path / "w.tif", RADIUS=1e5)
+    assert "One tile: the whole raster is searched, not only the automatic radius of 2,80" \
+        in fba.text and "One tile" not in fbw.text
+    assert np.array_equal(auto, whole)
+    cut, _ = run("horizon", path, tmp_path / "c.tif", RADIUS=2802.0)   # RADIUS is a cut
+    assert 0 < np.abs(cut - whole).max() <= 0.002
+
+
 @pytest.mark.parametrize("alg", ALGS)
 @pytest.mark.parametrize("band", [0, 3, 99])
 def test_band_out_of_range_is_refused(tmp_path, alg, band):

@@ -6,6 +6,7 @@ import math
 import numpy as np
 import pytest
 
+from skyshade.core.horizon import direction
 from skyshade.core.run import planning
 from skyshade.core.horizon.far_field import FarFieldPlan
 from skyshade.core.geometry import GridGeometry
@@ -72,3 +73,40 @@ def test_qgis_words_a_raised_tile_as_the_api(qgis_app):
     for far in (True, False):
         r = planning.TileRaise(20, 128, 32, far)
         assert plan_messages.tile_raise_message(r) == r.describe()
+
+
+def test_an_automatic_radius_on_one_tile_is_searched_whole():
+    g = GridGeometry.projected(1000, 30.0, -30.0)        # diagonal column step 42.4 m
+    wide = (direction.WHOLE_SEARCH_COLUMNS + 1) * math.hypot(30.0, 30.0)
+    p = planning.plan_run((1000, 1000), g, wide, 1024, 120, automatic=True)
+    assert (p.radius, p.halo, len(p.tiles)) == (0.0, (0, 0), 1)
+    assert p.whole == planning.WholeSearch(wide) and p.notes == (p.whole.describe(),)
+    assert f"{wide:,.0f} m" in p.notes[0]
+    # RADIUS as given is a cut, kept
+    given = planning.plan_run((1000, 1000), g, wide, 1024, 120)
+    assert given.whole is None and (given.radius, given.halo) == (wide, (230, 230))  # 228 + 2
+    # a radius the direct march serves on the diagonals costs less than the whole search
+    short = direction.WHOLE_SEARCH_COLUMNS * math.hypot(30.0, 30.0)
+    assert planning.plan_run((1000, 1000), g, short, 1024, 120, automatic=True).radius == short
+    # several tiles keep their halos: the windowed sweep is what makes them agree
+    tiled = planning.plan_run((2000, 2000), GridGeometry.projected(2000, 30.0, -30.0), wide,
+                              256, 120, automatic=True)
+    assert len(tiled.tiles) > 1 and tiled.radius == wide and tiled.whole is None
+
+
+def test_the_horizon_and_shadow_plans_search_whole_only_where_radius_is_automatic():
+    g = GridGeometry.projected(600, 30.0, -30.0)
+    scene = planning.Scene(0.0, 60.0, math.radians(60.0), False)   # automatic radius 16.5 km
+    auto = planning.plan_horizon_run((600, 600), g, scene, 0.0, 1024, 0.002, 120)
+    assert auto.radius == 0.0 and auto.whole is not None
+    given = planning.plan_horizon_run((600, 600), g, scene, 9000.0, 1024, 0.002, 120)
+    assert given.radius == 9000.0 and given.whole is None
+    shadow = planning.plan_shadow_run((600, 600), g, scene, 9000.0, 1024, 120, True,
+                                      automatic=True)
+    assert shadow.radius == 0.0 and shadow.whole == planning.WholeSearch(9000.0)
+
+
+def test_qgis_words_a_whole_search_as_the_api(qgis_app):
+    from skyshade.algorithms import plan_messages
+    w = planning.WholeSearch(23456.7)
+    assert plan_messages.whole_search_message(w) == w.describe()

@@ -39,6 +39,13 @@ NEAR_COLUMNS = 8
 # against the windowed sweep: scripts/small_radius.py.
 DIRECT_MARCH_COLUMNS = 256
 
+# On a run of one tile (no halo to cut), an automatic radius spanning more than this many
+# columns in every direction is searched to the raster's edges instead: the unlimited sweep
+# then costs less than the windowed sweep or the direct march of that reach, and is exact
+# (method §5).  Measured crossover of the direct march against the unlimited sweep:
+# scripts/whole_search.py.
+WHOLE_SEARCH_COLUMNS = 160
+
 # The lines of one direction (method §4.1): line k passes the oriented row
 # k + phase + slope * column; lines first .. first + count - 1 cover the tile.
 # window: the far field's length in columns (0: unlimited, method §4.6); near:
@@ -243,6 +250,14 @@ def search_method(radius, geometry):
         return (f"direct march where the radius spans at most {DIRECT_MARCH_COLUMNS} columns, "
                 "line sweep in the other directions")
     return "line sweep"
+
+
+def whole_search_pays(radius, geometry):
+    """Whether, on a tile without halo, the unlimited sweep costs less than a search of
+    ``radius`` metres in every direction: the radius spans more than WHOLE_SEARCH_COLUMNS
+    columns even on the diagonals, where a column step is longest (method §5)."""
+    diagonal = math.hypot(float(geometry.dx_rows.max()), geometry.dy)
+    return window_columns(radius, diagonal) > WHOLE_SEARCH_COLUMNS
 
 
 def window_columns(radius, h_ref):

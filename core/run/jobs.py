@@ -158,7 +158,7 @@ def _plan_shadows(algorithm, shape, geometry, scene, s):
     if algorithm == "pointshade":
         radius, shadows = pointshade_radius(relief, s["darkening"], s["altitude"], s["radius"])
         plan = plan_shadow_run(shape, geometry, scene, radius, s["tile_size"],
-                               BYTES_PER_CELL["pointshade"], shadows)
+                               BYTES_PER_CELL["pointshade"], shadows, s["radius"] <= 0)
         s["shadows_on"] = shadows
         return plan, [("v", [f"hillshade az {math.degrees(s['azimuth']):g} alt "
                              f"{math.degrees(s['altitude']):g}, shadows x{1 - s['darkening']:g}"])]
@@ -168,7 +168,7 @@ def _plan_shadows(algorithm, shape, geometry, scene, s):
         relief, lowest_shadowed_inclination(samples, s["shadows"], sh_alt, sh_w), s["radius"])
     plan = plan_shadow_run(shape, geometry, scene, radius, s["tile_size"],
                            BYTES_PER_CELL["multihillshade"] + BYTES_PER_RING_CELL
-                           * samples.n_rings, lowest is not None)
+                           * samples.n_rings, lowest is not None, s["radius"] <= 0)
     s["shadows_on"] = lowest is not None
     return plan, [("v", band_descriptions(f"diffuse sky shade V (multi-hillshade, "
                                           f"{samples.count} sources)", s["sky"].bands))]

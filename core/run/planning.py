@@ -17,6 +17,7 @@ import numpy as np
 
 from ..horizon import far_field as _far_field
 from ..geometry import DEFAULT_TOLERANCE, automatic_radius, curvature_matters
+from ..horizon.direction import whole_search_pays
 from ..horizon.horizons import scene_statistics
 from ..hillshade.shadows import shadow_radius
 from .tiling import halo_cells, plan_tiles
@@ -140,16 +141,29 @@ class TileRaise:
 
 
 @dataclass(frozen=True)
+class WholeSearch:
+    """An automatic radius of ``radius`` metres on a run of one tile, searched to the
+    raster's edges instead (direction.whole_search_pays, method §5)."""
+    radius: float
+
+    def describe(self):
+        return (f"One tile: the whole raster is searched, not only the automatic radius of "
+                f"{self.radius:,.0f} m (on a tile without halo the unlimited sweep costs less "
+                "than a search of that reach, and it is exact).")
+
+
+@dataclass(frozen=True)
 class RunPlan:
     """Tiles and sweep of a run: ``radius`` the sweep's (metres, 0 = unlimited), ``far``
     the :class:`core.horizon.far_field.FarFieldPlan` or None, ``halo`` (rows, cols) of the tiles,
-    ``raised`` a :class:`TileRaise` or None."""
+    ``raised`` a :class:`TileRaise` or None, ``whole`` a :class:`WholeSearch` or None."""
     tiles: list
     radius: float
     curvature: bool
     far: Optional[object]
     halo: tuple
     raised: Optional[TileRaise] = None
+    whole: Optional[WholeSearch] = None
 
     @property
     def biggest(self):
@@ -158,8 +172,8 @@ class RunPlan:
 
     @property
     def notes(self):
-        """The plan in words: the far field's levels, a raised TILE_SIZE."""
-        return tuple(n.describe() for n in (self.far, self.raised) if n is not None)
+        """The plan in words: the far field's levels, a raised TILE_SIZE, a whole search."""
+        return tuple(n.describe() for n in (self.far, self.raised, self.whole) if n is not None)
 
 
 def plan_far(shape, geometry, relief, steepest, radius, tolerance=DEFAULT_TOLERANCE):
@@ -200,11 +214,14 @@ def even_split(length, size, most):
     return even if even <= most else size
 
 
-def plan_run(shape, geometry, radius, tile_size, bytes_per_cell, far=None, what="search"):
+def plan_run(shape, geometry, radius, tile_size, bytes_per_cell, far=None, what="search",
+             automatic=False):
     """The :class:`RunPlan` for a sweep radius (metres, 0 = none needed) or a far-field
     plan ``far`` (its tiles read a halo of the near radius, the pyramid covers the rest,
     method §5.1; TILE_SIZE 0 there means DEFAULT_TILE).  A radius reaching across the
-    raster means one tile and an unlimited sweep.  Refuses, naming RADIUS (code
+    raster means one tile and an unlimited sweep; so does an ``automatic`` radius (the
+    tolerance's or a shadow's reach, not RADIUS) on a run of one tile where the unlimited
+    sweep costs less (:class:`WholeSearch`, method §5).  Refuses, naming RADIUS (code
     "tiles_too_big"), a plan whose tiles would not fit in MEMORY_LIMIT."""
     rows, cols = shape
     g = geometry
@@ -215,7 +232,7 @@ def plan_run(shape, geometry, radius, tile_size, bytes_per_cell, far=None, what=
         tile_size = tile_size if tile_size > 0 else DEFAULT_TILE
     if not radius > 0:
         radius = g.min_cell  # nothing can rise above the cells (flat): one cell keeps tiles exact
-    raised, halo = None, (0, 0)
+    raised, halo, whole = None, (0, 0), None
     if radius >= extent:
         tiles, radius = plan_tiles(rows, cols, 0, 0, 0), 0.0
     else:
@@ -223,8 +240,11 @@ def plan_run(shape, geometry, radius, tile_size, bytes_per_cell, far=None, what=
         tile_size, raised = _tile_rule(shape, max(halo), tile_size, bytes_per_cell,
                                        far is not None)
         tiles = plan_tiles(rows, cols, tile_size, *halo)
+        if automatic and far is None and len(tiles) == 1 and whole_search_pays(radius, g):
+            whole, halo, radius = WholeSearch(radius), (0, 0), 0.0
+            tiles = plan_tiles(rows, cols, 0, 0, 0)
     plan = RunPlan(tiles, radius, curvature_matters(reach or (radius if radius > 0 else extent)),
-                   far, tuple(halo), raised)
+                   far, tuple(halo), raised, whole)
     if plan.biggest * bytes_per_cell > MEMORY_LIMIT:
         shown = f"{radius:.0f} m" if radius > 0 else "the whole raster"
         raise InputProblem("RADIUS", f"a {what} radius of {shown} needs tiles of "
@@ -271,15 +291,18 @@ def plan_horizon_run(shape, geometry, scene, radius, tile_size, tolerance, bytes
     field where the raster needs one for it, then :func:`plan_run`."""
     r = horizon_radius(scene.relief, scene.steepest, radius, tolerance, min_radius)
     far = plan_far(shape, geometry, scene.relief, scene.steepest, r, tolerance)
-    return plan_run(shape, geometry, r, tile_size, bytes_per_cell, far)
+    return plan_run(shape, geometry, r, tile_size, bytes_per_cell, far, automatic=radius <= 0)
 
 
-def plan_shadow_run(shape, geometry, scene, radius, tile_size, bytes_per_cell, shadows):
+def plan_shadow_run(shape, geometry, scene, radius, tile_size, bytes_per_cell, shadows,
+                    automatic=False):
     """The run of a shadow search of ``radius`` metres (skyshade:pointshade and
-    multihillshade, method §8): the far field (default tolerance) where ``shadows`` are cast
-    and the raster needs one, then :func:`plan_run`."""
+    multihillshade, method §8; ``automatic``: the exact reach, not RADIUS): the far field
+    (default tolerance) where ``shadows`` are cast and the raster needs one, then
+    :func:`plan_run`."""
     far = plan_far(shape, geometry, scene.relief, scene.steepest, radius) if shadows else None
-    return plan_run(shape, geometry, radius, tile_size, bytes_per_cell, far, "shadow search")
+    return plan_run(shape, geometry, radius, tile_size, bytes_per_cell, far, "shadow search",
+                    automatic)
 
 
 def lowest_shadowed_inclination(samples, shadows, shadow_altitude, shadow_weight):

@@ -103,7 +103,7 @@ def run_tile_cells(method, setting, shape, geometry, scene, tolerance=DEFAULT_TO
         plan = planning.plan_shadow_run(shape, geometry, scene, radius, planning.DEFAULT_TILE,
                                         BYTES_PER_CELL["multihillshade"]
                                         + BYTES_PER_RING_CELL * samples.n_rings,
-                                        lowest is not None)
+                                        lowest is not None, automatic=True)
     return [t.read_shape[0] * t.read_shape[1] for t in plan.tiles]
 
 
