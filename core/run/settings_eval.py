@@ -166,12 +166,7 @@ def evaluate(z, geometry, target, tolerance=0.002, sample_size=200, *, margin=No
     may return True to cancel.  The options after ``sample_size`` are
     keyword-only.
     """
-    scene_statistics(z[:8, :8], geometry.rows(0, min(8, z.shape[0])))  # loads its kernel
-    scene_seconds = math.inf
-    for _ in range(2):  # the run's statistics pass, timed (the faster of two)
-        t0 = time.perf_counter()
-        lo, hi, steep = scene_statistics(z, geometry)
-        scene_seconds = min(scene_seconds, time.perf_counter() - t0)
+    lo, hi, steep, scene_seconds = _timed_scene(z, geometry)
     radius = automatic_radius(hi - lo, steep, tolerance)
     r0, c0, h, w = representative_window(z, sample_size)
     zc, gc, (R0, R1, C0, C1), inner = context_window(z, geometry, (r0, c0, h, w), radius,
@@ -188,23 +183,12 @@ def evaluate(z, geometry, target, tolerance=0.002, sample_size=200, *, margin=No
         if progress is not None and progress(done[0] / steps):
             raise InterruptedError("cancelled")
 
-    # compile outside the timings
-    k = min(8, zc.shape[0])
-    sky_radiance(zc[:k, :8], gc.rows(0, k), 4)
-    exact_radiance(zc[:k, :8], gc.rows(0, k), [0], [0], 4)
-    if sources:
-        multihillshade_tile(zc[:k, :8], gc.rows(0, k), sky_samples_for_count(sources[0]), True)
+    _compile(zc, gc, sources)
     t0 = time.perf_counter()
     ref, _ = exact_radiance(zc, gc, *scored, azimuths)
     ref_seconds = time.perf_counter() - t0
     tick()
-    # the smaller timing window; the horizon's time there says nothing of the sample's
-    # where one has walls and the other not (a wall tile's sweep, core/horizon/refine.py)
-    rs, cs = small_window(zc.shape)
-    zs, gs = zc[rs, cs], gc.rows(rs.start, rs.stop)
-    methods = {"multihillshade"} | ({"horizon"} if sweep_needs(zs, gs) == sweep_needs(zc, gc)
-                                    else set())
-    small = (zs, gs, methods)
+    small = _small_sample(zc, gc)
     settings = [("horizon", n) for n in sectors] + [("multihillshade", n) for n in sources]
     trials, V = _run_trials(zc, gc, scored, ref, settings, small, tick)
     best = recommend(trials, target)
@@ -219,10 +203,43 @@ def evaluate(z, geometry, target, tolerance=0.002, sample_size=200, *, margin=No
             "relief": hi - lo, "steepest_deg": math.degrees(steep),
             "reference_seconds": ref_seconds, "cells": int(mask.sum()),
             "context_cells": int(zc.size), "scored_cells": int(scored[0].size),
-            "small_cells": int(zs.size), "scene_per_cell": scene_seconds / max(1, z.size),
+            "small_cells": int(small[0].size), "scene_per_cell": scene_seconds / max(1, z.size),
             "write": write_seconds(zc if V is None else V),
             "scored": (scored[0] + R0, scored[1] + C0), "reference_azimuths": int(azimuths)}
     return trials, info
+
+
+def _timed_scene(z, geometry):
+    """(lowest, highest, steepest facet, seconds) of the run's statistics pass over ``z``,
+    timed after its kernel is loaded (the faster of two)."""
+    scene_statistics(z[:8, :8], geometry.rows(0, min(8, z.shape[0])))  # loads its kernel
+    seconds = math.inf
+    for _ in range(2):
+        t0 = time.perf_counter()
+        lo, hi, steep = scene_statistics(z, geometry)
+        seconds = min(seconds, time.perf_counter() - t0)
+    return lo, hi, steep, seconds
+
+
+def _compile(zc, gc, sources):
+    """Load (or compile) every kernel the trials and the reference call, outside the timings."""
+    k = min(8, zc.shape[0])
+    sky_radiance(zc[:k, :8], gc.rows(0, k), 4)
+    exact_radiance(zc[:k, :8], gc.rows(0, k), [0], [0], 4)
+    if sources:
+        multihillshade_tile(zc[:k, :8], gc.rows(0, k), sky_samples_for_count(sources[0]), True)
+
+
+def _small_sample(zc, gc):
+    """(heights, geometry, methods) of the smaller timing window (core/run/run_time.py
+    small_window) of the sample with its context.  The horizon is timed there only where
+    the window needs the same sweep as the sample: its time says nothing of the sample's
+    where one has walls and the other not (a wall tile's sweep, core/horizon/refine.py)."""
+    rs, cs = small_window(zc.shape)
+    zs, gs = zc[rs, cs], gc.rows(rs.start, rs.stop)
+    methods = {"multihillshade"} | ({"horizon"} if sweep_needs(zs, gs) == sweep_needs(zc, gc)
+                                    else set())
+    return zs, gs, methods
 
 
 def cost_fit(trial, info):

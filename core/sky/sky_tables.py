@@ -132,8 +132,31 @@ def _raw_tables(comp, n_sectors, n_angles, refine=1, edges=None, sparse=False):
     if edges is None:
         edges = np.arange(n_angles + 1) * (HALF_PI / n_angles)
     edges = np.asarray(edges, dtype=np.float64)
+    theta, f_a, f_b = _theta_nodes(comp, edges, refine)
+    if comp.kind == "spot":
+        lit = [i for i in range(n_sectors) if not _spot_negligible(comp, bounds[i], bounds[i + 1])]
+    else:
+        lit = list(range(n_sectors))
+    out = np.zeros((len(lit), len(edges), 3))
+    keep = _lit_intervals(comp, edges)
+    for row, i in enumerate(lit):
+        lo, hi = bounds[i], bounds[i + 1]
+        M = _radiance_moments(comp, theta, keep, lo, hi, refine)
+        I = np.stack([(M[..., 0] * f_a).sum(1), (M[..., 1] * f_b).sum(1),
+                      (M[..., 2] * f_b).sum(1)], axis=1)                 # per interval
+        out[row, :-1] = np.cumsum(I[::-1], axis=0)[::-1] * (2.0 / (hi - lo))
+    if sparse:
+        return np.array(lit, dtype=np.int64), out
+    full = np.zeros((n_sectors, len(edges), 3))
+    full[lit] = out
+    return full
+
+
+def _theta_nodes(comp, edges, refine):
+    """The theta quadrature of :func:`_raw_tables` over each interval of ``edges``:
+    (theta, f_a, f_b), each ``(n, S)``, the nodes and their weights times sin cos and
+    cos^2 theta.  Gauss-Legendre, sub-divided to resolve the component's width."""
     steps = np.diff(edges)
-    n = len(steps)
     width = comp.width
     sub_t = max(1, math.ceil(refine * 4.0 * steps.max() / width))
     # intervals far narrower than the radiance's width need few Gauss points
@@ -143,41 +166,34 @@ def _raw_tables(comp, n_sectors, n_angles, refine=1, edges=None, sparse=False):
     theta = edges[:-1, None] + steps[:, None] * loc[None, :]              # (n, S)
     wth = steps[:, None] * wloc[None, :]
     st, ct = np.sin(theta), np.cos(theta)
-    f_a = wth * st * ct
-    f_b = wth * ct * ct
-    if comp.kind == "spot":
-        lit = [i for i in range(n_sectors) if not _spot_negligible(comp, bounds[i], bounds[i + 1])]
-    else:
-        lit = list(range(n_sectors))
-    out = np.zeros((len(lit), n + 1, 3))
-    keep = slice(None)
-    if comp.azimuthal:
-        if comp.kind == "spot":
-            # the spot is negligible more than g_max from its centre in elevation alone
-            g_max = math.acos(_spot_floor(comp))
-            keep = np.nonzero((edges[1:] >= comp.altitude - g_max)
-                              & (edges[:-1] <= comp.altitude + g_max))[0]
-    for row, i in enumerate(lit):
-        lo, hi = bounds[i], bounds[i + 1]
-        D = hi - lo
-        sub_p = max(1, math.ceil(refine * 3.0 * D / width)) if comp.azimuthal else 1
-        ph, wp = composite_gauss(lo, hi, sub_p, _GL_PHI)
-        W = np.stack([wp, wp * np.sin(ph), wp * np.cos(ph)], axis=1)      # (nphi, 3)
-        if comp.azimuthal:
-            M = np.zeros(theta.shape + (3,))
-            th = theta[keep]
-            L = comp.radiance(th.reshape(-1, 1), ph[None, :])               # (rows*S, nphi)
-            M[keep] = (L @ W).reshape(th.shape + (3,))
-        else:
-            M = comp.radiance(theta, 0.0)[..., None] * W.sum(axis=0)       # (n, S, 3)
-        I = np.stack([(M[..., 0] * f_a).sum(1), (M[..., 1] * f_b).sum(1),
-                      (M[..., 2] * f_b).sum(1)], axis=1)                 # per interval
-        out[row, :-1] = np.cumsum(I[::-1], axis=0)[::-1] * (2.0 / D)
-    if sparse:
-        return np.array(lit, dtype=np.int64), out
-    full = np.zeros((n_sectors, n + 1, 3))
-    full[lit] = out
-    return full
+    return theta, wth * st * ct, wth * ct * ct
+
+
+def _lit_intervals(comp, edges):
+    """The theta intervals where an azimuthal component is evaluated: a spot is negligible
+    more than g_max from its centre in elevation alone; every interval otherwise."""
+    if comp.azimuthal and comp.kind == "spot":
+        g_max = math.acos(_spot_floor(comp))
+        return np.nonzero((edges[1:] >= comp.altitude - g_max)
+                          & (edges[:-1] <= comp.altitude + g_max))[0]
+    return slice(None)
+
+
+def _radiance_moments(comp, theta, keep, lo, hi, refine):
+    """``(n, S, 3)``: the component's radiance at the theta nodes integrated over the
+    sector [lo, hi] in phi, times 1, sin phi and cos phi (Gauss-Legendre, sub-divided to
+    resolve an azimuthal component's width); only the intervals ``keep`` of an azimuthal
+    one are evaluated."""
+    sub_p = max(1, math.ceil(refine * 3.0 * (hi - lo) / comp.width)) if comp.azimuthal else 1
+    ph, wp = composite_gauss(lo, hi, sub_p, _GL_PHI)
+    W = np.stack([wp, wp * np.sin(ph), wp * np.cos(ph)], axis=1)          # (nphi, 3)
+    if not comp.azimuthal:
+        return comp.radiance(theta, 0.0)[..., None] * W.sum(axis=0)
+    M = np.zeros(theta.shape + (3,))
+    th = theta[keep]
+    L = comp.radiance(th.reshape(-1, 1), ph[None, :])                    # (rows*S, nphi)
+    M[keep] = (L @ W).reshape(th.shape + (3,))
+    return M
 
 
 def _sector_bounds(sectors):
@@ -323,30 +339,7 @@ def sector_tables(sky, n_sectors, n_angles=None, tol=DEFAULT_TOL, slope=SLOPE_EX
         raise ValueError(f"slope must be {SLOPE_EXACT!r} or {SLOPE_CENTRE!r}, not {slope!r}")
     bounds = _sector_bounds(n_sectors)
     weights = np.diff(bounds) / (2.0 * math.pi)
-    if n_angles is not None:
-        n = int(n_angles)
-        if n < 2:
-            raise ValueError(f"n_angles must be >= 2, not {n}")
-        fine = _combined(sky, bounds, grid_angles(2 * n))
-        err = interpolation_error(fine, weights)
-    else:
-        n = MIN_ANGLES
-        while True:
-            _check_table_bytes(sky, len(bounds) - 1, n)
-            fine = _combined(sky, bounds, grid_angles(2 * n))
-            err = interpolation_error(fine, weights)
-            if err <= tol:
-                break
-            if not math.isfinite(err):
-                raise ValueError(f"the sky {quote(sky.spec())} gives tables that are not "
-                                 "finite numbers; check its weights and rgb values")
-            # the error falls as the square of the spacing; aim there, then check again
-            grow = 2 ** max(1, math.ceil(math.log2(math.sqrt(err / tol) * 1.05)))
-            if n >= MAX_ANGLES:
-                raise ValueError(f"the sky {quote(sky.spec())} needs more than {MAX_ANGLES} "
-                                 f"horizon angles for an interpolation error below {tol:g} "
-                                 f"(reached {err:.2g}); lower its exponents N")
-            n = min(n * grow, MAX_ANGLES)
+    fine, n, err = _fine_tables(sky, bounds, weights, n_angles, tol)
     values = np.ascontiguousarray(fine[:, :, ::2])
     if slope == SLOPE_CENTRE:
         half = 0.5 * np.diff(bounds)
@@ -354,6 +347,36 @@ def sector_tables(sky, n_sectors, n_angles=None, tol=DEFAULT_TOL, slope=SLOPE_EX
         err *= float((half / np.sin(half)).max())   # the bound grows with the B parts at most
     az = 0.5 * (bounds[:-1] + bounds[1:])
     return SectorTables(values, len(az), n, az, err, sky.spec(), weights, bounds)
+
+
+def _fine_tables(sky, bounds, weights, n_angles, tol):
+    """(tables on the grid of twice ``n`` angles, ``n``, their interpolation error) of
+    :func:`sector_tables`: ``n`` = ``n_angles``, or None: the smallest power of two from
+    MIN_ANGLES whose error is below ``tol`` (growing by the error's square law, then checked
+    again)."""
+    if n_angles is not None:
+        n = int(n_angles)
+        if n < 2:
+            raise ValueError(f"n_angles must be >= 2, not {n}")
+        fine = _combined(sky, bounds, grid_angles(2 * n))
+        return fine, n, interpolation_error(fine, weights)
+    n = MIN_ANGLES
+    while True:
+        _check_table_bytes(sky, len(bounds) - 1, n)
+        fine = _combined(sky, bounds, grid_angles(2 * n))
+        err = interpolation_error(fine, weights)
+        if err <= tol:
+            return fine, n, err
+        if not math.isfinite(err):
+            raise ValueError(f"the sky {quote(sky.spec())} gives tables that are not "
+                             "finite numbers; check its weights and rgb values")
+        # the error falls as the square of the spacing; aim there, then check again
+        grow = 2 ** max(1, math.ceil(math.log2(math.sqrt(err / tol) * 1.05)))
+        if n >= MAX_ANGLES:
+            raise ValueError(f"the sky {quote(sky.spec())} needs more than {MAX_ANGLES} "
+                             f"horizon angles for an interpolation error below {tol:g} "
+                             f"(reached {err:.2g}); lower its exponents N")
+        n = min(n * grow, MAX_ANGLES)
 
 
 def refined_sector_bounds(sky, n_sectors, per_width=2.0):
