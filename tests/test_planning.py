@@ -110,3 +110,11 @@ def test_qgis_words_a_whole_search_as_the_api(qgis_app):
     from skyshade.algorithms import plan_messages
     w = planning.WholeSearch(23456.7)
     assert plan_messages.whole_search_message(w) == w.describe()
+
+
+def test_a_tile_size_that_covers_the_raster_is_not_raised():
+    g = GridGeometry.projected(300, 10.0, -10.0)
+    p = planning.plan_run((300, 300), g, 2800.0, 1024, 120)          # halo 282: 4 halos 1,128
+    assert p.raised is None and len(p.tiles) == 1 and p.halo == (282, 282)
+    # a smaller one is raised, here to the whole raster
+    assert planning.plan_run((300, 300), g, 2800.0, 100, 120).raised.size == 300

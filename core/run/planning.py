@@ -198,7 +198,7 @@ def _tile_rule(shape, halo, tile_size, bytes_per_cell, far):
         smallest = max(MIN_TILE, 4 * halo, int(math.ceil(math.sqrt(rows * cols / MAX_TILES))))
         fits = int(math.sqrt(MEMORY_LIMIT / bytes_per_cell)) - 2 * halo
         smallest = min(smallest, max(tile_size, fits))
-    if 0 < tile_size < smallest:
+    if 0 < tile_size < smallest and tile_size < max(rows, cols):   # one tile needs no raise
         size = even_split(max(rows, cols), smallest, max(smallest, fits))
         return size, TileRaise(tile_size, size, halo, far)
     return tile_size, None
