@@ -32,7 +32,7 @@ sys.path.insert(0, os.path.join(ROOT, "tests"))
 sys.path.insert(0, HERE)
 import _pkg  # noqa: E402,F401  (the checkout as package skyshade)
 from ab_core import read_dem  # noqa: E402
-from profile_core import automatic_setting  # noqa: E402
+from profile_core import automatic_setting, raster_diagonal  # noqa: E402
 import page_table  # noqa: E402
 from synthetic import spectral_fractal  # noqa: E402
 
@@ -84,7 +84,7 @@ def automatic(name, z, g, log):
     radius, curvature = automatic_setting(z, g)
     if not radius > 0:
         return []
-    whole_curvature = curvature_matters(math.hypot(z.shape[0] * g.dy, z.shape[1] * g.dx_ref))
+    whole_curvature = curvature_matters(raster_diagonal(z, g))
     best = timed({"auto": v_of(z, g, radius, curvature),
                   "whole": v_of(z, g, 0.0, whole_curvature)})
     dv = np.abs(best["auto"][1] - best["whole"][1])

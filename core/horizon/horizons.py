@@ -8,6 +8,7 @@ result cell for cell.  Memory is a few tile-sized arrays; no sectors x cells
 cube is ever held.
 """
 import math
+from collections import namedtuple
 
 import numpy as np
 
@@ -315,17 +316,15 @@ def sky_radiance(z, geometry, n_sectors=DEFAULT_SECTORS, sector_value=SECTOR_CEN
            and sky is None else 1)
     # each sector's tangents, and a wall tile's sub-rays', are written into one raster each,
     # made once: no tile-sized raster allocated (and its pages faulted) per direction
-    H = np.empty(sweep.z.shape)
-    rays = np.empty(sweep.z.shape) if sub > 1 else None
+    how = SectorSum(sub, sector_value, radiance, sky_view, np.empty(sweep.z.shape),
+                    np.empty(sweep.z.shape) if sub > 1 else None)
     for done, (i, phi, w, width) in enumerate(sectors):
-        sector = None if sky is None else i
-        _add_sector(sweep, phi, w / sub, width, sub, sector_value, sector, radiance, sky_view,
-                    (H, rays))
+        _add_sector(sweep, how, phi, w, width, None if sky is None else i)
         if horizon_sink is not None:
-            horizon_sink(i, H)
+            horizon_sink(i, how.H)
         if progress is not None and progress(done + 1, len(sectors)):
             raise InterruptedError("cancelled")
-    del H, rays
+    del how
     V, SV = sweep.radiance()
     if radiance and sub > 1:
         np.minimum(V, 1.0, out=V)  # a wall tile's sub-ray weights sum to 1 within rounding
@@ -348,25 +347,33 @@ def _sectors(sweep, n_sectors, sky):
     return [(i, phis[i], weights[i], widths[i]) for i in order]
 
 
-def _add_sector(sweep, phi, w_ray, width, sub, sector_value, sector, radiance, sky_view, outs):
-    """One sector's rays into the sweep's sums (its centre ray and, with ``sub`` > 1, the
-    sub-rays beside it, each of weight ``w_ray``): the centre ray's horizons into ``outs[0]``,
-    each sub-ray's into ``outs[1]``."""
-    H, rays = outs
-    if radiance:
-        sweep.add_sector(phi, w_ray, sector_value, width, sector=sector, out=H)
+# What every sector of one sum (sky_radiance) does alike: ``sub`` rays a sector (1: the
+# centre ray only), the sector value, whether V and SVF are summed, and the rasters the
+# tangents are written into, made once per tile: ``H`` the centre ray's, ``rays`` a wall
+# tile's sub-rays' (None without).
+SectorSum = namedtuple("SectorSum", ["sub", "sector_value", "radiance", "sky_view", "H", "rays"])
+
+
+def _add_sector(sweep, how, phi, w, width, sector):
+    """One sector of weight ``w`` into the sweep's sums, as ``how`` (a SectorSum) says: its
+    centre ray and, with ``how.sub`` > 1, the sub-rays beside it, each of weight
+    ``w / how.sub``; the centre ray's horizons into ``how.H``, each sub-ray's into
+    ``how.rays``."""
+    w_ray = w / how.sub
+    if how.radiance:
+        sweep.add_sector(phi, w_ray, how.sector_value, width, sector=sector, out=how.H)
     else:
-        sweep.sector_tan(phi, sector_value, width, out=H)
-        if sky_view:
-            sweep.add_sky_view_from_tan(H, w_ray)
-    for j, phi_j in enumerate(sub_ray_azimuths(phi, width, sub) if sub > 1 else ()):
-        if j == sub // 2:
+        sweep.sector_tan(phi, how.sector_value, width, out=how.H)
+        if how.sky_view:
+            sweep.add_sky_view_from_tan(how.H, w_ray)
+    for j, phi_j in enumerate(sub_ray_azimuths(phi, width, how.sub) if how.sub > 1 else ()):
+        if j == how.sub // 2:
             continue  # the centre ray, counted above
-        if radiance:
-            sweep.add_radiance_from_tan(sweep.horizon_tan(phi_j, rays), phi_j, w_ray,
+        if how.radiance:
+            sweep.add_radiance_from_tan(sweep.horizon_tan(phi_j, how.rays), phi_j, w_ray,
                                         sector=sector)
         else:
-            sweep.add_sky_view_from_tan(sweep.horizon_tan(phi_j, rays), w_ray)
+            sweep.add_sky_view_from_tan(sweep.horizon_tan(phi_j, how.rays), w_ray)
 
 
 def horizon_degrees(H):
