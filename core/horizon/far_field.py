@@ -28,7 +28,7 @@ import numpy as np
 
 from .direction import Direction, Surface, oriented_rect, plan_direction
 from ..geometry import DEFAULT_TOLERANCE, GridGeometry
-from ..kernels.records import FarVertices
+from ..kernels.records import NO_VERTEX_DIST, FarVertices
 from ..numba_runtime import KERNEL_LOCK, chunk_count, kernels
 
 # Factor of the first coarse level, and between levels: blocks of 2, 8, 32 ... cells.
@@ -226,16 +226,12 @@ class TileFarField:
             self.K.carry_down(z[self.box], H[self.box], v, self.cells[0], self.dx_rows, ray)
 
     def _vertices(self, li, phi, inv_re):
-        """FarVertices of the core's blocks of level li (no vertex: height -inf)."""
+        """FarVertices of the core's blocks of level li (no vertex: height -inf), views
+        of the level window's arrays: valid until the next direction's sweep of it."""
         f, start, end = self.plan.levels[li]
         last = self.plan.unlimited and li == len(self.plan.levels) - 1
-        dist, zv = _sweep_level(self.K, phi, self._window(li, phi),
-                                (start, 0.0 if last else end), inv_re)
-        # no vertex (nothing in the level's reach, or no fine cell): height -inf
-        none = np.isnan(dist)
-        dist[none] = 1e300
-        zv[none] = -np.inf
-        return FarVertices(dist, zv)
+        return _sweep_level(self.K, phi, self._window(li, phi), (start, 0.0 if last else end),
+                            inv_re)
 
     def _window(self, li, phi):
         """The :class:`LevelWindow` of level li for azimuth phi, kept while the next
@@ -299,8 +295,8 @@ class LevelWindow:
     region (``TileFarField._region``): ``arrays()`` makes its heights with their NaN
     ring and the blocks' query heights (NaN elsewhere); ``shape``, ``geometry`` and
     ``where`` = (origin and shape of the window in the level's grid with its ring,
-    slices of the tile's blocks).  Only the copies of one orientation are kept
-    (method §4.1), with the arrays the sweep writes."""
+    slices of the tile's blocks); ``vertices`` the FarVertices the sweep writes, in the
+    window's frame.  Only the copies of one orientation are kept (method §4.1)."""
 
     def __init__(self, region, arrays, shape, geometry, where):
         self.region = region
@@ -308,17 +304,16 @@ class LevelWindow:
         self.shape = shape
         self.geometry = geometry
         self.where = where
+        self.vertices = FarVertices(np.empty(shape), np.empty(shape))
         self._oriented = (None, None)
 
     def oriented(self, o):
-        """(heights, query, FarVertices) contiguous in the frame of orientation o."""
+        """(heights, query) contiguous in the frame of orientation o."""
         key, kept = self._oriented
         if key != o.key:
             self._oriented = (None, None)
             heights, query = self.arrays()
-            oh = np.ascontiguousarray(o.view(heights))
-            kept = (oh, np.ascontiguousarray(o.view(query)),
-                    FarVertices(np.empty(oh.shape), np.empty(oh.shape)))
+            kept = (np.ascontiguousarray(o.view(heights)), np.ascontiguousarray(o.view(query)))
             self._oriented = (o.key, kept)
         return kept
 
@@ -368,17 +363,18 @@ def _sweep_level(K, phi, window, reach, inv_re):
     width = int(math.floor(end / h_ref)) + 2 if end > 0 else 0
     lines = _lines_through(o, plan.lines._replace(window=width, near=near), window.shape,
                            inner)
-    oh, oq, out = window.oriented(o)
-    # the blocks' cells are all written by the lines through them; NaN first, so that
-    # nothing of the previous direction is read back
-    for a in out:
-        _unview(o, a)[inner] = np.nan
+    oh, oq = window.oriented(o)
+    out = window.vertices
+    # the lines write every block cell with a query; the others (nodata) have no vertex,
+    # and nothing of the previous direction is read back
+    out.dist[inner] = NO_VERTEX_DIST
+    out.z[inner] = -np.inf
     # no cell-height queries on a level: the gradient is not read (the heights stand in)
     d = Direction(Surface(oh, oh, inv_re), lines, plan.columns, plan.steps)
     nchunk = max(1, min(lines.count, chunk_count()))
     with KERNEL_LOCK:
-        K.far_vertices(d, oq, out, nchunk)
-    return [np.ascontiguousarray(_unview(o, a)[inner]) for a in out]
+        K.far_vertices(d, oq, FarVertices(o.view(out.dist), o.view(out.z)), nchunk)
+    return FarVertices(out.dist[inner], out.z[inner])
 
 
 def _lines_through(o, lines, shape, inner):
@@ -394,12 +390,6 @@ def _lines_through(o, lines, shape, inner):
     lo = max(0, k_lo - lines.first)
     hi = min(lines.count, k_hi - lines.first + 1)
     return lines._replace(first=lines.first + lo, count=max(0, hi - lo))
-
-
-def _unview(o, a):
-    """The array whose oriented view (Orientation.view) is a."""
-    a = o.flips(a)
-    return a.T if o.transpose else a
 
 
 def _h_ref(o, g):

@@ -19,10 +19,16 @@ from .near_field import near_field  # noqa: F401
 from .radiance import radiance_from_tan  # noqa: F401
 from .sky_tables import radiance_from_tables  # noqa: F401
 from . import sweep as _sweep
-from .far_field import block_extremes, carry_down, carry_level, far_vertices  # noqa: F401
+from . import far_field as _far_field
+from .far_field import block_extremes  # noqa: F401
 
 # one specialisation for every orientation's views (C, transposed, flipped, cropped)
 # (its last argument, the strategy, typed as a literal: core.kernels.sweep.strategy picks
 # one, and only the strategies called are compiled)
 sweep = AnyLayout(_sweep.sweep, literal=(3,))
 sweep_strategy = _sweep.strategy
+# a level's vertices are written through the oriented view of its window's arrays and read
+# back as the tile's blocks of them (views: no copy a direction, method §5.1)
+far_vertices = AnyLayout(_far_field.far_vertices)
+carry_level = AnyLayout(_far_field.carry_level)
+carry_down = AnyLayout(_far_field.carry_down)

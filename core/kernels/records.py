@@ -32,8 +32,11 @@ Answers = namedtuple("Answers", ["h_up", "h_down"])
 
 # The far field (method §5.1), per coarse cell of a level: the hull vertex that
 # sets the horizon from its query height, its distance ahead of the block
-# centre along the ray (metres, NaN: none) and its height.
+# centre along the ray (metres) and its height; a cell with no vertex (nothing
+# in the level's reach, or no query) has NO_VERTEX_DIST and height -inf, whose
+# tangent is -inf from every query.
 FarVertices = namedtuple("FarVertices", ["dist", "z"])
+NO_VERTEX_DIST = 1e300
 # One line's queries in a level's sweep, per column: the cell it serves (row),
 # that cell's distance along the line, its query height (NaN: none) and the
 # vertex found (distance ahead of the cell, NaN: none; height reduced by the
