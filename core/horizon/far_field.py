@@ -365,7 +365,7 @@ def _sweep_level(K, phi, window, reach, inv_re):
                            inner)
     oh, oq = window.oriented(o)
     out = window.vertices
-    # the lines write every block cell with a query; the others (nodata) have no vertex,
+    # the lines write every block cell with a query and a vertex; the others have none,
     # and nothing of the previous direction is read back
     out.dist[inner] = NO_VERTEX_DIST
     out.z[inner] = -np.inf

@@ -21,7 +21,7 @@ from ..tolerances import BEFORE_EVERY_COLUMN, ON_GRID_LINE
 from .hull import Hull, steeper, walk
 from .lines import (PREFETCH_COLUMNS, column_samples, column_step, line_columns,
                     prefetch_ahead, store_sample)
-from .records import NO_VERTEX_DIST, FarVertices, LineQueries, LineSamples
+from .records import FarVertices, LineQueries, LineSamples
 from .window import backward_push, backward_top, forward_window
 
 
@@ -50,7 +50,8 @@ def block_extremes(z, dr, dc, f, hi, lo):
 def far_vertices(d, query, v, nchunk):
     """The horizon-setting vertex of every coarse cell of one level and direction,
     seen from its query height (NaN: no query), into v (method §5.1); cells
-    without a query are not written."""
+    without a query or without a vertex in the level's reach are not written, so
+    the caller fills v with "no vertex" (records.NO_VERTEX_DIST, height -inf) first."""
     # a parallel loop's body takes arrays and scalars only: records made again per chunk
     heights, gradient, inv_re = d.surface
     phase, slope, first, count, window, near, block_origin = d.lines
@@ -143,19 +144,15 @@ def _line_queries(d, k, span, query, lq):
 def _scatter(lq, first, last, inv_re, v):
     """A line's vertices into the level's arrays, heights back from the curvature
     drop along the line (kept in metres ahead of the cell from here on); a cell
-    with no vertex gets NO_VERTEX_DIST and height -inf."""
+    with no query or no vertex is not written (the caller's "no vertex" stays)."""
     rows, t_q, h, vd, vz = lq.row, lq.t, lq.h, lq.dist, lq.z
     dist, zv = v
     for c in range(first, last + 1):
-        if math.isnan(h[c]):
+        if math.isnan(h[c]) or math.isnan(vd[c]):
             continue
         r = rows[c]
-        if math.isnan(vd[c]):   # nothing in the level's reach
-            dist[r, c] = NO_VERTEX_DIST
-            zv[r, c] = -np.inf
-        else:
-            dist[r, c] = vd[c]
-            zv[r, c] = vz[c] + 0.5 * (vd[c] + t_q[c]) ** 2 * inv_re
+        dist[r, c] = vd[c]
+        zv[r, c] = vz[c] + 0.5 * (vd[c] + t_q[c]) ** 2 * inv_re
 
 
 @njit(cache=True, nogil=True)
