@@ -10,10 +10,11 @@ direct march), old and new runs interleaved, best of N each by wall and
 CPU time.
 
     python scripts/ab_core.py [--base REV] [--tiles 300] [--dems] [--speed N] [--sizes 500 2000]
-                              [--far N]
+                              [--far N] [--memory]
 
 --far N: one far-field tile (``scripts/profile_core.py --far``'s), old and new interleaved,
-best of N each, and whether its V is the same bit for bit.
+best of N each, and whether its V is the same bit for bit.  --memory: the traced peak
+bytes a cell of both cores' sky_radiance (unlimited and windowed).
 
 The base's core is exported (``git archive``) to a temporary folder and imported as the
 package ``oldcore`` beside this checkout's ``skyshade.core``.
@@ -239,6 +240,28 @@ def speed(old, repeats, n=1000, sectors=32):
     return out
 
 
+def memory(old, n=1500, sectors=32):
+    """Traced peak bytes a cell of one ``sky_radiance`` of each core (tracemalloc: NumPy's
+    arrays, the heights allocated before it), 1,500^2 fractal, unlimited and 15,000 m (a
+    third of the side: the windowed sweep).  Deterministic, unlike a time: a change of a few
+    bytes a cell shows."""
+    import tracemalloc
+    z = spectral_fractal(n, n, seed=1, relief=1500.0)
+    g = GridGeometry.projected(n, 30.0, 30.0)
+    out = []
+    for radius in (0.0, n * 10.0):
+        peaks = {}
+        for name, mod in (("old", old), ("new", new)):
+            mod.sky_radiance(z[:64, :64], g.rows(0, 64), 4, radius=radius)  # compile / load
+            tracemalloc.start()
+            mod.sky_radiance(z, g, sectors, radius=radius)
+            peaks[name] = tracemalloc.get_traced_memory()[1] / z.size
+            tracemalloc.stop()
+        out.append(f"{n} x {n}, radius {radius:,.0f} m, {sectors} sectors: traced peak old "
+                   f"{peaks['old']:.1f} B, new {peaks['new']:.1f} B a cell (heights not counted)")
+    return out
+
+
 def far_speed(base_package, repeats):
     """The far-field tile of both cores, interleaved in alternating order, best of
     ``repeats`` each by wall and CPU time; and how their V differ."""
@@ -272,6 +295,7 @@ def main():
                     help="rows = columns of the speed A/B's fractal")
     ap.add_argument("--far", type=int, default=0,
                     help="repeats of the far-field tile's A/B (0: none)")
+    ap.add_argument("--memory", action="store_true", help="traced peak bytes a cell")
     a = ap.parse_args()
     old = load_old(a.base)
     bases = {a.base: old}
@@ -287,6 +311,8 @@ def main():
     if a.speed:
         for n in a.sizes:
             print("\n".join(speed(old, a.speed, n)), flush=True)
+    if a.memory:
+        print("\n".join(memory(old)), flush=True)
     if a.far:
         print("\n".join(far_speed(old.__name__.split(".")[0], a.far)), flush=True)
 

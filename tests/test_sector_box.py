@@ -29,7 +29,7 @@ def _inputs(seed=3):
     H[0, :4] = -np.inf   # nothing ahead
     H[9, 9] = np.nan     # nodata
     P, Q = rng.normal(0.0, 0.4, SHAPE), rng.normal(0.0, 0.4, SHAPE)
-    return H, Normals(P, Q, 1.0 / np.sqrt(1.0 + P * P + Q * Q))
+    return H, Normals(P, Q)
 
 
 def _inside(box):

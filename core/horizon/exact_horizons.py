@@ -92,14 +92,13 @@ def exact_radiance(z, geometry, rows, cols, n_azimuths=EXACT_AZIMUTHS, radius=0.
     # the chosen cells as one row, so the sweep's per-sector kernel serves them
     p = np.ascontiguousarray(P[rows, cols][None, :])
     q = np.ascontiguousarray(Q[rows, cols][None, :])
-    cosd = 1.0 / np.sqrt(1.0 + p * p + q * q)
     V = np.zeros_like(p)
     SV = np.zeros_like(p)
     Ht = np.ascontiguousarray(H.T)
     w = 1.0 / n_azimuths
     with KERNEL_LOCK:
         for a, phi in enumerate(phis):
-            HK.radiance_from_tan(Ht[a:a + 1], Normals(p, q, cosd), math.sin(phi), math.cos(phi),
+            HK.radiance_from_tan(Ht[a:a + 1], Normals(p, q), math.sin(phi), math.cos(phi),
                                  w, SkySums(V, SV), summed_box(p.shape))
     V, SV = V[0], SV[0]
     bad = np.isnan(z[rows, cols])

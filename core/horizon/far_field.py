@@ -305,17 +305,14 @@ class LevelWindow:
         self.geometry = geometry
         self.where = where
         self.vertices = FarVertices(np.empty(shape), np.empty(shape))
-        self._oriented = (None, None)
+        self._arrays = None
 
     def oriented(self, o):
-        """(heights, query) contiguous in the frame of orientation o."""
-        key, kept = self._oriented
-        if key != o.key:
-            self._oriented = (None, None)
-            heights, query = self.arrays()
-            kept = (np.ascontiguousarray(o.view(heights)), np.ascontiguousarray(o.view(query)))
-            self._oriented = (o.key, kept)
-        return kept
+        """(heights, query) seen in the frame of orientation o: views of the window's
+        arrays, made once (method §4.1)."""
+        if self._arrays is None:
+            self._arrays = self.arrays()
+        return tuple(o.view(a) for a in self._arrays)
 
 
 def _level_arrays(pyramid, li, region, pads, queries):

@@ -13,8 +13,8 @@ from collections import namedtuple
 import numpy as np
 
 from .direction import (NEAR_COLUMNS, SUB_RAYS, Direction, Orientation, Surface, crop_to_core,
-                        near_pattern, oriented_rect, plan_direction, sector_azimuths,
-                        sub_ray_azimuths, window_columns)  # noqa: F401  (NEAR_COLUMNS, SUB_RAYS, near_pattern: the public API)
+                        near_pattern, plan_direction, sector_azimuths,
+                        sub_ray_azimuths)  # noqa: F401  (NEAR_COLUMNS, SUB_RAYS, near_pattern: the public API)
 from ..geometry import EARTH_RADIUS
 from ..numba_runtime import KERNEL_LOCK, chunk_count, kernels
 from ..sky.radiance import Normals, SkySums, summed_box
@@ -75,14 +75,9 @@ class HorizonSweep:
         with KERNEL_LOCK:
             self.K.horn_gradient(self.z, np.ascontiguousarray(geometry.dx_rows, dtype=np.float64),
                                  float(geometry.dy), self.P, self.Q)
-        # cos(delta) of the Horn normal, once per tile rather than per direction
-        self.C = 1.0 / np.sqrt(1.0 + self.P * self.P + self.Q * self.Q)
-        self._oriented = {}
-        self._heights = (None, None)  # the last orientation's contiguous heights
-        self._crop = None             # and its crop to the core (a windowed sweep)
-        # accumulators of the weighted sector terms and sin(horizon), method §2
-        self.V = np.zeros((N, M))
-        self.SV = np.zeros((N, M))
+        # accumulators of the weighted sector terms and sin(horizon) (method §2), made when
+        # a sum starts (``_sums``): none is held while a sum's result is handed over
+        self.V = self.SV = None
         self.core = None if core is None else tuple(int(x) for x in core)
         # the cells whose near field and sector terms are summed: the core's (the others
         # are not written)
@@ -101,45 +96,20 @@ class HorizonSweep:
         The accumulators start again from 0: V becomes ``(bands, rows, cols)``.
         """
         self.sky = tables
-        shape = self.z.shape if tables is None else (tables.bands,) + self.z.shape
-        self.V = np.zeros(shape)
-        self.SV = np.zeros(self.z.shape)
+        self.V = self.SV = None
 
-    # -- orientation bookkeeping --------------------------------------------
-    def _oriented_copy(self, name, o):
-        """Contiguous oriented copy of z, P or Q (cached per transpose)."""
-        key = (name, o.transpose)
-        a = self._oriented.get(key)
-        if a is None:
-            src = getattr(self, name)
-            a = np.ascontiguousarray(src.T) if o.transpose else src
-            self._oriented[key] = a
-        return o.flips(a)
-
-    def _cropped(self, o, gradient, rows, cols):
-        """Contiguous oriented heights and gradient (P or Q) over ``rows`` and ``cols`` of
-        the oriented tile (a windowed sweep's crop to the core, method §4.6).  Made once
-        per orientation, over the rows and columns of its widest window (along an axis)
-        and steepest lines (s = 1), so that each direction of it takes a corner of them;
-        no whole-tile oriented copy."""
-        key = (o.key, gradient, rows.start, cols.start)
-        n, m = rows.stop - rows.start, cols.stop - cols.start
-        kept = self._crop
-        if kept is None or kept[0] != key or kept[1].shape[0] < n or kept[1].shape[1] < m:
-            self._crop = kept = None  # the previous orientation's copies go first
-            n_rows, n_cols = o.oriented_shape(self.z.shape)
-            _, r1, _, c1 = oriented_rect(o, self.z.shape, self.core)
-            widest = window_columns(self.radius, min(self.geometry.dx_ref, self.geometry.dy))
-            part = (slice(rows.start, max(rows.stop, min(n_rows, r1 + widest + 2))),
-                    slice(cols.start, max(cols.stop, min(n_cols, c1 + widest + 2))))
-            kept = self._crop = (key, np.ascontiguousarray(o.view(self.z)[part]),
-                                 np.ascontiguousarray(o.view(getattr(self, gradient))[part]))
-        return kept[1][:n, :m], kept[2][:n, :m]
+    def _sums(self):
+        """The accumulators as SkySums, made (zeros) when a sum starts."""
+        if self.SV is None:
+            shape = self.z.shape if self.sky is None else (self.sky.bands,) + self.z.shape
+            self.V, self.SV = np.zeros(shape), np.zeros(self.z.shape)
+        return SkySums(self.V, self.SV)
 
     def _sweep(self, phi, out=None):
         """Horizon tangents of azimuth phi at every cell (original orientation).
 
-        The line sweep runs in the oriented frame (method §4.1) and writes the
+        The line sweep runs in the oriented frame (method §4.1), reads the heights and
+        the gradient through their oriented views and writes the
         far field through an oriented view of H, an array in the tile's own
         orientation (``out``, whose every cell is written, or a new one); the near
         field (each cell's own ray over its first NEAR_COLUMNS columns, method §4.4)
@@ -158,18 +128,18 @@ class HorizonSweep:
             direction = None
             H.fill(-np.inf)
             H[~self.valid] = np.nan
-        elif crop is None:
-            if self._heights[0] != o.key:
-                self._heights = (o.key, np.ascontiguousarray(self._oriented_copy("z", o)))
-            surface = Surface(self._heights[1], self._oriented_copy(plan.gradient, o), self.inv_re)
-            direction = Direction(surface, plan.lines, plan.columns, plan.steps)
-            view = o.view(H)
         else:
-            # only the core's cells and the terrain ahead of them (method §4.6)
-            rows, cols, lines, columns, steps = crop
-            heights, gradient = self._cropped(o, plan.gradient, rows, cols)
+            # the sweep reads the heights and the gradient through their oriented views, as
+            # it writes H: no copy a direction or orientation (method §4.1)
+            heights, view = o.view(self.z), o.view(H)
+            gradient = o.view(getattr(self, plan.gradient))
+            lines, columns, steps = plan.lines, plan.columns, plan.steps
+            if crop is not None:
+                # only the core's cells and the terrain ahead of them (method §4.6)
+                rows, cols, lines, columns, steps = crop
+                heights, gradient = heights[rows, cols], gradient[rows, cols]
+                view = _outside_filled(view, rows, cols, -np.inf)
             direction = Direction(Surface(heights, gradient, self.inv_re), lines, columns, steps)
-            view = _outside_filled(o.view(H), rows, cols, -np.inf)
         with KERNEL_LOCK:
             if direction is not None:
                 self.K.sweep(direction, view,
@@ -240,22 +210,22 @@ class HorizonSweep:
     def add_radiance_from_tan(self, H, phi, weight, *, sector=None):
         """Add one sector's term from its tangents H: the closed form, or the sky's tables
         of sector ``sector`` (method §2)."""
-        normals = Normals(self.P, self.Q, self.C)
+        normals = Normals(self.P, self.Q)
         with KERNEL_LOCK:
             if self.sky is None:
                 self.K.radiance_from_tan(np.ascontiguousarray(H), normals, math.sin(phi),
-                                         math.cos(phi), weight, SkySums(self.V, self.SV),
+                                         math.cos(phi), weight, self._sums(),
                                          self._box)
             else:
                 self.K.radiance_from_tables(np.ascontiguousarray(H), normals, math.sin(phi),
                                             math.cos(phi), float(weight),
-                                            self.sky.sector(sector), SkySums(self.V, self.SV),
+                                            self.sky.sector(sector), self._sums(),
                                             self._box)
 
     def add_sky_view_from_tan(self, H, weight):
         """Add ``weight`` sin(max(Theta, 0)) to SV only: the sky-view factor without V."""
         with KERNEL_LOCK:
-            self.K.sine_from_tan(np.ascontiguousarray(H), weight, self.SV, self._box)
+            self.K.sine_from_tan(np.ascontiguousarray(H), weight, self._sums().sine, self._box)
 
     def radiance(self):
         """Sum of the weighted sector terms (V) and of the weighted sin(horizon) (for SVF).
@@ -264,8 +234,8 @@ class HorizonSweep:
         The accumulators themselves are handed over (no copy of two tile-sized arrays at
         a tile's peak); the sweep's sums start again from 0.
         """
-        V, SV = self.V, self.SV
-        self.V, self.SV = np.zeros(V.shape), np.zeros(SV.shape)  # calloc: no memory till used
+        V, SV = self._sums()
+        self.V = self.SV = None  # the next sum makes its own
         if V.ndim == 3 and V.shape[0] == 1:
             V = V[0]
         V[..., ~self.valid] = np.nan
@@ -334,8 +304,9 @@ def sky_radiance(z, geometry, n_sectors=DEFAULT_SECTORS, sector_value=SECTOR_CEN
 
 def _sectors(sweep, n_sectors, sky):
     """The sectors of a sum, in the order they are swept: (index, azimuth, weight, width as
-    sectors a turn), the n_sectors equal ones or a sky's tables' own.  Sectors of one octant
-    share an orientation, so they come together and the oriented heights are made once."""
+    sectors a turn), the n_sectors equal ones or a sky's tables' own, in orientation order
+    (the order of the sums since the sweep copied each orientation's heights once, kept so
+    that the sums stay the same bit for bit)."""
     if sky is None:
         phis = sector_azimuths(n_sectors)
         weights, widths = [1.0 / n_sectors] * len(phis), [n_sectors] * len(phis)

@@ -37,12 +37,13 @@ def radiance_from_tan(H, normals, sin_phi, cos_phi, weight, sky, box):
     cos(d) cos^2 T + sin(d)cos(eps) (pi/2 - T - sin T cos T), with
     T = max(Theta, 0, tangent plane), written with tan T only (one atan);
     ``sky.sine`` gets sin(max(Theta, 0)) for the sky-view factor.
-    ``normals``: (p, q, cos d) of the Horn normal; NaN cells (nodata) give
+    ``normals``: (p, q) of the Horn normal, cos d = 1 / sqrt(1 + p^2 + q^2) made here (a
+    tile-sized raster less to hold, method §1); NaN cells (nodata) give
     NaN, which the caller masks.  Only the cells of box = (r0, r1, c0, c1) are summed (a
     tile's core).
     """
     # a parallel loop's body takes arrays and scalars only
-    p, q, cos_slope = normals
+    p, q = normals
     radiance, sine = sky
     r0, r1, c0, c1 = box
     for r in prange(r0, r1):
@@ -50,14 +51,15 @@ def radiance_from_tan(H, normals, sin_phi, cos_phi, weight, sky, box):
         h_row = H[r, c0:c1]
         p_row = p[r, c0:c1]
         q_row = q[r, c0:c1]
-        c_row = cos_slope[r, c0:c1]
         v_row = radiance[r, c0:c1]
         s_row = sine[r, c0:c1]
         for c in range(c1 - c0):
             h = h_row[c]
             h = h if h > 0.0 else 0.0  # also NaN / -inf: nothing above the horizontal
-            cosd = c_row[c]
-            g = p_row[c] * sin_phi + q_row[c] * cos_phi
+            pc = p_row[c]
+            qc = q_row[c]
+            cosd = 1.0 / math.sqrt(1.0 + pc * pc + qc * qc)
+            g = pc * sin_phi + qc * cos_phi
             t = g if g > h else h
             c2 = 1.0 / (1.0 + t * t)
             v_row[c] += weight * (cosd * c2 - g * cosd * (HALF_PI - atan_pos(t) - t * c2))

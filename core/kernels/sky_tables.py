@@ -24,7 +24,7 @@ def radiance_from_tables(H, normals, sin_phi, cos_phi, weight, table, sky, box):
     """
     n_bands = table.shape[0]
     n = table.shape[1] - 1
-    p, q, cos_slope = normals
+    p, q = normals  # cos d from them, as radiance.radiance_from_tan
     radiance, sine = sky
     r0, r1, c0, c1 = box
     for r in prange(r0, r1):
@@ -39,7 +39,7 @@ def radiance_from_tables(H, normals, sin_phi, cos_phi, weight, table, sky, box):
             x = (1.0 - 1.0 / (1.0 + t)) * n
             k = min(int(x), n - 1)
             f = x - k
-            cosd = cos_slope[r, c]
+            cosd = 1.0 / math.sqrt(1.0 + pc * pc + qc * qc)
             for b in range(n_bands):
                 a = table[b, k, 0] * (1.0 - f) + table[b, k + 1, 0] * f
                 bs = table[b, k, 1] * (1.0 - f) + table[b, k + 1, 1] * f

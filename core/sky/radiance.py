@@ -23,9 +23,9 @@ def apply_albedo(V, albedo=1.0, interreflection=False):
     return np.where(np.isnan(denom), np.nan, out)
 
 
-# The Horn normal of every cell as the radiance kernel takes it (method §1):
-# p = dz/deast, q = dz/dnorth, cos_slope = cos(delta) = 1 / sqrt(1 + p^2 + q^2).
-Normals = namedtuple("Normals", ["p", "q", "cos_slope"])
+# The Horn normal of every cell as the radiance kernels take it (method §1): p = dz/deast,
+# q = dz/dnorth; the kernels make cos(delta) = 1 / sqrt(1 + p^2 + q^2) from them (no raster).
+Normals = namedtuple("Normals", ["p", "q"])
 
 # The accumulators of the sector sum (method §2): the weighted sector terms
 # (radiance V) and the weighted sin(max(horizon, 0)) (for the sky-view factor).
