@@ -8,7 +8,7 @@ sweep, or the far field's levels from the run's log).  The error rows come from
 scripts/far_field_accuracy.py (the far field against the exact unlimited sweep, in the core).
 Writes help/far_field_bench.md and the table between the markers in help/horizon.html.
 
-    python scripts/bench_far.py [--sizes 1000,2000,4000,10000,20000] [--no-accuracy] [--keep]
+    python scripts/bench_far.py [--sizes 1000,2000,4000,5000,10000,20000] [--no-accuracy] [--keep]
 
 --keep: the rows of sizes not run this time stay in the table from the page as it was, marked
 with the date of their run.
@@ -208,7 +208,7 @@ def write_help(lines):
 def main(argv=None):
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("--sizes", default=os.environ.get("SKYSHADE_BENCH_SIZES",
-                                                      "1000,2000,4000,10000,20000"))
+                                                      "1000,2000,4000,5000,10000,20000"))
     ap.add_argument("--no-accuracy", action="store_true")
     ap.add_argument("--accuracy-file", help="far_field_accuracy.py's printed table, run before")
     ap.add_argument("--keep", action="store_true",

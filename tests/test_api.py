@@ -140,7 +140,7 @@ def test_same_numbers_as_qgis_with_options(skyshade_provider, tmp_path):
 @pytest.mark.slow
 def test_same_numbers_as_qgis_big_tujunga(skyshade_provider, tmp_path):
     """Big Tujunga (1197 x 643, 30 m) at the defaults but 16 sectors, tiled differently:
-    bit-identical to processing.run.  The far field starts above 4096 x 4096 cells
+    bit-identical to processing.run.  The far field starts above 5,000 x 5,000 cells
     (core/horizon/far_field.py MIN_CELLS), so no shipped DEM takes it; a far-field raster is
     compared with the QGIS algorithm in test_same_numbers_as_qgis_with_the_far_field, and
     with the run in one process on a Dask cluster (tests/test_cluster.py)."""

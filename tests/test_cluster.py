@@ -158,7 +158,7 @@ def test_scheduler_that_is_not_there(tmp_path):
 @pytest.mark.parametrize("n", [int(os.environ.get("SKYSHADE_CLUSTER_N", "4000"))])
 def test_synthetic_with_a_worker_killed(skyshade_provider, tmp_path, n, monkeypatch):
     """An n x n synthetic DEM (1 m, 300 m relief) at the default tolerance, the far field
-    forced (core.horizon.far_field.MIN_CELLS lowered; 4,000^2 is just below where it starts), 8
+    forced (core.horizon.far_field.MIN_CELLS lowered; 4,000^2 is below where it starts), 8
     sectors: the two-worker cluster, one worker killed after the first tile arrives, gives
     the QGIS algorithm's output to 1e-6, as the run without a kill does, and nothing else is
     left in the folder.  The workers make their windows of the first pyramid level from

@@ -45,13 +45,13 @@ MIN_K, MAX_K = 16, 512
 # Rasters whose extent is below this many fine cells (diagonal) keep the plain sweep.
 MIN_EXTENT_CELLS = 512
 # Rasters of at most this many cells keep the plain sweep by default: one tile of
-# them fits in about 2 GB (120 bytes a cell), and there the unlimited sweep is
-# exact and faster than the window plus the levels (Big Tujunga, 8 sectors, one
-# thread, loaded machine: 1.8-2.1 s unlimited, 3.3-3.9 s with the far field; the
-# 4,000^2 fractal, 4 directions: 1.71 s unlimited, 4.17 s far field), so the
-# rasters the plain sweep already ran at the defaults run as fast as before.  The
-# environment variable SKYSHADE_FAR_FIELD_MIN_CELLS overrides it (benchmarks, tests).
-MIN_CELLS = int(os.environ.get("SKYSHADE_FAR_FIELD_MIN_CELLS", 4096 * 4096))
+# them fits in 2 GB (core.run.jobs.BYTES_PER_CELL), and there the unlimited sweep is
+# exact and faster than the window plus the levels.  5,000^2 (1 m fractal) through
+# qgis_process at the defaults (scripts/bench_far.py's run_size, load 1.6): 31.6 s and a
+# peak of 1.60 GiB (1.72 GB) in one tile, against 92.3 s and 1.05 GiB with the far field
+# (SKYSHADE_FAR_FIELD_MIN_CELLS=0); it started at 4,096^2 while the sweep held 120 bytes a
+# cell.  The environment variable overrides it (benchmarks, tests).
+MIN_CELLS = int(os.environ.get("SKYSHADE_FAR_FIELD_MIN_CELLS", 5000 * 5000))
 # The full-resolution window reaches this many first-level blocks past the
 # first level's start, so that no terrain falls between the two.
 OVERLAP_BLOCKS = 2

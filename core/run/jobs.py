@@ -35,10 +35,13 @@ from ..hillshade.shadows import (PAPER_SHADOW_WEIGHT, apply_point_shadow, point_
                                  shadow_radius)  # noqa: F401
 
 # working bytes per tile cell, the memory guard of every face (the QGIS algorithms import
-# them): float64 heights, normals, accumulators and the sweep's oriented crops (horizon,
-# pointshade); the sweep, GDAL's float32 copy and Byte output, the float64 result
-# (multihillshade), and its uint16 sums per ring of sources
-BYTES_PER_CELL = {"horizon": 120, "pointshade": 120, "multihillshade": 160}
+# them).  horizon: float64 heights, the gradient, the accumulators and the sector's tangents
+# (no oriented copy, method §4.7); measured through qgis_process at the defaults, one tile of
+# 5,000^2 (1 m fractal) peaked at 1.60 GiB and one of 1,000^2 at 0.39 GiB: 54 bytes a cell,
+# 64 with a margin.  pointshade: the same sweep and its shadow masks (120, not measured
+# since the sweep's copies went).  multihillshade: the sweep, GDAL's float32 copy and Byte
+# output, the float64 result, and its uint16 sums per ring of sources
+BYTES_PER_CELL = {"horizon": 64, "pointshade": 120, "multihillshade": 160}
 BYTES_PER_RING_CELL = 2
 # the two sums of an openness output (the sweep of -z comes after the first sweep is gone)
 OPENNESS_BYTES_PER_CELL = 16
