@@ -171,9 +171,7 @@ def main(argv=None):
     if not opts.no_far and os.environ.get("SKYSHADE_BENCH_FAR", "1") != "0":
         import bench_far
         for r in bench_far.main(["--keep"]):
-            rows.append((f"defaults, {r['n']:,} x {r['n']:,} fractal, 1 m cells",
-                         f"{r['seconds']:.0f} s, peak RSS {r['peak'] / 2 ** 30:.2f} GiB, "
-                         f"{r['path']}"))
+            rows.append(bench_far.benchmark_row(r))
     write_benchmarks(rows)
     if openness_rows:
         openness_vs_rvt.update_pages(openness_rows, load, openness_costs)

@@ -6,7 +6,8 @@ the defaults (48 sectors, automatic radius, TILE_SIZE 1024).  Per size: wall tim
 of the qgis_process process tree (sampled from /proc every 0.2 s), and the path taken (exact
 sweep, or the far field's levels from the run's log).  The error rows come from
 scripts/far_field_accuracy.py (the far field against the exact unlimited sweep, in the core).
-Writes help/far_field_bench.md and the table between the markers in help/horizon.html.
+Writes help/far_field_bench.md, the table between the markers in help/horizon.html and the
+rows of the sizes run in help/benchmarks.md (replaced by name).
 
     python scripts/bench_far.py [--sizes 1000,2000,4000,5000,10000,20000] [--no-accuracy] [--keep]
 
@@ -31,6 +32,7 @@ import qgisenv  # noqa: E402
 
 HELP_HTML = os.path.join(bench.ROOT, "help", "horizon.html")
 TABLE_MD = os.path.join(bench.ROOT, "help", "far_field_bench.md")
+BENCHMARKS_MD = os.path.join(bench.ROOT, "help", "benchmarks.md")
 BEGIN, END = "<!-- far-field table: scripts/bench_far.py -->", "<!-- /far-field table -->"
 
 
@@ -188,6 +190,36 @@ def help_html(lines):
     ) + "<pre>" + "\n".join(rest).strip() + "</pre>"
 
 
+def benchmark_row(r):
+    """help/benchmarks.md's (what, measured) of one size's result."""
+    return (f"defaults, {r['n']:,} x {r['n']:,} fractal, 1 m cells",
+            f"{r['seconds']:.0f} s, peak RSS {r['peak'] / 2 ** 30:.2f} GiB, {r['path']}")
+
+
+def update_benchmarks(results, path=BENCHMARKS_MD):
+    """The rows of the sizes run in help/benchmarks.md, replaced by name (a size new to it
+    goes after the last size row, in order); every other row stays as it was."""
+    if not os.path.exists(path):
+        return
+    with open(path, encoding="utf-8") as f:
+        lines = f.read().split("\n")
+    size_row = re.compile(r"\| defaults, ([\d,]+) x [\d,]+ fractal, 1 m cells \|")
+    for r in results:
+        what, value = benchmark_row(r)
+        new = f"| {what} | {value} |"
+        at = [i for i, line in enumerate(lines) if line.startswith(f"| {what} |")]
+        if at:
+            lines[at[0]] = new
+            continue
+        sizes = [(int(m.group(1).replace(",", "")), i) for i, line in enumerate(lines)
+                 for m in [size_row.match(line)] if m]
+        if sizes:
+            before = [i for n, i in sizes if n < r["n"]]
+            lines.insert(before[-1] + 1 if before else sizes[0][1], new)
+    with open(path, "w", encoding="utf-8") as f:
+        f.write("\n".join(lines))
+
+
 def write_help(lines):
     with open(TABLE_MD, "w", encoding="utf-8") as f:
         f.write(f"# Far field: size against time, memory and error\n\nWritten by "
@@ -223,6 +255,7 @@ def main(argv=None):
             results = json.load(f)
         write_help(table(results, _accuracy(a),
                          kept_rows({r["n"] for r in results}) if a.keep else None))
+        update_benchmarks(results)
         return results
     # warm-up (not timed): compiles, or loads from the cache, the exact and far-field kernels
     env = dict(bench.bench_env(), SKYSHADE_FAR_FIELD_MIN_CELLS="0")
@@ -248,6 +281,7 @@ def main(argv=None):
     lines = table(results, _accuracy(a), kept_rows({r["n"] for r in results}) if a.keep else None)
     print("\n".join(lines))
     write_help(lines)
+    update_benchmarks(results)
     return results
 
 

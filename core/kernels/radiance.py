@@ -30,6 +30,13 @@ def atan_pos(x):
     return HALF_PI - a if big else a
 
 
+@njit(cache=True, nogil=True, inline="always", error_model="numpy")
+def cos_slope(p, q):
+    """cos(delta) of the Horn normal (-p, -q, 1) (method §1), made where it is used: no
+    tile-sized raster of it is held."""
+    return 1.0 / math.sqrt(1.0 + p * p + q * q)
+
+
 @njit(cache=True, nogil=True, parallel=True, error_model="numpy")
 def radiance_from_tan(H, normals, sin_phi, cos_phi, weight, sky, box):
     """Add one sector of the sector sum (method §2) from its horizon tangents H.
@@ -37,10 +44,9 @@ def radiance_from_tan(H, normals, sin_phi, cos_phi, weight, sky, box):
     cos(d) cos^2 T + sin(d)cos(eps) (pi/2 - T - sin T cos T), with
     T = max(Theta, 0, tangent plane), written with tan T only (one atan);
     ``sky.sine`` gets sin(max(Theta, 0)) for the sky-view factor.
-    ``normals``: (p, q) of the Horn normal, cos d = 1 / sqrt(1 + p^2 + q^2) made here (a
-    tile-sized raster less to hold, method §1); NaN cells (nodata) give
-    NaN, which the caller masks.  Only the cells of box = (r0, r1, c0, c1) are summed (a
-    tile's core).
+    ``normals``: (p, q) of the Horn normal (cos d from them, :func:`cos_slope`); NaN cells
+    (nodata) give NaN, which the caller masks.  Only the cells of box = (r0, r1, c0, c1) are
+    summed (a tile's core).
     """
     # a parallel loop's body takes arrays and scalars only
     p, q = normals
@@ -58,7 +64,7 @@ def radiance_from_tan(H, normals, sin_phi, cos_phi, weight, sky, box):
             h = h if h > 0.0 else 0.0  # also NaN / -inf: nothing above the horizontal
             pc = p_row[c]
             qc = q_row[c]
-            cosd = 1.0 / math.sqrt(1.0 + pc * pc + qc * qc)
+            cosd = cos_slope(pc, qc)
             g = pc * sin_phi + qc * cos_phi
             t = g if g > h else h
             c2 = 1.0 / (1.0 + t * t)

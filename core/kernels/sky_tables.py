@@ -11,6 +11,8 @@ import math
 
 from numba import njit, prange
 
+from .radiance import cos_slope
+
 
 @njit(cache=True, nogil=True, parallel=True, error_model="numpy")
 def radiance_from_tables(H, normals, sin_phi, cos_phi, weight, table, sky, box):
@@ -24,7 +26,7 @@ def radiance_from_tables(H, normals, sin_phi, cos_phi, weight, table, sky, box):
     """
     n_bands = table.shape[0]
     n = table.shape[1] - 1
-    p, q = normals  # cos d from them, as radiance.radiance_from_tan
+    p, q = normals
     radiance, sine = sky
     r0, r1, c0, c1 = box
     for r in prange(r0, r1):
@@ -39,7 +41,7 @@ def radiance_from_tables(H, normals, sin_phi, cos_phi, weight, table, sky, box):
             x = (1.0 - 1.0 / (1.0 + t)) * n
             k = min(int(x), n - 1)
             f = x - k
-            cosd = 1.0 / math.sqrt(1.0 + pc * pc + qc * qc)
+            cosd = cos_slope(pc, qc)
             for b in range(n_bands):
                 a = table[b, k, 0] * (1.0 - f) + table[b, k + 1, 0] * f
                 bs = table[b, k, 1] * (1.0 - f) + table[b, k + 1, 1] * f
