@@ -5,7 +5,12 @@ defaults and cancels its feedback from another thread at given moments (reading 
 statistics, the pyramid, the tiles); prints, per moment, the seconds from the cancel to the
 algorithm's return and whether anything was left beside the DEM.
 
-    python scripts/bench_cancel.py DEM [--at 5,30,90]
+    python scripts/bench_cancel.py DEM [--at 5,30,90] [--warm SMALL_DEM]
+
+--warm: one run on SMALL_DEM first, not cancelled, so that the kernels are compiled, or loaded
+from Numba's cache, before the first cancel (this process imports them by the checkout's path,
+not by the plugin link qgis_process uses, so it has a cache of its own to fill after a kernel
+changes).
 """
 import argparse
 import os
@@ -60,6 +65,7 @@ def main(argv=None):
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("dem")
     ap.add_argument("--at", default="5,30,90", help="seconds after the start to cancel")
+    ap.add_argument("--warm", help="a small DEM run once before the cancels (not timed)")
     a = ap.parse_args(argv)
     os.environ.setdefault("QT_QPA_PLATFORM", "offscreen")
     from qgis.core import QgsApplication
@@ -68,6 +74,11 @@ def main(argv=None):
     app.initQgis()
     import make_model
     plugin = make_model.register_providers()  # noqa: F841  (keeps the provider alive)
+    if a.warm:
+        import processing
+        with tempfile.TemporaryDirectory() as d:
+            processing.run("skyshade:horizon", {"INPUT": a.warm, "BAND": 1,
+                                                "OUTPUT": os.path.join(d, "warm.tif")})
     rows = []
     for at in [float(s) for s in a.at.split(",") if s]:
         with tempfile.TemporaryDirectory() as d:

@@ -108,7 +108,8 @@ def cancel_rows(n, at="20,120"):
     """scripts/bench_cancel.py on the n x n DEM: how soon a cancel is answered."""
     env = dict(bench.bench_env(), QT_QPA_PLATFORM="offscreen")
     proc = subprocess.run([sys.executable, os.path.join(HERE, "bench_cancel.py"), dem(n),
-                           "--at", at], capture_output=True, text=True, env=env)
+                           "--at", at, "--warm", dem(1000)], capture_output=True, text=True,
+                          env=env)
     rows = [line for line in proc.stdout.splitlines() if line.startswith("cancel at")]
     return [f"{n:,} x {n:,}, " + line for line in rows] or [proc.stderr[-500:]]
 
