@@ -199,7 +199,7 @@ def benchmark_row(r):
 
 def update_benchmarks(results, path=BENCHMARKS_MD):
     """The rows of the sizes run in help/benchmarks.md, replaced by name (a size new to it
-    goes after the last size row, in order); every other row stays as it was."""
+    goes among the size rows, in order of size); every other row stays as it was."""
     if not os.path.exists(path):
         return
     with open(path, encoding="utf-8") as f:

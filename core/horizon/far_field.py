@@ -19,7 +19,6 @@ from its own height and its own position along the ray
 block keeping the steeper of its own vertex and its parent's, so the fine cells
 carry one vertex whatever the number of levels (O(1) per fine cell).
 """
-import functools
 import math
 import os
 from dataclasses import dataclass
@@ -254,9 +253,7 @@ class TileFarField:
         origin = (R0 + 1 - pads[0][0], C0 + 1 - pads[1][0])
         shape = (R1 - R0 + sum(pads[0]), C1 - C0 + sum(pads[1]))
         self._windows[li] = None  # the previous region's arrays go first
-        # no reference back to the tile's far field: a cycle would keep every tile's
-        # windows until Python's cyclic collector runs (GBs on a 10,000^2 run)
-        arrays = functools.partial(_level_arrays, self.pyramid, li, region, pads, (inner, mid))
+        arrays = _level_arrays(self.pyramid, li, region, pads, (inner, mid))
         window = LevelWindow(region, arrays, shape, g, (origin, (cn + 2, cm + 2), inner))
         self._windows[li] = window
         return window
@@ -292,11 +289,11 @@ def level_region(plan, li, level_shape, geometry, blocks, phi=None):
 
 class LevelWindow:
     """The part of one pyramid level a tile's sweep reads for the directions of one
-    region (``TileFarField._region``): ``arrays()`` makes its heights with their NaN
-    ring and the blocks' query heights (NaN elsewhere); ``shape``, ``geometry`` and
+    region (``TileFarField._region``): ``arrays`` its heights with their NaN ring and
+    the blocks' query heights (NaN elsewhere); ``shape``, ``geometry`` and
     ``where`` = (origin and shape of the window in the level's grid with its ring,
     slices of the tile's blocks); ``vertices`` the FarVertices the sweep writes, in the
-    window's frame.  Only the copies of one orientation are kept (method §4.1)."""
+    window's frame.  A direction reads and writes them through its oriented views."""
 
     def __init__(self, region, arrays, shape, geometry, where):
         self.region = region
@@ -305,14 +302,11 @@ class LevelWindow:
         self.geometry = geometry
         self.where = where
         self.vertices = FarVertices(np.empty(shape), np.empty(shape))
-        self._arrays = None
 
     def oriented(self, o):
         """(heights, query) seen in the frame of orientation o: views of the window's
-        arrays, made once (method §4.1)."""
-        if self._arrays is None:
-            self._arrays = self.arrays()
-        return tuple(o.view(a) for a in self._arrays)
+        arrays (method §4.1)."""
+        return tuple(o.view(a) for a in self.arrays)
 
 
 def _level_arrays(pyramid, li, region, pads, queries):
