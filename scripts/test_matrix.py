@@ -69,6 +69,37 @@ def junit_counts(path):
     return tests - failed - skipped, failed, skipped
 
 
+def junit_failures(path):
+    """["test id: first line of its message", ...] of the failing and erroring tests."""
+    if not os.path.exists(path):
+        return []
+    lines = []
+    for case in ET.parse(path).getroot().iter("testcase"):
+        for problem in list(case.findall("failure")) + list(case.findall("error")):
+            message = (problem.get("message") or "").strip().splitlines()
+            lines.append(f"{case.get('classname')}::{case.get('name')}: "
+                         f"{message[0][:300] if message else problem.tag}")
+            # pytest's "E   " lines: the assertion and the values it compared
+            lines += [f"    {e[:300]}" for e in (problem.text or "").splitlines()
+                      if e.startswith("E ")][:12]
+    return lines
+
+
+def log_tail(path, n=40):
+    with open(path, errors="replace") as f:
+        return f.readlines()[-n:]
+
+
+def report_failure(name):
+    """What a failed run's log holds, printed, since CI shows stdout and not build/matrix/."""
+    log = os.path.join(OUT, f"{name}.log")
+    failures = junit_failures(os.path.join(OUT, f"{name}.xml"))
+    print(f"   {name}: " + (f"{len(failures)} failing:" if failures else
+                            f"no failing test in the XML; the last lines of {log}:"), flush=True)
+    for line in failures or [line.rstrip() for line in log_tail(log)]:
+        print(f"   | {line}", flush=True)
+
+
 def run_suite(name, pytest_args, host_python):
     """One row of the table: dict with versions, counts, times and ok."""
     row = {"name": name, "build_s": None}
@@ -160,6 +191,8 @@ def main(argv=None):
         row = run_suite(name, pytest_args, args.host_python)
         print(f"   {row['versions']} {row['counts']} {minutes(row['test_s'])}"
               f" {'ok' if row['ok'] else 'FAILED: ' + row['note']}", flush=True)
+        if not row["ok"]:
+            report_failure(name)
         rows.append(row)
     text = table(rows, pytest_args)
     with open(os.path.join(OUT, "table.md"), "w") as f:
