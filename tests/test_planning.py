@@ -118,3 +118,16 @@ def test_a_tile_size_that_covers_the_raster_is_not_raised():
     assert p.raised is None and len(p.tiles) == 1 and p.halo == (282, 282)
     # a smaller one is raised, here to the whole raster
     assert planning.plan_run((300, 300), g, 2800.0, 100, 120).raised.size == 300
+
+
+def test_the_horizon_memory_guard_counts_openness_and_each_further_sky_band():
+    """A coloured sky sums V in three float64 bands (HorizonSweep's accumulators), an openness
+    output two sums more: the bytes per cell the tile rule and the refusal use."""
+    from skyshade.core.run import jobs
+    base = jobs.horizon_bytes_per_cell(jobs.horizon_settings())
+    coloured = jobs.horizon_settings(sky="overcast;spot:315,45,50,1,rgb=1/0.9/0.7")
+    assert coloured["sky"].bands == 3
+    assert jobs.horizon_bytes_per_cell(coloured) == base + 2 * jobs.SKY_BAND_BYTES_PER_CELL
+    opened = jobs.horizon_settings(negative_openness=True, v=False)
+    assert jobs.horizon_bytes_per_cell(opened) == base + jobs.OPENNESS_BYTES_PER_CELL
+    assert base == jobs.BYTES_PER_CELL["horizon"]

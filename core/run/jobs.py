@@ -45,6 +45,9 @@ BYTES_PER_CELL = {"horizon": 64, "pointshade": 120, "multihillshade": 160}
 BYTES_PER_RING_CELL = 2
 # the two sums of an openness output (the sweep of -z comes after the first sweep is gone)
 OPENNESS_BYTES_PER_CELL = 16
+# each band of a coloured sky after the first: its float64 sum of V (HorizonSweep's
+# accumulators are (bands, rows, cols))
+SKY_BAND_BYTES_PER_CELL = 8
 #: the horizon outputs a run can write (the API's names; QGIS's OUTPUT is "v")
 HORIZON_OUTPUTS = ("v", "sky_view", "horizons", "positive_openness", "negative_openness",
                    "sky_view_cosine", "horizons_grass")
@@ -127,14 +130,13 @@ def plan_job(algorithm, src, settings, cancelled=None, scene=None):
 
 def _plan_horizon(shape, geometry, scene, s):
     """The plan and outputs of skyshade:horizon, by the QGIS algorithm's rules: the point
-    shadow's exact reach only where V is asked for, the openness sums in the memory guard,
-    a sky's refined sectors (core.run.parameters.sky_tables)."""
+    shadow's exact reach only where V is asked for, the openness sums and a coloured sky's
+    bands in the memory guard (horizon_bytes_per_cell), a sky's refined sectors
+    (core.run.parameters.sky_tables)."""
     sh_az, sh_alt, sh_w = s["shadow"]
     min_r = shadow_radius(scene.relief, sh_alt) if sh_w > 0 and s["v"] else 0.0
-    openness = s["positive_openness"] or s["negative_openness"]
     plan = plan_horizon_run(shape, geometry, scene, s["radius"], s["tile_size"],
-                            s["tolerance"], BYTES_PER_CELL["horizon"]
-                            + OPENNESS_BYTES_PER_CELL * bool(openness), min_r)
+                            s["tolerance"], horizon_bytes_per_cell(s), min_r)
     n = s["sectors"]
     tables = parameters.sky_tables(s["sky"], n)
     s["tables"] = tables
@@ -154,6 +156,14 @@ def _plan_horizon(shape, geometry, scene, s):
                  "sky_view_cosine": ["cosine-weighted sky-view factor"],
                  "horizons_grass": grass_horizons.descriptions(s["horizon_step"])}
     return plan, [(name, described[name]) for name in HORIZON_OUTPUTS if s[name]]
+
+
+def horizon_bytes_per_cell(s):
+    """Working bytes per tile cell of skyshade:horizon at settings ``s``: the sweep's, an
+    openness output's sums, a coloured sky's further bands of V."""
+    openness = s["positive_openness"] or s["negative_openness"]
+    return (BYTES_PER_CELL["horizon"] + OPENNESS_BYTES_PER_CELL * bool(openness)
+            + SKY_BAND_BYTES_PER_CELL * (s["sky"].bands - 1))
 
 
 def _plan_shadows(algorithm, shape, geometry, scene, s):
