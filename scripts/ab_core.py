@@ -20,6 +20,7 @@ The base's core is exported (``git archive``) to a temporary folder and imported
 package ``oldcore`` beside this checkout's ``skyshade.core``.
 """
 import argparse
+import gc
 import importlib
 import math
 import os
@@ -209,9 +210,15 @@ def speed_radii(z, g):
                     ("3,000 m", 3000.0, False)]
 
 
+# the speed and memory A/B's sums: skyshade:horizon's at its defaults, V alone (no SKY_VIEW
+# output; until 2026-12-25 the A/B summed the sky-view factor too)
+AT_DEFAULTS = dict(sky_view=False)
+
+
 def speed(old, repeats, n=1000, sectors=32):
-    """Interleaved old / new runs, best of ``repeats`` each, by wall and by CPU time (all
-    threads: less sensitive to a loaded machine), with the load average."""
+    """Interleaved old / new runs of V at the defaults (AT_DEFAULTS), best of ``repeats``
+    each, by wall and by CPU time (all threads: less sensitive to a loaded machine), with
+    the load average."""
     z = spectral_fractal(n, n, seed=1, relief=1500.0)
     g = GridGeometry.projected(n, 30.0, 30.0)
     out = []
@@ -226,7 +233,8 @@ def speed(old, repeats, n=1000, sectors=32):
             pair = (("old", old), ("new", new))
             for name, mod in pair if repeat % 2 == 0 else pair[::-1]:
                 t0, c0 = time.perf_counter(), time.process_time()
-                mod.sky_radiance(z, g, sectors, radius=radius, curvature=curvature)
+                mod.sky_radiance(z, g, sectors, radius=radius, curvature=curvature,
+                                 **AT_DEFAULTS)
                 best[name, "wall"] = min(best[name, "wall"], time.perf_counter() - t0)
                 best[name, "cpu"] = min(best[name, "cpu"], time.process_time() - c0)
         ns = {k: v / (n * n * sectors) * 1e9 for k, v in best.items()}
@@ -241,7 +249,8 @@ def speed(old, repeats, n=1000, sectors=32):
 
 
 def memory(old, n=1500, sectors=32):
-    """Traced peak bytes a cell of one ``sky_radiance`` of each core (tracemalloc: NumPy's
+    """Traced peak bytes a cell of one ``sky_radiance`` of each core at the defaults
+    (AT_DEFAULTS; tracemalloc: NumPy's
     arrays, the heights allocated before it), 1,500^2 fractal, unlimited and 15,000 m (a
     third of the side: the windowed sweep).  Deterministic, unlike a time: a change of a few
     bytes a cell shows."""
@@ -253,8 +262,9 @@ def memory(old, n=1500, sectors=32):
         peaks = {}
         for name, mod in (("old", old), ("new", new)):
             mod.sky_radiance(z[:64, :64], g.rows(0, 64), 4, radius=radius)  # compile / load
+            gc.collect()  # no garbage of the runs before freed during the traced one
             tracemalloc.start()
-            mod.sky_radiance(z, g, sectors, radius=radius)
+            mod.sky_radiance(z, g, sectors, radius=radius, **AT_DEFAULTS)
             peaks[name] = tracemalloc.get_traced_memory()[1] / z.size
             tracemalloc.stop()
         out.append(f"{n} x {n}, radius {radius:,.0f} m, {sectors} sectors: traced peak old "

@@ -296,3 +296,24 @@ def test_the_direct_march_is_the_exact_grid_line_search_within_the_radius(radius
         both = np.isfinite(truth)
         worst = max(worst, float(np.max(np.abs(got[both] - truth[both]), initial=0.0)))
     assert worst <= 1e-9, worst
+
+
+@pytest.mark.parametrize("sky", [None, "overcast;spot:315,45,50,1,rgb=1/0.9/0.7"])
+def test_v_without_the_sky_view_factor_is_the_same_v(sky):
+    """A run that writes no sky-view factor (skyshade:horizon's default) sums no sine and
+    holds no accumulator for it: its V is the V of the run that does, bit for bit, under the
+    uniform sky's closed form and under a coloured sky's tables; with radiance=False the
+    sky-view factor alone is the same SVF."""
+    z = fractal(40, 36, seed=5, relief=300.0)
+    z[7, 9] = np.nan
+    g = GridGeometry.projected(40, 10.0, -10.0)
+    V, SVF = sky_radiance(z, g, 16, sky=sky)
+    V_alone, none = sky_radiance(z, g, 16, sky=sky, sky_view=False)
+    assert none is None and SVF is not None
+    assert np.array_equal(V_alone, V, equal_nan=True)
+    assert np.isnan(V_alone[..., 7, 9]).all()
+    nothing, SVF_alone = sky_radiance(z, g, 16, sky=sky, radiance=False)
+    assert nothing is None and np.array_equal(SVF_alone, SVF, equal_nan=True)
+    sweep = HorizonSweep(z, g)
+    sweep.start_sums(radiance=True, sky_view=False)
+    assert sweep.SV.nbytes == 0

@@ -87,6 +87,46 @@ def test_walls_found_only_where_they_stand():
     assert sweep_needs(zf, gf) == (NEAR_COLUMNS, 1)
 
 
+def _walls_by_definition(z, g, reach):
+    """WALL_SLOPE's walls and the cells within ``reach`` of one, cell by cell."""
+    from skyshade.core.horizon.refine import WALL_SLOPE
+    n, m = z.shape
+    wall = np.zeros((n, m), dtype=bool)
+    for r in range(n):
+        for c in range(m):
+            for dr, dc in ((0, 1), (1, 0), (1, 1), (1, -1)):
+                if 0 <= r + dr < n and 0 <= c + dc < m:
+                    d = np.hypot(dc * g.dx_rows[r], dr * g.dy)
+                    if abs(z[r + dr, c + dc] - z[r, c]) > WALL_SLOPE * d:  # NaN: False
+                        wall[r, c] = wall[r + dr, c + dc] = True
+    near = np.zeros_like(wall)
+    for r in range(n):
+        for c in range(m):
+            near[r, c] = (not np.isnan(z[r, c])) and wall[max(0, r - reach):r + reach + 1,
+                                                          max(0, c - reach):c + reach + 1].any()
+    return near
+
+
+@pytest.mark.parametrize("seed", range(4))
+def test_walls_and_their_reach_match_the_definition(seed, monkeypatch):
+    """wall_cells' blocks of rows (of 8 here, so that steps cross them) and its dilations
+    (a byte a cell) find the cells of the definition: steps to the 8 neighbours, NaN
+    never a wall, the square of the reach clipped at the edges; on geographic rows too."""
+    from skyshade.core.horizon import refine
+    monkeypatch.setattr(refine, "WALL_BLOCK_ROWS", 8)
+    rng = np.random.default_rng(seed)
+    n, m = 30 + 7 * seed, 41 - 5 * seed
+    z = rng.normal(0.0, 1.0, (n, m)).cumsum(axis=0) * 3.0
+    z[rng.random((n, m)) < 0.05] = np.nan
+    z[n // 2:, m // 3:] += 40.0
+    g = (GridGeometry.geographic(n, 52.0, 0.0001, -0.0001) if seed % 2 else
+         GridGeometry.projected(n, 2.0, -3.0))
+    for reach in (0, 1, 3, 7, 16):
+        got = wall_cells(z, g, reach=reach)
+        assert np.array_equal(got, _walls_by_definition(z, g, reach)), reach
+    assert got.any() and not got.all()
+
+
 def test_a_tile_without_walls_is_swept_as_before(monkeypatch):
     """No wall: bit for bit the sweep of 8 columns and one ray a sector."""
     z, g = S.fractal_dem(64, 64, cell=30.0, seed=3, beta=3.6, relief=600.0)

@@ -78,6 +78,7 @@ class HorizonSweep:
         # accumulators of the weighted sector terms and sin(horizon) (method §2), made when
         # a sum starts (``_sums``): none is held while a sum's result is handed over
         self.V = self.SV = None
+        self._summed = (True, True)   # which of V and SV the sum in progress adds to
         self.core = None if core is None else tuple(int(x) for x in core)
         # the cells whose near field and sector terms are summed: the core's (the others
         # are not written)
@@ -98,11 +99,20 @@ class HorizonSweep:
         self.sky = tables
         self.V = self.SV = None
 
+    def start_sums(self, radiance=True, sky_view=True):
+        """Start a sum: the accumulators of V (``radiance``) and of the sky-view factor's
+        sine (``sky_view``), zeros; one not asked for has no columns, so it holds no memory
+        and the kernels leave it (method §2: a run that writes no sky-view factor)."""
+        rows, cols = self.z.shape
+        bands = () if self.sky is None else (self.sky.bands,)
+        self.V = np.zeros(bands + (rows, cols if radiance else 0))
+        self.SV = np.zeros((rows, cols if sky_view else 0))
+        self._summed = (radiance, sky_view)
+
     def _sums(self):
-        """The accumulators as SkySums, made (zeros) when a sum starts."""
+        """The accumulators as SkySums, made (both, zeros) where no sum has started."""
         if self.SV is None:
-            shape = self.z.shape if self.sky is None else (self.sky.bands,) + self.z.shape
-            self.V, self.SV = np.zeros(shape), np.zeros(self.z.shape)
+            self.start_sums()
         return SkySums(self.V, self.SV)
 
     def _sweep(self, phi, out=None):
@@ -163,24 +173,15 @@ class HorizonSweep:
         """
         return self._sweep(phi, out)
 
-    def add_sector(self, phi, weight, sector_value=SECTOR_CENTRE, n_sectors=None, *,
-                   sector=None, out=None):
-        """Add ``weight`` x the sector radiance of azimuth phi to V (and SV).
+    def sector_tan(self, phi, sector_value=SECTOR_CENTRE, n_sectors=None, out=None):
+        """The horizon tangent raster of the sector at azimuth phi.
 
         SECTOR_CENTRE: one ray at the sector centre (unbiased, the default);
         SECTOR_MEAN / SECTOR_MAX: the mean or maximum horizon angle of
         SUB_RAYS rays spread across the sector (the paper's two options;
         ``n_sectors`` may be fractional: 2 pi / the sector's width).
-        ``sector``: the index of the sector in the sky's tables (with a sky).
-        Returns the sector's horizon tangent raster (``out``, as in :meth:`horizon_tan`).
+        ``out`` as in :meth:`horizon_tan`.
         """
-        H = self.sector_tan(phi, sector_value, n_sectors, out)
-        self.add_radiance_from_tan(H, phi, weight, sector=sector)
-        return H
-
-    def sector_tan(self, phi, sector_value=SECTOR_CENTRE, n_sectors=None, out=None):
-        """The horizon tangent raster of the sector at azimuth phi (see :meth:`add_sector`;
-        ``out`` as in :meth:`horizon_tan`)."""
         if sector_value == SECTOR_CENTRE:
             return self.horizon_tan(phi, out)
         acc = self.sector_horizon_tan(phi, n_sectors, sector_value)
@@ -228,7 +229,8 @@ class HorizonSweep:
             self.K.sine_from_tan(np.ascontiguousarray(H), weight, self._sums().sine, self._box)
 
     def radiance(self):
-        """Sum of the weighted sector terms (V) and of the weighted sin(horizon) (for SVF).
+        """Sum of the weighted sector terms (V) and of the weighted sin(horizon) (for SVF),
+        each None where :meth:`start_sums` did not ask for it.
 
         Under a sky of one band V is ``(rows, cols)``; of three, ``(3, rows, cols)``.
         The accumulators themselves are handed over (no copy of two tile-sized arrays at
@@ -238,8 +240,10 @@ class HorizonSweep:
         self.V = self.SV = None  # the next sum makes its own
         if V.ndim == 3 and V.shape[0] == 1:
             V = V[0]
-        V[..., ~self.valid] = np.nan
-        SV[~self.valid] = np.nan
+        V, SV = [a if summed else None for a, summed in zip((V, SV), self._summed)]
+        for a in (V, SV):
+            if a is not None:
+                a[..., ~self.valid] = np.nan
         return V, SV
 
 
@@ -256,9 +260,9 @@ def sky_radiance(z, geometry, n_sectors=DEFAULT_SECTORS, sector_value=SECTOR_CEN
 
     Returns ``(V, SVF)``: V = 1 on an open plain; SVF = 1 - mean sin(max(Theta, 0)),
     the plain visible-sky fraction.  ``radiance=False``: V is not summed (None is
-    returned for it; the sky-view factor then costs one cheap sum per sector), and
-    ``sky_view=False`` with it: nor is SVF (None), for a run that wants only the
-    horizons (``horizon_sink``).  ``horizon_sink(i, H)`` (optional) receives
+    returned for it; the sky-view factor then costs one cheap sum per sector);
+    ``sky_view=False``: nor is SVF (None; no accumulator held, no sine summed), and with
+    both False only the horizons are made (``horizon_sink``).  ``horizon_sink(i, H)`` (optional) receives
     each sector's horizon tangent raster (-inf where nothing is known ahead): one array,
     written again for the next sector, so a sink copies what it keeps.
     ``progress(k, n)`` is called after each sector (k done); if it returns True the
@@ -284,22 +288,27 @@ def sky_radiance(z, geometry, n_sectors=DEFAULT_SECTORS, sector_value=SECTOR_CEN
     # sky only (a sky's sector tables integrate its radiance over the sector's one horizon)
     sub = (sweep.sub_rays if sector_value == SECTOR_CENTRE and (radiance or sky_view)
            and sky is None else 1)
-    # each sector's tangents, and a wall tile's sub-rays', are written into one raster each,
-    # made once: no tile-sized raster allocated (and its pages faulted) per direction
-    how = SectorSum(sub, sector_value, radiance, sky_view, np.empty(sweep.z.shape),
-                    np.empty(sweep.z.shape) if sub > 1 else None)
+    # every ray's tangents, the sector's centre ray's and then a wall tile's sub-rays', are
+    # written into one raster, made once: no tile-sized raster allocated (and its pages
+    # faulted) per direction or ray
+    how = SectorSum(sub, sector_value, radiance, sky_view, np.empty(sweep.z.shape))
+    if radiance or sky_view:
+        sweep.start_sums(radiance, sky_view)
     for done, (i, phi, w, width) in enumerate(sectors):
-        _add_sector(sweep, how, phi, w, width, None if sky is None else i)
+        sector = None if sky is None else i
+        _add_centre_ray(sweep, how, phi, w, width, sector)
         if horizon_sink is not None:
-            horizon_sink(i, how.H)
+            horizon_sink(i, how.H)   # before the sub-rays write over the centre ray's
+        _add_sub_rays(sweep, how, phi, w, width, sector)
         if progress is not None and progress(done + 1, len(sectors)):
             raise InterruptedError("cancelled")
     del how
+    if not (radiance or sky_view):
+        return None, None
     V, SV = sweep.radiance()
     if radiance and sub > 1:
         np.minimum(V, 1.0, out=V)  # a wall tile's sub-ray weights sum to 1 within rounding
-    return (V if radiance else None), (np.subtract(1.0, SV, out=SV) if radiance or sky_view
-                                       else None)
+    return V, (None if SV is None else np.subtract(1.0, SV, out=SV))
 
 
 def _sectors(sweep, n_sectors, sky):
@@ -319,32 +328,35 @@ def _sectors(sweep, n_sectors, sky):
 
 
 # What every sector of one sum (sky_radiance) does alike: ``sub`` rays a sector (1: the
-# centre ray only), the sector value, whether V and SVF are summed, and the rasters the
-# tangents are written into, made once per tile: ``H`` the centre ray's, ``rays`` a wall
-# tile's sub-rays' (None without).
-SectorSum = namedtuple("SectorSum", ["sub", "sector_value", "radiance", "sky_view", "H", "rays"])
+# centre ray only), the sector value, whether V and SVF are summed, and the raster every
+# ray's tangents are written into, made once per tile (``H``).
+SectorSum = namedtuple("SectorSum", ["sub", "sector_value", "radiance", "sky_view", "H"])
 
 
-def _add_sector(sweep, how, phi, w, width, sector):
-    """One sector of weight ``w`` into the sweep's sums, as ``how`` (a SectorSum) says: its
-    centre ray and, with ``how.sub`` > 1, the sub-rays beside it, each of weight
-    ``w / how.sub``; the centre ray's horizons into ``how.H``, each sub-ray's into
-    ``how.rays``."""
-    w_ray = w / how.sub
+def _add_ray(sweep, how, H, phi, w_ray, sector):
+    """One ray's tangents ``H`` of weight ``w_ray`` into the sums ``how`` (a SectorSum)
+    asks for."""
     if how.radiance:
-        sweep.add_sector(phi, w_ray, how.sector_value, width, sector=sector, out=how.H)
-    else:
-        sweep.sector_tan(phi, how.sector_value, width, out=how.H)
-        if how.sky_view:
-            sweep.add_sky_view_from_tan(how.H, w_ray)
+        sweep.add_radiance_from_tan(H, phi, w_ray, sector=sector)
+    elif how.sky_view:
+        sweep.add_sky_view_from_tan(H, w_ray)
+
+
+def _add_centre_ray(sweep, how, phi, w, width, sector):
+    """The sector's centre ray (or its sector value's sub-rays, SECTOR_MEAN / SECTOR_MAX),
+    its tangents into ``how.H``, of weight ``w / how.sub`` into the sums."""
+    _add_ray(sweep, how, sweep.sector_tan(phi, how.sector_value, width, out=how.H), phi,
+             w / how.sub, sector)
+
+
+def _add_sub_rays(sweep, how, phi, w, width, sector):
+    """With ``how.sub`` > 1 (a wall tile, method §4.8), the sub-rays beside the centre ray,
+    each of weight ``w / how.sub``, their tangents written over ``how.H`` one after
+    another."""
     for j, phi_j in enumerate(sub_ray_azimuths(phi, width, how.sub) if how.sub > 1 else ()):
         if j == how.sub // 2:
-            continue  # the centre ray, counted above
-        if how.radiance:
-            sweep.add_radiance_from_tan(sweep.horizon_tan(phi_j, how.rays), phi_j, w_ray,
-                                        sector=sector)
-        else:
-            sweep.add_sky_view_from_tan(sweep.horizon_tan(phi_j, how.rays), w_ray)
+            continue  # the centre ray, counted by _add_centre_ray
+        _add_ray(sweep, how, sweep.horizon_tan(phi_j, how.H), phi_j, w / how.sub, sector)
 
 
 def horizon_degrees(H):

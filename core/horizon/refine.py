@@ -26,36 +26,60 @@ WALL_NEAR_COLUMNS = 64
 SUB_RAYS = 3
 
 
+# rows of heights whose steps wall_cells compares at a time: its float64 temporaries are
+# this many rows, not the tile's
+WALL_BLOCK_ROWS = 256
+
+
 def wall_cells(z, geometry, reach=WALL_REACH, slope=WALL_SLOPE):
     """Boolean mask of the cells of ``z`` within ``reach`` cells of a wall (see WALL_SLOPE).
 
     NaN cells are never selected and never make a wall.  O(cells): one pass per
-    neighbour offset and a summed-area table for the reach.
+    neighbour offset, in blocks of WALL_BLOCK_ROWS rows, and the square of the reach as
+    a dilation along the rows, then along the columns; every array of the tile's size is
+    Boolean (a byte a cell), so that the test costs no more memory than the sweep holds.
     """
     z = np.asarray(z, dtype=np.float64)
     n, m = z.shape
     dx = np.asarray(geometry.dx_rows, dtype=np.float64)[:, None]
     dy = float(geometry.dy)
-    zp = np.pad(z, 1, constant_values=np.nan)
-    wp = np.zeros((n + 2, m + 2), dtype=bool)  # walls, padded: both ends of a step
-    with np.errstate(invalid="ignore"):
-        for dr, dc in ((0, 1), (1, 0), (1, 1), (1, -1)):
-            near = zp[1 + dr:1 + dr + n, 1 + dc:1 + dc + m]
-            steep = np.abs(near - z) > slope * np.hypot(dc * dx, dr * dy)  # NaN: False
-            wp[1:-1, 1:-1] |= steep
-            wp[1 + dr:1 + dr + n, 1 + dc:1 + dc + m] |= steep
-    wall = wp[1:-1, 1:-1]
+    wall = np.zeros((n, m), dtype=bool)  # both ends of a step
+    # (dr, dc): the neighbour (r + dr, c + dc) of cell (r, c); cells and neighbours as the
+    # column slices of both
+    for dr, dc in ((0, 1), (1, 0), (1, 1), (1, -1)):
+        cells = slice(max(0, -dc), m - max(0, dc))
+        near = slice(max(0, dc), m - max(0, -dc))
+        for r0 in range(0, n - dr, WALL_BLOCK_ROWS):
+            r1 = min(r0 + WALL_BLOCK_ROWS, n - dr)
+            with np.errstate(invalid="ignore"):
+                step = np.abs(z[r0 + dr:r1 + dr, near] - z[r0:r1, cells])
+                steep = step > slope * np.hypot(dc * dx[r0:r1], dr * dy)  # NaN: False
+            wall[r0:r1, cells] |= steep
+            wall[r0 + dr:r1 + dr, near] |= steep
     if not wall.any():
         return wall
-    # within reach of a wall: the wall count of the (2 reach + 1)^2 square > 0
-    s = np.zeros((n + 1, m + 1), dtype=np.int64)
-    s[1:, 1:] = np.cumsum(np.cumsum(wall, axis=0), axis=1)
-    r0 = np.clip(np.arange(n) - reach, 0, n)
-    r1 = np.clip(np.arange(n) + reach + 1, 0, n)
-    c0 = np.clip(np.arange(m) - reach, 0, m)
-    c1 = np.clip(np.arange(m) + reach + 1, 0, m)
-    count = (s[r1][:, c1] - s[r0][:, c1] - s[r1][:, c0] + s[r0][:, c0])
-    return (count > 0) & ~np.isnan(z)
+    # within reach of a wall: a wall in the (2 reach + 1)^2 square around the cell
+    _dilate(wall, reach, axis=1)
+    _dilate(wall, reach, axis=0)
+    wall &= ~np.isnan(z)
+    return wall
+
+
+def _dilate(mask, reach, axis):
+    """``mask`` (Boolean) made True, in place, within ``reach`` cells along ``axis`` of a
+    True cell: shifts of 1, 2, 4, ... cells, each OR-ed with the mask before it, so that the
+    reach grows to 1, 3, 7, ... and then by what is left."""
+    done, shift = 0, 1
+    while done < reach:
+        k = min(shift, reach - done)
+        before = mask.copy()
+        ahead = [slice(None)] * mask.ndim
+        behind = [slice(None)] * mask.ndim
+        ahead[axis], behind[axis] = slice(k, None), slice(None, -k)
+        mask[tuple(ahead)] |= before[tuple(behind)]
+        mask[tuple(behind)] |= before[tuple(ahead)]
+        done += k
+        shift *= 2
 
 
 def sweep_needs(z, geometry, core=None):

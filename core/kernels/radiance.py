@@ -37,13 +37,23 @@ def cos_slope(p, q):
     return 1.0 / math.sqrt(1.0 + p * p + q * q)
 
 
+@njit(cache=True, nogil=True, inline="always")
+def sums_sine(sine):
+    """Whether a radiance kernel adds the sky-view factor's sine to ``sine``: an array of
+    no columns asks for none (core.horizon.horizons.HorizonSweep.start_sums), which saves
+    its 8 bytes a cell, and a square root a cell and direction, where no sky-view factor is
+    written (method §2)."""
+    return sine.shape[1] > 0
+
+
 @njit(cache=True, nogil=True, parallel=True, error_model="numpy")
 def radiance_from_tan(H, normals, sin_phi, cos_phi, weight, sky, box):
     """Add one sector of the sector sum (method §2) from its horizon tangents H.
 
     cos(d) cos^2 T + sin(d)cos(eps) (pi/2 - T - sin T cos T), with
     T = max(Theta, 0, tangent plane), written with tan T only (one atan);
-    ``sky.sine`` gets sin(max(Theta, 0)) for the sky-view factor.
+    ``sky.sine`` gets sin(max(Theta, 0)) for the sky-view factor, unless it has no columns
+    (:func:`sums_sine`: a run that writes no sky-view factor).
     ``normals``: (p, q) of the Horn normal (cos d from them, :func:`cos_slope`); NaN cells
     (nodata) give NaN, which the caller masks.  Only the cells of box = (r0, r1, c0, c1) are
     summed (a tile's core).
@@ -51,6 +61,7 @@ def radiance_from_tan(H, normals, sin_phi, cos_phi, weight, sky, box):
     # a parallel loop's body takes arrays and scalars only
     p, q = normals
     radiance, sine = sky
+    with_sine = sums_sine(sine)
     r0, r1, c0, c1 = box
     for r in prange(r0, r1):
         # the box's part of each row, indexed from 0: a loop LLVM vectorises
@@ -58,7 +69,7 @@ def radiance_from_tan(H, normals, sin_phi, cos_phi, weight, sky, box):
         p_row = p[r, c0:c1]
         q_row = q[r, c0:c1]
         v_row = radiance[r, c0:c1]
-        s_row = sine[r, c0:c1]
+        s_row = sine[r, c0:c1]   # empty without the sine sum
         for c in range(c1 - c0):
             h = h_row[c]
             h = h if h > 0.0 else 0.0  # also NaN / -inf: nothing above the horizontal
@@ -69,4 +80,5 @@ def radiance_from_tan(H, normals, sin_phi, cos_phi, weight, sky, box):
             t = g if g > h else h
             c2 = 1.0 / (1.0 + t * t)
             v_row[c] += weight * (cosd * c2 - g * cosd * (HALF_PI - atan_pos(t) - t * c2))
-            s_row[c] += weight * (h / math.sqrt(1.0 + h * h))
+            if with_sine:
+                s_row[c] += weight * (h / math.sqrt(1.0 + h * h))

@@ -11,7 +11,7 @@ import math
 
 from numba import njit, prange
 
-from .radiance import cos_slope
+from .radiance import cos_slope, sums_sine
 
 
 @njit(cache=True, nogil=True, parallel=True, error_model="numpy")
@@ -20,7 +20,8 @@ def radiance_from_tables(H, normals, sin_phi, cos_phi, weight, table, sky, box):
 
     ``table``: the sector's ``(bands, n + 1, 3)`` tables (A, Bs, Bc) at ``u_k = k / n``;
     ``sky``: SkySums whose ``radiance`` is ``(bands, rows, cols)`` and ``sine`` gets
-    sin(max(Theta, 0)) for the sky-view factor.  T = max(Theta, 0, tangent plane) as for the
+    sin(max(Theta, 0)) for the sky-view factor (unless it has no columns, as in
+    ``radiance_from_tan``).  T = max(Theta, 0, tangent plane) as for the
     uniform sky; NaN cells (nodata) give NaN, which the caller masks.  Only the cells of
     box = (r0, r1, c0, c1) are summed (a tile's core).
     """
@@ -28,6 +29,7 @@ def radiance_from_tables(H, normals, sin_phi, cos_phi, weight, table, sky, box):
     n = table.shape[1] - 1
     p, q = normals
     radiance, sine = sky
+    with_sine = sums_sine(sine)
     r0, r1, c0, c1 = box
     for r in prange(r0, r1):
         for c in range(c0, c1):
@@ -47,4 +49,5 @@ def radiance_from_tables(H, normals, sin_phi, cos_phi, weight, table, sky, box):
                 bs = table[b, k, 1] * (1.0 - f) + table[b, k + 1, 1] * f
                 bc = table[b, k, 2] * (1.0 - f) + table[b, k + 1, 2] * f
                 radiance[b, r, c] += weight * (cosd * (a - pc * bs - qc * bc))
-            sine[r, c] += weight * (h / math.sqrt(1.0 + h * h))
+            if with_sine:
+                sine[r, c] += weight * (h / math.sqrt(1.0 + h * h))
