@@ -250,9 +250,9 @@ def speed(old, repeats, n=1000, sectors=32):
 
 def memory(old, n=1500, sectors=32):
     """Traced peak bytes a cell of one ``sky_radiance`` of each core at the defaults
-    (AT_DEFAULTS; tracemalloc: NumPy's
-    arrays, the heights allocated before it), 1,500^2 fractal, unlimited and 15,000 m (a
-    third of the side: the windowed sweep).  Deterministic, unlike a time: a change of a few
+    (AT_DEFAULTS; tracemalloc: NumPy's arrays, the sweep's float64 copy of the heights
+    among them, the fractal being in Fortran order, as a run holds its float64 heights),
+    1,500^2 fractal, unlimited and 15,000 m (a third of the side: the windowed sweep).  Deterministic, unlike a time: a change of a few
     bytes a cell shows."""
     import tracemalloc
     z = spectral_fractal(n, n, seed=1, relief=1500.0)
@@ -268,7 +268,8 @@ def memory(old, n=1500, sectors=32):
             peaks[name] = tracemalloc.get_traced_memory()[1] / z.size
             tracemalloc.stop()
         out.append(f"{n} x {n}, radius {radius:,.0f} m, {sectors} sectors: traced peak old "
-                   f"{peaks['old']:.1f} B, new {peaks['new']:.1f} B a cell (heights not counted)")
+                   f"{peaks['old']:.1f} B, new {peaks['new']:.1f} B a cell (the sweep's float64 "
+                   "heights included)")
     return out
 
 
