@@ -7,8 +7,8 @@ algorithm's return and whether anything was left beside the DEM.
 
     python scripts/bench_cancel.py DEM [--at 5,30,90] [--warm SMALL_DEM]
 
---warm: one run on SMALL_DEM first, not cancelled, so that the kernels are compiled, or loaded
-from Numba's cache, before the first cancel (this process imports them by the checkout's path,
+--warm: runs on SMALL_DEM first, not cancelled, one exact and one with the far field, so that
+the kernels are compiled, or loaded from Numba's cache, before the first cancel (this process imports them by the checkout's path,
 not by the plugin link qgis_process uses, so it has a cache of its own to fill after a kernel
 changes).
 """
@@ -76,9 +76,16 @@ def main(argv=None):
     plugin = make_model.register_providers()  # noqa: F841  (keeps the provider alive)
     if a.warm:
         import processing
-        with tempfile.TemporaryDirectory() as d:
-            processing.run("skyshade:horizon", {"INPUT": a.warm, "BAND": 1,
-                                                "OUTPUT": os.path.join(d, "warm.tif")})
+        from skyshade.core.horizon import far_field  # the checkout (make_model's _pkg)
+        # twice: the exact sweep, then the far field (a small DEM keeps the exact sweep unless
+        # the far field's threshold is lowered), so that a large DEM's cancel compiles nothing
+        kept = far_field.MIN_CELLS
+        for min_cells in (kept, 0):
+            far_field.MIN_CELLS = min_cells
+            with tempfile.TemporaryDirectory() as d:
+                processing.run("skyshade:horizon", {"INPUT": a.warm, "BAND": 1,
+                                                    "OUTPUT": os.path.join(d, "warm.tif")})
+        far_field.MIN_CELLS = kept
     rows = []
     for at in [float(s) for s in a.at.split(",") if s]:
         with tempfile.TemporaryDirectory() as d:

@@ -122,7 +122,8 @@ def test_a_tile_size_that_covers_the_raster_is_not_raised():
 
 def test_the_horizon_memory_guard_counts_openness_and_each_further_sky_band():
     """A coloured sky sums V in three float64 bands (HorizonSweep's accumulators), an openness
-    output two sums more: the bytes per cell the tile rule and the refusal use."""
+    output two sums more, a sky-view factor one (a run without it holds none): the bytes per
+    cell the tile rule and the refusal use."""
     from skyshade.core.run import jobs
     base = jobs.horizon_bytes_per_cell(jobs.horizon_settings())
     coloured = jobs.horizon_settings(sky="overcast;spot:315,45,50,1,rgb=1/0.9/0.7")
@@ -130,4 +131,6 @@ def test_the_horizon_memory_guard_counts_openness_and_each_further_sky_band():
     assert jobs.horizon_bytes_per_cell(coloured) == base + 2 * jobs.SKY_BAND_BYTES_PER_CELL
     opened = jobs.horizon_settings(negative_openness=True, v=False)
     assert jobs.horizon_bytes_per_cell(opened) == base + jobs.OPENNESS_BYTES_PER_CELL
+    with_svf = jobs.horizon_settings(sky_view=True)
+    assert jobs.horizon_bytes_per_cell(with_svf) == base + jobs.SKY_VIEW_BYTES_PER_CELL
     assert base == jobs.BYTES_PER_CELL["horizon"]

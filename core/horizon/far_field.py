@@ -49,7 +49,9 @@ MIN_EXTENT_CELLS = 512
 # qgis_process at the defaults (scripts/bench_far.py's run_size, load 1.6): 31.6 s and a
 # peak of 1.60 GiB (1.72 GB) in one tile, against 92.3 s and 1.05 GiB with the far field
 # (SKYSHADE_FAR_FIELD_MIN_CELLS=0); it started at 4,096^2 while the sweep held 120 bytes a
-# cell.  The environment variable overrides it (benchmarks, tests).
+# cell.  Without a sky-view sum at the defaults the exact 5,000^2 peaked at 1.41 GiB
+# (help/far_field_bench.md, 2026-12-25).  The environment variable overrides it
+# (benchmarks, tests).
 MIN_CELLS = int(os.environ.get("SKYSHADE_FAR_FIELD_MIN_CELLS", 5000 * 5000))
 # The full-resolution window reaches this many first-level blocks past the
 # first level's start, so that no terrain falls between the two.

@@ -35,19 +35,22 @@ from ..hillshade.shadows import (PAPER_SHADOW_WEIGHT, apply_point_shadow, point_
                                  shadow_radius)  # noqa: F401
 
 # working bytes per tile cell, the memory guard of every face (the QGIS algorithms import
-# them).  horizon: float64 heights, the gradient, the accumulators and the sector's tangents
-# (no oriented copy, method §4.7); measured through qgis_process at the defaults, one tile of
-# 5,000^2 (1 m fractal) peaked at 1.60 GiB and one of 1,000^2 at 0.39 GiB: 54 bytes a cell,
-# 64 with a margin.  pointshade: the same sweep and its shadow masks (120, not measured
+# them).  horizon: float64 heights, the gradient, V's sum and the sector's tangents (no
+# oriented copy, no sky-view sum at the defaults, method §4.7); measured through
+# qgis_process at the defaults (scripts/bench_far.py, 2026-12-25), one tile of 5,000^2 (1 m
+# fractal) peaked at 1.41 GiB and one of 1,000^2 at 0.38 GiB: 46 bytes a cell, 56 with a
+# margin.  pointshade: the same sweep and its shadow masks (120, not measured
 # since the sweep's copies went).  multihillshade: the sweep, GDAL's float32 copy and Byte
 # output, the float64 result, and its uint16 sums per ring of sources
-BYTES_PER_CELL = {"horizon": 64, "pointshade": 120, "multihillshade": 160}
+BYTES_PER_CELL = {"horizon": 56, "pointshade": 120, "multihillshade": 160}
 BYTES_PER_RING_CELL = 2
 # the two sums of an openness output (the sweep of -z comes after the first sweep is gone)
 OPENNESS_BYTES_PER_CELL = 16
 # each band of a coloured sky after the first: its float64 sum of V (HorizonSweep's
-# accumulators are (bands, rows, cols))
+# accumulators are (bands, rows, cols)); a SKY_VIEW output: its float64 sum of sines, which
+# a run without it does not hold (HorizonSweep.start_sums)
 SKY_BAND_BYTES_PER_CELL = 8
+SKY_VIEW_BYTES_PER_CELL = 8
 #: the horizon outputs a run can write (the API's names; QGIS's OUTPUT is "v")
 HORIZON_OUTPUTS = ("v", "sky_view", "horizons", "positive_openness", "negative_openness",
                    "sky_view_cosine", "horizons_grass")
@@ -160,10 +163,11 @@ def _plan_horizon(shape, geometry, scene, s):
 
 def horizon_bytes_per_cell(s):
     """Working bytes per tile cell of skyshade:horizon at settings ``s``: the sweep's, an
-    openness output's sums, a coloured sky's further bands of V."""
+    openness output's sums, a coloured sky's further bands of V, a sky-view factor's sum."""
     openness = s["positive_openness"] or s["negative_openness"]
     return (BYTES_PER_CELL["horizon"] + OPENNESS_BYTES_PER_CELL * bool(openness)
-            + SKY_BAND_BYTES_PER_CELL * (s["sky"].bands - 1))
+            + SKY_BAND_BYTES_PER_CELL * (s["sky"].bands - 1)
+            + SKY_VIEW_BYTES_PER_CELL * bool(s["sky_view"]))
 
 
 def _plan_shadows(algorithm, shape, geometry, scene, s):
