@@ -317,3 +317,9 @@ def test_v_without_the_sky_view_factor_is_the_same_v(sky):
     sweep = HorizonSweep(z, g)
     sweep.start_sums(radiance=True, sky_view=False)
     assert sweep.SV.nbytes == 0
+    # the kernels test no bounds: a sum into the array not made is refused
+    with pytest.raises(ValueError, match="without the sky-view factor"):
+        sweep.add_sky_view_from_tan(sweep.horizon_tan(0.3), 0.5)
+    sweep.start_sums(radiance=False, sky_view=True)
+    with pytest.raises(ValueError, match="without V"):
+        sweep.add_radiance_from_tan(sweep.horizon_tan(0.3), 0.3, 0.5)

@@ -212,21 +212,30 @@ class HorizonSweep:
         """Add one sector's term from its tangents H: the closed form, or the sky's tables
         of sector ``sector`` (method §2)."""
         normals = Normals(self.P, self.Q)
+        sums = self._summing(0, "V")
         with KERNEL_LOCK:
             if self.sky is None:
                 self.K.radiance_from_tan(np.ascontiguousarray(H), normals, math.sin(phi),
-                                         math.cos(phi), weight, self._sums(),
-                                         self._box)
+                                         math.cos(phi), weight, sums, self._box)
             else:
                 self.K.radiance_from_tables(np.ascontiguousarray(H), normals, math.sin(phi),
                                             math.cos(phi), float(weight),
-                                            self.sky.sector(sector), self._sums(),
-                                            self._box)
+                                            self.sky.sector(sector), sums, self._box)
 
     def add_sky_view_from_tan(self, H, weight):
         """Add ``weight`` sin(max(Theta, 0)) to SV only: the sky-view factor without V."""
+        sums = self._summing(1, "the sky-view factor")
         with KERNEL_LOCK:
-            self.K.sine_from_tan(np.ascontiguousarray(H), weight, self._sums().sine, self._box)
+            self.K.sine_from_tan(np.ascontiguousarray(H), weight, sums.sine, self._box)
+
+    def _summing(self, which, name):
+        """The accumulators (:meth:`_sums`), refusing a sum that :meth:`start_sums` left
+        without its array (``which``: 0 V, 1 the sky-view factor's): the kernels do not test
+        bounds."""
+        sums = self._sums()
+        if not self._summed[which]:
+            raise ValueError(f"this sum was started without {name} (start_sums)")
+        return sums
 
     def radiance(self):
         """Sum of the weighted sector terms (V) and of the weighted sin(horizon) (for SVF),
