@@ -36,6 +36,7 @@ HERE = pathlib.Path(__file__).resolve().parent
 ROOT = HERE.parent
 sys.path.insert(0, str(ROOT / "tests"))
 import _pkg  # noqa: E402,F401
+from profile_core import AT_DEFAULTS  # noqa: E402  (the speed and memory A/B's sums)
 from skyshade.core.horizon import horizons as new  # noqa: E402
 from skyshade.core.geometry import GridGeometry  # noqa: E402
 from synthetic import spectral_fractal  # noqa: E402
@@ -208,11 +209,6 @@ def speed_radii(z, g):
         radii.append(("automatic", auto, curvature))
     return radii + [("a third of the diagonal", raster_diagonal(z, g) / 3, False),
                     ("3,000 m", 3000.0, False)]
-
-
-# the speed and memory A/B's sums: skyshade:horizon's at its defaults, V alone (no SKY_VIEW
-# output; until 2026-12-25 the A/B summed the sky-view factor too)
-AT_DEFAULTS = dict(sky_view=False)
 
 
 def speed(old, repeats, n=1000, sectors=32):

@@ -1,9 +1,9 @@
 """Where one ``sky_radiance`` call spends its time, per kernel (method.html section 4.7).
 
-Spectral fractal (tests/synthetic.py, 30 m cells, 1,500 m relief), 32 sectors, the unlimited
-radius and the automatic one (core.geometry.automatic_radius of the scene, with the earth
-curvature where core.geometry.curvature_matters says so: the windowed sweep), one tile,
-in-process after compilation.  Each kernel of ``core.kernels.horizon_entry`` is timed from Python
+V alone (AT_DEFAULTS), spectral fractal (tests/synthetic.py, 30 m cells, 1,500 m relief), 32
+sectors, the unlimited radius and the automatic one (core.geometry.automatic_radius of the
+scene, with the earth curvature where core.geometry.curvature_matters says so: the windowed
+sweep), one tile, in-process after compilation.  Each kernel of ``core.kernels.horizon_entry`` is timed from Python
 (wall and CPU time of the process, all threads); "Python" is the rest of the call.  The best
 of N repeats (by the call's CPU time) is printed as an HTML table row and a text line.
 
@@ -32,6 +32,9 @@ from skyshade.core.numba_runtime import kernels  # noqa: E402
 from skyshade.core.geometry import GridGeometry, automatic_radius, curvature_matters  # noqa: E402
 from synthetic import spectral_fractal  # noqa: E402
 
+# a sum as skyshade:horizon makes it at its defaults: V alone, no sky-view factor (until
+# 2026-12-25 this profile and scripts/ab_core.py's A/B summed the sky-view factor too)
+AT_DEFAULTS = dict(sky_view=False)
 TIMED = ("sweep", "near_field", "radiance_from_tan", "horn_gradient")
 FAR_TIMED = TIMED + ("far_vertices", "carry_level", "carry_down", "block_extremes")
 FAR_SIZE = 10000
@@ -94,7 +97,8 @@ def profile(n, sectors, radius_kind, repeats):
     for _ in range(repeats):
         with Timer(K) as t:
             w, c = time.perf_counter(), time.process_time()
-            horizons.sky_radiance(z, g, sectors, radius=radius, curvature=curvature)
+            horizons.sky_radiance(z, g, sectors, radius=radius, curvature=curvature,
+                                  **AT_DEFAULTS)
             wall, cpu = time.perf_counter() - w, time.process_time() - c
         if best is None or cpu < best[1]:
             best = (wall, cpu, dict(t.wall), dict(t.cpu))
