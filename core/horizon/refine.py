@@ -46,38 +46,36 @@ def wall_cells(z, geometry, reach=WALL_REACH, slope=WALL_SLOPE):
     wall = np.zeros((n, m), dtype=bool)  # both ends of a step
     # (dr, dc): the neighbour (r + dr, c + dc) of cell (r, c); cells and neighbours as the
     # column slices of both
-    for dr, dc in ((0, 1), (1, 0), (1, 1), (1, -1)):
-        cells = slice(max(0, -dc), m - max(0, dc))
-        near = slice(max(0, dc), m - max(0, -dc))
-        for r0 in range(0, n - dr, WALL_BLOCK_ROWS):
-            r1 = min(r0 + WALL_BLOCK_ROWS, n - dr)
-            with np.errstate(invalid="ignore"):
+    with np.errstate(invalid="ignore"):
+        for dr, dc in ((0, 1), (1, 0), (1, 1), (1, -1)):
+            cells = slice(max(0, -dc), m - max(0, dc))
+            near = slice(max(0, dc), m - max(0, -dc))
+            for r0 in range(0, n - dr, WALL_BLOCK_ROWS):
+                r1 = min(r0 + WALL_BLOCK_ROWS, n - dr)
                 step = np.abs(z[r0 + dr:r1 + dr, near] - z[r0:r1, cells])
                 steep = step > slope * np.hypot(dc * dx[r0:r1], dr * dy)  # NaN: False
-            wall[r0:r1, cells] |= steep
-            wall[r0 + dr:r1 + dr, near] |= steep
+                wall[r0:r1, cells] |= steep
+                wall[r0 + dr:r1 + dr, near] |= steep
     if not wall.any():
         return wall
-    # within reach of a wall: a wall in the (2 reach + 1)^2 square around the cell
-    _dilate(wall, reach, axis=1)
-    _dilate(wall, reach, axis=0)
+    # within reach of a wall: a wall in the (2 reach + 1)^2 square around the cell, along
+    # the rows and then along the columns (the transposed view's rows)
+    _dilate_rows(wall, reach)
+    _dilate_rows(wall.T, reach)
     wall &= ~np.isnan(z)
     return wall
 
 
-def _dilate(mask, reach, axis):
-    """``mask`` (Boolean) made True, in place, within ``reach`` cells along ``axis`` of a
+def _dilate_rows(mask, reach):
+    """``mask`` (Boolean) made True, in place, within ``reach`` cells along its rows of a
     True cell: shifts of 1, 2, 4, ... cells, each OR-ed with the mask before it, so that the
     reach grows to 1, 3, 7, ... and then by what is left."""
     done, shift = 0, 1
     while done < reach:
         k = min(shift, reach - done)
         before = mask.copy()
-        ahead = [slice(None)] * mask.ndim
-        behind = [slice(None)] * mask.ndim
-        ahead[axis], behind[axis] = slice(k, None), slice(None, -k)
-        mask[tuple(ahead)] |= before[tuple(behind)]
-        mask[tuple(behind)] |= before[tuple(ahead)]
+        mask[:, k:] |= before[:, :-k]
+        mask[:, :-k] |= before[:, k:]
         done += k
         shift *= 2
 
