@@ -43,6 +43,8 @@ DEMS = [("Big Tujunga (SRTM 30 m)", os.path.join(DATA, "bigtujunga_srtm1_utm11n_
         ("Delft (AHN3 DSM 1 m)", os.path.join(DATA, "delft_ahn3_dsm_1m.tif"))]
 # (directions, radius in cells): RVT's defaults, and a wider search
 SETTINGS = [(16, 10), (32, 30)]
+# timed runs of each of ours and RVT's, after an untimed one (least_time)
+REPEATS = 3
 BENCH_MD = os.path.join(ROOT, "help", "benchmarks.md")
 HORIZON_HTML = os.path.join(ROOT, "help", "horizon.html")
 MD_BEGIN, MD_END = "<!-- openness:rvt (written by make bench) -->", "<!-- /openness:rvt -->"
@@ -69,11 +71,10 @@ def rvt_openness(vis, z, cell, n_dir, r_px):
     """RVT's (positive, negative) openness in degrees and the seconds each took."""
     out, secs = [], []
     for sign in (1.0, -1.0):
-        t0 = time.perf_counter()
-        d = vis.sky_view_factor((sign * z).astype(np.float32), cell, compute_svf=False,
-                                compute_opns=True, svf_n_dir=n_dir, svf_r_max=r_px,
-                                svf_noise=0)
-        secs.append(time.perf_counter() - t0)
+        d, t = least_time(lambda: vis.sky_view_factor(
+            (sign * z).astype(np.float32), cell, compute_svf=False, compute_opns=True,
+            svf_n_dir=n_dir, svf_r_max=r_px, svf_noise=0))
+        secs.append(t)
         out.append(d["opns"].astype(np.float64))
     return out, secs
 
@@ -83,14 +84,29 @@ def ours_at(z, g, phis, radius):
     out, secs = [], []
     for make in (lambda: HorizonSweep(z, g, radius=radius),
                  lambda: inverted_sweep(z, g, radius=radius)):
-        t0 = time.perf_counter()
-        sweep = make()
-        sums = OpennessSums(z.shape)
-        for phi in phis:
-            sums.add(sweep.horizon_tan(phi))
-        secs.append(time.perf_counter() - t0)
+        def run():
+            sweep = make()
+            sums = OpennessSums(z.shape)
+            for phi in phis:
+                sums.add(sweep.horizon_tan(phi))
+            return sums
+        sums, t = least_time(run)
+        secs.append(t)
         out.append(sums.degrees())
     return out, secs
+
+
+def least_time(fn, repeats=REPEATS):
+    """(fn's result, the least wall-clock seconds of ``repeats`` runs after one untimed run):
+    a single run of a tenth of a second, the first in a process, times the loading of the
+    kernels from Numba's cache and the other processes' load as much as the work."""
+    out = fn()
+    best = math.inf
+    for _ in range(repeats):
+        t0 = time.perf_counter()
+        out = fn()
+        best = min(best, time.perf_counter() - t0)
+    return out, best
 
 
 def plugin_openness(z, g, n_sectors, radius):
@@ -322,7 +338,8 @@ def caption(load):
             "grid-line surface (core/horizon/exact_horizons.py, 400 interior cells, RVT's azimuths and "
             "radius), the same truth for both; 'RVT's steps on the ray': RVT's sample "
             "distances (1/3-pixel steps) taken on the ray itself, heights interpolated, i.e. RVT "
-            "without its rounding to whole-pixel offsets. Written by "
+            "without its rounding to whole-pixel offsets. 'seconds': the least of "
+            f"{REPEATS} runs of each after an untimed one. Written by "
             f"`make bench` on {time.strftime('%Y-%m-%d %H:%M')} (load average {load:.1f}).")
 
 
