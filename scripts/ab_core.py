@@ -257,7 +257,11 @@ def memory(old, n=1500, sectors=32):
     for radius in (0.0, n * 10.0):
         peaks = {}
         for name, mod in (("old", old), ("new", new)):
-            mod.sky_radiance(z[:64, :64], g.rows(0, 64), 4, radius=radius)  # compile / load
+            # compile / load what the traced run calls: on a smaller tile the radius would
+            # reach across it and take the unlimited sweep, and a changed core's windowed
+            # sweep would then compile inside the trace, whose peak counts the compiler's
+            # allocations too
+            mod.sky_radiance(z, g, 1, radius=radius, **AT_DEFAULTS)
             gc.collect()  # no garbage of the runs before freed during the traced one
             tracemalloc.start()
             mod.sky_radiance(z, g, sectors, radius=radius, **AT_DEFAULTS)
