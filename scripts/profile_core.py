@@ -7,7 +7,13 @@ sweep), one tile, in-process after compilation.  Each kernel of ``core.kernels.h
 (wall and CPU time of the process, all threads); "Python" is the rest of the call.  The best
 of N repeats (by the call's CPU time) is printed as an HTML table row and a text line.
 
-    python scripts/profile_core.py [--sizes 500 2000] [--repeats 3] [--sectors 32] [--far]
+    python scripts/profile_core.py [--sizes 500 2000] [--repeats 3] [--sectors 32] [--passes]
+                                   [--far]
+
+--passes: the unlimited sweep kernel's two passes per line (method.html section 4.7) on one
+thread, the gathering pass alone and the whole sweep (the hull pass is the difference), on the
+fractal and on a tilted plane, the first octant's directions of 32 sectors, interleaved rounds,
+the least of each.
 
 --far: one tile of the far field instead (method.html section 5.1): the interior tile of the
 10,000^2 DEM of ``scripts/bench_far.py`` (1 m cells, made in build/bench if missing) at the
@@ -158,11 +164,92 @@ def print_far(repeats):
           + "</tr>")
 
 
+def gathering_pass():
+    """A kernel that runs only the gathering pass (``lines.gather_columns``) of every line of a
+    direction, as the unlimited sweep does before its hull pass."""
+    import numpy
+    from numba import njit
+    from skyshade.core.kernels import lines
+    from skyshade.core.kernels.records import LineColumns
+
+    @njit(nogil=True)
+    def run(d):
+        n_rows, n_cols = d.surface.heights.shape
+        e = numpy.empty
+        cols = LineColumns(e(n_cols), e(n_cols), e(n_cols), e(n_cols), e(n_cols), e(n_cols),
+                           e(n_cols))
+        for i in range(d.lines.count):
+            k = d.lines.first + i
+            first, last = lines.line_columns(k, d.lines, n_rows, n_cols)
+            if first <= last:
+                lines.gather_columns(d, k, first, last, cols)
+    return run
+
+
+def passes(sizes, repeats, sectors=32):
+    """{(size, terrain): (gathering pass, whole sweep)} in ns per cell and direction on one
+    thread: the unlimited sweep kernel of the first octant's directions, every case in each
+    round (the machine's speed drifts between rounds, not within one), the least of each."""
+    import numba
+    from skyshade.core.horizon.direction import Direction, Surface, plan_direction
+    K = kernels("kernels.horizon_entry")
+    gather = gathering_pass()
+    cases = {}
+    for n in sizes:
+        g = GridGeometry.projected(n, 30.0, 30.0)
+        y, x = np.mgrid[0:n, 0:n] * 30.0
+        terrains = {"fractal": spectral_fractal(n, n, seed=1, relief=1500.0),
+                    "tilted plane (1:10 east, 1:20 north)": 0.1 * x + 0.05 * y}
+        for name, z in terrains.items():
+            sweep = horizons.HorizonSweep(z, g)
+            out = np.empty(z.shape)
+            directions = []
+            for phi in horizons.sector_azimuths(sectors)[:sectors // 8]:
+                plan = plan_direction(phi, g, z.shape)
+                o = plan.orientation
+                d = Direction(Surface(o.view(sweep.z), o.view(getattr(sweep, plan.gradient)),
+                                      0.0), plan.lines, plan.columns, plan.steps)
+                directions.append((d, o.view(out),
+                                   K.sweep_strategy(d.lines, d.surface.heights.shape[0])))
+            cases[n, name] = directions
+    stages = {"gathering": lambda d, h, st: gather(d),
+              "sweep": lambda d, h, st: K.sweep(d, h, 1, st)}
+    kept = numba.get_num_threads()
+    numba.set_num_threads(1)
+    try:
+        best = {(c, s): math.inf for c in cases for s in stages}
+        for _ in range(repeats + 1):   # the first round compiles, or loads the cache
+            for c, directions in cases.items():
+                for s, run in stages.items():
+                    w = time.perf_counter()
+                    for d, h, st in directions:
+                        run(d, h, st)
+                    best[c, s] = min(best[c, s], time.perf_counter() - w)
+    finally:
+        numba.set_num_threads(kept)
+    return {c: tuple(best[c, s] * 1e9 / (c[0] * c[0] * len(directions)) for s in stages)
+            for c, directions in cases.items()}
+
+
+def print_passes(sizes, repeats):
+    rows = []
+    for (n, terrain), (gathering, whole) in passes(sizes, repeats).items():
+        label = f"{n:,}^2, {terrain}"
+        print(f"{label}: one thread, ns per cell and direction: gathering pass {gathering:.1f}, "
+              f"hull pass {whole - gathering:.1f}, the sweep {whole:.1f} (least of {repeats})",
+              flush=True)
+        rows.append(f"<tr><td>{label}</td><td>{gathering:.1f} ns</td>"
+                    f"<td>{whole - gathering:.1f} ns</td><td>{whole:.1f} ns</td></tr>")
+    print("\n".join(rows))
+
+
 def main():
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("--sizes", type=int, nargs="+", default=[500, 2000])
     ap.add_argument("--repeats", type=int, default=3)
     ap.add_argument("--sectors", type=int, default=32)
+    ap.add_argument("--passes", action="store_true",
+                    help="the unlimited sweep's gathering and hull passes, one thread")
     ap.add_argument("--far", action="store_true", help="one far-field tile instead")
     a = ap.parse_args()
     import numba
@@ -170,6 +257,9 @@ def main():
           f"{os.getloadavg()[1]:.2f} {os.getloadavg()[2]:.2f}")
     if a.far:
         print_far(a.repeats)
+        return
+    if a.passes:
+        print_passes(a.sizes, a.repeats)
         return
     rows = []
     for n in a.sizes:
