@@ -12,8 +12,8 @@ of N repeats (by the call's CPU time) is printed as an HTML table row and a text
 
 --passes: the unlimited sweep kernel's two passes per line (method.html section 4.7) on one
 thread, the gathering pass alone and the whole sweep (the hull pass is the difference), on the
-fractal and on a tilted plane, the first octant's directions of 32 sectors, interleaved rounds,
-the least of each.
+fractal and on a tilted plane, the first octant's directions of the sectors, every case in each
+round, the least of each.
 
 --far: one tile of the far field instead (method.html section 5.1): the interior tile of the
 10,000^2 DEM of ``scripts/bench_far.py`` (1 m cells, made in build/bench if missing) at the
@@ -167,7 +167,6 @@ def print_far(repeats):
 def gathering_pass():
     """A kernel that runs only the gathering pass (``lines.gather_columns``) of every line of a
     direction, as the unlimited sweep does before its hull pass."""
-    import numpy
     from numba import njit
     from skyshade.core.kernels import lines
     from skyshade.core.kernels.records import LineColumns
@@ -175,7 +174,7 @@ def gathering_pass():
     @njit(nogil=True)
     def run(d):
         n_rows, n_cols = d.surface.heights.shape
-        e = numpy.empty
+        e = np.empty
         cols = LineColumns(e(n_cols), e(n_cols), e(n_cols), e(n_cols), e(n_cols), e(n_cols),
                            e(n_cols))
         for i in range(d.lines.count):
@@ -188,8 +187,9 @@ def gathering_pass():
 
 def passes(sizes, repeats, sectors=32):
     """{(size, terrain): (gathering pass, whole sweep)} in ns per cell and direction on one
-    thread: the unlimited sweep kernel of the first octant's directions, every case in each
-    round (the machine's speed drifts between rounds, not within one), the least of each."""
+    thread: the unlimited sweep kernel of the first octant's directions of ``sectors``, every
+    case in each round (so that the machine's drift falls on all of them alike), the least
+    of each."""
     import numba
     from skyshade.core.horizon.direction import Direction, Surface, plan_direction
     K = kernels("kernels.horizon_entry")
@@ -231,9 +231,9 @@ def passes(sizes, repeats, sectors=32):
             for c, directions in cases.items()}
 
 
-def print_passes(sizes, repeats):
+def print_passes(sizes, repeats, sectors):
     rows = []
-    for (n, terrain), (gathering, whole) in passes(sizes, repeats).items():
+    for (n, terrain), (gathering, whole) in passes(sizes, repeats, sectors).items():
         label = f"{n:,}^2, {terrain}"
         print(f"{label}: one thread, ns per cell and direction: gathering pass {gathering:.1f}, "
               f"hull pass {whole - gathering:.1f}, the sweep {whole:.1f} (least of {repeats})",
@@ -259,7 +259,7 @@ def main():
         print_far(a.repeats)
         return
     if a.passes:
-        print_passes(a.sizes, a.repeats)
+        print_passes(a.sizes, a.repeats, a.sectors)
         return
     rows = []
     for n in a.sizes:
