@@ -8,9 +8,9 @@ algorithm's return and whether anything was left beside the DEM.
     python scripts/bench_cancel.py DEM [--at 5,30,90] [--warm SMALL_DEM]
 
 --warm: runs on SMALL_DEM first, not cancelled, one exact and one with the far field, so that
-the kernels are compiled, or loaded from Numba's cache, before the first cancel (this process imports them by the checkout's path,
-not by the plugin link qgis_process uses, so it has a cache of its own to fill after a kernel
-changes).
+the kernels are compiled, or loaded from Numba's cache, before the first cancel (this process
+imports them by the checkout's path, not by the plugin link qgis_process uses, so it has a
+cache of its own to fill after a kernel changes).
 """
 import argparse
 import os
@@ -80,12 +80,14 @@ def main(argv=None):
         # twice: the exact sweep, then the far field (a small DEM keeps the exact sweep unless
         # the far field's threshold is lowered), so that a large DEM's cancel compiles nothing
         kept = far_field.MIN_CELLS
-        for min_cells in (kept, 0):
-            far_field.MIN_CELLS = min_cells
-            with tempfile.TemporaryDirectory() as d:
-                processing.run("skyshade:horizon", {"INPUT": a.warm, "BAND": 1,
-                                                    "OUTPUT": os.path.join(d, "warm.tif")})
-        far_field.MIN_CELLS = kept
+        try:
+            for min_cells in (kept, 0):
+                far_field.MIN_CELLS = min_cells
+                with tempfile.TemporaryDirectory() as d:
+                    processing.run("skyshade:horizon", {"INPUT": a.warm, "BAND": 1,
+                                                        "OUTPUT": os.path.join(d, "warm.tif")})
+        finally:
+            far_field.MIN_CELLS = kept
     rows = []
     for at in [float(s) for s in a.at.split(",") if s]:
         with tempfile.TemporaryDirectory() as d:

@@ -71,9 +71,10 @@ def _dilate_rows(mask, reach):
     True cell: shifts of 1, 2, 4, ... cells, each OR-ed with the mask before it, so that the
     reach grows to 1, 3, 7, ... and then by what is left."""
     done, shift = 0, 1
+    before = np.empty_like(mask)   # the mask before each shift, one buffer for all
     while done < reach:
         k = min(shift, reach - done)
-        before = mask.copy()
+        np.copyto(before, mask)
         mask[:, k:] |= before[:, :-k]
         mask[:, :-k] |= before[:, k:]
         done += k
